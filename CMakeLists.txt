@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(barsim VERSION 0.1.0 DESCRIPTION "Distributed simulator of a bar carried by two UAVs" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BARSIM_WERROR "Treat compiler warnings as errors" OFF)
+option(BARSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BARSIM_BUILD_TESTS "Build the unit and integration tests" ON)
+option(BARSIM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+# Project-wide warnings, applied through an interface target so that
+# third-party code is not affected.
+add_library(barsim_warnings INTERFACE)
+target_compile_options(barsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                 -Wno-sign-conversion $<$<BOOL:${BARSIM_WERROR}>:-Werror>)
+if(BARSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+
+# Every program lands in build/<preset>/bin.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+add_subdirectory(core)
+add_subdirectory(tools)
+
+if(BARSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(BARSIM_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

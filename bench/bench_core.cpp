@@ -1,0 +1,86 @@
+// Speed of the core on the experiment scenario: one plant step, one
+// controller step, one closed-loop step (plant + both controllers + the
+// timeline), and one full stability analysis. Target (issue 2): at least
+// 500,000 closed-loop steps per second on one core in Release.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "core/analysis/stability_report.hpp"
+#include "core/scenario/scenario.hpp"
+#include "core/sim/closed_loop.hpp"
+
+namespace barsim {
+namespace {
+
+const Scenario& experiment() {
+  static const Scenario s = load_scenario(std::filesystem::path(BARSIM_SOURCE_DIR) / "scenarios" / "experiment.toml");
+  return s;
+}
+
+void BM_PlantStep(benchmark::State& state) {
+  const Scenario& s = experiment();
+  Plant plant(s.model, s.simulation.plant(), initial_state(s).x);
+  Loads loads;
+  for (int i = 0; i < 2; ++i) loads.vehicle_force[i] = equilibrium_input(s.model, i) + Vector3(0.01, 0.02, 0.1);
+  for (auto _ : state) benchmark::DoNotOptimize(plant.step(loads));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PlantStep);
+
+void BM_ControllerStep(benchmark::State& state) {
+  const Scenario& s = experiment();
+  VehicleController controller(s.model, 0, s.control.vehicles[0]);
+  controller.set_setpoint(s.setpoints.front().setpoint);
+  const MechanicalState x = initial_state(s).x;
+  for (auto _ : state) benchmark::DoNotOptimize(controller.update(x, 0.01));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ControllerStep);
+
+void BM_ClosedLoopStep(benchmark::State& state) {
+  // The body of ClosedLoopSimulation::run, without recording.
+  const Scenario& s = experiment();
+  const double h = s.simulation.control_period;
+  Plant plant(s.model, s.simulation.plant(), initial_state(s).x);
+  std::array<VehicleController, 2> controllers{VehicleController(s.model, 0, s.control.vehicles[0]),
+                                               VehicleController(s.model, 1, s.control.vehicles[1])};
+  DisturbanceSchedule disturbances;
+  for (const DisturbanceEvent& e : s.disturbances) disturbances.add(e);
+  for (VehicleController& c : controllers) c.set_setpoint(s.setpoints.front().setpoint);
+  for (auto _ : state) {
+    const std::int64_t k = plant.step_index();
+    const MechanicalState& x = plant.state();
+    const VehicleCommand a = controllers[0].update(x, h);
+    const VehicleCommand b = controllers[1].update(x, h);
+    plant.step(with_thrust(disturbances.over_step(k, h, x.n()), {a.thrust, b.thrust}));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ClosedLoopStep);
+
+void BM_ClosedLoopRun(benchmark::State& state) {
+  // The whole 130 s experiment (13,000 steps) through ClosedLoopSimulation.
+  const Scenario& s = experiment();
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    ClosedLoopSimulation loop(s);
+    loop.run([&](const StepRecord& r) { benchmark::DoNotOptimize(r.x.x(0)); });
+    steps += s.simulation.steps();
+  }
+  state.SetItemsProcessed(steps);
+}
+BENCHMARK(BM_ClosedLoopRun)->Unit(benchmark::kMillisecond);
+
+void BM_StabilityAnalysis(benchmark::State& state) {
+  const Scenario& s = experiment();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(analyze_stability(s.model, s.control.vehicles, s.analysis_lambda).max_real_part);
+  }
+}
+BENCHMARK(BM_StabilityAnalysis)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace barsim
+
+BENCHMARK_MAIN();

@@ -1,0 +1,59 @@
+#include "core/analysis/routh.hpp"
+
+#include <stdexcept>
+
+namespace barsim {
+
+Eigen::MatrixXd companion_matrix(const Eigen::VectorXd& a) {
+  const Eigen::Index n = a.size();
+  if (n < 1) throw std::invalid_argument("companion_matrix: expected at least one coefficient");
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index i = 0; i + 1 < n; ++i) c(i, i + 1) = 1.0;
+  c.row(n - 1) = -a.transpose();
+  return c;
+}
+
+Eigen::MatrixXd gamma3(double f_p, double f_d, double k_p, double k_d) {
+  Eigen::VectorXd a(3);
+  a << f_d * (k_p + f_p), f_d * k_d + f_p, f_d;
+  return companion_matrix(a);
+}
+
+Eigen::MatrixXd gamma5(double q, double f_p, double f_d, double k_p, double k_d) {
+  Eigen::VectorXd b1(5), b2(5);
+  b1 << f_p * k_p, f_p * k_d, k_p, k_d, 1.0;
+  b2 << 0.0, 0.0, f_d, 1.0, 0.0;
+  return companion_matrix(f_d * b1 + f_p * (1.0 + q) * b2);
+}
+
+RouthResult routh_hurwitz(const Eigen::VectorXd& a) {
+  const Eigen::Index n = a.size();
+  // Polynomial coefficients from the highest power: 1, a_{n-1}, ..., a_0.
+  std::vector<double> coefficients(static_cast<size_t>(n + 1));
+  coefficients[0] = 1.0;
+  for (Eigen::Index k = 0; k < n; ++k) coefficients[static_cast<size_t>(k + 1)] = a(n - 1 - k);
+  const size_t width = static_cast<size_t>(n / 2 + 1);
+  std::vector<std::vector<double>> table(static_cast<size_t>(n + 1), std::vector<double>(width + 1, 0.0));
+  for (size_t k = 0; k < coefficients.size(); ++k) table[k % 2][k / 2] = coefficients[k];
+
+  RouthResult result;
+  result.hurwitz = true;
+  for (size_t row = 0; row < table.size(); ++row) {
+    if (row >= 2) {
+      const std::vector<double>& up = table[row - 1];
+      const std::vector<double>& up2 = table[row - 2];
+      for (size_t col = 0; col < width; ++col) {
+        table[row][col] = up[0] == 0.0 ? 0.0 : (up[0] * up2[col + 1] - up2[0] * up[col + 1]) / up[0];
+      }
+    }
+    result.first_column.push_back(table[row][0]);
+    if (!(table[row][0] > 0.0)) result.hurwitz = false;
+  }
+  return result;
+}
+
+Eigen::VectorXd controllable_form_coefficients(const Eigen::MatrixXd& c) {
+  return -c.row(c.rows() - 1).transpose();
+}
+
+}  // namespace barsim

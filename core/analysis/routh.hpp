@@ -1,0 +1,32 @@
+// Matrices in controllable form and the Routh-Hurwitz test (paper Section V,
+// companion Section V, eqs. 54-57).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace barsim {
+
+/// C_n(a) of companion eq. 54: ones on the superdiagonal and -a in the last
+/// row, so its characteristic polynomial is s^n + a_{n-1} s^{n-1} + ... + a_0.
+Eigen::MatrixXd companion_matrix(const Eigen::VectorXd& a);
+
+/// Gamma_3(f, k) = C_3((f_d (k_p + f_p), f_d k_d + f_p, f_d)) (companion 56a).
+Eigen::MatrixXd gamma3(double f_p, double f_d, double k_p, double k_d);
+
+/// Gamma_5(q, f, k) = C_5(f_d (f_p k_p, f_p k_d, k_p, k_d, 1) + f_p (1 + q) (0, 0, f_d, 1, 0))
+/// (companion 56b; ERRATA 7: the paper's eq. 17 lacks f_p in a_0).
+Eigen::MatrixXd gamma5(double q, double f_p, double f_d, double k_p, double k_d);
+
+/// First column of the Routh table of s^n + a_{n-1} s^{n-1} + ... + a_0 and
+/// whether all its entries are positive (the polynomial is Hurwitz).
+struct RouthResult {
+  std::vector<double> first_column;
+  bool hurwitz = false;
+};
+RouthResult routh_hurwitz(const Eigen::VectorXd& a);
+
+/// The coefficients a of the last row of a matrix in controllable form.
+Eigen::VectorXd controllable_form_coefficients(const Eigen::MatrixXd& c);
+
+}  // namespace barsim

@@ -1,0 +1,86 @@
+#include "core/analysis/stability_report.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+
+#include "core/analysis/routh.hpp"
+#include "core/control/vehicle_controller.hpp"
+
+namespace barsim {
+namespace {
+
+/// Per-vehicle gains as the linearisation sees them: ki_z times the slope of
+/// the integral saturation at xi* (companion eq. 53).
+VehicleGainsPair linearised_gains(const Model& model, const std::array<ControllerParameters, 2>& c) {
+  VehicleGainsPair g{c[0].gains, c[1].gains};
+  const std::array<double, 2> alpha = integral_saturation_slopes(model, c);
+  for (int j = 0; j < 2; ++j) g[j].ki_z *= alpha[j];
+  return g;
+}
+
+void add_input_bound_conditions(const Model& model, const std::array<ControllerParameters, 2>& c,
+                                std::vector<Condition>& out) {
+  for (int j = 0; j < 2; ++j) {
+    if (!c[j].saturation.all_finite()) continue;
+    const double bound = input_bound(model.m_vehicle(j), model.d(j), c[j].gains, c[j].saturation);
+    const double feedforward = hover_input(model, j, c[j].bar_mass_estimate, c[j].vehicle_mass_estimate).norm();
+    out.push_back(Condition{fmt::format("u_bar_{} < |u_hat_{}| (input bounded away from 0)", j + 1, j + 1),
+                            "companion (49)-(50)", "bound", bound, feedforward, bound < feedforward, false});
+  }
+}
+
+double max_relative_block_difference(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected) {
+  return (actual - expected).cwiseAbs().maxCoeff() / std::max(1.0, expected.cwiseAbs().maxCoeff());
+}
+
+}  // namespace
+
+StabilityReport analyze_stability(const Model& model, const std::array<ControllerParameters, 2>& controllers,
+                                  double lambda) {
+  StabilityReport r;
+  r.lambda = lambda;
+  r.gains = {controllers[0].gains, controllers[1].gains};
+  r.constants = motion_constants(model);
+  r.asymmetry = asymmetry_report(model);
+  r.xi_equilibrium = equilibrium_integrators(model, controllers);
+
+  const InferredBaseGains inferred = infer_base_gains(model, linearised_gains(model, controllers));
+  r.base = inferred.base;
+  r.design_relation_residual = inferred.relation_residual;
+  r.conditions = design_conditions(model, r.base);
+  add_input_bound_conditions(model, controllers, r.conditions);
+
+  const PoseSetpoint canonical{};
+  const ClosedLoopLaw law(model, controllers, canonical);
+  const SystemState z_star = equilibrium_state(model, canonical, r.xi_equilibrium);
+  const Matrix32 DZ = closed_loop_jacobian(model, law, z_star);
+  const Matrix32 DZ_fd = closed_loop_jacobian_fd(model, law, z_star);
+  r.finite_difference_check = (DZ - DZ_fd).cwiseAbs().maxCoeff() / std::max(1.0, DZ.cwiseAbs().maxCoeff());
+
+  const ConstraintJacobian F = constraint_jacobian(model, z_star);
+  const Matrix32 A = projected_jacobian(DZ, F, lambda);
+  r.decomposition = decompose(model, A, F, lambda);
+  r.jacobian_eigenvalues = sorted_eigenvalues(A);
+
+  r.predicted = predicted_blocks(r.constants, r.base);
+  r.predicted_hurwitz = true;
+  r.predicted_eigenvalues.assign(8, std::complex<double>(-lambda, 0.0));
+  for (Motion motion : kMotions) {
+    const size_t k = static_cast<size_t>(motion);
+    const Eigen::MatrixXd& block = r.predicted[motion];
+    r.block_eigenvalues[k] = sorted_eigenvalues(block);
+    r.predicted_eigenvalues.insert(r.predicted_eigenvalues.end(), r.block_eigenvalues[k].begin(),
+                                   r.block_eigenvalues[k].end());
+    r.predicted_hurwitz = r.predicted_hurwitz && routh_hurwitz(controllable_form_coefficients(block)).hurwitz;
+    r.max_block_mismatch =
+        std::max(r.max_block_mismatch, max_relative_block_difference(r.decomposition.block[k], block));
+  }
+  sort_eigenvalues(r.predicted_eigenvalues);
+  r.max_eigenvalue_mismatch = max_matched_difference(r.jacobian_eigenvalues, r.predicted_eigenvalues);
+
+  r.max_real_part = r.jacobian_eigenvalues.back().real();  // sorted by real part
+  r.hurwitz = r.max_real_part < 0.0;
+  return r;
+}
+
+}  // namespace barsim

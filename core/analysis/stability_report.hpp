@@ -1,0 +1,47 @@
+// Everything `barsim analyze` reports: the gains in use, the asymmetry
+// reading, the theory's conditions, the predicted blocks against the
+// projected Jacobian of the actual closed loop, and the coupling blocks.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "core/analysis/decomposition.hpp"
+#include "core/analysis/eigenvalue_matching.hpp"
+#include "core/control/gain_design.hpp"
+
+namespace barsim {
+
+struct StabilityReport {
+  VehicleGainsPair gains;          ///< the gains each vehicle's law uses
+  /// Base gains the predicted blocks are built from: read off the vehicles'
+  /// gains, with ki_z scaled by the integral saturation's slope at xi*
+  /// (companion Remark 14).
+  BaseGains base;
+  double design_relation_residual = 0.0;  ///< 0 when the gains satisfy (85), (92a), (98)
+  MotionConstants constants;
+  AsymmetryReport asymmetry;
+  std::vector<Condition> conditions;
+  std::array<double, 2> xi_equilibrium{};  ///< xi_j* (ERRATA 4 / companion eq. 51)
+
+  PredictedBlocks predicted;
+  std::array<EigenvalueList, 6> block_eigenvalues;  ///< indexed by Motion
+  Decomposition decomposition;
+  EigenvalueList jacobian_eigenvalues;    ///< of the projected Jacobian (32)
+  EigenvalueList predicted_eigenvalues;   ///< {-lambda x8} united with the blocks' (32)
+  double max_eigenvalue_mismatch = 0.0;   ///< relative, after an optimal pairing
+  double max_block_mismatch = 0.0;        ///< max |T_block - A_block| / max(1, |A_block|)
+  double finite_difference_check = 0.0;   ///< max |DZ_cs - DZ_fd| / max(1, |DZ_cs|)
+  double lambda = 0.0;
+  bool hurwitz = false;                   ///< every Jacobian eigenvalue has a negative real part
+  double max_real_part = 0.0;
+  bool predicted_hurwitz = false;         ///< every predicted block is Hurwitz (Routh)
+};
+
+/// Analyse the closed loop at the canonical equilibrium (p* = 0, n* = e1,
+/// theta* = 0, F* = 0); by the invariance of companion eq. 28 (Remark 13)
+/// the result holds for every setpoint with zero pitch.
+StabilityReport analyze_stability(const Model& model, const std::array<ControllerParameters, 2>& controllers,
+                                  double lambda);
+
+}  // namespace barsim

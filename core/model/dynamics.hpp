@@ -1,0 +1,99 @@
+// Newton-Euler dynamics of the bar and the two point-mass vehicles on rigid
+// cables (paper eq. 5 Z_k, Z_d; companion eqs. 4, 10) and the cable tensions
+// that keep the state on the constraint manifold (companion eq. 13,
+// generalised to external disturbance loads).
+#pragma once
+
+#include <array>
+
+#include "core/model/constraints.hpp"
+#include "core/model/linalg.hpp"
+#include "core/model/parameters.hpp"
+#include "core/model/state.hpp"
+
+namespace barsim {
+
+/// Forces acting on the bodies besides gravity and the cables (world frame).
+template <typename S> struct LoadsT {
+  /// Total force on each vehicle: its thrust u_bar_i (companion 30b) plus any
+  /// disturbance [N].
+  std::array<Vec3<S>, 2> vehicle_force{Vec3<S>::Zero(), Vec3<S>::Zero()};
+  Vec3<S> bar_force = Vec3<S>::Zero();   ///< disturbance on the bar at its centre [N]
+  Vec3<S> bar_torque = Vec3<S>::Zero();  ///< disturbance torque on the bar [N m]; the part along n is ignored
+};
+using Loads = LoadsT<double>;
+
+/// Cable tensions T_1, T_2 [N] (companion eq. 13): the unique values for
+/// which the second time derivative of both cable-length constraints
+/// vanishes. With zero disturbances this is eq. 13 with u_i replaced by the
+/// thrust u_bar_i (ERRATA 2); disturbances enter the right-hand side the same
+/// way the thrust and the bar's own motion do.
+template <typename S>
+std::array<S, 2> cable_tensions(const Model& model, const MechanicalStateT<S>& x, const LoadsT<S>& loads) {
+  const S m(model.m());
+  const S J(model.J());
+  const Vec3<S> n = x.n();
+  const Vec3<S> w = x.w();
+  const Vec3<S> w_w_n = cross<S>(w, cross<S>(w, n));
+  const Vec3<S> torque_arm = cross<S>(loads.bar_torque, n);
+  std::array<Vec3<S>, 2> n_cable;  // n_i = (p_i - (p + d_i n)) / l_i, eq. 9a
+  std::array<Vec3<S>, 2> a;        // S(n) n_i
+  std::array<S, 2> rhs;            // T(z) of eq. 13c, plus disturbances
+  for (int i = 0; i < 2; ++i) {
+    n_cable[i] = -cable_vector(model, x, i) / S(model.l(i));
+    a[i] = cross<S>(n, n_cable[i]);
+    const Vec3<S> rho = cable_relative_velocity(model, x, i);
+    const S d(model.d(i));
+    rhs[i] = m / S(model.m_vehicle(i)) * dot(n_cable[i], loads.vehicle_force[i]) +
+             m * dot(rho, rho) / S(model.l(i)) - m * d * dot(n_cable[i], w_w_n) -
+             dot(n_cable[i], loads.bar_force) - m * d / J * dot(n_cable[i], torque_arm);
+  }
+  // M(z_p) of eq. 13b.
+  S M[2][2];
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      M[i][j] = dot(n_cable[i], n_cable[j]) + m * S(model.d(i) * model.d(j)) / J * dot(a[i], a[j]);
+    }
+    M[i][i] += m / S(model.m_vehicle(i)) * dot(n_cable[i], n_cable[i]);
+  }
+  const S det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+  return {(M[1][1] * rhs[0] - M[0][1] * rhs[1]) / det, (M[0][0] * rhs[1] - M[1][0] * rhs[0]) / det};
+}
+
+/// Time derivative of the mechanical state (kinematics Z_k and dynamics Z_d
+/// of paper eq. 5) under the given loads. Writes the tensions if asked.
+template <typename S>
+MechanicalStateT<S> mechanical_derivative(const Model& model, const MechanicalStateT<S>& x, const LoadsT<S>& loads,
+                                          std::array<S, 2>* tensions_out = nullptr) {
+  const std::array<S, 2> T = cable_tensions(model, x, loads);
+  if (tensions_out != nullptr) *tensions_out = T;
+  const S m(model.m());
+  const S J(model.J());
+  const Vec3<S> n = x.n();
+  const Vec3<S> g_W(S(0), S(0), S(-model.g()));
+
+  MechanicalStateT<S> dx;
+  dx.p() = x.v();
+  dx.n() = cross<S>(x.w(), n);
+  Vec3<S> force_bar = loads.bar_force;
+  Vec3<S> torque_bar = loads.bar_torque - n * dot(n, loads.bar_torque) / dot(n, n);
+  for (int i = 0; i < 2; ++i) {
+    const Vec3<S> n_i = -cable_vector(model, x, i) / S(model.l(i));
+    const Vec3<S> tension_i = T[i] * n_i;  // T_i of eq. 9b
+    force_bar += tension_i;
+    torque_bar += S(model.d(i)) * cross<S>(n, tension_i);
+    dx.p_vehicle(i) = x.v_vehicle(i);
+    dx.v_vehicle(i) = (loads.vehicle_force[i] - tension_i) / S(model.m_vehicle(i)) + g_W;
+  }
+  dx.v() = force_bar / m + g_W;
+  dx.w() = torque_bar / J;
+  return dx;
+}
+
+/// Thrust of a vehicle whose thrust direction is r and whose desired force is
+/// u: u_bar = (u' r) r (companion eq. 30b; ERRATA 1).
+template <typename S> Vec3<S> thrust_from_input(const Vec3<S>& u, const Vec3<S>& r) {
+  return dot(u, r) * r;
+}
+
+}  // namespace barsim

@@ -1,0 +1,349 @@
+#include "core/scenario/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "core/control/vehicle_controller.hpp"
+#include "core/sim/projection.hpp"
+
+namespace barsim {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+
+VehicleParameters read_vehicle(TomlTable& t) {
+  VehicleParameters v;
+  v.id = static_cast<int>(t.integer("id", std::nullopt, 1, 2));
+  v.mass = t.number("mass", std::nullopt, NumberRange::positive());
+  v.cable_length = t.number("cable_length", std::nullopt, NumberRange::positive());
+  v.attachment = t.number("attachment", std::nullopt, NumberRange::any());
+  t.reject_unknown_keys();
+  return v;
+}
+
+/// Reads [[name]] entries keyed by id 1 and 2, in id order; every id at most once.
+template <typename Read>
+void for_each_vehicle_entry(TomlTable& parent, std::string_view name, bool require_both, Read&& read) {
+  std::vector<TomlTable> entries = parent.array_of_tables(name);
+  std::array<int, 2> line_of_id{0, 0};
+  for (TomlTable& entry : entries) {
+    const int id = static_cast<int>(entry.integer("id", std::nullopt, 1, 2));
+    if (line_of_id[id - 1] != 0) {
+      entry.fail("id", fmt::format("duplicate vehicle id {}: already given at line {}; expected ids 1 and 2 once each",
+                                   id, line_of_id[id - 1]));
+    }
+    line_of_id[id - 1] = entry.line_of("id");
+    read(id - 1, entry);
+  }
+  if (require_both && (line_of_id[0] == 0 || line_of_id[1] == 0)) {
+    parent.fail(name, fmt::format("expected two [[{}]] entries, with id = 1 and id = 2", parent.key_path(name)));
+  }
+}
+
+Model read_world(TomlTable& top) {
+  std::optional<TomlTable> world = top.table("world");
+  if (!world) top.fail("world", "missing required table [world] (bar and vehicles)");
+  ModelParameters p;
+  p.g = world->number("g", 9.81, NumberRange::positive());
+  std::optional<TomlTable> bar = world->table("bar");
+  if (!bar) world->fail("bar", "missing required table [world.bar] (mass, inertia)");
+  p.bar.mass = bar->number("mass", std::nullopt, NumberRange::positive());
+  p.bar.inertia = bar->number("inertia", std::nullopt, NumberRange::positive());
+  bar->reject_unknown_keys();
+  std::array<int, 2> attachment_line{0, 0};
+  for_each_vehicle_entry(*world, "vehicle", true, [&](int i, TomlTable& entry) {
+    p.vehicle[i] = read_vehicle(entry);
+    attachment_line[i] = entry.line_of("attachment");
+  });
+  if (!(p.vehicle[0].attachment * p.vehicle[1].attachment < 0.0)) {
+    world->fail("vehicle", fmt::format("attachments d1 = {} (line {}) and d2 = {} (line {}) are invalid: expected "
+                                       "non-zero values of opposite signs (companion Remark 3: otherwise one cable "
+                                       "is in compression at equilibrium)",
+                                       p.vehicle[0].attachment, attachment_line[0], p.vehicle[1].attachment,
+                                       attachment_line[1]));
+  }
+  world->reject_unknown_keys();
+  return Model(p);
+}
+
+BaseGains read_base_gains(TomlTable& t) {
+  BaseGains b;
+  const NumberRange any = NumberRange::any();
+  b.kp_x = t.number("kp_x", std::nullopt, any);
+  b.kd_x = t.number("kd_x", std::nullopt, any);
+  b.kp_y = t.number("kp_y", std::nullopt, any);
+  b.kd_y = t.number("kd_y", std::nullopt, any);
+  b.kp_z = t.number("kp_z", std::nullopt, any);
+  b.kd_z = t.number("kd_z", std::nullopt, any);
+  b.ki_z = t.number("ki_z", std::nullopt, any);
+  b.k_r = t.number("k_r", std::nullopt, NumberRange::positive());
+  return b;
+}
+
+constexpr std::array<const char*, 10> kVehicleGainKeys{"kp_x",   "kd_x", "kp_y", "kd_y", "kp_psi",
+                                                        "kd_psi", "kp_z", "kd_z", "ki_z", "k_r"};
+
+VehicleGains read_vehicle_gains(TomlTable& t) {
+  VehicleGains k;
+  const NumberRange any = NumberRange::any();
+  k.kp_x = t.number("kp_x", std::nullopt, any);
+  k.kd_x = t.number("kd_x", std::nullopt, any);
+  k.kp_y = t.number("kp_y", std::nullopt, any);
+  k.kd_y = t.number("kd_y", std::nullopt, any);
+  k.kp_psi = t.number("kp_psi", std::nullopt, any);
+  k.kd_psi = t.number("kd_psi", std::nullopt, any);
+  k.kp_z = t.number("kp_z", std::nullopt, any);
+  k.kd_z = t.number("kd_z", std::nullopt, any);
+  k.ki_z = t.number("ki_z", std::nullopt, any);
+  k.k_r = t.number("k_r", std::nullopt, NumberRange::positive());
+  return k;
+}
+
+SaturationLimits read_saturation(TomlTable& control) {
+  SaturationLimits s;
+  std::optional<TomlTable> t = control.table("saturation");
+  if (!t) return s;
+  const NumberRange positive = NumberRange::positive();
+  s.position_x = t->number("position_x", kNoSaturation, positive);
+  s.velocity_x = t->number("velocity_x", kNoSaturation, positive);
+  s.position_y = t->number("position_y", kNoSaturation, positive);
+  s.velocity_y = t->number("velocity_y", kNoSaturation, positive);
+  s.position_z = t->number("position_z", kNoSaturation, positive);
+  s.velocity_z = t->number("velocity_z", kNoSaturation, positive);
+  s.yaw_rate = t->number("yaw_rate", kNoSaturation, positive);
+  s.integral = t->number("integral", kNoSaturation, positive);
+  t->reject_unknown_keys();
+  return s;
+}
+
+ControlSettings read_control(TomlTable& top, const Model& model) {
+  std::optional<TomlTable> control = top.table("control");
+  if (!control) top.fail("control", "missing required table [control] (gains)");
+  ControlSettings c;
+  const std::string mode = control->text("gains", "designed", {"designed", "explicit"});
+  c.mode = mode == "explicit" ? GainMode::kExplicit : GainMode::kDesigned;
+  VehicleGainsPair gains{};
+  if (c.mode == GainMode::kDesigned) {
+    c.base = read_base_gains(*control);
+    gains = design_gains(model, c.base);
+  } else {
+    for (const char* key : {"kp_x", "kd_x", "kp_y", "kd_y", "kp_z", "kd_z", "ki_z", "k_r"}) {
+      if (control->has(key)) {
+        control->fail(key, "base gains are not used with gains = \"explicit\"; give each vehicle's gains in "
+                           "[[control.vehicle]] instead");
+      }
+    }
+  }
+  const double bar_mass_estimate = control->number("bar_mass_estimate", 0.0, NumberRange::non_negative());
+  const SaturationLimits saturation = read_saturation(*control);
+  std::array<double, 2> mass_estimate{model.m_vehicle(0), model.m_vehicle(1)};
+  for_each_vehicle_entry(*control, "vehicle", c.mode == GainMode::kExplicit, [&](int i, TomlTable& entry) {
+    mass_estimate[i] = entry.number("mass_estimate", model.m_vehicle(i), NumberRange::positive());
+    if (c.mode == GainMode::kExplicit) {
+      gains[i] = read_vehicle_gains(entry);
+    } else {
+      for (const char* key : kVehicleGainKeys) {
+        if (entry.has(key)) entry.fail(key, "per-vehicle gains need [control] gains = \"explicit\"");
+      }
+    }
+    entry.reject_unknown_keys();
+  });
+  for (int i = 0; i < 2; ++i) {
+    c.vehicles[i] = ControllerParameters{gains[i], saturation, bar_mass_estimate, mass_estimate[i]};
+  }
+  if (c.mode == GainMode::kDesigned) {
+    for (int i = 0; i < 2; ++i) {
+      const double needed = std::abs(hover_input(model, i, bar_mass_estimate, mass_estimate[i])(2) -
+                                     equilibrium_input(model, i)(2)) / model.m_vehicle(i);
+      if (!(needed < saturation.integral)) {
+        control->fail("saturation", fmt::format("integral = {} m/s^2 cannot carry what vehicle {}'s feedforward "
+                                                "misses ({} m/s^2); expected integral > {}",
+                                                saturation.integral, i + 1, needed, needed));
+      }
+    }
+    compensate_integral_saturation(model, c.vehicles);
+  }
+  control->reject_unknown_keys();
+  return c;
+}
+
+SimulationSettings read_simulation(TomlTable& top) {
+  SimulationSettings s;
+  std::optional<TomlTable> t = top.table("simulation");
+  if (!t) return s;
+  s.control_period = t->number("control_period", s.control_period, {0.0, 1.0, false, true});
+  s.substeps = static_cast<int>(t->integer("substeps", s.substeps, 1, 1000));
+  s.duration = t->number("duration", s.duration, {0.0, 1e7, false, true});
+  s.record_every = static_cast<int>(t->integer("record_every", s.record_every, 1, 1'000'000));
+  if (s.steps() > 2'000'000'000) {
+    t->fail("duration", fmt::format("{} s at a control period of {} s is {} steps: expected at most 2e9",
+                                    s.duration, s.control_period, s.steps()));
+  }
+  t->reject_unknown_keys();
+  return s;
+}
+
+double read_analysis(TomlTable& top) {
+  std::optional<TomlTable> t = top.table("analysis");
+  if (!t) return 10.0;
+  const double lambda = t->number("lambda", 10.0, NumberRange::positive());
+  t->reject_unknown_keys();
+  return lambda;
+}
+
+std::vector<SetpointEvent> read_setpoints(TomlTable& timeline) {
+  std::vector<SetpointEvent> out;
+  for (TomlTable& t : timeline.array_of_tables("setpoint")) {
+    SetpointEvent e;
+    e.time = t.number("time", std::nullopt, NumberRange::non_negative());
+    e.setpoint.p_W = t.vector3("position", std::nullopt);
+    e.setpoint.yaw = t.number("yaw_deg", 0.0, NumberRange::any()) * kDeg;
+    e.setpoint.pitch = t.number("pitch_deg", 0.0, {-90.0, 90.0, false, false}) * kDeg;
+    t.reject_unknown_keys();
+    out.push_back(e);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.time < b.time; });
+  if (out.empty()) out.push_back(SetpointEvent{});
+  if (out.front().time != 0.0) {
+    timeline.fail("setpoint", fmt::format("the earliest setpoint is at time = {} s: expected one at time = 0",
+                                          out.front().time));
+  }
+  for (size_t k = 0; k < out.size(); ++k) out[k].sequence = static_cast<std::uint32_t>(k + 1);
+  return out;
+}
+
+std::vector<DisturbanceEvent> read_disturbances(TomlTable& timeline) {
+  std::vector<DisturbanceEvent> out;
+  for (TomlTable& t : timeline.array_of_tables("disturbance")) {
+    DisturbanceEvent e;
+    e.time = t.number("time", std::nullopt, NumberRange::non_negative());
+    e.duration = t.number("duration", std::nullopt, NumberRange::positive());
+    const std::string target = t.text("target", std::nullopt, {"bar", "vehicle1", "vehicle2"});
+    e.target = target == "bar" ? DisturbanceTarget::kBar
+               : target == "vehicle1" ? DisturbanceTarget::kVehicle1 : DisturbanceTarget::kVehicle2;
+    e.force = t.vector3("force", std::nullopt);
+    if (e.target == DisturbanceTarget::kBar) {
+      e.bar_offset = t.number("bar_offset", 0.0, NumberRange::any());
+    } else if (t.has("bar_offset")) {
+      t.fail("bar_offset", "only a disturbance with target = \"bar\" has a bar_offset");
+    }
+    t.reject_unknown_keys();
+    out.push_back(e);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.time < b.time; });
+  for (size_t k = 0; k < out.size(); ++k) out[k].sequence = static_cast<std::uint32_t>(k + 1);
+  return out;
+}
+
+Vector3 unit_vector(TomlTable& t, std::string_view key, const Vector3& fallback) {
+  const Vector3 v = t.vector3(key, fallback);
+  if (!(v.norm() > 1e-9)) t.fail_value(key, "a non-zero direction");
+  return v.normalized();
+}
+
+InitialCondition read_initial(TomlTable& top, const SetpointEvent& first) {
+  InitialCondition c;
+  c.bar_position = first.setpoint.p_W;
+  c.bar_yaw = first.setpoint.yaw;
+  c.bar_pitch = first.setpoint.pitch;
+  std::optional<TomlTable> t = top.table("initial");
+  if (!t) return c;
+  c.bar_position = t->vector3("bar_position", c.bar_position);
+  c.bar_yaw = t->number("bar_yaw_deg", c.bar_yaw / kDeg, NumberRange::any()) * kDeg;
+  c.bar_pitch = t->number("bar_pitch_deg", c.bar_pitch / kDeg, {-90.0, 90.0, false, false}) * kDeg;
+  c.bar_velocity = t->vector3("bar_velocity", c.bar_velocity);
+  c.bar_angular_velocity = t->vector3("bar_angular_velocity", c.bar_angular_velocity);
+  for_each_vehicle_entry(*t, "vehicle", false, [&](int i, TomlTable& entry) {
+    c.cable_direction[i] = unit_vector(entry, "cable_direction", kE3);
+    if (!(c.cable_direction[i](2) > 0.0)) {
+      entry.fail_value("cable_direction", "a direction pointing up (z > 0): the vehicle hangs above the bar");
+    }
+    if (entry.has("velocity")) c.vehicle_velocity[i] = entry.vector3("velocity", std::nullopt);
+    c.thrust_direction[i] = unit_vector(entry, "thrust_direction", kE3);
+    c.integral[i] = entry.number("integral", 0.0, NumberRange::any());
+    entry.reject_unknown_keys();
+  });
+  t->reject_unknown_keys();
+  return c;
+}
+
+}  // namespace
+
+std::int64_t SimulationSettings::steps() const { return first_step_at(duration, control_period); }
+
+PlantSettings SimulationSettings::plant() const {
+  PlantSettings p;
+  p.step = control_period;
+  p.substeps = substeps;
+  return p;
+}
+
+Scenario parse_scenario(std::string_view text, const std::string& source) {
+  auto file = std::make_shared<const std::string>(source);
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(fmt::format("{}:{}:{}: TOML syntax error: {}", source, e.source().begin.line,
+                                    e.source().begin.column, e.description()));
+  }
+  TomlTable top(root, "", file);
+  std::string name, description;
+  if (std::optional<TomlTable> meta = top.table("scenario")) {
+    name = meta->text("name", "", {});
+    description = meta->text("description", "", {});
+    meta->reject_unknown_keys();
+  }
+  Model model = read_world(top);
+  ControlSettings control = read_control(top, model);
+  SimulationSettings simulation = read_simulation(top);
+  const double lambda = read_analysis(top);
+  std::vector<SetpointEvent> setpoints;
+  std::vector<DisturbanceEvent> disturbances;
+  if (std::optional<TomlTable> timeline = top.table("timeline")) {
+    setpoints = read_setpoints(*timeline);
+    disturbances = read_disturbances(*timeline);
+    timeline->reject_unknown_keys();
+  } else {
+    setpoints.push_back(SetpointEvent{1, 0.0, PoseSetpoint{}});
+  }
+  InitialCondition initial = read_initial(top, setpoints.front());
+  top.reject_unknown_keys();
+  if (name.empty()) name = std::filesystem::path(source).stem().string();
+  return Scenario{source, name, description, model, control, simulation, lambda, initial, setpoints, disturbances};
+}
+
+Scenario load_scenario(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(fmt::format("{}: cannot open the scenario file", path.string()));
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_scenario(text.str(), path.string());
+}
+
+InitialState initial_state(const Scenario& s) {
+  const Model& model = s.model;
+  const InitialCondition& c = s.initial;
+  InitialState out;
+  MechanicalState& x = out.x;
+  x.p() = c.bar_position;
+  x.n() = bar_direction(c.bar_yaw, c.bar_pitch);
+  x.v() = c.bar_velocity;
+  x.w() = c.bar_angular_velocity - x.n() * x.n().dot(c.bar_angular_velocity);
+  for (int i = 0; i < 2; ++i) {
+    x.p_vehicle(i) = x.p() + model.d(i) * x.n() + model.l(i) * c.cable_direction[i];
+    x.v_vehicle(i) = c.vehicle_velocity[i].value_or(x.v() + model.d(i) * cross<double>(x.w(), x.n()));
+    out.r[i] = c.thrust_direction[i];
+    out.xi[i] = c.integral[i];
+  }
+  project_positions(model, x, ProjectionSettings{});
+  project_velocities(model, x);
+  return out;
+}
+
+}  // namespace barsim

@@ -1,0 +1,76 @@
+// A scenario file (TOML, see docs/scenario.md), parsed and validated once:
+// the model, both vehicles' controllers, the sampling, the initial state and
+// the timeline. Every process reads the same file and takes the part it needs.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/control/control_law.hpp"
+#include "core/control/gain_design.hpp"
+#include "core/scenario/toml_reader.hpp"
+#include "core/sim/plant.hpp"
+#include "core/sim/timeline.hpp"
+
+namespace barsim {
+
+enum class GainMode { kDesigned, kExplicit };
+
+struct ControlSettings {
+  GainMode mode = GainMode::kDesigned;
+  BaseGains base;  ///< the [control] gains (designed mode)
+  std::array<ControllerParameters, 2> vehicles;  ///< what each vehicle's law uses
+};
+
+struct SimulationSettings {
+  double control_period = 0.01;  ///< h [s]
+  int substeps = 1;              ///< RK4 sub-steps per control period
+  double duration = 20.0;        ///< [s]
+  int record_every = 1;          ///< write every n-th step to trajectory.csv
+  std::int64_t steps() const;    ///< number of control periods in the run
+  PlantSettings plant() const;
+};
+
+/// The initial state as the file describes it (before projection).
+struct InitialCondition {
+  Vector3 bar_position = Vector3::Zero();
+  double bar_yaw = 0.0;    ///< [rad]
+  double bar_pitch = 0.0;  ///< [rad]
+  Vector3 bar_velocity = Vector3::Zero();
+  Vector3 bar_angular_velocity = Vector3::Zero();
+  std::array<Vector3, 2> cable_direction{kE3, kE3};    ///< n_i, unit
+  std::array<std::optional<Vector3>, 2> vehicle_velocity;  ///< default: that of the attachment point
+  std::array<Vector3, 2> thrust_direction{kE3, kE3};   ///< r_i, unit
+  std::array<double, 2> integral{0.0, 0.0};            ///< xi_i [m s]
+};
+
+struct Scenario {
+  std::string source;  ///< file name, for messages
+  std::string name;
+  std::string description;
+  Model model;
+  ControlSettings control;
+  SimulationSettings simulation;
+  double analysis_lambda = 10.0;
+  InitialCondition initial;
+  std::vector<SetpointEvent> setpoints;      ///< sorted by time; the first at t = 0
+  std::vector<DisturbanceEvent> disturbances;
+};
+
+/// Throws ScenarioError naming the file, line, key, value and what was expected.
+Scenario load_scenario(const std::filesystem::path& path);
+Scenario parse_scenario(std::string_view text, const std::string& source);
+
+/// The initial closed-loop state: the mechanical part on the manifold
+/// (projected) and each vehicle's onboard state.
+struct InitialState {
+  MechanicalState x;
+  std::array<Vector3, 2> r;
+  std::array<double, 2> xi;
+};
+InitialState initial_state(const Scenario& scenario);
+
+}  // namespace barsim

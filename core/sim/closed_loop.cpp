@@ -1,0 +1,34 @@
+#include "core/sim/closed_loop.hpp"
+
+namespace barsim {
+
+ClosedLoopSimulation::ClosedLoopSimulation(const Scenario& scenario)
+    : ClosedLoopSimulation(scenario, initial_state(scenario)) {}
+
+ClosedLoopSimulation::ClosedLoopSimulation(const Scenario& scenario, const InitialState& start)
+    : scenario_(&scenario),
+      plant_(scenario.model, scenario.simulation.plant(), start.x),
+      controllers_{VehicleController(scenario.model, 0, scenario.control.vehicles[0]),
+                   VehicleController(scenario.model, 1, scenario.control.vehicles[1])} {
+  for (int j = 0; j < 2; ++j) controllers_[j].reset(start.r[j], start.xi[j]);
+  for (const SetpointEvent& e : scenario.setpoints) setpoints_.add(e);
+  for (const DisturbanceEvent& e : scenario.disturbances) disturbances_.add(e);
+}
+
+void ClosedLoopSimulation::run(const std::function<void(const StepRecord&)>& on_step) {
+  const double h = scenario_->simulation.control_period;
+  const std::int64_t last = scenario_->simulation.steps();
+  for (std::int64_t k = 0;; ++k) {
+    if (const auto event = setpoints_.due(k, h)) {
+      for (VehicleController& c : controllers_) c.set_setpoint(event->setpoint);
+    }
+    StepRecord record{k, plant_.time(), plant_.state(), {}, plant_.tensions(), plant_.residual()};
+    for (int j = 0; j < 2; ++j) record.command[j] = controllers_[j].update(record.x, h);
+    on_step(record);
+    if (k == last) break;
+    const Loads disturbance = disturbances_.over_step(k, h, record.x.n());
+    plant_.step(with_thrust(disturbance, {record.command[0].thrust, record.command[1].thrust}));
+  }
+}
+
+}  // namespace barsim

@@ -1,0 +1,35 @@
+// The whole closed loop in one process, no middleware (`barsim sim`): the
+// plant and both vehicles' controllers stepped in lockstep at the control
+// period, with the scenario's timeline. The distributed run drives the very
+// same objects from DDS messages.
+#pragma once
+
+#include <functional>
+
+#include "core/scenario/scenario.hpp"
+#include "core/sim/step_record.hpp"
+
+namespace barsim {
+
+class ClosedLoopSimulation {
+ public:
+  /// The scenario must outlive the simulation.
+  explicit ClosedLoopSimulation(const Scenario& scenario);
+
+  /// Steps k = 0 .. N (N = scenario steps), calling on_step with every
+  /// sample; the plant integrates steps 0 .. N-1.
+  void run(const std::function<void(const StepRecord&)>& on_step);
+
+  const Plant& plant() const { return plant_; }
+
+ private:
+  ClosedLoopSimulation(const Scenario& scenario, const InitialState& start);
+
+  const Scenario* scenario_;
+  Plant plant_;
+  std::array<VehicleController, 2> controllers_;
+  SetpointSchedule setpoints_;
+  DisturbanceSchedule disturbances_;
+};
+
+}  // namespace barsim

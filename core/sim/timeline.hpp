@@ -1,0 +1,75 @@
+// Scheduled events (setpoint changes, disturbance force pulses) and how they
+// map onto sample steps. The in-process simulation and the distributed nodes
+// use these same schedules, so an event takes effect at the same step in both.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/model/dynamics.hpp"
+#include "core/model/equilibrium.hpp"
+
+namespace barsim {
+
+/// First step k with k h >= t; a time within 1e-9 h of a step counts as that step.
+std::int64_t first_step_at(double t, double h);
+
+struct SetpointEvent {
+  std::uint32_t sequence = 0;
+  double time = 0.0;  ///< effective sim time [s]
+  PoseSetpoint setpoint;
+};
+
+enum class DisturbanceTarget { kBar = 0, kVehicle1 = 1, kVehicle2 = 2 };
+
+/// A constant force on one body over [time, time + duration).
+struct DisturbanceEvent {
+  std::uint32_t sequence = 0;
+  double time = 0.0;      ///< start [s]
+  double duration = 0.0;  ///< [s]
+  DisturbanceTarget target = DisturbanceTarget::kBar;
+  Vector3 force = Vector3::Zero();  ///< [N], world frame
+  double bar_offset = 0.0;          ///< where on the bar it acts, along n from the centre [m] (bar only)
+  Vector3 impulse() const { return force * duration; }
+};
+
+/// Setpoints ordered by effective time; due() hands each out once, at its step.
+class SetpointSchedule {
+ public:
+  void add(const SetpointEvent& event);
+  /// The newest setpoint that became effective at or before step k and has not
+  /// been handed out, if any.
+  std::optional<SetpointEvent> due(std::int64_t k, double h);
+  bool empty() const { return pending_.empty(); }
+
+ private:
+  std::vector<SetpointEvent> pending_;  // sorted by time, then sequence
+};
+
+/// Disturbance pulses; over_step() gives the force held over one step.
+class DisturbanceSchedule {
+ public:
+  void add(const DisturbanceEvent& event);
+  /// The loads held over [k h, (k+1) h]: each pulse's force times the fraction
+  /// of the step it overlaps, so the impulse is exact for any step size. A
+  /// bar pulse off the centre adds the torque bar_offset n x F (n at t_k).
+  Loads over_step(std::int64_t k, double h, const Vector3& n) const;
+  /// Drops pulses that ended before t.
+  void forget_before(double t);
+  const std::vector<DisturbanceEvent>& events() const { return events_; }
+
+ private:
+  std::vector<DisturbanceEvent> events_;
+};
+
+}  // namespace barsim
+
+namespace barsim {
+
+/// The loads the plant holds over a step: the disturbances plus each
+/// vehicle's thrust (added in this order everywhere, so that the in-process
+/// and distributed runs produce the same bits).
+Loads with_thrust(Loads disturbance, const std::array<Vector3, 2>& thrust);
+
+}  // namespace barsim

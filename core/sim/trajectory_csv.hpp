@@ -1,0 +1,41 @@
+// trajectory.csv of the run directory: a header row, then one row per
+// recorded step with t, the 32 states of paper eq. 1, the tensions, each
+// vehicle's u and thrust, the constraint residual, saturation flags and the
+// step index. Numbers are printed in the shortest form that reads back to
+// the same double, so equal runs give equal bytes.
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "core/sim/step_record.hpp"
+
+namespace barsim {
+
+class TrajectoryCsvWriter {
+ public:
+  /// Creates (truncates) the file and writes the header. Throws std::runtime_error on I/O failure.
+  explicit TrajectoryCsvWriter(const std::filesystem::path& path);
+  ~TrajectoryCsvWriter();
+  TrajectoryCsvWriter(const TrajectoryCsvWriter&) = delete;
+  TrajectoryCsvWriter& operator=(const TrajectoryCsvWriter&) = delete;
+
+  void write(const StepRecord& record);
+  /// Pushes buffered rows to the file (rows are also flushed when the buffer fills).
+  void flush();
+  std::int64_t rows() const { return rows_; }
+
+  static std::string header();
+  static std::string row(const StepRecord& record);
+
+ private:
+  std::FILE* file_;
+  std::filesystem::path path_;
+  std::int64_t rows_ = 0;
+};
+
+/// Whether step k goes into trajectory.csv: every record_every-th step and the last one.
+bool is_recorded_step(std::int64_t k, std::int64_t last, int record_every);
+
+}  // namespace barsim

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The main job: build barsim (Release) and replay the paper's Section VII
+# experiment. Writes the run directory to runs/experiment (or $1).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out="${1:-runs/experiment}"
+
+bash scripts/install-deps.sh build
+cmake --preset release -DBARSIM_BUILD_TESTS=OFF -DBARSIM_BUILD_BENCHMARKS=OFF > /dev/null
+cmake --build --preset release
+
+./build/release/bin/barsim analyze scenarios/experiment.toml
+echo
+./build/release/bin/barsim sim scenarios/experiment.toml --out "$out"
+echo "main: results in $out (trajectory.csv, summary.json)"

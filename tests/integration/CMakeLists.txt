@@ -1,0 +1,14 @@
+# Integration tests start the real programs (Python unittest, standard library only).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+function(barsim_add_integration_test name)
+  add_test(NAME ${name}
+           COMMAND ${Python3_EXECUTABLE} -m unittest -v ${name}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES
+    LABELS integration
+    TIMEOUT 900
+    ENVIRONMENT "BARSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};BARSIM_BIN_DIR=${PROJECT_BINARY_DIR}/bin;PYTHONDONTWRITEBYTECODE=1")
+endfunction()
+
+barsim_add_integration_test(test_cli)

@@ -1,0 +1,65 @@
+"""Helpers for barsim's integration tests: bounded process runs, temporary
+run directories, and the paths ctest passes in."""
+import json
+import os
+import signal
+import subprocess
+import tempfile
+import unittest
+from pathlib import Path
+
+SOURCE_DIR = Path(os.environ.get("BARSIM_SOURCE_DIR", Path(__file__).resolve().parents[2]))
+BIN_DIR = Path(os.environ.get("BARSIM_BIN_DIR", SOURCE_DIR / "build" / "release" / "bin"))
+SCENARIOS = SOURCE_DIR / "scenarios"
+
+
+def binary(name):
+    path = BIN_DIR / name
+    if not path.exists():
+        raise FileNotFoundError(f"{path} is not built")
+    return str(path)
+
+
+class Completed:
+    def __init__(self, returncode, stdout, stderr):
+        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
+
+    def __repr__(self):
+        return f"exit {self.returncode}\n--- stdout\n{self.stdout}\n--- stderr\n{self.stderr}"
+
+
+def run(args, timeout=120, env=None):
+    """Runs a command in its own process group; on timeout the whole group is
+    killed and the test fails, so nothing is left running."""
+    process = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               start_new_session=True, env=env)
+    try:
+        stdout, stderr = process.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        stdout, stderr = process.communicate()
+        raise AssertionError(f"{args} did not finish within {timeout} s\n{stdout}\n{stderr}")
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
+    return Completed(process.returncode, stdout, stderr)
+
+
+def read_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+class TempDirTestCase(unittest.TestCase):
+    def setUp(self):
+        self._tmp = tempfile.TemporaryDirectory(prefix="barsim-test-")
+        self.tmp = Path(self._tmp.name)
+
+    def tearDown(self):
+        self._tmp.cleanup()
+
+    def write_scenario(self, name, text):
+        path = self.tmp / name
+        path.write_text(text)
+        return path

@@ -1,0 +1,7 @@
+barsim_add_unit_test(test_routh)
+barsim_add_unit_test(test_predicted_blocks)
+barsim_add_unit_test(test_closed_loop_field)
+barsim_add_unit_test(test_jacobian)
+barsim_add_unit_test(test_decomposition)
+barsim_add_unit_test(test_eigenvalue_matching)
+barsim_add_unit_test(test_stability_report)

@@ -1,0 +1,5 @@
+barsim_add_unit_test(test_motion_constants)
+barsim_add_unit_test(test_gain_design)
+barsim_add_unit_test(test_saturation)
+barsim_add_unit_test(test_control_law)
+barsim_add_unit_test(test_vehicle_controller)

@@ -1,0 +1,7 @@
+barsim_add_unit_test(test_parameters)
+barsim_add_unit_test(test_state)
+barsim_add_unit_test(test_constraints)
+barsim_add_unit_test(test_dynamics)
+barsim_add_unit_test(test_attitude_loop)
+barsim_add_unit_test(test_vector_field)
+barsim_add_unit_test(test_equilibrium)

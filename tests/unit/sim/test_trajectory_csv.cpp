@@ -1,0 +1,100 @@
+#include "core/sim/trajectory_csv.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace barsim {
+namespace {
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+StepRecord random_record(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 10.0);
+  StepRecord r;
+  r.step = 1234;
+  r.t = 12.34;
+  for (Eigen::Index k = 0; k < 24; ++k) r.x.x(k) = n(rng) / 3.0;
+  for (VehicleCommand& c : r.command) {
+    c.u = Vector3(n(rng), n(rng), n(rng));
+    c.thrust = Vector3(n(rng), n(rng), n(rng));
+    c.r = Vector3(n(rng), n(rng), n(rng)).normalized();
+    c.xi = n(rng) / 7.0;
+    c.saturated = 5;
+  }
+  r.tension = {n(rng), n(rng)};
+  r.residual = 1.5e-16;
+  return r;
+}
+
+TEST(TrajectoryCsv, HeaderNamesEveryColumnOnce) {
+  std::string header = TrajectoryCsvWriter::header();
+  ASSERT_EQ(header.back(), '\n');
+  header.pop_back();
+  const auto names = split(header);
+  EXPECT_EQ(names.size(), 1u + 32u + 2u + 12u + 4u);
+  EXPECT_EQ(names.front(), "t");
+  EXPECT_EQ(names[1], "p_x");
+  EXPECT_EQ(names[32], "xi2");
+  EXPECT_EQ(names[33], "T1");
+  EXPECT_EQ(names[35], "u1_x");
+  EXPECT_EQ(names[38], "thrust1_x");
+  EXPECT_EQ(names.back(), "step");
+  std::set<std::string> unique(names.begin(), names.end());
+  EXPECT_EQ(unique.size(), names.size());
+}
+
+TEST(TrajectoryCsv, RowsReadBackToTheSameBits) {
+  std::mt19937 rng(171);
+  const StepRecord r = random_record(rng);
+  std::string line = TrajectoryCsvWriter::row(r);
+  line.pop_back();
+  const auto cells = split(line);
+  ASSERT_EQ(cells.size(), 51u);
+  EXPECT_EQ(std::strtod(cells[0].c_str(), nullptr), r.t);
+  for (int k = 0; k < 24; ++k) EXPECT_EQ(std::strtod(cells[1 + k].c_str(), nullptr), r.x.x(k)) << k;
+  EXPECT_EQ(std::strtod(cells[25].c_str(), nullptr), r.command[0].r(0));
+  EXPECT_EQ(std::strtod(cells[31].c_str(), nullptr), r.command[0].xi);
+  EXPECT_EQ(std::strtod(cells[34].c_str(), nullptr), r.tension[1]);
+  EXPECT_EQ(std::strtod(cells[44].c_str(), nullptr), r.command[1].thrust(0));
+  EXPECT_EQ(cells[48], "5");
+  EXPECT_EQ(cells[50], "1234");
+}
+
+TEST(TrajectoryCsv, WritesTheHeaderAndRowsToTheFile) {
+  std::mt19937 rng(172);
+  const auto path = std::filesystem::temp_directory_path() / "barsim_test_trajectory.csv";
+  {
+    TrajectoryCsvWriter w(path);
+    w.write(random_record(rng));
+    w.write(random_record(rng));
+    EXPECT_EQ(w.rows(), 2);
+  }
+  std::ifstream in(path);
+  std::string line;
+  int lines = 0;
+  while (std::getline(in, line)) ++lines;
+  EXPECT_EQ(lines, 3);
+  std::filesystem::remove(path);
+  EXPECT_THROW(TrajectoryCsvWriter("/nonexistent-dir/x.csv"), std::runtime_error);
+}
+
+TEST(TrajectoryCsv, RecordsEveryNthAndTheLastStep) {
+  EXPECT_TRUE(is_recorded_step(0, 100, 7));
+  EXPECT_TRUE(is_recorded_step(14, 100, 7));
+  EXPECT_FALSE(is_recorded_step(15, 100, 7));
+  EXPECT_TRUE(is_recorded_step(100, 100, 7));
+}
+
+}  // namespace
+}  // namespace barsim

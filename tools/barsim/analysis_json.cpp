@@ -1,0 +1,63 @@
+#include "tools/barsim/analysis_json.hpp"
+
+namespace barsim::cli {
+
+nlohmann::json eigenvalues_json(const EigenvalueList& values) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& v : values) out.push_back({v.real(), v.imag()});
+  return out;
+}
+
+nlohmann::json gains_json(const VehicleGains& k) {
+  return {{"kp_x", k.kp_x}, {"kd_x", k.kd_x}, {"kp_y", k.kp_y},     {"kd_y", k.kd_y},
+          {"kp_psi", k.kp_psi}, {"kd_psi", k.kd_psi}, {"kp_z", k.kp_z}, {"kd_z", k.kd_z},
+          {"ki_z", k.ki_z}, {"k_r", k.k_r}};
+}
+
+nlohmann::json analysis_json(const StabilityReport& r) {
+  nlohmann::json gains = nlohmann::json::object();
+  for (int j = 0; j < 2; ++j) gains[std::to_string(j + 1)] = gains_json(r.gains[j]);
+
+  nlohmann::json conditions = nlohmann::json::array();
+  for (const Condition& c : r.conditions) {
+    conditions.push_back({{"name", c.name}, {"lhs", c.lhs}, {"rhs", c.rhs}, {"holds", c.holds},
+                          {"margin", c.margin()}, {"equation", c.equation}, {"kind", c.kind}});
+  }
+  nlohmann::json blocks = nlohmann::json::object();
+  for (Motion m : kMotions) {
+    blocks[std::string(motion_name(m))] = eigenvalues_json(r.block_eigenvalues[static_cast<size_t>(m)]);
+  }
+  const MotionConstants& c = r.constants;
+  const BaseGains& b = r.base;
+  return {
+      {"gains", gains},
+      {"base_gains",
+       {{"kp_x", b.kp_x}, {"kd_x", b.kd_x}, {"kp_y", b.kp_y}, {"kd_y", b.kd_y}, {"kp_z", b.kp_z},
+        {"kd_z", b.kd_z}, {"ki_z", b.ki_z}, {"k_r", b.k_r}}},
+      {"design_relation_residual", r.design_relation_residual},
+      {"asymmetry",
+       {{"delta_x", r.asymmetry.delta_x}, {"delta_y", r.asymmetry.delta_y},
+        {"delta_x_swapped", r.asymmetry.delta_x_swapped}, {"delta_y_swapped", r.asymmetry.delta_y_swapped},
+        {"heavier_on_shorter", r.asymmetry.heavier_on_shorter}, {"reading", r.asymmetry.reading}}},
+      {"constants",
+       {{"f_p_x", c.f_p_x}, {"q_x", c.q_x}, {"f_p_delta", c.f_p_delta}, {"f_p_y", c.f_p_y}, {"q_y", c.q_y},
+        {"f_p_psi", c.f_p_psi}, {"q_psi", c.q_psi}, {"gamma_z", c.gamma_z}, {"gamma_theta", c.gamma_theta},
+        {"delta_z1", c.delta_z1}, {"delta_z2", c.delta_z2}}},
+      {"xi_equilibrium", {r.xi_equilibrium[0], r.xi_equilibrium[1]}},
+      {"conditions", conditions},
+      {"blocks", blocks},
+      {"predicted_hurwitz", r.predicted_hurwitz},
+      {"jacobian_eigenvalues", eigenvalues_json(r.jacobian_eigenvalues)},
+      {"max_eigenvalue_mismatch", r.max_eigenvalue_mismatch},
+      {"max_block_mismatch", r.max_block_mismatch},
+      {"coupling",
+       {{"F_x", r.decomposition.F_x.norm()}, {"F_y", r.decomposition.F_y.norm()},
+        {"F_z", r.decomposition.F_z.norm()}, {"structural", r.decomposition.structural_residual}}},
+      {"finite_difference_check", r.finite_difference_check},
+      {"lambda", r.lambda},
+      {"hurwitz", r.hurwitz},
+      {"max_real_part", r.max_real_part},
+  };
+}
+
+}  // namespace barsim::cli

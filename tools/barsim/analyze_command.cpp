@@ -1,0 +1,131 @@
+// barsim analyze: what the theory says about a scenario's gains, checked
+// against the projected Jacobian of the actual closed loop.
+#include <fmt/format.h>
+
+#include <cstdio>
+
+#include "core/analysis/stability_report.hpp"
+#include "core/scenario/scenario.hpp"
+#include "tools/barsim/analysis_json.hpp"
+#include "tools/barsim/commands.hpp"
+#include "tools/barsim/text_table.hpp"
+
+namespace barsim::cli {
+namespace {
+
+std::string complex_text(std::complex<double> v) {
+  if (v.imag() == 0.0) return number(v.real());
+  return fmt::format("{} {} {}i", number(v.real()), v.imag() < 0 ? "-" : "+", number(std::abs(v.imag())));
+}
+
+/// Conjugate pairs printed once, as a +- b i.
+std::string eigenvalues_text(const EigenvalueList& values) {
+  std::vector<std::string> parts;
+  for (const auto& v : values) {
+    if (v.imag() < 0.0) continue;
+    parts.push_back(v.imag() > 0.0 ? fmt::format("{} +- {}i", number(v.real()), number(v.imag()))
+                                   : number(v.real()));
+  }
+  return fmt::format("{}", fmt::join(parts, ", "));
+}
+
+void print_gains(const Scenario& s, const StabilityReport& r) {
+  fmt::print("Gains in use ({}):\n", s.control.mode == GainMode::kDesigned
+                                          ? "designed from the base gains, companion eqs. 85, 92a, 98"
+                                          : "explicit per-vehicle gains");
+  TextTable t({"vehicle", "kp_x", "kd_x", "kp_y", "kd_y", "kp_psi", "kd_psi", "kp_z", "kd_z", "ki_z", "k_r"});
+  for (int j = 0; j < 2; ++j) {
+    const VehicleGains& k = r.gains[j];
+    t.add_row({std::to_string(j + 1), number(k.kp_x), number(k.kd_x), number(k.kp_y), number(k.kd_y),
+               number(k.kp_psi), number(k.kd_psi), number(k.kp_z), number(k.kd_z), number(k.ki_z), number(k.k_r)});
+  }
+  fmt::print("{}", t.render());
+  if (r.design_relation_residual > 1e-9) {
+    fmt::print("  note: these gains break the design relations by {} (relative); the coupling blocks below need "
+               "not vanish\n",
+               number(r.design_relation_residual));
+  }
+  fmt::print("\n");
+}
+
+void print_asymmetry(const StabilityReport& r) {
+  const AsymmetryReport& a = r.asymmetry;
+  fmt::print("Asymmetry (paper Remark 5, companion Remark 24):\n");
+  fmt::print("  Delta_x = {}   (vehicles swapped: {})\n", number(a.delta_x), number(a.delta_x_swapped));
+  fmt::print("  Delta_y = {}   (vehicles swapped: {})\n", number(a.delta_y), number(a.delta_y_swapped));
+  fmt::print("  reading: {} asymmetry; the heavier vehicle hangs on the {} cable\n\n", a.reading,
+             a.heavier_on_shorter ? "shorter" : "longer (or an equal)");
+}
+
+void print_conditions(const StabilityReport& r) {
+  fmt::print("Conditions:\n");
+  TextTable t({"condition", "lhs", "rhs", "margin", "holds", "kind", "source"});
+  for (const Condition& c : r.conditions) {
+    t.add_row({c.name, number(c.lhs), number(c.rhs), number(c.margin()), c.holds ? "yes" : "NO", c.kind,
+               c.equation});
+  }
+  fmt::print("{}\n", t.render());
+}
+
+void print_blocks(const StabilityReport& r) {
+  fmt::print("Predicted blocks (companion eqs. 87, 93, 99) and their eigenvalues:\n");
+  TextTable t({"motion", "block", "eigenvalues"});
+  const char* formula[] = {"C3(gamma_z (ki_z, kp_z, kd_z))", "C3(gamma_theta (ki_z, kp_z, kd_z))",
+                           "Gamma5(q_x, (f_p,x, k_r), (kp_x, kd_x))", "Gamma3((f~_p,x, k_r), (kp_x, kd_x))",
+                           "Gamma5(q_y, (f_p,y, k_r), (kp_y, kd_y))", "Gamma5(q_psi, (f_p,psi, k_r), (kp_y, kd_y))"};
+  for (Motion m : kMotions) {
+    const size_t k = static_cast<size_t>(m);
+    t.add_row({std::string(motion_name(m)), formula[k], eigenvalues_text(r.block_eigenvalues[k])});
+  }
+  fmt::print("{}\n", t.render());
+}
+
+void print_jacobian(const StabilityReport& r) {
+  fmt::print("Projected Jacobian of the closed loop at the equilibrium (paper eqs. 19-21, lambda = {}):\n",
+             number(r.lambda));
+  std::string line;
+  for (size_t k = 0; k < r.jacobian_eigenvalues.size(); ++k) {
+    line += fmt::format("{:>24}", complex_text(r.jacobian_eigenvalues[k]));
+    if (k % 4 == 3) {
+      fmt::print("  {}\n", line);
+      line.clear();
+    }
+  }
+  if (!line.empty()) fmt::print("  {}\n", line);
+  fmt::print("\n");
+  TextTable t({"check", "value"});
+  t.add_row({"max eigenvalue mismatch (relative, vs {-lambda x8} and the blocks)", number(r.max_eigenvalue_mismatch)});
+  t.add_row({"max block mismatch (P A P^-1 vs predicted, relative)", number(r.max_block_mismatch)});
+  t.add_row({"|F_x| (longitudinal coupling, paper eq. 24)", number(r.decomposition.F_x.norm())});
+  t.add_row({"|F_y| (lateral coupling, eq. 28)", number(r.decomposition.F_y.norm())});
+  t.add_row({"|F_z| (vertical coupling, eq. 29)", number(r.decomposition.F_z.norm())});
+  t.add_row({"largest entry that must vanish structurally", number(r.decomposition.structural_residual)});
+  t.add_row({"complex step vs central differences (relative)", number(r.finite_difference_check)});
+  fmt::print("{}\n", t.render());
+  fmt::print("Hurwitz: {} (largest real part {}); predicted blocks Hurwitz: {}\n", r.hurwitz ? "yes" : "NO",
+             number(r.max_real_part), r.predicted_hurwitz ? "yes" : "NO");
+}
+
+}  // namespace
+
+int analyze(const AnalyzeOptions& options) {
+  const Scenario s = load_scenario(options.scenario);
+  const StabilityReport r = analyze_stability(s.model, s.control.vehicles, s.analysis_lambda);
+  if (options.json) {
+    nlohmann::json j = analysis_json(r);
+    j["scenario"] = s.name;
+    fmt::print("{}\n", j.dump(2));
+    return kExitOk;
+  }
+  fmt::print("Scenario: {} ({})\n", s.name, s.source);
+  if (!s.description.empty()) fmt::print("  {}\n", s.description);
+  fmt::print("\n");
+  print_gains(s, r);
+  print_asymmetry(r);
+  print_conditions(r);
+  print_blocks(r);
+  print_jacobian(r);
+  return kExitOk;
+}
+
+}  // namespace barsim::cli

@@ -1,0 +1,50 @@
+// barsim: the umbrella command line (analyze, sim).
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "core/scenario/toml_reader.hpp"
+#include "tools/barsim/commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace barsim::cli;
+  CLI::App app{"barsim: a bar carried by two different UAVs on cables (Pereira, Roque, Dimarogonas, ICRA 2018)"};
+  app.require_subcommand(1);
+
+  AnalyzeOptions analyze_options;
+  CLI::App* analyze_cmd = app.add_subcommand("analyze", "Designed gains, stability conditions and the projected "
+                                                         "Jacobian against the theory's blocks");
+  analyze_cmd->add_option("scenario", analyze_options.scenario, "Scenario file (TOML)")->required();
+  analyze_cmd->add_flag("--json", analyze_options.json, "Print one JSON object instead of tables");
+
+  SimOptions sim_options;
+  CLI::App* sim_cmd = app.add_subcommand("sim", "Run the closed loop in one process (no DDS) and write the run "
+                                                 "directory");
+  sim_cmd->add_option("scenario", sim_options.scenario, "Scenario file (TOML)")->required();
+  sim_cmd->add_option("--out", sim_options.out, "Run directory to write (created if missing)")->required();
+  sim_cmd->add_option("--duration", sim_options.duration, "Override [simulation] duration [s]")
+      ->check(CLI::PositiveNumber);
+  sim_cmd->add_flag("--allow-unstable", sim_options.allow_unstable,
+                    "Run even if the linearised closed loop is not Hurwitz (marked in summary.json)");
+  sim_cmd->add_flag("--quiet", sim_options.quiet, "Print nothing but errors");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);
+    return status == 0 ? kExitOk : kExitInvalidInput;
+  }
+  try {
+    if (analyze_cmd->parsed()) return analyze(analyze_options);
+    if (sim_cmd->parsed()) return sim(sim_options);
+  } catch (const barsim::ScenarioError& e) {
+    fmt::print(stderr, "barsim: invalid scenario: {}\n", e.what());
+    return kExitInvalidInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "barsim: error: {}\n", e.what());
+    return kExitFailure;
+  }
+  return kExitInvalidInput;
+}
