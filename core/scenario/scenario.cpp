@@ -156,18 +156,16 @@ ControlSettings read_control(TomlTable& top, const Model& model) {
   for (int i = 0; i < 2; ++i) {
     c.vehicles[i] = ControllerParameters{gains[i], saturation, bar_mass_estimate, mass_estimate[i]};
   }
-  if (c.mode == GainMode::kDesigned) {
-    for (int i = 0; i < 2; ++i) {
-      const double needed = std::abs(hover_input(model, i, bar_mass_estimate, mass_estimate[i])(2) -
-                                     equilibrium_input(model, i)(2)) / model.m_vehicle(i);
-      if (!(needed < saturation.integral)) {
-        control->fail("saturation", fmt::format("integral = {} m/s^2 cannot carry what vehicle {}'s feedforward "
-                                                "misses ({} m/s^2); expected integral > {}",
-                                                saturation.integral, i + 1, needed, needed));
-      }
+  for (int i = 0; i < 2; ++i) {
+    const double needed = std::abs(hover_input(model, i, bar_mass_estimate, mass_estimate[i])(2) -
+                                   equilibrium_input(model, i)(2)) / model.m_vehicle(i);
+    if (!(needed < saturation.integral)) {
+      control->fail("saturation", fmt::format("integral = {} m/s^2 cannot carry what vehicle {}'s feedforward "
+                                              "misses ({} m/s^2); expected integral > {}",
+                                              saturation.integral, i + 1, needed, needed));
     }
-    compensate_integral_saturation(model, c.vehicles);
   }
+  if (c.mode == GainMode::kDesigned) compensate_integral_saturation(model, c.vehicles);
   control->reject_unknown_keys();
   return c;
 }
@@ -180,9 +178,10 @@ SimulationSettings read_simulation(TomlTable& top) {
   s.substeps = static_cast<int>(t->integer("substeps", s.substeps, 1, 1000));
   s.duration = t->number("duration", s.duration, {0.0, 1e7, false, true});
   s.record_every = static_cast<int>(t->integer("record_every", s.record_every, 1, 1'000'000));
-  if (s.steps() > 2'000'000'000) {
-    t->fail("duration", fmt::format("{} s at a control period of {} s is {} steps: expected at most 2e9",
-                                    s.duration, s.control_period, s.steps()));
+  const double steps = s.duration / s.control_period;  // before any cast to an integer
+  if (!(steps <= 2e9)) {
+    t->fail("duration", fmt::format("{} s at a control period of {} s is {:.0f} steps: expected at most 2e9",
+                                    s.duration, s.control_period, steps));
   }
   t->reject_unknown_keys();
   return s;
@@ -263,7 +262,7 @@ InitialCondition read_initial(TomlTable& top, const SetpointEvent& first) {
     if (!(c.cable_direction[i](2) > 0.0)) {
       entry.fail_value("cable_direction", "a direction pointing up (z > 0): the vehicle hangs above the bar");
     }
-    if (entry.has("velocity")) c.vehicle_velocity[i] = entry.vector3("velocity", std::nullopt);
+    c.vehicle_velocity[i] = entry.optional_vector3("velocity");
     c.thrust_direction[i] = unit_vector(entry, "thrust_direction", kE3);
     c.integral[i] = entry.number("integral", 0.0, NumberRange::any());
     entry.reject_unknown_keys();
@@ -319,6 +318,11 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw ScenarioError(fmt::format("{}: cannot open the scenario file: {}", path.string(),
+                                    std::filesystem::exists(path, error) ? "not a regular file" : "no such file"));
+  }
   std::ifstream in(path);
   if (!in) throw ScenarioError(fmt::format("{}: cannot open the scenario file", path.string()));
   std::stringstream text;

@@ -8,35 +8,40 @@
 namespace barsim {
 namespace {
 
+/// The value as a user wrote it: true, 2.0, -2.22, "text", [1.2, 3].
 std::string render(const toml::node& node) {
-  std::ostringstream out;
-  if (const auto* s = node.as_string()) {
-    out << '"' << s->get() << '"';
-  } else if (const auto* a = node.as_array()) {
-    out << *a;
-  } else if (const auto* t = node.as_table()) {
-    out << "{table}";
-    (void)t;
-  } else {
-    node.visit([&](const auto& v) {
-      if constexpr (toml::is_value<decltype(v)>) out << v.get();
-    });
+  if (const auto* b = node.as_boolean()) return b->get() ? "true" : "false";
+  if (const auto* i = node.as_integer()) return fmt::format("{}", i->get());
+  if (const auto* f = node.as_floating_point()) {
+    std::string text = fmt::format("{}", f->get());  // shortest form that reads back the same
+    if (text.find_first_of(".eEni") == std::string::npos) text += ".0";
+    return text;
   }
+  if (const auto* s = node.as_string()) return fmt::format("\"{}\"", s->get());
+  if (const auto* a = node.as_array()) {
+    std::vector<std::string> items;
+    for (const toml::node& item : *a) items.push_back(render(item));
+    return fmt::format("[{}]", fmt::join(items, ", "));
+  }
+  if (node.is_table()) return "{table}";
+  std::ostringstream out;
+  node.visit([&](const auto& v) { out << v; });  // dates and times
   return out.str();
 }
 
+/// Optimal string alignment distance: insertions, deletions, substitutions
+/// and transpositions of adjacent characters each cost 1.
 size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<size_t> previous(b.size() + 1), current(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) previous[j] = j;
+  std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+  for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
   for (size_t i = 1; i <= a.size(); ++i) {
-    current[0] = i;
     for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t substitution = previous[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      current[j] = std::min({previous[j] + 1, current[j - 1] + 1, substitution});
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
-    std::swap(previous, current);
   }
-  return previous[b.size()];
+  return d[a.size()][b.size()];
 }
 
 std::optional<double> as_number(const toml::node& node) {
@@ -66,6 +71,18 @@ TomlTable::TomlTable(const toml::table& table, std::string path, std::shared_ptr
     : table_(&table), path_(std::move(path)), file_(std::move(file)) {}
 
 bool TomlTable::has(std::string_view key) const { return table_->contains(key); }
+
+std::string TomlTable::missing(std::string_view key, std::string_view expected) const {
+  std::string hint;
+  for (const auto& [present, node] : *table_) {
+    if (known_.contains(present.str())) continue;
+    if (nearest_key(present.str(), {std::string(key)}) == key) {
+      hint = fmt::format("; found {} at line {}: a misspelling of {}?", present.str(), node.source().begin.line, key);
+      break;
+    }
+  }
+  return fmt::format("{}: missing required key {} (expected {}){}", location(line()), key_path(key), expected, hint);
+}
 
 const toml::node* TomlTable::lookup(std::string_view key) {
   known_.emplace(key);
@@ -103,8 +120,7 @@ double TomlTable::number(std::string_view key, std::optional<double> fallback, c
   const toml::node* node = lookup(key);
   if (node == nullptr) {
     if (fallback) return *fallback;
-    throw ScenarioError(fmt::format("{}: missing required key {} (expected {})", location(line()), key_path(key),
-                                    range.describe()));
+    throw ScenarioError(missing(key, range.describe()));
   }
   const std::optional<double> value = as_number(*node);
   if (!value || !range.contains(*value)) fail_value(key, range.describe());
@@ -117,8 +133,7 @@ std::int64_t TomlTable::integer(std::string_view key, std::optional<std::int64_t
   const std::string expected = fmt::format("an integer in [{}, {}]", low, high);
   if (node == nullptr) {
     if (fallback) return *fallback;
-    throw ScenarioError(fmt::format("{}: missing required key {} (expected {})", location(line()), key_path(key),
-                                    expected));
+    throw ScenarioError(missing(key, expected));
   }
   const auto* i = node->as_integer();
   if (i == nullptr || i->get() < low || i->get() > high) fail_value(key, expected);
@@ -132,8 +147,7 @@ std::string TomlTable::text(std::string_view key, std::optional<std::string> fal
   if (!allowed.empty()) expected = fmt::format("one of \"{}\"", fmt::join(allowed, "\", \""));
   if (node == nullptr) {
     if (fallback) return *fallback;
-    throw ScenarioError(fmt::format("{}: missing required key {} (expected {})", location(line()), key_path(key),
-                                    expected));
+    throw ScenarioError(missing(key, expected));
   }
   const auto* s = node->as_string();
   if (s == nullptr) fail_value(key, expected);
@@ -143,13 +157,18 @@ std::string TomlTable::text(std::string_view key, std::optional<std::string> fal
   return s->get();
 }
 
+std::optional<Vector3> TomlTable::optional_vector3(std::string_view key) {
+  accept(key);
+  if (!has(key)) return std::nullopt;
+  return vector3(key, std::nullopt);
+}
+
 Vector3 TomlTable::vector3(std::string_view key, std::optional<Vector3> fallback) {
   const toml::node* node = lookup(key);
   const char* expected = "an array of 3 finite numbers, e.g. [0.0, 0.0, 1.0]";
   if (node == nullptr) {
     if (fallback) return *fallback;
-    throw ScenarioError(fmt::format("{}: missing required key {} (expected {})", location(line()), key_path(key),
-                                    expected));
+    throw ScenarioError(missing(key, expected));
   }
   const auto* a = node->as_array();
   if (a == nullptr || a->size() != 3) fail_value(key, expected);
@@ -196,7 +215,8 @@ void TomlTable::reject_unknown_keys() const {
 
 std::string nearest_key(std::string_view key, const std::vector<std::string>& candidates) {
   std::string best;
-  size_t best_distance = std::max<size_t>(2, key.size() / 3) + 1;
+  // Within 1 edit for keys of up to 3 characters, else max(2, |key| / 3).
+  size_t best_distance = (key.size() <= 3 ? 1 : std::max<size_t>(2, key.size() / 3)) + 1;
   for (const std::string& c : candidates) {
     const size_t d = edit_distance(key, c);
     if (d < best_distance) {

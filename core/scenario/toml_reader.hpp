@@ -49,6 +49,8 @@ class TomlTable {
   std::string text(std::string_view key, std::optional<std::string> fallback,
                    const std::vector<std::string>& allowed = {});
   Vector3 vector3(std::string_view key, std::optional<Vector3> fallback);
+  /// A vector that has no default: absent means "not given".
+  std::optional<Vector3> optional_vector3(std::string_view key);
   std::optional<TomlTable> table(std::string_view key);
   std::vector<TomlTable> array_of_tables(std::string_view key);
   /// Mark a key as known without reading it (read elsewhere).
@@ -65,6 +67,8 @@ class TomlTable {
 
  private:
   const toml::node* lookup(std::string_view key);
+  /// The message for a missing required key, pointing at a present key that looks like a misspelling of it.
+  std::string missing(std::string_view key, std::string_view expected) const;
   std::string location(int line) const;
 
   const toml::table* table_;

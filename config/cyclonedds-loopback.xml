@@ -1,0 +1,23 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- barsim's Cyclone DDS configuration for runs on one machine: every
+     participant binds to 127.0.0.1, multicast is off and discovery is by
+     unicast to the participant indices on 127.0.0.1. Every barsim program,
+     test and benchmark uses this file unless given another with
+     dds_config / BARSIM_DDS_CONFIG (multi-host deployments, docker). -->
+<CycloneDDS xmlns="https://cdds.io/config">
+  <Domain Id="any">
+    <General>
+      <Interfaces>
+        <NetworkInterface address="127.0.0.1"/>
+      </Interfaces>
+      <AllowMulticast>false</AllowMulticast>
+    </General>
+    <Discovery>
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>120</MaxAutoParticipantIndex>
+      <Peers>
+        <Peer address="127.0.0.1"/>
+      </Peers>
+    </Discovery>
+  </Domain>
+</CycloneDDS>

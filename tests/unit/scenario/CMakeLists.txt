@@ -1,0 +1,2 @@
+barsim_add_unit_test(test_scenario)
+barsim_add_unit_test(test_toml_reader)
