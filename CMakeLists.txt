@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(barsim VERSION 0.1.0 DESCRIPTION "Distributed simulator of a bar carried by two UAVs" LANGUAGES CXX)
+project(barsim VERSION 0.1.0 DESCRIPTION "Distributed simulator of a bar carried by two UAVs" LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -29,11 +29,19 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
+find_package(CycloneDDS 0.10 REQUIRED)
+find_package(Threads REQUIRED)
 
 # Every program lands in build/<preset>/bin.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_subdirectory(core)
+add_subdirectory(idl)
+add_subdirectory(runtime)
+add_subdirectory(plant)
+add_subdirectory(uav_agent)
+add_subdirectory(supervisor)
+add_subdirectory(recorder)
 add_subdirectory(tools)
 
 if(BARSIM_BUILD_TESTS)

@@ -1,0 +1,141 @@
+#include "recorder/recorder_node.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+namespace barsim::recorder {
+namespace {
+
+constexpr double kBatchPeriod = 0.02;  // [s] wall clock between batches of rows
+
+}  // namespace
+
+void CommandStatistics::add(std::int64_t k, const dds::PlantSample& next) {
+  for (size_t j = 0; j < 2; ++j) {
+    ages_[j].push_back(next.held[j].age);
+    if (next.held[j].step < k) ++misses_[j];
+  }
+}
+
+nlohmann::json CommandStatistics::to_json() const {
+  nlohmann::json out = nlohmann::json::object();
+  for (int j = 0; j < 2; ++j) {
+    std::vector<double> a = ages_[j];
+    nlohmann::json v{{"deadline_misses", misses_[j]}, {"steps", a.size()}};
+    if (!a.empty()) {
+      std::sort(a.begin(), a.end());
+      v["age_mean_ms"] = 1e3 * std::accumulate(a.begin(), a.end(), 0.0) / static_cast<double>(a.size());
+      v["age_p50_ms"] = 1e3 * a[a.size() / 2];
+      v["age_p99_ms"] = 1e3 * a[std::min(a.size() - 1, a.size() * 99 / 100)];
+      v["age_max_ms"] = 1e3 * a.back();
+    }
+    out[std::to_string(j + 1)] = v;
+  }
+  return out;
+}
+
+RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals& signals, std::filesystem::path out)
+    : options_(options),
+      scenario_(dds::load_node_scenario(options)),
+      last_step_(scenario_.simulation.steps()),
+      out_(std::move(out)),
+      node_(options, signals, barsim_msg_ROLE_RECORDER, 0, "recorder"),
+      states_(node_.participant(), dds::kStateTopic),
+      statuses_(node_.participant(), dds::kStatusTopic),
+      runs_(node_.participant(), dds::kRunTopic) {
+  // The recorder is not on the critical path: it handles the stream topics in
+  // batches (every kBatchPeriod) instead of waking for every sample.
+  node_.on(states_, [this](const auto& m, const auto&) {
+    if ((m.flags & barsim_msg_STATE_EPILOGUE) != 0) {
+      epilogue_ = dds::from_msg(m);
+    } else {
+      pending_states_.emplace(m.step, dds::from_msg(m));
+    }
+  }, dds::Node::Wake::kBatch);
+  node_.on(statuses_, [this](const auto& m, const auto& info) { peers_.update(m, info); });
+  node_.on(runs_, [this](const auto& m, const auto&) { run_ = dds::from_msg(m); });
+}
+
+void RecorderNode::start() {
+  node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for the supervisor's run info");
+  node_.wait_until([&] { return run_.has_value(); }, options_.startup_timeout,
+                   [&] { return fmt::format("no run info from the supervisor within {} s", options_.startup_timeout); });
+  dds::check_run_info(*run_, scenario_, options_.clock, "recorder");
+  recorder_.emplace(scenario_, out_);
+  node_.publish_status(barsim_msg_PHASE_READY, 0, "recording to " + out_.string());
+  fmt::print(stderr, "recorder: recording to {}\n", out_.string());
+}
+
+void RecorderNode::emit_ready_rows() {
+  while (next_ <= last_step_) {
+    const auto state = pending_states_.find(next_);
+    if (state == pending_states_.end()) return;
+    const dds::PlantSample* next = nullptr;
+    if (next_ < last_step_) {
+      const auto after = pending_states_.find(next_ + 1);
+      if (after == pending_states_.end()) return;
+      next = &after->second;
+    } else {
+      if (!epilogue_) return;
+      next = &*epilogue_;
+    }
+    recorder_->add(dds::step_record(state->second, *next));
+    statistics_.add(state->second.step, *next);
+    pending_states_.erase(state);
+    ++next_;
+  }
+}
+
+void RecorderNode::finish(const std::string& status) {
+  if (!recorder_) return;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  const double steps = static_cast<double>(std::max<std::int64_t>(0, next_ - 1));
+  recorder_->finish(status, {{"mode", "run"},
+                             {"clock", dds::clock_name(options_.clock)},
+                             {"wall_time_s", wall},
+                             {"steps_per_second", wall > 0.0 ? steps / wall : 0.0},
+                             {"real_time_factor", wall > 0.0 ? steps * scenario_.simulation.control_period / wall : 0.0},
+                             {"control_period_s", scenario_.simulation.control_period},
+                             {"commands", statistics_.to_json()}});
+}
+
+void RecorderNode::run() {
+  try {
+    start();
+    started_ = std::chrono::steady_clock::now();
+    dds::Watchdog idle(options_.startup_timeout + 3.0 * options_.step_timeout);
+    std::int64_t seen = next_;
+    while (!finished()) {
+      if (const auto failure = peers_.failure()) {
+        finish("failed: " + *failure);
+        throw std::runtime_error("recorder: stopping because " + *failure);
+      }
+      if (node_.shutdown_requested()) {
+        finish("interrupted");
+        throw dds::Interrupted(fmt::format("recorder: interrupted after {} steps", next_));
+      }
+      if (idle.expired()) {
+        finish("stalled");
+        throw dds::WatchdogExpired(fmt::format("recorder: no new step for {} s (have {} of {})", idle.bound(), next_,
+                                               last_step_ + 1));
+      }
+      node_.pump(std::min(kBatchPeriod, idle.remaining()));
+      emit_ready_rows();
+      if (next_ != seen) {
+        seen = next_;
+        idle.restart();
+      }
+    }
+    finish("completed");
+    node_.publish_status(barsim_msg_PHASE_DONE, last_step_, fmt::format("wrote {} rows", recorder_->rows()));
+    fmt::print(stderr, "recorder: wrote {} rows to {}\n", recorder_->rows(), out_.string());
+  } catch (const std::exception& e) {
+    node_.publish_status(barsim_msg_PHASE_FAILED, next_, e.what());
+    throw;
+  }
+}
+
+}  // namespace barsim::recorder

@@ -1,0 +1,17 @@
+# The distributed runtime: the C++ layer over Cyclone's C API, the topics and
+# their QoS, the IDL <-> core conversions and what every node shares.
+add_library(barsim_runtime
+  convert.cpp
+  cyclone.cpp
+  main_support.cpp
+  node.cpp
+  peers.cpp
+  signals.cpp
+  topics.cpp
+  watchdog.cpp
+)
+target_include_directories(barsim_runtime PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(barsim_runtime PUBLIC barsim_core barsim_msg CLI11::CLI11 Threads::Threads
+                                     PRIVATE barsim_warnings)
+target_compile_definitions(barsim_runtime PRIVATE
+  BARSIM_DEFAULT_DDS_CONFIG="${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")

@@ -1,0 +1,206 @@
+// A small C++ layer over the Cyclone DDS C API: RAII entities, a QoS
+// builder, typed topics, readers and writers, waitsets. Every return code is
+// checked and reported with dds_strretcode. Deleting a participant deletes
+// every entity created under it.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace barsim::dds {
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Returns rc, or throws DdsError "what: <dds_strretcode(rc)>" when rc < 0.
+dds_return_t check(dds_return_t rc, std::string_view what);
+
+/// Seconds to a DDS duration (infinite for non-finite or huge values).
+dds_duration_t duration_from_seconds(double seconds);
+
+/// Owns one entity handle.
+class Entity {
+ public:
+  Entity() = default;
+  Entity(dds_entity_t handle, std::string_view what);
+  ~Entity();
+  Entity(Entity&& other) noexcept;
+  Entity& operator=(Entity&& other) noexcept;
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  dds_entity_t handle() const { return handle_; }
+
+ private:
+  dds_entity_t handle_ = 0;
+};
+
+class Qos {
+ public:
+  Qos();
+  ~Qos();
+  Qos(Qos&& other) noexcept;
+  Qos(const Qos&) = delete;
+  Qos& operator=(const Qos&) = delete;
+
+  Qos& reliable(double max_blocking_seconds = 10.0);
+  Qos& best_effort();
+  Qos& keep_all();
+  Qos& keep_last(int32_t depth);
+  Qos& transient_local();
+  Qos& durability_volatile();
+  Qos& deadline(double seconds);
+  Qos& liveliness_automatic(double lease_seconds);
+  const dds_qos_t* get() const { return qos_; }
+
+ private:
+  dds_qos_t* qos_;
+};
+
+/// A participant in its own domain, created from an explicit configuration
+/// (never Cyclone's defaults). The domain is deleted with the participant.
+class Participant {
+ public:
+  /// config_xml is the text of a Cyclone configuration file.
+  Participant(dds_domainid_t domain, const std::string& config_xml);
+  dds_entity_t handle() const { return participant_.handle(); }
+  dds_domainid_t domain_id() const { return domain_id_; }
+
+ private:
+  dds_domainid_t domain_id_;
+  Entity domain_;       // destroyed last
+  Entity participant_;
+};
+
+/// Maps a generated C type to its topic descriptor; specialised in topics.hpp.
+template <typename T> struct TopicTraits;
+
+template <typename T> class Topic {
+ public:
+  Topic(const Participant& participant, const std::string& name, const Qos& qos)
+      : name_(name),
+        entity_(dds_create_topic(participant.handle(), TopicTraits<T>::descriptor(), name.c_str(), qos.get(), nullptr),
+                "create topic " + name) {}
+  dds_entity_t handle() const { return entity_.handle(); }
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+  Entity entity_;
+};
+
+template <typename T> class Writer {
+ public:
+  Writer(const Participant& participant, const Topic<T>& topic, const Qos& qos)
+      : topic_(topic.name()),
+        entity_(dds_create_writer(participant.handle(), topic.handle(), qos.get(), nullptr),
+                "create writer on " + topic.name()) {}
+
+  void write(const T& sample) { check(dds_write(entity_.handle(), &sample), "write " + topic_); }
+
+  /// Number of readers currently matched.
+  int32_t matched() const {
+    dds_publication_matched_status_t s;
+    check(dds_get_publication_matched_status(entity_.handle(), &s), "publication matched status of " + topic_);
+    return static_cast<int32_t>(s.current_count);
+  }
+
+  /// Blocks until every matched reliable reader acknowledged what was written.
+  /// Returns false on timeout.
+  bool wait_for_acks(double seconds) {
+    const dds_return_t rc = dds_wait_for_acks(entity_.handle(), duration_from_seconds(seconds));
+    if (rc == DDS_RETCODE_TIMEOUT) return false;
+    check(rc, "wait for acknowledgements on " + topic_);
+    return true;
+  }
+
+  dds_entity_t handle() const { return entity_.handle(); }
+
+ private:
+  std::string topic_;
+  Entity entity_;
+};
+
+template <typename T> class Reader {
+ public:
+  Reader(const Participant& participant, const Topic<T>& topic, const Qos& qos)
+      : topic_(topic.name()),
+        entity_(dds_create_reader(participant.handle(), topic.handle(), qos.get(), nullptr),
+                "create reader on " + topic.name()) {}
+
+  /// Takes every available sample and calls f(const T&, const dds_sample_info_t&)
+  /// for those carrying data (instance state changes are skipped). Returns the
+  /// number of data samples handled.
+  template <typename F> int take_each(F&& f) {
+    constexpr int kBatch = 32;
+    int handled = 0;
+    for (;;) {
+      void* samples[kBatch] = {nullptr};
+      dds_sample_info_t infos[kBatch];
+      const dds_return_t n = check(dds_take(entity_.handle(), samples, infos, kBatch, kBatch), "take " + topic_);
+      for (int k = 0; k < n; ++k) {
+        if (!infos[k].valid_data) continue;
+        ++handled;
+        f(*static_cast<const T*>(samples[k]), infos[k]);
+      }
+      if (n > 0) check(dds_return_loan(entity_.handle(), samples, n), "return loan " + topic_);
+      if (n < kBatch) return handled;
+    }
+  }
+
+  /// Number of writers currently matched.
+  int32_t matched() const {
+    dds_subscription_matched_status_t s;
+    check(dds_get_subscription_matched_status(entity_.handle(), &s), "subscription matched status of " + topic_);
+    return static_cast<int32_t>(s.current_count);
+  }
+
+  dds_entity_t handle() const { return entity_.handle(); }
+
+ private:
+  std::string topic_;
+  Entity entity_;
+};
+
+/// Triggers when its reader has samples in any state.
+class ReadCondition {
+ public:
+  explicit ReadCondition(dds_entity_t reader);
+  dds_entity_t handle() const { return entity_.handle(); }
+
+ private:
+  Entity entity_;
+};
+
+/// Set from any thread to wake a waitset (shutdown requests).
+class GuardCondition {
+ public:
+  explicit GuardCondition(const Participant& participant);
+  void trigger();
+  bool triggered() const;
+  dds_entity_t handle() const { return entity_.handle(); }
+
+ private:
+  Entity entity_;
+};
+
+class WaitSet {
+ public:
+  explicit WaitSet(const Participant& participant);
+  void attach(dds_entity_t condition, dds_attach_t token);
+  /// Blocks until something attached triggers or the timeout passes; returns
+  /// the tokens of what triggered (empty on timeout).
+  std::vector<dds_attach_t> wait(double timeout_seconds);
+
+ private:
+  Entity entity_;
+  size_t attached_ = 0;
+};
+
+}  // namespace barsim::dds

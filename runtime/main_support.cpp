@@ -1,0 +1,29 @@
+#include "runtime/main_support.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "core/scenario/toml_reader.hpp"
+#include "runtime/watchdog.hpp"
+
+namespace barsim::dds {
+
+int run_main(const std::string& program, const std::function<void()>& body) {
+  try {
+    body();
+    return kExitOk;
+  } catch (const ScenarioError& e) {
+    fmt::print(stderr, "{}: invalid scenario: {}\n", program, e.what());
+    return kExitInvalidInput;
+  } catch (const Interrupted& e) {
+    fmt::print(stderr, "{}: {}\n", program, e.what());
+    return kExitInterrupted;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "{}: error: {}\n", program, e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace barsim::dds

@@ -1,0 +1,117 @@
+#include "runtime/node.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace barsim::dds {
+
+const char* clock_name(ClockMode clock) { return clock == ClockMode::kLockstep ? "lockstep" : "realtime"; }
+
+void add_node_options(CLI::App& app, NodeOptions& options) {
+  app.add_option("scenario", options.scenario, "Scenario file (TOML)")->required()->check(CLI::ExistingFile);
+  app.add_option("--domain", options.domain, "DDS domain id")->check(CLI::Range(0, 230));
+  app.add_option("--dds-config", options.dds_config,
+                 "Cyclone DDS configuration file (default: $BARSIM_DDS_CONFIG, else config/cyclonedds-loopback.xml)")
+      ->check(CLI::ExistingFile);
+  const std::map<std::string, ClockMode> clocks{{"lockstep", ClockMode::kLockstep},
+                                                {"realtime", ClockMode::kRealtime}};
+  app.add_option("--clock", options.clock, "lockstep (default) or realtime")
+      ->transform(CLI::CheckedTransformer(clocks, CLI::ignore_case));
+  app.add_option("--startup-timeout", options.startup_timeout, "Wall-clock bound for the others to appear [s]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--step-timeout", options.step_timeout, "Wall-clock bound for one step's answer [s]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--duration", options.duration, "Override [simulation] duration [s]")->check(CLI::PositiveNumber);
+}
+
+std::filesystem::path dds_config_path(const NodeOptions& options) {
+  if (!options.dds_config.empty()) return options.dds_config;
+  if (const char* env = std::getenv("BARSIM_DDS_CONFIG"); env != nullptr && *env != '\0') return env;
+  return BARSIM_DEFAULT_DDS_CONFIG;
+}
+
+std::string read_dds_config(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) {
+    throw std::runtime_error(fmt::format("cannot read the DDS configuration {}: barsim never runs on Cyclone's "
+                                         "defaults; give --dds-config or BARSIM_DDS_CONFIG",
+                                         path.string()));
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+Scenario load_node_scenario(const NodeOptions& options) {
+  Scenario s = load_scenario(options.scenario);
+  if (options.duration) s.simulation.duration = *options.duration;
+  return s;
+}
+
+std::string process_origin() {
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  return fmt::format("{}@{}", getpid(), host);
+}
+
+Node::Node(const NodeOptions& options, ShutdownSignals& signals, int role, int id, std::string name)
+    : name_(std::move(name)),
+      origin_(process_origin()),
+      role_(role),
+      id_(id),
+      incarnation_(static_cast<std::uint32_t>(
+          std::chrono::system_clock::now().time_since_epoch().count() ^ static_cast<long>(getpid()))),
+      participant_(options.domain, read_dds_config(dds_config_path(options))),
+      shutdown_(participant_),
+      waitset_(participant_),
+      status_(participant_, kStatusTopic) {
+  signals.attach(shutdown_);
+  waitset_.attach(shutdown_.handle(), -1);
+}
+
+void Node::pump(double timeout) {
+  for (dds_attach_t token : waitset_.wait(timeout)) {
+    if (token >= 0) handlers_[static_cast<size_t>(token)]();
+  }
+  for (dds_attach_t token : batched_) handlers_[static_cast<size_t>(token)]();
+}
+
+void Node::publish_status(int phase, std::int64_t step, const std::string& message) {
+  barsim_msg_Status s{};
+  s.role = role_;
+  s.id = id_;
+  s.phase = phase;
+  s.step = step;
+  s.incarnation = incarnation_;
+  s.origin = const_cast<char*>(origin_.c_str());
+  s.message = const_cast<char*>(message.c_str());
+  status_.write(s);
+}
+
+void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockMode clock,
+                    const std::string& who) {
+  const auto mismatch = [&](const std::string& what, const std::string& theirs, const std::string& ours) {
+    throw std::runtime_error(fmt::format("{}: the supervisor runs {} = {}, but this process has {} = {}: start every "
+                                         "process with the same scenario and options",
+                                         who, what, theirs, what, ours));
+  };
+  if (scenario.name != run.scenario) mismatch("scenario", run.scenario, scenario.name);
+  const int ours = clock == ClockMode::kLockstep ? barsim_msg_CLOCK_LOCKSTEP : barsim_msg_CLOCK_REALTIME;
+  if (run.clock != ours) {
+    mismatch("clock", run.clock == barsim_msg_CLOCK_LOCKSTEP ? "lockstep" : "realtime", clock_name(clock));
+  }
+  if (run.control_period != scenario.simulation.control_period) {
+    mismatch("control_period", fmt::format("{}", run.control_period), fmt::format("{}", scenario.simulation.control_period));
+  }
+  if (run.last_step != scenario.simulation.steps()) {
+    mismatch("last step", fmt::format("{}", run.last_step), fmt::format("{}", scenario.simulation.steps()));
+  }
+}
+
+}  // namespace barsim::dds

@@ -1,0 +1,145 @@
+#include "supervisor/supervisor_node.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace barsim::supervisor {
+
+SupervisorNode::SupervisorNode(const dds::NodeOptions& options, const SupervisorOptions& supervisor,
+                               dds::ShutdownSignals& signals)
+    : options_(options),
+      supervisor_(supervisor),
+      scenario_(dds::load_node_scenario(options)),
+      h_(scenario_.simulation.control_period),
+      last_step_(scenario_.simulation.steps()),
+      horizon_steps_(std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(supervisor.horizon / h_)))),
+      node_(options, signals, barsim_msg_ROLE_SUPERVISOR, 0, "supervisor"),
+      statuses_(node_.participant(), dds::kStatusTopic),
+      runs_(node_.participant(), dds::kRunTopic),
+      setpoints_(node_.participant(), dds::kSetpointTopic),
+      disturbances_(node_.participant(), dds::kDisturbanceTopic),
+      grants_(node_.participant(), dds::kGrantTopic) {
+  node_.on(statuses_, [this](const auto& m, const auto& info) { peers_.update(m, info); });
+}
+
+void SupervisorNode::fail_if_peer_failed() const {
+  if (const auto failure = peers_.failure()) throw std::runtime_error("supervisor: stopping because " + *failure);
+}
+
+std::int64_t SupervisorNode::plant_step() const {
+  const dds::PeerStatus* plant = peers_.find(barsim_msg_ROLE_PLANT, 0);
+  return plant == nullptr ? 0 : plant->step;
+}
+
+std::string SupervisorNode::phase_at(std::int64_t step) const {
+  size_t current = 0;
+  for (size_t k = 0; k < scenario_.setpoints.size(); ++k) {
+    if (first_step_at(scenario_.setpoints[k].time, h_) <= step) current = k;
+  }
+  return fmt::format("setpoint {} of {}", current + 1, scenario_.setpoints.size());
+}
+
+void SupervisorNode::wait_for_participants() {
+  barsim_msg_RunInfo run{};
+  run.scenario = const_cast<char*>(scenario_.name.c_str());
+  run.clock = options_.clock == dds::ClockMode::kLockstep ? barsim_msg_CLOCK_LOCKSTEP : barsim_msg_CLOCK_REALTIME;
+  run.control_period = h_;
+  run.last_step = last_step_;
+  run.setpoints_total = static_cast<std::uint32_t>(scenario_.setpoints.size());
+  run.disturbances_total = static_cast<std::uint32_t>(scenario_.disturbances.size());
+  run.recorder = supervisor_.recorder;
+  runs_.write(run);
+  node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for the plant");
+
+  const auto missing = [&] {
+    std::vector<std::string> out;
+    if (!peers_.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_READY, barsim_msg_PHASE_RUNNING})) {
+      out.emplace_back("plant");
+    }
+    if (supervisor_.recorder &&
+        !peers_.in_phase(barsim_msg_ROLE_RECORDER, 0, {barsim_msg_PHASE_READY, barsim_msg_PHASE_RUNNING})) {
+      out.emplace_back("recorder");
+    }
+    return out;
+  };
+  node_.wait_until(
+      [&] {
+        fail_if_peer_failed();
+        return missing().empty();
+      },
+      // The plant itself waits up to the startup timeout for the agents.
+      2.0 * options_.startup_timeout,
+      [&] { return fmt::format("still waiting for {} after {} s", fmt::join(missing(), ", "), 2.0 * options_.startup_timeout); });
+  fmt::print(stderr, "supervisor: everyone is ready; granting {} s ahead\n", static_cast<double>(horizon_steps_) * h_);
+}
+
+void SupervisorNode::grant(std::int64_t horizon) {
+  while (setpoints_issued_ < scenario_.setpoints.size() &&
+         first_step_at(scenario_.setpoints[setpoints_issued_].time, h_) <= horizon) {
+    setpoints_.write(dds::to_msg(scenario_.setpoints[setpoints_issued_++]));
+  }
+  while (disturbances_issued_ < scenario_.disturbances.size() &&
+         first_step_at(scenario_.disturbances[disturbances_issued_].time, h_) <= horizon) {
+    disturbances_.write(dds::to_msg(scenario_.disturbances[disturbances_issued_++]));
+  }
+  barsim_msg_TimeGrant g{horizon, static_cast<double>(horizon) * h_, static_cast<std::uint32_t>(setpoints_issued_),
+                         static_cast<std::uint32_t>(disturbances_issued_)};
+  grants_.write(g);
+  granted_ = horizon;
+}
+
+void SupervisorNode::follow_the_plant() {
+  std::string phase;
+  dds::Watchdog progress(3.0 * options_.step_timeout + options_.startup_timeout);
+  std::int64_t seen = -1;
+  while (!peers_.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_DONE})) {
+    fail_if_peer_failed();
+    const std::int64_t step = plant_step();
+    if (step != seen) {
+      seen = step;
+      progress.restart();
+    }
+    // Keep the grant at least half a horizon ahead of the plant.
+    if (granted_ < last_step_ && step + horizon_steps_ / 2 >= granted_) {
+      grant(std::min(last_step_, step + horizon_steps_));
+    }
+    if (const std::string now = phase_at(step); now != phase) {
+      phase = now;
+      node_.publish_status(barsim_msg_PHASE_RUNNING, step, "phase: " + phase);
+    }
+    if (node_.shutdown_requested()) throw dds::Interrupted("supervisor: interrupted");
+    if (progress.expired()) {
+      throw dds::WatchdogExpired(fmt::format("supervisor: the plant made no progress for {} s (at step {})",
+                                             progress.bound(), step));
+    }
+    node_.pump(progress.remaining());
+  }
+}
+
+void SupervisorNode::wait_for_recorder() {
+  if (!supervisor_.recorder) return;
+  node_.wait_until(
+      [&] {
+        fail_if_peer_failed();
+        return peers_.in_phase(barsim_msg_ROLE_RECORDER, 0, {barsim_msg_PHASE_DONE});
+      },
+      options_.startup_timeout, [&] { return fmt::format("the recorder did not finish within {} s", options_.startup_timeout); });
+}
+
+void SupervisorNode::run() {
+  try {
+    wait_for_participants();
+    grant(std::min(last_step_, horizon_steps_));
+    follow_the_plant();
+    wait_for_recorder();
+    node_.publish_status(barsim_msg_PHASE_DONE, last_step_, "the run is over");
+    fmt::print(stderr, "supervisor: the run is over ({} steps)\n", last_step_);
+  } catch (const std::exception& e) {
+    node_.publish_status(barsim_msg_PHASE_FAILED, plant_step(), e.what());
+    throw;
+  }
+}
+
+}  // namespace barsim::supervisor

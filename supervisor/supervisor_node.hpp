@@ -1,0 +1,53 @@
+// barsim-supervisor: the scenario's timeline. Announces the run, issues
+// setpoints and disturbance pulses with their effective sim times, grants the
+// plant a horizon ahead of time (conservative time management: every event
+// effective by the horizon is issued before the grant), and ends the run.
+#pragma once
+
+#include <optional>
+
+#include "runtime/convert.hpp"
+#include "runtime/node.hpp"
+#include "runtime/peers.hpp"
+
+namespace barsim::supervisor {
+
+struct SupervisorOptions {
+  double horizon = 1.0;   ///< sim time granted ahead of the plant [s]
+  bool recorder = true;   ///< a recorder takes part; wait for it and announce it
+};
+
+class SupervisorNode {
+ public:
+  SupervisorNode(const dds::NodeOptions& options, const SupervisorOptions& supervisor, dds::ShutdownSignals& signals);
+  void run();
+
+ private:
+  void wait_for_participants();
+  /// Issues every event effective at or before step horizon, then the grant.
+  void grant(std::int64_t horizon);
+  void follow_the_plant();
+  void wait_for_recorder();
+  std::int64_t plant_step() const;
+  void fail_if_peer_failed() const;
+  std::string phase_at(std::int64_t step) const;
+
+  dds::NodeOptions options_;
+  SupervisorOptions supervisor_;
+  Scenario scenario_;
+  double h_;
+  std::int64_t last_step_;
+  std::int64_t horizon_steps_;
+  dds::Node node_;
+  dds::Subscription<barsim_msg_Status> statuses_;
+  dds::Publication<barsim_msg_RunInfo> runs_;
+  dds::Publication<barsim_msg_Setpoint> setpoints_;
+  dds::Publication<barsim_msg_Disturbance> disturbances_;
+  dds::Publication<barsim_msg_TimeGrant> grants_;
+  dds::PeerTable peers_;
+  size_t setpoints_issued_ = 0;
+  size_t disturbances_issued_ = 0;
+  std::int64_t granted_ = -1;
+};
+
+}  // namespace barsim::supervisor
