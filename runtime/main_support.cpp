@@ -11,9 +11,15 @@
 namespace barsim::dds {
 
 int run_main(const std::string& program, const std::function<void()>& body) {
+  return run_main(program, std::function<int()>([&] {
+                    body();
+                    return kExitOk;
+                  }));
+}
+
+int run_main(const std::string& program, const std::function<int()>& body) {
   try {
-    body();
-    return kExitOk;
+    return body();
   } catch (const ScenarioError& e) {
     fmt::print(stderr, "{}: invalid scenario: {}\n", program, e.what());
     return kExitInvalidInput;

@@ -7,12 +7,16 @@
 
 namespace barsim::dds {
 
+/// Exit statuses shared by every barsim program.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitInvalidInput = 2;
-inline constexpr int kExitInterrupted = 130;
+inline constexpr int kExitFailure = 1;           ///< the run failed
+inline constexpr int kExitInvalidInput = 2;      ///< bad scenario or arguments; nothing started
+inline constexpr int kExitRefusedUnstable = 3;   ///< the gains fail the stability analysis
+inline constexpr int kExitInterrupted = 130;     ///< stopped by SIGINT or SIGTERM
 
-/// Runs body; prints "<program>: <error>" and returns the matching status on failure.
+/// Runs body and returns its status; prints "<program>: <error>" and
+/// returns the matching status when it throws.
+int run_main(const std::string& program, const std::function<int()>& body);
 int run_main(const std::string& program, const std::function<void()>& body);
 
 }  // namespace barsim::dds

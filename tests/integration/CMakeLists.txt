@@ -12,3 +12,4 @@ function(barsim_add_integration_test name)
 endfunction()
 
 barsim_add_integration_test(test_cli)
+barsim_add_integration_test(test_distributed)

@@ -63,3 +63,63 @@ class TempDirTestCase(unittest.TestCase):
         path = self.tmp / name
         path.write_text(text)
         return path
+
+
+LOOPBACK_CONFIG = SOURCE_DIR / "config" / "cyclonedds-loopback.xml"
+INTEGRATION_SCENARIOS = Path(__file__).resolve().parent / "scenarios"
+
+
+class Processes:
+    """Processes a test starts: each in its own session, every wait bounded,
+    and all of them killed by PID (SIGKILL) and reaped when the test ends, on
+    every path."""
+
+    def __init__(self, tmp):
+        self.tmp = Path(tmp)
+        self.started = []
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.kill_all()
+        return False
+
+    def start(self, name, args, env=None):
+        log = open(self.tmp / f"{name}.log", "w")
+        process = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, text=True,
+                                   start_new_session=True, env=env)
+        process.name, process.log_path, process.log_file = name, self.tmp / f"{name}.log", log
+        self.started.append(process)
+        return process
+
+    def wait(self, process, timeout):
+        """The exit status, or a failure naming the process if it runs past timeout."""
+        try:
+            return process.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            raise AssertionError(f"{process.name} still running after {timeout} s:\n{self.output(process)}")
+
+    def output(self, process):
+        process.log_file.flush()
+        return Path(process.log_path).read_text()
+
+    def kill_all(self):
+        for p in self.started:
+            if p.poll() is None:
+                try:
+                    os.killpg(p.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+        for p in self.started:
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                pass
+            p.log_file.close()
+
+
+def node_args(program, scenario, domain, *extra, clock="lockstep", startup_timeout=20, step_timeout=5):
+    return [binary(program), str(scenario), "--domain", str(domain), "--dds-config", str(LOOPBACK_CONFIG),
+            "--clock", clock, "--startup-timeout", str(startup_timeout), "--step-timeout", str(step_timeout),
+            *map(str, extra)]

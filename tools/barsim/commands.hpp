@@ -6,13 +6,16 @@
 #include <optional>
 #include <string>
 
+#include "runtime/main_support.hpp"
+#include "runtime/node.hpp"
+
 namespace barsim::cli {
 
-/// Exit statuses shared by every barsim program.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;          ///< the run failed
-inline constexpr int kExitInvalidInput = 2;     ///< bad scenario or arguments; nothing started
-inline constexpr int kExitRefusedUnstable = 3;  ///< the gains violate the stability analysis
+using dds::kExitFailure;
+using dds::kExitInterrupted;
+using dds::kExitInvalidInput;
+using dds::kExitOk;
+using dds::kExitRefusedUnstable;
 
 struct AnalyzeOptions {
   std::filesystem::path scenario;
@@ -28,5 +31,13 @@ struct SimOptions {
   bool quiet = false;
 };
 int sim(const SimOptions& options);
+
+struct RunOptions {
+  dds::NodeOptions node;  ///< scenario, domain, DDS config, clock, timeouts, duration
+  std::filesystem::path out;
+  bool allow_unstable = false;
+  bool quiet = false;
+};
+int run(const RunOptions& options);
 
 }  // namespace barsim::cli

@@ -2,10 +2,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <cstdio>
-#include <exception>
+#include <functional>
 
-#include "core/scenario/toml_reader.hpp"
 #include "tools/barsim/commands.hpp"
 
 int main(int argc, char** argv) {
@@ -30,21 +28,24 @@ int main(int argc, char** argv) {
                     "Run even if the linearised closed loop is not Hurwitz (marked in summary.json)");
   sim_cmd->add_flag("--quiet", sim_options.quiet, "Print nothing but errors");
 
+  RunOptions run_options;
+  CLI::App* run_cmd = app.add_subcommand("run", "Run plant, agents, supervisor and recorder as separate processes "
+                                                 "over DDS and write the run directory");
+  barsim::dds::add_node_options(*run_cmd, run_options.node);
+  run_cmd->add_option("--out", run_options.out, "Run directory to write (created if missing)")->required();
+  run_cmd->add_flag("--allow-unstable", run_options.allow_unstable,
+                    "Run even if the linearised closed loop is not Hurwitz");
+  run_cmd->add_flag("--quiet", run_options.quiet, "Print nothing but errors");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int status = app.exit(e);
     return status == 0 ? kExitOk : kExitInvalidInput;
   }
-  try {
+  return barsim::dds::run_main("barsim", std::function<int()>([&] {
     if (analyze_cmd->parsed()) return analyze(analyze_options);
     if (sim_cmd->parsed()) return sim(sim_options);
-  } catch (const barsim::ScenarioError& e) {
-    fmt::print(stderr, "barsim: invalid scenario: {}\n", e.what());
-    return kExitInvalidInput;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "barsim: error: {}\n", e.what());
-    return kExitFailure;
-  }
-  return kExitInvalidInput;
+    return run(run_options);
+  }));
 }

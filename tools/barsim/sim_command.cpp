@@ -6,20 +6,16 @@
 #include "core/sim/closed_loop.hpp"
 #include "core/sim/run_recorder.hpp"
 #include "tools/barsim/commands.hpp"
+#include "tools/barsim/stability_gate.hpp"
 
 namespace barsim::cli {
 
 int sim(const SimOptions& options) {
   Scenario s = load_scenario(options.scenario);
   if (options.duration) s.simulation.duration = *options.duration;
-  const StabilityReport stability = analyze_stability(s.model, s.control.vehicles, s.analysis_lambda);
-  if (!stability.hurwitz && !options.allow_unstable) {
-    fmt::print(stderr,
-               "barsim sim: refusing to run {}: the linearised closed loop is not Hurwitz (largest real part {}); "
-               "see `barsim analyze {}`, or pass --allow-unstable to run it anyway\n",
-               s.source, stability.max_real_part, s.source);
-    return kExitRefusedUnstable;
-  }
+  const std::optional<StabilityReport> gate = stability_gate(s, options.allow_unstable, "sim");
+  if (!gate) return kExitRefusedUnstable;
+  const StabilityReport& stability = *gate;
 
   RunRecorder recorder(s, options.out);
   ClosedLoopSimulation loop(s);

@@ -1,0 +1,177 @@
+"""The distributed runtime with real processes on the loopback config: each
+test has its own DDS domain id, bounds every wait and kills what it started."""
+import csv
+import filecmp
+import json
+import time
+import unittest
+
+from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, Processes, TempDirTestCase,
+                            binary, node_args, read_json, run)
+
+QUICK = INTEGRATION_SCENARIOS / "quick.toml"
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+class LockstepTest(TempDirTestCase):
+    def test_run_is_byte_identical_to_sim(self):
+        run_dir, sim_dir = self.tmp / "run", self.tmp / "sim"
+        scenario = SCENARIOS / "experiment.toml"
+        result = run([binary("barsim"), "run", str(scenario), "--out", str(run_dir), "--duration", "12",
+                      "--domain", "101", "--dds-config", str(LOOPBACK_CONFIG), "--quiet"], timeout=180)
+        self.assertEqual(result.returncode, 0, result)
+        result = run([binary("barsim"), "sim", str(scenario), "--out", str(sim_dir), "--duration", "12", "--quiet"])
+        self.assertEqual(result.returncode, 0, result)
+        self.assertTrue(filecmp.cmp(run_dir / "trajectory.csv", sim_dir / "trajectory.csv", shallow=False),
+                        "trajectory.csv of barsim run differs from barsim sim")
+        summary = read_json(run_dir / "summary.json")
+        self.assertEqual(summary["status"], "completed")
+        self.assertEqual(summary["mode"], "run")
+        self.assertEqual(summary["clock"], "lockstep")
+        self.assertEqual(summary["rows"], 1201)
+        for vehicle in summary["commands"].values():
+            self.assertEqual(vehicle["deadline_misses"], 0)
+        for name in ["plant", "agent-1", "agent-2", "supervisor", "recorder"]:
+            self.assertTrue((run_dir / "logs" / f"{name}.log").exists(), name)
+
+    def _start_all(self, procs, domain, order, delays=None, scenario=QUICK, out=None):
+        delays = delays or {}
+        out = out or self.tmp / "out"
+        args = {
+            "plant": node_args("barsim-plant", scenario, domain),
+            "agent1": node_args("barsim-uav-agent", scenario, domain, "--vehicle", 1),
+            "agent2": node_args("barsim-uav-agent", scenario, domain, "--vehicle", 2),
+            "supervisor": node_args("barsim-supervisor", scenario, domain),
+            "recorder": node_args("barsim-recorder", scenario, domain, "--out", out),
+        }
+        started = {}
+        for name in order:
+            time.sleep(delays.get(name, 0))
+            started[name] = procs.start(name, args[name])
+        return started, out
+
+    def _expect_success(self, procs, started, out):
+        for name, p in started.items():
+            self.assertEqual(procs.wait(p, 120), 0, f"{name}:\n{procs.output(p)}")
+        summary = read_json(out / "summary.json")
+        self.assertEqual(summary["status"], "completed")
+        self.assertTrue(summary["converged"], summary)
+        return summary
+
+    def test_agents_started_before_the_plant(self):
+        with Processes(self.tmp) as procs:
+            started, out = self._start_all(procs, 102, ["agent1", "agent2", "recorder", "supervisor", "plant"])
+            self._expect_success(procs, started, out)
+
+    def test_agents_started_after_the_plant(self):
+        with Processes(self.tmp) as procs:
+            started, out = self._start_all(procs, 103, ["plant", "supervisor", "recorder", "agent2", "agent1"])
+            self._expect_success(procs, started, out)
+
+    def test_an_agent_started_late(self):
+        with Processes(self.tmp) as procs:
+            started, out = self._start_all(procs, 104, ["plant", "agent1", "supervisor", "recorder", "agent2"],
+                                           delays={"agent2": 3.0})
+            plant_output = lambda: procs.output(started["plant"])
+            summary = self._expect_success(procs, started, out)
+            self.assertIn("waiting for vehicle 2", plant_output())
+            self.assertEqual(summary["rows"], 801)
+
+    def test_a_missing_agent_is_named_within_the_watchdog_bound(self):
+        with Processes(self.tmp) as procs:
+            begin = time.monotonic()
+            plant = procs.start("plant", node_args("barsim-plant", QUICK, 105, startup_timeout=3))
+            procs.start("agent1", node_args("barsim-uav-agent", QUICK, 105, "--vehicle", 1, startup_timeout=3))
+            procs.start("supervisor", node_args("barsim-supervisor", QUICK, 105, "--no-recorder", startup_timeout=3))
+            status = procs.wait(plant, 30)
+            elapsed = time.monotonic() - begin
+            self.assertNotEqual(status, 0)
+            self.assertIn("still waiting for vehicle 2 after 3 s", procs.output(plant))
+            self.assertLess(elapsed, 3 + 5)
+
+    def test_two_agents_for_one_vehicle_are_an_error_naming_both(self):
+        with Processes(self.tmp) as procs:
+            plant = procs.start("plant", node_args("barsim-plant", QUICK, 106, startup_timeout=5))
+            first = procs.start("agent1a", node_args("barsim-uav-agent", QUICK, 106, "--vehicle", 1, startup_timeout=5))
+            second = procs.start("agent1b", node_args("barsim-uav-agent", QUICK, 106, "--vehicle", 1, startup_timeout=5))
+            procs.start("supervisor", node_args("barsim-supervisor", QUICK, 106, "--no-recorder", startup_timeout=5))
+            self.assertNotEqual(procs.wait(plant, 30), 0)
+            output = procs.output(plant)
+            self.assertIn("vehicle 1 is claimed by two agents", output)
+            self.assertIn(f"{first.pid}@", output)
+            self.assertIn(f"{second.pid}@", output)
+
+
+EVENTS = """
+[simulation]
+duration = 1.5
+[initial]
+bar_position = [0.0, 0.0, 0.5]
+[[timeline.setpoint]]
+time = 0.0
+position = [0.0, 0.0, 0.5]
+[[timeline.setpoint]]
+time = 0.5
+position = [0.2, 0.0, 0.5]
+[[timeline.disturbance]]
+time = 0.733
+duration = 0.2
+target = "vehicle2"
+force = [0.0, 4.0, 0.0]
+"""
+
+
+class EventTimingTest(TempDirTestCase):
+    def test_setpoint_and_disturbance_apply_at_their_effective_sim_time(self):
+        base = QUICK.read_text()
+        base = base[:base.index("[simulation]")]
+        scenario = self.write_scenario("events.toml", base + EVENTS)
+        out = self.tmp / "run"
+        result = run([binary("barsim"), "run", str(scenario), "--out", str(out), "--domain", "107",
+                      "--dds-config", str(LOOPBACK_CONFIG), "--quiet"], timeout=120)
+        self.assertEqual(result.returncode, 0, result)
+        data = rows(out / "trajectory.csv")
+        u1_x = [float(r["u1_x"]) for r in data]
+        # At rest on the setpoint with the bar's mass known: no lateral input
+        # until the new setpoint's step, 0.5 s / 0.01 s = 50.
+        self.assertEqual(u1_x[:50], [0.0] * 50)
+        self.assertGreater(u1_x[50], 0.1)  # pulled towards +x
+        # The pulse starts at 0.733 s, inside step 73: the lateral velocity of
+        # vehicle 2 jumps between rows 73 and 74 and the impulse (0.8 N s)
+        # accumulates over [0.733, 0.933).
+        v2_y = [float(r["v2_y"]) for r in data]
+        self.assertEqual(v2_y[:74], [0.0] * 74)
+        self.assertGreater(v2_y[74], 0.005)   # 7 ms of the pulse in step 73
+        self.assertGreater(v2_y[94], 0.15)    # the whole 0.8 N s by step 94
+
+
+class RealtimeTest(TempDirTestCase):
+    def test_realtime_run_converges_and_reports_command_statistics(self):
+        out = self.tmp / "run"
+        begin = time.monotonic()
+        result = run([binary("barsim"), "run", str(QUICK), "--out", str(out), "--clock", "realtime",
+                      "--domain", "108", "--dds-config", str(LOOPBACK_CONFIG), "--quiet"], timeout=120)
+        elapsed = time.monotonic() - begin
+        self.assertEqual(result.returncode, 0, result)
+        self.assertGreater(elapsed, 8.0)  # paced to the wall clock: 8 s of sim time
+        summary = read_json(out / "summary.json")
+        self.assertEqual(summary["status"], "completed")
+        self.assertEqual(summary["clock"], "realtime")
+        self.assertTrue(summary["converged"], summary)
+        self.assertAlmostEqual(summary["real_time_factor"], 1.0, delta=0.1)
+        for vehicle in summary["commands"].values():
+            for key in ["age_mean_ms", "age_p99_ms", "age_max_ms", "deadline_misses"]:
+                self.assertIn(key, vehicle)
+            # Zero-order hold: a command computed from state k is applied at the
+            # end of step k, about one control period (10 ms) after it was sent.
+            self.assertGreater(vehicle["age_mean_ms"], 5.0)
+            self.assertLess(vehicle["age_mean_ms"], 15.0)
+            self.assertLess(vehicle["deadline_misses"], 80)  # < 10% of 800 steps
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,208 @@
+// barsim run: the plant, both agents, the supervisor and the recorder as
+// child processes on the configured (loopback) DDS config; progress on one
+// line; every child stopped when one fails or on Ctrl-C.
+#include <poll.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "core/sim/run_summary.hpp"
+#include "runtime/node.hpp"
+#include "runtime/peers.hpp"
+#include "tools/barsim/child_process.hpp"
+#include "tools/barsim/commands.hpp"
+#include "tools/barsim/progress_line.hpp"
+#include "tools/barsim/stability_gate.hpp"
+
+namespace barsim::cli {
+namespace {
+
+std::filesystem::path program_directory() { return std::filesystem::read_symlink("/proc/self/exe").parent_path(); }
+
+/// The options every child gets.
+std::vector<std::string> common_arguments(const RunOptions& o, const std::filesystem::path& config) {
+  std::vector<std::string> args{o.node.scenario.string(),
+                                "--domain",
+                                std::to_string(o.node.domain),
+                                "--dds-config",
+                                config.string(),
+                                "--clock",
+                                dds::clock_name(o.node.clock),
+                                "--startup-timeout",
+                                fmt::format("{}", o.node.startup_timeout),
+                                "--step-timeout",
+                                fmt::format("{}", o.node.step_timeout)};
+  if (o.node.duration) {
+    args.push_back("--duration");
+    args.push_back(fmt::format("{}", *o.node.duration));
+  }
+  return args;
+}
+
+struct ChildSpec {
+  std::string name;
+  std::string program;
+  std::string log;
+  std::vector<std::string> extra;
+};
+
+/// What the launcher sees of the run on the status topic.
+class RunMonitor {
+ public:
+  RunMonitor(const RunOptions& o, const std::filesystem::path& config)
+      : participant_(o.node.domain, dds::read_dds_config(config)), statuses_(participant_, dds::kStatusTopic) {}
+  void poll() {
+    statuses_.reader().take_each([&](const barsim_msg_Status& m, const dds_sample_info_t& info) {
+      peers_.update(m, info);
+      if (m.role == barsim_msg_ROLE_SUPERVISOR && std::string_view(m.message).starts_with("phase: ")) {
+        phase_ = std::string(m.message).substr(7);
+      }
+    });
+  }
+  std::int64_t plant_step() const {
+    const dds::PeerStatus* p = peers_.find(barsim_msg_ROLE_PLANT, 0);
+    return p == nullptr ? -1 : p->step;
+  }
+  bool plant_running() const {
+    return peers_.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_RUNNING, barsim_msg_PHASE_DONE});
+  }
+  const std::string& phase() const { return phase_; }
+
+ private:
+  dds::Participant participant_;
+  dds::Subscription<barsim_msg_Status> statuses_;
+  dds::PeerTable peers_;
+  std::string phase_ = "starting";
+};
+
+std::string progress_text(const RunOptions& o, const Scenario& s, const RunMonitor& monitor, double wall_running) {
+  const double h = s.simulation.control_period;
+  const std::int64_t step = std::max<std::int64_t>(0, monitor.plant_step());
+  const double t = static_cast<double>(step) * h;
+  const std::string rtf = wall_running > 0.2 ? fmt::format("{:.1f}x real time", t / wall_running) : "";
+  return fmt::format("[{}] t = {:.2f} / {:.2f} s  (step {} / {})  {}  phase: {}", dds::clock_name(o.node.clock), t,
+                     static_cast<double>(s.simulation.steps()) * h, step, s.simulation.steps(), rtf,
+                     monitor.plant_running() ? monitor.phase() : "starting");
+}
+
+}  // namespace
+
+int run(const RunOptions& o) {
+  Scenario s = dds::load_node_scenario(o.node);
+  if (!stability_gate(s, o.allow_unstable, "run")) return kExitRefusedUnstable;
+  dds::ShutdownSignals signals;  // before any DDS thread exists
+  const std::filesystem::path config = std::filesystem::absolute(dds::dds_config_path(o.node));
+  dds::read_dds_config(config);  // fail early and clearly
+  std::filesystem::create_directories(o.out / "logs");
+  std::filesystem::remove(o.out / "summary.json");
+  RunMonitor monitor(o, config);
+
+  const std::filesystem::path bin = program_directory();
+  const std::vector<ChildSpec> specs{
+      {"recorder", "barsim-recorder", "recorder.log", {"--out", o.out.string()}},
+      {"plant", "barsim-plant", "plant.log", {}},
+      {"agent 1", "barsim-uav-agent", "agent-1.log", {"--vehicle", "1"}},
+      {"agent 2", "barsim-uav-agent", "agent-2.log", {"--vehicle", "2"}},
+      {"supervisor", "barsim-supervisor", "supervisor.log", {}},
+  };
+  std::vector<std::unique_ptr<ChildProcess>> owned;
+  std::vector<ChildProcess*> children;
+  for (const ChildSpec& spec : specs) {
+    std::vector<std::string> argv{(bin / spec.program).string()};
+    for (const std::string& a : common_arguments(o, config)) argv.push_back(a);
+    argv.insert(argv.end(), spec.extra.begin(), spec.extra.end());
+    owned.push_back(std::make_unique<ChildProcess>(spec.name, argv, o.out / "logs" / spec.log));
+    children.push_back(owned.back().get());
+  }
+
+  ProgressLine progress;
+  const auto sink = [&](const std::string& name, const std::string& line) {
+    if (!o.quiet) progress.print(fmt::format("[{}] {}", name, line));
+  };
+  const auto started = std::chrono::steady_clock::now();
+  std::optional<std::chrono::steady_clock::time_point> running_since;
+  const double stall_bound = o.node.startup_timeout * 2.0 + 3.0 * o.node.step_timeout + 10.0;
+  auto last_progress = started;
+  std::int64_t last_step = -2;
+  ChildProcess* failed = nullptr;
+  int status = kExitOk;
+
+  for (;;) {
+    std::vector<pollfd> fds;
+    for (ChildProcess* c : children) fds.push_back(pollfd{c->output_fd(), POLLIN, 0});
+    poll(fds.data(), fds.size(), 100);
+    for (ChildProcess* c : children) c->drain(sink);
+    monitor.poll();
+    const auto now = std::chrono::steady_clock::now();
+    if (monitor.plant_running() && !running_since) running_since = now;
+    if (monitor.plant_step() != last_step) {
+      last_step = monitor.plant_step();
+      last_progress = now;
+    }
+    if (!o.quiet) {
+      const double wall = running_since ? std::chrono::duration<double>(now - *running_since).count() : 0.0;
+      progress.update(progress_text(o, s, monitor, wall));
+    }
+    bool all_done = true;
+    for (ChildProcess* c : children) {
+      const std::optional<int> exit = c->poll_exit();
+      if (!exit) {
+        all_done = false;
+      } else if (*exit != 0 && failed == nullptr) {
+        failed = c;
+      }
+    }
+    if (signals.received() != 0) {
+      progress.finish();
+      fmt::print(stderr, "barsim run: stopping on signal {}\n", signals.received());
+      stop_children(children, 10.0);
+      for (ChildProcess* c : children) c->drain(sink);
+      status = kExitInterrupted;
+      break;
+    }
+    if (failed != nullptr) {
+      progress.finish();
+      stop_children(children, 10.0);
+      for (ChildProcess* c : children) c->drain(sink);
+      fmt::print(stderr, "barsim run: {} failed (exit status {}){}\n", failed->name(), *failed->status(),
+                 failed->last_lines().empty() ? "" : ": " + failed->last_lines().back());
+      status = kExitFailure;
+      break;
+    }
+    if (all_done) break;
+    if (std::chrono::duration<double>(now - last_progress).count() > stall_bound) {
+      progress.finish();
+      fmt::print(stderr, "barsim run: no progress for {} s; stopping every process\n", stall_bound);
+      stop_children(children, 5.0);
+      status = kExitFailure;
+      break;
+    }
+  }
+  progress.finish();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (std::filesystem::exists(o.out / "summary.json")) {
+    std::ifstream in(o.out / "summary.json");
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    if (!o.quiet || status != kExitOk) {
+      fmt::print("barsim run: {} ({} steps, {:.0f} steps/s, {:.3f} s wall); wrote {}\n",
+                 summary["status"].get<std::string>(), summary["steps"].get<std::int64_t>(),
+                 summary["steps_per_second"].get<double>(), wall, o.out.string());
+      if (summary["status"] == "completed") {
+        fmt::print("  final position error {:.4g} m, yaw error {:.4g} deg; converged: {}\n",
+                   summary["final"]["position_error_m"].get<double>(), summary["final"]["yaw_error_deg"].get<double>(),
+                   summary["converged"].get<bool>() ? "yes" : "no");
+      }
+    }
+  } else if (status == kExitOk) {
+    fmt::print(stderr, "barsim run: every process finished but {} has no summary.json\n", o.out.string());
+    status = kExitFailure;
+  }
+  return status;
+}
+
+}  // namespace barsim::cli
