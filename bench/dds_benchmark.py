@@ -6,11 +6,15 @@
 and prints both and their ratio. Target (issue 3): steps/s >= 0.5 x the
 ddsperf (default mode) round-trip rate.
 
-Usage: bench/dds_benchmark.py [--bin build/release/bin] [--seconds 8] [--steps 20000]
+The measurements are interleaved over --rounds rounds (so that load on the
+machine affects both alike) and the medians compared.
+
+Usage: bench/dds_benchmark.py [--bin build/release/bin] [--seconds 6] [--steps 20000] [--rounds 3]
 """
 import argparse
 import os
 import re
+import statistics
 import signal
 import subprocess
 import sys
@@ -63,19 +67,26 @@ def barsim_steps(binaries, steps, domain):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--bin", default=str(SOURCE / "build" / "release" / "bin"))
-    parser.add_argument("--seconds", type=int, default=8, help="ddsperf run length")
-    parser.add_argument("--steps", type=int, default=20000, help="barsim lockstep steps")
+    parser.add_argument("--seconds", type=int, default=6, help="ddsperf run length per round")
+    parser.add_argument("--steps", type=int, default=20000, help="barsim lockstep steps per round")
+    parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--domain", type=int, default=150)
     args = parser.parse_args()
 
-    listener = ddsperf_roundtrips(args.seconds, args.domain, "listener")
-    waitset = ddsperf_roundtrips(args.seconds, args.domain + 1, "waitset")
-    rate, wall = barsim_steps(Path(args.bin), args.steps, args.domain + 2)
-    print(f"ddsperf ping-pong (listener, default): {listener:10.0f} round trips/s")
-    print(f"ddsperf ping-pong (waitset):           {waitset:10.0f} round trips/s")
-    print(f"barsim run lockstep:                   {rate:10.0f} steps/s ({args.steps} steps in {wall:.2f} s)")
-    print(f"ratio steps / round trips: {rate / listener:.2f} (listener), {rate / waitset:.2f} (waitset); "
-          f"target >= 0.50 (listener): {'met' if rate >= 0.5 * listener else 'NOT met'}")
+    listener, waitset, steps = [], [], []
+    for r in range(args.rounds):
+        domain = args.domain + 3 * r
+        listener.append(ddsperf_roundtrips(args.seconds, domain, "listener"))
+        steps.append(barsim_steps(Path(args.bin), args.steps, domain + 1)[0])
+        waitset.append(ddsperf_roundtrips(args.seconds, domain + 2, "waitset"))
+        print(f"round {r + 1}: ddsperf listener {listener[-1]:.0f} rt/s, waitset {waitset[-1]:.0f} rt/s; "
+              f"barsim {steps[-1]:.0f} steps/s", flush=True)
+    rt, ws, rate = statistics.median(listener), statistics.median(waitset), statistics.median(steps)
+    print(f"ddsperf ping-pong (listener, default): {rt:10.0f} round trips/s (median of {args.rounds})")
+    print(f"ddsperf ping-pong (waitset):           {ws:10.0f} round trips/s")
+    print(f"barsim run lockstep:                   {rate:10.0f} steps/s ({args.steps} steps per round)")
+    print(f"ratio steps / round trips: {rate / rt:.2f} (listener), {rate / ws:.2f} (waitset); "
+          f"target >= 0.50 (listener): {'met' if rate >= 0.5 * rt else 'NOT met'}")
 
 
 if __name__ == "__main__":

@@ -9,7 +9,7 @@
 namespace barsim::plant {
 namespace {
 
-constexpr std::int64_t kProgressEvery = 10;  // steps between progress statuses
+constexpr std::int64_t kProgressEvery = 50;  // steps between progress reports
 
 }  // namespace
 
@@ -18,22 +18,29 @@ PlantNode::PlantNode(const dds::NodeOptions& options, dds::ShutdownSignals& sign
       scenario_(dds::load_node_scenario(options)),
       h_(scenario_.simulation.control_period),
       last_step_(scenario_.simulation.steps()),
+      lockstep_(options.clock == dds::ClockMode::kLockstep),
       node_(options, signals, barsim_msg_ROLE_PLANT, 0, "plant"),
-      commands_(node_.participant(), dds::kCommandTopic),
-      grants_(node_.participant(), dds::kGrantTopic),
-      disturbance_events_(node_.participant(), dds::kDisturbanceTopic),
-      statuses_(node_.participant(), dds::kStatusTopic),
-      runs_(node_.participant(), dds::kRunTopic),
       states_(node_.participant(), dds::kStateTopic),
+      trajectory_(node_.participant()),
+      progress_(node_.participant(), dds::kProgressTopic),
       plant_(scenario_.model, scenario_.simulation.plant(), initial_state(scenario_).x) {
-  node_.on(commands_, [this](const auto& m, const auto& info) { on_command(m, info); });
-  node_.on(grants_, [this](const auto& m, const auto&) { grant_ = m; });
-  node_.on(disturbance_events_, [this](const auto& m, const auto&) {
+  using Wake = dds::Node::Wake;
+  commands_ = &node_.subscribe(dds::kCommandTopic,
+                               [this](const auto& m, const auto& info) { on_command(m, info); }, Wake::kListener);
+  node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { grant_ = m; }, Wake::kListener);
+  node_.subscribe(dds::kDisturbanceTopic, [this](const auto& m, const auto&) {
     disturbances_.add(dds::from_msg(m));
     ++disturbances_received_;
+  }, Wake::kListener);
+  node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { on_status(m, info); });
+  node_.subscribe(dds::kRunTopic, [this](const auto& m, const auto&) { run_ = dds::from_msg(m); });
+  node_.set_reaction([this] {
+    if (lockstep_) {
+      advance();
+    } else {
+      node_.notify();  // the pacing loop waits for the first commands
+    }
   });
-  node_.on(statuses_, [this](const auto& m, const auto& info) { on_status(m, info); });
-  node_.on(runs_, [this](const auto& m, const auto&) { run_ = dds::from_msg(m); });
 }
 
 void PlantNode::on_command(const barsim_msg_VehicleCommand& m, const dds_sample_info_t& info) {
@@ -90,36 +97,110 @@ void PlantNode::start() {
     node_.pump(std::min(1.0, watchdog.remaining()));
   }
   dds::check_run_info(*run_, scenario_, options_.clock, "plant");
-  const std::int32_t readers = 2 + (run_->recorder ? 1 : 0);
-  node_.wait_until([&] { return states_.writer().matched() >= readers; }, options_.startup_timeout, [&] {
-    return fmt::format("the state topic has {} of {} expected readers (agents{})", states_.writer().matched(),
-                       readers, run_->recorder ? " and recorder" : "");
-  });
+  node_.wait_for_match(states_.writer(), 2, "the agents' state readers", options_.startup_timeout);
+  node_.wait_for_match(commands_->reader(), 2, "the agents' command writers", options_.startup_timeout);
+  if (run_->recorder) {
+    node_.wait_for_match(trajectory_.writer(), 1, "the recorder's trajectory reader", options_.startup_timeout);
+  }
   fail_if_peer_failed();
   fmt::print(stderr, "plant: vehicles 1 and 2 present; {} run of {} steps\n", dds::clock_name(options_.clock),
              last_step_);
   node_.publish_status(barsim_msg_PHASE_READY, 0, "ready");
+  node_.publish_status(barsim_msg_PHASE_RUNNING, 0, "running");
+}
+
+bool PlantNode::answered(std::int64_t k) const {
+  return held_[0].valid && held_[0].sample.step == k && held_[1].valid && held_[1].sample.step == k;
+}
+
+bool PlantNode::covered(std::int64_t k) const {
+  return grant_ && grant_->horizon_step >= k && disturbances_received_ >= grant_->disturbances_issued;
 }
 
 void PlantNode::wait_for_grant(std::int64_t k, double timeout) {
-  const auto covered = [&] {
-    return grant_ && grant_->horizon_step >= k && disturbances_received_ >= grant_->disturbances_issued;
-  };
-  if (covered()) return;
-  node_.publish_status(barsim_msg_PHASE_RUNNING, k, fmt::format("waiting for a time grant covering step {}", k));
   node_.wait_until(
       [&] {
         fail_if_peer_failed();
-        return covered();
+        return covered(k);
       },
-      timeout,
+      timeout, [&] { return stall_reason(k - 1, timeout); });
+}
+
+std::string PlantNode::stall_reason(std::int64_t k, double bound) const {
+  if (k >= 0 && !answered(k)) {
+    std::vector<std::string> late;
+    for (size_t j = 0; j < 2; ++j) {
+      if (held_[j].valid && held_[j].sample.step == k) continue;
+      late.push_back(held_[j].valid ? fmt::format("vehicle {} (last answered step {})", j + 1, held_[j].sample.step)
+                                    : fmt::format("vehicle {} (no command yet)", j + 1));
+    }
+    return fmt::format("no command for step {} from {} within {} s", k, fmt::join(late, ", "), bound);
+  }
+  if (!grant_) return fmt::format("no time grant from the supervisor within {} s", bound);
+  return fmt::format("no time grant covering step {} within {} s (granted up to step {}, {} of {} disturbances "
+                     "received)",
+                     k + 1, bound, grant_->horizon_step, disturbances_received_, grant_->disturbances_issued);
+}
+
+void PlantNode::wait_for_commands(std::int64_t k) {
+  const double bound = k == 0 ? options_.startup_timeout : options_.step_timeout;
+  node_.wait_until(
       [&] {
-        return grant_ ? fmt::format("no time grant covering step {} within {} s (granted up to step {}, {} of {} "
-                                    "disturbances received)",
-                                    k, timeout, grant_->horizon_step, disturbances_received_,
-                                    grant_->disturbances_issued)
-                      : fmt::format("no time grant from the supervisor within {} s", timeout);
-      });
+        fail_if_peer_failed();
+        return answered(k);
+      },
+      bound, [&] { return stall_reason(k, bound); });
+}
+
+void PlantNode::advance() {
+  if (!stepping_ || finished_) return;
+  while (k_ < last_step_ && answered(k_) && covered(k_ + 1)) {
+    integrate(k_);
+    publish_state(++k_);
+  }
+  if (k_ < last_step_ && answered(k_)) publish_progress(k_);  // held up by the grant: say where we are
+  if (k_ == last_step_ && answered(k_)) {
+    publish_epilogue();
+    finished_ = true;
+    node_.notify();
+  }
+}
+
+void PlantNode::follow_lockstep() {
+  // Publishing state k needs a grant covering k; integrating step k needs one
+  // covering k+1, so that every disturbance overlapping [t_k, t_k+1] has been
+  // issued and received. advance() does both as the data comes in.
+  wait_for_grant(0, options_.startup_timeout);
+  publish_state(0);
+  stepping_ = true;
+  advance();
+  dds::Watchdog watchdog(options_.startup_timeout);
+  std::int64_t seen = k_;
+  while (!finished_) {
+    fail_if_peer_failed();
+    if (node_.shutdown_requested()) throw dds::Interrupted("plant: interrupted");
+    if (k_ != seen) {
+      seen = k_;
+      watchdog = dds::Watchdog(options_.step_timeout);
+    }
+    if (watchdog.expired()) throw dds::WatchdogExpired("plant: " + stall_reason(k_, watchdog.bound()));
+    node_.pump(std::min(0.5, watchdog.remaining()));
+    write_trajectory();
+  }
+  write_trajectory();
+}
+
+void PlantNode::run_realtime() {
+  publish_state(0);
+  for (k_ = 0; k_ < last_step_;) {
+    wait_for_deadline(k_);
+    integrate(k_);
+    publish_state(++k_);
+    write_trajectory();
+  }
+  wait_for_deadline(last_step_);
+  publish_epilogue();
+  write_trajectory();
 }
 
 void PlantNode::publish_state(std::int64_t k) {
@@ -131,32 +212,29 @@ void PlantNode::publish_state(std::int64_t k) {
   s.residual = plant_.residual();
   s.held = applied_;
   s.flags = k == last_step_ ? barsim_msg_STATE_FINAL : 0u;
-  states_.write(dds::to_msg(s));
-  if (k % kProgressEvery == 0 || k == last_step_) {
-    node_.publish_status(barsim_msg_PHASE_RUNNING, k, fmt::format("t = {:.3f} s", s.t));
-  }
+  publish(s);
+  if (k % kProgressEvery == 0 || k == last_step_) publish_progress(k);
 }
 
-void PlantNode::wait_for_commands(std::int64_t k) {
-  const auto answered = [&](int j) { return held_[j].valid && held_[j].sample.step == k; };
-  node_.wait_until(
-      [&] {
-        fail_if_peer_failed();
-        return answered(0) && answered(1);
-      },
-      k == 0 ? options_.startup_timeout : options_.step_timeout,
-      [&] {
-        std::vector<std::string> late;
-        for (int j = 0; j < 2; ++j) {
-          if (!answered(j)) {
-            late.push_back(held_[j].valid ? fmt::format("vehicle {} (last answered step {})", j + 1,
-                                                        held_[j].sample.step)
-                                          : fmt::format("vehicle {} (no command yet)", j + 1));
-          }
-        }
-        return fmt::format("no command for step {} from {} within {} s", k, fmt::join(late, ", "),
-                           k == 0 ? options_.startup_timeout : options_.step_timeout);
-      });
+void PlantNode::publish_progress(std::int64_t k) {
+  if (k == progress_reported_) return;
+  progress_reported_ = k;
+  progress_.write(barsim_msg_Progress{k, static_cast<double>(k) * h_});
+}
+
+void PlantNode::publish(const dds::PlantSample& sample) {
+  const barsim_msg_SystemState m = dds::to_msg(sample);
+  states_.write(m);
+  if (trajectory_.add(m)) node_.notify();
+}
+
+void PlantNode::write_trajectory() {
+  if (!trajectory_.has_closed()) return;
+  auto batches = trajectory_.take_closed();
+  node_.unlocked([&] {
+    for (const auto& batch : batches) trajectory_.write(batch);
+    return true;
+  });
 }
 
 void PlantNode::wait_for_deadline(std::int64_t k) {
@@ -201,11 +279,6 @@ void PlantNode::integrate(std::int64_t k) {
 }
 
 void PlantNode::publish_epilogue() {
-  if (options_.clock == dds::ClockMode::kLockstep) {
-    wait_for_commands(last_step_);
-  } else {
-    wait_for_deadline(last_step_);
-  }
   dds::PlantSample s;
   s.step = last_step_;
   s.t = plant_.time();
@@ -214,30 +287,19 @@ void PlantNode::publish_epilogue() {
   s.residual = plant_.residual();
   s.held = hold();
   s.flags = barsim_msg_STATE_EPILOGUE;
-  states_.write(dds::to_msg(s));
+  publish(s);
+  trajectory_.close();
 }
 
 void PlantNode::run() {
   try {
     start();
-    const bool lockstep = options_.clock == dds::ClockMode::kLockstep;
-    // Publishing state k needs a grant covering k; integrating step k needs
-    // one covering k+1, so that every disturbance overlapping [t_k, t_k+1]
-    // has been issued (and received).
-    if (lockstep) wait_for_grant(0, options_.startup_timeout);
     const auto started = std::chrono::steady_clock::now();
-    publish_state(0);
-    for (std::int64_t k = 0; k < last_step_; ++k) {
-      if (lockstep) {
-        wait_for_commands(k);
-        wait_for_grant(k + 1, options_.step_timeout);
-      } else {
-        wait_for_deadline(k);
-      }
-      integrate(k);
-      publish_state(k + 1);
+    if (lockstep_) {
+      follow_lockstep();
+    } else {
+      run_realtime();
     }
-    publish_epilogue();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     const std::string report =
         fmt::format("done at step {} (t = {} s) in {:.3f} s wall: {:.0f} steps/s; {} commands rejected; {} deadline "
@@ -245,9 +307,14 @@ void PlantNode::run() {
                     last_step_, plant_.time(), wall, static_cast<double>(last_step_) / wall, rejected_commands_,
                     deadline_misses_);
     node_.publish_status(barsim_msg_PHASE_DONE, last_step_, report);
-    states_.writer().wait_for_acks(options_.step_timeout);
+    node_.unlocked([&] {
+      return states_.writer().wait_for_acks(options_.step_timeout) &&
+             trajectory_.writer().wait_for_acks(options_.step_timeout);
+    });
     fmt::print(stderr, "plant: {}\n", report);
   } catch (const std::exception& e) {
+    trajectory_.close();  // the recorder keeps every step published so far
+    write_trajectory();
     node_.publish_status(barsim_msg_PHASE_FAILED, plant_.step_index(), e.what());
     throw;
   }

@@ -42,21 +42,21 @@ RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals
       scenario_(dds::load_node_scenario(options)),
       last_step_(scenario_.simulation.steps()),
       out_(std::move(out)),
-      node_(options, signals, barsim_msg_ROLE_RECORDER, 0, "recorder"),
-      states_(node_.participant(), dds::kStateTopic),
-      statuses_(node_.participant(), dds::kStatusTopic),
-      runs_(node_.participant(), dds::kRunTopic) {
+      node_(options, signals, barsim_msg_ROLE_RECORDER, 0, "recorder") {
   // The recorder is not on the critical path: it handles the stream topics in
   // batches (every kBatchPeriod) instead of waking for every sample.
-  node_.on(states_, [this](const auto& m, const auto&) {
-    if ((m.flags & barsim_msg_STATE_EPILOGUE) != 0) {
-      epilogue_ = dds::from_msg(m);
-    } else {
-      pending_states_.emplace(m.step, dds::from_msg(m));
+  trajectory_ = &node_.subscribe(dds::kTrajectoryTopic, [this](const barsim_msg_StateBatch& m, const auto&) {
+    for (std::uint32_t k = 0; k < m.states._length; ++k) {
+      const barsim_msg_SystemState& state = m.states._buffer[k];
+      if ((state.flags & barsim_msg_STATE_EPILOGUE) != 0) {
+        epilogue_ = dds::from_msg(state);
+      } else {
+        pending_states_.emplace(state.step, dds::from_msg(state));
+      }
     }
   }, dds::Node::Wake::kBatch);
-  node_.on(statuses_, [this](const auto& m, const auto& info) { peers_.update(m, info); });
-  node_.on(runs_, [this](const auto& m, const auto&) { run_ = dds::from_msg(m); });
+  node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { peers_.update(m, info); });
+  node_.subscribe(dds::kRunTopic, [this](const auto& m, const auto&) { run_ = dds::from_msg(m); });
 }
 
 void RecorderNode::start() {
@@ -65,6 +65,7 @@ void RecorderNode::start() {
                    [&] { return fmt::format("no run info from the supervisor within {} s", options_.startup_timeout); });
   dds::check_run_info(*run_, scenario_, options_.clock, "recorder");
   recorder_.emplace(scenario_, out_);
+  node_.wait_for_match(trajectory_->reader(), 1, "the plant's trajectory writer", options_.startup_timeout);
   node_.publish_status(barsim_msg_PHASE_READY, 0, "recording to " + out_.string());
   fmt::print(stderr, "recorder: recording to {}\n", out_.string());
 }

@@ -46,9 +46,7 @@ class RecorderNode {
   std::int64_t last_step_;
   std::filesystem::path out_;
   dds::Node node_;
-  dds::Subscription<barsim_msg_SystemState> states_;
-  dds::Subscription<barsim_msg_Status> statuses_;
-  dds::Subscription<barsim_msg_RunInfo> runs_;
+  const dds::Subscription<barsim_msg_StateBatch>* trajectory_ = nullptr;
   std::optional<dds::RunAnnouncement> run_;
   std::optional<RunRecorder> recorder_;
   std::chrono::steady_clock::time_point started_;

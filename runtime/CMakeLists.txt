@@ -7,6 +7,7 @@ add_library(barsim_runtime
   node.cpp
   peers.cpp
   signals.cpp
+  trajectory_batcher.cpp
   topics.cpp
   watchdog.cpp
 )

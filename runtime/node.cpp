@@ -60,6 +60,20 @@ std::string process_origin() {
   return fmt::format("{}@{}", getpid(), host);
 }
 
+namespace {
+
+constexpr dds_attach_t kShutdownToken = -1;
+constexpr dds_attach_t kWakeToken = -2;
+
+}  // namespace
+
+struct Node::ListenerSlot {
+  Node* node;
+  std::function<void()> take;
+  dds_listener_t* listener;
+  dds_entity_t reader;
+};
+
 Node::Node(const NodeOptions& options, ShutdownSignals& signals, int role, int id, std::string name)
     : name_(std::move(name)),
       origin_(process_origin()),
@@ -67,16 +81,67 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, int role, int i
       id_(id),
       incarnation_(static_cast<std::uint32_t>(
           std::chrono::system_clock::now().time_since_epoch().count() ^ static_cast<long>(getpid()))),
+      lock_(mutex_),
       participant_(options.domain, read_dds_config(dds_config_path(options))),
       shutdown_(participant_),
+      wake_(participant_),
       waitset_(participant_),
+      signals_(&signals),
       status_(participant_, kStatusTopic) {
   signals.attach(shutdown_);
-  waitset_.attach(shutdown_.handle(), -1);
+  waitset_.attach(shutdown_.handle(), kShutdownToken);
+  waitset_.attach(wake_.handle(), kWakeToken);
 }
 
+Node::~Node() {
+  signals_->detach(shutdown_);
+  stop_listening();
+  lock_.unlock();
+  subscriptions_.clear();
+}
+
+void Node::stop_listening() {
+  if (listeners_.empty()) return;
+  unlocked([&] {
+    for (const auto& slot : listeners_) {
+      dds_set_listener(slot->reader, nullptr);
+      dds_delete_listener(slot->listener);
+    }
+    return true;
+  });
+  listeners_.clear();
+}
+
+void Node::attach_listener(dds_entity_t reader, std::function<void()> take) {
+  auto slot = std::make_unique<ListenerSlot>(ListenerSlot{this, std::move(take), dds_create_listener(nullptr), reader});
+  dds_lset_data_available_arg(slot->listener, &Node::on_data_available, slot.get(), false);
+  check(dds_set_listener(reader, slot->listener), "set listener");
+  ListenerSlot& installed = *slot;
+  listeners_.push_back(std::move(slot));
+  installed.take();  // samples that arrived before the listener was set
+}
+
+void Node::on_data_available(dds_entity_t, void* arg) {
+  auto* slot = static_cast<ListenerSlot*>(arg);
+  Node& node = *slot->node;
+  std::lock_guard lock(node.mutex_);
+  if (node.listener_failure_) return;
+  try {
+    slot->take();
+    if (node.reaction_) node.reaction_();
+  } catch (...) {
+    node.listener_failure_ = std::current_exception();
+    node.notify();
+  }
+}
+
+void Node::notify() { wake_.trigger(); }
+
 void Node::pump(double timeout) {
-  for (dds_attach_t token : waitset_.wait(timeout)) {
+  const std::vector<dds_attach_t> triggered = unlocked([&] { return waitset_.wait(timeout); });
+  if (listener_failure_) std::rethrow_exception(listener_failure_);
+  for (dds_attach_t token : triggered) {
+    if (token == kWakeToken) check(dds_set_guardcondition(wake_.handle(), false), "reset guard condition");
     if (token >= 0) handlers_[static_cast<size_t>(token)]();
   }
   for (dds_attach_t token : batched_) handlers_[static_cast<size_t>(token)]();

@@ -4,7 +4,11 @@
 #pragma once
 
 #include <filesystem>
+#include <fmt/format.h>
+#include <exception>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -47,10 +51,16 @@ Scenario load_node_scenario(const NodeOptions& options);
 /// "pid@host".
 std::string process_origin();
 
+/// A process's DDS presence and its event loop. Handlers never run
+/// concurrently: the node's own thread holds the node's lock except while it
+/// blocks in the waitset, and listener handlers take the same lock.
 class Node {
  public:
   /// role is ROLE_*, id the vehicle id for agents (0 otherwise).
   Node(const NodeOptions& options, ShutdownSignals& signals, int role, int id, std::string name);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
 
   Participant& participant() { return participant_; }
   const std::string& name() const { return name_; }
@@ -58,24 +68,59 @@ class Node {
 
   /// How a subscription's samples reach its handler.
   enum class Wake {
-    kOnData,  ///< the waitset wakes as soon as a sample arrives
-    kBatch,   ///< samples wait in the reader and are handled at every pump (a passive consumer)
+    kOnData,    ///< the node's thread wakes from its waitset as soon as a sample arrives
+    kBatch,     ///< samples wait in the reader and are handled at every pump (a passive consumer)
+    kListener,  ///< handled at once in Cyclone's delivery thread, then the reaction runs (the per-step hot path)
   };
 
-  /// Calls handler for every sample the subscription receives while pumping.
+  /// Subscribes to a topic (owned by the node) and calls handler for every
+  /// sample. newest_only makes a stream reader keep only the latest sample.
   template <typename T, typename Handler>
-  void on(Subscription<T>& subscription, Handler handler, Wake wake = Wake::kOnData) {
+  const Subscription<T>& subscribe(const TopicSpec<T>& spec, Handler handler, Wake wake = Wake::kOnData,
+                                   bool newest_only = false) {
+    auto subscription = std::make_shared<Subscription<T>>(participant_, spec, newest_only);
+    Subscription<T>* raw = subscription.get();
+    subscriptions_.push_back(subscription);
+    auto take = [raw, handler]() mutable { raw->reader().take_each(handler); };
+    if (wake == Wake::kListener) {
+      attach_listener(raw->reader().handle(), std::move(take));
+      return *raw;
+    }
     const dds_attach_t token = static_cast<dds_attach_t>(handlers_.size());
-    handlers_.push_back([&subscription, handler]() mutable { subscription.reader().take_each(handler); });
+    handlers_.push_back(std::move(take));
     if (wake == Wake::kOnData) {
-      waitset_.attach(subscription.condition(), token);
+      waitset_.attach(raw->condition(), token);
     } else {
       batched_.push_back(token);
     }
+    return *raw;
   }
 
-  /// Waits once (at most timeout seconds), runs the handlers of whatever
-  /// triggered, then those of every batched subscription.
+  /// Waits until an endpoint has matched at least `count` peers. A stream
+  /// needs both ends matched before its first sample: a volatile reader that
+  /// has not yet matched a writer drops what that writer sent before.
+  template <typename Endpoint>
+  void wait_for_match(const Endpoint& endpoint, std::int32_t count, const std::string& what, double timeout) {
+    wait_until([&] { return endpoint.matched() >= count; }, timeout, [&] {
+      return fmt::format("{}: {} of {} matched within {} s", what, endpoint.matched(), count, timeout);
+    });
+  }
+
+  /// Detaches every listener, with the lock released so that callbacks in
+  /// flight (Cyclone delivers instance changes from other threads too) can
+  /// finish. Idempotent. Classes that own DDS entities next to the node call
+  /// this first in their destructor, before those entities go.
+  void stop_listening();
+
+  /// Runs after every listener handler, with the lock held: where a node
+  /// advances as far as the data allows.
+  void set_reaction(std::function<void()> react) { reaction_ = std::move(react); }
+  /// Wakes the node's thread from its waitset (from a reaction).
+  void notify();
+
+  /// Waits once (at most timeout seconds) with the lock released, then runs
+  /// the handlers of whatever triggered and those of every batched
+  /// subscription. Rethrows what a listener handler threw.
   void pump(double timeout);
 
   /// Pumps until done() holds. Throws Interrupted on a shutdown signal and
@@ -89,21 +134,44 @@ class Node {
     }
   }
 
+  /// Runs f with the lock released: for calls that need Cyclone's delivery
+  /// thread (waiting for acknowledgements), which may be waiting for the lock.
+  template <typename F> auto unlocked(F&& f) {
+    lock_.unlock();
+    struct Relock {
+      std::unique_lock<std::mutex>& lock;
+      ~Relock() { lock.lock(); }
+    } relock{lock_};
+    return f();
+  }
+
   bool shutdown_requested() const { return shutdown_.triggered(); }
   void publish_status(int phase, std::int64_t step, const std::string& message);
   std::uint32_t incarnation() const { return incarnation_; }
 
  private:
+  struct ListenerSlot;
+  void attach_listener(dds_entity_t reader, std::function<void()> take);
+  static void on_data_available(dds_entity_t reader, void* slot);
+
   std::string name_;
   std::string origin_;
   int role_;
   int id_;
   std::uint32_t incarnation_;
+  std::mutex mutex_;
+  std::unique_lock<std::mutex> lock_;  ///< held by the node's thread between waits
   Participant participant_;
   GuardCondition shutdown_;
+  GuardCondition wake_;
   WaitSet waitset_;
   std::vector<std::function<void()>> handlers_;
   std::vector<dds_attach_t> batched_;
+  std::vector<std::unique_ptr<ListenerSlot>> listeners_;
+  std::vector<std::shared_ptr<void>> subscriptions_;  ///< deleted after the listeners are detached
+  std::function<void()> reaction_;
+  std::exception_ptr listener_failure_;
+  ShutdownSignals* signals_;
   Publication<barsim_msg_Status> status_;
 };
 

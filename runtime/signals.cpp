@@ -3,6 +3,8 @@
 #include <pthread.h>
 #include <unistd.h>
 
+#include <algorithm>
+
 namespace barsim::dds {
 namespace {
 
@@ -31,13 +33,24 @@ void ShutdownSignals::attach(GuardCondition& guard) {
   if (received_.load() != 0) guard.trigger();
 }
 
+void ShutdownSignals::detach(GuardCondition& guard) {
+  std::lock_guard lock(mutex_);
+  std::erase(guards_, &guard);
+}
+
 void ShutdownSignals::run() {
   for (;;) {
     int signal = 0;
     if (sigwait(&set_, &signal) != 0 || signal == kStopSignal) return;
     if (received_.exchange(signal) != 0) _exit(128 + signal);  // a second signal: stop now
     std::lock_guard lock(mutex_);
-    for (GuardCondition* g : guards_) g->trigger();
+    for (GuardCondition* g : guards_) {
+      try {
+        g->trigger();
+      } catch (const DdsError&) {
+        // The domain is being torn down; the process is on its way out anyway.
+      }
+    }
   }
 }
 

@@ -24,6 +24,8 @@ class ShutdownSignals {
 
   /// Triggers this guard on the first signal (at once if one already came).
   void attach(GuardCondition& guard);
+  /// Forgets a guard (before it is deleted).
+  void detach(GuardCondition& guard);
   /// The first signal received, 0 if none.
   int received() const { return received_.load(); }
 

@@ -2,16 +2,21 @@
 
 namespace barsim::dds {
 
-void apply_delivery(Qos& qos, Delivery delivery, bool newest_only) {
+void apply_delivery(Qos& qos, Delivery delivery, Endpoint endpoint, bool newest_only) {
   qos.reliable(10.0);
   switch (delivery) {
     case Delivery::kStream:
       qos.durability_volatile();
-      if (newest_only) {
+      if (endpoint == Endpoint::kWriter) {
+        qos.keep_last(kStreamDepth);
+      } else if (newest_only) {
         qos.keep_last(1);
       } else {
         qos.keep_all();
       }
+      break;
+    case Delivery::kRecording:
+      qos.durability_volatile().keep_all();
       break;
     case Delivery::kEvents:
       qos.transient_local().keep_all();

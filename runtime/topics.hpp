@@ -10,6 +10,9 @@ namespace barsim::dds {
 template <> struct TopicTraits<barsim_msg_SystemState> {
   static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_SystemState_desc; }
 };
+template <> struct TopicTraits<barsim_msg_StateBatch> {
+  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_StateBatch_desc; }
+};
 template <> struct TopicTraits<barsim_msg_VehicleCommand> {
   static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_VehicleCommand_desc; }
 };
@@ -21,6 +24,9 @@ template <> struct TopicTraits<barsim_msg_Disturbance> {
 };
 template <> struct TopicTraits<barsim_msg_TimeGrant> {
   static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_TimeGrant_desc; }
+};
+template <> struct TopicTraits<barsim_msg_Progress> {
+  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Progress_desc; }
 };
 template <> struct TopicTraits<barsim_msg_Status> {
   static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Status_desc; }
@@ -34,10 +40,22 @@ template <> struct TopicTraits<barsim_msg_RunInfo> {
 
 /// How a topic's data is delivered.
 enum class Delivery {
-  kStream,  ///< reliable, keep-all, volatile: every sample to every matched reader (state, command)
+  /// Reliable, volatile; readers keep all, writers keep the last kStreamDepth
+  /// per instance so that a write never blocks (they are written from
+  /// Cyclone's delivery thread, which also processes the acknowledgements).
+  /// Lossless in lockstep, where at most one sample per reader is in flight
+  /// (state, command).
+  kStream,
+  /// Reliable, keep-all, volatile on both sides: lossless with flow control;
+  /// written from a node's own thread only (trajectory).
+  kRecording,
   kEvents,  ///< reliable, keep-all, transient-local: the whole history to late joiners (setpoint, disturbance)
   kLatest,  ///< reliable, keep-last 1 per instance, transient-local: the current value (grant, status, vehicle, run)
 };
+
+inline constexpr int32_t kStreamDepth = 32;
+
+enum class Endpoint { kReader, kWriter };
 
 /// A topic's name, type and delivery.
 template <typename T> struct TopicSpec {
@@ -46,32 +64,34 @@ template <typename T> struct TopicSpec {
 };
 
 inline constexpr TopicSpec<barsim_msg_SystemState> kStateTopic{"barsim/state", Delivery::kStream};
+inline constexpr TopicSpec<barsim_msg_StateBatch> kTrajectoryTopic{"barsim/trajectory", Delivery::kRecording};
 inline constexpr TopicSpec<barsim_msg_VehicleCommand> kCommandTopic{"barsim/command", Delivery::kStream};
 inline constexpr TopicSpec<barsim_msg_Setpoint> kSetpointTopic{"barsim/setpoint", Delivery::kEvents};
 inline constexpr TopicSpec<barsim_msg_Disturbance> kDisturbanceTopic{"barsim/disturbance", Delivery::kEvents};
 inline constexpr TopicSpec<barsim_msg_TimeGrant> kGrantTopic{"barsim/time_grant", Delivery::kLatest};
+inline constexpr TopicSpec<barsim_msg_Progress> kProgressTopic{"barsim/progress", Delivery::kLatest};
 inline constexpr TopicSpec<barsim_msg_Status> kStatusTopic{"barsim/status", Delivery::kLatest};
 inline constexpr TopicSpec<barsim_msg_VehicleDescription> kVehicleTopic{"barsim/vehicle", Delivery::kLatest};
 inline constexpr TopicSpec<barsim_msg_RunInfo> kRunTopic{"barsim/run", Delivery::kLatest};
 
-/// Fills qos for a delivery kind. `newest_only` turns a stream reader into
-/// keep-last 1 (a realtime agent wants the newest state, not a backlog).
-void apply_delivery(Qos& qos, Delivery delivery, bool newest_only = false);
+/// Fills qos for a delivery kind and endpoint. `newest_only` turns a stream
+/// reader into keep-last 1 (a realtime agent wants the newest state, not a backlog).
+void apply_delivery(Qos& qos, Delivery delivery, Endpoint endpoint, bool newest_only = false);
 
 /// A topic with its reader or writer, created with the topic's QoS.
 template <typename T> class Subscription {
  public:
   Subscription(const Participant& p, const TopicSpec<T>& spec, bool newest_only = false)
-      : topic_(p, spec.name, qos(spec, false)), reader_(p, topic_, qos(spec, newest_only)),
-        condition_(reader_.handle()) {}
+      : topic_(p, spec.name, qos(spec, Endpoint::kReader, false)),
+        reader_(p, topic_, qos(spec, Endpoint::kReader, newest_only)), condition_(reader_.handle()) {}
   Reader<T>& reader() { return reader_; }
   const Reader<T>& reader() const { return reader_; }
   dds_entity_t condition() const { return condition_.handle(); }
 
  private:
-  static Qos qos(const TopicSpec<T>& spec, bool newest_only) {
+  static Qos qos(const TopicSpec<T>& spec, Endpoint endpoint, bool newest_only) {
     Qos q;
-    apply_delivery(q, spec.delivery, newest_only);
+    apply_delivery(q, spec.delivery, endpoint, newest_only);
     return q;
   }
   Topic<T> topic_;
@@ -82,14 +102,14 @@ template <typename T> class Subscription {
 template <typename T> class Publication {
  public:
   Publication(const Participant& p, const TopicSpec<T>& spec)
-      : topic_(p, spec.name, qos(spec)), writer_(p, topic_, qos(spec)) {}
+      : topic_(p, spec.name, qos(spec, Endpoint::kReader)), writer_(p, topic_, qos(spec, Endpoint::kWriter)) {}
   Writer<T>& writer() { return writer_; }
   void write(const T& sample) { writer_.write(sample); }
 
  private:
-  static Qos qos(const TopicSpec<T>& spec) {
+  static Qos qos(const TopicSpec<T>& spec, Endpoint endpoint) {
     Qos q;
-    apply_delivery(q, spec.delivery);
+    apply_delivery(q, spec.delivery, endpoint);
     return q;
   }
   Topic<T> topic_;

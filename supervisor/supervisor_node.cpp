@@ -16,22 +16,19 @@ SupervisorNode::SupervisorNode(const dds::NodeOptions& options, const Supervisor
       last_step_(scenario_.simulation.steps()),
       horizon_steps_(std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(supervisor.horizon / h_)))),
       node_(options, signals, barsim_msg_ROLE_SUPERVISOR, 0, "supervisor"),
-      statuses_(node_.participant(), dds::kStatusTopic),
       runs_(node_.participant(), dds::kRunTopic),
       setpoints_(node_.participant(), dds::kSetpointTopic),
       disturbances_(node_.participant(), dds::kDisturbanceTopic),
       grants_(node_.participant(), dds::kGrantTopic) {
-  node_.on(statuses_, [this](const auto& m, const auto& info) { peers_.update(m, info); });
+  node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { peers_.update(m, info); });
+  node_.subscribe(dds::kProgressTopic, [this](const auto& m, const auto&) { plant_step_ = m.step; });
 }
 
 void SupervisorNode::fail_if_peer_failed() const {
   if (const auto failure = peers_.failure()) throw std::runtime_error("supervisor: stopping because " + *failure);
 }
 
-std::int64_t SupervisorNode::plant_step() const {
-  const dds::PeerStatus* plant = peers_.find(barsim_msg_ROLE_PLANT, 0);
-  return plant == nullptr ? 0 : plant->step;
-}
+std::int64_t SupervisorNode::plant_step() const { return plant_step_; }
 
 std::string SupervisorNode::phase_at(std::int64_t step) const {
   size_t current = 0;

@@ -13,7 +13,7 @@
 namespace barsim::supervisor {
 
 struct SupervisorOptions {
-  double horizon = 1.0;   ///< sim time granted ahead of the plant [s]
+  double horizon = 2.0;   ///< sim time granted ahead of the plant [s]
   bool recorder = true;   ///< a recorder takes part; wait for it and announce it
 };
 
@@ -39,7 +39,6 @@ class SupervisorNode {
   std::int64_t last_step_;
   std::int64_t horizon_steps_;
   dds::Node node_;
-  dds::Subscription<barsim_msg_Status> statuses_;
   dds::Publication<barsim_msg_RunInfo> runs_;
   dds::Publication<barsim_msg_Setpoint> setpoints_;
   dds::Publication<barsim_msg_Disturbance> disturbances_;
@@ -48,6 +47,7 @@ class SupervisorNode {
   size_t setpoints_issued_ = 0;
   size_t disturbances_issued_ = 0;
   std::int64_t granted_ = -1;
+  std::int64_t plant_step_ = 0;  ///< from barsim/progress
 };
 
 }  // namespace barsim::supervisor

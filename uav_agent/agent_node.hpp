@@ -1,8 +1,10 @@
 // barsim-uav-agent --vehicle N: one vehicle's onboard stack. For each state
 // it computes the vehicle's command with its own law, integrator and
-// attitude loop (core VehicleController) and publishes the thrust vector.
+// attitude loop (core VehicleController) and publishes the thrust vector, at
+// once, in Cyclone's delivery thread (the per-step hot path).
 #pragma once
 
+#include <deque>
 #include <optional>
 
 #include "core/control/vehicle_controller.hpp"
@@ -16,27 +18,31 @@ class AgentNode {
  public:
   /// vehicle is 1 or 2.
   AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& signals, int vehicle);
+  ~AgentNode() { node_.stop_listening(); }
+  AgentNode(const AgentNode&) = delete;
+  AgentNode& operator=(const AgentNode&) = delete;
   void run();
 
  private:
   void start();
-  /// Waits for the next state to answer; false when the run is over.
-  bool next_state();
-  void wait_for_setpoints(std::int64_t k);
+  void on_state(const barsim_msg_SystemState& m);
+  /// Answers every pending state it can (lockstep: once its setpoints are in).
+  void advance();
+  bool covered(std::int64_t k) const;
   void answer(const dds::PlantSample& state);
-  void fail_if_plant_gone() const;
+  /// Waits, with a watchdog on progress, until the final state is answered.
+  void follow_the_plant();
+  std::string stall_reason(double bound) const;
+  void fail_if_plant_failed() const;
 
   dds::NodeOptions options_;
   Scenario scenario_;
   int vehicle_;
   int index_;
   double h_;
+  bool lockstep_;
   dds::Node node_;
-  dds::Subscription<barsim_msg_SystemState> states_;
-  dds::Subscription<barsim_msg_Setpoint> setpoint_events_;
-  dds::Subscription<barsim_msg_TimeGrant> grants_;
-  dds::Subscription<barsim_msg_Status> statuses_;
-  dds::Subscription<barsim_msg_RunInfo> runs_;
+  const dds::Subscription<barsim_msg_SystemState>* states_ = nullptr;
   dds::Publication<barsim_msg_VehicleCommand> commands_;
   dds::Publication<barsim_msg_VehicleDescription> descriptions_;
   VehicleController controller_;
@@ -45,7 +51,8 @@ class AgentNode {
   std::optional<barsim_msg_TimeGrant> grant_;
   std::optional<dds::RunAnnouncement> run_;
   dds::PeerTable peers_;
-  std::vector<dds::PlantSample> pending_;  ///< states received, oldest first
+  std::deque<dds::PlantSample> pending_;  ///< states received and not answered, oldest first
+  bool answering_ = false;                ///< start() is over
   std::int64_t answered_ = -1;
   std::uint64_t skipped_states_ = 0;
   bool final_answered_ = false;

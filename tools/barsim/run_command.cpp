@@ -55,7 +55,9 @@ struct ChildSpec {
 class RunMonitor {
  public:
   RunMonitor(const RunOptions& o, const std::filesystem::path& config)
-      : participant_(o.node.domain, dds::read_dds_config(config)), statuses_(participant_, dds::kStatusTopic) {}
+      : participant_(o.node.domain, dds::read_dds_config(config)),
+        statuses_(participant_, dds::kStatusTopic),
+        progress_(participant_, dds::kProgressTopic) {}
   void poll() {
     statuses_.reader().take_each([&](const barsim_msg_Status& m, const dds_sample_info_t& info) {
       peers_.update(m, info);
@@ -63,11 +65,9 @@ class RunMonitor {
         phase_ = std::string(m.message).substr(7);
       }
     });
+    progress_.reader().take_each([&](const barsim_msg_Progress& m, const dds_sample_info_t&) { step_ = m.step; });
   }
-  std::int64_t plant_step() const {
-    const dds::PeerStatus* p = peers_.find(barsim_msg_ROLE_PLANT, 0);
-    return p == nullptr ? -1 : p->step;
-  }
+  std::int64_t plant_step() const { return step_; }
   bool plant_running() const {
     return peers_.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_RUNNING, barsim_msg_PHASE_DONE});
   }
@@ -76,7 +76,9 @@ class RunMonitor {
  private:
   dds::Participant participant_;
   dds::Subscription<barsim_msg_Status> statuses_;
+  dds::Subscription<barsim_msg_Progress> progress_;
   dds::PeerTable peers_;
+  std::int64_t step_ = -1;
   std::string phase_ = "starting";
 };
 
