@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The main job: build barsim (Release) and replay the paper's Section VII
-# experiment. Writes the run directory to runs/experiment (or $1).
+# experiment as a multi-process run (plant, two agents, supervisor, recorder
+# over DDS on the loopback config). Writes the run directory to
+# runs/experiment (or $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:-runs/experiment}"
@@ -11,5 +13,5 @@ cmake --build --preset release
 
 ./build/release/bin/barsim analyze scenarios/experiment.toml
 echo
-./build/release/bin/barsim sim scenarios/experiment.toml --out "$out"
-echo "main: results in $out (trajectory.csv, summary.json)"
+./build/release/bin/barsim run scenarios/experiment.toml --out "$out"
+echo "main: results in $out (trajectory.csv, summary.json, logs/)"

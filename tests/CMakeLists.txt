@@ -15,4 +15,6 @@ add_subdirectory(unit/control)
 add_subdirectory(unit/analysis)
 add_subdirectory(unit/sim)
 add_subdirectory(unit/scenario)
+
+add_subdirectory(unit/runtime)
 add_subdirectory(integration)

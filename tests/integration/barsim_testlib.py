@@ -101,7 +101,8 @@ class Processes:
             raise AssertionError(f"{process.name} still running after {timeout} s:\n{self.output(process)}")
 
     def output(self, process):
-        process.log_file.flush()
+        if not process.log_file.closed:
+            process.log_file.flush()
         return Path(process.log_path).read_text()
 
     def kill_all(self):

@@ -106,6 +106,26 @@ class LockstepTest(TempDirTestCase):
             self.assertIn(f"{second.pid}@", output)
 
 
+class BridgeTest(TempDirTestCase):
+    def test_an_external_agent_stands_in_for_a_vehicle(self):
+        """barsim run --external-agent 2 with the reference agent started
+        separately as the bridge: the run is the same as barsim sim."""
+        run_dir, sim_dir = self.tmp / "run", self.tmp / "sim"
+        with Processes(self.tmp) as procs:
+            launcher = procs.start("launcher", [binary("barsim"), "run", str(QUICK), "--out", str(run_dir),
+                                                "--external-agent", "2", "--domain", "109",
+                                                "--dds-config", str(LOOPBACK_CONFIG), "--quiet"])
+            time.sleep(1.0)
+            bridge = procs.start("bridge", node_args("barsim-uav-agent", QUICK, 109, "--vehicle", 2))
+            self.assertEqual(procs.wait(launcher, 120), 0, procs.output(launcher))
+            self.assertEqual(procs.wait(bridge, 30), 0, procs.output(bridge))
+        self.assertIn("waiting up to 30 s for the bridge standing in for agent 2", procs.output(launcher))
+        self.assertFalse((run_dir / "logs" / "agent-2.log").exists())
+        result = run([binary("barsim"), "sim", str(QUICK), "--out", str(sim_dir), "--quiet"])
+        self.assertEqual(result.returncode, 0, result)
+        self.assertTrue(filecmp.cmp(run_dir / "trajectory.csv", sim_dir / "trajectory.csv", shallow=False))
+
+
 EVENTS = """
 [simulation]
 duration = 1.5

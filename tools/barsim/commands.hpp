@@ -37,6 +37,7 @@ struct RunOptions {
   std::filesystem::path out;
   bool allow_unstable = false;
   bool quiet = false;
+  std::optional<int> external_agent;  ///< this vehicle's agent is a bridge started by the user
 };
 int run(const RunOptions& options);
 

@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--allow-unstable", run_options.allow_unstable,
                     "Run even if the linearised closed loop is not Hurwitz");
   run_cmd->add_flag("--quiet", run_options.quiet, "Print nothing but errors");
+  run_cmd->add_option("--external-agent", run_options.external_agent,
+                      "Do not start this vehicle's agent: a bridge (docs/bridge.md) takes its place")
+      ->check(CLI::Range(1, 2));
 
   try {
     app.parse(argc, argv);

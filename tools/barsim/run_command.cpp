@@ -115,6 +115,7 @@ int run(const RunOptions& o) {
   std::vector<std::unique_ptr<ChildProcess>> owned;
   std::vector<ChildProcess*> children;
   for (const ChildSpec& spec : specs) {
+    if (o.external_agent && spec.name == fmt::format("agent {}", *o.external_agent)) continue;
     std::vector<std::string> argv{(bin / spec.program).string()};
     for (const std::string& a : common_arguments(o, config)) argv.push_back(a);
     argv.insert(argv.end(), spec.extra.begin(), spec.extra.end());
@@ -122,6 +123,10 @@ int run(const RunOptions& o) {
     children.push_back(owned.back().get());
   }
 
+  if (o.external_agent) {
+    fmt::print(stderr, "barsim run: waiting up to {} s for the bridge standing in for agent {} (domain {})\n",
+               o.node.startup_timeout, *o.external_agent, o.node.domain);
+  }
   ProgressLine progress;
   const auto sink = [&](const std::string& name, const std::string& line) {
     if (!o.quiet) progress.print(fmt::format("[{}] {}", name, line));
