@@ -55,6 +55,11 @@ RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals
       }
     }
   }, dds::Node::Wake::kBatch);
+  node_.subscribe(dds::kSetpointTopic, [this](const auto& m, const auto&) { setpoints_.push_back(dds::from_msg(m)); },
+                  dds::Node::Wake::kBatch);
+  node_.subscribe(dds::kDisturbanceTopic,
+                  [this](const auto& m, const auto&) { disturbances_.push_back(dds::from_msg(m)); },
+                  dds::Node::Wake::kBatch);
   node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { peers_.update(m, info); });
   node_.subscribe(dds::kRunTopic, [this](const auto& m, const auto&) { run_ = dds::from_msg(m); });
 }
@@ -92,6 +97,9 @@ void RecorderNode::emit_ready_rows() {
 
 void RecorderNode::finish(const std::string& status) {
   if (!recorder_) return;
+  node_.pump(0.0);  // events still in the readers
+  for (const SetpointEvent& e : setpoints_) recorder_->add_event(e);
+  for (const DisturbanceEvent& e : disturbances_) recorder_->add_event(e);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   const double steps = static_cast<double>(std::max<std::int64_t>(0, next_ - 1));
   recorder_->finish(status, {{"mode", "run"},

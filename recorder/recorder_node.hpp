@@ -53,6 +53,8 @@ class RecorderNode {
   dds::PeerTable peers_;
   std::map<std::int64_t, dds::PlantSample> pending_states_;
   std::optional<dds::PlantSample> epilogue_;
+  std::vector<SetpointEvent> setpoints_;      ///< as received from the supervisor
+  std::vector<DisturbanceEvent> disturbances_;
   std::int64_t next_ = 0;
   CommandStatistics statistics_;
 };

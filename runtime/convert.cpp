@@ -87,21 +87,23 @@ CommandSample from_msg(const barsim_msg_VehicleCommand& m) {
 }
 
 barsim_msg_Setpoint to_msg(const SetpointEvent& e) {
-  return barsim_msg_Setpoint{e.sequence, e.time, to_msg(e.setpoint.p_W), e.setpoint.yaw, e.setpoint.pitch};
+  return barsim_msg_Setpoint{e.sequence,         e.time, to_msg(e.setpoint.p_W), e.setpoint.yaw, e.setpoint.pitch,
+                             const_cast<char*>(e.label.c_str())};
 }
 
 SetpointEvent from_msg(const barsim_msg_Setpoint& m) {
-  return SetpointEvent{m.sequence_number, m.effective_time, PoseSetpoint{from_msg(m.position), m.yaw, m.pitch}};
+  return SetpointEvent{m.sequence_number, m.effective_time, PoseSetpoint{from_msg(m.position), m.yaw, m.pitch},
+                       m.label};
 }
 
 barsim_msg_Disturbance to_msg(const DisturbanceEvent& e) {
-  return barsim_msg_Disturbance{e.sequence, e.time, e.duration, static_cast<int32_t>(e.target), to_msg(e.force),
-                                e.bar_offset};
+  return barsim_msg_Disturbance{e.sequence,   e.time,     e.duration, static_cast<int32_t>(e.target),
+                                to_msg(e.force), e.bar_offset, const_cast<char*>(e.label.c_str())};
 }
 
 DisturbanceEvent from_msg(const barsim_msg_Disturbance& m) {
   return DisturbanceEvent{m.sequence_number, m.effective_time, m.duration, static_cast<DisturbanceTarget>(m.target),
-                          from_msg(m.force), m.bar_offset};
+                          from_msg(m.force), m.bar_offset, m.label};
 }
 
 StepRecord step_record(const PlantSample& state, const PlantSample& next) {

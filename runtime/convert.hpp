@@ -50,6 +50,7 @@ struct CommandSample {
 barsim_msg_VehicleCommand to_msg(const CommandSample& c);
 CommandSample from_msg(const barsim_msg_VehicleCommand& m);
 
+/// The message points into the event's label: write it while the event lives.
 barsim_msg_Setpoint to_msg(const SetpointEvent& e);
 SetpointEvent from_msg(const barsim_msg_Setpoint& m);
 barsim_msg_Disturbance to_msg(const DisturbanceEvent& e);

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 build_packages=(cmake ninja-build g++ pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev
-                libtomlplusplus-dev libcli11-dev cyclonedds-dev cyclonedds-tools python3)
+                libtomlplusplus-dev libcli11-dev cyclonedds-dev cyclonedds-tools python3 python3-matplotlib)
 test_packages=(libgtest-dev libgmock-dev libbenchmark-dev)
 
 case "${1:-build}" in

@@ -31,11 +31,24 @@ void SupervisorNode::fail_if_peer_failed() const {
 std::int64_t SupervisorNode::plant_step() const { return plant_step_; }
 
 std::string SupervisorNode::phase_at(std::int64_t step) const {
-  size_t current = 0;
+  // The newest event in force: its label, or what it is.
+  double latest = -1.0;
+  std::string phase = "hover";
   for (size_t k = 0; k < scenario_.setpoints.size(); ++k) {
-    if (first_step_at(scenario_.setpoints[k].time, h_) <= step) current = k;
+    const SetpointEvent& e = scenario_.setpoints[k];
+    if (first_step_at(e.time, h_) <= step && e.time >= latest) {
+      latest = e.time;
+      phase = e.label.empty() ? fmt::format("setpoint {} of {}", k + 1, scenario_.setpoints.size()) : e.label;
+    }
   }
-  return fmt::format("setpoint {} of {}", current + 1, scenario_.setpoints.size());
+  for (size_t k = 0; k < scenario_.disturbances.size(); ++k) {
+    const DisturbanceEvent& e = scenario_.disturbances[k];
+    if (first_step_at(e.time, h_) <= step && e.time >= latest) {
+      latest = e.time;
+      phase = e.label.empty() ? fmt::format("disturbance {} of {}", k + 1, scenario_.disturbances.size()) : e.label;
+    }
+  }
+  return phase;
 }
 
 void SupervisorNode::wait_for_participants() {

@@ -1,5 +1,6 @@
 add_executable(barsim
   barsim/main.cpp
+  barsim/plot_command.cpp
   barsim/analyze_command.cpp
   barsim/analysis_json.cpp
   barsim/child_process.cpp
@@ -12,3 +13,11 @@ add_executable(barsim
 target_link_libraries(barsim PRIVATE barsim_runtime CLI11::CLI11 barsim_warnings)
 # barsim run starts these from its own directory.
 add_dependencies(barsim barsim-plant barsim-uav-agent barsim-supervisor barsim-recorder)
+
+# barsim plot runs tools/plot/barsim_plot.py, installed next to the programs.
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/bin/barsim-plot
+                   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/plot/barsim_plot.py
+                           ${PROJECT_BINARY_DIR}/bin/barsim-plot
+                   DEPENDS plot/barsim_plot.py)
+add_custom_target(barsim_plot_script ALL DEPENDS ${PROJECT_BINARY_DIR}/bin/barsim-plot)
+add_dependencies(barsim barsim_plot_script)

@@ -84,4 +84,16 @@ void compensate_integral_saturation(const Model& model, std::array<ControllerPar
   }
 }
 
+std::array<ControllerParameters, 2> designed_controllers(const Model& model, const BaseGains& base,
+                                                         const SaturationLimits& saturation, double bar_mass_estimate,
+                                                         const std::array<double, 2>& vehicle_mass_estimates) {
+  const VehicleGainsPair gains = design_gains(model, base);
+  std::array<ControllerParameters, 2> c;
+  for (size_t j = 0; j < 2; ++j) {
+    c[j] = ControllerParameters{gains[j], saturation, bar_mass_estimate, vehicle_mass_estimates[j]};
+  }
+  compensate_integral_saturation(model, c);
+  return c;
+}
+
 }  // namespace barsim

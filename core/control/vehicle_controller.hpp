@@ -5,6 +5,7 @@
 #pragma once
 
 #include "core/control/control_law.hpp"
+#include "core/control/gain_design.hpp"
 
 namespace barsim {
 
@@ -60,6 +61,13 @@ std::array<double, 2> equilibrium_integrators(const Model& model, const std::arr
 /// (companion Remark 14, eq. 53). It does not depend on ki_z. 1 when the
 /// integral is unsaturated.
 std::array<double, 2> integral_saturation_slopes(const Model& model, const std::array<ControllerParameters, 2>& c);
+
+/// Both vehicles' controller parameters from base gains: the gains of
+/// companion eqs. 85, 92a, 98, the saturation limits, the mass estimates,
+/// and ki_z compensated for the integral saturation.
+std::array<ControllerParameters, 2> designed_controllers(const Model& model, const BaseGains& base,
+                                                         const SaturationLimits& saturation, double bar_mass_estimate,
+                                                         const std::array<double, 2>& vehicle_mass_estimates);
 
 /// Divides each ki_z^j by alpha_j so that the linearised gains ki_z^j alpha_j
 /// keep the vertical ratio of companion eq. 97 (otherwise a saturated

@@ -130,7 +130,6 @@ ControlSettings read_control(TomlTable& top, const Model& model) {
   VehicleGainsPair gains{};
   if (c.mode == GainMode::kDesigned) {
     c.base = read_base_gains(*control);
-    gains = design_gains(model, c.base);
   } else {
     for (const char* key : {"kp_x", "kd_x", "kp_y", "kd_y", "kp_z", "kd_z", "ki_z", "k_r"}) {
       if (control->has(key)) {
@@ -154,9 +153,6 @@ ControlSettings read_control(TomlTable& top, const Model& model) {
     entry.reject_unknown_keys();
   });
   for (int i = 0; i < 2; ++i) {
-    c.vehicles[i] = ControllerParameters{gains[i], saturation, bar_mass_estimate, mass_estimate[i]};
-  }
-  for (int i = 0; i < 2; ++i) {
     const double needed = std::abs(hover_input(model, i, bar_mass_estimate, mass_estimate[i])(2) -
                                    equilibrium_input(model, i)(2)) / model.m_vehicle(i);
     if (!(needed < saturation.integral)) {
@@ -165,7 +161,13 @@ ControlSettings read_control(TomlTable& top, const Model& model) {
                                               saturation.integral, i + 1, needed, needed));
     }
   }
-  if (c.mode == GainMode::kDesigned) compensate_integral_saturation(model, c.vehicles);
+  if (c.mode == GainMode::kDesigned) {
+    c.vehicles = designed_controllers(model, c.base, saturation, bar_mass_estimate, mass_estimate);
+  } else {
+    for (size_t i = 0; i < 2; ++i) {
+      c.vehicles[i] = ControllerParameters{gains[i], saturation, bar_mass_estimate, mass_estimate[i]};
+    }
+  }
   control->reject_unknown_keys();
   return c;
 }
@@ -203,6 +205,7 @@ std::vector<SetpointEvent> read_setpoints(TomlTable& timeline) {
     e.setpoint.p_W = t.vector3("position", std::nullopt);
     e.setpoint.yaw = t.number("yaw_deg", 0.0, NumberRange::any()) * kDeg;
     e.setpoint.pitch = t.number("pitch_deg", 0.0, {-90.0, 90.0, false, false}) * kDeg;
+    e.label = t.text("label", "", {});
     t.reject_unknown_keys();
     out.push_back(e);
   }
@@ -231,6 +234,7 @@ std::vector<DisturbanceEvent> read_disturbances(TomlTable& timeline) {
     } else if (t.has("bar_offset")) {
       t.fail("bar_offset", "only a disturbance with target = \"bar\" has a bar_offset");
     }
+    e.label = t.text("label", "", {});
     t.reject_unknown_keys();
     out.push_back(e);
   }
@@ -257,6 +261,7 @@ InitialCondition read_initial(TomlTable& top, const SetpointEvent& first) {
   c.bar_pitch = t->number("bar_pitch_deg", c.bar_pitch / kDeg, {-90.0, 90.0, false, false}) * kDeg;
   c.bar_velocity = t->vector3("bar_velocity", c.bar_velocity);
   c.bar_angular_velocity = t->vector3("bar_angular_velocity", c.bar_angular_velocity);
+  c.integrators_at_equilibrium = t->text("integrators", "zero", {"zero", "equilibrium"}) == "equilibrium";
   for_each_vehicle_entry(*t, "vehicle", false, [&](int i, TomlTable& entry) {
     c.cable_direction[i] = unit_vector(entry, "cable_direction", kE3);
     if (!(c.cable_direction[i](2) > 0.0)) {
@@ -264,6 +269,9 @@ InitialCondition read_initial(TomlTable& top, const SetpointEvent& first) {
     }
     c.vehicle_velocity[i] = entry.optional_vector3("velocity");
     c.thrust_direction[i] = unit_vector(entry, "thrust_direction", kE3);
+    if (c.integrators_at_equilibrium && entry.has("integral")) {
+      entry.fail("integral", "conflicts with [initial] integrators = \"equilibrium\"");
+    }
     c.integral[i] = entry.number("integral", 0.0, NumberRange::any());
     entry.reject_unknown_keys();
   });
@@ -309,7 +317,7 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
     disturbances = read_disturbances(*timeline);
     timeline->reject_unknown_keys();
   } else {
-    setpoints.push_back(SetpointEvent{1, 0.0, PoseSetpoint{}});
+    setpoints.push_back(SetpointEvent{1, 0.0, PoseSetpoint{}, ""});
   }
   InitialCondition initial = read_initial(top, setpoints.front());
   top.reject_unknown_keys();
@@ -345,6 +353,7 @@ InitialState initial_state(const Scenario& s) {
     out.r[i] = c.thrust_direction[i];
     out.xi[i] = c.integral[i];
   }
+  if (c.integrators_at_equilibrium) out.xi = equilibrium_integrators(model, s.control.vehicles);
   project_positions(model, x, ProjectionSettings{});
   project_velocities(model, x);
   return out;

@@ -45,6 +45,9 @@ struct InitialCondition {
   std::array<std::optional<Vector3>, 2> vehicle_velocity;  ///< default: that of the attachment point
   std::array<Vector3, 2> thrust_direction{kE3, kE3};   ///< r_i, unit
   std::array<double, 2> integral{0.0, 0.0};            ///< xi_i [m s]
+  /// Start each integrator at its equilibrium xi_i* (a steady hover after
+  /// take-off) instead of `integral`.
+  bool integrators_at_equilibrium = false;
 };
 
 struct Scenario {

@@ -1,5 +1,6 @@
 #include "core/sim/run_recorder.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <fstream>
 #include <stdexcept>
@@ -26,8 +27,19 @@ void RunRecorder::add(const StepRecord& record) {
   summary_.add(record);
 }
 
+void RunRecorder::add_event(const SetpointEvent& e) {
+  summary_.add_event(e);
+  setpoints_.push_back(e);
+}
+
+void RunRecorder::add_event(const DisturbanceEvent& e) {
+  summary_.add_event(e);
+  disturbances_.push_back(e);
+}
+
 nlohmann::json RunRecorder::finish(const std::string& status, const nlohmann::json& extra) {
   csv_.flush();
+  write_events_csv(directory_ / "events.csv", setpoints_, disturbances_);
   RunSummary s = summary_.finish();
   s.status = status;
   nlohmann::json document = to_json(s);
@@ -35,6 +47,28 @@ nlohmann::json RunRecorder::finish(const std::string& status, const nlohmann::js
   document.update(extra);
   write_json_file(directory_ / "summary.json", document);
   return document;
+}
+
+void write_events_csv(const std::filesystem::path& path, const std::vector<SetpointEvent>& setpoints,
+                      const std::vector<DisturbanceEvent>& disturbances) {
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  std::vector<std::pair<double, std::string>> rows;
+  for (const SetpointEvent& e : setpoints) {
+    const Vector3& p = e.setpoint.p_W;
+    rows.emplace_back(e.time, fmt::format("{},setpoint,{},\"{}\",{},{},{},{},{},,,", e.time, e.sequence, e.label,
+                                          p(0), p(1), p(2), e.setpoint.yaw * kDeg, e.setpoint.pitch * kDeg));
+  }
+  const char* targets[] = {"bar", "vehicle1", "vehicle2"};
+  for (const DisturbanceEvent& e : disturbances) {
+    rows.emplace_back(e.time, fmt::format("{},disturbance,{},\"{}\",{},{},{},,,{},{},{}", e.time, e.sequence,
+                                          e.label, e.force(0), e.force(1), e.force(2), e.duration,
+                                          targets[static_cast<int>(e.target)], e.bar_offset));
+  }
+  std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::ofstream out(path);
+  out << "time,kind,sequence,label,x,y,z,yaw_deg,pitch_deg,duration,target,bar_offset\n";
+  for (const auto& row : rows) out << row.second << '\n';
+  if (!out) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
 }
 
 void write_json_file(const std::filesystem::path& path, const nlohmann::json& document) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <vector>
 
 #include "core/sim/run_summary.hpp"
 #include "core/sim/trajectory_csv.hpp"
@@ -17,12 +18,15 @@ class RunRecorder {
 
   /// Every step goes into the summary; every record_every-th into the CSV.
   void add(const StepRecord& record);
+  /// Events go into the summary's phases and into events.csv.
+  void add_event(const SetpointEvent& e);
+  void add_event(const DisturbanceEvent& e);
   RunSummary summary() const { return summary_.finish(); }
   std::int64_t rows() const { return csv_.rows(); }
   const std::filesystem::path& directory() const { return directory_; }
 
-  /// Flushes the CSV and writes summary.json: the summary with the given
-  /// status, merged with extra keys. Returns the summary written.
+  /// Flushes the CSV, writes events.csv and summary.json (the summary with
+  /// the given status, merged with extra keys). Returns the summary written.
   nlohmann::json finish(const std::string& status, const nlohmann::json& extra);
 
  private:
@@ -31,7 +35,15 @@ class RunRecorder {
   TrajectoryCsvWriter csv_;
   RunSummaryBuilder summary_;
   std::int64_t last_step_;
+  std::vector<SetpointEvent> setpoints_;
+  std::vector<DisturbanceEvent> disturbances_;
 };
+
+/// events.csv: one row per event (time, kind, sequence, label, x, y, z,
+/// yaw_deg, pitch_deg, duration, target, bar_offset; a setpoint's x, y, z is
+/// its position [m], a disturbance's its force [N]), sorted by time.
+void write_events_csv(const std::filesystem::path& path, const std::vector<SetpointEvent>& setpoints,
+                      const std::vector<DisturbanceEvent>& disturbances);
 
 /// Writes a JSON document, replacing the file atomically (write then rename).
 void write_json_file(const std::filesystem::path& path, const nlohmann::json& document);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/model/dynamics.hpp"
@@ -19,6 +20,7 @@ struct SetpointEvent {
   std::uint32_t sequence = 0;
   double time = 0.0;  ///< effective sim time [s]
   PoseSetpoint setpoint;
+  std::string label;  ///< for people: progress display, plots, summary
 };
 
 enum class DisturbanceTarget { kBar = 0, kVehicle1 = 1, kVehicle2 = 2 };
@@ -31,6 +33,7 @@ struct DisturbanceEvent {
   DisturbanceTarget target = DisturbanceTarget::kBar;
   Vector3 force = Vector3::Zero();  ///< [N], world frame
   double bar_offset = 0.0;          ///< where on the bar it acts, along n from the centre [m] (bar only)
+  std::string label;
   Vector3 impulse() const { return force * duration; }
 };
 

@@ -13,3 +13,5 @@ endfunction()
 
 barsim_add_integration_test(test_cli)
 barsim_add_integration_test(test_distributed)
+barsim_add_integration_test(test_experiment)
+barsim_add_integration_test(test_plot)

@@ -87,7 +87,7 @@ class AnalyzeTest(TempDirTestCase):
 class SimTest(TempDirTestCase):
     def test_symmetric_run_converges_with_the_integrators_at_xi_star(self):
         out = self.tmp / "run"
-        result = run([binary("barsim"), "sim", str(SCENARIOS / "symmetric.toml"), "--out", str(out)])
+        result = run([binary("barsim"), "sim", str(SCENARIOS / "symmetric.toml"), "--out", str(out), "--no-plots"])
         self.assertEqual(result.returncode, 0, result)
         summary = read_json(out / "summary.json")
         self.assertEqual(summary["status"], "completed")
@@ -109,18 +109,18 @@ class SimTest(TempDirTestCase):
     def test_refuses_unstable_gains_unless_allowed(self):
         path = self.write_scenario("slow.toml", MINIMAL.format(k_r=0.5) + "[simulation]\nduration = 1.0\n")
         out = self.tmp / "run"
-        refused = run([binary("barsim"), "sim", str(path), "--out", str(out)])
+        refused = run([binary("barsim"), "sim", str(path), "--out", str(out), "--no-plots"])
         self.assertEqual(refused.returncode, 3, refused)
         self.assertIn("not Hurwitz", refused.stderr)
         self.assertFalse((out / "trajectory.csv").exists())
-        allowed = run([binary("barsim"), "sim", str(path), "--out", str(out), "--allow-unstable", "--quiet"])
+        allowed = run([binary("barsim"), "sim", str(path), "--out", str(out), "--allow-unstable", "--quiet", "--no-plots"])
         self.assertEqual(allowed.returncode, 0, allowed)
         self.assertTrue(read_json(out / "summary.json")["unstable_allowed"])
 
     def test_duration_override(self):
         out = self.tmp / "run"
         result = run([binary("barsim"), "sim", str(SCENARIOS / "experiment.toml"), "--out", str(out),
-                      "--duration", "2", "--quiet"])
+                      "--duration", "2", "--quiet", "--no-plots"])
         self.assertEqual(result.returncode, 0, result)
         self.assertEqual(result.stdout, "")
         self.assertEqual(read_json(out / "summary.json")["steps"], 200)

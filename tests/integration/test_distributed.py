@@ -22,9 +22,9 @@ class LockstepTest(TempDirTestCase):
         run_dir, sim_dir = self.tmp / "run", self.tmp / "sim"
         scenario = SCENARIOS / "experiment.toml"
         result = run([binary("barsim"), "run", str(scenario), "--out", str(run_dir), "--duration", "12",
-                      "--domain", "101", "--dds-config", str(LOOPBACK_CONFIG), "--quiet"], timeout=180)
+                      "--domain", "101", "--dds-config", str(LOOPBACK_CONFIG), "--quiet", "--no-plots"], timeout=180)
         self.assertEqual(result.returncode, 0, result)
-        result = run([binary("barsim"), "sim", str(scenario), "--out", str(sim_dir), "--duration", "12", "--quiet"])
+        result = run([binary("barsim"), "sim", str(scenario), "--out", str(sim_dir), "--duration", "12", "--quiet", "--no-plots"])
         self.assertEqual(result.returncode, 0, result)
         self.assertTrue(filecmp.cmp(run_dir / "trajectory.csv", sim_dir / "trajectory.csv", shallow=False),
                         "trajectory.csv of barsim run differs from barsim sim")
@@ -114,14 +114,14 @@ class BridgeTest(TempDirTestCase):
         with Processes(self.tmp) as procs:
             launcher = procs.start("launcher", [binary("barsim"), "run", str(QUICK), "--out", str(run_dir),
                                                 "--external-agent", "2", "--domain", "109",
-                                                "--dds-config", str(LOOPBACK_CONFIG), "--quiet"])
+                                                "--dds-config", str(LOOPBACK_CONFIG), "--quiet", "--no-plots"])
             time.sleep(1.0)
             bridge = procs.start("bridge", node_args("barsim-uav-agent", QUICK, 109, "--vehicle", 2))
             self.assertEqual(procs.wait(launcher, 120), 0, procs.output(launcher))
             self.assertEqual(procs.wait(bridge, 30), 0, procs.output(bridge))
         self.assertIn("waiting up to 30 s for the bridge standing in for agent 2", procs.output(launcher))
         self.assertFalse((run_dir / "logs" / "agent-2.log").exists())
-        result = run([binary("barsim"), "sim", str(QUICK), "--out", str(sim_dir), "--quiet"])
+        result = run([binary("barsim"), "sim", str(QUICK), "--out", str(sim_dir), "--quiet", "--no-plots"])
         self.assertEqual(result.returncode, 0, result)
         self.assertTrue(filecmp.cmp(run_dir / "trajectory.csv", sim_dir / "trajectory.csv", shallow=False))
 
@@ -152,7 +152,7 @@ class EventTimingTest(TempDirTestCase):
         scenario = self.write_scenario("events.toml", base + EVENTS)
         out = self.tmp / "run"
         result = run([binary("barsim"), "run", str(scenario), "--out", str(out), "--domain", "107",
-                      "--dds-config", str(LOOPBACK_CONFIG), "--quiet"], timeout=120)
+                      "--dds-config", str(LOOPBACK_CONFIG), "--quiet", "--no-plots"], timeout=120)
         self.assertEqual(result.returncode, 0, result)
         data = rows(out / "trajectory.csv")
         u1_x = [float(r["u1_x"]) for r in data]
@@ -174,7 +174,7 @@ class RealtimeTest(TempDirTestCase):
         out = self.tmp / "run"
         begin = time.monotonic()
         result = run([binary("barsim"), "run", str(QUICK), "--out", str(out), "--clock", "realtime",
-                      "--domain", "108", "--dds-config", str(LOOPBACK_CONFIG), "--quiet"], timeout=120)
+                      "--domain", "108", "--dds-config", str(LOOPBACK_CONFIG), "--quiet", "--no-plots"], timeout=120)
         elapsed = time.monotonic() - begin
         self.assertEqual(result.returncode, 0, result)
         self.assertGreater(elapsed, 8.0)  # paced to the wall clock: 8 s of sim time

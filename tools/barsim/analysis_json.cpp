@@ -14,6 +14,23 @@ nlohmann::json gains_json(const VehicleGains& k) {
           {"ki_z", k.ki_z}, {"k_r", k.k_r}};
 }
 
+nlohmann::json pairing_json(const StabilityReport& r) {
+  nlohmann::json gains = nlohmann::json::object();
+  for (int j = 0; j < 2; ++j) gains[std::to_string(j + 1)] = gains_json(r.gains[j]);
+  nlohmann::json sign = nlohmann::json::array();
+  for (const Condition& c : r.conditions) {
+    if (c.kind == "sign") sign.push_back({{"name", c.name}, {"lhs", c.lhs}, {"rhs", c.rhs}, {"holds", c.holds}});
+  }
+  return {{"delta_x", r.asymmetry.delta_x},
+          {"delta_y", r.asymmetry.delta_y},
+          {"reading", r.asymmetry.reading},
+          {"heavier_on_shorter", r.asymmetry.heavier_on_shorter},
+          {"gains", gains},
+          {"sign_conditions", sign},
+          {"hurwitz", r.hurwitz},
+          {"max_real_part", r.max_real_part}};
+}
+
 nlohmann::json analysis_json(const StabilityReport& r) {
   nlohmann::json gains = nlohmann::json::object();
   for (int j = 0; j < 2; ++j) gains[std::to_string(j + 1)] = gains_json(r.gains[j]);

@@ -10,5 +10,7 @@ namespace barsim::cli {
 nlohmann::json eigenvalues_json(const EigenvalueList& values);
 nlohmann::json gains_json(const VehicleGains& gains);
 nlohmann::json analysis_json(const StabilityReport& report);
+/// What distinguishes one pairing of vehicles and cables from another.
+nlohmann::json pairing_json(const StabilityReport& report);
 
 }  // namespace barsim::cli

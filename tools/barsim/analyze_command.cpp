@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/analysis/stability_report.hpp"
+#include "core/control/vehicle_controller.hpp"
 #include "core/scenario/scenario.hpp"
 #include "tools/barsim/analysis_json.hpp"
 #include "tools/barsim/commands.hpp"
@@ -106,14 +107,70 @@ void print_jacobian(const StabilityReport& r) {
              number(r.max_real_part), r.predicted_hurwitz ? "yes" : "NO");
 }
 
+/// The same vehicles and base gains with each vehicle on the other's cable
+/// (paper Fig. 3 / companion Fig. 10), or why it cannot be analysed.
+struct Swapped {
+  std::optional<StabilityReport> report;
+  std::string why_not;
+};
+
+Swapped analyze_swapped(const Scenario& s) {
+  if (s.control.mode != GainMode::kDesigned) return {std::nullopt, "the gains are explicit, not designed"};
+  ModelParameters p = s.model.parameters();
+  std::swap(p.vehicle[0].mass, p.vehicle[1].mass);
+  const Model swapped(p);
+  const auto& c = s.control.vehicles;
+  try {
+    const auto controllers = designed_controllers(swapped, s.control.base, c[0].saturation, c[0].bar_mass_estimate,
+                                                  {c[1].vehicle_mass_estimate, c[0].vehicle_mass_estimate});
+    return {analyze_stability(swapped, controllers, s.analysis_lambda), ""};
+  } catch (const std::invalid_argument& e) {
+    return {std::nullopt, e.what()};
+  }
+}
+
+double sign_bound(const StabilityReport& r, const std::string& prefix) {
+  for (const Condition& c : r.conditions) {
+    if (c.kind == "sign" && c.name.rfind(prefix, 0) == 0) return c.rhs;
+  }
+  return 0.0;
+}
+
+void print_comparison(const StabilityReport& r, const Swapped& swapped) {
+  fmt::print("Compared with the swapped pairing (each vehicle on the other's cable; paper Remark 5, Fig. 3):\n");
+  if (!swapped.report) {
+    fmt::print("  not analysed: {}\n\n", swapped.why_not);
+    return;
+  }
+  const StabilityReport& w = *swapped.report;
+  TextTable t({"quantity", "this pairing", "swapped"});
+  t.add_row({"reading", r.asymmetry.reading, w.asymmetry.reading});
+  t.add_row({"heavier vehicle on the shorter cable", r.asymmetry.heavier_on_shorter ? "yes" : "no",
+             w.asymmetry.heavier_on_shorter ? "yes" : "no"});
+  t.add_row({"|Delta_x|", number(std::abs(r.asymmetry.delta_x)), number(std::abs(w.asymmetry.delta_x))});
+  t.add_row({"|Delta_y|", number(std::abs(r.asymmetry.delta_y)), number(std::abs(w.asymmetry.delta_y))});
+  t.add_row({"smallest kp_x keeping both kp_x^j > 0", number(sign_bound(r, "kp_x")), number(sign_bound(w, "kp_x"))});
+  t.add_row({"smallest kp_y keeping both kp_y^j > 0", number(sign_bound(r, "kp_y")), number(sign_bound(w, "kp_y"))});
+  t.add_row({"|kp_x^1 - kp_x^2|", number(std::abs(r.gains[0].kp_x - r.gains[1].kp_x)),
+             number(std::abs(w.gains[0].kp_x - w.gains[1].kp_x))});
+  t.add_row({"|kp_y^1 - kp_y^2|", number(std::abs(r.gains[0].kp_y - r.gains[1].kp_y)),
+             number(std::abs(w.gains[0].kp_y - w.gains[1].kp_y))});
+  t.add_row({"largest real part", number(r.max_real_part), number(w.max_real_part)});
+  fmt::print("{}", t.render());
+  fmt::print("  With designed gains both pairings have the same decoupled blocks (Theorem 29); a bad asymmetry needs\n"
+             "  larger, more different gains per vehicle to get there and a larger base kp to keep them positive.\n\n");
+}
+
 }  // namespace
 
 int analyze(const AnalyzeOptions& options) {
   const Scenario s = load_scenario(options.scenario);
   const StabilityReport r = analyze_stability(s.model, s.control.vehicles, s.analysis_lambda);
+  const Swapped swapped = analyze_swapped(s);
   if (options.json) {
     nlohmann::json j = analysis_json(r);
     j["scenario"] = s.name;
+    j["swapped"] = swapped.report ? pairing_json(*swapped.report) : nlohmann::json({{"not_analysed", swapped.why_not}});
     fmt::print("{}\n", j.dump(2));
     return kExitOk;
   }
@@ -122,6 +179,7 @@ int analyze(const AnalyzeOptions& options) {
   fmt::print("\n");
   print_gains(s, r);
   print_asymmetry(r);
+  print_comparison(r, swapped);
   print_conditions(r);
   print_blocks(r);
   print_jacobian(r);

@@ -116,6 +116,22 @@ void ChildProcess::signal(int signo) {
   if (running()) kill(pid_, signo);
 }
 
+std::filesystem::path sibling_program(const std::string& name) {
+  return std::filesystem::read_symlink("/proc/self/exe").parent_path() / name;
+}
+
+int run_program(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  check_posix(posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ), fmt::format("start {}", argv[0]));
+  int raw = 0;
+  while (waitpid(pid, &raw, 0) < 0 && errno == EINTR) {
+  }
+  return exit_status(raw);
+}
+
 void stop_children(std::vector<ChildProcess*>& children, double grace) {
   for (ChildProcess* c : children) c->signal(SIGTERM);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace);

@@ -51,6 +51,13 @@ class ChildProcess {
   std::optional<int> status_;
 };
 
+/// The barsim program `name` installed next to the running executable.
+std::filesystem::path sibling_program(const std::string& name);
+
+/// Runs a program with this process's stdout and stderr and returns its
+/// exit status (128 + signal when killed by one).
+int run_program(const std::vector<std::string>& argv);
+
 /// Sends SIGTERM to every running child, waits up to grace seconds, then
 /// SIGKILLs what is left and reaps everything.
 void stop_children(std::vector<ChildProcess*>& children, double grace);

@@ -29,6 +29,7 @@ struct SimOptions {
   std::optional<double> duration;  ///< overrides [simulation] duration [s]
   bool allow_unstable = false;
   bool quiet = false;
+  bool no_plots = false;
 };
 int sim(const SimOptions& options);
 
@@ -37,8 +38,18 @@ struct RunOptions {
   std::filesystem::path out;
   bool allow_unstable = false;
   bool quiet = false;
+  bool no_plots = false;
   std::optional<int> external_agent;  ///< this vehicle's agent is a bridge started by the user
 };
 int run(const RunOptions& options);
+
+struct PlotOptions {
+  std::filesystem::path directory;
+  bool quiet = false;
+};
+/// The figures of a run directory (tools/plot/barsim_plot.py, run as barsim-plot).
+int plot(const PlotOptions& options);
+/// After a successful run: the figures, or kExitFailure saying that plotting failed.
+int plot_after_run(const std::filesystem::path& directory, const std::string& command, bool quiet);
 
 }  // namespace barsim::cli

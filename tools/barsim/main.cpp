@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   sim_cmd->add_flag("--allow-unstable", sim_options.allow_unstable,
                     "Run even if the linearised closed loop is not Hurwitz (marked in summary.json)");
   sim_cmd->add_flag("--quiet", sim_options.quiet, "Print nothing but errors");
+  sim_cmd->add_flag("--no-plots", sim_options.no_plots, "Do not draw the figures at the end");
 
   RunOptions run_options;
   CLI::App* run_cmd = app.add_subcommand("run", "Run plant, agents, supervisor and recorder as separate processes "
@@ -36,9 +37,15 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--allow-unstable", run_options.allow_unstable,
                     "Run even if the linearised closed loop is not Hurwitz");
   run_cmd->add_flag("--quiet", run_options.quiet, "Print nothing but errors");
+  run_cmd->add_flag("--no-plots", run_options.no_plots, "Do not draw the figures at the end");
   run_cmd->add_option("--external-agent", run_options.external_agent,
                       "Do not start this vehicle's agent: a bridge (docs/bridge.md) takes its place")
       ->check(CLI::Range(1, 2));
+
+  PlotOptions plot_options;
+  CLI::App* plot_cmd = app.add_subcommand("plot", "Draw the figures of a run directory (PNG files in it)");
+  plot_cmd->add_option("directory", plot_options.directory, "Run directory (from barsim sim or run)")->required();
+  plot_cmd->add_flag("--quiet", plot_options.quiet, "Print nothing but errors");
 
   try {
     app.parse(argc, argv);
@@ -49,6 +56,7 @@ int main(int argc, char** argv) {
   return barsim::dds::run_main("barsim", std::function<int()>([&] {
     if (analyze_cmd->parsed()) return analyze(analyze_options);
     if (sim_cmd->parsed()) return sim(sim_options);
+    if (plot_cmd->parsed()) return plot(plot_options);
     return run(run_options);
   }));
 }

@@ -22,8 +22,6 @@
 namespace barsim::cli {
 namespace {
 
-std::filesystem::path program_directory() { return std::filesystem::read_symlink("/proc/self/exe").parent_path(); }
-
 /// The options every child gets.
 std::vector<std::string> common_arguments(const RunOptions& o, const std::filesystem::path& config) {
   std::vector<std::string> args{o.node.scenario.string(),
@@ -104,7 +102,7 @@ int run(const RunOptions& o) {
   std::filesystem::remove(o.out / "summary.json");
   RunMonitor monitor(o, config);
 
-  const std::filesystem::path bin = program_directory();
+
   const std::vector<ChildSpec> specs{
       {"recorder", "barsim-recorder", "recorder.log", {"--out", o.out.string()}},
       {"plant", "barsim-plant", "plant.log", {}},
@@ -116,7 +114,7 @@ int run(const RunOptions& o) {
   std::vector<ChildProcess*> children;
   for (const ChildSpec& spec : specs) {
     if (o.external_agent && spec.name == fmt::format("agent {}", *o.external_agent)) continue;
-    std::vector<std::string> argv{(bin / spec.program).string()};
+    std::vector<std::string> argv{sibling_program(spec.program).string()};
     for (const std::string& a : common_arguments(o, config)) argv.push_back(a);
     argv.insert(argv.end(), spec.extra.begin(), spec.extra.end());
     owned.push_back(std::make_unique<ChildProcess>(spec.name, argv, o.out / "logs" / spec.log));
@@ -203,12 +201,14 @@ int run(const RunOptions& o) {
         fmt::print("  final position error {:.4g} m, yaw error {:.4g} deg; converged: {}\n",
                    summary["final"]["position_error_m"].get<double>(), summary["final"]["yaw_error_deg"].get<double>(),
                    summary["converged"].get<bool>() ? "yes" : "no");
+        fmt::print("{}", phases_table(summary));
       }
     }
   } else if (status == kExitOk) {
     fmt::print(stderr, "barsim run: every process finished but {} has no summary.json\n", o.out.string());
     status = kExitFailure;
   }
+  if (status == kExitOk && !o.no_plots) status = plot_after_run(o.out, "run", o.quiet);
   return status;
 }
 

@@ -18,6 +18,8 @@ int sim(const SimOptions& options) {
   const StabilityReport& stability = *gate;
 
   RunRecorder recorder(s, options.out);
+  for (const SetpointEvent& e : s.setpoints) recorder.add_event(e);
+  for (const DisturbanceEvent& e : s.disturbances) recorder.add_event(e);
   ClosedLoopSimulation loop(s);
   const auto start = std::chrono::steady_clock::now();
   loop.run([&](const StepRecord& record) { recorder.add(record); });
@@ -38,8 +40,9 @@ int sim(const SimOptions& options) {
     fmt::print("  final position error {:.4g} m, yaw error {:.4g} deg; converged: {}\n",
                summary["final"]["position_error_m"].get<double>(), summary["final"]["yaw_error_deg"].get<double>(),
                summary["converged"].get<bool>() ? "yes" : "no");
+    fmt::print("{}", phases_table(summary));
   }
-  return kExitOk;
+  return options.no_plots ? kExitOk : plot_after_run(options.out, "sim", options.quiet);
 }
 
 }  // namespace barsim::cli

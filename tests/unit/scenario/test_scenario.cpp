@@ -851,7 +851,7 @@ TEST(ParseScenarioErrors, SetpointValues) {
       {"time = 0\nposition = [0, 0, 1]\nyaw_dg = 1.0\n", "yaw_dg",
        "unknown key timeline.setpoint[0].yaw_dg in [timeline.setpoint[0]]; did you mean 'yaw_deg'?"},
       {"time = 0\nposition = [0, 0, 1]\nyaw = 1.0\n", "yaw =",
-       "unknown key timeline.setpoint[0].yaw in [timeline.setpoint[0]]; valid keys here: pitch_deg, position, time, "
+       "unknown key timeline.setpoint[0].yaw in [timeline.setpoint[0]]; valid keys here: label, pitch_deg, position, time, "
        "yaw_deg"},
   };
   for (const Case& c : cases) {

@@ -15,9 +15,9 @@ TEST(Timeline, EventsMapToTheFirstStepAtOrAfterThem) {
 
 TEST(Timeline, SetpointsAreHandedOutOnceAtTheirStep) {
   SetpointSchedule s;
-  s.add(SetpointEvent{2, 0.5, PoseSetpoint{Vector3(1, 0, 0), 0.0, 0.0}});
-  s.add(SetpointEvent{1, 0.0, PoseSetpoint{}});
-  s.add(SetpointEvent{3, 0.5, PoseSetpoint{Vector3(2, 0, 0), 0.0, 0.0}});  // same time: the later sequence wins
+  s.add(SetpointEvent{2, 0.5, PoseSetpoint{Vector3(1, 0, 0), 0.0, 0.0}, ""});
+  s.add(SetpointEvent{1, 0.0, PoseSetpoint{}, ""});
+  s.add(SetpointEvent{3, 0.5, PoseSetpoint{Vector3(2, 0, 0), 0.0, 0.0}, ""});  // same time: the later sequence wins
   ASSERT_TRUE(s.due(0, 0.1).has_value());
   EXPECT_FALSE(s.due(0, 0.1).has_value());
   EXPECT_FALSE(s.due(4, 0.1).has_value());
@@ -30,7 +30,7 @@ TEST(Timeline, SetpointsAreHandedOutOnceAtTheirStep) {
 
 TEST(Timeline, DisturbanceImpulseIsExactForAnyStep) {
   DisturbanceSchedule d;
-  d.add(DisturbanceEvent{1, 0.123, 0.2, DisturbanceTarget::kVehicle2, Vector3(0, 15.0, 0), 0.0});
+  d.add(DisturbanceEvent{1, 0.123, 0.2, DisturbanceTarget::kVehicle2, Vector3(0, 15.0, 0), 0.0, ""});
   for (double h : {0.01, 0.007, 0.05, 0.3}) {
     Vector3 impulse = Vector3::Zero();
     for (std::int64_t k = 0; k < static_cast<std::int64_t>(1.0 / h) + 2; ++k) {
@@ -45,7 +45,7 @@ TEST(Timeline, DisturbanceImpulseIsExactForAnyStep) {
 
 TEST(Timeline, BarPulseOffTheCentreAddsATorque) {
   DisturbanceSchedule d;
-  d.add(DisturbanceEvent{1, 0.0, 1.0, DisturbanceTarget::kBar, Vector3(0, 2.0, 0), 0.8});
+  d.add(DisturbanceEvent{1, 0.0, 1.0, DisturbanceTarget::kBar, Vector3(0, 2.0, 0), 0.8, "pulse"});
   const Loads l = d.over_step(0, 0.1, Vector3::UnitX());
   EXPECT_EQ(l.bar_force, Vector3(0, 2.0, 0));
   EXPECT_LT((l.bar_torque - Vector3(0, 0, 1.6)).norm(), 1e-15);  // 0.8 e1 x 2 e2

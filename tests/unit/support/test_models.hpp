@@ -5,6 +5,7 @@
 
 #include "core/control/control_law.hpp"
 #include "core/control/gain_design.hpp"
+#include "core/control/vehicle_controller.hpp"
 #include "core/model/constraints.hpp"
 #include "core/model/parameters.hpp"
 #include "core/sim/projection.hpp"
@@ -47,14 +48,8 @@ inline BaseGains paper_base_gains() { return BaseGains{1.0, 1.5, 1.0, 1.5, 2.0, 
 
 inline std::array<ControllerParameters, 2> designed_controllers(const Model& model, const BaseGains& base,
                                                                 double bar_mass_estimate = 0.0) {
-  const VehicleGainsPair g = design_gains(model, base);
-  std::array<ControllerParameters, 2> c;
-  for (int j = 0; j < 2; ++j) {
-    c[j].gains = g[j];
-    c[j].bar_mass_estimate = bar_mass_estimate;
-    c[j].vehicle_mass_estimate = model.m_vehicle(j);
-  }
-  return c;
+  return barsim::designed_controllers(model, base, SaturationLimits{}, bar_mass_estimate,
+                                      {model.m_vehicle(0), model.m_vehicle(1)});
 }
 
 inline Vector3 random_vector(std::mt19937& rng, double scale = 1.0) {

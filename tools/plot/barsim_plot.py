@@ -1,0 +1,247 @@
+#!/usr/bin/python3
+"""barsim-plot RUN_DIR [--quiet]: figures of a barsim run directory, as PNG files in it.
+
+Reads trajectory.csv (required), events.csv and summary.json (optional) and
+writes, each 1200 x 650 px:
+  bar_position.png      bar position with the setpoints
+  bar_attitude.png      bar yaw and pitch with the setpoints
+  vehicle_positions.png each vehicle's position
+  inputs.png            each vehicle's commanded input u and thrust magnitude
+  integrators.png       the integral terms with their equilibrium values xi*
+  tensions.png          the cable tensions
+and overview.png (1600 x 1500 px), all of them on one page in the manner of
+the paper's Fig. 4. Setpoint changes are dashed grey lines, impulses red bands.
+Exit status 0, or 2 with a message naming what is missing or malformed.
+"""
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+
+FIGSIZE, DPI = (12, 6.5), 100
+OVERVIEW_FIGSIZE = (16, 15)
+REQUIRED = ["t", "p_x", "p_y", "p_z", "n_x", "n_y", "n_z", "p1_x", "p1_y", "p1_z", "p2_x", "p2_y", "p2_z",
+            "xi1", "xi2", "T1", "T2", "u1_x", "u1_y", "u1_z", "u2_x", "u2_y", "u2_z",
+            "thrust1_x", "thrust1_y", "thrust1_z", "thrust2_x", "thrust2_y", "thrust2_z"]
+VEHICLES = {1: "vehicle 1", 2: "vehicle 2"}
+
+
+class RunDirError(Exception):
+    pass
+
+
+def load_trajectory(path):
+    if not path.is_file():
+        raise RunDirError(f"{path}: missing (expected the trajectory.csv of a barsim run)")
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        missing = [c for c in REQUIRED if c not in (reader.fieldnames or [])]
+        if missing:
+            raise RunDirError(f"{path}: not a barsim trajectory: missing columns {', '.join(missing)}")
+        columns = {c: [] for c in REQUIRED}
+        for line, row in enumerate(reader, start=2):
+            try:
+                for c in REQUIRED:
+                    columns[c].append(float(row[c]))
+            except (TypeError, ValueError):
+                raise RunDirError(f"{path}:{line}: malformed row (expected numbers in every column)")
+    if len(columns["t"]) < 2:
+        raise RunDirError(f"{path}: fewer than two rows, nothing to plot")
+    return columns
+
+
+def load_events(path):
+    if not path.is_file():
+        return []
+    with open(path, newline="") as f:
+        events = []
+        for line, row in enumerate(csv.DictReader(f), start=2):
+            try:
+                row["time"] = float(row["time"])
+                for key in ["x", "y", "z", "yaw_deg", "pitch_deg", "duration"]:
+                    row[key] = float(row[key]) if row.get(key) not in (None, "") else None
+            except (KeyError, ValueError):
+                raise RunDirError(f"{path}:{line}: malformed event row")
+            events.append(row)
+        return events
+
+
+def load_summary(path):
+    if not path.is_file():
+        return {}
+    try:
+        return json.loads(path.read_text())
+    except json.JSONDecodeError as e:
+        raise RunDirError(f"{path}: malformed JSON ({e})")
+
+
+def setpoint_series(events, t, key):
+    """The setpoint value in force at each time, as a step function."""
+    setpoints = [e for e in events if e["kind"] == "setpoint"]
+    if not setpoints:
+        return None
+    out, k = [], 0
+    for time in t:
+        while k + 1 < len(setpoints) and setpoints[k + 1]["time"] <= time + 1e-9:
+            k += 1
+        out.append(setpoints[k][key])
+    return out
+
+
+def mark_events(ax, events, labels=False):
+    for e in events:
+        if e["kind"] == "setpoint" and e["time"] > 0:
+            ax.axvline(e["time"], color="0.5", linestyle="--", linewidth=0.8)
+        elif e["kind"] == "disturbance":
+            ax.axvspan(e["time"], e["time"] + max(e["duration"] or 0.0, 0.3), color="red", alpha=0.25, linewidth=0)
+        if labels and e.get("label") and (e["kind"] == "disturbance" or e["time"] > 0):
+            ax.annotate(e["label"], (e["time"], 1.0), xycoords=("data", "axes fraction"), rotation=90,
+                        fontsize=7, va="top", ha="right", color="0.3")
+
+
+def degrees(values):
+    return [math.degrees(v) for v in values]
+
+
+def yaw_pitch(d):
+    yaw = [math.atan2(y, x) for x, y in zip(d["n_x"], d["n_y"])]
+    # unwrap so that a rotation through +-180 deg does not jump
+    for k in range(1, len(yaw)):
+        while yaw[k] - yaw[k - 1] > math.pi:
+            yaw[k] -= 2 * math.pi
+        while yaw[k] - yaw[k - 1] < -math.pi:
+            yaw[k] += 2 * math.pi
+    pitch = [math.asin(max(-1.0, min(1.0, z / math.sqrt(x * x + y * y + z * z))))
+             for x, y, z in zip(d["n_x"], d["n_y"], d["n_z"])]
+    return degrees(yaw), degrees(pitch)
+
+
+def plot_bar_position(ax, d, events):
+    for axis, color in zip("xyz", ["C0", "C1", "C2"]):
+        ax.plot(d["t"], d[f"p_{axis}"], color=color, label=f"$p_{axis}$")
+        target = setpoint_series(events, d["t"], axis)
+        if target:
+            ax.plot(d["t"], target, color=color, linestyle=":", linewidth=1.2, label=f"$p^*_{axis}$")
+    ax.set(title="Bar position and setpoints", xlabel="time [s]", ylabel="position [m]")
+
+
+def plot_bar_attitude(ax, d, events):
+    yaw, pitch = yaw_pitch(d)
+    ax.plot(d["t"], yaw, color="C0", label=r"yaw $\psi$")
+    ax.plot(d["t"], pitch, color="C3", label=r"pitch $\theta$")
+    for key, color, name in [("yaw_deg", "C0", r"$\psi^*$"), ("pitch_deg", "C3", r"$\theta^*$")]:
+        target = setpoint_series(events, d["t"], key)
+        if target:
+            ax.plot(d["t"], target, color=color, linestyle=":", linewidth=1.2, label=name)
+    ax.set(title="Bar attitude and setpoints", xlabel="time [s]", ylabel="angle [deg]")
+
+
+def plot_vehicle(ax, d, j):
+    for axis, color in zip("xyz", ["C0", "C1", "C2"]):
+        ax.plot(d["t"], d[f"p{j}_{axis}"], color=color, label=f"$p_{{{j},{axis}}}$")
+    ax.set(title=f"Position of {VEHICLES[j]}", xlabel="time [s]", ylabel="position [m]")
+
+
+def plot_inputs(ax, d, j):
+    for axis, color in zip("xyz", ["C0", "C1", "C2"]):
+        ax.plot(d["t"], d[f"u{j}_{axis}"], color=color, label=f"$u_{{{j},{axis}}}$")
+    thrust = [math.sqrt(x * x + y * y + z * z)
+              for x, y, z in zip(d[f"thrust{j}_x"], d[f"thrust{j}_y"], d[f"thrust{j}_z"])]
+    ax.plot(d["t"], thrust, color="k", linewidth=0.8, linestyle="--", label=rf"$|\bar u_{j}|$ (thrust)")
+    ax.set(title=f"Commanded input of {VEHICLES[j]}", xlabel="time [s]", ylabel="force [N]")
+
+
+def plot_integrators(ax, d, summary):
+    vehicles = summary.get("vehicles", {})
+    for j, color in [(1, "C0"), (2, "C1")]:
+        ax.plot(d["t"], d[f"xi{j}"], color=color, label=rf"$\xi_{j}$ ({VEHICLES[j]})")
+        star = vehicles.get(str(j), {}).get("xi_equilibrium")
+        if star is not None:
+            ax.axhline(star, color=color, linestyle=":", linewidth=1.2, label=rf"$\xi_{j}^*$")
+    ax.set(title="Integral terms", xlabel="time [s]", ylabel=r"$\xi$ [m s]")
+
+
+def plot_tensions(ax, d):
+    ax.plot(d["t"], d["T1"], color="C0", label="$T_1$ (cable of vehicle 1)")
+    ax.plot(d["t"], d["T2"], color="C1", label="$T_2$ (cable of vehicle 2)")
+    ax.axhline(0.0, color="k", linewidth=0.6)
+    ax.set(title="Cable tensions", xlabel="time [s]", ylabel="tension [N]")
+
+
+def finish(ax, events, labels=True):
+    mark_events(ax, events, labels)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8, ncol=2)
+
+
+def main(argv):
+    args = [a for a in argv[1:] if a != "--quiet"]
+    quiet = len(args) != len(argv) - 1
+    if len(args) != 1 or args[0] in ("-h", "--help"):
+        print(__doc__.strip())
+        return 0 if args and args[0] in ("-h", "--help") else 2
+    run = Path(args[0])
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("barsim-plot: matplotlib is not installed (Debian: apt install python3-matplotlib)", file=sys.stderr)
+        return 2
+    try:
+        if not run.is_dir():
+            raise RunDirError(f"{run}: not a directory (expected a barsim run directory)")
+        d = load_trajectory(run / "trajectory.csv")
+        events = load_events(run / "events.csv")
+        summary = load_summary(run / "summary.json")
+    except RunDirError as e:
+        print(f"barsim-plot: {e}", file=sys.stderr)
+        return 2
+
+    panels = [
+        ("bar_position.png", lambda ax: plot_bar_position(ax, d, events)),
+        ("bar_attitude.png", lambda ax: plot_bar_attitude(ax, d, events)),
+        ("vehicle_positions.png", None),
+        ("inputs.png", None),
+        ("integrators.png", lambda ax: plot_integrators(ax, d, summary)),
+        ("tensions.png", lambda ax: plot_tensions(ax, d)),
+    ]
+    pairs = {"vehicle_positions.png": lambda ax, j: plot_vehicle(ax, d, j),
+             "inputs.png": lambda ax, j: plot_inputs(ax, d, j)}
+    title = summary.get("scenario", run.name)
+    for name, draw in panels:
+        if draw is not None:
+            fig, ax = plt.subplots(figsize=FIGSIZE, dpi=DPI)
+            draw(ax)
+            finish(ax, events)
+        else:
+            fig, axes = plt.subplots(1, 2, figsize=FIGSIZE, dpi=DPI, sharey=True)
+            for j, ax in zip((1, 2), axes):
+                pairs[name](ax, j)
+                finish(ax, events, labels=False)
+        fig.suptitle(title, fontsize=10, color="0.3")
+        fig.tight_layout()
+        fig.savefig(run / name)
+        plt.close(fig)
+
+    fig, axes = plt.subplots(4, 2, figsize=OVERVIEW_FIGSIZE, dpi=DPI)
+    layout = [(axes[0][0], lambda ax: plot_bar_position(ax, d, events)),
+              (axes[0][1], lambda ax: plot_bar_attitude(ax, d, events)),
+              (axes[1][0], lambda ax: plot_vehicle(ax, d, 1)), (axes[1][1], lambda ax: plot_vehicle(ax, d, 2)),
+              (axes[2][0], lambda ax: plot_inputs(ax, d, 1)), (axes[2][1], lambda ax: plot_inputs(ax, d, 2)),
+              (axes[3][0], lambda ax: plot_integrators(ax, d, summary)), (axes[3][1], lambda ax: plot_tensions(ax, d))]
+    for ax, draw in layout:
+        draw(ax)
+        finish(ax, events, labels=ax in (axes[0][0], axes[0][1]))
+    fig.suptitle(f"{title}: bar carried by two different UAVs", fontsize=13)
+    fig.tight_layout()
+    fig.savefig(run / "overview.png")
+    plt.close(fig)
+    if not quiet:
+        print(f"barsim-plot: wrote {len(panels) + 1} figures to {run}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
