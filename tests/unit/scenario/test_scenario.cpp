@@ -312,15 +312,22 @@ TEST(LoadScenario, ShippedExperiment) {
   EXPECT_EQ(s.disturbances[0].time, 100.0);
   EXPECT_EQ(s.disturbances[0].duration, 0.2);
   EXPECT_EQ(s.disturbances[0].target, DisturbanceTarget::kVehicle2);
-  EXPECT_EQ(s.disturbances[0].force, Vector3(0.0, 15.0, 0.0));
+  EXPECT_EQ(s.disturbances[0].force, Vector3(0.0, 25.0, 0.0));
+  EXPECT_EQ(s.disturbances[0].label, "impulse on Tarot FY680");
   EXPECT_EQ(s.disturbances[1].target, DisturbanceTarget::kVehicle1);
-  EXPECT_EQ(s.disturbances[1].force, Vector3(0.0, 10.0, 0.0));
+  EXPECT_EQ(s.disturbances[1].force, Vector3(0.0, 20.0, 0.0));
+  EXPECT_EQ(s.setpoints[1].label, "translate +x");
 
-  // No [initial]: the bar starts at the first setpoint.
+  // The bar starts at the first setpoint, the integrators at their equilibrium.
   EXPECT_EQ(s.initial.bar_position, Vector3(0.4, -0.5, 0.4));
   EXPECT_NEAR(s.initial.bar_yaw, std::numbers::pi / 2.0, 1e-15);
+  EXPECT_TRUE(s.initial.integrators_at_equilibrium);
   const InitialState x0 = initial_state(s);
   EXPECT_LT(constraint_residual(s.model, x0.x), 1e-12);
+  const auto xi_star = equilibrium_integrators(s.model, s.control.vehicles);
+  EXPECT_EQ(x0.xi[0], xi_star[0]);
+  EXPECT_EQ(x0.xi[1], xi_star[1]);
+  EXPECT_TRUE(s.control.vehicles[0].saturation.all_finite());
 }
 
 TEST(LoadScenario, ShippedSymmetric) {
