@@ -1,4 +1,4 @@
-// barsim-plant SCENARIO [--domain N] [--clock lockstep|realtime] ...
+// barsim-plant SCENARIO [--domain N] [--clock lockstep|realtime] [--rejoin-timeout S] [--on-vehicle-loss hold|abort] ...
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -9,7 +9,17 @@ int main(int argc, char** argv) {
   barsim::dds::ShutdownSignals signals;
   CLI::App app{"barsim-plant: integrates the bar, the vehicles and the cables; owns sim time"};
   barsim::dds::NodeOptions options;
+  barsim::plant::PlantOptions plant;
   barsim::dds::add_node_options(app, options);
+  app.add_option("--rejoin-timeout", plant.rejoin_timeout,
+                 "Lockstep: how long to wait for an agent to rejoin a lost vehicle [s]")
+      ->check(CLI::PositiveNumber);
+  const std::map<std::string, barsim::plant::PlantOptions::LossPolicy> policies{
+      {"hold", barsim::plant::PlantOptions::LossPolicy::kHold},
+      {"abort", barsim::plant::PlantOptions::LossPolicy::kAbort}};
+  app.add_option("--on-vehicle-loss", plant.on_vehicle_loss,
+                 "Realtime: hold a lost vehicle's last command (default) or abort")
+      ->transform(CLI::CheckedTransformer(policies, CLI::ignore_case));
   CLI11_PARSE(app, argc, argv);
-  return barsim::dds::run_main("barsim-plant", [&] { barsim::plant::PlantNode(options, signals).run(); });
+  return barsim::dds::run_main("barsim-plant", [&] { barsim::plant::PlantNode(options, plant, signals).run(); });
 }

@@ -54,14 +54,29 @@ RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals
         pending_states_.emplace(state.step, dds::from_msg(state));
       }
     }
-  }, dds::Node::Wake::kBatch);
-  node_.subscribe(dds::kSetpointTopic, [this](const auto& m, const auto&) { setpoints_.push_back(dds::from_msg(m)); },
-                  dds::Node::Wake::kBatch);
-  node_.subscribe(dds::kDisturbanceTopic,
-                  [this](const auto& m, const auto&) { disturbances_.push_back(dds::from_msg(m)); },
-                  dds::Node::Wake::kBatch);
-  node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { peers_.update(m, info); });
+  }, {.wake = dds::Node::Wake::kBatch});
+  node_.subscribe(dds::kIncidentTopic, [this](const barsim_msg_Incident& m, const auto&) {
+    static const char* kinds[] = {"", "fault", "lost", "rejoined", "refused"};
+    incidents_.push_back(RunIncident{m.step, m.t, m.kind >= 1 && m.kind <= 4 ? kinds[m.kind] : "incident",
+                                     m.vehicle_id, m.latency, m.message});
+  }, {.wake = dds::Node::Wake::kBatch});
+  node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { peers_.update(m, info); },
+                  {.state_changes = true});
   node_.subscribe(dds::kRunTopic, [this](const auto& m, const auto&) { run_ = dds::from_msg(m); });
+}
+
+std::optional<std::string> RecorderNode::why_the_run_ended() const {
+  // Only the plant's end counts: it reacts to every other process's failure,
+  // and it says why it ended only once the recorder has every state it sent.
+  if (const auto gone = peers_.lost({barsim_msg_ROLE_PLANT})) return "failed: " + *gone;
+  const dds::PeerStatus* plant = peers_.find(barsim_msg_ROLE_PLANT, 0);
+  if (plant == nullptr) return std::nullopt;
+  switch (plant->phase) {
+    case barsim_msg_PHASE_STOPPED: return "stopped: " + plant->message;
+    case barsim_msg_PHASE_INTERRUPTED: return std::string("interrupted");
+    case barsim_msg_PHASE_FAILED: return "failed: " + plant->message;
+    default: return std::nullopt;
+  }
 }
 
 void RecorderNode::start() {
@@ -79,17 +94,19 @@ void RecorderNode::emit_ready_rows() {
   while (next_ <= last_step_) {
     const auto state = pending_states_.find(next_);
     if (state == pending_states_.end()) return;
+    // The next state closes a row; after the last one the plant sends the
+    // epilogue (at the end of the run, or where it stopped it early).
     const dds::PlantSample* next = nullptr;
-    if (next_ < last_step_) {
-      const auto after = pending_states_.find(next_ + 1);
-      if (after == pending_states_.end()) return;
+    if (const auto after = pending_states_.find(next_ + 1); after != pending_states_.end()) {
       next = &after->second;
-    } else {
-      if (!epilogue_) return;
+    } else if (epilogue_ && epilogue_->step == next_) {
       next = &*epilogue_;
+    } else {
+      return;
     }
     recorder_->add(dds::step_record(state->second, *next));
     statistics_.add(state->second.step, *next);
+    rejected_commands_ = next->rejected_commands;
     pending_states_.erase(state);
     ++next_;
   }
@@ -97,9 +114,13 @@ void RecorderNode::emit_ready_rows() {
 
 void RecorderNode::finish(const std::string& status) {
   if (!recorder_) return;
-  node_.pump(0.0);  // events still in the readers
-  for (const SetpointEvent& e : setpoints_) recorder_->add_event(e);
-  for (const DisturbanceEvent& e : disturbances_) recorder_->add_event(e);
+  node_.pump(0.0);  // what is still in the readers
+  emit_ready_rows();
+  // The scenario's timeline, as the supervisor issued it (the run info check
+  // makes sure it is the same one); the wire may carry strays the nodes refused.
+  for (const SetpointEvent& e : scenario_.setpoints) recorder_->add_event(e);
+  for (const DisturbanceEvent& e : scenario_.disturbances) recorder_->add_event(e);
+  for (const RunIncident& i : incidents_) recorder_->add_incident(i);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   const double steps = static_cast<double>(std::max<std::int64_t>(0, next_ - 1));
   recorder_->finish(status, {{"mode", "run"},
@@ -108,6 +129,7 @@ void RecorderNode::finish(const std::string& status) {
                              {"steps_per_second", wall > 0.0 ? steps / wall : 0.0},
                              {"real_time_factor", wall > 0.0 ? steps * scenario_.simulation.control_period / wall : 0.0},
                              {"control_period_s", scenario_.simulation.control_period},
+                             {"rejected_commands", rejected_commands_},
                              {"commands", statistics_.to_json()}});
 }
 
@@ -118,9 +140,13 @@ void RecorderNode::run() {
     dds::Watchdog idle(options_.startup_timeout + 3.0 * options_.step_timeout);
     std::int64_t seen = next_;
     while (!finished()) {
-      if (const auto failure = peers_.failure()) {
-        finish("failed: " + *failure);
-        throw std::runtime_error("recorder: stopping because " + *failure);
+      if (const auto ended = why_the_run_ended()) {
+        finish(*ended);
+        if (*ended == "interrupted") {
+          throw dds::Interrupted("recorder: stopping because the plant was interrupted: " +
+                                 peers_.find(barsim_msg_ROLE_PLANT, 0)->message);
+        }
+        throw std::runtime_error("recorder: the run ended early: " + *ended);
       }
       if (node_.shutdown_requested()) {
         finish("interrupted");
@@ -133,7 +159,7 @@ void RecorderNode::run() {
       }
       node_.pump(std::min(kBatchPeriod, idle.remaining()));
       emit_ready_rows();
-      if (next_ != seen) {
+      if (next_ != seen || peers_.plant_paused()) {
         seen = next_;
         idle.restart();
       }
@@ -141,6 +167,9 @@ void RecorderNode::run() {
     finish("completed");
     node_.publish_status(barsim_msg_PHASE_DONE, last_step_, fmt::format("wrote {} rows", recorder_->rows()));
     fmt::print(stderr, "recorder: wrote {} rows to {}\n", recorder_->rows(), out_.string());
+  } catch (const dds::Interrupted& e) {
+    node_.publish_status(barsim_msg_PHASE_INTERRUPTED, next_, e.what());
+    throw;
   } catch (const std::exception& e) {
     node_.publish_status(barsim_msg_PHASE_FAILED, next_, e.what());
     throw;

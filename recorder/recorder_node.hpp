@@ -40,6 +40,8 @@ class RecorderNode {
   void emit_ready_rows();
   bool finished() const { return next_ > last_step_; }
   void finish(const std::string& status);
+  /// The summary's status if another participant ended the run early.
+  std::optional<std::string> why_the_run_ended() const;
 
   dds::NodeOptions options_;
   Scenario scenario_;
@@ -53,8 +55,8 @@ class RecorderNode {
   dds::PeerTable peers_;
   std::map<std::int64_t, dds::PlantSample> pending_states_;
   std::optional<dds::PlantSample> epilogue_;
-  std::vector<SetpointEvent> setpoints_;      ///< as received from the supervisor
-  std::vector<DisturbanceEvent> disturbances_;
+  std::vector<RunIncident> incidents_;
+  std::uint32_t rejected_commands_ = 0;
   std::int64_t next_ = 0;
   CommandStatistics statistics_;
 };

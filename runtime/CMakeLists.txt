@@ -2,6 +2,7 @@
 # their QoS, the IDL <-> core conversions and what every node shares.
 add_library(barsim_runtime
   convert.cpp
+  event_ledger.cpp
   cyclone.cpp
   main_support.cpp
   node.cpp

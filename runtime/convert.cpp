@@ -6,8 +6,9 @@ barsim_msg_Vec3 to_msg(const Vector3& v) { return barsim_msg_Vec3{v(0), v(1), v(
 Vector3 from_msg(const barsim_msg_Vec3& v) { return Vector3(v.x, v.y, v.z); }
 
 barsim_msg_HeldCommand to_msg(const HeldCommand& h) {
-  return barsim_msg_HeldCommand{h.step, h.age, to_msg(h.command.u), to_msg(h.command.thrust), to_msg(h.command.r),
-                                h.command.xi, h.command.saturated};
+  return barsim_msg_HeldCommand{h.step,        h.age,         to_msg(h.command.u),
+                                to_msg(h.command.thrust), to_msg(h.command.r), h.command.xi,
+                                h.command.saturated, to_msg(h.command.r_next), h.command.xi_next};
 }
 
 HeldCommand from_msg(const barsim_msg_HeldCommand& m) {
@@ -19,6 +20,8 @@ HeldCommand from_msg(const barsim_msg_HeldCommand& m) {
   h.command.r = from_msg(m.r);
   h.command.xi = m.xi;
   h.command.saturated = m.saturated;
+  h.command.r_next = from_msg(m.r_next);
+  h.command.xi_next = m.xi_next;
   return h;
 }
 
@@ -37,6 +40,7 @@ barsim_msg_SystemState to_msg(const PlantSample& s) {
     m.held[i] = to_msg(s.held[i]);
   }
   m.residual = s.residual;
+  m.rejected_commands = s.rejected_commands;
   m.flags = s.flags;
   return m;
 }
@@ -56,6 +60,7 @@ PlantSample from_msg(const barsim_msg_SystemState& m) {
     s.held[i] = from_msg(m.held[i]);
   }
   s.residual = m.residual;
+  s.rejected_commands = m.rejected_commands;
   s.flags = m.flags;
   return s;
 }
@@ -70,6 +75,8 @@ barsim_msg_VehicleCommand to_msg(const CommandSample& c) {
   m.xi = c.command.xi;
   m.saturated = c.command.saturated;
   m.incarnation = c.incarnation;
+  m.r_next = to_msg(c.command.r_next);
+  m.xi_next = c.command.xi_next;
   return m;
 }
 
@@ -83,6 +90,8 @@ CommandSample from_msg(const barsim_msg_VehicleCommand& m) {
   c.command.r = from_msg(m.r);
   c.command.xi = m.xi;
   c.command.saturated = m.saturated;
+  c.command.r_next = from_msg(m.r_next);
+  c.command.xi_next = m.xi_next;
   return c;
 }
 

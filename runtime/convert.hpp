@@ -35,6 +35,7 @@ struct PlantSample {
   std::array<double, 2> tension{};
   double residual = 0.0;
   std::array<HeldCommand, 2> held;  ///< over step k-1; for the epilogue, the answers to step k
+  std::uint32_t rejected_commands = 0;
   std::uint32_t flags = 0;
 };
 barsim_msg_SystemState to_msg(const PlantSample& s);

@@ -68,6 +68,12 @@ Qos& Qos::transient_local() {
   return *this;
 }
 
+Qos& Qos::late_joiners_get_all() {
+  dds_qset_durability_service(qos_, 0, DDS_HISTORY_KEEP_ALL, 1, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                              DDS_LENGTH_UNLIMITED);
+  return *this;
+}
+
 Qos& Qos::durability_volatile() {
   dds_qset_durability(qos_, DDS_DURABILITY_VOLATILE);
   return *this;
@@ -83,10 +89,20 @@ Qos& Qos::liveliness_automatic(double lease_seconds) {
   return *this;
 }
 
-Participant::Participant(dds_domainid_t domain, const std::string& config_xml)
+namespace {
+
+Qos participant_qos(double lease_seconds) {
+  Qos qos;
+  if (lease_seconds > 0.0) qos.liveliness_automatic(lease_seconds);  // Cyclone: the participant's lease
+  return qos;
+}
+
+}  // namespace
+
+Participant::Participant(dds_domainid_t domain, const std::string& config_xml, double lease_seconds)
     : domain_id_(domain),
       domain_(dds_create_domain(domain, config_xml.c_str()), fmt::format("create DDS domain {}", domain)),
-      participant_(dds_create_participant(domain, nullptr, nullptr),
+      participant_(dds_create_participant(domain, participant_qos(lease_seconds).get(), nullptr),
                    fmt::format("create participant in domain {}", domain)) {}
 
 ReadCondition::ReadCondition(dds_entity_t reader)

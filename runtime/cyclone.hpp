@@ -54,6 +54,10 @@ class Qos {
   Qos& keep_all();
   Qos& keep_last(int32_t depth);
   Qos& transient_local();
+  /// A transient-local writer hands late joiners its whole history, not only
+  /// the last sample per instance (Cyclone takes that depth from the
+  /// durability-service history, which defaults to keep-last 1).
+  Qos& late_joiners_get_all();
   Qos& durability_volatile();
   Qos& deadline(double seconds);
   Qos& liveliness_automatic(double lease_seconds);
@@ -67,8 +71,11 @@ class Qos {
 /// (never Cyclone's defaults). The domain is deleted with the participant.
 class Participant {
  public:
-  /// config_xml is the text of a Cyclone configuration file.
-  Participant(dds_domainid_t domain, const std::string& config_xml);
+  /// config_xml is the text of a Cyclone configuration file. lease_seconds
+  /// > 0: the participant's lease (a Cyclone extension of the liveliness
+  /// QoS), after which the others drop a participant they no longer hear
+  /// from, with its readers and writers; otherwise the configured default.
+  Participant(dds_domainid_t domain, const std::string& config_xml, double lease_seconds = 0.0);
   dds_entity_t handle() const { return participant_.handle(); }
   dds_domainid_t domain_id() const { return domain_id_; }
 
@@ -135,9 +142,10 @@ template <typename T> class Reader {
                 "create reader on " + topic.name()) {}
 
   /// Takes every available sample and calls f(const T&, const dds_sample_info_t&)
-  /// for those carrying data (instance state changes are skipped). Returns the
-  /// number of data samples handled.
-  template <typename F> int take_each(F&& f) {
+  /// for those carrying data; with state_changes also for instance state
+  /// changes (info.valid_data false; only the key fields of the sample are
+  /// set). Returns the number of samples handled.
+  template <typename F> int take_each(F&& f, bool state_changes = false) {
     constexpr int kBatch = 32;
     int handled = 0;
     for (;;) {
@@ -145,7 +153,7 @@ template <typename T> class Reader {
       dds_sample_info_t infos[kBatch];
       const dds_return_t n = check(dds_take(entity_.handle(), samples, infos, kBatch, kBatch), "take " + topic_);
       for (int k = 0; k < n; ++k) {
-        if (!infos[k].valid_data) continue;
+        if (!infos[k].valid_data && !state_changes) continue;
         ++handled;
         f(*static_cast<const T*>(samples[k]), infos[k]);
       }

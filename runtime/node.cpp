@@ -28,6 +28,30 @@ void add_node_options(CLI::App& app, NodeOptions& options) {
   app.add_option("--step-timeout", options.step_timeout, "Wall-clock bound for one step's answer [s]")
       ->check(CLI::PositiveNumber);
   app.add_option("--duration", options.duration, "Override [simulation] duration [s]")->check(CLI::PositiveNumber);
+  app.add_option("--liveliness-lease", options.liveliness_lease,
+                 "Liveliness lease of this process's status [s]: the others notice its death within about this")
+      ->check(CLI::Range(0.05, 60.0));
+}
+
+std::vector<std::string> node_arguments(const NodeOptions& o, const std::filesystem::path& dds_config) {
+  std::vector<std::string> args{o.scenario.string(),
+                                "--domain",
+                                std::to_string(o.domain),
+                                "--dds-config",
+                                dds_config.string(),
+                                "--clock",
+                                clock_name(o.clock),
+                                "--startup-timeout",
+                                fmt::format("{}", o.startup_timeout),
+                                "--step-timeout",
+                                fmt::format("{}", o.step_timeout),
+                                "--liveliness-lease",
+                                fmt::format("{}", o.liveliness_lease)};
+  if (o.duration) {
+    args.push_back("--duration");
+    args.push_back(fmt::format("{}", *o.duration));
+  }
+  return args;
 }
 
 std::filesystem::path dds_config_path(const NodeOptions& options) {
@@ -82,12 +106,12 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, int role, int i
       incarnation_(static_cast<std::uint32_t>(
           std::chrono::system_clock::now().time_since_epoch().count() ^ static_cast<long>(getpid()))),
       lock_(mutex_),
-      participant_(options.domain, read_dds_config(dds_config_path(options))),
+      participant_(options.domain, read_dds_config(dds_config_path(options)), options.liveliness_lease),
       shutdown_(participant_),
       wake_(participant_),
       waitset_(participant_),
       signals_(&signals),
-      status_(participant_, kStatusTopic) {
+      status_(participant_, kStatusTopic, options.liveliness_lease) {
   signals.attach(shutdown_);
   waitset_.attach(shutdown_.handle(), kShutdownToken);
   waitset_.attach(wake_.handle(), kWakeToken);

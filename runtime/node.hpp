@@ -3,6 +3,7 @@
 // waitset, its status, and bounded waits.
 #pragma once
 
+#include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
 #include <exception>
@@ -35,11 +36,15 @@ struct NodeOptions {
   double startup_timeout = 30.0;     ///< [s] wall clock, for other participants to appear
   double step_timeout = 10.0;        ///< [s] wall clock, for one step's answer
   std::optional<double> duration;    ///< overrides [simulation] duration [s]
+  double liveliness_lease = 1.0;     ///< [s] a dead process is noticed within about this
 };
 
 /// Adds --domain, --dds-config, --clock, --startup-timeout, --step-timeout,
 /// --duration and the SCENARIO positional.
 void add_node_options(CLI::App& app, NodeOptions& options);
+
+/// A node's options as arguments for another barsim program (barsim run).
+std::vector<std::string> node_arguments(const NodeOptions& options, const std::filesystem::path& dds_config);
 
 /// The DDS configuration file to use and its text. Throws when it is missing.
 std::filesystem::path dds_config_path(const NodeOptions& options);
@@ -73,15 +78,20 @@ class Node {
     kListener,  ///< handled at once in Cyclone's delivery thread, then the reaction runs (the per-step hot path)
   };
 
-  /// Subscribes to a topic (owned by the node) and calls handler for every
-  /// sample. newest_only makes a stream reader keep only the latest sample.
+  struct SubscribeOptions {
+    Wake wake = Wake::kOnData;
+    bool newest_only = false;    ///< a stream reader keeps only the latest sample
+    bool state_changes = false;  ///< the handler also sees instance state changes (info.valid_data false)
+  };
+
+  /// Subscribes to a topic (owned by the node) and calls handler for every sample.
   template <typename T, typename Handler>
-  const Subscription<T>& subscribe(const TopicSpec<T>& spec, Handler handler, Wake wake = Wake::kOnData,
-                                   bool newest_only = false) {
-    auto subscription = std::make_shared<Subscription<T>>(participant_, spec, newest_only);
+  const Subscription<T>& subscribe(const TopicSpec<T>& spec, Handler handler, SubscribeOptions options = {}) {
+    auto subscription = std::make_shared<Subscription<T>>(participant_, spec, options.newest_only);
     Subscription<T>* raw = subscription.get();
     subscriptions_.push_back(subscription);
-    auto take = [raw, handler]() mutable { raw->reader().take_each(handler); };
+    auto take = [raw, handler, changes = options.state_changes]() mutable { raw->reader().take_each(handler, changes); };
+    const Wake wake = options.wake;
     if (wake == Wake::kListener) {
       attach_listener(raw->reader().handle(), std::move(take));
       return *raw;
@@ -123,16 +133,19 @@ class Node {
   /// subscription. Rethrows what a listener handler threw.
   void pump(double timeout);
 
-  /// Pumps until done() holds. Throws Interrupted on a shutdown signal and
-  /// WatchdogExpired with "<name>: <what()>" after timeout seconds.
+  /// Pumps until done() holds, checking it at least every kPollPeriod (it
+  /// may depend on matches or on listener data, which do not wake the
+  /// waitset). Throws Interrupted on a shutdown signal and WatchdogExpired
+  /// with "<name>: <what()>" after timeout seconds.
   template <typename Done, typename Describe> void wait_until(Done done, double timeout, Describe what) {
     Watchdog watchdog(timeout);
     while (!done()) {
       if (shutdown_requested()) throw Interrupted(name_ + ": interrupted by a signal");
       if (watchdog.expired()) throw WatchdogExpired(name_ + ": " + what());
-      pump(watchdog.remaining());
+      pump(std::min(kPollPeriod, watchdog.remaining()));
     }
   }
+  static constexpr double kPollPeriod = 0.05;  ///< [s]
 
   /// Runs f with the lock released: for calls that need Cyclone's delivery
   /// thread (waiting for acknowledgements), which may be waiting for the lock.
@@ -172,7 +185,7 @@ class Node {
   std::function<void()> reaction_;
   std::exception_ptr listener_failure_;
   ShutdownSignals* signals_;
-  Publication<barsim_msg_Status> status_;
+  Publication<barsim_msg_Status> status_;  ///< with a liveliness lease: the others notice when this process dies
 };
 
 /// Throws std::runtime_error naming the first difference between the run

@@ -15,17 +15,29 @@ std::string role_name(int role, int id) {
   return fmt::format("role {} id {}", role, id);
 }
 
-std::optional<std::pair<std::string, std::string>> PeerTable::update(const barsim_msg_Status& s,
-                                                                     const dds_sample_info_t& info) {
-  PeerStatus next{s.phase, s.step, s.incarnation, s.origin, s.message, info.publication_handle};
-  PeerStatus& current = peers_[{s.role, s.id}];
-  const bool live = current.writer != 0 && current.phase != barsim_msg_PHASE_DONE &&
-                    current.phase != barsim_msg_PHASE_FAILED;
-  if (live && current.writer != next.writer && current.origin != next.origin) {
-    return std::pair{current.origin, next.origin};
+namespace {
+
+bool terminal(int phase) {
+  return phase == barsim_msg_PHASE_DONE || phase == barsim_msg_PHASE_FAILED || phase == barsim_msg_PHASE_STOPPED ||
+         phase == barsim_msg_PHASE_INTERRUPTED;
+}
+
+bool live(int phase) { return !terminal(phase) && phase != kPhaseLost; }
+
+}  // namespace
+
+void PeerTable::update(const barsim_msg_Status& s, const dds_sample_info_t& info) {
+  // Each process has its own status instance (the key holds its incarnation);
+  // the table follows the first live process for each role and id.
+  const auto it = peers_.find({s.role, s.id});
+  const bool taken = it != peers_.end() && it->second.incarnation != s.incarnation && live(it->second.phase);
+  if (!info.valid_data) {
+    if (info.instance_state == DDS_IST_ALIVE || it == peers_.end() || taken) return;
+    if (it->second.incarnation == s.incarnation && !terminal(it->second.phase)) it->second.phase = kPhaseLost;
+    return;
   }
-  current = std::move(next);
-  return std::nullopt;
+  if (taken) return;  // a second process for a role in use: ignored (the plant refuses a second agent by name)
+  peers_[{s.role, s.id}] = PeerStatus{s.phase, s.step, s.incarnation, s.origin, s.message};
 }
 
 const PeerStatus* PeerTable::find(int role, int id) const {
@@ -42,9 +54,39 @@ bool PeerTable::in_phase(int role, int id, std::initializer_list<int> phases) co
   return false;
 }
 
+bool PeerTable::finished(int role, int id) const {
+  const PeerStatus* p = find(role, id);
+  return p != nullptr && terminal(p->phase);
+}
+
 std::optional<std::string> PeerTable::failure() const {
   for (const auto& [key, p] : peers_) {
-    if (p.phase == barsim_msg_PHASE_FAILED) return fmt::format("{} failed: {}", role_name(key.first, key.second), p.message);
+    const std::string who = role_name(key.first, key.second);
+    if (p.phase == barsim_msg_PHASE_FAILED) return fmt::format("{} failed: {}", who, p.message);
+    if (p.phase == barsim_msg_PHASE_STOPPED) return fmt::format("{} stopped the run: {}", who, p.message);
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> PeerTable::interruption() const {
+  for (const auto& [key, p] : peers_) {
+    if (p.phase == barsim_msg_PHASE_INTERRUPTED) return fmt::format("the {} was interrupted", role_name(key.first, key.second));
+  }
+  return std::nullopt;
+}
+
+void PeerTable::throw_if_ended(const std::string& who) const {
+  if (const auto interrupted = interruption()) throw Interrupted(fmt::format("{}: stopping because {}", who, *interrupted));
+  if (const auto failed = failure()) throw std::runtime_error(fmt::format("{}: stopping because {}", who, *failed));
+}
+
+std::optional<std::string> PeerTable::lost(std::initializer_list<int> roles) const {
+  for (const auto& [key, p] : peers_) {
+    for (int role : roles) {
+      if (key.first == role && p.phase == kPhaseLost) {
+        return fmt::format("the {} ({}) is gone: its liveliness lapsed", role_name(key.first, key.second), p.origin);
+      }
+    }
   }
   return std::nullopt;
 }

@@ -1,5 +1,5 @@
 // What a process knows of the others from the status topic: who is there, in
-// which phase, from which process, and whether two processes claim one role.
+// which phase, from which process, and which are gone.
 #pragma once
 
 #include <map>
@@ -10,29 +10,44 @@
 
 #include "idl/barsim.h"
 #include "runtime/cyclone.hpp"
+#include "runtime/watchdog.hpp"
 
 namespace barsim::dds {
 
+/// A process whose status lost its liveliness before it finished (killed).
+inline constexpr int kPhaseLost = -1;
+
 struct PeerStatus {
-  int phase = barsim_msg_PHASE_STARTING;
+  int phase = barsim_msg_PHASE_STARTING;  ///< PHASE_* or kPhaseLost
   std::int64_t step = 0;
   std::uint32_t incarnation = 0;
   std::string origin;
   std::string message;
-  dds_instance_handle_t writer = 0;
 };
 
 class PeerTable {
  public:
-  /// Records a status sample. Returns the origins of two live processes
-  /// claiming the same role and id, if this sample reveals such a pair.
-  std::optional<std::pair<std::string, std::string>> update(const barsim_msg_Status& status,
-                                                            const dds_sample_info_t& info);
+  /// Records a status sample, or an instance state change (a process gone:
+  /// kPhaseLost unless it had finished). While a process holds a role and
+  /// id, samples from another process claiming them are ignored.
+  void update(const barsim_msg_Status& status, const dds_sample_info_t& info);
+  /// Whether (role, id) finished (done, failed, stopped, interrupted).
+  bool finished(int role, int id) const;
   const PeerStatus* find(int role, int id) const;
   /// Whether (role, id) reported one of the phases.
   bool in_phase(int role, int id, std::initializer_list<int> phases) const;
-  /// The first peer that reported PHASE_FAILED, as "name: message".
+  /// The plant is paused, waiting for a lost vehicle's agent (progress
+  /// watchdogs wait too: the plant's own rejoin timeout bounds the pause).
+  bool plant_paused() const { return in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_PAUSED}); }
+  /// The first peer that failed or stopped the run, as "name failed: message".
   std::optional<std::string> failure() const;
+  /// The first peer stopped by a signal, as "the agent 2 was interrupted".
+  std::optional<std::string> interruption() const;
+  /// Throws Interrupted if a peer was interrupted, else std::runtime_error if
+  /// one failed or stopped the run; who ("plant") starts the message.
+  void throw_if_ended(const std::string& who) const;
+  /// The first peer among roles that is lost.
+  std::optional<std::string> lost(std::initializer_list<int> roles) const;
 
  private:
   std::map<std::pair<int, int>, PeerStatus> peers_;

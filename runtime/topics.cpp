@@ -19,7 +19,7 @@ void apply_delivery(Qos& qos, Delivery delivery, Endpoint endpoint, bool newest_
       qos.durability_volatile().keep_all();
       break;
     case Delivery::kEvents:
-      qos.transient_local().keep_all();
+      qos.transient_local().keep_all().late_joiners_get_all();
       break;
     case Delivery::kLatest:
       qos.transient_local().keep_last(1);

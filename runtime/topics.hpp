@@ -28,6 +28,12 @@ template <> struct TopicTraits<barsim_msg_TimeGrant> {
 template <> struct TopicTraits<barsim_msg_Progress> {
   static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Progress_desc; }
 };
+template <> struct TopicTraits<barsim_msg_Assignment> {
+  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Assignment_desc; }
+};
+template <> struct TopicTraits<barsim_msg_Incident> {
+  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Incident_desc; }
+};
 template <> struct TopicTraits<barsim_msg_Status> {
   static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Status_desc; }
 };
@@ -49,7 +55,7 @@ enum class Delivery {
   /// Reliable, keep-all, volatile on both sides: lossless with flow control;
   /// written from a node's own thread only (trajectory).
   kRecording,
-  kEvents,  ///< reliable, keep-all, transient-local: the whole history to late joiners (setpoint, disturbance)
+  kEvents,  ///< reliable, keep-all, transient-local: the whole history to late joiners (setpoint, disturbance, incident)
   kLatest,  ///< reliable, keep-last 1 per instance, transient-local: the current value (grant, status, vehicle, run)
 };
 
@@ -70,6 +76,8 @@ inline constexpr TopicSpec<barsim_msg_Setpoint> kSetpointTopic{"barsim/setpoint"
 inline constexpr TopicSpec<barsim_msg_Disturbance> kDisturbanceTopic{"barsim/disturbance", Delivery::kEvents};
 inline constexpr TopicSpec<barsim_msg_TimeGrant> kGrantTopic{"barsim/time_grant", Delivery::kLatest};
 inline constexpr TopicSpec<barsim_msg_Progress> kProgressTopic{"barsim/progress", Delivery::kLatest};
+inline constexpr TopicSpec<barsim_msg_Assignment> kAssignmentTopic{"barsim/assignment", Delivery::kLatest};
+inline constexpr TopicSpec<barsim_msg_Incident> kIncidentTopic{"barsim/incident", Delivery::kEvents};
 inline constexpr TopicSpec<barsim_msg_Status> kStatusTopic{"barsim/status", Delivery::kLatest};
 inline constexpr TopicSpec<barsim_msg_VehicleDescription> kVehicleTopic{"barsim/vehicle", Delivery::kLatest};
 inline constexpr TopicSpec<barsim_msg_RunInfo> kRunTopic{"barsim/run", Delivery::kLatest};
@@ -101,15 +109,24 @@ template <typename T> class Subscription {
 
 template <typename T> class Publication {
  public:
-  Publication(const Participant& p, const TopicSpec<T>& spec)
-      : topic_(p, spec.name, qos(spec, Endpoint::kReader)), writer_(p, topic_, qos(spec, Endpoint::kWriter)) {}
+  /// liveliness_lease > 0: the writer's liveliness is automatic with that
+  /// lease, so readers see its instances go not-alive within about the lease
+  /// when the process dies.
+  Publication(const Participant& p, const TopicSpec<T>& spec, double liveliness_lease = 0.0)
+      : topic_(p, spec.name, qos(spec, Endpoint::kReader)), writer_(p, topic_, writer_qos(spec, liveliness_lease)) {}
   Writer<T>& writer() { return writer_; }
+  const Writer<T>& writer() const { return writer_; }
   void write(const T& sample) { writer_.write(sample); }
 
  private:
   static Qos qos(const TopicSpec<T>& spec, Endpoint endpoint) {
     Qos q;
     apply_delivery(q, spec.delivery, endpoint);
+    return q;
+  }
+  static Qos writer_qos(const TopicSpec<T>& spec, double liveliness_lease) {
+    Qos q = qos(spec, Endpoint::kWriter);
+    if (liveliness_lease > 0.0) q.liveliness_automatic(liveliness_lease);
     return q;
   }
   Topic<T> topic_;

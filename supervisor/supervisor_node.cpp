@@ -20,12 +20,16 @@ SupervisorNode::SupervisorNode(const dds::NodeOptions& options, const Supervisor
       setpoints_(node_.participant(), dds::kSetpointTopic),
       disturbances_(node_.participant(), dds::kDisturbanceTopic),
       grants_(node_.participant(), dds::kGrantTopic) {
-  node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { peers_.update(m, info); });
+  node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { peers_.update(m, info); },
+                  {.state_changes = true});
   node_.subscribe(dds::kProgressTopic, [this](const auto& m, const auto&) { plant_step_ = m.step; });
 }
 
 void SupervisorNode::fail_if_peer_failed() const {
-  if (const auto failure = peers_.failure()) throw std::runtime_error("supervisor: stopping because " + *failure);
+  peers_.throw_if_ended("supervisor");
+  if (const auto gone = peers_.lost({barsim_msg_ROLE_PLANT, barsim_msg_ROLE_RECORDER})) {
+    throw std::runtime_error("supervisor: stopping because " + *gone);
+  }
 }
 
 std::int64_t SupervisorNode::plant_step() const { return plant_step_; }
@@ -107,7 +111,7 @@ void SupervisorNode::follow_the_plant() {
   while (!peers_.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_DONE})) {
     fail_if_peer_failed();
     const std::int64_t step = plant_step();
-    if (step != seen) {
+    if (step != seen || peers_.plant_paused()) {
       seen = step;
       progress.restart();
     }
@@ -146,6 +150,9 @@ void SupervisorNode::run() {
     wait_for_recorder();
     node_.publish_status(barsim_msg_PHASE_DONE, last_step_, "the run is over");
     fmt::print(stderr, "supervisor: the run is over ({} steps)\n", last_step_);
+  } catch (const dds::Interrupted& e) {
+    node_.publish_status(barsim_msg_PHASE_INTERRUPTED, plant_step(), e.what());
+    throw;
   } catch (const std::exception& e) {
     node_.publish_status(barsim_msg_PHASE_FAILED, plant_step(), e.what());
     throw;

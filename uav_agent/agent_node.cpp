@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace barsim::agent {
 
 AgentNode::AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& signals, int vehicle)
@@ -14,19 +16,22 @@ AgentNode::AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& sign
       node_(options, signals, barsim_msg_ROLE_AGENT, vehicle, fmt::format("agent {}", vehicle)),
       commands_(node_.participant(), dds::kCommandTopic),
       descriptions_(node_.participant(), dds::kVehicleTopic),
-      controller_(scenario_.model, index_, scenario_.control.vehicles[static_cast<size_t>(index_)]) {
+      controller_(scenario_.model, index_, scenario_.control.vehicles[static_cast<size_t>(index_)]),
+      setpoint_numbers_("setpoint", static_cast<std::uint32_t>(scenario_.setpoints.size())) {
   const InitialState start = initial_state(scenario_);
   controller_.reset(start.r[static_cast<size_t>(index_)], start.xi[static_cast<size_t>(index_)]);
   using Wake = dds::Node::Wake;
   states_ = &node_.subscribe(dds::kStateTopic, [this](const auto& m, const auto&) { on_state(m); },
-                             Wake::kListener, /*newest_only=*/!lockstep_);
-  node_.subscribe(dds::kSetpointTopic, [this](const auto& m, const auto&) {
-    setpoints_.add(dds::from_msg(m));
-    ++setpoints_received_;
-  }, Wake::kListener);
-  node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { grant_ = m; }, Wake::kListener);
-  node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { peers_.update(m, info); });
+                             {.wake = Wake::kListener, .newest_only = !lockstep_});
+  node_.subscribe(dds::kSetpointTopic, [this](const auto& m, const auto&) { on_setpoint(m); },
+                  {.wake = Wake::kListener});
+  node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { grant_ = m; }, {.wake = Wake::kListener});
+  node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { peers_.update(m, info); },
+                  {.state_changes = true});
   node_.subscribe(dds::kRunTopic, [this](const auto& m, const auto&) { run_ = dds::from_msg(m); });
+  node_.subscribe(dds::kAssignmentTopic, [this](const barsim_msg_Assignment& m, const auto&) {
+    if (m.vehicle_id == vehicle_) assignment_ = std::pair{m.incarnation, std::string(m.origin)};
+  });
   node_.set_reaction([this] { advance(); });
 }
 
@@ -36,11 +41,61 @@ void AgentNode::on_state(const barsim_msg_SystemState& m) {
   pending_.push_back(dds::from_msg(m));
 }
 
+std::optional<std::string> AgentNode::setpoint_problem(const SetpointEvent& e) {
+  const Vector3& p = e.setpoint.p_W;
+  if (!p.allFinite() || !std::isfinite(e.time) || !std::isfinite(e.setpoint.yaw) || !std::isfinite(e.setpoint.pitch)) {
+    return "non-finite values";
+  }
+  if (p.norm() > kMaxSetpointDistance) {
+    return fmt::format("position {:.4g} m from the origin (expected within {} m)", p.norm(), kMaxSetpointDistance);
+  }
+  if (std::abs(e.setpoint.pitch) > kMaxSetpointPitch) {  // the law needs a bar that is not vertical
+    return fmt::format("pitch {:.4g} rad (expected |pitch| <= {:.4g} rad, 85 deg)", e.setpoint.pitch,
+                       kMaxSetpointPitch);
+  }
+  return setpoint_numbers_.admit(e.sequence);
+}
+
+void AgentNode::on_setpoint(const barsim_msg_Setpoint& m) {
+  const SetpointEvent e = dds::from_msg(m);
+  const std::optional<std::string> problem = setpoint_problem(e);
+  if (!problem) {
+    setpoints_.add(e);
+    return;
+  }
+  ++setpoints_rejected_;
+  const std::string message =
+      fmt::format("rejected setpoint {} (t = {} s): {}; keeping the previous setpoint", e.sequence, e.time, *problem);
+  fmt::print(stderr, "{}: {}\n", node_.name(), message);
+  node_.publish_status(answering_ ? barsim_msg_PHASE_RUNNING : barsim_msg_PHASE_STARTING,
+                       std::max<std::int64_t>(answered_, 0), message);
+}
+
 void AgentNode::fail_if_plant_failed() const {
-  if (peers_.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_FAILED})) {
-    throw std::runtime_error(fmt::format("agent {}: the plant failed: {}", vehicle_,
+  if (peers_.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_INTERRUPTED})) {
+    throw dds::Interrupted(fmt::format("agent {}: stopping because the plant was interrupted", vehicle_));
+  }
+  if (peers_.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_FAILED, barsim_msg_PHASE_STOPPED})) {
+    throw std::runtime_error(fmt::format("agent {}: the plant ended the run: {}", vehicle_,
                                          peers_.find(barsim_msg_ROLE_PLANT, 0)->message));
   }
+  if (const auto gone = peers_.lost({barsim_msg_ROLE_PLANT})) {
+    throw std::runtime_error(fmt::format("agent {}: {}; stopping", vehicle_, *gone));
+  }
+  if (assignment_ && assignment_->first != node_.incarnation() && assignment_->first != 0) {
+    throw Refused(fmt::format("agent {}: refused: vehicle {} is flown by agent {}", vehicle_, vehicle_,
+                              assignment_->second));
+  }
+}
+
+void AgentNode::wait_for_assignment() {
+  node_.wait_until(
+      [&] {
+        fail_if_plant_failed();
+        return assignment_ && assignment_->first == node_.incarnation();
+      },
+      options_.startup_timeout,
+      [&] { return fmt::format("the plant did not assign vehicle {} within {} s", vehicle_, options_.startup_timeout); });
 }
 
 void AgentNode::start() {
@@ -53,13 +108,15 @@ void AgentNode::start() {
   node_.wait_for_match(commands_.writer(), 1, "the plant's command reader", options_.startup_timeout);
   node_.wait_for_match(states_->reader(), 1, "the plant's state writer", options_.startup_timeout);
   node_.publish_status(barsim_msg_PHASE_READY, 0, "ready");
-  fmt::print(stderr, "{}: ready ({} run)\n", node_.name(), dds::clock_name(options_.clock));
+  wait_for_assignment();
+  fmt::print(stderr, "{}: ready ({} run), vehicle {} assigned\n", node_.name(), dds::clock_name(options_.clock),
+             vehicle_);
 }
 
 bool AgentNode::covered(std::int64_t k) const {
   // Lockstep: every setpoint effective by step k is in once a grant covering
   // k is, with as many setpoints as it says were issued.
-  return grant_ && grant_->horizon_step >= k && setpoints_received_ >= grant_->setpoints_issued;
+  return grant_ && grant_->horizon_step >= k && setpoint_numbers_.holds_first(grant_->setpoints_issued);
 }
 
 void AgentNode::advance() {
@@ -74,6 +131,18 @@ void AgentNode::advance() {
 
 void AgentNode::answer(const dds::PlantSample& state) {
   const std::int64_t k = state.step;
+  const dds::HeldCommand& previous = state.held[static_cast<size_t>(index_)];
+  if (answered_ < 0 && previous.step >= 0) {
+    // A restarted agent joining a run in progress: resume from the onboard
+    // state the previous agent reported with the command the plant holds.
+    controller_.reset(previous.command.r_next, previous.command.xi_next);
+    const std::string message = fmt::format(
+        "rejoined at step {}: integrator and attitude re-initialised from the plant's state (xi = {:.6g} m s, "
+        "r = ({:.4f}, {:.4f}, {:.4f}))",
+        k, previous.command.xi_next, previous.command.r_next(0), previous.command.r_next(1), previous.command.r_next(2));
+    fmt::print(stderr, "{}: {}\n", node_.name(), message);
+    node_.publish_status(barsim_msg_PHASE_RUNNING, k, message);
+  }
   if (const auto event = setpoints_.due(k, h_)) controller_.set_setpoint(event->setpoint);
   const dds::CommandSample sample{vehicle_, k, node_.incarnation(), controller_.update(state.x, h_)};
   commands_.write(dds::to_msg(sample));
@@ -84,10 +153,13 @@ void AgentNode::answer(const dds::PlantSample& state) {
 
 std::string AgentNode::stall_reason(double bound) const {
   if (!pending_.empty()) {
-    return fmt::format("state {} arrived but no time grant covering it with all its setpoints within {} s ({} "
-                       "setpoints received{})",
-                       pending_.front().step, bound, setpoints_received_,
-                       grant_ ? fmt::format(" of {} issued", grant_->setpoints_issued) : std::string());
+    const auto missing = grant_ ? setpoint_numbers_.first_missing(grant_->setpoints_issued) : std::nullopt;
+    return fmt::format("state {} arrived but {} within {} s", pending_.front().step,
+                       !grant_ || grant_->horizon_step < pending_.front().step
+                           ? "no time grant covering it"
+                           : fmt::format("not setpoint {} (granted with {} issued)", *missing,
+                                         grant_->setpoints_issued),
+                       bound);
   }
   return fmt::format("no state from the plant within {} s after step {}", bound, answered_);
 }
@@ -100,7 +172,7 @@ void AgentNode::follow_the_plant() {
   while (!final_answered_) {
     fail_if_plant_failed();
     if (node_.shutdown_requested()) throw dds::Interrupted(node_.name() + ": interrupted");
-    if (answered_ != seen) {
+    if (answered_ != seen || peers_.plant_paused()) {
       seen = answered_;
       watchdog = dds::Watchdog(2.0 * options_.step_timeout);  // the plant waits up to one step timeout for us
     }
@@ -114,9 +186,15 @@ void AgentNode::run() {
     start();
     follow_the_plant();
     node_.unlocked([&] { return commands_.writer().wait_for_acks(options_.step_timeout); });
-    node_.publish_status(barsim_msg_PHASE_DONE, answered_,
-                         fmt::format("done at step {}; {} states skipped", answered_, skipped_states_));
-    fmt::print(stderr, "{}: done at step {}; {} states skipped\n", node_.name(), answered_, skipped_states_);
+    const std::string report = fmt::format("done at step {}; {} states skipped; {} setpoints rejected", answered_,
+                                           skipped_states_, setpoints_rejected_);
+    node_.publish_status(barsim_msg_PHASE_DONE, answered_, report);
+    fmt::print(stderr, "{}: {}\n", node_.name(), report);
+  } catch (const Refused&) {
+    throw;  // it never flew the vehicle: leave its status to the agent that does
+  } catch (const dds::Interrupted& e) {
+    node_.publish_status(barsim_msg_PHASE_INTERRUPTED, answered_, e.what());
+    throw;
   } catch (const std::exception& e) {
     node_.publish_status(barsim_msg_PHASE_FAILED, answered_, e.what());
     throw;

@@ -29,6 +29,8 @@ VehicleCommand VehicleController::update(const MechanicalState& x, double dt) {
   command.xi = xi_;
   xi_ += dt * (x.p_vehicle(index_)(2) - target_.p_target(2));
   r_ = attitude_step(parameters_.gains.k_r, r_, command.u, dt);
+  command.r_next = r_;
+  command.xi_next = xi_;
   return command;
 }
 

@@ -17,6 +17,8 @@ struct VehicleCommand {
   Vector3 r = kE3;                   ///< thrust direction r_j at the start of the step
   double xi = 0.0;                   ///< integrator xi_j at the start of the step [m s]
   unsigned saturated = 0;            ///< SaturationChannel bits
+  Vector3 r_next = kE3;              ///< thrust direction after the step
+  double xi_next = 0.0;              ///< integrator after the step [m s]
 };
 
 class VehicleController {

@@ -121,6 +121,26 @@ SaturationLimits read_saturation(TomlTable& control) {
   return s;
 }
 
+/// Companion eqs. 49-50: with every channel saturated, each vehicle's input
+/// must stay bounded away from zero (|u_j - u_hat_j| <= u_bar_j < |u_hat_j|),
+/// or the desired attitude u_j/|u_j| can become undefined.
+void check_input_bound(TomlTable& control, const Model& model, const std::array<ControllerParameters, 2>& c) {
+  if (!c[0].saturation.all_finite()) return;  // some channel unbounded: eq. 50 gives no bound to check
+  for (size_t j = 0; j < 2; ++j) {
+    const double bound = input_bound(model.m_vehicle(static_cast<int>(j)), model.d(static_cast<int>(j)),
+                                     c[j].gains, c[j].saturation);
+    const double feedforward =
+        hover_input(model, static_cast<int>(j), c[j].bar_mass_estimate, c[j].vehicle_mass_estimate).norm();
+    if (!(bound < feedforward)) {
+      control.fail("saturation",
+                   fmt::format("the limits let vehicle {}'s input deviate by up to {:.4g} N from its feedforward "
+                               "{:.4g} N, so its thrust could vanish: expected the bound of companion eqs. 49-50 "
+                               "below {:.4g} N (smaller limits or gains)",
+                               j + 1, bound, feedforward, feedforward));
+    }
+  }
+}
+
 ControlSettings read_control(TomlTable& top, const Model& model) {
   std::optional<TomlTable> control = top.table("control");
   if (!control) top.fail("control", "missing required table [control] (gains)");
@@ -168,6 +188,7 @@ ControlSettings read_control(TomlTable& top, const Model& model) {
       c.vehicles[i] = ControllerParameters{gains[i], saturation, bar_mass_estimate, mass_estimate[i]};
     }
   }
+  check_input_bound(*control, model, c.vehicles);
   control->reject_unknown_keys();
   return c;
 }

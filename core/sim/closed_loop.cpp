@@ -15,7 +15,8 @@ ClosedLoopSimulation::ClosedLoopSimulation(const Scenario& scenario, const Initi
   for (const DisturbanceEvent& e : scenario.disturbances) disturbances_.add(e);
 }
 
-void ClosedLoopSimulation::run(const std::function<void(const StepRecord&)>& on_step) {
+std::optional<PhysicsFault> ClosedLoopSimulation::run(const std::function<void(const StepRecord&)>& on_step,
+                                                      const std::function<bool()>& stop) {
   const double h = scenario_->simulation.control_period;
   const std::int64_t last = scenario_->simulation.steps();
   for (std::int64_t k = 0;; ++k) {
@@ -25,9 +26,10 @@ void ClosedLoopSimulation::run(const std::function<void(const StepRecord&)>& on_
     StepRecord record{k, plant_.time(), plant_.state(), {}, plant_.tensions(), plant_.residual()};
     for (int j = 0; j < 2; ++j) record.command[j] = controllers_[j].update(record.x, h);
     on_step(record);
-    if (k == last) break;
+    if (k == last || (stop && stop())) return std::nullopt;
     const Loads disturbance = disturbances_.over_step(k, h, record.x.n());
-    plant_.step(with_thrust(disturbance, {record.command[0].thrust, record.command[1].thrust}));
+    const StepDiagnostics& d = plant_.step(with_thrust(disturbance, {record.command[0].thrust, record.command[1].thrust}));
+    if (auto fault = check_physics(plant_.state(), d, plant_.time())) return fault;
   }
 }
 

@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "core/scenario/scenario.hpp"
+#include "core/sim/physics_check.hpp"
 #include "core/sim/step_record.hpp"
 
 namespace barsim {
@@ -17,8 +18,11 @@ class ClosedLoopSimulation {
   explicit ClosedLoopSimulation(const Scenario& scenario);
 
   /// Steps k = 0 .. N (N = scenario steps), calling on_step with every
-  /// sample; the plant integrates steps 0 .. N-1.
-  void run(const std::function<void(const StepRecord&)>& on_step);
+  /// sample; the plant integrates steps 0 .. N-1. Stops early, after the
+  /// last valid sample, on a physical fault (slack cable, divergence), which
+  /// it returns, or after any sample for which stop() says so (an interrupt).
+  std::optional<PhysicsFault> run(const std::function<void(const StepRecord&)>& on_step,
+                                  const std::function<bool()>& stop = {});
 
   const Plant& plant() const { return plant_; }
 

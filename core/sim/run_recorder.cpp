@@ -37,9 +37,14 @@ void RunRecorder::add_event(const DisturbanceEvent& e) {
   disturbances_.push_back(e);
 }
 
+void RunRecorder::add_incident(const RunIncident& incident) {
+  summary_.add_incident(incident);
+  incidents_.push_back(incident);
+}
+
 nlohmann::json RunRecorder::finish(const std::string& status, const nlohmann::json& extra) {
   csv_.flush();
-  write_events_csv(directory_ / "events.csv", setpoints_, disturbances_);
+  write_events_csv(directory_ / "events.csv", setpoints_, disturbances_, incidents_);
   RunSummary s = summary_.finish();
   s.status = status;
   nlohmann::json document = to_json(s);
@@ -50,7 +55,7 @@ nlohmann::json RunRecorder::finish(const std::string& status, const nlohmann::js
 }
 
 void write_events_csv(const std::filesystem::path& path, const std::vector<SetpointEvent>& setpoints,
-                      const std::vector<DisturbanceEvent>& disturbances) {
+                      const std::vector<DisturbanceEvent>& disturbances, const std::vector<RunIncident>& incidents) {
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
   std::vector<std::pair<double, std::string>> rows;
   for (const SetpointEvent& e : setpoints) {
@@ -63,6 +68,12 @@ void write_events_csv(const std::filesystem::path& path, const std::vector<Setpo
     rows.emplace_back(e.time, fmt::format("{},disturbance,{},\"{}\",{},{},{},,,{},{},{}", e.time, e.sequence,
                                           e.label, e.force(0), e.force(1), e.force(2), e.duration,
                                           targets[static_cast<int>(e.target)], e.bar_offset));
+  }
+  for (const RunIncident& i : incidents) {
+    std::string message = i.message;
+    std::replace(message.begin(), message.end(), '"', '\'');
+    rows.emplace_back(i.t, fmt::format("{},{},,\"{}\",,,,,,,{},", i.t, i.kind, message,
+                                       i.vehicle == 0 ? "" : fmt::format("vehicle{}", i.vehicle)));
   }
   std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::ofstream out(path);

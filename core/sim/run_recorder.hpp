@@ -21,6 +21,8 @@ class RunRecorder {
   /// Events go into the summary's phases and into events.csv.
   void add_event(const SetpointEvent& e);
   void add_event(const DisturbanceEvent& e);
+  /// Incidents go into the summary and, by sim time, into events.csv.
+  void add_incident(const RunIncident& incident);
   RunSummary summary() const { return summary_.finish(); }
   std::int64_t rows() const { return csv_.rows(); }
   const std::filesystem::path& directory() const { return directory_; }
@@ -37,13 +39,15 @@ class RunRecorder {
   std::int64_t last_step_;
   std::vector<SetpointEvent> setpoints_;
   std::vector<DisturbanceEvent> disturbances_;
+  std::vector<RunIncident> incidents_;
 };
 
 /// events.csv: one row per event (time, kind, sequence, label, x, y, z,
 /// yaw_deg, pitch_deg, duration, target, bar_offset; a setpoint's x, y, z is
-/// its position [m], a disturbance's its force [N]), sorted by time.
+/// its position [m], a disturbance's its force [N]; an incident's kind is
+/// its own, its label its message, its target the vehicle), sorted by time.
 void write_events_csv(const std::filesystem::path& path, const std::vector<SetpointEvent>& setpoints,
-                      const std::vector<DisturbanceEvent>& disturbances);
+                      const std::vector<DisturbanceEvent>& disturbances, const std::vector<RunIncident>& incidents);
 
 /// Writes a JSON document, replacing the file atomically (write then rename).
 void write_json_file(const std::filesystem::path& path, const nlohmann::json& document);

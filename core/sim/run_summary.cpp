@@ -110,6 +110,7 @@ RunSummary RunSummaryBuilder::finish() const {
   RunSummary s;
   s.scenario = scenario_->name;
   s.max_residual = max_residual_;
+  s.incidents = incidents_;
   if (samples_.empty()) return s;
   const PoseSetpoint& target = setpoint_at(last_.t);
   s.steps = last_.step;
@@ -190,8 +191,14 @@ nlohmann::json to_json(const RunSummary& s) {
                       {"peak_input_N", p.peak_input},
                       {"saturation_time_s", p.saturation_time}});
   }
+  nlohmann::json incidents = nlohmann::json::array();
+  for (const RunIncident& i : s.incidents) {
+    incidents.push_back({{"step", i.step}, {"t", i.t}, {"kind", i.kind}, {"vehicle", i.vehicle},
+                         {"latency_s", i.latency}, {"message", i.message}});
+  }
   return {{"scenario", s.scenario},
           {"status", s.status},
+          {"incidents", incidents},
           {"steps", s.steps},
           {"t_final", s.t_final},
           {"final",

@@ -31,6 +31,17 @@ double pitch_of(const Vector3& n);
 /// a - b wrapped to (-pi, pi].
 double angle_difference(double a, double b);
 
+/// Something that happened to the run rather than in the timeline: a
+/// physical fault, a vehicle lost or rejoined, an agent refused.
+struct RunIncident {
+  std::int64_t step = 0;
+  double t = 0.0;        ///< sim time [s]
+  std::string kind;      ///< "fault", "lost", "rejoined", "refused"
+  int vehicle = 0;       ///< 1 or 2, 0 when not about a vehicle
+  double latency = 0.0;  ///< detection latency [s] (lost), else 0
+  std::string message;
+};
+
 struct PhaseSummary {
   std::string kind;   ///< "start", "setpoint" or "disturbance"
   std::string label;
@@ -72,6 +83,7 @@ struct RunSummary {
   bool all_phases_settled = false;
   std::array<VehicleRunSummary, 2> vehicle;
   std::vector<PhaseSummary> phases;
+  std::vector<RunIncident> incidents;
 };
 
 class RunSummaryBuilder {
@@ -80,6 +92,7 @@ class RunSummaryBuilder {
   explicit RunSummaryBuilder(const Scenario& scenario);
   void add_event(const SetpointEvent& e);
   void add_event(const DisturbanceEvent& e);
+  void add_incident(const RunIncident& incident) { incidents_.push_back(incident); }
   /// Records every step (about 100 bytes each, for the phase analysis).
   void add(const StepRecord& record);
   RunSummary finish() const;
@@ -100,6 +113,7 @@ class RunSummaryBuilder {
   const Scenario* scenario_;
   std::vector<SetpointEvent> setpoints_;
   std::vector<DisturbanceEvent> disturbances_;
+  std::vector<RunIncident> incidents_;
   std::vector<Sample> samples_;
   StepRecord last_;
   double max_residual_ = 0.0;

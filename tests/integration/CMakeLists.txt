@@ -15,3 +15,8 @@ barsim_add_integration_test(test_cli)
 barsim_add_integration_test(test_distributed)
 barsim_add_integration_test(test_experiment)
 barsim_add_integration_test(test_plot)
+
+# A stray publisher for the fault tests (not installed, not part of barsim).
+add_executable(barsim-inject inject/main.cpp)
+target_link_libraries(barsim-inject PRIVATE barsim_runtime barsim_warnings)
+barsim_add_integration_test(test_faults)

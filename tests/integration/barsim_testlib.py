@@ -5,6 +5,7 @@ import os
 import signal
 import subprocess
 import tempfile
+import time
 import unittest
 from pathlib import Path
 
@@ -124,3 +125,57 @@ def node_args(program, scenario, domain, *extra, clock="lockstep", startup_timeo
     return [binary(program), str(scenario), "--domain", str(domain), "--dds-config", str(LOOPBACK_CONFIG),
             "--clock", clock, "--startup-timeout", str(startup_timeout), "--step-timeout", str(step_timeout),
             *map(str, extra)]
+
+
+NODES = {
+    "plant": ("barsim-plant",),
+    "agent1": ("barsim-uav-agent", "--vehicle", 1),
+    "agent2": ("barsim-uav-agent", "--vehicle", 2),
+    "supervisor": ("barsim-supervisor",),
+    "recorder": ("barsim-recorder", "--out"),
+}
+
+
+def start_nodes(procs, scenario, domain, out, order=("plant", "agent1", "agent2", "supervisor", "recorder"),
+                delays=None, extra=None, **node_kw):
+    """Starts the run's processes by hand in the given order (the recorder
+    writing to out), each after its delay [s] and with its extra arguments;
+    returns them by name."""
+    delays, extra = delays or {}, extra or {}
+    started = {}
+    for name in order:
+        program, *args = NODES[name]
+        if name == "recorder":
+            args = [*args, out]
+        time.sleep(delays.get(name, 0))
+        started[name] = procs.start(name, node_args(program, scenario, domain, *args, *extra.get(name, ()), **node_kw))
+    return started
+
+
+def wait_for_text(procs, process, text, timeout):
+    """Waits until process's output holds text; returns the monotonic time it was seen."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if text in procs.output(process):
+            return time.monotonic()
+        if process.poll() is not None and text not in procs.output(process):
+            raise AssertionError(f"{process.name} exited ({process.returncode}) without printing {text!r}:\n"
+                                 f"{procs.output(process)}")
+        time.sleep(0.02)
+    raise AssertionError(f"{process.name} did not print {text!r} within {timeout} s:\n{procs.output(process)}")
+
+
+def wait_until_recorded(procs, recorder, out, count, timeout=60):
+    """Waits until out/trajectory.csv holds more than count rows (the run is
+    under way); recorder is the process writing it (or the launcher)."""
+    path, deadline = Path(out) / "trajectory.csv", time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if path.exists():
+            with open(path) as f:
+                if sum(1 for _ in f) > count + 1:
+                    return
+        if recorder.poll() is not None:
+            raise AssertionError(f"{recorder.name} exited ({recorder.returncode}) before recording {count} rows:\n"
+                                 f"{procs.output(recorder)}")
+        time.sleep(0.02)
+    raise AssertionError(f"{path} did not reach {count} rows within {timeout} s:\n{procs.output(recorder)}")

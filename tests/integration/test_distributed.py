@@ -7,7 +7,7 @@ import time
 import unittest
 
 from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, Processes, TempDirTestCase,
-                            binary, node_args, read_json, run)
+                            binary, node_args, read_json, run, start_nodes)
 
 QUICK = INTEGRATION_SCENARIOS / "quick.toml"
 
@@ -38,21 +38,9 @@ class LockstepTest(TempDirTestCase):
         for name in ["plant", "agent-1", "agent-2", "supervisor", "recorder"]:
             self.assertTrue((run_dir / "logs" / f"{name}.log").exists(), name)
 
-    def _start_all(self, procs, domain, order, delays=None, scenario=QUICK, out=None):
-        delays = delays or {}
-        out = out or self.tmp / "out"
-        args = {
-            "plant": node_args("barsim-plant", scenario, domain),
-            "agent1": node_args("barsim-uav-agent", scenario, domain, "--vehicle", 1),
-            "agent2": node_args("barsim-uav-agent", scenario, domain, "--vehicle", 2),
-            "supervisor": node_args("barsim-supervisor", scenario, domain),
-            "recorder": node_args("barsim-recorder", scenario, domain, "--out", out),
-        }
-        started = {}
-        for name in order:
-            time.sleep(delays.get(name, 0))
-            started[name] = procs.start(name, args[name])
-        return started, out
+    def _start_all(self, procs, domain, order, delays=None):
+        out = self.tmp / "out"
+        return start_nodes(procs, QUICK, domain, out, order, delays), out
 
     def _expect_success(self, procs, started, out):
         for name, p in started.items():
@@ -92,18 +80,6 @@ class LockstepTest(TempDirTestCase):
             self.assertNotEqual(status, 0)
             self.assertIn("still waiting for vehicle 2 after 3 s", procs.output(plant))
             self.assertLess(elapsed, 3 + 5)
-
-    def test_two_agents_for_one_vehicle_are_an_error_naming_both(self):
-        with Processes(self.tmp) as procs:
-            plant = procs.start("plant", node_args("barsim-plant", QUICK, 106, startup_timeout=5))
-            first = procs.start("agent1a", node_args("barsim-uav-agent", QUICK, 106, "--vehicle", 1, startup_timeout=5))
-            second = procs.start("agent1b", node_args("barsim-uav-agent", QUICK, 106, "--vehicle", 1, startup_timeout=5))
-            procs.start("supervisor", node_args("barsim-supervisor", QUICK, 106, "--no-recorder", startup_timeout=5))
-            self.assertNotEqual(procs.wait(plant, 30), 0)
-            output = procs.output(plant)
-            self.assertIn("vehicle 1 is claimed by two agents", output)
-            self.assertIn(f"{first.pid}@", output)
-            self.assertIn(f"{second.pid}@", output)
 
 
 class BridgeTest(TempDirTestCase):

@@ -132,16 +132,20 @@ int run_program(const std::vector<std::string>& argv) {
   return exit_status(raw);
 }
 
-void stop_children(std::vector<ChildProcess*>& children, double grace) {
-  for (ChildProcess* c : children) c->signal(SIGTERM);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace);
+bool wait_for_children(std::vector<ChildProcess*>& children, double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   for (;;) {
     bool any = false;
     for (ChildProcess* c : children) any = !c->poll_exit().has_value() || any;
-    if (!any) return;
-    if (std::chrono::steady_clock::now() >= deadline) break;
+    if (!any) return true;
+    if (std::chrono::steady_clock::now() >= deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+}
+
+void stop_children(std::vector<ChildProcess*>& children, double grace) {
+  for (ChildProcess* c : children) c->signal(SIGTERM);
+  if (wait_for_children(children, grace)) return;
   for (ChildProcess* c : children) {
     if (c->running()) {
       c->signal(SIGKILL);

@@ -62,4 +62,7 @@ int run_program(const std::vector<std::string>& argv);
 /// SIGKILLs what is left and reaps everything.
 void stop_children(std::vector<ChildProcess*>& children, double grace);
 
+/// Waits up to seconds for every child to end by itself; true if they all did.
+bool wait_for_children(std::vector<ChildProcess*>& children, double seconds);
+
 }  // namespace barsim::cli

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <memory>
 
+#include "core/sim/run_recorder.hpp"
 #include "core/sim/run_summary.hpp"
 #include "runtime/node.hpp"
 #include "runtime/peers.hpp"
@@ -21,26 +22,6 @@
 
 namespace barsim::cli {
 namespace {
-
-/// The options every child gets.
-std::vector<std::string> common_arguments(const RunOptions& o, const std::filesystem::path& config) {
-  std::vector<std::string> args{o.node.scenario.string(),
-                                "--domain",
-                                std::to_string(o.node.domain),
-                                "--dds-config",
-                                config.string(),
-                                "--clock",
-                                dds::clock_name(o.node.clock),
-                                "--startup-timeout",
-                                fmt::format("{}", o.node.startup_timeout),
-                                "--step-timeout",
-                                fmt::format("{}", o.node.step_timeout)};
-  if (o.node.duration) {
-    args.push_back("--duration");
-    args.push_back(fmt::format("{}", *o.node.duration));
-  }
-  return args;
-}
 
 struct ChildSpec {
   std::string name;
@@ -94,7 +75,8 @@ std::string progress_text(const RunOptions& o, const Scenario& s, const RunMonit
 
 int run(const RunOptions& o) {
   Scenario s = dds::load_node_scenario(o.node);
-  if (!stability_gate(s, o.allow_unstable, "run")) return kExitRefusedUnstable;
+  const std::optional<StabilityReport> stability = stability_gate(s, o.allow_unstable, "run");
+  if (!stability) return kExitRefusedUnstable;
   dds::ShutdownSignals signals;  // before any DDS thread exists
   const std::filesystem::path config = std::filesystem::absolute(dds::dds_config_path(o.node));
   dds::read_dds_config(config);  // fail early and clearly
@@ -115,7 +97,7 @@ int run(const RunOptions& o) {
   for (const ChildSpec& spec : specs) {
     if (o.external_agent && spec.name == fmt::format("agent {}", *o.external_agent)) continue;
     std::vector<std::string> argv{sibling_program(spec.program).string()};
-    for (const std::string& a : common_arguments(o, config)) argv.push_back(a);
+    for (const std::string& a : dds::node_arguments(o.node, config)) argv.push_back(a);
     argv.insert(argv.end(), spec.extra.begin(), spec.extra.end());
     owned.push_back(std::make_unique<ChildProcess>(spec.name, argv, o.out / "logs" / spec.log));
     children.push_back(owned.back().get());
@@ -165,18 +147,26 @@ int run(const RunOptions& o) {
     if (signals.received() != 0) {
       progress.finish();
       fmt::print(stderr, "barsim run: stopping on signal {}\n", signals.received());
-      stop_children(children, 10.0);
-      for (ChildProcess* c : children) c->drain(sink);
+      // The recorder last, so that it collects every state the plant sent.
+      std::vector<ChildProcess*> recorder{children.front()}, others(children.begin() + 1, children.end());
+      stop_children(others, 10.0);
+      for (ChildProcess* c : others) c->drain(sink);
+      if (!wait_for_children(recorder, 5.0)) stop_children(recorder, 10.0);
+      children.front()->drain(sink);
       status = kExitInterrupted;
       break;
     }
     if (failed != nullptr) {
       progress.finish();
-      stop_children(children, 10.0);
+      // The others see the failure on the status topic and end by themselves
+      // (the recorder writing what it has); then whatever is left is stopped.
+      if (!wait_for_children(children, 5.0)) stop_children(children, 10.0);
       for (ChildProcess* c : children) c->drain(sink);
-      fmt::print(stderr, "barsim run: {} failed (exit status {}){}\n", failed->name(), *failed->status(),
+      const bool interrupted = *failed->status() == kExitInterrupted;
+      fmt::print(stderr, "barsim run: {} {} (exit status {}){}\n", failed->name(),
+                 interrupted ? "was interrupted" : "failed", *failed->status(),
                  failed->last_lines().empty() ? "" : ": " + failed->last_lines().back());
-      status = kExitFailure;
+      status = interrupted ? kExitInterrupted : kExitFailure;
       break;
     }
     if (all_done) break;
@@ -191,8 +181,10 @@ int run(const RunOptions& o) {
   progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (std::filesystem::exists(o.out / "summary.json")) {
-    std::ifstream in(o.out / "summary.json");
-    const nlohmann::json summary = nlohmann::json::parse(in);
+    nlohmann::json summary = nlohmann::json::parse(std::ifstream(o.out / "summary.json"));
+    summary["unstable_allowed"] = o.allow_unstable && !stability->hurwitz;
+    summary["analysis"] = {{"hurwitz", stability->hurwitz}, {"max_real_part", stability->max_real_part}};
+    write_json_file(o.out / "summary.json", summary);
     if (!o.quiet || status != kExitOk) {
       fmt::print("barsim run: {} ({} steps, {:.0f} steps/s, {:.3f} s wall); wrote {}\n",
                  summary["status"].get<std::string>(), summary["steps"].get<std::int64_t>(),

@@ -5,6 +5,7 @@
 #include "core/analysis/stability_report.hpp"
 #include "core/sim/closed_loop.hpp"
 #include "core/sim/run_recorder.hpp"
+#include "runtime/signals.hpp"
 #include "tools/barsim/commands.hpp"
 #include "tools/barsim/stability_gate.hpp"
 
@@ -21,18 +22,38 @@ int sim(const SimOptions& options) {
   for (const SetpointEvent& e : s.setpoints) recorder.add_event(e);
   for (const DisturbanceEvent& e : s.disturbances) recorder.add_event(e);
   ClosedLoopSimulation loop(s);
+  const dds::ShutdownSignals signals;  // SIGINT/SIGTERM: stop after the current step, keep what was recorded
+  std::int64_t last_step = -1;
   const auto start = std::chrono::steady_clock::now();
-  loop.run([&](const StepRecord& record) { recorder.add(record); });
+  const std::optional<PhysicsFault> fault = loop.run(
+      [&](const StepRecord& record) {
+        recorder.add(record);
+        last_step = record.step;
+      },
+      [&] { return signals.received() != 0; });
+  const bool interrupted = !fault && last_step < s.simulation.steps();
+  if (fault) {
+    recorder.add_incident(RunIncident{first_step_at(fault->t, s.simulation.control_period), fault->t, "fault", 0,
+                                      0.0, fault->message});
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  const double steps = static_cast<double>(s.simulation.steps());
+  const double steps = static_cast<double>(std::max<std::int64_t>(last_step, 0));
   const nlohmann::json summary = recorder.finish(
-      "completed", {{"mode", "sim"},
+      fault ? "stopped: " + fault->message : (interrupted ? "interrupted" : "completed"), {{"mode", "sim"},
                     {"wall_time_s", wall},
                     {"steps_per_second", wall > 0.0 ? steps / wall : 0.0},
                     {"control_period_s", s.simulation.control_period},
                     {"unstable_allowed", options.allow_unstable && !stability.hurwitz},
                     {"analysis", {{"hurwitz", stability.hurwitz}, {"max_real_part", stability.max_real_part}}}});
+  if (fault) {
+    fmt::print(stderr, "barsim sim: stopped: {}; the run directory holds the steps up to then\n", fault->message);
+    return kExitFailure;
+  }
+  if (interrupted) {
+    fmt::print(stderr, "barsim sim: interrupted at step {}; the run directory holds the steps up to then\n", last_step);
+    return kExitInterrupted;
+  }
   if (!options.quiet) {
     fmt::print("barsim sim: {} steps of {} s ({} s simulated) in {:.3f} s wall; wrote {}\n",
                s.simulation.steps(), s.simulation.control_period, summary["t_final"].get<double>(), wall,

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <string>
+
 namespace barsim::dds {
 namespace {
 
@@ -9,42 +12,69 @@ barsim_msg_Status status(int role, int id, int phase, const char* origin, const 
   barsim_msg_Status s{};
   s.role = role;
   s.id = id;
+  s.incarnation = static_cast<std::uint32_t>(std::hash<std::string>{}(origin));  // one per process
   s.phase = phase;
   s.origin = const_cast<char*>(origin);
   s.message = const_cast<char*>(message);
   return s;
 }
 
-dds_sample_info_t from_writer(dds_instance_handle_t writer) {
+dds_sample_info_t sample() {
   dds_sample_info_t info{};
-  info.publication_handle = writer;
   info.valid_data = true;
+  info.instance_state = DDS_IST_ALIVE;
+  return info;
+}
+
+/// The instance of the process that wrote s went not-alive (it died or left).
+dds_sample_info_t gone() {
+  dds_sample_info_t info{};
+  info.valid_data = false;
+  info.instance_state = DDS_IST_NOT_ALIVE_NO_WRITERS;
   return info;
 }
 
 TEST(Peers, TracksPhasesPerRoleAndId) {
   PeerTable t;
-  EXPECT_FALSE(t.update(status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_READY, "1@a"), from_writer(10)));
+  t.update(status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_READY, "1@a"), sample());
   EXPECT_TRUE(t.in_phase(barsim_msg_ROLE_AGENT, 1, {barsim_msg_PHASE_READY}));
   EXPECT_FALSE(t.in_phase(barsim_msg_ROLE_AGENT, 2, {barsim_msg_PHASE_READY}));
-  t.update(status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_RUNNING, "1@a"), from_writer(10));
+  t.update(status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_RUNNING, "1@a"), sample());
   EXPECT_TRUE(t.in_phase(barsim_msg_ROLE_AGENT, 1, {barsim_msg_PHASE_READY, barsim_msg_PHASE_RUNNING}));
   EXPECT_EQ(t.find(barsim_msg_ROLE_AGENT, 1)->origin, "1@a");
 }
 
-TEST(Peers, TwoLiveProcessesClaimingOneRoleAreReportedByOrigin) {
+TEST(Peers, ASecondLiveProcessForOneRoleIsIgnoredAndItsExitChangesNothing) {
   PeerTable t;
-  t.update(status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_READY, "100@host"), from_writer(10));
-  const auto clash = t.update(status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_READY, "200@host"), from_writer(11));
-  ASSERT_TRUE(clash.has_value());
-  EXPECT_EQ(clash->first, "100@host");
-  EXPECT_EQ(clash->second, "200@host");
+  t.update(status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_RUNNING, "100@host"), sample());
+  const barsim_msg_Status second = status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_READY, "200@host");
+  t.update(second, sample());
+  EXPECT_EQ(t.find(barsim_msg_ROLE_AGENT, 2)->origin, "100@host");
+  t.update(second, gone());
+  EXPECT_EQ(t.find(barsim_msg_ROLE_AGENT, 2)->phase, barsim_msg_PHASE_RUNNING);
+  EXPECT_FALSE(t.lost({barsim_msg_ROLE_AGENT}));
 }
 
-TEST(Peers, AFinishedProcessMayBeFollowedByAnother) {
+TEST(Peers, AProcessThatDiesBeforeFinishingIsLostAndMayBeReplaced) {
   PeerTable t;
-  t.update(status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_DONE, "100@host"), from_writer(10));
-  EXPECT_FALSE(t.update(status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_READY, "200@host"), from_writer(11)));
+  const barsim_msg_Status first = status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_RUNNING, "100@host");
+  t.update(first, sample());
+  t.update(first, gone());
+  EXPECT_EQ(t.find(barsim_msg_ROLE_AGENT, 1)->phase, kPhaseLost);
+  EXPECT_EQ(*t.lost({barsim_msg_ROLE_AGENT}), "the agent 1 (100@host) is gone: its liveliness lapsed");
+  EXPECT_FALSE(t.lost({barsim_msg_ROLE_PLANT}));
+  t.update(status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_READY, "300@host"), sample());
+  EXPECT_EQ(t.find(barsim_msg_ROLE_AGENT, 1)->origin, "300@host");
+  EXPECT_FALSE(t.lost({barsim_msg_ROLE_AGENT}));
+}
+
+TEST(Peers, AFinishedProcessIsNotLostWhenItLeavesAndMayBeFollowedByAnother) {
+  PeerTable t;
+  const barsim_msg_Status done = status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_DONE, "100@host");
+  t.update(done, sample());
+  t.update(done, gone());
+  EXPECT_TRUE(t.finished(barsim_msg_ROLE_AGENT, 2));
+  t.update(status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_READY, "200@host"), sample());
   EXPECT_EQ(t.find(barsim_msg_ROLE_AGENT, 2)->origin, "200@host");
 }
 
@@ -52,7 +82,7 @@ TEST(Peers, ReportsTheFirstFailure) {
   PeerTable t;
   EXPECT_FALSE(t.failure());
   t.update(status(barsim_msg_ROLE_PLANT, 0, barsim_msg_PHASE_FAILED, "1@a", "no command for step 3"),
-           from_writer(10));
+           sample());
   EXPECT_EQ(*t.failure(), "plant failed: no command for step 3");
   EXPECT_EQ(role_name(barsim_msg_ROLE_AGENT, 2), "agent 2");
 }

@@ -3,6 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
+#include "runtime/watchdog.hpp"
+
 namespace barsim::dds {
 namespace {
 
@@ -51,6 +56,37 @@ TEST(Topics, EventsAndLatestValuesReachLateJoiners) {
   EXPECT_EQ(latest.durability, DDS_DURABILITY_TRANSIENT_LOCAL);
   EXPECT_EQ(latest.history, DDS_HISTORY_KEEP_LAST);
   EXPECT_EQ(latest.depth, 1);
+}
+
+std::string loopback_config() {
+  std::ifstream in(BARSIM_LOOPBACK_CONFIG);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(Topics, AReaderCreatedLateGetsEveryEventIssuedBefore) {
+  // On the wire, not only in the QoS object: a restarted agent must get
+  // setpoint 1 as well as setpoint 2 (Cyclone keeps only the last sample for
+  // late joiners unless the durability-service history says otherwise).
+  Participant participant(211, loopback_config());
+  Publication<barsim_msg_Setpoint> setpoints(participant, kSetpointTopic);
+  for (std::uint32_t k = 1; k <= 3; ++k) {
+    barsim_msg_Setpoint m{};
+    m.sequence_number = k;
+    m.label = const_cast<char*>("");
+    setpoints.write(m);
+  }
+  Subscription<barsim_msg_Setpoint> late(participant, kSetpointTopic);
+  std::vector<std::uint32_t> received;
+  Watchdog watchdog(10.0);
+  while (received.size() < 3 && !watchdog.expired()) {
+    late.reader().take_each([&](const barsim_msg_Setpoint& m, const dds_sample_info_t&) {
+      received.push_back(m.sequence_number);
+    });
+    dds_sleepfor(DDS_MSECS(10));
+  }
+  EXPECT_EQ(received, (std::vector<std::uint32_t>{1, 2, 3}));
 }
 
 TEST(Topics, NamesAreUnderBarsim) {

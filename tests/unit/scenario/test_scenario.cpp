@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "core/control/gain_design.hpp"
+#include "core/control/saturation.hpp"
 #include "core/control/vehicle_controller.hpp"
 #include "core/model/constraints.hpp"
 #include "core/model/equilibrium.hpp"
@@ -471,6 +472,30 @@ TEST(ParseScenario, IntegralSaturationMustCarryTheMissingWeight) {
   // With the bar's mass known exactly nothing is missing.
   EXPECT_NO_THROW(parse(replace(minimal(), "bar_mass_estimate = 0.5", "bar_mass_estimate = 1.48") +
                         "[control.saturation]\nintegral = 0.01\n"));
+}
+
+TEST(ParseScenario, SaturationLimitsMustKeepTheInputAwayFromZero) {
+  // Companion eqs. 49-50: with every channel saturated the input deviates from
+  // the feedforward by at most u_bar_j; it must stay below |u_hat_j|.
+  const auto limits = [](const std::string& v, const std::string& integral) {
+    return "[control.saturation]\nposition_x = " + v + "\nvelocity_x = " + v + "\nposition_y = " + v +
+           "\nvelocity_y = " + v + "\nposition_z = " + v + "\nvelocity_z = " + v + "\nyaw_rate = " + v +
+           "\nintegral = " + integral + "\n";
+  };
+  const std::string small = minimal() + limits("0.2", "3.0");
+  const Scenario s = parse(small);
+  for (int j = 0; j < 2; ++j) {
+    const ControllerParameters& c = s.control.vehicles[static_cast<size_t>(j)];
+    EXPECT_LT(input_bound(s.model.m_vehicle(j), s.model.d(j), c.gains, c.saturation),
+              hover_input(s.model, j, c.bar_mass_estimate, c.vehicle_mass_estimate).norm());
+  }
+  const std::string large = minimal() + limits("20.0", "30.0");
+  const std::string message = error_of(large);
+  EXPECT_THAT(message, HasSubstr(at(large, "[control.saturation]") + "control.saturation: the limits let vehicle 1's "
+                                 "input deviate by up to "));
+  EXPECT_THAT(message, HasSubstr("so its thrust could vanish: expected the bound of companion eqs. 49-50 below"));
+  // With a channel unbounded eq. 50 gives no bound: nothing to check.
+  EXPECT_NO_THROW(parse(minimal() + "[control.saturation]\nposition_x = 20.0\n"));
 }
 
 TEST(ParseScenario, SaturationMustBePositiveAndFinite) {

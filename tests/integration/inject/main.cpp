@@ -1,0 +1,146 @@
+// barsim-inject SCENARIO --commands|--setpoints|--disturbances [--at-step K] [node options]
+//
+// A test tool, not part of barsim: a stray publisher on a run's topics, as a
+// broken bridge or a second supervisor would be. Once the plant has published
+// state K it writes a fixed set of samples that barsim must refuse (each one
+// for a different reason), prints one line per sample, waits until they are
+// acknowledged and exits. tests/integration/test_faults.py checks that every
+// one was refused, counted, and left the run unchanged.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <limits>
+#include <optional>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include "runtime/main_support.hpp"
+#include "runtime/node.hpp"
+
+namespace {
+
+using namespace barsim;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Injection {
+  std::string why;  ///< what barsim must say when it refuses it
+  std::variant<barsim_msg_VehicleCommand, SetpointEvent, DisturbanceEvent> sample;
+};
+
+barsim_msg_VehicleCommand command(std::int32_t vehicle, std::int64_t step, std::uint32_t incarnation, double thrust) {
+  barsim_msg_VehicleCommand m{};
+  m.vehicle_id = vehicle;
+  m.step = step;
+  m.incarnation = incarnation;
+  m.thrust = m.u = barsim_msg_Vec3{0.0, 0.0, thrust};
+  m.r = m.r_next = barsim_msg_Vec3{0.0, 0.0, 1.0};
+  return m;
+}
+
+/// Five commands the plant must reject: an unknown vehicle, an agent it did
+/// not assign, non-finite values, an implausible thrust, a step it is not at.
+std::vector<Injection> bad_commands(std::int64_t k, std::uint32_t owner) {
+  return {{"unknown vehicle id", command(7, k, owner, 30.0)},
+          {"not from the assigned agent", command(1, k, owner + 1, 30.0)},
+          {"non-finite values", command(1, k, owner, kNaN)},
+          {"implausibly large thrust", command(1, k, owner, 1e6)},
+          {"wrong step", command(1, k + 1000, owner, 30.0)}};
+}
+
+SetpointEvent setpoint(std::uint32_t sequence, double time, Vector3 p_W, double pitch) {
+  SetpointEvent e;
+  e.sequence = sequence;
+  e.time = time;
+  e.setpoint.p_W = p_W;
+  e.setpoint.pitch = pitch;
+  e.label = "injected";
+  return e;
+}
+
+/// Five setpoints the agents must reject (the run's own setpoint 1 is in by step K).
+std::vector<Injection> bad_setpoints(double t, std::uint32_t total) {
+  return {{"non-finite values", setpoint(2, t, {kNaN, 0.0, 0.5}, 0.0)},
+          {"from the origin", setpoint(2, t, {2000.0, 0.0, 0.5}, 0.0)},
+          {"pitch", setpoint(2, t, {0.0, 0.0, 0.5}, 1.55)},
+          {"is not in this run", setpoint(total + 1, t, {1.0, 0.0, 0.5}, 0.0)},
+          {"was already received", setpoint(1, t, {1.0, 0.0, 0.5}, 0.0)}};
+}
+
+DisturbanceEvent disturbance(std::uint32_t sequence, double time, double force) {
+  DisturbanceEvent e;
+  e.sequence = sequence;
+  e.time = time;
+  e.duration = 0.2;
+  e.force = Vector3(force, 0.0, 0.0);
+  e.label = "injected";
+  return e;
+}
+
+/// Two disturbances the plant must reject.
+std::vector<Injection> bad_disturbances(double t, std::uint32_t total) {
+  return {{"non-finite values", disturbance(1, t, kNaN)},
+          {"is not in this run", disturbance(total + 1, t, 20.0)}};
+}
+
+enum class Target { kCommands, kSetpoints, kDisturbances };
+
+void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step, dds::ShutdownSignals& signals) {
+  const Scenario scenario = dds::load_node_scenario(options);
+  dds::Node node(options, signals, barsim_msg_ROLE_LAUNCHER, 0, "inject");
+  std::optional<std::int64_t> step;
+  std::optional<std::uint32_t> owner;
+  node.subscribe(dds::kStateTopic, [&](const barsim_msg_SystemState& m, const auto&) {
+    if (m.step >= at_step && !step) step = m.step;
+  });
+  node.subscribe(dds::kAssignmentTopic, [&](const barsim_msg_Assignment& m, const auto&) {
+    if (m.vehicle_id == 1 && m.incarnation != 0) owner = m.incarnation;
+  });
+  dds::Publication<barsim_msg_VehicleCommand> commands(node.participant(), dds::kCommandTopic);
+  dds::Publication<barsim_msg_Setpoint> setpoints(node.participant(), dds::kSetpointTopic);
+  dds::Publication<barsim_msg_Disturbance> disturbances(node.participant(), dds::kDisturbanceTopic);
+  node.wait_until([&] { return step && owner; }, options.startup_timeout,
+                  [&] { return fmt::format("no state {} and vehicle 1 assignment within {} s", at_step,
+                                           options.startup_timeout); });
+  const double t = static_cast<double>(*step + 1) * scenario.simulation.control_period;
+  const auto n_setpoints = static_cast<std::uint32_t>(scenario.setpoints.size());
+  const auto n_disturbances = static_cast<std::uint32_t>(scenario.disturbances.size());
+  const std::vector<Injection> injections = target == Target::kCommands    ? bad_commands(*step, *owner)
+                                            : target == Target::kSetpoints ? bad_setpoints(t, n_setpoints)
+                                                                           : bad_disturbances(t, n_disturbances);
+  for (const Injection& i : injections) {
+    std::visit([&](const auto& sample) {
+      using T = std::decay_t<decltype(sample)>;
+      if constexpr (std::is_same_v<T, barsim_msg_VehicleCommand>) {
+        commands.write(sample);
+      } else if constexpr (std::is_same_v<T, SetpointEvent>) {
+        setpoints.write(dds::to_msg(sample));
+      } else {
+        disturbances.write(dds::to_msg(sample));
+      }
+    }, i.sample);
+    fmt::print("inject: sent a sample at step {} that must be refused: {}\n", *step, i.why);
+  }
+  node.unlocked([&] {
+    return commands.writer().wait_for_acks(options.step_timeout) && setpoints.writer().wait_for_acks(options.step_timeout) &&
+           disturbances.writer().wait_for_acks(options.step_timeout);
+  });
+  fmt::print("inject: {} samples acknowledged\n", injections.size());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  barsim::dds::ShutdownSignals signals;
+  CLI::App app{"barsim-inject: publishes samples barsim must refuse (a test tool)"};
+  barsim::dds::NodeOptions options;
+  barsim::dds::add_node_options(app, options);
+  std::int64_t at_step = 10;
+  app.add_option("--at-step", at_step, "Inject once the plant published this step")->check(CLI::NonNegativeNumber);
+  Target target = Target::kCommands;
+  app.add_flag_callback("--commands", [&] { target = Target::kCommands; }, "Bad vehicle commands");
+  app.add_flag_callback("--setpoints", [&] { target = Target::kSetpoints; }, "Bad setpoints");
+  app.add_flag_callback("--disturbances", [&] { target = Target::kDisturbances; }, "Bad disturbances");
+  CLI11_PARSE(app, argc, argv);
+  return barsim::dds::run_main("barsim-inject", [&] { inject(options, target, at_step, signals); });
+}
