@@ -44,6 +44,16 @@ add_subdirectory(supervisor)
 add_subdirectory(recorder)
 add_subdirectory(tools)
 
+# cmake --install: the programs in bin/ (barsim run starts its children from
+# there), the DDS configurations and shipped scenarios in share/barsim/. The
+# container image (docker/Dockerfile) is built this way.
+include(GNUInstallDirs)
+install(TARGETS barsim barsim-plant barsim-uav-agent barsim-supervisor barsim-recorder
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS ${PROJECT_BINARY_DIR}/bin/barsim-plot DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/barsim/config)
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/barsim/scenarios)
+
 if(BARSIM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

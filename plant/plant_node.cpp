@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "runtime/run_close.hpp"
+
 namespace barsim::plant {
 namespace {
 
@@ -492,6 +494,7 @@ void PlantNode::finish(int phase, const std::string& message) {
            trajectory_.writer().wait_for_acks(options_.step_timeout);
   });
   node_.publish_status(phase, k_, message);
+  if (phase != barsim_msg_PHASE_INTERRUPTED) dds::leave_after_the_supervisor(node_, peers_, options_.startup_timeout);
 }
 
 void PlantNode::run() {
@@ -510,8 +513,8 @@ void PlantNode::run() {
                     "rejected; {} deadline misses",
                     last_step_, plant_.time(), wall, static_cast<double>(last_step_) / wall, rejected_commands_,
                     rejected_disturbances_, deadline_misses_);
-    finish(barsim_msg_PHASE_DONE, report);
     fmt::print(stderr, "plant: {}\n", report);
+    finish(barsim_msg_PHASE_DONE, report);
   } catch (const PhysicsStopped& e) {
     finish(barsim_msg_PHASE_STOPPED, fault_->message);
     throw;

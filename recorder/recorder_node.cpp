@@ -6,6 +6,8 @@
 #include <chrono>
 #include <numeric>
 
+#include "runtime/run_close.hpp"
+
 namespace barsim::recorder {
 namespace {
 
@@ -167,11 +169,13 @@ void RecorderNode::run() {
     finish("completed");
     node_.publish_status(barsim_msg_PHASE_DONE, last_step_, fmt::format("wrote {} rows", recorder_->rows()));
     fmt::print(stderr, "recorder: wrote {} rows to {}\n", recorder_->rows(), out_.string());
+    dds::leave_after_the_supervisor(node_, peers_, options_.startup_timeout);
   } catch (const dds::Interrupted& e) {
     node_.publish_status(barsim_msg_PHASE_INTERRUPTED, next_, e.what());
     throw;
   } catch (const std::exception& e) {
     node_.publish_status(barsim_msg_PHASE_FAILED, next_, e.what());
+    dds::leave_after_the_supervisor(node_, peers_, options_.startup_timeout);
     throw;
   }
 }

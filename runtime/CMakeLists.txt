@@ -7,6 +7,7 @@ add_library(barsim_runtime
   main_support.cpp
   node.cpp
   peers.cpp
+  run_close.cpp
   signals.cpp
   trajectory_batcher.cpp
   topics.cpp

@@ -29,15 +29,17 @@ bool live(int phase) { return !terminal(phase) && phase != kPhaseLost; }
 void PeerTable::update(const barsim_msg_Status& s, const dds_sample_info_t& info) {
   // Each process has its own status instance (the key holds its incarnation);
   // the table follows the first live process for each role and id.
-  const auto it = peers_.find({s.role, s.id});
-  const bool taken = it != peers_.end() && it->second.incarnation != s.incarnation && live(it->second.phase);
-  if (!info.valid_data) {
-    if (info.instance_state == DDS_IST_ALIVE || it == peers_.end() || taken) return;
-    if (it->second.incarnation == s.incarnation && !terminal(it->second.phase)) it->second.phase = kPhaseLost;
-    return;
+  auto it = peers_.find({s.role, s.id});
+  if (info.valid_data) {
+    const bool taken = it != peers_.end() && it->second.incarnation != s.incarnation && live(it->second.phase);
+    if (taken) return;  // a second process for a role in use: ignored (the plant refuses a second agent by name)
+    it = peers_.insert_or_assign({s.role, s.id}, PeerStatus{s.phase, s.step, s.incarnation, s.origin, s.message}).first;
   }
-  if (taken) return;  // a second process for a role in use: ignored (the plant refuses a second agent by name)
-  peers_[{s.role, s.id}] = PeerStatus{s.phase, s.step, s.incarnation, s.origin, s.message};
+  // The instance went not-alive: as its own sample, or on a status sample
+  // still unread when the process left.
+  if (info.instance_state == DDS_IST_ALIVE || it == peers_.end() || it->second.incarnation != s.incarnation) return;
+  it->second.gone = true;
+  if (!terminal(it->second.phase)) it->second.phase = kPhaseLost;
 }
 
 const PeerStatus* PeerTable::find(int role, int id) const {
@@ -57,6 +59,11 @@ bool PeerTable::in_phase(int role, int id, std::initializer_list<int> phases) co
 bool PeerTable::finished(int role, int id) const {
   const PeerStatus* p = find(role, id);
   return p != nullptr && terminal(p->phase);
+}
+
+bool PeerTable::gone(int role, int id) const {
+  const PeerStatus* p = find(role, id);
+  return p != nullptr && p->gone;
 }
 
 std::optional<std::string> PeerTable::failure() const {

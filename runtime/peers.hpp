@@ -23,6 +23,7 @@ struct PeerStatus {
   std::uint32_t incarnation = 0;
   std::string origin;
   std::string message;
+  bool gone = false;  ///< its status instance went not-alive: the process left (or died)
 };
 
 class PeerTable {
@@ -33,6 +34,9 @@ class PeerTable {
   void update(const barsim_msg_Status& status, const dds_sample_info_t& info);
   /// Whether (role, id) finished (done, failed, stopped, interrupted).
   bool finished(int role, int id) const;
+  /// Whether the process followed for (role, id) has left: deleted its
+  /// participant after finishing, or died.
+  bool gone(int role, int id) const;
   const PeerStatus* find(int role, int id) const;
   /// Whether (role, id) reported one of the phases.
   bool in_phase(int role, int id, std::initializer_list<int> phases) const;

@@ -1,16 +1,31 @@
 #!/usr/bin/env bash
 # Installs the Debian packages barsim needs, only those missing. Idempotent.
-# Usage: scripts/install-deps.sh [build|test|all]
+# Usage: scripts/install-deps.sh [compile|build|test|runtime]
+#   compile  the toolchain and libraries that build the programs (docker/Dockerfile's build stage)
+#   build    compile + Python and matplotlib for the figures (scripts/main.sh)
+#   test     build + GoogleTest, Google Benchmark and the container tools (scripts/test.sh)
+#   runtime  the shared libraries the programs load (docker/Dockerfile's runtime stage)
 set -euo pipefail
 
-build_packages=(cmake ninja-build g++ pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev
-                libtomlplusplus-dev libcli11-dev cyclonedds-dev cyclonedds-tools python3 python3-matplotlib)
+compile_packages=(cmake ninja-build g++ pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev
+                  libtomlplusplus-dev libcli11-dev cyclonedds-dev cyclonedds-tools)
+figure_packages=(python3 python3-matplotlib)
 test_packages=(libgtest-dev libgmock-dev libbenchmark-dev)
+# The container test (tests/integration/test_compose.py): podman serves the
+# Docker API that the docker CLI and docker-compose talk to, dnsname resolves
+# service names on its networks (as Docker's DNS does), debootstrap makes the
+# base image.
+container_packages=(podman runc golang-github-containernetworking-plugin-dnsname docker-compose debootstrap)
+runtime_packages=(libddsc0debian libfmt9 libtomlplusplus3)
 
 case "${1:-build}" in
-  build) wanted=("${build_packages[@]}") ;;
-  test | all) wanted=("${build_packages[@]}" "${test_packages[@]}") ;;
-  *) echo "usage: $0 [build|test|all]" >&2; exit 2 ;;
+  compile) wanted=("${compile_packages[@]}") ;;
+  build) wanted=("${compile_packages[@]}" "${figure_packages[@]}") ;;
+  test | all) wanted=("${compile_packages[@]}" "${figure_packages[@]}" "${test_packages[@]}" "${container_packages[@]}")
+    # Any docker CLI will do (Docker's own, or Debian's docker.io).
+    command -v docker > /dev/null || wanted+=(docker.io) ;;
+  runtime) wanted=("${runtime_packages[@]}") ;;
+  *) echo "usage: $0 [compile|build|test|runtime]" >&2; exit 2 ;;
 esac
 
 missing=()
@@ -25,6 +40,8 @@ sudo=()
 [ "$(id -u)" -eq 0 ] || sudo=(sudo)
 echo "install-deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
+# A fresh container image has no package lists at all.
+compgen -G "/var/lib/apt/lists/*_Packages" > /dev/null || "${sudo[@]}" apt-get update
 if ! "${sudo[@]}" apt-get install -y --no-install-recommends "${missing[@]}"; then
   "${sudo[@]}" apt-get update
   "${sudo[@]}" apt-get install -y --no-install-recommends "${missing[@]}"

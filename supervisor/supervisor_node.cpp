@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "runtime/run_close.hpp"
+
 namespace barsim::supervisor {
 
 SupervisorNode::SupervisorNode(const dds::NodeOptions& options, const SupervisorOptions& supervisor,
@@ -155,6 +157,7 @@ void SupervisorNode::run() {
     throw;
   } catch (const std::exception& e) {
     node_.publish_status(barsim_msg_PHASE_FAILED, plant_step(), e.what());
+    dds::stay_until_ended(node_, peers_, barsim_msg_ROLE_RECORDER, dds::EndOf::kStatus, options_.startup_timeout);
     throw;
   }
 }

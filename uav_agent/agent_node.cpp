@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "runtime/run_close.hpp"
+
 namespace barsim::agent {
 
 AgentNode::AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& signals, int vehicle)
@@ -190,6 +192,7 @@ void AgentNode::run() {
                                            skipped_states_, setpoints_rejected_);
     node_.publish_status(barsim_msg_PHASE_DONE, answered_, report);
     fmt::print(stderr, "{}: {}\n", node_.name(), report);
+    dds::leave_after_the_supervisor(node_, peers_, options_.startup_timeout);
   } catch (const Refused&) {
     throw;  // it never flew the vehicle: leave its status to the agent that does
   } catch (const dds::Interrupted& e) {
@@ -197,6 +200,7 @@ void AgentNode::run() {
     throw;
   } catch (const std::exception& e) {
     node_.publish_status(barsim_msg_PHASE_FAILED, answered_, e.what());
+    dds::leave_after_the_supervisor(node_, peers_, options_.startup_timeout);
     throw;
   }
 }

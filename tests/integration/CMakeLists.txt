@@ -20,3 +20,8 @@ barsim_add_integration_test(test_plot)
 add_executable(barsim-inject inject/main.cpp)
 target_link_libraries(barsim-inject PRIVATE barsim_runtime barsim_warnings)
 barsim_add_integration_test(test_faults)
+
+# docker/ for real (podman serving the Docker API, the docker CLI and
+# docker-compose): builds the image, so it runs alone.
+barsim_add_integration_test(test_compose)
+set_tests_properties(test_compose PROPERTIES LABELS "integration;container" RUN_SERIAL TRUE TIMEOUT 3000)

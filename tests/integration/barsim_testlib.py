@@ -5,6 +5,7 @@ import os
 import signal
 import subprocess
 import tempfile
+import threading
 import time
 import unittest
 from pathlib import Path
@@ -68,6 +69,15 @@ class TempDirTestCase(unittest.TestCase):
 
 LOOPBACK_CONFIG = SOURCE_DIR / "config" / "cyclonedds-loopback.xml"
 INTEGRATION_SCENARIOS = Path(__file__).resolve().parent / "scenarios"
+# tests/integration/scenarios/faults.toml with this appended: cable 1 goes
+# slack in the step to t = 1.010 s and the run stops after 100 steps.
+SLACK_PULSE = """
+[[timeline.disturbance]]
+time = 1.0
+duration = 0.2
+target = "bar"
+force = [0.0, 0.0, 60.0]
+"""
 
 
 class Processes:
@@ -150,6 +160,30 @@ def start_nodes(procs, scenario, domain, out, order=("plant", "agent1", "agent2"
         time.sleep(delays.get(name, 0))
         started[name] = procs.start(name, node_args(program, scenario, domain, *args, *extra.get(name, ()), **node_kw))
     return started
+
+
+def exit_times(processes, timeout, on_exit=lambda name: None):
+    """Waits for every process (bounded); returns when each exited
+    (time.monotonic(), taken by a thread blocked in its wait, which then
+    calls on_exit(name))."""
+    times = {}
+
+    def wait(name, process):
+        try:
+            process.wait(timeout=timeout)
+            times[name] = time.monotonic()
+            on_exit(name)
+        except subprocess.TimeoutExpired:
+            pass
+    threads = [threading.Thread(target=wait, args=item) for item in processes.items()]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    late = sorted(set(processes) - set(times))
+    if late:
+        raise AssertionError(f"{', '.join(late)} still running after {timeout} s")
+    return times
 
 
 def wait_for_text(procs, process, text, timeout):

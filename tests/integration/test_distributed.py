@@ -6,8 +6,8 @@ import json
 import time
 import unittest
 
-from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, Processes, TempDirTestCase,
-                            binary, node_args, read_json, run, start_nodes)
+from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, SLACK_PULSE, Processes,
+                            TempDirTestCase, binary, exit_times, node_args, read_json, run, start_nodes)
 
 QUICK = INTEGRATION_SCENARIOS / "quick.toml"
 
@@ -80,6 +80,44 @@ class LockstepTest(TempDirTestCase):
             self.assertNotEqual(status, 0)
             self.assertIn("still waiting for vehicle 2 after 3 s", procs.output(plant))
             self.assertLess(elapsed, 3 + 5)
+
+
+class ExitOrderTest(TempDirTestCase):
+    """The others leave a run only after the supervisor's participant has
+    gone, so after its exit status is decided (in a completed run: its last
+    line printed), and it decides only after the recorder has written the
+    run directory, whether the run completed or stopped: what
+    `docker-compose up --exit-code-from supervisor` needs. All leave within a
+    bounded time of the supervisor."""
+
+    def _run_by_hand(self, scenario, domain, supervisor_last_line=""):
+        out, early = self.tmp / "out", []
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, scenario, domain, out)
+
+            def check(name):
+                if name != "supervisor" and supervisor_last_line not in procs.output(started["supervisor"]):
+                    early.append(name)
+            begin = time.monotonic()
+            times = exit_times(started, 60, check)
+            statuses = {name: p.returncode for name, p in started.items()}
+            logs = "\n".join(f"--- {name}\n{procs.output(p)}" for name, p in started.items())
+        self.assertEqual(early, [], f"left before the supervisor's end\n{logs}")
+        self.assertNotIn("warning: leaving before", logs)
+        self.assertLess(max(times.values()) - times["supervisor"], 2.0, f"exit times {times}\n{logs}")
+        self.assertLess(max(times.values()) - begin, 30.0)
+        return statuses, read_json(out / "summary.json")
+
+    def test_a_completed_run(self):
+        statuses, summary = self._run_by_hand(QUICK, 110, "supervisor: the run is over")
+        self.assertEqual(statuses, dict.fromkeys(statuses, 0))
+        self.assertEqual(summary["status"], "completed")
+
+    def test_a_run_stopped_by_a_slack_cable(self):
+        scenario = self.write_scenario("slack.toml", (INTEGRATION_SCENARIOS / "faults.toml").read_text() + SLACK_PULSE)
+        statuses, summary = self._run_by_hand(scenario, 111)  # its error is printed as its participant goes
+        self.assertEqual(statuses["supervisor"], 1)
+        self.assertTrue(summary["status"].startswith("stopped: cable 1 went slack"), summary["status"])
 
 
 class BridgeTest(TempDirTestCase):

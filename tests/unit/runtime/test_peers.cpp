@@ -72,10 +72,39 @@ TEST(Peers, AFinishedProcessIsNotLostWhenItLeavesAndMayBeFollowedByAnother) {
   PeerTable t;
   const barsim_msg_Status done = status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_DONE, "100@host");
   t.update(done, sample());
+  EXPECT_FALSE(t.gone(barsim_msg_ROLE_AGENT, 2));
   t.update(done, gone());
   EXPECT_TRUE(t.finished(barsim_msg_ROLE_AGENT, 2));
+  EXPECT_TRUE(t.gone(barsim_msg_ROLE_AGENT, 2));
   t.update(status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_READY, "200@host"), sample());
   EXPECT_EQ(t.find(barsim_msg_ROLE_AGENT, 2)->origin, "200@host");
+  EXPECT_FALSE(t.gone(barsim_msg_ROLE_AGENT, 2));
+}
+
+TEST(Peers, AStatusReadAfterItsProcessLeftTellsBothTheStatusAndTheLeaving) {
+  PeerTable t;
+  dds_sample_info_t left = sample();
+  left.instance_state = DDS_IST_NOT_ALIVE_DISPOSED;
+  t.update(status(barsim_msg_ROLE_SUPERVISOR, 0, barsim_msg_PHASE_DONE, "100@host"), left);
+  EXPECT_TRUE(t.finished(barsim_msg_ROLE_SUPERVISOR, 0));
+  EXPECT_TRUE(t.gone(barsim_msg_ROLE_SUPERVISOR, 0));
+  EXPECT_FALSE(t.lost({barsim_msg_ROLE_SUPERVISOR}));
+  t.update(status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_RUNNING, "200@host"), left);
+  EXPECT_EQ(*t.lost({barsim_msg_ROLE_AGENT}), "the agent 1 (200@host) is gone: its liveliness lapsed");
+}
+
+TEST(Peers, AnotherProcessLeavingDoesNotMakeTheFollowedOneGone) {
+  PeerTable t;
+  const barsim_msg_Status followed = status(barsim_msg_ROLE_SUPERVISOR, 0, barsim_msg_PHASE_RUNNING, "100@host");
+  const barsim_msg_Status stray = status(barsim_msg_ROLE_SUPERVISOR, 0, barsim_msg_PHASE_DONE, "200@host");
+  t.update(followed, sample());
+  t.update(stray, sample());
+  t.update(stray, gone());
+  EXPECT_FALSE(t.gone(barsim_msg_ROLE_SUPERVISOR, 0));
+  EXPECT_FALSE(t.finished(barsim_msg_ROLE_SUPERVISOR, 0));
+  t.update(followed, gone());
+  EXPECT_TRUE(t.gone(barsim_msg_ROLE_SUPERVISOR, 0));
+  EXPECT_TRUE(t.lost({barsim_msg_ROLE_SUPERVISOR}));
 }
 
 TEST(Peers, ReportsTheFirstFailure) {

@@ -1,0 +1,34 @@
+// How a process that has done its part leaves a run: the supervisor first.
+#pragma once
+
+#include "runtime/node.hpp"
+#include "runtime/peers.hpp"
+
+namespace barsim::dds {
+
+enum class EndOf {
+  kStatus,   ///< the process reported a final status (or died)
+  kProcess,  ///< the process left: deleted its participant, or died
+};
+
+/// Returns when the process in `role` (id 0) has ended as `end` says; at
+/// once if it was never seen; when a signal arrives; or after `timeout`
+/// seconds, with a warning. Never throws.
+///
+/// The plant, the agents and the recorder wait for the supervisor's process
+/// to leave once they have reported their own final status (done, failed,
+/// stopped; not when a signal stopped them), and the supervisor, when the
+/// run fails, for the recorder's final status. So the supervisor is the
+/// first process of a run to exit, with the run directory already written,
+/// and a container orchestrator that ends the whole project on the first
+/// exit (`docker-compose up --exit-code-from supervisor`) takes the run's
+/// status from it with every file in place.
+void stay_until_ended(Node& node, const PeerTable& peers, int role, EndOf end, double timeout) noexcept;
+
+/// What the plant, the agents and the recorder do last: wait for the
+/// supervisor's process to leave (bounded by their --startup-timeout).
+inline void leave_after_the_supervisor(Node& node, const PeerTable& peers, double timeout) noexcept {
+  stay_until_ended(node, peers, barsim_msg_ROLE_SUPERVISOR, EndOf::kProcess, timeout);
+}
+
+}  // namespace barsim::dds

@@ -1,0 +1,102 @@
+"""docker/ for real: the image builds from docker/Dockerfile, and the compose
+project runs with one container per process: with the host-network override
+(the paper's experiment, byte for byte what `barsim sim` gives; a run that
+stops) and on its own network with discovery by service name. Its exit
+status is the supervisor's; containers, networks and volumes are removed on
+every path."""
+import filecmp
+import os
+import re
+import socket
+import tempfile
+import unittest
+
+from barsim_testlib import (INTEGRATION_SCENARIOS, SCENARIOS, SLACK_PULSE, TempDirTestCase, binary, read_json,
+                            run)
+from container_engine import ComposeProject, ContainerEngine
+from test_experiment import ExperimentChecks
+
+IMAGE = "barsim:compose-test"
+RUN_DIR = "/var/lib/barsim/run"
+EXPERIMENT = SCENARIOS / "experiment.toml"
+READY_LINES = ["recorder: recording to", "agent 1: ready", "agent 2: ready", "plant: vehicles 1 (",
+               "supervisor: everyone is ready", "supervisor: the run is over (13000 steps)"]
+
+
+class ComposeTest(TempDirTestCase, ExperimentChecks):
+    @classmethod
+    def setUpClass(cls):
+        cls.engine_dir = tempfile.TemporaryDirectory(prefix="barsim-engine-")
+        cls.engine = ContainerEngine(cls.engine_dir.name)
+        try:
+            cls.engine.__enter__()
+            built = ComposeProject(cls.engine, f"barsimbuild{os.getpid()}", {"BARSIM_IMAGE": IMAGE}).compose(
+                "build", timeout=2400)
+            if built.returncode != 0:
+                raise AssertionError(f"docker-compose build failed: {built}")
+        except BaseException:
+            cls.tearDownClass()
+            raise
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.engine.__exit__(None, None, None)
+        cls.engine_dir.cleanup()
+
+    def compose_run(self, name, scenario, domain, host_network=True):
+        """Runs the project to its end: returns the result of `up` and the
+        run directory copied out of the volume, after checking that `down`
+        left no container, network or volume of the project."""
+        project = ComposeProject(self.engine, f"{name}{os.getpid()}",
+                                 {"BARSIM_SCENARIO": str(scenario), "BARSIM_DOMAIN": str(domain),
+                                  "BARSIM_IMAGE": IMAGE}, host_network)
+        try:
+            up = project.compose("up", "--no-build", "--exit-code-from", "supervisor", timeout=600)
+            out = self.tmp / name
+            project.copy_out("recorder", RUN_DIR, out)
+        finally:
+            down = project.down()
+        self.assertEqual(down.returncode, 0, down)
+        self.assertEqual(project.leftovers(), [])
+        return up, out
+
+    def check_experiment(self, up, out):
+        self.assertEqual(up.returncode, 0, up)
+        for line in READY_LINES:
+            self.assertIn(line, up.stdout, up)
+        summary = read_json(out / "summary.json")
+        self.check_summary(summary)                 # every setpoint reached, both impulses recovered
+        self.assertEqual((summary["mode"], summary["clock"]), ("run", "lockstep"))
+        self.check_events(out / "events.csv")
+
+    def test_the_experiment_on_the_host_network_matches_barsim_sim(self):
+        up, out = self.compose_run("barsimhost", EXPERIMENT, 140)
+        self.check_experiment(up, out)
+        sim = self.tmp / "sim"
+        result = run([binary("barsim"), "sim", str(EXPERIMENT), "--out", str(sim), "--no-plots", "--quiet"])
+        self.assertEqual(result.returncode, 0, result)
+        self.assertTrue(filecmp.cmp(out / "trajectory.csv", sim / "trajectory.csv", shallow=False),
+                        "the containers' trajectory differs from barsim sim's")
+
+    def test_the_experiment_on_the_projects_network_discovers_by_service_name(self):
+        up, out = self.compose_run("barsimnet", EXPERIMENT, 0, host_network=False)
+        self.check_experiment(up, out)
+        self.assertIn("Creating network", up.stdout + up.stderr)
+        # Each container is its own host: the plant sees the vehicles' agents on two others.
+        hosts = re.search(r"plant: vehicles 1 \(\d+@([^)]+)\) and 2 \(\d+@([^)]+)\) present", up.stdout)
+        self.assertIsNotNone(hosts, up)
+        self.assertNotEqual(hosts[1], hosts[2])
+        self.assertNotIn(socket.gethostname(), hosts.groups())
+
+    def test_a_run_that_stops_exits_with_the_supervisors_status_and_a_complete_run_directory(self):
+        scenario = self.write_scenario("slack.toml", (INTEGRATION_SCENARIOS / "faults.toml").read_text() + SLACK_PULSE)
+        up, out = self.compose_run("barsimstop", scenario, 141)
+        self.assertEqual(up.returncode, 1, up)
+        self.assertIn("cable 1 went slack in the step to t = 1.010 s", up.stdout, up)
+        summary = read_json(out / "summary.json")
+        self.assertTrue(summary["status"].startswith("stopped: cable 1 went slack"), summary["status"])
+        self.assertEqual(summary["steps"], 100)
+
+
+if __name__ == "__main__":
+    unittest.main()
