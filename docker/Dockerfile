@@ -6,6 +6,9 @@
 ARG BASE_IMAGE=debian:bookworm-slim
 
 FROM ${BASE_IMAGE} AS build
+# On every image of both stages, so that old generations can be told apart
+# and pruned (tests/integration/container_engine.py).
+LABEL io.barsim.stage="build"
 COPY scripts/install-deps.sh /tmp/install-deps.sh
 RUN bash /tmp/install-deps.sh compile && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
@@ -16,6 +19,7 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PRE
  && cmake --install /build --strip
 
 FROM ${BASE_IMAGE} AS runtime
+LABEL io.barsim.stage="runtime"
 COPY scripts/install-deps.sh /tmp/install-deps.sh
 RUN bash /tmp/install-deps.sh runtime && rm -rf /var/lib/apt/lists/* /tmp/install-deps.sh
 # The run directory is a volume in docker-compose.yml; made here so that a

@@ -72,6 +72,17 @@ class ContainerEngine:
         self.service_log.close()
         self.service = None
 
+    def build_stage(self, tag):
+        """Builds docker/Dockerfile's build stage alone, tagged, so that it
+        stays as the cache of the next build while older ones are pruned."""
+        self.check(["docker", "build", "--network", "host", "--target", "build", "--tag", tag,
+                    "--file", str(DOCKER_DIR / "Dockerfile"), str(SOURCE_DIR)], timeout=2400)
+
+    def prune_old_generations(self):
+        """Removes the untagged images of earlier builds of the Dockerfile
+        (labelled io.barsim.stage), none of anyone else's."""
+        self.check(["docker", "image", "prune", "--force", "--filter", "label=io.barsim.stage"], timeout=300)
+
     def run(self, args, timeout, settings=None):
         return run(args, timeout=timeout, env={**self.env, **(settings or {})})
 

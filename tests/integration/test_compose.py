@@ -17,6 +17,7 @@ from container_engine import ComposeProject, ContainerEngine
 from test_experiment import ExperimentChecks
 
 IMAGE = "barsim:compose-test"
+BUILD_STAGE_IMAGE = "barsim-build:compose-test"
 RUN_DIR = "/var/lib/barsim/run"
 EXPERIMENT = SCENARIOS / "experiment.toml"
 READY_LINES = ["recorder: recording to", "agent 1: ready", "agent 2: ready", "plant: vehicles 1 (",
@@ -30,10 +31,12 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         cls.engine = ContainerEngine(cls.engine_dir.name)
         try:
             cls.engine.__enter__()
+            cls.engine.build_stage(BUILD_STAGE_IMAGE)
             built = ComposeProject(cls.engine, f"barsimbuild{os.getpid()}", {"BARSIM_IMAGE": IMAGE}).compose(
                 "build", timeout=2400)
             if built.returncode != 0:
                 raise AssertionError(f"docker-compose build failed: {built}")
+            cls.engine.prune_old_generations()
         except BaseException:
             cls.tearDownClass()
             raise

@@ -109,13 +109,13 @@ class ExitOrderTest(TempDirTestCase):
         return statuses, read_json(out / "summary.json")
 
     def test_a_completed_run(self):
-        statuses, summary = self._run_by_hand(QUICK, 110, "supervisor: the run is over")
+        statuses, summary = self._run_by_hand(QUICK, 114, "supervisor: the run is over")
         self.assertEqual(statuses, dict.fromkeys(statuses, 0))
         self.assertEqual(summary["status"], "completed")
 
     def test_a_run_stopped_by_a_slack_cable(self):
         scenario = self.write_scenario("slack.toml", (INTEGRATION_SCENARIOS / "faults.toml").read_text() + SLACK_PULSE)
-        statuses, summary = self._run_by_hand(scenario, 111)  # its error is printed as its participant goes
+        statuses, summary = self._run_by_hand(scenario, 115)  # its error is printed as its participant goes
         self.assertEqual(statuses["supervisor"], 1)
         self.assertTrue(summary["status"].startswith("stopped: cable 1 went slack"), summary["status"])
 
