@@ -11,8 +11,8 @@ import socket
 import tempfile
 import unittest
 
-from barsim_testlib import (INTEGRATION_SCENARIOS, SCENARIOS, SLACK_PULSE, TempDirTestCase, binary, read_json,
-                            run)
+from barsim_testlib import (INTEGRATION_SCENARIOS, SCENARIOS, SLACK_PULSE, Processes, TempDirTestCase, binary,
+                            node_args, read_json, run)
 from container_engine import ComposeProject, ContainerEngine
 from test_experiment import ExperimentChecks
 
@@ -20,8 +20,8 @@ IMAGE = "barsim:compose-test"
 BUILD_STAGE_IMAGE = "barsim-build:compose-test"
 RUN_DIR = "/var/lib/barsim/run"
 EXPERIMENT = SCENARIOS / "experiment.toml"
-READY_LINES = ["recorder: recording to", "agent 1: ready", "agent 2: ready", "plant: vehicles 1 (",
-               "supervisor: everyone is ready", "supervisor: the run is over (13000 steps)"]
+READY_LINES = ["recorder: recording to", "agent 1: ready", "plant: vehicles 1 (", "supervisor: everyone is ready",
+               "supervisor: the run is over (13000 steps)"]
 
 
 class ComposeTest(TempDirTestCase, ExperimentChecks):
@@ -46,7 +46,7 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         cls.engine.__exit__(None, None, None)
         cls.engine_dir.cleanup()
 
-    def compose_run(self, name, scenario, domain, host_network=True):
+    def compose_run(self, name, scenario, domain, host_network=True, up_options=()):
         """Runs the project to its end: returns the result of `up` and the
         run directory copied out of the volume, after checking that `down`
         left no container, network or volume of the project."""
@@ -54,7 +54,7 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
                                  {"BARSIM_SCENARIO": str(scenario), "BARSIM_DOMAIN": str(domain),
                                   "BARSIM_IMAGE": IMAGE}, host_network)
         try:
-            up = project.compose("up", "--no-build", "--exit-code-from", "supervisor", timeout=600)
+            up = project.compose("up", "--no-build", "--exit-code-from", "supervisor", *up_options, timeout=600)
             out = self.tmp / name
             project.copy_out("recorder", RUN_DIR, out)
         finally:
@@ -75,6 +75,7 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
     def test_the_experiment_on_the_host_network_matches_barsim_sim(self):
         up, out = self.compose_run("barsimhost", EXPERIMENT, 140)
         self.check_experiment(up, out)
+        self.assertIn("agent 2: ready", up.stdout)
         sim = self.tmp / "sim"
         result = run([binary("barsim"), "sim", str(EXPERIMENT), "--out", str(sim), "--no-plots", "--quiet"])
         self.assertEqual(result.returncode, 0, result)
@@ -84,12 +85,25 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
     def test_the_experiment_on_the_projects_network_discovers_by_service_name(self):
         up, out = self.compose_run("barsimnet", EXPERIMENT, 0, host_network=False)
         self.check_experiment(up, out)
+        self.assertIn("agent 2: ready", up.stdout)
         self.assertIn("Creating network", up.stdout + up.stderr)
         # Each container is its own host: the plant sees the vehicles' agents on two others.
         hosts = re.search(r"plant: vehicles 1 \(\d+@([^)]+)\) and 2 \(\d+@([^)]+)\) present", up.stdout)
         self.assertIsNotNone(hosts, up)
         self.assertNotEqual(hosts[1], hosts[2])
         self.assertNotIn(socket.gethostname(), hosts.groups())
+
+    def test_a_vehicle_flown_by_a_bridge_outside_the_project(self):
+        """Vehicle 2's service left out (--scale agent2=0) and a bridge on the
+        host in its place, here the reference agent: nothing else changes."""
+        with Processes(self.tmp) as procs:
+            bridge = procs.start("bridge", node_args("barsim-uav-agent", EXPERIMENT, 142, "--vehicle", 2,
+                                                     startup_timeout=120))
+            up, out = self.compose_run("barsimbridge", EXPERIMENT, 142, up_options=("--scale", "agent2=0"))
+            self.assertEqual(procs.wait(bridge, 60), 0, procs.output(bridge))
+        self.check_experiment(up, out)
+        self.assertNotIn("agent2_1", up.stdout)
+        self.assertIn("agent 2: done at step 13000", procs.output(bridge))
 
     def test_a_run_that_stops_exits_with_the_supervisors_status_and_a_complete_run_directory(self):
         scenario = self.write_scenario("slack.toml", (INTEGRATION_SCENARIOS / "faults.toml").read_text() + SLACK_PULSE)
