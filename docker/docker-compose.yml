@@ -25,7 +25,8 @@ x-barsim: &barsim
   volumes:
     - ${BARSIM_SCENARIO:-../scenarios/experiment.toml}:/etc/barsim/scenario.toml:ro
   # Every program ends on its own when the run is over or has failed; the
-  # supervisor is the last to leave a completed run.
+  # supervisor leaves first (the others wait for it, docs/runtime.md), so
+  # `up --exit-code-from supervisor` takes the run's status from it.
   restart: "no"
   stop_grace_period: 15s
 
