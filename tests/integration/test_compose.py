@@ -1,9 +1,9 @@
 """docker/ for real: the image builds from docker/Dockerfile, and the compose
 project runs with one container per process: with the host-network override
 (the paper's experiment, byte for byte what `barsim sim` gives; a run that
-stops) and on its own network with discovery by service name. Its exit
-status is the supervisor's; containers, networks and volumes are removed on
-every path."""
+stops; vehicle 2 flown by a bridge outside the project) and on its own
+network with discovery by service name. Its exit status is the
+supervisor's; containers, networks and volumes are removed on every path."""
 import filecmp
 import os
 import re
