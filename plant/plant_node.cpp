@@ -164,7 +164,9 @@ void PlantNode::on_status(const barsim_msg_Status& m, const dds_sample_info_t& i
   if (m.role != barsim_msg_ROLE_AGENT || (m.id != 1 && m.id != 2)) return;
   const size_t j = static_cast<size_t>(m.id - 1);
   Vehicle& v = vehicles_[j];
-  if (!info.valid_data) {  // a process's status instance went not-alive: lost if it is the owner, unfinished
+  // A process's status instance went not-alive (its own sample, or on a status
+  // still unread): lost if it is the owner, unfinished.
+  if (info.instance_state != DDS_IST_ALIVE) {
     const dds::PeerStatus* peer = peers_.find(barsim_msg_ROLE_AGENT, m.id);
     if (v.owner && v.owner->incarnation == m.incarnation && peer != nullptr && peer->phase == dds::kPhaseLost) {
       vehicle_lost(j);

@@ -76,15 +76,23 @@ std::optional<std::string> PeerTable::failure() const {
 }
 
 std::optional<std::string> PeerTable::interruption() const {
+  // A process that stopped because another one was interrupted says so; the
+  // one a signal reached is named, whichever status arrived first.
+  std::optional<std::string> followed;
   for (const auto& [key, p] : peers_) {
-    if (p.phase == barsim_msg_PHASE_INTERRUPTED) return fmt::format("the {} was interrupted", role_name(key.first, key.second));
+    if (p.phase != barsim_msg_PHASE_INTERRUPTED) continue;
+    const std::string what = fmt::format("the {} was interrupted", role_name(key.first, key.second));
+    if (p.message.find(kStoppingBecause) == std::string::npos) return what;
+    if (!followed) followed = what;
   }
-  return std::nullopt;
+  return followed;
 }
 
 void PeerTable::throw_if_ended(const std::string& who) const {
-  if (const auto interrupted = interruption()) throw Interrupted(fmt::format("{}: stopping because {}", who, *interrupted));
-  if (const auto failed = failure()) throw std::runtime_error(fmt::format("{}: stopping because {}", who, *failed));
+  if (const auto interrupted = interruption()) {
+    throw Interrupted(fmt::format("{}: {} {}", who, kStoppingBecause, *interrupted));
+  }
+  if (const auto failed = failure()) throw std::runtime_error(fmt::format("{}: {} {}", who, kStoppingBecause, *failed));
 }
 
 std::optional<std::string> PeerTable::lost(std::initializer_list<int> roles) const {

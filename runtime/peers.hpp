@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -16,6 +17,10 @@ namespace barsim::dds {
 
 /// A process whose status lost its liveliness before it finished (killed).
 inline constexpr int kPhaseLost = -1;
+
+/// How a process that ends because of another one says so in its status
+/// ("plant: stopping because the agent 1 was interrupted").
+inline constexpr std::string_view kStoppingBecause = "stopping because";
 
 struct PeerStatus {
   int phase = barsim_msg_PHASE_STARTING;  ///< PHASE_* or kPhaseLost
@@ -45,7 +50,8 @@ class PeerTable {
   bool plant_paused() const { return in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_PAUSED}); }
   /// The first peer that failed or stopped the run, as "name failed: message".
   std::optional<std::string> failure() const;
-  /// The first peer stopped by a signal, as "the agent 2 was interrupted".
+  /// The peer a signal stopped, as "the agent 2 was interrupted" (else the
+  /// first that stopped because of another's interruption).
   std::optional<std::string> interruption() const;
   /// Throws Interrupted if a peer was interrupted, else std::runtime_error if
   /// one failed or stopped the run; who ("plant") starts the message.

@@ -93,6 +93,17 @@ TEST(Peers, AStatusReadAfterItsProcessLeftTellsBothTheStatusAndTheLeaving) {
   EXPECT_EQ(*t.lost({barsim_msg_ROLE_AGENT}), "the agent 1 (200@host) is gone: its liveliness lapsed");
 }
 
+TEST(Peers, NamesTheProcessASignalStoppedWhicheverStatusArrivedFirst) {
+  PeerTable t;
+  t.update(status(barsim_msg_ROLE_SUPERVISOR, 0, barsim_msg_PHASE_INTERRUPTED, "100@host",
+                  "supervisor: stopping because the agent 1 was interrupted"),
+           sample());
+  EXPECT_EQ(*t.interruption(), "the supervisor was interrupted");
+  t.update(status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_INTERRUPTED, "200@host", "agent 1: interrupted by a signal"),
+           sample());
+  EXPECT_EQ(*t.interruption(), "the agent 1 was interrupted");
+}
+
 TEST(Peers, AnotherProcessLeavingDoesNotMakeTheFollowedOneGone) {
   PeerTable t;
   const barsim_msg_Status followed = status(barsim_msg_ROLE_SUPERVISOR, 0, barsim_msg_PHASE_RUNNING, "100@host");
