@@ -1,6 +1,6 @@
 // Speed of the core on the experiment scenario: one plant step, one
 // controller step, one closed-loop step (plant + both controllers + the
-// timeline), and one full stability analysis. Target (issue 2): at least
+// timeline), one full stability analysis, and the rows of trajectory.csv. Target (issue 2): at least
 // 500,000 closed-loop steps per second on one core in Release.
 #include <benchmark/benchmark.h>
 
@@ -9,6 +9,7 @@
 #include "core/analysis/stability_report.hpp"
 #include "core/scenario/scenario.hpp"
 #include "core/sim/closed_loop.hpp"
+#include "core/sim/trajectory_csv.hpp"
 
 namespace barsim {
 namespace {
@@ -79,6 +80,25 @@ void BM_StabilityAnalysis(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_StabilityAnalysis)->Unit(benchmark::kMicrosecond);
+
+void BM_TrajectoryCsvRows(benchmark::State& state) {
+  // The recorder's per-step work on its output: the experiment's rows
+  // written to trajectory.csv (the recorder competes with the lockstep loop
+  // for the CPU, issue 3).
+  const Scenario& s = experiment();
+  std::vector<StepRecord> records;
+  ClosedLoopSimulation(s).run([&](const StepRecord& r) { records.push_back(r); });
+  const auto path = std::filesystem::temp_directory_path() / "barsim_bench_trajectory.csv";
+  std::int64_t rows = 0;
+  for (auto _ : state) {
+    TrajectoryCsvWriter csv(path);
+    for (const StepRecord& r : records) csv.write(r);
+    rows += csv.rows();
+  }
+  std::filesystem::remove(path);
+  state.SetItemsProcessed(rows);
+}
+BENCHMARK(BM_TrajectoryCsvRows)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace barsim

@@ -1,48 +1,62 @@
 #!/usr/bin/env python3
 """Measures, in one run and on the project's loopback Cyclone config:
-  - ddsperf ping-pong round trips per second (listener mode, ddsperf's
-    default, and waitset mode, which is what barsim's nodes block on);
-  - barsim run lockstep steps per second on the experiment scenario;
-and prints both and their ratio. Target (issue 3): steps/s >= 0.5 x the
+  - ddsperf ping-pong round trips per second: one ping, one pong, in listener
+    mode (ddsperf's default; the issue 3 reference) and in waitset mode;
+  - ddsperf with one ping and two pongs, 512-byte samples (a SystemState):
+    the DDS exchange of one lockstep step (the plant's state to both agents,
+    both answers back) with nothing else, the ceiling for barsim;
+  - barsim run lockstep steps per second on the experiment scenario (the
+    plant's own measure, recorder and supervisor included);
+and prints them and their ratios. Target (issue 3): steps/s >= 0.5 x the
 ddsperf (default mode) round-trip rate.
 
-The measurements are interleaved over --rounds rounds (so that load on the
-machine affects both alike) and the medians compared.
+The measurements are interleaved over --rounds rounds, so that the load on
+the machine (a shared VM varies by +-15 % within minutes) affects all alike,
+and the medians are compared; the spread of each is printed too.
 
-Usage: bench/dds_benchmark.py [--bin build/release/bin] [--seconds 6] [--steps 20000] [--rounds 3]
+Usage: bench/dds_benchmark.py [--bin build/release/bin] [--seconds 6] [--steps 20000] [--rounds 5]
 """
 import argparse
 import os
 import re
-import statistics
 import signal
+import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from collections import defaultdict
 from pathlib import Path
 
 SOURCE = Path(__file__).resolve().parents[1]
 CONFIG = SOURCE / "config" / "cyclonedds-loopback.xml"
+STATE_BYTES = 512  # sizeof(barsim_msg_SystemState)
 
 
-def ddsperf_roundtrips(seconds, domain, mode):
-    """Round trips per second of ddsperf ping against ddsperf pong."""
+def ddsperf_rounds(seconds, domain, mode, pongs=1, size=None):
+    """Rounds per second of ddsperf ping against `pongs` ddsperf pongs: the
+    ping sends the next sample once every pong has answered the last one."""
     env = dict(os.environ, CYCLONEDDS_URI=CONFIG.as_uri())
-    pong = subprocess.Popen(["ddsperf", "-D", str(seconds + 4), "-i", str(domain), "pong", mode],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, start_new_session=True)
+    started = [subprocess.Popen(["ddsperf", "-D", str(seconds + 4), "-i", str(domain), "pong", mode],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env,
+                                start_new_session=True) for _ in range(pongs)]
     try:
         time.sleep(0.5)
-        ping = subprocess.run(["ddsperf", "-D", str(seconds), "-i", str(domain), "ping", mode],
-                              capture_output=True, text=True, env=env, timeout=seconds + 30)
+        ping = ["ddsperf", "-D", str(seconds), "-i", str(domain), "ping"] + (["size", str(size)] if size else []) + [mode]
+        result = subprocess.run(ping, capture_output=True, text=True, env=env, timeout=seconds + 30)
     finally:
-        os.killpg(pong.pid, signal.SIGKILL)
-        pong.wait()
-    # Lines: "<pid> <t> <peer> size 12 mean ... cnt N", one per second; skip the first (discovery).
-    counts = [int(m.group(1)) for m in re.finditer(r"\bcnt (\d+)", ping.stdout)]
-    if len(counts) < 3:
-        raise SystemExit(f"ddsperf ping printed too little:\n{ping.stdout}\n{ping.stderr}")
-    steady = counts[1:]
+        for pong in started:
+            os.killpg(pong.pid, signal.SIGKILL)
+            pong.wait()
+    # Lines: "[<pid>] <t> <pong> size S mean ... cnt N", one per pong per second.
+    counts = defaultdict(dict)
+    for m in re.finditer(r"^\[\d+\] ([0-9.]+)\s+(\S+) size \d+ .*\bcnt (\d+)", result.stdout, re.MULTILINE):
+        counts[m.group(1)][m.group(2)] = int(m.group(3))
+    complete = [min(peers.values()) for _, peers in sorted(counts.items(), key=lambda kv: float(kv[0]))
+                if len(peers) == pongs]
+    if len(complete) < 3:
+        raise SystemExit(f"ddsperf ping printed too little:\n{result.stdout}\n{result.stderr}")
+    steady = complete[1:]  # the first second includes discovery
     return sum(steady) / len(steady)
 
 
@@ -53,7 +67,7 @@ def barsim_steps(binaries, steps, domain):
         duration = steps * 0.01
         result = subprocess.run([str(binaries / "barsim"), "run", str(SOURCE / "scenarios" / "experiment.toml"),
                                  "--out", out, "--domain", str(domain), "--dds-config", str(CONFIG),
-                                 "--duration", str(duration), "--quiet"],
+                                 "--duration", str(duration), "--quiet", "--no-plots"],
                                 capture_output=True, text=True, timeout=600, start_new_session=True)
         if result.returncode != 0:
             raise SystemExit(f"barsim run failed:\n{result.stdout}\n{result.stderr}")
@@ -61,32 +75,41 @@ def barsim_steps(binaries, steps, domain):
         match = re.search(r"in ([0-9.]+) s wall: ([0-9.]+) steps/s", plant)
         if not match:
             raise SystemExit(f"no rate in the plant's log:\n{plant}")
-        return float(match.group(2)), float(match.group(1))
+        return float(match.group(2))
+
+
+def spread(values):
+    return f"{statistics.median(values):8.0f}  (min {min(values):.0f}, max {max(values):.0f})"
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--bin", default=str(SOURCE / "build" / "release" / "bin"))
-    parser.add_argument("--seconds", type=int, default=6, help="ddsperf run length per round")
+    parser.add_argument("--seconds", type=int, default=6, help="ddsperf run length per measurement")
     parser.add_argument("--steps", type=int, default=20000, help="barsim lockstep steps per round")
-    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--domain", type=int, default=150)
     args = parser.parse_args()
 
-    listener, waitset, steps = [], [], []
+    listener, waitset, two_pongs, steps = [], [], [], []
     for r in range(args.rounds):
-        domain = args.domain + 3 * r
-        listener.append(ddsperf_roundtrips(args.seconds, domain, "listener"))
-        steps.append(barsim_steps(Path(args.bin), args.steps, domain + 1)[0])
-        waitset.append(ddsperf_roundtrips(args.seconds, domain + 2, "waitset"))
-        print(f"round {r + 1}: ddsperf listener {listener[-1]:.0f} rt/s, waitset {waitset[-1]:.0f} rt/s; "
-              f"barsim {steps[-1]:.0f} steps/s", flush=True)
-    rt, ws, rate = statistics.median(listener), statistics.median(waitset), statistics.median(steps)
-    print(f"ddsperf ping-pong (listener, default): {rt:10.0f} round trips/s (median of {args.rounds})")
-    print(f"ddsperf ping-pong (waitset):           {ws:10.0f} round trips/s")
-    print(f"barsim run lockstep:                   {rate:10.0f} steps/s ({args.steps} steps per round)")
-    print(f"ratio steps / round trips: {rate / rt:.2f} (listener), {rate / ws:.2f} (waitset); "
+        domain = args.domain + 4 * r
+        listener.append(ddsperf_rounds(args.seconds, domain, "listener"))
+        steps.append(barsim_steps(Path(args.bin), args.steps, domain + 1))
+        two_pongs.append(ddsperf_rounds(args.seconds, domain + 2, "listener", pongs=2, size=STATE_BYTES))
+        waitset.append(ddsperf_rounds(args.seconds, domain + 3, "waitset"))
+        print(f"round {r + 1}: ddsperf listener {listener[-1]:.0f} rt/s, waitset {waitset[-1]:.0f} rt/s, "
+              f"two pongs {two_pongs[-1]:.0f} rounds/s; barsim {steps[-1]:.0f} steps/s "
+              f"(ratio {steps[-1] / listener[-1]:.2f})", flush=True)
+    rt, rate = statistics.median(listener), statistics.median(steps)
+    print(f"medians of {args.rounds} rounds:")
+    print(f"  ddsperf ping-pong (listener, default):        {spread(listener)} round trips/s")
+    print(f"  ddsperf ping-pong (waitset):                  {spread(waitset)} round trips/s")
+    print(f"  ddsperf one ping, two pongs, {STATE_BYTES} B (listener): {spread(two_pongs)} rounds/s")
+    print(f"  barsim run lockstep ({args.steps} steps):          {spread(steps)} steps/s")
+    print(f"ratio steps / round trips: {rate / rt:.2f} (listener), {rate / statistics.median(waitset):.2f} (waitset); "
           f"target >= 0.50 (listener): {'met' if rate >= 0.5 * rt else 'NOT met'}")
+    print(f"barsim / the same exchange in ddsperf (two pongs): {rate / statistics.median(two_pongs):.2f}")
 
 
 if __name__ == "__main__":

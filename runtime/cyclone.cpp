@@ -11,6 +11,11 @@ dds_return_t check(dds_return_t rc, std::string_view what) {
   return rc;
 }
 
+dds_return_t check(dds_return_t rc, std::string_view action, std::string_view topic) {
+  if (rc < 0) throw DdsError(fmt::format("{} {}: {}", action, topic, dds_strretcode(rc)));
+  return rc;
+}
+
 dds_duration_t duration_from_seconds(double seconds) {
   if (!std::isfinite(seconds) || seconds > 1e9) return DDS_INFINITY;
   if (seconds <= 0.0) return 0;

@@ -21,6 +21,9 @@ class DdsError : public std::runtime_error {
 
 /// Returns rc, or throws DdsError "what: <dds_strretcode(rc)>" when rc < 0.
 dds_return_t check(dds_return_t rc, std::string_view what);
+/// The same with "action topic" as what, put together only on failure (for
+/// the per-sample calls, which allocate nothing).
+dds_return_t check(dds_return_t rc, std::string_view action, std::string_view topic);
 
 /// Seconds to a DDS duration (infinite for non-finite or huge values).
 dds_duration_t duration_from_seconds(double seconds);
@@ -109,12 +112,12 @@ template <typename T> class Writer {
         entity_(dds_create_writer(participant.handle(), topic.handle(), qos.get(), nullptr),
                 "create writer on " + topic.name()) {}
 
-  void write(const T& sample) { check(dds_write(entity_.handle(), &sample), "write " + topic_); }
+  void write(const T& sample) { check(dds_write(entity_.handle(), &sample), "write", topic_); }
 
   /// Number of readers currently matched.
   int32_t matched() const {
     dds_publication_matched_status_t s;
-    check(dds_get_publication_matched_status(entity_.handle(), &s), "publication matched status of " + topic_);
+    check(dds_get_publication_matched_status(entity_.handle(), &s), "publication matched status of", topic_);
     return static_cast<int32_t>(s.current_count);
   }
 
@@ -123,7 +126,7 @@ template <typename T> class Writer {
   bool wait_for_acks(double seconds) {
     const dds_return_t rc = dds_wait_for_acks(entity_.handle(), duration_from_seconds(seconds));
     if (rc == DDS_RETCODE_TIMEOUT) return false;
-    check(rc, "wait for acknowledgements on " + topic_);
+    check(rc, "wait for acknowledgements on", topic_);
     return true;
   }
 
@@ -151,13 +154,13 @@ template <typename T> class Reader {
     for (;;) {
       void* samples[kBatch] = {nullptr};
       dds_sample_info_t infos[kBatch];
-      const dds_return_t n = check(dds_take(entity_.handle(), samples, infos, kBatch, kBatch), "take " + topic_);
+      const dds_return_t n = check(dds_take(entity_.handle(), samples, infos, kBatch, kBatch), "take", topic_);
       for (int k = 0; k < n; ++k) {
         if (!infos[k].valid_data && !state_changes) continue;
         ++handled;
         f(*static_cast<const T*>(samples[k]), infos[k]);
       }
-      if (n > 0) check(dds_return_loan(entity_.handle(), samples, n), "return loan " + topic_);
+      if (n > 0) check(dds_return_loan(entity_.handle(), samples, n), "return loan", topic_);
       if (n < kBatch) return handled;
     }
   }
@@ -165,7 +168,7 @@ template <typename T> class Reader {
   /// Number of writers currently matched.
   int32_t matched() const {
     dds_subscription_matched_status_t s;
-    check(dds_get_subscription_matched_status(entity_.handle(), &s), "subscription matched status of " + topic_);
+    check(dds_get_subscription_matched_status(entity_.handle(), &s), "subscription matched status of", topic_);
     return static_cast<int32_t>(s.current_count);
   }
 

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <iterator>
 #include <stdexcept>
@@ -9,8 +10,16 @@
 namespace barsim {
 namespace {
 
+constexpr std::size_t kFileBuffer = std::size_t{1} << 20;  // [bytes] rows reach the file in large writes
+
+// The format compiled in: the same text as fmt's runtime "{}" (the shortest
+// form that reads back to the same double) without parsing it per number.
+void append_number(fmt::memory_buffer& out, double value) {
+  fmt::format_to(std::back_inserter(out), FMT_COMPILE(",{}"), value);
+}
+
 void append_vector(fmt::memory_buffer& out, const Vector3& v) {
-  fmt::format_to(std::back_inserter(out), ",{},{},{}", v(0), v(1), v(2));
+  for (Eigen::Index k = 0; k < 3; ++k) append_number(out, v(k));
 }
 
 }  // namespace
@@ -20,6 +29,7 @@ TrajectoryCsvWriter::TrajectoryCsvWriter(const std::filesystem::path& path)
   if (file_ == nullptr) {
     throw std::runtime_error(fmt::format("cannot create {}: {}", path.string(), std::strerror(errno)));
   }
+  std::setvbuf(file_, nullptr, _IOFBF, kFileBuffer);
   const std::string h = header();
   std::fwrite(h.data(), 1, h.size(), file_);
 }
@@ -38,25 +48,30 @@ std::string TrajectoryCsvWriter::header() {
   return fmt::to_string(out);
 }
 
-std::string TrajectoryCsvWriter::row(const StepRecord& r) {
-  fmt::memory_buffer out;
-  fmt::format_to(std::back_inserter(out), "{}", r.t);
-  for (Eigen::Index k = 0; k < r.x.x.size(); ++k) fmt::format_to(std::back_inserter(out), ",{}", r.x.x(k));
+void TrajectoryCsvWriter::append_row(fmt::memory_buffer& out, const StepRecord& r) {
+  fmt::format_to(std::back_inserter(out), FMT_COMPILE("{}"), r.t);
+  for (Eigen::Index k = 0; k < r.x.x.size(); ++k) append_number(out, r.x.x(k));
   for (const VehicleCommand& c : r.command) append_vector(out, c.r);
-  fmt::format_to(std::back_inserter(out), ",{},{},{},{}", r.command[0].xi, r.command[1].xi, r.tension[0],
-                 r.tension[1]);
+  for (const double value : {r.command[0].xi, r.command[1].xi, r.tension[0], r.tension[1]}) append_number(out, value);
   for (const VehicleCommand& c : r.command) {
     append_vector(out, c.u);
     append_vector(out, c.thrust);
   }
-  fmt::format_to(std::back_inserter(out), ",{},{},{},{}\n", r.residual, r.command[0].saturated,
-                 r.command[1].saturated, r.step);
+  append_number(out, r.residual);
+  fmt::format_to(std::back_inserter(out), FMT_COMPILE(",{},{},{}\n"), r.command[0].saturated, r.command[1].saturated,
+                 r.step);
+}
+
+std::string TrajectoryCsvWriter::row(const StepRecord& record) {
+  fmt::memory_buffer out;
+  append_row(out, record);
   return fmt::to_string(out);
 }
 
 void TrajectoryCsvWriter::write(const StepRecord& record) {
-  const std::string line = row(record);
-  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size()) {
+  line_.clear();
+  append_row(line_, record);
+  if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size()) {
     throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
   }
   ++rows_;

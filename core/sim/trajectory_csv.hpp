@@ -5,6 +5,8 @@
 // the same double, so equal runs give equal bytes.
 #pragma once
 
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -28,9 +30,12 @@ class TrajectoryCsvWriter {
 
   static std::string header();
   static std::string row(const StepRecord& record);
+  /// Appends record's row (with its newline) to out.
+  static void append_row(fmt::memory_buffer& out, const StepRecord& record);
 
  private:
   std::FILE* file_;
+  fmt::memory_buffer line_;  ///< the row being written, reused
   std::filesystem::path path_;
   std::int64_t rows_ = 0;
 };

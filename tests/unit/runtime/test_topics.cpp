@@ -1,4 +1,4 @@
-// QoS of each delivery kind, read back from Cyclone's QoS objects.
+// QoS of each delivery kind, read back from Cyclone's QoS objects, and the messages of check().
 #include "runtime/topics.hpp"
 
 #include <gtest/gtest.h>
@@ -94,6 +94,16 @@ TEST(Topics, NamesAreUnderBarsim) {
                            kDisturbanceTopic.name, kGrantTopic.name, kProgressTopic.name, kStatusTopic.name,
                            kVehicleTopic.name, kRunTopic.name}) {
     EXPECT_EQ(std::string_view(name).substr(0, 7), "barsim/");
+  }
+}
+
+TEST(Check, NamesTheCallTheTopicAndCycloneReason) {
+  EXPECT_EQ(check(3, "take", "barsim/state"), 3);
+  try {
+    check(DDS_RETCODE_TIMEOUT, "write", "barsim/trajectory");
+    FAIL() << "a negative return code must throw";
+  } catch (const DdsError& e) {
+    EXPECT_EQ(std::string(e.what()), std::string("write barsim/trajectory: ") + dds_strretcode(DDS_RETCODE_TIMEOUT));
   }
 }
 

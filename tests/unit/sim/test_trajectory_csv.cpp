@@ -1,5 +1,6 @@
 #include "core/sim/trajectory_csv.hpp"
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -69,6 +70,28 @@ TEST(TrajectoryCsv, RowsReadBackToTheSameBits) {
   EXPECT_EQ(std::strtod(cells[44].c_str(), nullptr), r.command[1].thrust(0));
   EXPECT_EQ(cells[48], "5");
   EXPECT_EQ(cells[50], "1234");
+}
+
+TEST(TrajectoryCsv, RowsHaveFmtsShortestRoundTripText) {
+  // The text of every number is fmt's "{}" (so files stay byte-comparable
+  // across versions), also at the edges of its fixed/exponent choice.
+  StepRecord r;
+  r.step = 7;
+  r.t = 0.07;
+  const double edges[] = {1e-5,  1e-4, 0.1,   -0.0, 1e15, 1e16, 123456789012345678.0, 5e-324, 2.2250738585072014e-308,
+                          -1.5, 1.0 / 3.0, 1e300, 42.0, 0.30000000000000004};
+  for (Eigen::Index k = 0; k < 24; ++k) r.x.x(k) = edges[static_cast<size_t>(k) % std::size(edges)] * static_cast<double>(k + 1);
+  r.command[0].xi = edges[0];
+  r.command[1].u = Vector3(edges[1], edges[2], edges[3]);
+  r.residual = edges[7];
+  std::string expected = fmt::format("{}", r.t);
+  for (Eigen::Index k = 0; k < 24; ++k) expected += fmt::format(",{}", r.x.x(k));
+  const auto vec = [](const Vector3& v) { return fmt::format(",{},{},{}", v(0), v(1), v(2)); };
+  expected += vec(r.command[0].r) + vec(r.command[1].r);
+  expected += fmt::format(",{},{},{},{}", r.command[0].xi, r.command[1].xi, r.tension[0], r.tension[1]);
+  for (const VehicleCommand& c : r.command) expected += vec(c.u) + vec(c.thrust);
+  expected += fmt::format(",{},{},{},{}\n", r.residual, r.command[0].saturated, r.command[1].saturated, r.step);
+  EXPECT_EQ(TrajectoryCsvWriter::row(r), expected);
 }
 
 TEST(TrajectoryCsv, WritesTheHeaderAndRowsToTheFile) {
