@@ -1,7 +1,8 @@
 // Speed of the core on the experiment scenario: one plant step, one
 // controller step, one closed-loop step (plant + both controllers + the
-// timeline), one full stability analysis, and the rows of trajectory.csv. Target (issue 2): at least
-// 500,000 closed-loop steps per second on one core in Release.
+// timeline), one full stability analysis, and the rows of trajectory.csv.
+// Target (issue 2): at least 500,000 closed-loop steps per second on one core
+// in Release.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>

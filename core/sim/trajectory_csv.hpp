@@ -24,7 +24,9 @@ class TrajectoryCsvWriter {
   TrajectoryCsvWriter& operator=(const TrajectoryCsvWriter&) = delete;
 
   void write(const StepRecord& record);
-  /// Pushes buffered rows to the file (rows are also flushed when the buffer fills).
+  /// Pushes buffered rows to the file. Rows are buffered up to 1 MiB (about
+  /// 1,100 rows) and also reach the file when the buffer fills or the writer
+  /// closes; a process killed outright loses at most that much.
   void flush();
   std::int64_t rows() const { return rows_; }
 
