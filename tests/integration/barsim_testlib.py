@@ -66,18 +66,22 @@ class TempDirTestCase(unittest.TestCase):
         path.write_text(text)
         return path
 
-
-LOOPBACK_CONFIG = SOURCE_DIR / "config" / "cyclonedds-loopback.xml"
-INTEGRATION_SCENARIOS = Path(__file__).resolve().parent / "scenarios"
-# tests/integration/scenarios/faults.toml with this appended: cable 1 goes
-# slack in the step to t = 1.010 s and the run stops after 100 steps.
-SLACK_PULSE = """
+    def write_pulse_scenario(self, name, target, force):
+        """tests/integration/scenarios/faults.toml with a 0.2 s pulse of force
+        (a TOML array) on target from t = 1 s. Upwards on the bar with
+        [0.0, 0.0, 60.0]: cable 1 goes slack in the step to t = 1.010 s and
+        the run stops after 100 steps."""
+        return self.write_scenario(name, (INTEGRATION_SCENARIOS / "faults.toml").read_text() + f"""
 [[timeline.disturbance]]
 time = 1.0
 duration = 0.2
-target = "bar"
-force = [0.0, 0.0, 60.0]
-"""
+target = "{target}"
+force = {force}
+""")
+
+
+LOOPBACK_CONFIG = SOURCE_DIR / "config" / "cyclonedds-loopback.xml"
+INTEGRATION_SCENARIOS = Path(__file__).resolve().parent / "scenarios"
 
 
 class Processes:

@@ -11,8 +11,7 @@ import socket
 import tempfile
 import unittest
 
-from barsim_testlib import (INTEGRATION_SCENARIOS, SCENARIOS, SLACK_PULSE, Processes, TempDirTestCase, binary,
-                            node_args, read_json, run)
+from barsim_testlib import SCENARIOS, Processes, TempDirTestCase, binary, node_args, read_json, run
 from container_engine import ComposeProject, ContainerEngine
 from test_experiment import ExperimentChecks
 
@@ -106,7 +105,7 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         self.assertIn("agent 2: done at step 13000", procs.output(bridge))
 
     def test_a_run_that_stops_exits_with_the_supervisors_status_and_a_complete_run_directory(self):
-        scenario = self.write_scenario("slack.toml", (INTEGRATION_SCENARIOS / "faults.toml").read_text() + SLACK_PULSE)
+        scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]")
         up, out = self.compose_run("barsimstop", scenario, 141)
         self.assertEqual(up.returncode, 1, up)
         self.assertIn("cable 1 went slack in the step to t = 1.010 s", up.stdout, up)

@@ -6,7 +6,7 @@ import json
 import time
 import unittest
 
-from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, SLACK_PULSE, Processes,
+from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, Processes,
                             TempDirTestCase, binary, exit_times, node_args, read_json, run, start_nodes)
 
 QUICK = INTEGRATION_SCENARIOS / "quick.toml"
@@ -114,7 +114,7 @@ class ExitOrderTest(TempDirTestCase):
         self.assertEqual(summary["status"], "completed")
 
     def test_a_run_stopped_by_a_slack_cable(self):
-        scenario = self.write_scenario("slack.toml", (INTEGRATION_SCENARIOS / "faults.toml").read_text() + SLACK_PULSE)
+        scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]")
         statuses, summary = self._run_by_hand(scenario, 115)  # its error is printed as its participant goes
         self.assertEqual(statuses["supervisor"], 1)
         self.assertTrue(summary["status"].startswith("stopped: cable 1 went slack"), summary["status"])

@@ -310,17 +310,8 @@ class ShutdownTest(FaultTestCase):
 
 
 class PhysicsTest(FaultTestCase):
-    def _scenario_with(self, name, target, force):
-        return self.write_scenario(name, FAULTS.read_text() + f"""
-[[timeline.disturbance]]
-time = 1.0
-duration = 0.2
-target = "{target}"
-force = {force}
-""")
-
     def test_a_slack_cable_stops_sim_and_run_alike_with_an_event(self):
-        scenario = self._scenario_with("slack.toml", "bar", "[0.0, 0.0, 60.0]")
+        scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]")
         sim, out = self.tmp / "sim", self.tmp / "run"
         result = run([binary("barsim"), "sim", str(scenario), "--out", str(sim), "--quiet", "--no-plots"])
         self.assertEqual(result.returncode, 1, result)
@@ -339,7 +330,7 @@ force = {force}
         self.assertIn(f'1.01,fault,,"{message}"', (out / "events.csv").read_text())
 
     def test_a_diverging_state_stops_the_run_naming_the_quantity(self):
-        scenario = self._scenario_with("diverge.toml", "bar", "[0.0, 0.0, -100000.0]")
+        scenario = self.write_pulse_scenario("diverge.toml", "bar", "[0.0, 0.0, -100000.0]")
         sim = self.tmp / "sim"
         result = run([binary("barsim"), "sim", str(scenario), "--out", str(sim), "--quiet", "--no-plots"])
         self.assertEqual(result.returncode, 1, result)
