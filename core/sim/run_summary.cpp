@@ -22,7 +22,9 @@ double yaw_of(const Vector3& n) { return std::atan2(n(1), n(0)); }
 double pitch_of(const Vector3& n) { return std::asin(std::clamp(n(2) / n.norm(), -1.0, 1.0)); }
 double angle_difference(double a, double b) { return std::remainder(a - b, 2.0 * std::numbers::pi); }
 
-RunSummaryBuilder::RunSummaryBuilder(const Scenario& scenario) : scenario_(&scenario) {}
+RunSummaryBuilder::RunSummaryBuilder(const Scenario& scenario) : scenario_(&scenario) {
+  samples_.reserve(static_cast<std::size_t>(scenario.simulation.steps()) + 1);  // a row per step: never regrown
+}
 
 void RunSummaryBuilder::add_event(const SetpointEvent& e) {
   setpoints_.insert(std::upper_bound(setpoints_.begin(), setpoints_.end(), e,

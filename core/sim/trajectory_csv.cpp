@@ -25,11 +25,13 @@ void append_vector(fmt::memory_buffer& out, const Vector3& v) {
 }  // namespace
 
 TrajectoryCsvWriter::TrajectoryCsvWriter(const std::filesystem::path& path)
-    : file_(std::fopen(path.c_str(), "w")), path_(path) {
+    : file_buffer_(std::make_unique_for_overwrite<char[]>(kFileBuffer)),
+      file_(std::fopen(path.c_str(), "w")),
+      path_(path) {
   if (file_ == nullptr) {
     throw std::runtime_error(fmt::format("cannot create {}: {}", path.string(), std::strerror(errno)));
   }
-  std::setvbuf(file_, nullptr, _IOFBF, kFileBuffer);
+  std::setvbuf(file_, file_buffer_.get(), _IOFBF, kFileBuffer);
   const std::string h = header();
   std::fwrite(h.data(), 1, h.size(), file_);
 }

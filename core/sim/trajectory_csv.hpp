@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "core/sim/step_record.hpp"
@@ -36,6 +37,7 @@ class TrajectoryCsvWriter {
   static void append_row(fmt::memory_buffer& out, const StepRecord& record);
 
  private:
+  std::unique_ptr<char[]> file_buffer_;  ///< stdio's buffer for file_ (glibc ignores setvbuf's size without one)
   std::FILE* file_;
   fmt::memory_buffer line_;  ///< the row being written, reused
   std::filesystem::path path_;

@@ -112,6 +112,24 @@ TEST(TrajectoryCsv, WritesTheHeaderAndRowsToTheFile) {
   EXPECT_THROW(TrajectoryCsvWriter("/nonexistent-dir/x.csv"), std::runtime_error);
 }
 
+// Rows reach the file in writes of up to 1 MiB, not stdio's default 4 KiB
+// (glibc ignores setvbuf's size unless it is given the buffer).
+TEST(TrajectoryCsv, BuffersAboutAMebibyteOfRowsBeforeWriting) {
+  std::mt19937 rng(173);
+  const auto path = std::filesystem::temp_directory_path() / "barsim_test_trajectory_buffer.csv";
+  TrajectoryCsvWriter w(path);
+  std::size_t bytes = TrajectoryCsvWriter::header().size();
+  while (bytes < 512 * 1024) {
+    const StepRecord r = random_record(rng);
+    bytes += TrajectoryCsvWriter::row(r).size();
+    w.write(r);
+  }
+  EXPECT_EQ(std::filesystem::file_size(path), 0u) << "rows written before the buffer was full";
+  w.flush();
+  EXPECT_EQ(std::filesystem::file_size(path), bytes);
+  std::filesystem::remove(path);
+}
+
 TEST(TrajectoryCsv, RecordsEveryNthAndTheLastStep) {
   EXPECT_TRUE(is_recorded_step(0, 100, 7));
   EXPECT_TRUE(is_recorded_step(14, 100, 7));
