@@ -23,6 +23,8 @@ class RunRecorder {
   void add_event(const DisturbanceEvent& e);
   /// Incidents go into the summary and, by sim time, into events.csv.
   void add_incident(const RunIncident& incident);
+  /// Pushes the CSV rows buffered so far to the file.
+  void flush() { csv_.flush(); }
   RunSummary summary() const { return summary_.finish(); }
   std::int64_t rows() const { return csv_.rows(); }
   const std::filesystem::path& directory() const { return directory_; }
