@@ -93,14 +93,6 @@ void RecorderNode::start() {
 }
 
 void RecorderNode::emit_ready_rows() {
-  const std::int64_t first = next_;
-  add_ready_rows();
-  // Rows reach the file once per batch period: a live run can be followed in
-  // trajectory.csv, and a killed recorder loses at most one period's rows.
-  if (next_ != first) recorder_->flush();
-}
-
-void RecorderNode::add_ready_rows() {
   while (next_ <= last_step_) {
     const auto state = pending_states_.find(next_);
     if (state == pending_states_.end()) return;
@@ -169,6 +161,9 @@ void RecorderNode::run() {
       }
       node_.pump(std::min(kBatchPeriod, idle.remaining()));
       emit_ready_rows();
+      // Rows reach the file once per batch period: a live run can be followed
+      // in trajectory.csv, and a killed recorder loses at most one period's rows.
+      if (next_ != seen) recorder_->flush();
       if (next_ != seen || peers_.plant_paused()) {
         seen = next_;
         idle.restart();

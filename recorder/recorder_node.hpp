@@ -36,10 +36,8 @@ class RecorderNode {
 
  private:
   void start();
-  /// Writes every row whose state and held commands have arrived, in order,
-  /// and pushes them to the file.
+  /// Writes every row whose state and held commands have arrived, in order.
   void emit_ready_rows();
-  void add_ready_rows();
   bool finished() const { return next_ > last_step_; }
   void finish(const std::string& status);
   /// The summary's status if another participant ended the run early.
