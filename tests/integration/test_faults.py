@@ -58,7 +58,11 @@ class WireInputTest(FaultTestCase):
         out = self.tmp / "out"
         with Processes(self.tmp) as procs:
             inject = procs.start("inject", node_args("barsim-inject", FAULTS, domain, what))
-            started = start_nodes(procs, FAULTS, domain, out)
+            # The supervisor's grant starts the run: only once the injector
+            # sees the plant's states, so that it injects at the step it means.
+            started = start_nodes(procs, FAULTS, domain, out, order=("plant", "agent1", "agent2", "recorder"))
+            wait_for_text(procs, inject, "inject: matched the plant's state writer", 60)
+            started.update(start_nodes(procs, FAULTS, domain, out, order=("supervisor",)))
             self.assertEqual(procs.wait(inject, 60), 0, procs.output(inject))
             self.wait_all(procs, started)
             outputs = {name: procs.output(p) for name, p in started.items()}

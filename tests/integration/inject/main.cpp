@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <type_traits>
@@ -90,7 +91,7 @@ void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step
   dds::Node node(options, signals, barsim_msg_ROLE_LAUNCHER, 0, "inject");
   std::optional<std::int64_t> step;
   std::optional<std::uint32_t> owner;
-  node.subscribe(dds::kStateTopic, [&](const barsim_msg_SystemState& m, const auto&) {
+  auto& states = node.subscribe(dds::kStateTopic, [&](const barsim_msg_SystemState& m, const auto&) {
     if (m.step >= at_step && !step) step = m.step;
   });
   node.subscribe(dds::kAssignmentTopic, [&](const barsim_msg_Assignment& m, const auto&) {
@@ -99,6 +100,11 @@ void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step
   dds::Publication<barsim_msg_VehicleCommand> commands(node.participant(), dds::kCommandTopic);
   dds::Publication<barsim_msg_Setpoint> setpoints(node.participant(), dds::kSetpointTopic);
   dds::Publication<barsim_msg_Disturbance> disturbances(node.participant(), dds::kDisturbanceTopic);
+  // Matched before the run starts (the caller starts the supervisor after
+  // this line), so that no state before step K goes by unseen.
+  node.wait_for_match(states.reader(), 1, "the plant's state writer", options.startup_timeout);
+  fmt::print("inject: matched the plant's state writer\n");
+  std::fflush(stdout);
   node.wait_until([&] { return step && owner; }, options.startup_timeout,
                   [&] { return fmt::format("no state {} and vehicle 1 assignment within {} s", at_step,
                                            options.startup_timeout); });
