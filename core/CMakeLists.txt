@@ -20,6 +20,7 @@ add_library(barsim_core
   scenario/scenario.cpp
   scenario/toml_reader.cpp
   sim/closed_loop.cpp
+  sim/event_limits.cpp
   sim/physics_check.cpp
   sim/plant.cpp
   sim/projection.cpp

@@ -12,8 +12,12 @@ int main(int argc, char** argv) {
   barsim::plant::PlantOptions plant;
   barsim::dds::add_node_options(app, options);
   app.add_option("--rejoin-timeout", plant.rejoin_timeout,
-                 "Lockstep: how long to wait for an agent to rejoin a lost vehicle [s]")
+                 "How long to wait for an agent to rejoin a lost vehicle (lockstep), or for a recorder that is "
+                 "away to come back [s]")
       ->check(CLI::PositiveNumber);
+  app.add_option("--recording-buffer", plant.recording_buffer,
+                 "States kept for a recorder until it confirms them (about 0.5 kB each)")
+      ->check(CLI::Range(std::size_t{256}, std::size_t{1} << 24));
   const std::map<std::string, barsim::plant::PlantOptions::LossPolicy> policies{
       {"hold", barsim::plant::PlantOptions::LossPolicy::kHold},
       {"abort", barsim::plant::PlantOptions::LossPolicy::kAbort}};

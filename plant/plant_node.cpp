@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,8 @@
 
 namespace barsim::plant {
 namespace {
+
+using Roster = dds::VehicleRoster;
 
 constexpr std::int64_t kProgressEvery = 50;      // steps between progress reports
 constexpr double kResendPeriod = 0.5;            // [s] a rejoining agent gets the current state again this often
@@ -21,6 +24,11 @@ double norm(const barsim_msg_Vec3& v) { return std::sqrt(v.x * v.x + v.y * v.y +
 
 double seconds_between(dds_time_t from, dds_time_t to) { return static_cast<double>(to - from) * 1e-9; }
 
+bool terminal(int phase) {
+  return phase == barsim_msg_PHASE_DONE || phase == barsim_msg_PHASE_FAILED || phase == barsim_msg_PHASE_STOPPED ||
+         phase == barsim_msg_PHASE_INTERRUPTED;
+}
+
 }  // namespace
 
 PlantNode::PlantNode(const dds::NodeOptions& options, const PlantOptions& plant_options, dds::ShutdownSignals& signals)
@@ -31,22 +39,23 @@ PlantNode::PlantNode(const dds::NodeOptions& options, const PlantOptions& plant_
       last_step_(scenario_.simulation.steps()),
       lockstep_(options.clock == dds::ClockMode::kLockstep),
       node_(options, signals, barsim_msg_ROLE_PLANT, 0, "plant"),
-      states_(node_.participant(), dds::kStateTopic),
-      trajectory_(node_.participant()),
-      progress_(node_.participant(), dds::kProgressTopic),
-      assignments_(node_.participant(), dds::kAssignmentTopic),
-      incidents_(node_.participant(), dds::kIncidentTopic),
+      states_(node_.partitions(), dds::kStateTopic),
+      trajectory_(node_.partitions(), plant_options.recording_buffer),
+      progress_(node_.partitions(), dds::kProgressTopic),
+      assignments_(node_.partitions(), dds::kAssignmentTopic),
+      incidents_(node_.partitions(), dds::kIncidentTopic),
+      reports_(node_.partitions(), barsim_msg_ROLE_PLANT, 0, node_.origin()),
       plant_(scenario_.model, scenario_.simulation.plant(), initial_state(scenario_).x),
-      disturbance_numbers_("disturbance", static_cast<std::uint32_t>(scenario_.disturbances.size())) {
+      disturbance_intake_("disturbance", scenario_.disturbances, scenario_.simulation.duration) {
   using Wake = dds::Node::Wake;
   commands_ = &node_.subscribe(dds::kCommandTopic, [this](const auto& m, const auto& info) { on_command(m, info); },
                                {.wake = Wake::kListener});
   node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { grant_ = m; }, {.wake = Wake::kListener});
   node_.subscribe(dds::kDisturbanceTopic, [this](const auto& m, const auto&) { on_disturbance(m); },
                   {.wake = Wake::kListener});
-  node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { on_status(m, info); },
-                  {.state_changes = true});
-  node_.subscribe(dds::kRunTopic, [this](const auto& m, const auto&) { run_ = dds::from_msg(m); });
+  node_.subscribe(dds::kRecordedTopic, [this](const auto& m, const auto&) { on_recorded(m); },
+                  {.wake = Wake::kListener});
+  node_.on_status([this](const auto& m, const auto& info) { on_status(m, info); });
   node_.set_reaction([this] {
     if (lockstep_ && stepping_) {
       advance();
@@ -56,12 +65,14 @@ PlantNode::PlantNode(const dds::NodeOptions& options, const PlantOptions& plant_
   });
 }
 
-void PlantNode::reject(const std::string& reason) {
+void PlantNode::reject(const std::string& reason, std::int64_t step) {
   ++rejected_commands_;
-  const std::uint32_t n = ++rejection_reasons_[reason.substr(0, reason.find(':'))];
+  const std::string kind = reason.substr(0, reason.find(':'));
+  const std::uint32_t n = ++rejection_reasons_[kind];
   if (n <= kRejectionsPrinted || n % 100 == 0) {
     fmt::print(stderr, "plant: rejected a command ({} so far): {}\n", rejected_commands_, reason);
   }
+  reports_.rejected(barsim_msg_REPORT_COMMAND, 0, step, reason);
 }
 
 void PlantNode::on_command(const barsim_msg_VehicleCommand& m, const dds_sample_info_t& info) {
@@ -69,29 +80,32 @@ void PlantNode::on_command(const barsim_msg_VehicleCommand& m, const dds_sample_
   // counted; the plant keeps waiting for a valid one (lockstep, up to the
   // step timeout) or holds the previous one (realtime).
   if (m.vehicle_id != 1 && m.vehicle_id != 2) {
-    return reject(fmt::format("unknown vehicle id: {} (expected 1 or 2)", m.vehicle_id));
+    return reject(fmt::format("unknown vehicle id: {} (expected 1 or 2)", m.vehicle_id), k_);
   }
-  const size_t j = static_cast<size_t>(m.vehicle_id - 1);
-  Vehicle& v = vehicles_[j];
-  if (!v.owner || m.incarnation != v.owner->incarnation) {
-    return reject(fmt::format("not from the assigned agent: vehicle {}'s command from incarnation {} ({})", j + 1,
-                              m.incarnation, v.owner ? "vehicle assigned to another agent" : "vehicle unassigned"));
+  const int id = m.vehicle_id;
+  Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
+  if (!roster_.owns(id, m.incarnation)) {
+    return reject(fmt::format("not from the assigned agent: vehicle {}'s command from incarnation {} ({})", id,
+                              m.incarnation,
+                              roster_.owner(id) ? "vehicle assigned to another agent" : "vehicle unassigned"),
+                  k_);
   }
   if (!finite(m.u) || !finite(m.thrust) || !finite(m.r) || !std::isfinite(m.xi) || !finite(m.r_next) ||
       !std::isfinite(m.xi_next)) {
-    return reject(fmt::format("non-finite values: vehicle {}'s command for step {}", j + 1, m.step));
+    return reject(fmt::format("non-finite values: vehicle {}'s command for step {}", id, m.step), k_);
   }
-  const double limit = plant_options_.max_thrust_factor *
-                       (scenario_.model.m_vehicle(static_cast<int>(j)) + scenario_.model.m()) * scenario_.model.g();
+  const double limit =
+      plant_options_.max_thrust_factor * (scenario_.model.m_vehicle(id - 1) + scenario_.model.m()) * scenario_.model.g();
   if (norm(m.thrust) > limit) {
     return reject(fmt::format("implausibly large thrust: vehicle {}'s |thrust| = {:.4g} N for step {} (limit {:.4g} N "
                               "= {} (m_j + m) g)",
-                              j + 1, norm(m.thrust), m.step, limit, plant_options_.max_thrust_factor));
+                              id, norm(m.thrust), m.step, limit, plant_options_.max_thrust_factor),
+                  k_);
   }
   const bool wrong_step = lockstep_ ? m.step != k_ : (m.step > k_ || (v.valid && m.step <= v.command.step));
   if (wrong_step) {
-    return reject(fmt::format("wrong step: vehicle {}'s command for step {} while the plant is at step {}", j + 1,
-                              m.step, k_));
+    return reject(
+        fmt::format("wrong step: vehicle {}'s command for step {} while the plant is at step {}", id, m.step, k_), k_);
   }
   v.command = dds::from_msg(m);
   v.received = info.source_timestamp;
@@ -101,46 +115,28 @@ void PlantNode::on_command(const barsim_msg_VehicleCommand& m, const dds_sample_
 
 void PlantNode::on_disturbance(const barsim_msg_Disturbance& m) {
   const DisturbanceEvent e = dds::from_msg(m);
-  std::optional<std::string> problem;
-  if (!e.force.allFinite() || !std::isfinite(e.time) || !std::isfinite(e.duration) || !std::isfinite(e.bar_offset) ||
-      e.duration <= 0.0) {
-    problem = "non-finite values or a duration that is not positive";
-  } else {
-    problem = disturbance_numbers_.admit(e.sequence);
-  }
+  const std::optional<std::string> problem = disturbance_intake_.admit(e);
   if (!problem) return disturbances_.add(e);
   ++rejected_disturbances_;
   fmt::print(stderr, "plant: rejected disturbance {} (t = {} s): {}\n", e.sequence, e.time, *problem);
+  reports_.rejected(barsim_msg_REPORT_DISTURBANCE, e.sequence, k_, *problem);
 }
 
-void PlantNode::incident(int kind, size_t j, double latency, const std::string& message) {
-  barsim_msg_Incident m{k_, plant_.time(), kind, j < 2 ? static_cast<int32_t>(j + 1) : 0, latency,
-                        const_cast<char*>(message.c_str())};
+void PlantNode::on_recorded(const barsim_msg_Recorded& m) {
+  if (recorder_.incarnation && m.incarnation != *recorder_.incarnation) return;  // not the run's recorder
+  trajectory_.buffer().acknowledge(m.rows);
+}
+
+void PlantNode::incident(int kind, int vehicle, double latency, const std::string& message) {
+  barsim_msg_Incident m{k_, plant_.time(), kind, vehicle, latency, const_cast<char*>(message.c_str()), k_};
   incidents_.write(m);
   fmt::print(stderr, "plant: {}\n", message);
 }
 
-void PlantNode::assign(size_t j, const Owner& owner) {
-  Vehicle& v = vehicles_[j];
-  v.owner = owner;
-  assignments_.write(barsim_msg_Assignment{static_cast<int32_t>(j + 1), owner.incarnation,
-                                           const_cast<char*>(owner.origin.c_str())});
-  if (v.lost) {
-    v.lost = false;
-    v.rejoining = true;
-    incident(barsim_msg_INCIDENT_REJOINED, j, 0.0,
-             fmt::format("vehicle {} rejoined at step {}: agent {} took it over", j + 1, k_, owner.origin));
-  }
-}
-
-void PlantNode::vehicle_lost(size_t j) {
-  Vehicle& v = vehicles_[j];
-  const std::string origin = v.owner->origin;
-  v.owner.reset();
-  v.lost = true;
+void PlantNode::vehicle_lost(int id, const Roster::Agent& agent) {
+  Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
   v.rejoining = false;
   v.lost_at_step = k_;
-  assignments_.write(barsim_msg_Assignment{static_cast<int32_t>(j + 1), 0, const_cast<char*>("")});
   const double latency = v.valid ? seconds_between(v.received, dds_time()) : 0.0;
   const std::string what =
       lockstep_ ? fmt::format("paused at step {}, waiting up to {} s for an agent to rejoin", k_,
@@ -148,62 +144,78 @@ void PlantNode::vehicle_lost(size_t j) {
                 : (plant_options_.on_vehicle_loss == PlantOptions::LossPolicy::kHold
                        ? "holding its last command"
                        : "aborting the run (--on-vehicle-loss abort)");
-  incident(barsim_msg_INCIDENT_LOST, j, latency,
+  incident(barsim_msg_INCIDENT_LOST, id, latency,
            fmt::format("vehicle {} lost at step {}: agent {}'s liveliness lapsed, detected {:.3f} s after its last "
                        "command; {}",
-                       j + 1, k_, origin, latency, what));
+                       id, k_, agent.origin, latency, what));
   if (!lockstep_ && plant_options_.on_vehicle_loss == PlantOptions::LossPolicy::kAbort) {
     throw std::runtime_error(fmt::format("plant: vehicle {}'s agent {} was lost at step {} (detected {:.3f} s after "
                                          "its last command)",
-                                         j + 1, origin, k_, latency));
+                                         id, agent.origin, k_, latency));
+  }
+}
+
+void PlantNode::apply(const std::vector<Roster::Event>& events) {
+  for (const Roster::Event& e : events) {
+    Vehicle& v = vehicles_[static_cast<size_t>(e.vehicle - 1)];
+    switch (e.change) {
+      case Roster::Change::kAssigned:
+      case Roster::Change::kRejoined:
+        assignments_.write(barsim_msg_Assignment{e.vehicle, e.agent.incarnation,
+                                                 const_cast<char*>(e.agent.origin.c_str()), roster_.epoch(e.vehicle)});
+        if (e.change == Roster::Change::kRejoined) {
+          v.valid = false;  // the agent answers state k again, from the onboard state the plant holds
+          v.rejoining = true;
+          incident(barsim_msg_INCIDENT_REJOINED, e.vehicle, 0.0,
+                   fmt::format("vehicle {} rejoined at step {}: agent {} took it over", e.vehicle, k_, e.agent.origin));
+        }
+        break;
+      case Roster::Change::kLost:
+        assignments_.write(barsim_msg_Assignment{e.vehicle, 0, const_cast<char*>(""), roster_.epoch(e.vehicle)});
+        vehicle_lost(e.vehicle, e.agent);
+        break;
+      case Roster::Change::kRefused:
+        incident(barsim_msg_INCIDENT_REFUSED, e.vehicle, 0.0,
+                 fmt::format("refused agent {} for vehicle {}: it is flown by agent {}", e.agent.origin, e.vehicle,
+                             e.owner ? e.owner->origin : std::string("another agent")));
+        break;
+    }
   }
 }
 
 void PlantNode::on_status(const barsim_msg_Status& m, const dds_sample_info_t& info) {
-  peers_.update(m, info);
   if (m.role != barsim_msg_ROLE_AGENT || (m.id != 1 && m.id != 2)) return;
-  const size_t j = static_cast<size_t>(m.id - 1);
-  Vehicle& v = vehicles_[j];
-  // A process's status instance went not-alive (its own sample, or on a status
-  // still unread): lost if it is the owner, unfinished.
   if (info.instance_state != DDS_IST_ALIVE) {
-    const dds::PeerStatus* peer = peers_.find(barsim_msg_ROLE_AGENT, m.id);
-    if (v.owner && v.owner->incarnation == m.incarnation && peer != nullptr && peer->phase == dds::kPhaseLost) {
-      vehicle_lost(j);
-    }
-    return;
+    // A process's status instance went not-alive (its own sample, or on a
+    // status still unread): it left; lost if it flew its vehicle unfinished.
+    const dds::PeerStatus* peer = node_.peers().find(barsim_msg_ROLE_AGENT, m.id);
+    const bool finished = peer != nullptr && peer->incarnation == m.incarnation && terminal(peer->phase);
+    return apply(roster_.left(m.id, m.incarnation, finished));
   }
-  if (m.phase != barsim_msg_PHASE_READY && m.phase != barsim_msg_PHASE_RUNNING) return;
-  if (!v.owner) {
-    assign(j, Owner{m.incarnation, m.origin});
-  } else if (v.owner->incarnation != m.incarnation && v.refused != m.incarnation) {
-    v.refused = m.incarnation;
-    incident(barsim_msg_INCIDENT_REFUSED, j, 0.0,
-             fmt::format("refused agent {} for vehicle {}: it is flown by agent {}", m.origin, j + 1,
-                         v.owner->origin));
+  if (m.phase == barsim_msg_PHASE_READY || m.phase == barsim_msg_PHASE_RUNNING) {
+    apply(roster_.ready(m.id, Roster::Agent{m.incarnation, m.origin}));
   }
-}
-
-std::string PlantNode::lost_vehicles() const {
-  std::vector<std::string> lost;
-  for (size_t j = 0; j < 2; ++j) {
-    if (vehicles_[j].lost || vehicles_[j].rejoining) {
-      lost.push_back(fmt::format("vehicle {} ({})", j + 1, vehicles_[j].lost ? "no agent" : "agent rejoining"));
-    }
-  }
-  return fmt::format("{}", fmt::join(lost, ", "));
 }
 
 std::string PlantNode::missing_vehicles() const {
   std::vector<std::string> missing;
-  for (size_t j = 0; j < 2; ++j) {
-    if (!vehicles_[j].owner) missing.push_back(fmt::format("vehicle {}", j + 1));
+  for (int id = 1; id <= 2; ++id) {
+    if (!roster_.owner(id)) missing.push_back(fmt::format("vehicle {}", id));
   }
   return fmt::format("{}", fmt::join(missing, ", "));
 }
 
-void PlantNode::fail_if_peer_failed() const {
-  peers_.throw_if_ended("plant");
+void PlantNode::fail_if_peer_failed() const { node_.peers().throw_if_ended("plant"); }
+
+void PlantNode::fail_if_a_needed_disturbance_was_refused() {
+  // Lockstep integrates only with every disturbance the grant counts.
+  std::uint32_t needed = disturbances_due(scenario_.disturbances, k_, h_);
+  if (lockstep_ && grant_) needed = std::max(needed, grant_->disturbances_issued);
+  std::optional<std::string> refusal = disturbance_intake_.ledger().blocking_refusal(needed);
+  if (refusal) *refusal = fmt::format("{}; the run cannot go on without it (step {} waits for it)", *refusal, k_);
+  if (const auto given_up = needed_refusal_.check(refusal)) {
+    throw std::runtime_error(fmt::format("plant: {}: stopping the run", *given_up));
+  }
 }
 
 void PlantNode::start() {
@@ -212,6 +224,7 @@ void PlantNode::start() {
   dds::Watchdog watchdog(options_.startup_timeout);
   for (;;) {
     fail_if_peer_failed();
+    run_ = node_.run_info();
     std::string missing = missing_vehicles();
     if (!run_) missing += missing.empty() ? "the supervisor's run info" : ", the supervisor's run info";
     if (missing.empty()) break;
@@ -228,27 +241,35 @@ void PlantNode::start() {
     node_.pump(std::min(1.0, watchdog.remaining()));
   }
   dds::check_run_info(*run_, scenario_, options_.clock, "plant");
+  recording_ = run_->recorder;
   node_.wait_for_match(states_.writer(), 2, "the agents' state readers", options_.startup_timeout);
   node_.wait_for_match(commands_->reader(), 2, "the agents' command writers", options_.startup_timeout);
-  if (run_->recorder) {
+  if (recording_) {
     node_.wait_for_match(trajectory_.writer(), 1, "the recorder's trajectory reader", options_.startup_timeout);
   }
   fail_if_peer_failed();
-  fmt::print(stderr, "plant: vehicles 1 ({}) and 2 ({}) present; {} run of {} steps\n", vehicles_[0].owner->origin,
-             vehicles_[1].owner->origin, dds::clock_name(options_.clock), last_step_);
+  fmt::print(stderr, "plant: run {}: vehicles 1 ({}) and 2 ({}) present; {} run of {} steps\n", node_.run_id(),
+             roster_.owner(1)->origin, roster_.owner(2)->origin, dds::clock_name(options_.clock), last_step_);
   node_.publish_status(barsim_msg_PHASE_READY, 0, "ready");
   node_.publish_status(barsim_msg_PHASE_RUNNING, 0, "running");
 }
 
 bool PlantNode::answered(std::int64_t k) const {
-  for (const Vehicle& v : vehicles_) {
-    if (!v.valid || v.command.step != k || !v.owner) return false;
+  for (int id = 1; id <= 2; ++id) {
+    const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
+    if (!v.valid || v.command.step != k || !roster_.owner(id)) return false;
   }
   return true;
 }
 
 bool PlantNode::covered(std::int64_t k) const {
-  return grant_ && grant_->horizon_step >= k && disturbance_numbers_.holds_first(grant_->disturbances_issued);
+  return grant_ && grant_->horizon_step >= k && disturbance_intake_.ledger().holds_first(grant_->disturbances_issued);
+}
+
+bool PlantNode::recording_allows(std::int64_t k) const {
+  // The kept states cover the recorder's lag; half of them bounds the lead.
+  const auto window = static_cast<std::int64_t>(trajectory_.buffer().capacity() / 2);
+  return !recording_ || k - trajectory_.buffer().acknowledged() < window;
 }
 
 bool PlantNode::streams_matched() const {
@@ -267,11 +288,11 @@ void PlantNode::wait_for_grant(std::int64_t k, double timeout) {
 std::string PlantNode::stall_reason(std::int64_t k, double bound) const {
   if (k >= 0 && !answered(k)) {
     std::vector<std::string> late;
-    for (size_t j = 0; j < 2; ++j) {
-      const Vehicle& v = vehicles_[j];
-      if (v.valid && v.command.step == k && v.owner) continue;
-      late.push_back(v.valid ? fmt::format("vehicle {} (last answered step {})", j + 1, v.command.step)
-                             : fmt::format("vehicle {} (no command yet)", j + 1));
+    for (int id = 1; id <= 2; ++id) {
+      const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
+      if (v.valid && v.command.step == k && roster_.owner(id)) continue;
+      late.push_back(v.valid ? fmt::format("vehicle {} (last answered step {})", id, v.command.step)
+                             : fmt::format("vehicle {} (no command yet)", id));
     }
     return fmt::format("no command for step {} from {} within {} s", k, fmt::join(late, ", "), bound);
   }
@@ -280,9 +301,16 @@ std::string PlantNode::stall_reason(std::int64_t k, double bound) const {
     return fmt::format("no time grant covering step {} within {} s (granted up to step {})", k + 1, bound,
                        grant_->horizon_step);
   }
-  return fmt::format("disturbance {} not received within {} s (granted with {} issued)",
-                     *disturbance_numbers_.first_missing(grant_->disturbances_issued), bound,
-                     grant_->disturbances_issued);
+  if (const auto refused = disturbance_intake_.ledger().blocking_refusal(grant_->disturbances_issued)) {
+    return fmt::format("{}; the run cannot go on without it (step {} waits for it)", *refused, k + 1);
+  }
+  if (!disturbance_intake_.ledger().holds_first(grant_->disturbances_issued)) {
+    return fmt::format("disturbance {} not received within {} s (granted with {} issued)",
+                       *disturbance_intake_.ledger().first_missing(grant_->disturbances_issued), bound,
+                       grant_->disturbances_issued);
+  }
+  return fmt::format("the recorder confirmed no row after {} within {} s (step {} waits for it)",
+                     trajectory_.buffer().acknowledged() - 1, bound, k + 1);
 }
 
 void PlantNode::wait_for_commands(std::int64_t k) {
@@ -297,7 +325,7 @@ void PlantNode::wait_for_commands(std::int64_t k) {
 
 void PlantNode::advance() {
   if (!stepping_ || finished_ || fault_) return;
-  while (k_ < last_step_ && answered(k_) && covered(k_ + 1)) {
+  while (k_ < last_step_ && answered(k_) && covered(k_ + 1) && recording_allows(k_ + 1)) {
     integrate(k_);
     if (fault_) return node_.notify();
     publish_state(++k_);
@@ -311,23 +339,69 @@ void PlantNode::advance() {
 }
 
 void PlantNode::watch_lost_vehicles(dds::Watchdog& rejoin) {
-  bool any_lost = false;
-  for (size_t j = 0; j < 2; ++j) {
-    const Vehicle& v = vehicles_[j];
-    if (v.lost) {
-      any_lost = true;
-      if (rejoin.expired()) {
-        throw dds::WatchdogExpired(fmt::format("plant: vehicle {} was lost at step {} and no agent rejoined within "
-                                               "{} s (--rejoin-timeout)",
-                                               j + 1, v.lost_at_step, rejoin.bound()));
-      }
+  bool any_lost = recorder_.away;
+  for (int id = 1; id <= 2; ++id) {
+    if (!roster_.lost(id)) continue;
+    any_lost = true;
+    if (rejoin.expired()) {
+      throw dds::WatchdogExpired(fmt::format("plant: vehicle {} was lost at step {} and no agent rejoined within "
+                                             "{} s (--rejoin-timeout)",
+                                             id, vehicles_[static_cast<size_t>(id - 1)].lost_at_step, rejoin.bound()));
     }
+  }
+  if (recorder_.away && rejoin.expired()) {
+    throw dds::WatchdogExpired(fmt::format("plant: the recorder was lost at step {} and did not come back within {} s "
+                                           "(--rejoin-timeout): rows from {} on are not recorded",
+                                           recorder_.away_at_step, rejoin.bound(),
+                                           trajectory_.buffer().acknowledged()));
   }
   if (!any_lost) rejoin.restart();
   // A rejoining agent needs the current state again (it missed it); the
   // other agent ignores a state it has answered.
   const bool resend = std::any_of(vehicles_.begin(), vehicles_.end(), [](const Vehicle& v) { return v.rejoining; });
   if (resend && streams_matched()) states_.write(last_state_);
+}
+
+void PlantNode::watch_recorder() {
+  if (!recording_) return;
+  const dds::PeerStatus* r = node_.peers().find(barsim_msg_ROLE_RECORDER, 0);
+  if (r == nullptr) return;
+  if (!recorder_.incarnation) recorder_.incarnation = r->incarnation;
+  if (r->incarnation != *recorder_.incarnation) {
+    throw std::runtime_error(fmt::format("plant: the recorder was replaced by {} at step {}: a run keeps one recorder "
+                                         "(the rows before {} are in the first one's directory)",
+                                         r->origin, k_, trajectory_.buffer().acknowledged()));
+  }
+  const auto kept = [&] {
+    return fmt::format("keeping the rows from {} for it (at most {} states)", trajectory_.buffer().acknowledged(),
+                       trajectory_.buffer().capacity());
+  };
+  if (r->phase == dds::kPhaseLost && !recorder_.away) {
+    recorder_.away = true;
+    recorder_.away_at_step = k_;
+    incident(barsim_msg_INCIDENT_LOST, 0, 0.0,
+             fmt::format("the recorder {} was lost at step {}: its liveliness lapsed; {}{}", r->origin, k_, kept(),
+                         lockstep_ ? fmt::format(", paused for up to {} s", plant_options_.rejoin_timeout) : ""));
+  } else if (r->phase != dds::kPhaseLost && recorder_.away && trajectory_.writer().matched() >= 1) {
+    recorder_.away = false;
+    report_lost_rows();
+    trajectory_.buffer().resend();
+    incident(barsim_msg_INCIDENT_REJOINED, 0, 0.0,
+             fmt::format("the recorder {} is back at step {}: sending it the rows from {} again", r->origin, k_,
+                         trajectory_.buffer().acknowledged()));
+  }
+}
+
+std::string PlantNode::paused_for() const {
+  std::vector<std::string> waiting;
+  for (int id = 1; id <= 2; ++id) {
+    const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
+    if (roster_.lost(id) || v.rejoining) {
+      waiting.push_back(fmt::format("vehicle {} ({})", id, roster_.lost(id) ? "no agent" : "agent rejoining"));
+    }
+  }
+  if (recorder_.away) waiting.emplace_back("the recorder");
+  return fmt::format("{}", fmt::join(waiting, ", "));
 }
 
 void PlantNode::follow_lockstep() {
@@ -341,23 +415,30 @@ void PlantNode::follow_lockstep() {
   dds::Watchdog watchdog(options_.startup_timeout);
   dds::Watchdog rejoin(plant_options_.rejoin_timeout);
   std::int64_t seen = k_;
-  bool paused = false;
+  std::string paused;
   while (!finished_ && !fault_) {
     fail_if_peer_failed();
     if (node_.shutdown_requested()) throw dds::Interrupted("plant: interrupted");
-    if (const auto gone = peers_.lost({barsim_msg_ROLE_SUPERVISOR}); gone && answered(k_) && !covered(k_ + 1)) {
-      throw std::runtime_error(fmt::format("plant: {}: stopped at step {}, the last step it granted", *gone, k_));
+    fail_if_a_needed_disturbance_was_refused();
+    watch_recorder();
+    const std::string waiting = paused_for();
+    // Without the supervisor the run cannot end: stop where it left us (at
+    // the last step it granted, or paused, where no one else can resume it).
+    const bool held_by_grant = answered(k_) && !covered(k_ + 1);
+    if (const auto gone = node_.peers().lost({barsim_msg_ROLE_SUPERVISOR}); gone && (held_by_grant || !waiting.empty())) {
+      throw std::runtime_error(fmt::format("plant: {}: stopped at step {}, {}", *gone, k_,
+                                           held_by_grant ? "the last step it granted"
+                                                         : "paused waiting for " + waiting));
     }
     watch_lost_vehicles(rejoin);
-    const bool waiting_for_rejoin =
-        std::any_of(vehicles_.begin(), vehicles_.end(), [](const Vehicle& v) { return v.lost || v.rejoining; });
-    if (waiting_for_rejoin != paused) {
-      paused = waiting_for_rejoin;
-      node_.publish_status(paused ? barsim_msg_PHASE_PAUSED : barsim_msg_PHASE_RUNNING, k_,
-                           paused ? fmt::format("paused at step {}: waiting for {}", k_, lost_vehicles())
-                                  : fmt::format("resumed at step {}", k_));
+    if (waiting != paused) {
+      node_.publish_status(!waiting.empty() ? barsim_msg_PHASE_PAUSED : barsim_msg_PHASE_RUNNING, k_,
+                           !waiting.empty() ? fmt::format("paused at step {}: waiting for {}", k_, waiting)
+                                            : fmt::format("resumed at step {}", k_));
+      paused = waiting;
+      advance();  // a recorder that came back may let the run go on
     }
-    if (k_ != seen || waiting_for_rejoin) {
+    if (k_ != seen || !waiting.empty()) {
       seen = k_;
       watchdog = dds::Watchdog(options_.step_timeout);
     }
@@ -393,20 +474,22 @@ void PlantNode::wait_for_deadline(std::int64_t k) {
   const dds_time_t deadline = wall_start_ + static_cast<dds_time_t>(std::llround(static_cast<double>(k + 1) * h_ * 1e9));
   while (dds_time() < deadline) {
     fail_if_peer_failed();
-    if (const auto gone = peers_.lost({barsim_msg_ROLE_SUPERVISOR})) {  // no more events: the run cannot go on
+    if (const auto gone = node_.peers().lost({barsim_msg_ROLE_SUPERVISOR})) {  // no more events: the run cannot go on
       throw std::runtime_error(fmt::format("plant: {}: stopped at step {}", *gone, k));
     }
     if (node_.shutdown_requested()) throw dds::Interrupted("plant: interrupted");
+    fail_if_a_needed_disturbance_was_refused();
+    watch_recorder();
     node_.pump(static_cast<double>(deadline - dds_time()) * 1e-9);
   }
-  for (size_t j = 0; j < 2; ++j) {
-    const Vehicle& v = vehicles_[j];
+  for (int id = 1; id <= 2; ++id) {
+    const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
     if (v.command.step < k) ++deadline_misses_;
     const std::int64_t age = k - v.command.step;
-    if (!v.lost && !v.rejoining && static_cast<double>(age) * h_ > options_.step_timeout) {
+    if (!roster_.lost(id) && !v.rejoining && static_cast<double>(age) * h_ > options_.step_timeout) {
       throw std::runtime_error(fmt::format("plant: vehicle {}'s newest command is for step {}, {} steps ({:.3f} s) "
                                            "old at step {}: more than the step timeout of {} s",
-                                           j + 1, v.command.step, age, static_cast<double>(age) * h_, k,
+                                           id, v.command.step, age, static_cast<double>(age) * h_, k,
                                            options_.step_timeout));
     }
   }
@@ -439,18 +522,42 @@ void PlantNode::publish_progress(std::int64_t k) {
 
 void PlantNode::publish(const dds::PlantSample& sample) {
   state_published_ = true;
+  // State k closes row k-1; the epilogue closes row k.
+  rows_closed_ = std::max(rows_closed_, (sample.flags & barsim_msg_STATE_EPILOGUE) != 0 ? sample.step + 1 : sample.step);
   last_state_ = dds::to_msg(sample);
   states_.write(last_state_);
   if (trajectory_.add(last_state_)) node_.notify();
+  if (!recording_) trajectory_.buffer().acknowledge(rows_closed_);  // nobody to keep them for
 }
 
 void PlantNode::write_trajectory() {
-  if (!trajectory_.has_closed()) return;
-  auto batches = trajectory_.take_closed();
+  if (!trajectory_.buffer().has_unsent()) return;
+  const auto batches = trajectory_.buffer().take_unsent();
   node_.unlocked([&] {
-    for (const auto& batch : batches) trajectory_.write(batch);
+    for (const auto& batch : batches) trajectory_.write(*batch);
     return true;
   });
+}
+
+void PlantNode::report_lost_rows() {
+  // The recorder learns which states will never come, so that it records
+  // the rest (and says which rows are missing) instead of waiting for them:
+  // when it is back (the ranges are final for that absence) and at the end.
+  const std::vector<dds::StepRange>& lost = trajectory_.buffer().lost();
+  if (lost.empty() || (lost.size() == lost_reported_ && lost.back().last == last_lost_reported_)) return;
+  for (size_t k = lost_reported_ == 0 ? 0 : lost_reported_ - 1; k < lost.size(); ++k) {
+    const dds::StepRange& r = lost[k];
+    const std::string message =
+        fmt::format("the recorder was away longer than the {} states the plant keeps (--recording-buffer): states {} "
+                    "to {} are lost, with the rows that need them",
+                    trajectory_.buffer().capacity(), r.first, r.last);
+    barsim_msg_Incident m{r.first, static_cast<double>(r.first) * h_, barsim_msg_INCIDENT_ROWS_LOST, 0, 0.0,
+                          const_cast<char*>(message.c_str()), r.last};
+    incidents_.write(m);
+    fmt::print(stderr, "plant: {}\n", message);
+  }
+  lost_reported_ = lost.size();
+  last_lost_reported_ = lost.back().last;
 }
 
 std::array<dds::HeldCommand, 2> PlantNode::hold() const {
@@ -465,6 +572,9 @@ std::array<dds::HeldCommand, 2> PlantNode::hold() const {
 
 void PlantNode::integrate(std::int64_t k) {
   applied_ = hold();
+  for (const std::uint32_t sequence : disturbances_.starting(k, h_)) {
+    reports_.applied(barsim_msg_REPORT_DISTURBANCE, sequence, k);
+  }
   const Loads disturbance = disturbances_.over_step(k, h_, plant_.state().n());
   const StepDiagnostics& step =
       plant_.step(with_thrust(disturbance, {applied_[0].command.thrust, applied_[1].command.thrust}));
@@ -473,33 +583,85 @@ void PlantNode::integrate(std::int64_t k) {
   // The state after the step is not valid physics: publish it flagged so that
   // the recorder can close the row of step k, and stop.
   publish(sample(k + 1, applied_, barsim_msg_STATE_FAULT));
-  incident(barsim_msg_INCIDENT_FAULT, 2, 0.0, fault_->message);
+  incident(barsim_msg_INCIDENT_FAULT, 0, 0.0, fault_->message);
 }
 
 void PlantNode::publish_epilogue() {
   epilogue_published_ = true;
   publish(sample(k_, hold(), barsim_msg_STATE_EPILOGUE));
-  trajectory_.close();
+  trajectory_.buffer().close();
 }
 
-void PlantNode::finish(int phase, const std::string& message) {
+std::optional<std::string> PlantNode::hand_over_the_recording(bool run_done) {
+  // The recorder confirms what it holds (barsim/recorded); while it is away
+  // (frozen, cut off) the plant waits for it to come back, then sends the
+  // kept states again; not when the run failed anyway.
+  const auto& buffer = trajectory_.buffer();
+  const auto confirmed = [&] { return buffer.acknowledged() >= rows_closed_; };
+  dds::Watchdog stalled(options_.step_timeout);
+  dds::Watchdog away(run_done ? plant_options_.rejoin_timeout : 0.0);
+  std::int64_t seen = buffer.acknowledged();
+  try {
+    report_lost_rows();
+    while (!confirmed() && !node_.shutdown_requested()) {
+      watch_recorder();
+      write_trajectory();
+      if (buffer.acknowledged() != seen || recorder_.away) {
+        seen = buffer.acknowledged();
+        stalled.restart();
+      }
+      if (!recorder_.away) away.restart();
+      if (stalled.expired() || (recorder_.away && away.expired())) break;
+      node_.pump(dds::Node::kPollPeriod);
+    }
+  } catch (const std::exception& e) {
+    return fmt::format("handing over the recording failed: {}", e.what());
+  }
+  if (!buffer.lost().empty()) {
+    return fmt::format("the recording lost the states of steps {} to {}: the recorder was away longer than the {} "
+                       "states the plant keeps (--recording-buffer)",
+                       buffer.lost().front().first, buffer.lost().back().last, buffer.capacity());
+  }
+  if (confirmed()) return std::nullopt;
+  return fmt::format("the recorder confirmed rows 0 to {} of {}{}", buffer.acknowledged() - 1, rows_closed_,
+                     recorder_.away ? fmt::format(" and did not come back within {} s (--rejoin-timeout)",
+                                                  plant_options_.rejoin_timeout)
+                                    : fmt::format(" and no more within {} s", options_.step_timeout));
+}
+
+std::optional<std::string> PlantNode::finish(int phase, std::string message) {
   // A run that ends early still closes the row of its last state when that
   // state's commands are in (a physical fault closed it already).
   if (state_published_ && !epilogue_published_ && !fault_ && (!lockstep_ || answered(k_))) publish_epilogue();
-  trajectory_.close();
+  trajectory_.buffer().close();
   write_trajectory();
-  // Acknowledged by the recorder before it learns that the run ended; the
-  // agents' acknowledgements matter only when the run completes (the final
-  // state), and a dead agent would never give them.
+  std::optional<std::string> failure;
+  if (recording_ && phase != barsim_msg_PHASE_INTERRUPTED) {
+    // A recording that is not complete is never a success.
+    if (const auto incomplete = hand_over_the_recording(phase == barsim_msg_PHASE_DONE)) {
+      fmt::print(stderr, "plant: {}\n", *incomplete);
+      if (phase == barsim_msg_PHASE_DONE) {
+        phase = barsim_msg_PHASE_FAILED;
+        message = "plant: " + *incomplete;
+        failure = message;
+      }
+    }
+  }
+  // The agents' acknowledgements matter only when the run completes (the
+  // final state), and a dead agent would never give them.
   node_.unlocked([&] {
     return (phase != barsim_msg_PHASE_DONE || states_.writer().wait_for_acks(options_.step_timeout)) &&
            trajectory_.writer().wait_for_acks(options_.step_timeout);
   });
   node_.publish_status(phase, k_, message);
-  if (phase != barsim_msg_PHASE_INTERRUPTED) dds::leave_after_the_supervisor(node_, peers_, options_.startup_timeout);
+  if (phase != barsim_msg_PHASE_INTERRUPTED) {
+    dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
+  }
+  return failure;
 }
 
 void PlantNode::run() {
+  std::string report;
   try {
     start();
     const auto started = std::chrono::steady_clock::now();
@@ -510,13 +672,10 @@ void PlantNode::run() {
     }
     if (fault_) throw PhysicsStopped("plant: " + fault_->message);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    const std::string report =
-        fmt::format("done at step {} (t = {} s) in {:.3f} s wall: {:.0f} steps/s; {} commands and {} disturbances "
-                    "rejected; {} deadline misses",
-                    last_step_, plant_.time(), wall, static_cast<double>(last_step_) / wall, rejected_commands_,
-                    rejected_disturbances_, deadline_misses_);
-    fmt::print(stderr, "plant: {}\n", report);
-    finish(barsim_msg_PHASE_DONE, report);
+    report = fmt::format("done at step {} (t = {} s) in {:.3f} s wall: {:.0f} steps/s; {} commands and {} "
+                         "disturbances rejected; {} deadline misses",
+                         last_step_, plant_.time(), wall, static_cast<double>(last_step_) / wall, rejected_commands_,
+                         rejected_disturbances_, deadline_misses_);
   } catch (const PhysicsStopped& e) {
     finish(barsim_msg_PHASE_STOPPED, fault_->message);
     throw;
@@ -527,6 +686,8 @@ void PlantNode::run() {
     finish(barsim_msg_PHASE_FAILED, e.what());
     throw;
   }
+  fmt::print(stderr, "plant: {}\n", report);
+  if (const auto failure = finish(barsim_msg_PHASE_DONE, report)) throw std::runtime_error(*failure);
 }
 
 }  // namespace barsim::plant

@@ -1,10 +1,11 @@
 // barsim-plant: owns the physical world (core Plant) and sim time.
 // Lockstep: publishes the state for step k and, as soon as one valid command
 // for step k from each vehicle's assigned agent and a time grant covering k+1
-// are in, integrates and publishes k+1 (in Cyclone's delivery thread: the
-// per-step hot path). Realtime: paces the steps to the wall clock and holds
-// the newest commands. Faults (docs/reliability.md): rejected commands,
-// refused and lost agents, a lost supervisor, physical faults.
+// are in (and the recorder is not too far behind), integrates and publishes
+// k+1 (in Cyclone's delivery thread: the per-step hot path). Realtime: paces
+// the steps to the wall clock and holds the newest commands. Faults
+// (docs/reliability.md): rejected commands and events, refused, lost and
+// rejoining agents, a recorder that is away, a lost supervisor, physical faults.
 #pragma once
 
 #include <array>
@@ -15,14 +16,16 @@
 #include "core/sim/plant.hpp"
 #include "runtime/convert.hpp"
 #include "runtime/event_ledger.hpp"
+#include "runtime/event_reports.hpp"
 #include "runtime/node.hpp"
-#include "runtime/peers.hpp"
 #include "runtime/trajectory_batcher.hpp"
+#include "runtime/vehicle_roster.hpp"
 
 namespace barsim::plant {
 
 struct PlantOptions {
-  /// Lockstep: how long to wait for an agent to rejoin a lost vehicle [s].
+  /// How long to wait for an agent to rejoin a lost vehicle (lockstep), and
+  /// for a recorder that is away to come back [s].
   double rejoin_timeout = 60.0;
   /// Realtime: on losing a vehicle's agent, hold its last command (and accept a
   /// rejoining agent) or abort the run.
@@ -30,6 +33,9 @@ struct PlantOptions {
   /// A command whose thrust exceeds this times the vehicle's and the bar's
   /// weight is implausible and rejected.
   double max_thrust_factor = 10.0;
+  /// States kept for a recorder that has not confirmed them yet (about 0.5 kB
+  /// each). Lockstep never runs more than half of them ahead of the recorder.
+  std::size_t recording_buffer = 16384;
 };
 
 /// The run stopped on a physical fault.
@@ -48,40 +54,46 @@ class PlantNode {
   void run();
 
  private:
-  struct Owner {
-    std::uint32_t incarnation = 0;
-    std::string origin;
-  };
-  /// What the plant knows of one vehicle.
+  /// The commands the plant has of one vehicle (who flies it is in roster_).
   struct Vehicle {
-    std::optional<Owner> owner;         ///< the agent assigned to it
     dds::CommandSample command;         ///< the newest valid command
     dds_time_t received = 0;            ///< its source timestamp [ns]
-    bool valid = false;                 ///< a command was received
-    bool lost = false;                  ///< its agent died; waiting for another (lockstep) or holding (realtime)
+    bool valid = false;                 ///< a command was received from the current agent
     bool rejoining = false;             ///< a new agent took over; state k is re-sent until it answers
     std::int64_t lost_at_step = 0;
-    std::uint32_t refused = 0;          ///< incarnation last refused (reported once)
+  };
+  /// What the plant knows of the recorder.
+  struct Recorder {
+    std::optional<std::uint32_t> incarnation;  ///< the one that takes part
+    bool away = false;                         ///< its liveliness lapsed; the rows from `acknowledged` are kept
+    std::int64_t away_at_step = 0;
   };
 
   void on_command(const barsim_msg_VehicleCommand& m, const dds_sample_info_t& info);
-  void reject(const std::string& reason);
+  void reject(const std::string& reason, std::int64_t step);
   void on_disturbance(const barsim_msg_Disturbance& m);
+  void on_recorded(const barsim_msg_Recorded& m);
   void on_status(const barsim_msg_Status& m, const dds_sample_info_t& info);
-  void assign(size_t j, const Owner& owner);
-  void vehicle_lost(size_t j);
-  void incident(int kind, size_t j, double latency, const std::string& message);
+  void apply(const std::vector<dds::VehicleRoster::Event>& events);
+  void vehicle_lost(int vehicle, const dds::VehicleRoster::Agent& agent);
+  void incident(int kind, int vehicle, double latency, const std::string& message);
   void start();
   bool answered(std::int64_t k) const;
   bool covered(std::int64_t k) const;
+  /// The recorder is close enough behind for state k to be published (lockstep).
+  bool recording_allows(std::int64_t k) const;
   bool streams_matched() const;
   void wait_for_grant(std::int64_t k, double timeout);
   void wait_for_commands(std::int64_t k);
-  /// Lockstep: steps as far as the commands and grants received allow.
+  /// Lockstep: steps as far as the commands, grants and the recorder allow.
   void advance();
   /// Lockstep: waits, with watchdogs on progress and on lost vehicles, until advance() finished the run.
   void follow_lockstep();
+  /// What the lockstep run waits for while paused ("vehicle 2 (no agent), the recorder"); empty when not paused.
+  std::string paused_for() const;
   void watch_lost_vehicles(dds::Watchdog& rejoin);
+  /// Notices the recorder going away and coming back (then sends it the kept states again).
+  void watch_recorder();
   void run_realtime();
   void wait_for_deadline(std::int64_t k);
   std::string stall_reason(std::int64_t k, double bound) const;
@@ -90,18 +102,25 @@ class PlantNode {
   /// The plant's current state as step k's sample.
   dds::PlantSample sample(std::int64_t k, const std::array<dds::HeldCommand, 2>& held, std::uint32_t flags) const;
   void publish(const dds::PlantSample& sample);
-  /// Writes the closed trajectory batches (the node's own thread, lock released).
+  /// Writes the batches not sent yet (the node's own thread, lock released).
   void write_trajectory();
+  /// Tells the recorder (an incident) of states dropped before it confirmed them.
+  void report_lost_rows();
   /// The newest commands, as held from now on.
   std::array<dds::HeldCommand, 2> hold() const;
   void integrate(std::int64_t k);
   /// After the final state: the answers to it, for the recorder.
   void publish_epilogue();
   std::string missing_vehicles() const;
-  std::string lost_vehicles() const;
   void fail_if_peer_failed() const;
-  /// Hands the recorder every state published, then says why the run ended.
-  void finish(int phase, const std::string& message);
+  /// Throws once the run waits for a disturbance this plant refused.
+  void fail_if_a_needed_disturbance_was_refused();
+  /// Waits (bounded) until the recorder confirmed every row; why not, if it
+  /// did not. Waits for a recorder that is away only when the run is done.
+  std::optional<std::string> hand_over_the_recording(bool run_done);
+  /// Hands the recorder every state published, then says why the run ended;
+  /// returns why a run that was done failed after all (its recording is not complete).
+  std::optional<std::string> finish(int phase, std::string message);
 
   dds::NodeOptions options_;
   PlantOptions plant_options_;
@@ -112,18 +131,25 @@ class PlantNode {
   dds::Node node_;
   const dds::Subscription<barsim_msg_VehicleCommand>* commands_ = nullptr;
   dds::Publication<barsim_msg_SystemState> states_;  ///< per step, for the agents
-  dds::TrajectoryBatcher trajectory_;                 ///< the same samples in batches, for recorders
+  dds::TrajectoryBatcher trajectory_;                 ///< the same samples in batches, kept for the recorder
   dds::Publication<barsim_msg_Progress> progress_;
   dds::Publication<barsim_msg_Assignment> assignments_;
   dds::Publication<barsim_msg_Incident> incidents_;
+  dds::EventReporter reports_;
   Plant plant_;
   DisturbanceSchedule disturbances_;
-  dds::EventLedger disturbance_numbers_;  ///< the disturbances admitted, by number
+  dds::EventIntake<DisturbanceEvent> disturbance_intake_;  ///< the disturbances admitted, by number
   std::uint32_t rejected_disturbances_ = 0;
+  dds::NeededRefusal needed_refusal_;  ///< a disturbance the run needs was refused
   std::optional<barsim_msg_TimeGrant> grant_;
   std::optional<dds::RunAnnouncement> run_;
-  dds::PeerTable peers_;
+  dds::VehicleRoster roster_;
   std::array<Vehicle, 2> vehicles_;
+  Recorder recorder_;
+  bool recording_ = false;                   ///< a recorder takes part (the run info says so)
+  std::int64_t rows_closed_ = 0;
+  size_t lost_reported_ = 0;                 ///< ranges of trajectory_.buffer().lost() reported
+  std::int64_t last_lost_reported_ = -1;     ///< the end of the newest range as reported             ///< rows 0 .. rows_closed_-1 can be recorded from what was published
   std::array<dds::HeldCommand, 2> applied_;  ///< held over the previous step
   barsim_msg_SystemState last_state_{};      ///< re-sent to a rejoining agent
   std::int64_t k_ = 0;                       ///< the step whose state was published last

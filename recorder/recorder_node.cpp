@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <numeric>
 
 #include "runtime/run_close.hpp"
 
@@ -13,65 +12,63 @@ namespace {
 
 constexpr double kBatchPeriod = 0.02;  // [s] wall clock between batches of rows
 
+std::string report_kind(int kind) {
+  switch (kind) {
+    case barsim_msg_REPORT_SETPOINT: return "setpoint";
+    case barsim_msg_REPORT_DISTURBANCE: return "disturbance";
+    case barsim_msg_REPORT_COMMAND: return "command";
+  }
+  return fmt::format("kind {}", kind);
+}
+
 }  // namespace
-
-void CommandStatistics::add(std::int64_t k, const dds::PlantSample& next) {
-  for (size_t j = 0; j < 2; ++j) {
-    ages_[j].push_back(next.held[j].age);
-    if (next.held[j].step < k) ++misses_[j];
-  }
-}
-
-nlohmann::json CommandStatistics::to_json() const {
-  nlohmann::json out = nlohmann::json::object();
-  for (int j = 0; j < 2; ++j) {
-    std::vector<double> a = ages_[j];
-    nlohmann::json v{{"deadline_misses", misses_[j]}, {"steps", a.size()}};
-    if (!a.empty()) {
-      std::sort(a.begin(), a.end());
-      v["age_mean_ms"] = 1e3 * std::accumulate(a.begin(), a.end(), 0.0) / static_cast<double>(a.size());
-      v["age_p50_ms"] = 1e3 * a[a.size() / 2];
-      v["age_p99_ms"] = 1e3 * a[std::min(a.size() - 1, a.size() * 99 / 100)];
-      v["age_max_ms"] = 1e3 * a.back();
-    }
-    out[std::to_string(j + 1)] = v;
-  }
-  return out;
-}
 
 RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals& signals, std::filesystem::path out)
     : options_(options),
       scenario_(dds::load_node_scenario(options)),
       last_step_(scenario_.simulation.steps()),
       out_(std::move(out)),
-      node_(options, signals, barsim_msg_ROLE_RECORDER, 0, "recorder") {
-  // The recorder is not on the critical path: it handles the stream topics in
+      node_(options, signals, barsim_msg_ROLE_RECORDER, 0, "recorder"),
+      recorded_(node_.partitions(), dds::kRecordedTopic) {
+  // The recorder is not on the critical path: it handles its topics in
   // batches (every kBatchPeriod) instead of waking for every sample.
-  trajectory_ = &node_.subscribe(dds::kTrajectoryTopic, [this](const barsim_msg_StateBatch& m, const auto&) {
-    for (std::uint32_t k = 0; k < m.states._length; ++k) {
-      const barsim_msg_SystemState& state = m.states._buffer[k];
-      if ((state.flags & barsim_msg_STATE_EPILOGUE) != 0) {
-        epilogue_ = dds::from_msg(state);
-      } else {
-        pending_states_.emplace(state.step, dds::from_msg(state));
-      }
-    }
-  }, {.wake = dds::Node::Wake::kBatch});
+  using Wake = dds::Node::Wake;
+  trajectory_ = &node_.subscribe(dds::kTrajectoryTopic, [this](const auto& m, const auto&) { on_states(m); },
+                                 {.wake = Wake::kBatch});
   node_.subscribe(dds::kIncidentTopic, [this](const barsim_msg_Incident& m, const auto&) {
-    static const char* kinds[] = {"", "fault", "lost", "rejoined", "refused"};
-    incidents_.push_back(RunIncident{m.step, m.t, m.kind >= 1 && m.kind <= 4 ? kinds[m.kind] : "incident",
+    static const char* kinds[] = {"", "fault", "lost", "rejoined", "refused", "rows lost"};
+    incidents_.push_back(RunIncident{m.step, m.t, m.kind >= 1 && m.kind <= 5 ? kinds[m.kind] : "incident",
                                      m.vehicle_id, m.latency, m.message});
-  }, {.wake = dds::Node::Wake::kBatch});
-  node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { peers_.update(m, info); },
-                  {.state_changes = true});
-  node_.subscribe(dds::kRunTopic, [this](const auto& m, const auto&) { run_ = dds::from_msg(m); });
+    if (m.kind == barsim_msg_INCIDENT_ROWS_LOST) lost_states_.push_back({m.step, m.last_step});
+  }, {.wake = Wake::kBatch});
+  node_.subscribe(dds::kReportTopic, [this](const auto& m, const auto&) { on_report(m); }, {.wake = Wake::kBatch});
+}
+
+void RecorderNode::on_states(const barsim_msg_StateBatch& batch) {
+  for (std::uint32_t k = 0; k < batch.states._length; ++k) {
+    const barsim_msg_SystemState& state = batch.states._buffer[k];
+    if ((state.flags & barsim_msg_STATE_EPILOGUE) != 0) {
+      epilogue_ = dds::from_msg(state);
+    } else if (state.step >= next_ && !pending_states_.contains(state.step)) {
+      pending_states_.emplace(state.step, dds::from_msg(state));  // the plant sends kept states again after a gap
+    }
+  }
+}
+
+void RecorderNode::on_report(const barsim_msg_EventReport& m) {
+  const std::string by = dds::role_name(m.role, m.id);
+  if (m.applied) {
+    applied_.push_back(AppliedEvent{report_kind(m.kind), m.sequence_number, m.step, by, m.origin});
+  } else {
+    rejected_.push_back(RejectedSample{report_kind(m.kind), m.sequence_number, m.step, by, m.origin, m.reason});
+  }
 }
 
 std::optional<std::string> RecorderNode::why_the_run_ended() const {
   // Only the plant's end counts: it reacts to every other process's failure,
   // and it says why it ended only once the recorder has every state it sent.
-  if (const auto gone = peers_.lost({barsim_msg_ROLE_PLANT})) return "failed: " + *gone;
-  const dds::PeerStatus* plant = peers_.find(barsim_msg_ROLE_PLANT, 0);
+  if (const auto gone = node_.peers().lost({barsim_msg_ROLE_PLANT})) return "failed: " + *gone;
+  const dds::PeerStatus* plant = node_.peers().find(barsim_msg_ROLE_PLANT, 0);
   if (plant == nullptr) return std::nullopt;
   switch (plant->phase) {
     case barsim_msg_PHASE_STOPPED: return "stopped: " + plant->message;
@@ -83,18 +80,46 @@ std::optional<std::string> RecorderNode::why_the_run_ended() const {
 
 void RecorderNode::start() {
   node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for the supervisor's run info");
-  node_.wait_until([&] { return run_.has_value(); }, options_.startup_timeout,
+  node_.wait_until([&] { return node_.run_info().has_value(); }, options_.startup_timeout,
                    [&] { return fmt::format("no run info from the supervisor within {} s", options_.startup_timeout); });
-  dds::check_run_info(*run_, scenario_, options_.clock, "recorder");
+  dds::check_run_info(*node_.run_info(), scenario_, options_.clock, "recorder");
   recorder_.emplace(scenario_, out_);
   node_.wait_for_match(trajectory_->reader(), 1, "the plant's trajectory writer", options_.startup_timeout);
   node_.publish_status(barsim_msg_PHASE_READY, 0, "recording to " + out_.string());
-  fmt::print(stderr, "recorder: recording to {}\n", out_.string());
+  fmt::print(stderr, "recorder: run {}: recording to {}\n", node_.run_id(), out_.string());
+}
+
+bool RecorderNode::state_lost(std::int64_t step) const {
+  return std::any_of(lost_states_.begin(), lost_states_.end(),
+                     [&](const dds::StepRange& r) { return step >= r.first && step <= r.last; });
+}
+
+std::int64_t RecorderNode::missing_rows() const {
+  std::int64_t n = 0;
+  for (const dds::StepRange& r : missing_) n += r.last - r.first + 1;
+  return n;
+}
+
+void RecorderNode::note_missing(std::int64_t row) {
+  if (!missing_.empty() && missing_.back().last + 1 == row) {
+    missing_.back().last = row;
+  } else {
+    missing_.push_back({row, row});
+  }
 }
 
 void RecorderNode::emit_ready_rows() {
   while (next_ <= last_step_) {
     const auto state = pending_states_.find(next_);
+    // A row whose state, or the state after it, the plant reported lost is
+    // missing for good: note it and go on.
+    if ((state == pending_states_.end() && state_lost(next_)) ||
+        (!pending_states_.contains(next_ + 1) && state_lost(next_ + 1))) {
+      note_missing(next_);
+      if (state != pending_states_.end()) pending_states_.erase(state);
+      ++next_;
+      continue;
+    }
     if (state == pending_states_.end()) return;
     // The next state closes a row; after the last one the plant sends the
     // epilogue (at the end of the run, or where it stopped it early).
@@ -114,24 +139,51 @@ void RecorderNode::emit_ready_rows() {
   }
 }
 
+void RecorderNode::confirm_rows() {
+  if (next_ == confirmed_) return;
+  confirmed_ = next_;
+  recorded_.write(barsim_msg_Recorded{node_.incarnation(), next_});
+}
+
+void RecorderNode::emit_rows_after_gaps() {
+  // The run ended with states missing: write the rows that can be made from
+  // what arrived after the gap, and note the ones between as missing.
+  for (auto it = pending_states_.begin(); it != pending_states_.end(); ++it) {
+    const std::int64_t k = it->first;
+    const auto after = std::next(it);
+    const dds::PlantSample* next = after != pending_states_.end() && after->first == k + 1 ? &after->second
+                                   : epilogue_ && epilogue_->step == k                     ? &*epilogue_
+                                                                                           : nullptr;
+    if (next == nullptr || k > last_step_) continue;
+    for (; next_ < k; ++next_) note_missing(next_);
+    recorder_->add(dds::step_record(it->second, *next));
+    statistics_.add(k, *next);
+    rejected_commands_ = next->rejected_commands;
+    next_ = k + 1;
+  }
+}
+
 void RecorderNode::finish(const std::string& status) {
   if (!recorder_) return;
   node_.pump(0.0);  // what is still in the readers
   emit_ready_rows();
-  // The scenario's timeline, as the supervisor issued it (the run info check
-  // makes sure it is the same one); the wire may carry strays the nodes refused.
-  for (const SetpointEvent& e : scenario_.setpoints) recorder_->add_event(e);
-  for (const DisturbanceEvent& e : scenario_.disturbances) recorder_->add_event(e);
+  if (status != "completed") emit_rows_after_gaps();
   for (const RunIncident& i : incidents_) recorder_->add_incident(i);
+  for (const AppliedEvent& e : applied_) recorder_->add_applied(e);
+  for (const RejectedSample& r : rejected_) recorder_->add_rejected(r);
+  nlohmann::json missing_rows = nlohmann::json::array();
+  for (const dds::StepRange& m : missing_) missing_rows.push_back({m.first, m.last});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   const double steps = static_cast<double>(std::max<std::int64_t>(0, next_ - 1));
   recorder_->finish(status, {{"mode", "run"},
+                             {"run_id", node_.run_id()},
                              {"clock", dds::clock_name(options_.clock)},
                              {"wall_time_s", wall},
                              {"steps_per_second", wall > 0.0 ? steps / wall : 0.0},
                              {"real_time_factor", wall > 0.0 ? steps * scenario_.simulation.control_period / wall : 0.0},
                              {"control_period_s", scenario_.simulation.control_period},
                              {"rejected_commands", rejected_commands_},
+                             {"missing_rows", missing_rows},
                              {"commands", statistics_.to_json()}});
 }
 
@@ -146,7 +198,7 @@ void RecorderNode::run() {
         finish(*ended);
         if (*ended == "interrupted") {
           throw dds::Interrupted("recorder: stopping because the plant was interrupted: " +
-                                 peers_.find(barsim_msg_ROLE_PLANT, 0)->message);
+                                 node_.peers().find(barsim_msg_ROLE_PLANT, 0)->message);
         }
         throw std::runtime_error("recorder: the run ended early: " + *ended);
       }
@@ -164,21 +216,30 @@ void RecorderNode::run() {
       // Rows reach the file once per batch period: a live run can be followed
       // in trajectory.csv, and a killed recorder loses at most one period's rows.
       if (next_ != seen) recorder_->flush();
-      if (next_ != seen || peers_.plant_paused()) {
+      confirm_rows();
+      if (next_ != seen || node_.peers().plant_paused()) {
         seen = next_;
         idle.restart();
       }
     }
+    if (!missing_.empty()) {  // the plant dropped states this recorder had not confirmed: never a success
+      const std::string status = fmt::format(
+          "failed: the recording misses the rows of steps {} to {} ({} rows): the plant dropped states before this "
+          "recorder confirmed them",
+          missing_.front().first, missing_.back().last, missing_rows());
+      finish(status);
+      throw std::runtime_error("recorder: " + status.substr(8));
+    }
     finish("completed");
     node_.publish_status(barsim_msg_PHASE_DONE, last_step_, fmt::format("wrote {} rows", recorder_->rows()));
     fmt::print(stderr, "recorder: wrote {} rows to {}\n", recorder_->rows(), out_.string());
-    dds::leave_after_the_supervisor(node_, peers_, options_.startup_timeout);
+    dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
   } catch (const dds::Interrupted& e) {
     node_.publish_status(barsim_msg_PHASE_INTERRUPTED, next_, e.what());
     throw;
   } catch (const std::exception& e) {
     node_.publish_status(barsim_msg_PHASE_FAILED, next_, e.what());
-    dds::leave_after_the_supervisor(node_, peers_, options_.startup_timeout);
+    dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
     throw;
   }
 }

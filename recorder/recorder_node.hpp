@@ -1,33 +1,24 @@
 // barsim-recorder --out DIR: a passive participant that writes the run
-// directory (trajectory.csv, summary.json) from what travels on the state
-// topic: row k is the plant's state k with the commands the plant held over
-// step k (carried by state k+1, and for the last step by the epilogue), so a
-// lockstep run gives exactly the rows of `barsim sim`.
+// directory (trajectory.csv, events.csv, summary.json, scenario.toml) from
+// what the plant sends on barsim/trajectory: row k is the plant's state k
+// with the commands the plant held over step k (carried by state k+1, and
+// for the last step by the epilogue), so a lockstep run gives exactly the
+// rows of `barsim sim`. It confirms the rows it holds on barsim/recorded,
+// so that the plant keeps what it has not confirmed and can send it again.
 #pragma once
 
-#include <filesystem>
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <optional>
 
 #include "core/sim/run_recorder.hpp"
+#include "runtime/command_statistics.hpp"
 #include "runtime/convert.hpp"
 #include "runtime/node.hpp"
-#include "runtime/peers.hpp"
+#include "runtime/recording_buffer.hpp"
 
 namespace barsim::recorder {
-
-/// Command latency and deadline statistics from the states' bookkeeping.
-class CommandStatistics {
- public:
-  /// next (state k+1, or the epilogue) tells which command was held over step k and how old it was.
-  void add(std::int64_t k, const dds::PlantSample& next);
-  nlohmann::json to_json() const;
-
- private:
-  std::array<std::vector<double>, 2> ages_;
-  std::array<std::int64_t, 2> misses_{0, 0};
-};
 
 class RecorderNode {
  public:
@@ -36,9 +27,19 @@ class RecorderNode {
 
  private:
   void start();
+  void on_states(const barsim_msg_StateBatch& batch);
+  void on_report(const barsim_msg_EventReport& m);
   /// Writes every row whose state and held commands have arrived, in order.
   void emit_ready_rows();
+  /// Tells the plant how far the recording is, when that changed.
+  void confirm_rows();
   bool finished() const { return next_ > last_step_; }
+  /// Writes what arrived beyond a gap (the run ended without it), noting the rows in between as missing.
+  void emit_rows_after_gaps();
+  /// The plant reported this state lost (it dropped it before this recorder confirmed it).
+  bool state_lost(std::int64_t step) const;
+  void note_missing(std::int64_t row);
+  std::int64_t missing_rows() const;
   void finish(const std::string& status);
   /// The summary's status if another participant ended the run early.
   std::optional<std::string> why_the_run_ended() const;
@@ -49,16 +50,20 @@ class RecorderNode {
   std::filesystem::path out_;
   dds::Node node_;
   const dds::Subscription<barsim_msg_StateBatch>* trajectory_ = nullptr;
-  std::optional<dds::RunAnnouncement> run_;
+  dds::Publication<barsim_msg_Recorded> recorded_;
   std::optional<RunRecorder> recorder_;
   std::chrono::steady_clock::time_point started_;
-  dds::PeerTable peers_;
   std::map<std::int64_t, dds::PlantSample> pending_states_;
   std::optional<dds::PlantSample> epilogue_;
   std::vector<RunIncident> incidents_;
+  std::vector<AppliedEvent> applied_;
+  std::vector<RejectedSample> rejected_;
   std::uint32_t rejected_commands_ = 0;
-  std::int64_t next_ = 0;
-  CommandStatistics statistics_;
+  std::vector<dds::StepRange> lost_states_;  ///< reported by the plant
+  std::vector<dds::StepRange> missing_;      ///< rows that will never be written
+  std::int64_t next_ = 0;       ///< rows 0 .. next_-1 are written or missing
+  std::int64_t confirmed_ = -1;  ///< the rows last confirmed to the plant
+  dds::CommandStatistics statistics_;
 };
 
 }  // namespace barsim::recorder

@@ -1,16 +1,22 @@
 # The distributed runtime: the C++ layer over Cyclone's C API, the topics and
 # their QoS, the IDL <-> core conversions and what every node shares.
 add_library(barsim_runtime
+  command_statistics.cpp
   convert.cpp
-  event_ledger.cpp
   cyclone.cpp
+  event_ledger.cpp
+  event_reports.cpp
+  freeze_watch.cpp
+  latency_histogram.cpp
   main_support.cpp
   node.cpp
   peers.cpp
   run_close.cpp
+  run_identity.cpp
   signals.cpp
-  trajectory_batcher.cpp
   topics.cpp
+  trajectory_batcher.cpp
+  vehicle_roster.cpp
   watchdog.cpp
 )
 target_include_directories(barsim_runtime PUBLIC ${PROJECT_SOURCE_DIR})

@@ -121,8 +121,22 @@ StepRecord step_record(const PlantSample& state, const PlantSample& next) {
 }
 
 RunAnnouncement from_msg(const barsim_msg_RunInfo& m) {
-  return RunAnnouncement{m.scenario, m.clock, m.control_period, m.last_step, m.setpoints_total,
-                         m.disturbances_total, m.recorder};
+  return RunAnnouncement{m.run_id,    m.supervisor,      m.scenario,           m.clock, m.control_period,
+                         m.last_step, m.setpoints_total, m.disturbances_total, m.recorder};
+}
+
+barsim_msg_RunInfo to_msg(const RunAnnouncement& a) {
+  barsim_msg_RunInfo m{};
+  m.run_id = const_cast<char*>(a.run_id.c_str());
+  m.supervisor = const_cast<char*>(a.supervisor.c_str());
+  m.scenario = const_cast<char*>(a.scenario.c_str());
+  m.clock = a.clock;
+  m.control_period = a.control_period;
+  m.last_step = a.last_step;
+  m.setpoints_total = a.setpoints_total;
+  m.disturbances_total = a.disturbances_total;
+  m.recorder = a.recorder;
+  return m;
 }
 
 barsim_msg_VehicleDescription vehicle_description(const Model& model, int index, const ControllerParameters& c,

@@ -63,6 +63,8 @@ StepRecord step_record(const PlantSample& state, const PlantSample& next);
 
 /// What the supervisor announced about the run (owning copy of RunInfo).
 struct RunAnnouncement {
+  std::string run_id;
+  std::string supervisor;  ///< the supervisor's pid@host
   std::string scenario;
   int clock = 0;
   double control_period = 0.0;
@@ -72,6 +74,8 @@ struct RunAnnouncement {
   bool recorder = false;
 };
 RunAnnouncement from_msg(const barsim_msg_RunInfo& m);
+/// The message points into the announcement's strings: write it while they live.
+barsim_msg_RunInfo to_msg(const RunAnnouncement& a);
 
 /// A vehicle's description; origin must outlive the message.
 barsim_msg_VehicleDescription vehicle_description(const Model& model, int index, const ControllerParameters& c,

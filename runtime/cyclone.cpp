@@ -89,6 +89,11 @@ Qos& Qos::deadline(double seconds) {
   return *this;
 }
 
+Qos& Qos::partition(const std::string& name) {
+  dds_qset_partition1(qos_, name.c_str());
+  return *this;
+}
+
 Qos& Qos::liveliness_automatic(double lease_seconds) {
   dds_qset_liveliness(qos_, DDS_LIVELINESS_AUTOMATIC, duration_from_seconds(lease_seconds));
   return *this;
@@ -109,6 +114,24 @@ Participant::Participant(dds_domainid_t domain, const std::string& config_xml, d
       domain_(dds_create_domain(domain, config_xml.c_str()), fmt::format("create DDS domain {}", domain)),
       participant_(dds_create_participant(domain, participant_qos(lease_seconds).get(), nullptr),
                    fmt::format("create participant in domain {}", domain)) {}
+
+namespace {
+
+Qos partition_qos(const std::string& name) {
+  Qos qos;
+  qos.partition(name);
+  return qos;
+}
+
+}  // namespace
+
+Partition::Partition(const Participant& participant, const std::string& name)
+    : participant_(participant.handle()),
+      name_(name),
+      publisher_(dds_create_publisher(participant.handle(), partition_qos(name).get(), nullptr),
+                 "create publisher in partition " + name),
+      subscriber_(dds_create_subscriber(participant.handle(), partition_qos(name).get(), nullptr),
+                  "create subscriber in partition " + name) {}
 
 ReadCondition::ReadCondition(dds_entity_t reader)
     : entity_(dds_create_readcondition(reader, DDS_ANY_STATE), "create read condition") {}

@@ -64,6 +64,8 @@ class Qos {
   Qos& durability_volatile();
   Qos& deadline(double seconds);
   Qos& liveliness_automatic(double lease_seconds);
+  /// A publisher's or subscriber's one partition.
+  Qos& partition(const std::string& name);
   const dds_qos_t* get() const { return qos_; }
 
  private:
@@ -88,14 +90,33 @@ class Participant {
   Entity participant_;
 };
 
+/// A participant's publisher and subscriber in one DDS partition: readers and
+/// writers created in it match only those of the same partition, so two runs
+/// can share a domain without seeing each other's samples.
+class Partition {
+ public:
+  Partition(const Participant& participant, const std::string& name);
+  dds_entity_t participant() const { return participant_; }
+  dds_entity_t publisher() const { return publisher_.handle(); }
+  dds_entity_t subscriber() const { return subscriber_.handle(); }
+  const std::string& name() const { return name_; }
+
+ private:
+  dds_entity_t participant_;
+  std::string name_;
+  Entity publisher_;
+  Entity subscriber_;
+};
+
 /// Maps a generated C type to its topic descriptor; specialised in topics.hpp.
 template <typename T> struct TopicTraits;
 
 template <typename T> class Topic {
  public:
-  Topic(const Participant& participant, const std::string& name, const Qos& qos)
+  Topic(const Partition& partition, const std::string& name, const Qos& qos)
       : name_(name),
-        entity_(dds_create_topic(participant.handle(), TopicTraits<T>::descriptor(), name.c_str(), qos.get(), nullptr),
+        entity_(dds_create_topic(partition.participant(), TopicTraits<T>::descriptor(), name.c_str(), qos.get(),
+                                 nullptr),
                 "create topic " + name) {}
   dds_entity_t handle() const { return entity_.handle(); }
   const std::string& name() const { return name_; }
@@ -107,9 +128,9 @@ template <typename T> class Topic {
 
 template <typename T> class Writer {
  public:
-  Writer(const Participant& participant, const Topic<T>& topic, const Qos& qos)
+  Writer(const Partition& partition, const Topic<T>& topic, const Qos& qos)
       : topic_(topic.name()),
-        entity_(dds_create_writer(participant.handle(), topic.handle(), qos.get(), nullptr),
+        entity_(dds_create_writer(partition.publisher(), topic.handle(), qos.get(), nullptr),
                 "create writer on " + topic.name()) {}
 
   void write(const T& sample) { check(dds_write(entity_.handle(), &sample), "write", topic_); }
@@ -139,9 +160,9 @@ template <typename T> class Writer {
 
 template <typename T> class Reader {
  public:
-  Reader(const Participant& participant, const Topic<T>& topic, const Qos& qos)
+  Reader(const Partition& partition, const Topic<T>& topic, const Qos& qos)
       : topic_(topic.name()),
-        entity_(dds_create_reader(participant.handle(), topic.handle(), qos.get(), nullptr),
+        entity_(dds_create_reader(partition.subscriber(), topic.handle(), qos.get(), nullptr),
                 "create reader on " + topic.name()) {}
 
   /// Takes every available sample and calls f(const T&, const dds_sample_info_t&)

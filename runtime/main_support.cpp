@@ -23,6 +23,9 @@ int run_main(const std::string& program, const std::function<int()>& body) {
   } catch (const ScenarioError& e) {
     fmt::print(stderr, "{}: invalid scenario: {}\n", program, e.what());
     return kExitInvalidInput;
+  } catch (const UsageError& e) {
+    fmt::print(stderr, "{}: {}\n", program, e.what());
+    return kExitInvalidInput;
   } catch (const Interrupted& e) {
     fmt::print(stderr, "{}: {}\n", program, e.what());
     return kExitInterrupted;

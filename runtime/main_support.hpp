@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 namespace barsim::dds {
@@ -13,6 +14,12 @@ inline constexpr int kExitFailure = 1;           ///< the run failed
 inline constexpr int kExitInvalidInput = 2;      ///< bad scenario or arguments; nothing started
 inline constexpr int kExitRefusedUnstable = 3;   ///< the gains fail the stability analysis
 inline constexpr int kExitInterrupted = 130;     ///< stopped by SIGINT or SIGTERM
+
+/// Arguments that cannot be used as given (exit kExitInvalidInput; nothing started).
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Runs body and returns its status; prints "<program>: <error>" and
 /// returns the matching status when it throws.

@@ -9,6 +9,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "runtime/main_support.hpp"
+#include "runtime/run_identity.hpp"
+
 namespace barsim::dds {
 
 const char* clock_name(ClockMode clock) { return clock == ClockMode::kLockstep ? "lockstep" : "realtime"; }
@@ -16,6 +19,10 @@ const char* clock_name(ClockMode clock) { return clock == ClockMode::kLockstep ?
 void add_node_options(CLI::App& app, NodeOptions& options) {
   app.add_option("scenario", options.scenario, "Scenario file (TOML)")->required()->check(CLI::ExistingFile);
   app.add_option("--domain", options.domain, "DDS domain id")->check(CLI::Range(0, 230));
+  app.add_option("--run-id", options.run_id,
+                 "The run to take part in (default: $BARSIM_RUN_ID; else the supervisor makes one and the others "
+                 "join the one run on the domain)")
+      ->check([](const std::string& id) { return run_id_problem(id); });
   app.add_option("--dds-config", options.dds_config,
                  "Cyclone DDS configuration file (default: $BARSIM_DDS_CONFIG, else config/cyclonedds-loopback.xml)")
       ->check(CLI::ExistingFile);
@@ -51,7 +58,21 @@ std::vector<std::string> node_arguments(const NodeOptions& o, const std::filesys
     args.push_back("--duration");
     args.push_back(fmt::format("{}", *o.duration));
   }
+  if (const std::string run_id = given_run_id(o); !run_id.empty()) {
+    args.push_back("--run-id");
+    args.push_back(run_id);
+  }
   return args;
+}
+
+std::string given_run_id(const NodeOptions& options) {
+  if (!options.run_id.empty()) return options.run_id;
+  const char* env = std::getenv("BARSIM_RUN_ID");
+  if (env == nullptr || *env == '\0') return "";
+  if (const std::string problem = run_id_problem(env); !problem.empty()) {
+    throw UsageError(fmt::format("$BARSIM_RUN_ID: {}", problem));
+  }
+  return env;
 }
 
 std::filesystem::path dds_config_path(const NodeOptions& options) {
@@ -74,7 +95,7 @@ std::string read_dds_config(const std::filesystem::path& path) {
 
 Scenario load_node_scenario(const NodeOptions& options) {
   Scenario s = load_scenario(options.scenario);
-  if (options.duration) s.simulation.duration = *options.duration;
+  if (options.duration) override_duration(s, *options.duration);
   return s;
 }
 
@@ -88,6 +109,23 @@ namespace {
 
 constexpr dds_attach_t kShutdownToken = -1;
 constexpr dds_attach_t kWakeToken = -2;
+
+/// Every loss waits this long before it stands, so that a freeze the watch
+/// has not reported yet is not taken for the peer's death.
+constexpr auto kLossGrace = std::chrono::milliseconds(100);
+/// After a freeze, a lapsed peer that is alive is discovered again within
+/// about half a second on the loopback config; it has the lease and this
+/// much more to come back.
+constexpr auto kRediscovery = std::chrono::seconds(1);
+
+std::string count_word(size_t n) {
+  static const char* words[] = {"no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine"};
+  return n < 10 ? words[n] : std::to_string(n);
+}
+
+PeerClock::duration to_duration(double seconds) {
+  return std::chrono::duration_cast<PeerClock::duration>(std::chrono::duration<double>(seconds));
+}
 
 }  // namespace
 
@@ -105,16 +143,84 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, int role, int i
       id_(id),
       incarnation_(static_cast<std::uint32_t>(
           std::chrono::system_clock::now().time_since_epoch().count() ^ static_cast<long>(getpid()))),
+      lease_(options.liveliness_lease),
+      domain_(options.domain),
       lock_(mutex_),
       participant_(options.domain, read_dds_config(dds_config_path(options)), options.liveliness_lease),
       shutdown_(participant_),
       wake_(participant_),
       waitset_(participant_),
-      signals_(&signals),
-      status_(participant_, kStatusTopic, options.liveliness_lease) {
+      peers_([this](PeerClock::time_point lost_at) { return review_loss(lost_at); }),
+      lobby_(participant_, kLobbyPartition),
+      partitions_{&lobby_, nullptr},
+      signals_(&signals) {
   signals.attach(shutdown_);
   waitset_.attach(shutdown_.handle(), kShutdownToken);
   waitset_.attach(wake_.handle(), kWakeToken);
+  try {
+    const auto& runs = subscribe(kRunTopic, [this](const auto& m, const auto& info) { on_run_info(m, info); },
+                                 {.state_changes = true});
+    run_id_ = given_run_id(options);
+    if (run_id_.empty()) {
+      run_id_ = role == barsim_msg_ROLE_SUPERVISOR ? new_run_id() : join_the_run_on_the_domain(options, runs);
+    }
+    run_.emplace(participant_, run_partition(run_id_));
+    partitions_.run = &*run_;
+    subscribe(kStatusTopic,
+              [this](const barsim_msg_Status& m, const dds_sample_info_t& info) {
+                peers_.update(m, info);
+                if (status_hook_) status_hook_(m, info);
+              },
+              {.state_changes = true});
+    status_.emplace(partitions_, kStatusTopic, options.liveliness_lease);
+  } catch (...) {
+    signals.detach(shutdown_);  // the destructor does not run
+    throw;
+  }
+}
+
+void Node::on_run_info(const barsim_msg_RunInfo& m, const dds_sample_info_t& info) {
+  if (info.valid_data && info.instance_state == DDS_IST_ALIVE) {
+    runs_.insert_or_assign(m.run_id, from_msg(m));
+  } else if (info.instance_state != DDS_IST_ALIVE) {
+    runs_.erase(m.run_id);  // its supervisor left or died
+  }
+}
+
+std::optional<RunAnnouncement> Node::run_info() const {
+  const auto it = runs_.find(run_id_);
+  return it == runs_.end() ? std::nullopt : std::optional(it->second);
+}
+
+std::string Node::join_the_run_on_the_domain(const NodeOptions& options,
+                                             const Subscription<barsim_msg_RunInfo>& runs) {
+  // Every supervisor has one announcement writer: once as many runs are known
+  // as writers are matched, every supervisor discovered so far has been heard.
+  wait_until([&] { return !runs_.empty() && runs.reader().matched() <= static_cast<std::int32_t>(runs_.size()); },
+             options.startup_timeout, [&] {
+               return fmt::format("no run announced on domain {} within {} s: start barsim-supervisor, or pass "
+                                  "--run-id",
+                                  domain_, options.startup_timeout);
+             });
+  if (runs_.size() == 1) return runs_.begin()->first;
+  std::vector<std::string> seen;
+  for (const auto& [run_id, run] : runs_) seen.push_back(fmt::format("{} (supervisor {})", run_id, run.supervisor));
+  const std::string last = seen.back();
+  seen.pop_back();
+  throw UsageError(fmt::format("{}: {} runs on domain {}: {} and {}; pass --run-id", name_, count_word(runs_.size()),
+                               domain_, fmt::join(seen, ", "), last));
+}
+
+LossReview Node::review_loss(PeerClock::time_point lost_at) const {
+  const std::optional<FreezeWatch::Freeze> freeze = freeze_.last();
+  const bool after_a_freeze =
+      freeze && lost_at >= freeze->ended - kLossGrace && lost_at <= freeze->ended + to_duration(lease_);
+  if (!after_a_freeze) return {lost_at + kLossGrace, ""};
+  const auto wait = to_duration(lease_) + kRediscovery;
+  return {freeze->ended + wait,
+          fmt::format(" after this process had not run for {:.1f} s, and it did not come back within {:.1f} s",
+                      std::chrono::duration<double>(freeze->length).count(),
+                      std::chrono::duration<double>(wait).count())};
 }
 
 Node::~Node() {
@@ -180,15 +286,15 @@ void Node::publish_status(int phase, std::int64_t step, const std::string& messa
   s.incarnation = incarnation_;
   s.origin = const_cast<char*>(origin_.c_str());
   s.message = const_cast<char*>(message.c_str());
-  status_.write(s);
+  status_->write(s);
 }
 
 void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockMode clock,
                     const std::string& who) {
   const auto mismatch = [&](const std::string& what, const std::string& theirs, const std::string& ours) {
-    throw std::runtime_error(fmt::format("{}: the supervisor runs {} = {}, but this process has {} = {}: start every "
-                                         "process with the same scenario and options",
-                                         who, what, theirs, what, ours));
+    throw std::runtime_error(fmt::format("{}: the supervisor of run {} ({}) runs {} = {}, but this process has {} = "
+                                         "{}: start every process with the same scenario and options",
+                                         who, run.run_id, run.supervisor, what, theirs, what, ours));
   };
   if (scenario.name != run.scenario) mismatch("scenario", run.scenario, scenario.name);
   const int ours = clock == ClockMode::kLockstep ? barsim_msg_CLOCK_LOCKSTEP : barsim_msg_CLOCK_REALTIME;

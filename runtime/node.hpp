@@ -1,6 +1,7 @@
 // What every barsim process shares: its options, its participant (on the
-// configured DDS config, never Cyclone's defaults), an event loop over one
-// waitset, its status, and bounded waits.
+// configured DDS config, never Cyclone's defaults), the run it belongs to
+// (its partition), an event loop over one waitset, its status, what it knows
+// of the others, and bounded waits.
 #pragma once
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <fmt/format.h>
 #include <exception>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -15,6 +17,8 @@
 
 #include "core/scenario/scenario.hpp"
 #include "runtime/convert.hpp"
+#include "runtime/freeze_watch.hpp"
+#include "runtime/peers.hpp"
 #include "runtime/signals.hpp"
 #include "runtime/topics.hpp"
 #include "runtime/watchdog.hpp"
@@ -31,6 +35,10 @@ const char* clock_name(ClockMode clock);
 struct NodeOptions {
   std::filesystem::path scenario;
   int domain = 0;
+  /// The run to take part in. Empty: $BARSIM_RUN_ID; if that is empty too,
+  /// the supervisor makes a new run and every other process joins the one
+  /// run announced on the domain (and refuses if there are several).
+  std::string run_id;
   std::filesystem::path dds_config;  ///< empty: $BARSIM_DDS_CONFIG, else the project's loopback config
   ClockMode clock = ClockMode::kLockstep;
   double startup_timeout = 30.0;     ///< [s] wall clock, for other participants to appear
@@ -39,9 +47,13 @@ struct NodeOptions {
   double liveliness_lease = 1.0;     ///< [s] a dead process is noticed within about this
 };
 
-/// Adds --domain, --dds-config, --clock, --startup-timeout, --step-timeout,
-/// --duration and the SCENARIO positional.
+/// Adds --domain, --run-id, --dds-config, --clock, --startup-timeout,
+/// --step-timeout, --duration, --liveliness-lease and the SCENARIO positional.
 void add_node_options(CLI::App& app, NodeOptions& options);
+
+/// The run id the options name (--run-id, else $BARSIM_RUN_ID), "" if none.
+/// Throws UsageError when it is not a valid run id.
+std::string given_run_id(const NodeOptions& options);
 
 /// A node's options as arguments for another barsim program (barsim run).
 std::vector<std::string> node_arguments(const NodeOptions& options, const std::filesystem::path& dds_config);
@@ -61,15 +73,30 @@ std::string process_origin();
 /// blocks in the waitset, and listener handlers take the same lock.
 class Node {
  public:
-  /// role is ROLE_*, id the vehicle id for agents (0 otherwise).
+  /// role is ROLE_*, id the vehicle id for agents (0 otherwise). The
+  /// supervisor makes its run (the options' run id, else a new one); every
+  /// other process takes part in the run the options name, else in the one
+  /// run announced on the domain: it waits for one (up to the startup
+  /// timeout) and throws UsageError if it sees several.
   Node(const NodeOptions& options, ShutdownSignals& signals, int role, int id, std::string name);
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
 
-  Participant& participant() { return participant_; }
+  const Partitions& partitions() const { return partitions_; }
   const std::string& name() const { return name_; }
   const std::string& origin() const { return origin_; }
+  const std::string& run_id() const { return run_id_; }
+  /// The supervisor's announcement of this process's run, once it arrived.
+  std::optional<RunAnnouncement> run_info() const;
+  /// What this process knows of the others (from barsim/status).
+  const PeerTable& peers() const { return peers_; }
+  /// Called for every status sample (and instance change), after the peer table took it.
+  void on_status(std::function<void(const barsim_msg_Status&, const dds_sample_info_t&)> hook) {
+    status_hook_ = std::move(hook);
+  }
+  /// The latest time this process was frozen, if it was.
+  std::optional<FreezeWatch::Freeze> last_freeze() const { return freeze_.last(); }
 
   /// How a subscription's samples reach its handler.
   enum class Wake {
@@ -87,7 +114,7 @@ class Node {
   /// Subscribes to a topic (owned by the node) and calls handler for every sample.
   template <typename T, typename Handler>
   const Subscription<T>& subscribe(const TopicSpec<T>& spec, Handler handler, SubscribeOptions options = {}) {
-    auto subscription = std::make_shared<Subscription<T>>(participant_, spec, options.newest_only);
+    auto subscription = std::make_shared<Subscription<T>>(partitions_, spec, options.newest_only);
     Subscription<T>* raw = subscription.get();
     subscriptions_.push_back(subscription);
     auto take = [raw, handler, changes = options.state_changes]() mutable { raw->reader().take_each(handler, changes); };
@@ -166,26 +193,42 @@ class Node {
   struct ListenerSlot;
   void attach_listener(dds_entity_t reader, std::function<void()> take);
   static void on_data_available(dds_entity_t reader, void* slot);
+  void on_run_info(const barsim_msg_RunInfo& m, const dds_sample_info_t& info);
+  /// The run id of the one run announced on the domain (waits for it).
+  std::string join_the_run_on_the_domain(const NodeOptions& options, const Subscription<barsim_msg_RunInfo>& runs);
+  /// When a peer's loss noticed at lost_at stands: a loss noticed just after
+  /// this process was frozen stands only if the peer does not come back.
+  LossReview review_loss(PeerClock::time_point lost_at) const;
 
   std::string name_;
   std::string origin_;
   int role_;
   int id_;
   std::uint32_t incarnation_;
+  double lease_;
+  int domain_;
   std::mutex mutex_;
   std::unique_lock<std::mutex> lock_;  ///< held by the node's thread between waits
   Participant participant_;
   GuardCondition shutdown_;
   GuardCondition wake_;
   WaitSet waitset_;
+  FreezeWatch freeze_;
+  PeerTable peers_;
+  Partition lobby_;
+  std::optional<Partition> run_;
+  Partitions partitions_;
+  std::string run_id_;
+  std::map<std::string, RunAnnouncement> runs_;  ///< the live runs announced in the lobby, by run id
   std::vector<std::function<void()>> handlers_;
   std::vector<dds_attach_t> batched_;
   std::vector<std::unique_ptr<ListenerSlot>> listeners_;
   std::vector<std::shared_ptr<void>> subscriptions_;  ///< deleted after the listeners are detached
   std::function<void()> reaction_;
+  std::function<void(const barsim_msg_Status&, const dds_sample_info_t&)> status_hook_;
   std::exception_ptr listener_failure_;
   ShutdownSignals* signals_;
-  Publication<barsim_msg_Status> status_;  ///< with a liveliness lease: the others notice when this process dies
+  std::optional<Publication<barsim_msg_Status>> status_;  ///< with a liveliness lease: the others notice when this process dies
 };
 
 /// Throws std::runtime_error naming the first difference between the run

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace barsim::dds {
 
 std::string role_name(int role, int id) {
@@ -26,6 +28,9 @@ bool live(int phase) { return !terminal(phase) && phase != kPhaseLost; }
 
 }  // namespace
 
+PeerTable::PeerTable(LossRule rule, std::function<PeerClock::time_point()> clock)
+    : rule_(std::move(rule)), clock_(std::move(clock)) {}
+
 void PeerTable::update(const barsim_msg_Status& s, const dds_sample_info_t& info) {
   // Each process has its own status instance (the key holds its incarnation);
   // the table follows the first live process for each role and id.
@@ -38,7 +43,9 @@ void PeerTable::update(const barsim_msg_Status& s, const dds_sample_info_t& info
   // The instance went not-alive: as its own sample, or on a status sample
   // still unread when the process left.
   if (info.instance_state == DDS_IST_ALIVE || it == peers_.end() || it->second.incarnation != s.incarnation) return;
+  if (it->second.gone) return;
   it->second.gone = true;
+  it->second.lost_at = clock_();
   if (!terminal(it->second.phase)) it->second.phase = kPhaseLost;
 }
 
@@ -97,13 +104,15 @@ void PeerTable::throw_if_ended(const std::string& who) const {
 
 std::optional<std::string> PeerTable::lost(std::initializer_list<int> roles) const {
   for (const auto& [key, p] : peers_) {
-    for (int role : roles) {
-      if (key.first == role && p.phase == kPhaseLost) {
-        return fmt::format("the {} ({}) is gone: its liveliness lapsed", role_name(key.first, key.second), p.origin);
-      }
-    }
+    if (p.phase != kPhaseLost || std::find(roles.begin(), roles.end(), key.first) == roles.end()) continue;
+    const LossReview review = rule_ ? rule_(p.lost_at) : LossReview{p.lost_at, ""};
+    if (clock_() < review.stands_from) continue;  // it may still come back
+    return fmt::format("the {} ({}) is gone: its liveliness lapsed{}", role_name(key.first, key.second), p.origin,
+                       review.note);
   }
   return std::nullopt;
 }
+
+bool PeerTable::lapsed(int role, int id) const { return in_phase(role, id, {kPhaseLost}); }
 
 }  // namespace barsim::dds

@@ -2,6 +2,8 @@
 // which phase, from which process, and which are gone.
 #pragma once
 
+#include <chrono>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -22,20 +24,36 @@ inline constexpr int kPhaseLost = -1;
 /// ("plant: stopping because the agent 1 was interrupted").
 inline constexpr std::string_view kStoppingBecause = "stopping because";
 
+using PeerClock = std::chrono::steady_clock;
+
 struct PeerStatus {
   int phase = barsim_msg_PHASE_STARTING;  ///< PHASE_* or kPhaseLost
   std::int64_t step = 0;
   std::uint32_t incarnation = 0;
   std::string origin;
   std::string message;
-  bool gone = false;  ///< its status instance went not-alive: the process left (or died)
+  bool gone = false;                 ///< its status instance went not-alive: the process left (or died)
+  PeerClock::time_point lost_at{};   ///< when this process noticed (gone)
 };
+
+/// When a loss noticed at some time stands, and what to add to its message.
+/// A process that was itself frozen sees every peer's lease lapse although
+/// the peers are alive: such a loss stands only if the peer does not come
+/// back in time (runtime/node.cpp).
+struct LossReview {
+  PeerClock::time_point stands_from;
+  std::string note;  ///< appended to "its liveliness lapsed"
+};
+using LossRule = std::function<LossReview(PeerClock::time_point lost_at)>;
 
 class PeerTable {
  public:
+  /// rule decides when a loss stands (default: at once); clock is the time source (tests).
+  explicit PeerTable(LossRule rule = {}, std::function<PeerClock::time_point()> clock = &PeerClock::now);
   /// Records a status sample, or an instance state change (a process gone:
   /// kPhaseLost unless it had finished). While a process holds a role and
-  /// id, samples from another process claiming them are ignored.
+  /// id, samples from another process claiming them are ignored; a new
+  /// sample from a process that was lost brings it back.
   void update(const barsim_msg_Status& status, const dds_sample_info_t& info);
   /// Whether (role, id) finished (done, failed, stopped, interrupted).
   bool finished(int role, int id) const;
@@ -45,8 +63,8 @@ class PeerTable {
   const PeerStatus* find(int role, int id) const;
   /// Whether (role, id) reported one of the phases.
   bool in_phase(int role, int id, std::initializer_list<int> phases) const;
-  /// The plant is paused, waiting for a lost vehicle's agent (progress
-  /// watchdogs wait too: the plant's own rejoin timeout bounds the pause).
+  /// The plant is paused, waiting for a lost vehicle's agent or the recorder
+  /// (progress watchdogs wait too: the plant's own rejoin timeout bounds the pause).
   bool plant_paused() const { return in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_PAUSED}); }
   /// The first peer that failed or stopped the run, as "name failed: message".
   std::optional<std::string> failure() const;
@@ -56,11 +74,16 @@ class PeerTable {
   /// Throws Interrupted if a peer was interrupted, else std::runtime_error if
   /// one failed or stopped the run; who ("plant") starts the message.
   void throw_if_ended(const std::string& who) const;
-  /// The first peer among roles that is lost.
+  /// The first peer among roles whose loss stands, as "the plant (4290@host)
+  /// is gone: its liveliness lapsed".
   std::optional<std::string> lost(std::initializer_list<int> roles) const;
+  /// Whether (role, id) was lost, whether or not the loss stands yet.
+  bool lapsed(int role, int id) const;
 
  private:
   std::map<std::pair<int, int>, PeerStatus> peers_;
+  LossRule rule_;
+  std::function<PeerClock::time_point()> clock_;
 };
 
 /// "plant", "agent 2", "supervisor", "recorder".

@@ -1,6 +1,16 @@
 #include "runtime/topics.hpp"
 
+#include <stdexcept>
+
 namespace barsim::dds {
+
+std::string run_partition(const std::string& run_id) { return "barsim.run." + run_id; }
+
+const Partition& Partitions::of(Scope scope) const {
+  const Partition* partition = scope == Scope::kLobby ? lobby : run;
+  if (partition == nullptr) throw std::logic_error("a topic of a partition this process has not joined");
+  return *partition;
+}
 
 void apply_delivery(Qos& qos, Delivery delivery, Endpoint endpoint, bool newest_only) {
   qos.reliable(10.0);

@@ -43,6 +43,12 @@ template <> struct TopicTraits<barsim_msg_VehicleDescription> {
 template <> struct TopicTraits<barsim_msg_RunInfo> {
   static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_RunInfo_desc; }
 };
+template <> struct TopicTraits<barsim_msg_Recorded> {
+  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Recorded_desc; }
+};
+template <> struct TopicTraits<barsim_msg_EventReport> {
+  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_EventReport_desc; }
+};
 
 /// How a topic's data is delivered.
 enum class Delivery {
@@ -63,10 +69,26 @@ inline constexpr int32_t kStreamDepth = 32;
 
 enum class Endpoint { kReader, kWriter };
 
-/// A topic's name, type and delivery.
+/// Which partition a topic lives in: the run's own ("barsim.run.<run id>"),
+/// or the lobby ("barsim.lobby") where supervisors announce their runs.
+enum class Scope { kRun, kLobby };
+
+inline constexpr const char* kLobbyPartition = "barsim.lobby";
+/// The partition of a run's topics.
+std::string run_partition(const std::string& run_id);
+
+/// A topic's name, type, delivery and partition.
 template <typename T> struct TopicSpec {
   const char* name;
   Delivery delivery;
+  Scope scope = Scope::kRun;
+};
+
+/// A process's two partitions; its topics are created in the one their spec names.
+struct Partitions {
+  const Partition* lobby = nullptr;
+  const Partition* run = nullptr;
+  const Partition& of(Scope scope) const;
 };
 
 inline constexpr TopicSpec<barsim_msg_SystemState> kStateTopic{"barsim/state", Delivery::kStream};
@@ -80,7 +102,9 @@ inline constexpr TopicSpec<barsim_msg_Assignment> kAssignmentTopic{"barsim/assig
 inline constexpr TopicSpec<barsim_msg_Incident> kIncidentTopic{"barsim/incident", Delivery::kEvents};
 inline constexpr TopicSpec<barsim_msg_Status> kStatusTopic{"barsim/status", Delivery::kLatest};
 inline constexpr TopicSpec<barsim_msg_VehicleDescription> kVehicleTopic{"barsim/vehicle", Delivery::kLatest};
-inline constexpr TopicSpec<barsim_msg_RunInfo> kRunTopic{"barsim/run", Delivery::kLatest};
+inline constexpr TopicSpec<barsim_msg_RunInfo> kRunTopic{"barsim/run", Delivery::kLatest, Scope::kLobby};
+inline constexpr TopicSpec<barsim_msg_Recorded> kRecordedTopic{"barsim/recorded", Delivery::kLatest};
+inline constexpr TopicSpec<barsim_msg_EventReport> kReportTopic{"barsim/report", Delivery::kEvents};
 
 /// Fills qos for a delivery kind and endpoint. `newest_only` turns a stream
 /// reader into keep-last 1 (a realtime agent wants the newest state, not a backlog).
@@ -89,9 +113,9 @@ void apply_delivery(Qos& qos, Delivery delivery, Endpoint endpoint, bool newest_
 /// A topic with its reader or writer, created with the topic's QoS.
 template <typename T> class Subscription {
  public:
-  Subscription(const Participant& p, const TopicSpec<T>& spec, bool newest_only = false)
-      : topic_(p, spec.name, qos(spec, Endpoint::kReader, false)),
-        reader_(p, topic_, qos(spec, Endpoint::kReader, newest_only)), condition_(reader_.handle()) {}
+  Subscription(const Partitions& p, const TopicSpec<T>& spec, bool newest_only = false)
+      : topic_(p.of(spec.scope), spec.name, qos(spec, Endpoint::kReader, false)),
+        reader_(p.of(spec.scope), topic_, qos(spec, Endpoint::kReader, newest_only)), condition_(reader_.handle()) {}
   Reader<T>& reader() { return reader_; }
   const Reader<T>& reader() const { return reader_; }
   dds_entity_t condition() const { return condition_.handle(); }
@@ -112,8 +136,9 @@ template <typename T> class Publication {
   /// liveliness_lease > 0: the writer's liveliness is automatic with that
   /// lease, so readers see its instances go not-alive within about the lease
   /// when the process dies.
-  Publication(const Participant& p, const TopicSpec<T>& spec, double liveliness_lease = 0.0)
-      : topic_(p, spec.name, qos(spec, Endpoint::kReader)), writer_(p, topic_, writer_qos(spec, liveliness_lease)) {}
+  Publication(const Partitions& p, const TopicSpec<T>& spec, double liveliness_lease = 0.0)
+      : topic_(p.of(spec.scope), spec.name, qos(spec, Endpoint::kReader)),
+        writer_(p.of(spec.scope), topic_, writer_qos(spec, liveliness_lease)) {}
   Writer<T>& writer() { return writer_; }
   const Writer<T>& writer() const { return writer_; }
   void write(const T& sample) { writer_.write(sample); }

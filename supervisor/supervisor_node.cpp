@@ -18,18 +18,18 @@ SupervisorNode::SupervisorNode(const dds::NodeOptions& options, const Supervisor
       last_step_(scenario_.simulation.steps()),
       horizon_steps_(std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(supervisor.horizon / h_)))),
       node_(options, signals, barsim_msg_ROLE_SUPERVISOR, 0, "supervisor"),
-      runs_(node_.participant(), dds::kRunTopic),
-      setpoints_(node_.participant(), dds::kSetpointTopic),
-      disturbances_(node_.participant(), dds::kDisturbanceTopic),
-      grants_(node_.participant(), dds::kGrantTopic) {
-  node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { peers_.update(m, info); },
-                  {.state_changes = true});
+      runs_(node_.partitions(), dds::kRunTopic, options.liveliness_lease),
+      setpoints_(node_.partitions(), dds::kSetpointTopic),
+      disturbances_(node_.partitions(), dds::kDisturbanceTopic),
+      grants_(node_.partitions(), dds::kGrantTopic) {
   node_.subscribe(dds::kProgressTopic, [this](const auto& m, const auto&) { plant_step_ = m.step; });
 }
 
 void SupervisorNode::fail_if_peer_failed() const {
-  peers_.throw_if_ended("supervisor");
-  if (const auto gone = peers_.lost({barsim_msg_ROLE_PLANT, barsim_msg_ROLE_RECORDER})) {
+  node_.peers().throw_if_ended("supervisor");
+  // A recorder that is away holds the run up (the plant pauses for it and
+  // ends the run if it does not come back); a lost plant ends it.
+  if (const auto gone = node_.peers().lost({barsim_msg_ROLE_PLANT})) {
     throw std::runtime_error("supervisor: stopping because " + *gone);
   }
 }
@@ -58,24 +58,28 @@ std::string SupervisorNode::phase_at(std::int64_t step) const {
 }
 
 void SupervisorNode::wait_for_participants() {
-  barsim_msg_RunInfo run{};
-  run.scenario = const_cast<char*>(scenario_.name.c_str());
-  run.clock = options_.clock == dds::ClockMode::kLockstep ? barsim_msg_CLOCK_LOCKSTEP : barsim_msg_CLOCK_REALTIME;
-  run.control_period = h_;
-  run.last_step = last_step_;
-  run.setpoints_total = static_cast<std::uint32_t>(scenario_.setpoints.size());
-  run.disturbances_total = static_cast<std::uint32_t>(scenario_.disturbances.size());
-  run.recorder = supervisor_.recorder;
-  runs_.write(run);
+  const dds::RunAnnouncement run{node_.run_id(),
+                                 node_.origin(),
+                                 scenario_.name,
+                                 options_.clock == dds::ClockMode::kLockstep ? barsim_msg_CLOCK_LOCKSTEP
+                                                                             : barsim_msg_CLOCK_REALTIME,
+                                 h_,
+                                 last_step_,
+                                 static_cast<std::uint32_t>(scenario_.setpoints.size()),
+                                 static_cast<std::uint32_t>(scenario_.disturbances.size()),
+                                 supervisor_.recorder};
+  runs_.write(dds::to_msg(run));
+  fmt::print(stderr, "supervisor: run {} on domain {}\n", node_.run_id(), options_.domain);
   node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for the plant");
+  const dds::PeerTable& peers = node_.peers();
 
   const auto missing = [&] {
     std::vector<std::string> out;
-    if (!peers_.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_READY, barsim_msg_PHASE_RUNNING})) {
+    if (!peers.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_READY, barsim_msg_PHASE_RUNNING})) {
       out.emplace_back("plant");
     }
     if (supervisor_.recorder &&
-        !peers_.in_phase(barsim_msg_ROLE_RECORDER, 0, {barsim_msg_PHASE_READY, barsim_msg_PHASE_RUNNING})) {
+        !peers.in_phase(barsim_msg_ROLE_RECORDER, 0, {barsim_msg_PHASE_READY, barsim_msg_PHASE_RUNNING})) {
       out.emplace_back("recorder");
     }
     return out;
@@ -110,10 +114,10 @@ void SupervisorNode::follow_the_plant() {
   std::string phase;
   dds::Watchdog progress(3.0 * options_.step_timeout + options_.startup_timeout);
   std::int64_t seen = -1;
-  while (!peers_.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_DONE})) {
+  while (!node_.peers().in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_DONE})) {
     fail_if_peer_failed();
     const std::int64_t step = plant_step();
-    if (step != seen || peers_.plant_paused()) {
+    if (step != seen || node_.peers().plant_paused()) {
       seen = step;
       progress.restart();
     }
@@ -139,7 +143,7 @@ void SupervisorNode::wait_for_recorder() {
   node_.wait_until(
       [&] {
         fail_if_peer_failed();
-        return peers_.in_phase(barsim_msg_ROLE_RECORDER, 0, {barsim_msg_PHASE_DONE});
+        return node_.peers().in_phase(barsim_msg_ROLE_RECORDER, 0, {barsim_msg_PHASE_DONE});
       },
       options_.startup_timeout, [&] { return fmt::format("the recorder did not finish within {} s", options_.startup_timeout); });
 }
@@ -157,7 +161,7 @@ void SupervisorNode::run() {
     throw;
   } catch (const std::exception& e) {
     node_.publish_status(barsim_msg_PHASE_FAILED, plant_step(), e.what());
-    dds::stay_until_ended(node_, peers_, barsim_msg_ROLE_RECORDER, dds::EndOf::kStatus, options_.startup_timeout);
+    dds::stay_until_ended(node_, node_.peers(), barsim_msg_ROLE_RECORDER, dds::EndOf::kStatus, options_.startup_timeout);
     throw;
   }
 }

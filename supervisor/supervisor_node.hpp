@@ -8,7 +8,6 @@
 
 #include "runtime/convert.hpp"
 #include "runtime/node.hpp"
-#include "runtime/peers.hpp"
 
 namespace barsim::supervisor {
 
@@ -43,7 +42,6 @@ class SupervisorNode {
   dds::Publication<barsim_msg_Setpoint> setpoints_;
   dds::Publication<barsim_msg_Disturbance> disturbances_;
   dds::Publication<barsim_msg_TimeGrant> grants_;
-  dds::PeerTable peers_;
   size_t setpoints_issued_ = 0;
   size_t disturbances_issued_ = 0;
   std::int64_t granted_ = -1;

@@ -16,10 +16,11 @@ AgentNode::AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& sign
       h_(scenario_.simulation.control_period),
       lockstep_(options.clock == dds::ClockMode::kLockstep),
       node_(options, signals, barsim_msg_ROLE_AGENT, vehicle, fmt::format("agent {}", vehicle)),
-      commands_(node_.participant(), dds::kCommandTopic),
-      descriptions_(node_.participant(), dds::kVehicleTopic),
+      commands_(node_.partitions(), dds::kCommandTopic),
+      descriptions_(node_.partitions(), dds::kVehicleTopic),
+      reports_(node_.partitions(), barsim_msg_ROLE_AGENT, vehicle, node_.origin()),
       controller_(scenario_.model, index_, scenario_.control.vehicles[static_cast<size_t>(index_)]),
-      setpoint_numbers_("setpoint", static_cast<std::uint32_t>(scenario_.setpoints.size())) {
+      setpoint_intake_("setpoint", scenario_.setpoints, scenario_.simulation.duration) {
   const InitialState start = initial_state(scenario_);
   controller_.reset(start.r[static_cast<size_t>(index_)], start.xi[static_cast<size_t>(index_)]);
   using Wake = dds::Node::Wake;
@@ -28,39 +29,48 @@ AgentNode::AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& sign
   node_.subscribe(dds::kSetpointTopic, [this](const auto& m, const auto&) { on_setpoint(m); },
                   {.wake = Wake::kListener});
   node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { grant_ = m; }, {.wake = Wake::kListener});
-  node_.subscribe(dds::kStatusTopic, [this](const auto& m, const auto& info) { peers_.update(m, info); },
-                  {.state_changes = true});
-  node_.subscribe(dds::kRunTopic, [this](const auto& m, const auto&) { run_ = dds::from_msg(m); });
-  node_.subscribe(dds::kAssignmentTopic, [this](const barsim_msg_Assignment& m, const auto&) {
-    if (m.vehicle_id == vehicle_) assignment_ = std::pair{m.incarnation, std::string(m.origin)};
-  });
+  node_.subscribe(dds::kAssignmentTopic, [this](const auto& m, const auto&) { on_assignment(m); });
   node_.set_reaction([this] { advance(); });
 }
 
 void AgentNode::on_state(const barsim_msg_SystemState& m) {
   if ((m.flags & barsim_msg_STATE_EPILOGUE) != 0 || m.step <= answered_) return;
-  if (!lockstep_) pending_.clear();  // realtime: only the newest state matters
+  if (!lockstep_) {
+    pending_.clear();  // realtime: only the newest state matters
+  } else if (!pending_.empty() && m.step <= pending_.back().step) {
+    return;  // the current state again (the plant re-sends it while an agent rejoins)
+  }
   pending_.push_back(dds::from_msg(m));
 }
 
-std::optional<std::string> AgentNode::setpoint_problem(const SetpointEvent& e) {
-  const Vector3& p = e.setpoint.p_W;
-  if (!p.allFinite() || !std::isfinite(e.time) || !std::isfinite(e.setpoint.yaw) || !std::isfinite(e.setpoint.pitch)) {
-    return "non-finite values";
+void AgentNode::on_assignment(const barsim_msg_Assignment& m) {
+  if (m.vehicle_id != vehicle_) return;
+  assignment_ = Assignment{m.incarnation, m.origin, m.epoch};
+  if (!answering_) return;  // start() takes the first assignment
+  if (m.incarnation == node_.incarnation() && m.epoch != epoch_) {
+    // The plant lost this agent (it did not answer within its lease: it was
+    // frozen) and gave the vehicle back: resume as a restarted agent does,
+    // from the onboard state the plant holds with the current state.
+    epoch_ = m.epoch;
+    answered_ = -1;
+    waiting_to_be_given_back_ = false;
+    fmt::print(stderr, "{}: the plant gave vehicle {} back\n", node_.name(), vehicle_);
+    advance();
+  } else if (m.incarnation == 0 && !waiting_to_be_given_back_) {
+    waiting_to_be_given_back_ = true;
+    const std::string message =
+        fmt::format("the plant lost vehicle {} (this agent did not answer within its lease); waiting to be given it "
+                    "back",
+                    vehicle_);
+    fmt::print(stderr, "{}: {}\n", node_.name(), message);
+    // A fresh status sample: the plant gives the vehicle back to a live agent.
+    node_.publish_status(barsim_msg_PHASE_RUNNING, std::max<std::int64_t>(answered_, 0), message);
   }
-  if (p.norm() > kMaxSetpointDistance) {
-    return fmt::format("position {:.4g} m from the origin (expected within {} m)", p.norm(), kMaxSetpointDistance);
-  }
-  if (std::abs(e.setpoint.pitch) > kMaxSetpointPitch) {  // the law needs a bar that is not vertical
-    return fmt::format("pitch {:.4g} rad (expected |pitch| <= {:.4g} rad, 85 deg)", e.setpoint.pitch,
-                       kMaxSetpointPitch);
-  }
-  return setpoint_numbers_.admit(e.sequence);
 }
 
 void AgentNode::on_setpoint(const barsim_msg_Setpoint& m) {
   const SetpointEvent e = dds::from_msg(m);
-  const std::optional<std::string> problem = setpoint_problem(e);
+  const std::optional<std::string> problem = setpoint_intake_.admit(e);
   if (!problem) {
     setpoints_.add(e);
     return;
@@ -69,60 +79,76 @@ void AgentNode::on_setpoint(const barsim_msg_Setpoint& m) {
   const std::string message =
       fmt::format("rejected setpoint {} (t = {} s): {}; keeping the previous setpoint", e.sequence, e.time, *problem);
   fmt::print(stderr, "{}: {}\n", node_.name(), message);
+  reports_.rejected(barsim_msg_REPORT_SETPOINT, e.sequence, std::max<std::int64_t>(answered_, 0), *problem);
   node_.publish_status(answering_ ? barsim_msg_PHASE_RUNNING : barsim_msg_PHASE_STARTING,
                        std::max<std::int64_t>(answered_, 0), message);
 }
 
 void AgentNode::fail_if_plant_failed() const {
-  if (peers_.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_INTERRUPTED})) {
+  const dds::PeerTable& peers = node_.peers();
+  if (peers.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_INTERRUPTED})) {
     throw dds::Interrupted(fmt::format("agent {}: stopping because the plant was interrupted", vehicle_));
   }
-  if (peers_.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_FAILED, barsim_msg_PHASE_STOPPED})) {
-    throw std::runtime_error(fmt::format("agent {}: the plant ended the run: {}", vehicle_,
-                                         peers_.find(barsim_msg_ROLE_PLANT, 0)->message));
+  if (peers.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_FAILED, barsim_msg_PHASE_STOPPED})) {
+    throw std::runtime_error(
+        fmt::format("agent {}: the plant ended the run: {}", vehicle_, peers.find(barsim_msg_ROLE_PLANT, 0)->message));
   }
-  if (const auto gone = peers_.lost({barsim_msg_ROLE_PLANT})) {
+  if (const auto gone = peers.lost({barsim_msg_ROLE_PLANT})) {
     throw std::runtime_error(fmt::format("agent {}: {}; stopping", vehicle_, *gone));
-  }
-  if (assignment_ && assignment_->first != node_.incarnation() && assignment_->first != 0) {
-    throw Refused(fmt::format("agent {}: refused: vehicle {} is flown by agent {}", vehicle_, vehicle_,
-                              assignment_->second));
   }
 }
 
 void AgentNode::wait_for_assignment() {
+  // A dead agent's assignment stands until the plant notices (its lease);
+  // a replacement started at once waits for that instead of being refused.
+  const double bound = 2.0 * options_.liveliness_lease + 1.0;
+  std::optional<dds::Watchdog> flown_by_another;
   node_.wait_until(
       [&] {
         fail_if_plant_failed();
-        return assignment_ && assignment_->first == node_.incarnation();
+        if (assignment_ && assignment_->incarnation == node_.incarnation()) return true;
+        if (!assignment_ || assignment_->incarnation == 0) {
+          flown_by_another.reset();
+        } else if (!flown_by_another) {
+          flown_by_another.emplace(bound);
+        } else if (flown_by_another->expired()) {
+          throw Refused(fmt::format("agent {}: refused: vehicle {} is flown by agent {} (still live after {} s)",
+                                    vehicle_, vehicle_, assignment_->origin, bound));
+        }
+        return false;
       },
       options_.startup_timeout,
       [&] { return fmt::format("the plant did not assign vehicle {} within {} s", vehicle_, options_.startup_timeout); });
+  epoch_ = assignment_->epoch;
 }
 
 void AgentNode::start() {
   descriptions_.write(dds::vehicle_description(scenario_.model, index_,
                                                scenario_.control.vehicles[static_cast<size_t>(index_)], node_.origin()));
   node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for the supervisor's run info and the plant");
-  node_.wait_until([&] { return run_.has_value(); }, options_.startup_timeout,
+  node_.wait_until([&] { return node_.run_info().has_value(); }, options_.startup_timeout,
                    [&] { return fmt::format("no run info from the supervisor within {} s", options_.startup_timeout); });
-  dds::check_run_info(*run_, scenario_, options_.clock, node_.name());
+  dds::check_run_info(*node_.run_info(), scenario_, options_.clock, node_.name());
   node_.wait_for_match(commands_.writer(), 1, "the plant's command reader", options_.startup_timeout);
   node_.wait_for_match(states_->reader(), 1, "the plant's state writer", options_.startup_timeout);
   node_.publish_status(barsim_msg_PHASE_READY, 0, "ready");
   wait_for_assignment();
-  fmt::print(stderr, "{}: ready ({} run), vehicle {} assigned\n", node_.name(), dds::clock_name(options_.clock),
-             vehicle_);
+  fmt::print(stderr, "{}: run {}: ready ({} run), vehicle {} assigned\n", node_.name(), node_.run_id(),
+             dds::clock_name(options_.clock), vehicle_);
 }
 
 bool AgentNode::covered(std::int64_t k) const {
   // Lockstep: every setpoint effective by step k is in once a grant covering
   // k is, with as many setpoints as it says were issued.
-  return grant_ && grant_->horizon_step >= k && setpoint_numbers_.holds_first(grant_->setpoints_issued);
+  return grant_ && grant_->horizon_step >= k && setpoint_intake_.ledger().holds_first(grant_->setpoints_issued);
+}
+
+bool AgentNode::flying() const {
+  return assignment_ && assignment_->incarnation == node_.incarnation() && assignment_->epoch == epoch_;
 }
 
 void AgentNode::advance() {
-  if (!answering_) return;
+  if (!answering_ || !flying()) return;
   while (!pending_.empty() && !final_answered_) {
     if (lockstep_ && !covered(pending_.front().step)) return;
     answer(pending_.front());
@@ -135,8 +161,9 @@ void AgentNode::answer(const dds::PlantSample& state) {
   const std::int64_t k = state.step;
   const dds::HeldCommand& previous = state.held[static_cast<size_t>(index_)];
   if (answered_ < 0 && previous.step >= 0) {
-    // A restarted agent joining a run in progress: resume from the onboard
-    // state the previous agent reported with the command the plant holds.
+    // Joining a run in progress (a restarted agent, or one given its vehicle
+    // back): resume from the onboard state the previous answer reported with
+    // the command the plant holds.
     controller_.reset(previous.command.r_next, previous.command.xi_next);
     const std::string message = fmt::format(
         "rejoined at step {}: integrator and attitude re-initialised from the plant's state (xi = {:.6g} m s, "
@@ -145,7 +172,10 @@ void AgentNode::answer(const dds::PlantSample& state) {
     fmt::print(stderr, "{}: {}\n", node_.name(), message);
     node_.publish_status(barsim_msg_PHASE_RUNNING, k, message);
   }
-  if (const auto event = setpoints_.due(k, h_)) controller_.set_setpoint(event->setpoint);
+  if (const auto event = setpoints_.due(k, h_)) {
+    controller_.set_setpoint(event->setpoint);
+    reports_.applied(barsim_msg_REPORT_SETPOINT, event->sequence, k);
+  }
   const dds::CommandSample sample{vehicle_, k, node_.incarnation(), controller_.update(state.x, h_)};
   commands_.write(dds::to_msg(sample));
   if (answered_ >= 0 && k > answered_ + 1) skipped_states_ += static_cast<std::uint64_t>(k - answered_ - 1);
@@ -153,9 +183,24 @@ void AgentNode::answer(const dds::PlantSample& state) {
   final_answered_ = (state.flags & barsim_msg_STATE_FINAL) != 0;
 }
 
+void AgentNode::fail_if_a_needed_setpoint_was_refused() {
+  // The state to answer next (lockstep), or the newest one answered
+  // (realtime); lockstep answers only with every setpoint the grant counts.
+  const std::int64_t k = pending_.empty() ? answered_ : pending_.front().step;
+  if (k < 0) return;
+  std::uint32_t needed = setpoints_due(scenario_.setpoints, k, h_);
+  if (lockstep_ && grant_) needed = std::max(needed, grant_->setpoints_issued);
+  std::optional<std::string> refusal = setpoint_intake_.ledger().blocking_refusal(needed);
+  if (refusal) *refusal = fmt::format("{}; the run cannot go on without it (state {} waits for it)", *refusal, k);
+  if (const auto given_up = needed_refusal_.check(refusal)) {
+    throw std::runtime_error(fmt::format("agent {}: {}: stopping the run", vehicle_, *given_up));
+  }
+}
+
 std::string AgentNode::stall_reason(double bound) const {
   if (!pending_.empty()) {
-    const auto missing = grant_ ? setpoint_numbers_.first_missing(grant_->setpoints_issued) : std::nullopt;
+    const auto& ledger = setpoint_intake_.ledger();
+    const auto missing = grant_ ? ledger.first_missing(grant_->setpoints_issued) : std::nullopt;
     return fmt::format("state {} arrived but {} within {} s", pending_.front().step,
                        !grant_ || grant_->horizon_step < pending_.front().step
                            ? "no time grant covering it"
@@ -173,13 +218,18 @@ void AgentNode::follow_the_plant() {
   std::int64_t seen = answered_;
   while (!final_answered_) {
     fail_if_plant_failed();
+    if (assignment_ && assignment_->incarnation != 0 && assignment_->incarnation != node_.incarnation()) {
+      throw Refused(fmt::format("agent {}: vehicle {} was taken over by agent {} while this agent was not answering",
+                                vehicle_, vehicle_, assignment_->origin));
+    }
     if (node_.shutdown_requested()) throw dds::Interrupted(node_.name() + ": interrupted");
-    if (answered_ != seen || peers_.plant_paused()) {
+    fail_if_a_needed_setpoint_was_refused();
+    if (answered_ != seen || node_.peers().plant_paused() || waiting_to_be_given_back_) {
       seen = answered_;
       watchdog = dds::Watchdog(2.0 * options_.step_timeout);  // the plant waits up to one step timeout for us
     }
     if (watchdog.expired()) throw dds::WatchdogExpired(node_.name() + ": " + stall_reason(watchdog.bound()));
-    node_.pump(std::min(0.5, watchdog.remaining()));
+    node_.pump(std::min(0.25, watchdog.remaining()));
   }
 }
 
@@ -192,15 +242,15 @@ void AgentNode::run() {
                                            skipped_states_, setpoints_rejected_);
     node_.publish_status(barsim_msg_PHASE_DONE, answered_, report);
     fmt::print(stderr, "{}: {}\n", node_.name(), report);
-    dds::leave_after_the_supervisor(node_, peers_, options_.startup_timeout);
+    dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
   } catch (const Refused&) {
-    throw;  // it never flew the vehicle: leave its status to the agent that does
+    throw;  // it does not fly the vehicle: leave its status to the agent that does
   } catch (const dds::Interrupted& e) {
     node_.publish_status(barsim_msg_PHASE_INTERRUPTED, answered_, e.what());
     throw;
   } catch (const std::exception& e) {
     node_.publish_status(barsim_msg_PHASE_FAILED, answered_, e.what());
-    dds::leave_after_the_supervisor(node_, peers_, options_.startup_timeout);
+    dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
     throw;
   }
 }

@@ -4,14 +4,15 @@
 // once, in Cyclone's delivery thread (the per-step hot path).
 #pragma once
 
+#include <chrono>
 #include <deque>
 #include <optional>
 
 #include "core/control/vehicle_controller.hpp"
 #include "runtime/convert.hpp"
 #include "runtime/event_ledger.hpp"
+#include "runtime/event_reports.hpp"
 #include "runtime/node.hpp"
-#include "runtime/peers.hpp"
 
 namespace barsim::agent {
 
@@ -20,10 +21,6 @@ class Refused : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-/// Setpoints beyond these are refused: the law needs a bar that is not vertical.
-inline constexpr double kMaxSetpointDistance = 1000.0;  // [m] from the origin
-inline constexpr double kMaxSetpointPitch = 1.4835298641951802;  // [rad], 85 deg
 
 class AgentNode {
  public:
@@ -35,20 +32,32 @@ class AgentNode {
   void run();
 
  private:
+  /// The plant's latest word on who flies this vehicle.
+  struct Assignment {
+    std::uint32_t incarnation = 0;  ///< 0: nobody (the vehicle was lost)
+    std::string origin;
+    std::uint32_t epoch = 0;
+  };
+
   void start();
   void on_state(const barsim_msg_SystemState& m);
+  void on_assignment(const barsim_msg_Assignment& m);
   /// Answers every pending state it can (lockstep: once its setpoints are in).
   void advance();
   bool covered(std::int64_t k) const;
+  /// This agent flies the vehicle now.
+  bool flying() const;
   void answer(const dds::PlantSample& state);
   /// Waits, with a watchdog on progress, until the final state is answered.
   void follow_the_plant();
+  /// Lockstep: throws once the run waits for a setpoint this agent refused.
+  void fail_if_a_needed_setpoint_was_refused();
   std::string stall_reason(double bound) const;
   void fail_if_plant_failed() const;
   void on_setpoint(const barsim_msg_Setpoint& m);
-  /// Why a setpoint from the wire is refused, if it is (docs/reliability.md).
-  std::optional<std::string> setpoint_problem(const SetpointEvent& e);
-  /// Waits for the plant's assignment of this vehicle; throws Refused if it went to another agent.
+  /// Waits for the plant's assignment of this vehicle. While another live
+  /// agent flies it, waits up to about two leases (that agent may have just
+  /// died: a service manager's immediate restart), then throws Refused.
   void wait_for_assignment();
 
   dds::NodeOptions options_;
@@ -61,14 +70,16 @@ class AgentNode {
   const dds::Subscription<barsim_msg_SystemState>* states_ = nullptr;
   dds::Publication<barsim_msg_VehicleCommand> commands_;
   dds::Publication<barsim_msg_VehicleDescription> descriptions_;
+  dds::EventReporter reports_;
   VehicleController controller_;
   SetpointSchedule setpoints_;
-  dds::EventLedger setpoint_numbers_;  ///< the setpoints admitted, by number
+  dds::EventIntake<SetpointEvent> setpoint_intake_;  ///< the setpoints admitted, by number
   std::optional<barsim_msg_TimeGrant> grant_;
-  std::optional<dds::RunAnnouncement> run_;
-  std::optional<std::pair<std::uint32_t, std::string>> assignment_;  ///< incarnation and origin assigned this vehicle
+  std::optional<Assignment> assignment_;
+  std::uint32_t epoch_ = 0;              ///< of the assignment this agent answers under
+  bool waiting_to_be_given_back_ = false;  ///< the plant lost this vehicle; this agent is alive
+  dds::NeededRefusal needed_refusal_;    ///< a setpoint the run needs was refused
   std::uint32_t setpoints_rejected_ = 0;
-  dds::PeerTable peers_;
   std::deque<dds::PlantSample> pending_;  ///< states received and not answered, oldest first
   bool answering_ = false;                ///< start() is over
   std::int64_t answered_ = -1;

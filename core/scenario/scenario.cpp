@@ -8,12 +8,17 @@
 #include <sstream>
 
 #include "core/control/vehicle_controller.hpp"
+#include "core/sim/event_limits.hpp"
 #include "core/sim/projection.hpp"
 
 namespace barsim {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+/// [simulation] control_period at least this [s]: the summary keeps the
+/// last second of a phase, so memory is bounded by 1 s / control_period.
+constexpr double kMinControlPeriod = 1e-5;
+constexpr double kMaxSteps = 2e9;
 
 
 VehicleParameters read_vehicle(TomlTable& t) {
@@ -197,15 +202,11 @@ SimulationSettings read_simulation(TomlTable& top) {
   SimulationSettings s;
   std::optional<TomlTable> t = top.table("simulation");
   if (!t) return s;
-  s.control_period = t->number("control_period", s.control_period, {0.0, 1.0, false, true});
+  s.control_period = t->number("control_period", s.control_period, NumberRange::between(kMinControlPeriod, 1.0));
   s.substeps = static_cast<int>(t->integer("substeps", s.substeps, 1, 1000));
   s.duration = t->number("duration", s.duration, {0.0, 1e7, false, true});
   s.record_every = static_cast<int>(t->integer("record_every", s.record_every, 1, 1'000'000));
-  const double steps = s.duration / s.control_period;  // before any cast to an integer
-  if (!(steps <= 2e9)) {
-    t->fail("duration", fmt::format("{} s at a control period of {} s is {:.0f} steps: expected at most 2e9",
-                                    s.duration, s.control_period, steps));
-  }
+  if (const std::optional<std::string> problem = steps_problem(s)) t->fail("duration", *problem);
   t->reject_unknown_keys();
   return s;
 }
@@ -213,20 +214,26 @@ SimulationSettings read_simulation(TomlTable& top) {
 double read_analysis(TomlTable& top) {
   std::optional<TomlTable> t = top.table("analysis");
   if (!t) return 10.0;
-  const double lambda = t->number("lambda", 10.0, NumberRange::positive());
+  const double lambda = t->number("lambda", 10.0, NumberRange::between(kMinLambda, kMaxLambda));
   t->reject_unknown_keys();
   return lambda;
 }
 
-std::vector<SetpointEvent> read_setpoints(TomlTable& timeline) {
+/// Refuses an event outside the limits of core/sim/event_limits.hpp, naming its key.
+void check_event(TomlTable& t, const std::optional<EventProblem>& problem) {
+  if (problem) t.fail_value(problem->key, fmt::format("{} ({})", problem->expected, problem->what));
+}
+
+std::vector<SetpointEvent> read_setpoints(TomlTable& timeline, double run_end) {
   std::vector<SetpointEvent> out;
   for (TomlTable& t : timeline.array_of_tables("setpoint")) {
     SetpointEvent e;
     e.time = t.number("time", std::nullopt, NumberRange::non_negative());
     e.setpoint.p_W = t.vector3("position", std::nullopt);
     e.setpoint.yaw = t.number("yaw_deg", 0.0, NumberRange::any()) * kDeg;
-    e.setpoint.pitch = t.number("pitch_deg", 0.0, {-90.0, 90.0, false, false}) * kDeg;
+    e.setpoint.pitch = t.number("pitch_deg", 0.0, NumberRange::any()) * kDeg;
     e.label = t.text("label", "", {});
+    check_event(t, setpoint_problem(e, run_end));
     t.reject_unknown_keys();
     out.push_back(e);
   }
@@ -240,7 +247,7 @@ std::vector<SetpointEvent> read_setpoints(TomlTable& timeline) {
   return out;
 }
 
-std::vector<DisturbanceEvent> read_disturbances(TomlTable& timeline) {
+std::vector<DisturbanceEvent> read_disturbances(TomlTable& timeline, double run_end) {
   std::vector<DisturbanceEvent> out;
   for (TomlTable& t : timeline.array_of_tables("disturbance")) {
     DisturbanceEvent e;
@@ -256,6 +263,7 @@ std::vector<DisturbanceEvent> read_disturbances(TomlTable& timeline) {
       t.fail("bar_offset", "only a disturbance with target = \"bar\" has a bar_offset");
     }
     e.label = t.text("label", "", {});
+    check_event(t, disturbance_problem(e, run_end));
     t.reject_unknown_keys();
     out.push_back(e);
   }
@@ -304,6 +312,25 @@ InitialCondition read_initial(TomlTable& top, const SetpointEvent& first) {
 
 std::int64_t SimulationSettings::steps() const { return first_step_at(duration, control_period); }
 
+std::optional<std::string> steps_problem(const SimulationSettings& s) {
+  const double steps = s.duration / s.control_period;  // before any cast to an integer
+  if (steps <= kMaxSteps) return std::nullopt;
+  return fmt::format("{} s at a control period of {} s is {:.0f} steps: expected at most 2e9", s.duration,
+                     s.control_period, steps);
+}
+
+void override_duration(Scenario& scenario, double duration) {
+  if (!(std::isfinite(duration) && duration > 0.0)) {
+    throw ScenarioError(fmt::format("--duration {}: expected a finite duration > 0 s", duration));
+  }
+  SimulationSettings s = scenario.simulation;
+  s.duration = duration;
+  if (const std::optional<std::string> problem = steps_problem(s)) {
+    throw ScenarioError(fmt::format("--duration {}: {}", duration, *problem));
+  }
+  scenario.simulation = s;
+}
+
 PlantSettings SimulationSettings::plant() const {
   PlantSettings p;
   p.step = control_period;
@@ -334,8 +361,8 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
   std::vector<SetpointEvent> setpoints;
   std::vector<DisturbanceEvent> disturbances;
   if (std::optional<TomlTable> timeline = top.table("timeline")) {
-    setpoints = read_setpoints(*timeline);
-    disturbances = read_disturbances(*timeline);
+    setpoints = read_setpoints(*timeline, simulation.duration);
+    disturbances = read_disturbances(*timeline, simulation.duration);
     timeline->reject_unknown_keys();
   } else {
     setpoints.push_back(SetpointEvent{1, 0.0, PoseSetpoint{}, ""});

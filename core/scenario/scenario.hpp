@@ -63,8 +63,19 @@ struct Scenario {
   std::vector<DisturbanceEvent> disturbances;
 };
 
+/// [analysis] lambda within these [1/s].
+inline constexpr double kMinLambda = 1e-3;
+inline constexpr double kMaxLambda = 1e3;
+
+/// Why the run would have more control steps than barsim allows (2e9), if it would.
+std::optional<std::string> steps_problem(const SimulationSettings& simulation);
+
 /// Throws ScenarioError naming the file, line, key, value and what was expected.
 Scenario load_scenario(const std::filesystem::path& path);
+
+/// Sets [simulation] duration (--duration), with the checks of the file's
+/// key; throws ScenarioError naming --duration.
+void override_duration(Scenario& scenario, double duration);
 Scenario parse_scenario(std::string_view text, const std::string& source);
 
 /// The initial closed-loop state: the mechanical part on the manifold

@@ -16,17 +16,24 @@ ClosedLoopSimulation::ClosedLoopSimulation(const Scenario& scenario, const Initi
 }
 
 std::optional<PhysicsFault> ClosedLoopSimulation::run(const std::function<void(const StepRecord&)>& on_step,
-                                                      const std::function<bool()>& stop) {
+                                                      const std::function<bool()>& stop,
+                                                      const std::function<void(const AppliedEvent&)>& on_applied) {
   const double h = scenario_->simulation.control_period;
   const std::int64_t last = scenario_->simulation.steps();
+  const auto applied = [&](const char* kind, std::uint32_t sequence, std::int64_t k, const char* by) {
+    if (on_applied) on_applied(AppliedEvent{kind, sequence, k, by, "in-process"});
+  };
   for (std::int64_t k = 0;; ++k) {
     if (const auto event = setpoints_.due(k, h)) {
       for (VehicleController& c : controllers_) c.set_setpoint(event->setpoint);
+      applied("setpoint", event->sequence, k, "agent 1");
+      applied("setpoint", event->sequence, k, "agent 2");
     }
     StepRecord record{k, plant_.time(), plant_.state(), {}, plant_.tensions(), plant_.residual()};
     for (int j = 0; j < 2; ++j) record.command[j] = controllers_[j].update(record.x, h);
     on_step(record);
     if (k == last || (stop && stop())) return std::nullopt;
+    for (const std::uint32_t sequence : disturbances_.starting(k, h)) applied("disturbance", sequence, k, "plant");
     const Loads disturbance = disturbances_.over_step(k, h, record.x.n());
     const StepDiagnostics& d = plant_.step(with_thrust(disturbance, {record.command[0].thrust, record.command[1].thrust}));
     if (auto fault = check_physics(plant_.state(), d, plant_.time())) return fault;

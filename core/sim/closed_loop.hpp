@@ -21,8 +21,11 @@ class ClosedLoopSimulation {
   /// sample; the plant integrates steps 0 .. N-1. Stops early, after the
   /// last valid sample, on a physical fault (slack cable, divergence), which
   /// it returns, or after any sample for which stop() says so (an interrupt).
+  /// on_applied hears of every event as the controllers and the plant apply
+  /// it (by "agent 1", "agent 2", "plant", as in a distributed run).
   std::optional<PhysicsFault> run(const std::function<void(const StepRecord&)>& on_step,
-                                  const std::function<bool()>& stop = {});
+                                  const std::function<bool()>& stop = {},
+                                  const std::function<void(const AppliedEvent&)>& on_applied = {});
 
   const Plant& plant() const { return plant_; }
 

@@ -3,15 +3,26 @@
 #include <algorithm>
 #include <fmt/format.h>
 #include <fstream>
+#include <numbers>
 #include <stdexcept>
 
 namespace barsim {
 namespace {
 
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
 std::filesystem::path created(const std::filesystem::path& directory) {
   std::filesystem::create_directories(directory);
   return directory;
 }
+
+/// A label as a quoted CSV field.
+std::string quoted(std::string text) {
+  std::replace(text.begin(), text.end(), '"', '\'');
+  return "\"" + text + "\"";
+}
+
+std::string vehicle_target(int vehicle) { return vehicle == 0 ? "" : fmt::format("vehicle{}", vehicle); }
 
 }  // namespace
 
@@ -20,21 +31,17 @@ RunRecorder::RunRecorder(const Scenario& scenario, const std::filesystem::path& 
       directory_(created(directory)),
       csv_(directory_ / "trajectory.csv"),
       summary_(scenario),
-      last_step_(scenario.simulation.steps()) {}
+      last_step_(scenario.simulation.steps()) {
+  std::error_code error;
+  if (std::filesystem::is_regular_file(scenario.source, error)) {
+    std::filesystem::copy_file(scenario.source, directory_ / "scenario.toml",
+                               std::filesystem::copy_options::overwrite_existing);
+  }
+}
 
 void RunRecorder::add(const StepRecord& record) {
   if (is_recorded_step(record.step, last_step_, scenario_->simulation.record_every)) csv_.write(record);
   summary_.add(record);
-}
-
-void RunRecorder::add_event(const SetpointEvent& e) {
-  summary_.add_event(e);
-  setpoints_.push_back(e);
-}
-
-void RunRecorder::add_event(const DisturbanceEvent& e) {
-  summary_.add_event(e);
-  disturbances_.push_back(e);
 }
 
 void RunRecorder::add_incident(const RunIncident& incident) {
@@ -42,9 +49,19 @@ void RunRecorder::add_incident(const RunIncident& incident) {
   incidents_.push_back(incident);
 }
 
+void RunRecorder::add_applied(const AppliedEvent& e) {
+  summary_.add_applied(e);
+  applied_.push_back(e);
+}
+
+void RunRecorder::add_rejected(const RejectedSample& r) {
+  summary_.add_rejected(r);
+  rejected_.push_back(r);
+}
+
 nlohmann::json RunRecorder::finish(const std::string& status, const nlohmann::json& extra) {
   csv_.flush();
-  write_events_csv(directory_ / "events.csv", setpoints_, disturbances_, incidents_);
+  write_events_csv(directory_ / "events.csv", *scenario_, EventLog{incidents_, applied_, rejected_});
   RunSummary s = summary_.finish();
   s.status = status;
   nlohmann::json document = to_json(s);
@@ -54,30 +71,41 @@ nlohmann::json RunRecorder::finish(const std::string& status, const nlohmann::js
   return document;
 }
 
-void write_events_csv(const std::filesystem::path& path, const std::vector<SetpointEvent>& setpoints,
-                      const std::vector<DisturbanceEvent>& disturbances, const std::vector<RunIncident>& incidents) {
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+void write_events_csv(const std::filesystem::path& path, const Scenario& scenario, const EventLog& log) {
+  const double h = scenario.simulation.control_period;
+  const auto at_step = [h](std::int64_t step) { return static_cast<double>(step) * h; };
   std::vector<std::pair<double, std::string>> rows;
-  for (const SetpointEvent& e : setpoints) {
+  for (const SetpointEvent& e : scenario.setpoints) {
     const Vector3& p = e.setpoint.p_W;
-    rows.emplace_back(e.time, fmt::format("{},setpoint,{},\"{}\",{},{},{},{},{},,,", e.time, e.sequence, e.label,
-                                          p(0), p(1), p(2), e.setpoint.yaw * kDeg, e.setpoint.pitch * kDeg));
+    rows.emplace_back(e.time, fmt::format("{},setpoint,{},{},{},{},{},{},{},,,,{},supervisor", e.time, e.sequence,
+                                          quoted(e.label), p(0), p(1), p(2), e.setpoint.yaw * kRadToDeg,
+                                          e.setpoint.pitch * kRadToDeg, first_step_at(e.time, h)));
   }
   const char* targets[] = {"bar", "vehicle1", "vehicle2"};
-  for (const DisturbanceEvent& e : disturbances) {
-    rows.emplace_back(e.time, fmt::format("{},disturbance,{},\"{}\",{},{},{},,,{},{},{}", e.time, e.sequence,
-                                          e.label, e.force(0), e.force(1), e.force(2), e.duration,
-                                          targets[static_cast<int>(e.target)], e.bar_offset));
+  for (const DisturbanceEvent& e : scenario.disturbances) {
+    rows.emplace_back(e.time, fmt::format("{},disturbance,{},{},{},{},{},,,{},{},{},{},supervisor", e.time, e.sequence,
+                                          quoted(e.label), e.force(0), e.force(1), e.force(2), e.duration,
+                                          targets[static_cast<int>(e.target)], e.bar_offset, first_step_acting(e, h)));
   }
-  for (const RunIncident& i : incidents) {
-    std::string message = i.message;
-    std::replace(message.begin(), message.end(), '"', '\'');
-    rows.emplace_back(i.t, fmt::format("{},{},,\"{}\",,,,,,,{},", i.t, i.kind, message,
-                                       i.vehicle == 0 ? "" : fmt::format("vehicle{}", i.vehicle)));
+  for (const RunIncident& i : log.incidents) {
+    rows.emplace_back(i.t, fmt::format("{},{},,{},,,,,,,{},,{},plant", i.t, i.kind, quoted(i.message),
+                                       vehicle_target(i.vehicle), i.step));
+  }
+  for (const AppliedEvent& a : log.applied) {
+    rows.emplace_back(at_step(a.step), fmt::format("{},applied,{},{},,,,,,,,,{},{}", at_step(a.step), a.sequence,
+                                                   quoted(fmt::format("{} {} applied by {} ({})", a.kind, a.sequence,
+                                                                      a.by, a.origin)),
+                                                   a.step, a.by));
+  }
+  for (const RejectedSample& r : log.rejected) {
+    rows.emplace_back(at_step(r.step),
+                      fmt::format("{},rejected,{},{},,,,,,,,,{},{}", at_step(r.step), r.sequence,
+                                  quoted(fmt::format("{} refused by {} ({}): {}", r.kind, r.by, r.origin, r.reason)),
+                                  r.step, r.by));
   }
   std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::ofstream out(path);
-  out << "time,kind,sequence,label,x,y,z,yaw_deg,pitch_deg,duration,target,bar_offset\n";
+  out << "time,kind,sequence,label,x,y,z,yaw_deg,pitch_deg,duration,target,bar_offset,step,by\n";
   for (const auto& row : rows) out << row.second << '\n';
   if (!out) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
 }

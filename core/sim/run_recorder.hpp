@@ -1,5 +1,6 @@
-// Writes a run directory (DESIGN.md): trajectory.csv and summary.json, from
-// step records. `barsim sim` feeds it from the in-process loop and the
+// Writes a run directory (docs/runtime.md): trajectory.csv, events.csv,
+// summary.json and scenario.toml (the scenario file the run was made from),
+// from step records. `barsim sim` feeds it from the in-process loop and the
 // distributed recorder feeds it from the topics.
 #pragma once
 
@@ -13,16 +14,18 @@ namespace barsim {
 
 class RunRecorder {
  public:
-  /// Creates the directory if needed and truncates trajectory.csv.
+  /// Creates the directory if needed, truncates trajectory.csv and copies
+  /// the scenario's file there as scenario.toml. The scenario's timeline is
+  /// the run's: it cuts the summary's phases and fills events.csv.
   RunRecorder(const Scenario& scenario, const std::filesystem::path& directory);
 
   /// Every step goes into the summary; every record_every-th into the CSV.
   void add(const StepRecord& record);
-  /// Events go into the summary's phases and into events.csv.
-  void add_event(const SetpointEvent& e);
-  void add_event(const DisturbanceEvent& e);
   /// Incidents go into the summary and, by sim time, into events.csv.
   void add_incident(const RunIncident& incident);
+  /// What the processes applied and refused: into the summary and events.csv.
+  void add_applied(const AppliedEvent& e);
+  void add_rejected(const RejectedSample& r);
   /// Pushes the CSV rows buffered so far to the file.
   void flush() { csv_.flush(); }
   RunSummary summary() const { return summary_.finish(); }
@@ -39,17 +42,26 @@ class RunRecorder {
   TrajectoryCsvWriter csv_;
   RunSummaryBuilder summary_;
   std::int64_t last_step_;
-  std::vector<SetpointEvent> setpoints_;
-  std::vector<DisturbanceEvent> disturbances_;
   std::vector<RunIncident> incidents_;
+  std::vector<AppliedEvent> applied_;
+  std::vector<RejectedSample> rejected_;
 };
 
-/// events.csv: one row per event (time, kind, sequence, label, x, y, z,
-/// yaw_deg, pitch_deg, duration, target, bar_offset; a setpoint's x, y, z is
-/// its position [m], a disturbance's its force [N]; an incident's kind is
-/// its own, its label its message, its target the vehicle), sorted by time.
-void write_events_csv(const std::filesystem::path& path, const std::vector<SetpointEvent>& setpoints,
-                      const std::vector<DisturbanceEvent>& disturbances, const std::vector<RunIncident>& incidents);
+/// What events.csv holds besides the timeline.
+struct EventLog {
+  const std::vector<RunIncident>& incidents;
+  const std::vector<AppliedEvent>& applied;
+  const std::vector<RejectedSample>& rejected;
+};
+
+/// events.csv: one row per event, sorted by time. Columns: time, kind,
+/// sequence, label, x, y, z, yaw_deg, pitch_deg, duration, target,
+/// bar_offset, step, by. A setpoint's x, y, z is its position [m], a
+/// disturbance's its force [N] (by: supervisor, step: where it takes effect);
+/// an incident's kind is its own, its label its message, its target the
+/// vehicle (by: plant); an `applied` row says who applied which event at
+/// which step, a `rejected` row who refused what, and why (label).
+void write_events_csv(const std::filesystem::path& path, const Scenario& scenario, const EventLog& log);
 
 /// Writes a JSON document, replacing the file atomically (write then rename).
 void write_json_file(const std::filesystem::path& path, const nlohmann::json& document);

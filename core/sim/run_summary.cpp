@@ -23,87 +23,138 @@ double pitch_of(const Vector3& n) { return std::asin(std::clamp(n(2) / n.norm(),
 double angle_difference(double a, double b) { return std::remainder(a - b, 2.0 * std::numbers::pi); }
 
 RunSummaryBuilder::RunSummaryBuilder(const Scenario& scenario) : scenario_(&scenario) {
-  samples_.reserve(static_cast<std::size_t>(scenario.simulation.steps()) + 1);  // a row per step: never regrown
-}
-
-void RunSummaryBuilder::add_event(const SetpointEvent& e) {
-  setpoints_.insert(std::upper_bound(setpoints_.begin(), setpoints_.end(), e,
-                                     [](const auto& a, const auto& b) { return a.time < b.time; }),
-                    e);
-}
-
-void RunSummaryBuilder::add_event(const DisturbanceEvent& e) { disturbances_.push_back(e); }
-
-void RunSummaryBuilder::add(const StepRecord& r) {
-  samples_.push_back(Sample{r.t, r.x.p(), r.x.n(), r.tension,
-                            {r.command[0].u.norm(), r.command[1].u.norm()},
-                            {r.command[0].saturated != 0, r.command[1].saturated != 0}});
-  max_residual_ = std::max(max_residual_, r.residual);
-  last_ = r;
+  // Phases: cut at every setpoint (after the first) and every pulse start.
+  const std::vector<SetpointEvent>& setpoints = scenario.setpoints;
+  cuts_.push_back({0.0, "start", setpoints.empty() ? "" : setpoints.front().label, setpoint_at(0.0), std::nullopt});
+  for (size_t k = 1; k < setpoints.size(); ++k) {
+    cuts_.push_back({setpoints[k].time, "setpoint", setpoints[k].label, setpoint_at(setpoints[k].time),
+                     setpoints[k - 1].setpoint});
+  }
+  for (const DisturbanceEvent& d : scenario.disturbances) {
+    cuts_.push_back({d.time, "disturbance", d.label, setpoint_at(d.time), std::nullopt});
+  }
+  std::stable_sort(cuts_.begin(), cuts_.end(), [](const Cut& a, const Cut& b) { return a.time < b.time; });
+  accumulators_.resize(cuts_.size());
+  for (VehicleRunSummary& v : vehicles_) v.min_tension = std::numeric_limits<double>::infinity();
 }
 
 const PoseSetpoint& RunSummaryBuilder::setpoint_at(double t) const {
   static const PoseSetpoint origin{};
   const double h = scenario_->simulation.control_period;
   const PoseSetpoint* current = &origin;
-  for (const SetpointEvent& e : setpoints_) {
+  for (const SetpointEvent& e : scenario_->setpoints) {
     if (static_cast<double>(first_step_at(e.time, h)) * h <= t + 1e-12) current = &e.setpoint;
   }
   return *current;
 }
 
-PhaseSummary RunSummaryBuilder::summarise(const std::string& kind, const std::string& label, double start,
-                                          double end, const PoseSetpoint* previous) const {
-  PhaseSummary s;
-  s.kind = kind;
-  s.label = label;
-  s.start = start;
-  s.end = end;
-  s.target = setpoint_at(start);
-  s.min_tension.fill(std::numeric_limits<double>::infinity());
-  const double h = scenario_->simulation.control_period;
-  const Vector3 move = previous ? Vector3(s.target.p_W - previous->p_W) : Vector3::Zero();
-  const double yaw_step = previous ? angle_difference(s.target.yaw, previous->yaw) : 0.0;
-  double steady_position = 0.0, steady_angle = 0.0;
-  int steady_count = 0;
-  std::optional<double> entered;  // since when the bar has stayed within tolerance
-  for (const Sample& x : samples_) {
-    if (x.t < start - 1e-12 || x.t >= end - 1e-12) continue;
-    const double e_pos = (x.p - s.target.p_W).norm();
-    const double e_yaw = angle_difference(yaw_of(x.n), s.target.yaw) * kRadToDeg;
-    const double e_pitch = angle_difference(pitch_of(x.n), s.target.pitch) * kRadToDeg;
-    const double e_angle = std::max(std::abs(e_yaw), std::abs(e_pitch));
-    s.max_position_error = std::max(s.max_position_error, e_pos);
-    s.max_angle_error_deg = std::max(s.max_angle_error_deg, e_angle);
-    if (move.norm() > 1e-9) {
-      s.overshoot = std::max(s.overshoot.value_or(0.0), (x.p - s.target.p_W).dot(move.normalized()));
-    }
+void RunSummaryBuilder::accumulate(Accumulator& a, const Cut& cut, double t, double e_pos, double e_yaw,
+                                   double e_angle, const StepRecord& r) const {
+  const PoseSetpoint& target = cut.target;
+  a.reached = true;
+  a.max_position_error = std::max(a.max_position_error, e_pos);
+  a.max_angle_error_deg = std::max(a.max_angle_error_deg, e_angle);
+  if (cut.previous) {
+    const Vector3 move = target.p_W - cut.previous->p_W;
+    if (move.norm() > 1e-9) a.overshoot = std::max(a.overshoot.value_or(0.0), (r.x.p() - target.p_W).dot(move.normalized()));
+    const double yaw_step = angle_difference(target.yaw, cut.previous->yaw);
     if (std::abs(yaw_step) > 1e-9) {
-      s.overshoot_deg = std::max(s.overshoot_deg.value_or(0.0), std::copysign(1.0, yaw_step) * e_yaw);
-    }
-    const bool within = e_pos < kPositionTolerance && e_angle < kAngleToleranceDeg;
-    if (!within) {
-      entered.reset();
-    } else if (!entered) {
-      entered = x.t;
-    }
-    if (x.t >= end - kSteadyStateWindow - 1e-12) {
-      steady_position += e_pos;
-      steady_angle += e_angle;
-      ++steady_count;
-    }
-    for (size_t j = 0; j < 2; ++j) {
-      s.min_tension[j] = std::min(s.min_tension[j], x.tension[j]);
-      s.peak_input[j] = std::max(s.peak_input[j], x.input[j]);
-      if (x.saturated[j]) s.saturation_time[j] += h;
+      a.overshoot_deg = std::max(a.overshoot_deg.value_or(0.0), std::copysign(1.0, yaw_step) * e_yaw);
     }
   }
-  if (s.overshoot) s.overshoot_percent = 100.0 * *s.overshoot / move.norm();
-  s.settled = entered.has_value();
-  if (entered) s.settling_time = *entered - start;
-  if (steady_count > 0) {
-    s.steady_state_position_error = steady_position / steady_count;
-    s.steady_state_angle_error_deg = steady_angle / steady_count;
+  const bool within = e_pos < kPositionTolerance && e_angle < kAngleToleranceDeg;
+  if (!within) {
+    a.entered.reset();
+  } else if (!a.entered) {
+    a.entered = t;
+  }
+  for (size_t j = 0; j < 2; ++j) {
+    a.min_tension[j] = std::min(a.min_tension[j], r.tension[j]);
+    a.peak_input[j] = std::max(a.peak_input[j], r.command[j].u.norm());
+    if (r.command[j].saturated != 0) a.saturation_time[j] += scenario_->simulation.control_period;
+  }
+}
+
+void RunSummaryBuilder::close_window(Accumulator& a, const std::deque<WindowSample>& window, double end) {
+  for (const WindowSample& w : window) {
+    if (w.t < end - kSteadyStateWindow - 1e-12) continue;
+    a.steady_position += w.position_error;
+    a.steady_angle += w.angle_error_deg;
+    ++a.steady_count;
+  }
+}
+
+void RunSummaryBuilder::add(const StepRecord& r) {
+  // The sample belongs to the latest phase that has started by its time.
+  const size_t before = current_;
+  while (current_ + 1 < cuts_.size() && cuts_[current_ + 1].time - 1e-12 <= r.t) ++current_;
+  if (current_ != before) {  // the phases skipped in between had no samples
+    close_window(accumulators_[before], window_, cuts_[before + 1].time);
+    window_.clear();
+  }
+  const Cut& cut = cuts_[current_];
+  const double e_pos = (r.x.p() - cut.target.p_W).norm();
+  const double e_yaw = angle_difference(yaw_of(r.x.n()), cut.target.yaw) * kRadToDeg;
+  const double e_pitch = angle_difference(pitch_of(r.x.n()), cut.target.pitch) * kRadToDeg;
+  const double e_angle = std::max(std::abs(e_yaw), std::abs(e_pitch));
+  accumulate(accumulators_[current_], cut, r.t, e_pos, e_yaw, e_angle, r);
+  // Only the last kSteadyStateWindow seconds can count for the steady state.
+  window_.push_back({r.t, e_pos, e_angle});
+  while (window_.front().t < r.t - kSteadyStateWindow - 1e-12) window_.pop_front();
+  for (size_t j = 0; j < 2; ++j) {
+    VehicleRunSummary& v = vehicles_[j];
+    v.min_tension = std::min(v.min_tension, r.tension[j]);
+    v.peak_input = std::max(v.peak_input, r.command[j].u.norm());
+    if (r.command[j].saturated != 0) ++v.saturated_steps;
+  }
+  max_residual_ = std::max(max_residual_, r.residual);
+  last_ = r;
+}
+
+std::vector<TimelineEntry> RunSummaryBuilder::timeline(std::int64_t last_step) const {
+  const double h = scenario_->simulation.control_period;
+  std::vector<TimelineEntry> out;
+  const auto entry = [&](const std::string& kind, std::uint32_t sequence, double time, const std::string& label,
+                         std::int64_t step, std::initializer_list<const char*> appliers) {
+    TimelineEntry e{kind, sequence, time, label, step, {}, step <= last_step};
+    for (const AppliedEvent& a : applied_) {
+      if (a.kind == kind && a.sequence == sequence) e.applied.push_back(a);
+    }
+    for (const char* who : appliers) {
+      e.applied_by_all = e.applied_by_all && std::any_of(e.applied.begin(), e.applied.end(),
+                                                         [&](const AppliedEvent& a) { return a.by == who; });
+    }
+    out.push_back(std::move(e));
+  };
+  for (const SetpointEvent& e : scenario_->setpoints) {
+    entry("setpoint", e.sequence, e.time, e.label, first_step_at(e.time, h), {"agent 1", "agent 2"});
+  }
+  for (const DisturbanceEvent& e : scenario_->disturbances) {
+    entry("disturbance", e.sequence, e.time, e.label, first_step_acting(e, h), {"plant"});
+  }
+  return out;
+}
+
+PhaseSummary RunSummaryBuilder::summary_of(size_t k, const Accumulator& a) const {
+  const Cut& cut = cuts_[k];
+  PhaseSummary s;
+  s.kind = cut.kind;
+  s.label = cut.label;
+  s.start = cut.time;
+  s.target = cut.target;
+  s.max_position_error = a.max_position_error;
+  s.max_angle_error_deg = a.max_angle_error_deg;
+  s.overshoot = a.overshoot;
+  s.overshoot_deg = a.overshoot_deg;
+  s.min_tension = a.min_tension;
+  s.peak_input = a.peak_input;
+  s.saturation_time = a.saturation_time;
+  if (s.overshoot) s.overshoot_percent = 100.0 * *s.overshoot / (cut.target.p_W - cut.previous->p_W).norm();
+  s.settled = a.entered.has_value();
+  if (a.entered) s.settling_time = *a.entered - cut.time;
+  if (a.steady_count > 0) {
+    s.steady_state_position_error = a.steady_position / a.steady_count;
+    s.steady_state_angle_error_deg = a.steady_angle / a.steady_count;
   }
   return s;
 }
@@ -113,49 +164,46 @@ RunSummary RunSummaryBuilder::finish() const {
   s.scenario = scenario_->name;
   s.max_residual = max_residual_;
   s.incidents = incidents_;
-  if (samples_.empty()) return s;
-  const PoseSetpoint& target = setpoint_at(last_.t);
-  s.steps = last_.step;
-  s.t_final = last_.t;
-  s.final_position_error = (last_.x.p() - target.p_W).norm();
-  s.final_yaw_error_deg = angle_difference(yaw_of(last_.x.n()), target.yaw) * kRadToDeg;
-  s.final_pitch_error_deg = angle_difference(pitch_of(last_.x.n()), target.pitch) * kRadToDeg;
-  s.final_speed = last_.x.v().norm();
+  s.rejected = rejected_;
+  if (!last_) return s;
+  s.timeline = timeline(last_->step);
+  s.timeline_applied = std::all_of(s.timeline.begin(), s.timeline.end(), [&](const TimelineEntry& e) {
+    return e.step > last_->step || e.applied_by_all;
+  });
+  const StepRecord& last = *last_;
+  const PoseSetpoint& target = setpoint_at(last.t);
+  s.steps = last.step;
+  s.t_final = last.t;
+  s.final_position_error = (last.x.p() - target.p_W).norm();
+  s.final_yaw_error_deg = angle_difference(yaw_of(last.x.n()), target.yaw) * kRadToDeg;
+  s.final_pitch_error_deg = angle_difference(pitch_of(last.x.n()), target.pitch) * kRadToDeg;
+  s.final_speed = last.x.v().norm();
   s.converged = s.final_position_error < kPositionTolerance && std::abs(s.final_yaw_error_deg) < kAngleToleranceDeg &&
                 std::abs(s.final_pitch_error_deg) < kAngleToleranceDeg;
 
-  // Phases: cut at every setpoint (after the first) and every pulse start.
-  struct Cut {
-    double time;
-    std::string kind, label;
-    const PoseSetpoint* previous;
-  };
-  std::vector<Cut> cuts{{0.0, "start", setpoints_.empty() ? "" : setpoints_.front().label, nullptr}};
-  for (size_t k = 1; k < setpoints_.size(); ++k) {
-    cuts.push_back({setpoints_[k].time, "setpoint", setpoints_[k].label, &setpoints_[k - 1].setpoint});
-  }
-  for (const DisturbanceEvent& d : disturbances_) cuts.push_back({d.time, "disturbance", d.label, nullptr});
-  std::stable_sort(cuts.begin(), cuts.end(), [](const Cut& a, const Cut& b) { return a.time < b.time; });
-  const double end = last_.t + scenario_->simulation.control_period;
+  const double end = last.t + scenario_->simulation.control_period;
   s.all_phases_settled = true;
-  for (size_t k = 0; k < cuts.size(); ++k) {
-    if (cuts[k].time > last_.t) break;
-    const double phase_end = k + 1 < cuts.size() ? std::min(cuts[k + 1].time, end) : end;
-    s.phases.push_back(summarise(cuts[k].kind, cuts[k].label, cuts[k].time, phase_end, cuts[k].previous));
-    s.all_phases_settled = s.all_phases_settled && s.phases.back().settled;
+  for (size_t k = 0; k < cuts_.size() && cuts_[k].time <= last.t; ++k) {
+    PhaseSummary phase;
+    if (k == current_) {  // the phase the run ended in: its window closes now
+      Accumulator a = accumulators_[k];
+      const double phase_end = k + 1 < cuts_.size() ? std::min(cuts_[k + 1].time, end) : end;
+      close_window(a, window_, phase_end);
+      phase = summary_of(k, a);
+      phase.end = phase_end;
+    } else {
+      phase = summary_of(k, accumulators_[k]);
+      phase.end = k + 1 < cuts_.size() ? std::min(cuts_[k + 1].time, end) : end;
+    }
+    s.all_phases_settled = s.all_phases_settled && phase.settled;
+    s.phases.push_back(phase);
   }
 
   const std::array<double, 2> xi_star = equilibrium_integrators(scenario_->model, scenario_->control.vehicles);
   for (size_t j = 0; j < 2; ++j) {
-    VehicleRunSummary& v = s.vehicle[j];
-    v.min_tension = std::numeric_limits<double>::infinity();
-    for (const Sample& x : samples_) {
-      v.min_tension = std::min(v.min_tension, x.tension[j]);
-      v.peak_input = std::max(v.peak_input, x.input[j]);
-      if (x.saturated[j]) ++v.saturated_steps;
-    }
-    v.xi_final = last_.command[j].xi;
-    v.xi_equilibrium = xi_star[j];
+    s.vehicle[j] = vehicles_[j];
+    s.vehicle[j].xi_final = last.command[j].xi;
+    s.vehicle[j].xi_equilibrium = xi_star[j];
   }
   return s;
 }
@@ -198,9 +246,24 @@ nlohmann::json to_json(const RunSummary& s) {
     incidents.push_back({{"step", i.step}, {"t", i.t}, {"kind", i.kind}, {"vehicle", i.vehicle},
                          {"latency_s", i.latency}, {"message", i.message}});
   }
+  nlohmann::json timeline = nlohmann::json::array();
+  for (const TimelineEntry& e : s.timeline) {
+    nlohmann::json applied = nlohmann::json::array();
+    for (const AppliedEvent& a : e.applied) applied.push_back({{"by", a.by}, {"origin", a.origin}, {"step", a.step}});
+    timeline.push_back({{"kind", e.kind}, {"sequence", e.sequence}, {"time_s", e.time}, {"label", e.label},
+                        {"step", e.step}, {"applied", applied}, {"applied_by_all", e.applied_by_all}});
+  }
+  nlohmann::json rejected = nlohmann::json::array();
+  for (const RejectedSample& r : s.rejected) {
+    rejected.push_back({{"kind", r.kind}, {"sequence", r.sequence}, {"step", r.step}, {"by", r.by},
+                        {"origin", r.origin}, {"reason", r.reason}});
+  }
   return {{"scenario", s.scenario},
           {"status", s.status},
           {"incidents", incidents},
+          {"timeline", timeline},
+          {"timeline_applied", s.timeline_applied},
+          {"rejected", rejected},
           {"steps", s.steps},
           {"t_final", s.t_final},
           {"final",

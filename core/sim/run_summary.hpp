@@ -1,13 +1,18 @@
 // summary.json of the run directory, built from the step records and the
-// events (setpoints, disturbance pulses) alone, so the in-process and the
-// distributed runs summarise the same way. The run is cut into phases at
-// every event; each phase gets its settling time, overshoot, steady-state
-// error, recovery time (after a pulse), minimum tensions, peak inputs and
-// time in saturation.
+// scenario's timeline (setpoints, disturbance pulses) alone, so the
+// in-process and the distributed runs summarise the same way. The run is cut
+// into phases at every event; each phase gets its settling time, overshoot,
+// steady-state error, recovery time (after a pulse), minimum tensions, peak
+// inputs and time in saturation. The statistics are kept as the rows come
+// (streaming): memory does not grow with the run's length, only with its
+// number of events and with the rows of the steady-state window (at most
+// kSteadyStateWindow / control_period).
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <deque>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +45,18 @@ struct RunIncident {
   int vehicle = 0;       ///< 1 or 2, 0 when not about a vehicle
   double latency = 0.0;  ///< detection latency [s] (lost), else 0
   std::string message;
+};
+
+/// One event of the scenario's timeline and who applied it, when.
+struct TimelineEntry {
+  std::string kind;  ///< "setpoint" or "disturbance"
+  std::uint32_t sequence = 0;
+  double time = 0.0;
+  std::string label;
+  std::int64_t step = 0;  ///< the step it takes effect at (a pulse: the first step it acts in)
+  std::vector<AppliedEvent> applied;
+  /// Every process that should apply it did (both agents a setpoint, the plant a pulse); false if the run ended before its step.
+  bool applied_by_all = false;
 };
 
 struct PhaseSummary {
@@ -84,39 +101,71 @@ struct RunSummary {
   std::array<VehicleRunSummary, 2> vehicle;
   std::vector<PhaseSummary> phases;
   std::vector<RunIncident> incidents;
+  std::vector<TimelineEntry> timeline;
+  /// Every event due by the last step was applied by every process that should.
+  bool timeline_applied = false;
+  std::vector<RejectedSample> rejected;
 };
 
 class RunSummaryBuilder {
  public:
-  /// The scenario (model, controllers, control period) must outlive the builder.
+  /// The scenario (model, controllers, control period, timeline) must outlive the builder.
   explicit RunSummaryBuilder(const Scenario& scenario);
-  void add_event(const SetpointEvent& e);
-  void add_event(const DisturbanceEvent& e);
   void add_incident(const RunIncident& incident) { incidents_.push_back(incident); }
-  /// Records every step (about 100 bytes each, for the phase analysis).
+  void add_applied(const AppliedEvent& e) { applied_.push_back(e); }
+  void add_rejected(const RejectedSample& r) { rejected_.push_back(r); }
+  /// Takes the next step (in time order; steps may be missing).
   void add(const StepRecord& record);
   RunSummary finish() const;
 
  private:
-  struct Sample {
-    double t;
-    Vector3 p;
-    Vector3 n;
-    std::array<double, 2> tension;
-    std::array<double, 2> input;
-    std::array<bool, 2> saturated;
+  /// Where the run is cut into phases: at t = 0, at every later setpoint and at every pulse.
+  struct Cut {
+    double time;
+    std::string kind, label;
+    PoseSetpoint target;            ///< in force during the phase
+    std::optional<PoseSetpoint> previous;  ///< the setpoint before (a setpoint phase)
   };
+  /// A phase's statistics so far.
+  struct Accumulator {
+    bool reached = false;                  ///< a sample fell into it
+    std::optional<double> entered;         ///< since when the bar has stayed within tolerance
+    double max_position_error = 0.0;
+    double max_angle_error_deg = 0.0;
+    std::optional<double> overshoot;
+    std::optional<double> overshoot_deg;
+    std::array<double, 2> min_tension{std::numeric_limits<double>::infinity(),
+                                      std::numeric_limits<double>::infinity()};
+    std::array<double, 2> peak_input{};
+    std::array<double, 2> saturation_time{};
+    double steady_position = 0.0, steady_angle = 0.0;  ///< sums over the window before the phase's end
+    int steady_count = 0;
+  };
+  /// One sample of the current phase's last kSteadyStateWindow seconds.
+  struct WindowSample {
+    double t, position_error, angle_error_deg;
+  };
+
   const PoseSetpoint& setpoint_at(double t) const;
-  PhaseSummary summarise(const std::string& kind, const std::string& label, double start, double end,
-                         const PoseSetpoint* previous) const;
+  void accumulate(Accumulator& a, const Cut& cut, double t, double e_pos, double e_yaw_deg, double e_angle_deg,
+                  const StepRecord& r) const;
+  /// The steady-state sums of a phase ending at `end`, from the window.
+  static void close_window(Accumulator& a, const std::deque<WindowSample>& window, double end);
+  PhaseSummary summary_of(size_t phase, const Accumulator& a) const;
+  /// The scenario's events with who applied them.
+  std::vector<TimelineEntry> timeline(std::int64_t last_step) const;
 
   const Scenario* scenario_;
-  std::vector<SetpointEvent> setpoints_;
-  std::vector<DisturbanceEvent> disturbances_;
+  std::vector<Cut> cuts_;                 ///< sorted by time
+  std::vector<Accumulator> accumulators_;  ///< one per cut
+  size_t current_ = 0;                     ///< the phase of the newest sample
+  std::deque<WindowSample> window_;        ///< of the current phase
   std::vector<RunIncident> incidents_;
-  std::vector<Sample> samples_;
-  StepRecord last_;
+  std::vector<AppliedEvent> applied_;
+  std::vector<RejectedSample> rejected_;
+  std::optional<StepRecord> last_;
   double max_residual_ = 0.0;
+  std::array<VehicleRunSummary, 2> vehicles_;
 };
 
 nlohmann::json to_json(const RunSummary& summary);

@@ -37,6 +37,16 @@ struct DisturbanceEvent {
   Vector3 impulse() const { return force * duration; }
 };
 
+/// How many of a run's setpoints (sorted by time) are effective by step k:
+/// the ones an agent needs to answer state k.
+std::uint32_t setpoints_due(const std::vector<SetpointEvent>& setpoints, std::int64_t k, double h);
+/// How many of a run's disturbances (sorted by time) start acting by step k:
+/// the ones the plant needs to integrate step k.
+std::uint32_t disturbances_due(const std::vector<DisturbanceEvent>& disturbances, std::int64_t k, double h);
+
+/// The first step a pulse acts in (over_step() applies part of it there).
+std::int64_t first_step_acting(const DisturbanceEvent& e, double h);
+
 /// Setpoints ordered by effective time; due() hands each out once, at its step.
 class SetpointSchedule {
  public:
@@ -58,12 +68,14 @@ class DisturbanceSchedule {
   /// of the step it overlaps, so the impulse is exact for any step size. A
   /// bar pulse off the centre adds the torque bar_offset n x F (n at t_k).
   Loads over_step(std::int64_t k, double h, const Vector3& n) const;
-  /// Drops pulses that ended before t.
-  void forget_before(double t);
+  /// The numbers of the pulses that start acting in step k (the first step
+  /// they overlap), each handed out once: when the plant applied them.
+  std::vector<std::uint32_t> starting(std::int64_t k, double h);
   const std::vector<DisturbanceEvent>& events() const { return events_; }
 
  private:
   std::vector<DisturbanceEvent> events_;
+  std::vector<bool> started_;  ///< [index in events_]
 };
 
 }  // namespace barsim

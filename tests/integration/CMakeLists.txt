@@ -20,6 +20,7 @@ barsim_add_integration_test(test_plot)
 add_executable(barsim-inject inject/main.cpp)
 target_link_libraries(barsim-inject PRIVATE barsim_runtime barsim_warnings)
 barsim_add_integration_test(test_faults)
+barsim_add_integration_test(test_integrity)
 
 # docker/ for real (podman serving the Docker API, the docker CLI and
 # docker-compose): builds the image, so it runs alone.

@@ -151,10 +151,10 @@ NODES = {
 
 
 def start_nodes(procs, scenario, domain, out, order=("plant", "agent1", "agent2", "supervisor", "recorder"),
-                delays=None, extra=None, **node_kw):
+                delays=None, extra=None, common=(), **node_kw):
     """Starts the run's processes by hand in the given order (the recorder
-    writing to out), each after its delay [s] and with its extra arguments;
-    returns them by name."""
+    writing to out), each after its delay [s], with the common arguments and
+    its own extra ones; returns them by name."""
     delays, extra = delays or {}, extra or {}
     started = {}
     for name in order:
@@ -162,7 +162,8 @@ def start_nodes(procs, scenario, domain, out, order=("plant", "agent1", "agent2"
         if name == "recorder":
             args = [*args, out]
         time.sleep(delays.get(name, 0))
-        started[name] = procs.start(name, node_args(program, scenario, domain, *args, *extra.get(name, ()), **node_kw))
+        started[name] = procs.start(name, node_args(program, scenario, domain, *args, *common, *extra.get(name, ()),
+                                                    **node_kw))
     return started
 
 

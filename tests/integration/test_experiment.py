@@ -46,11 +46,26 @@ class ExperimentChecks:
 
     def check_events(self, path):
         with open(path) as f:
-            events = list(csv.DictReader(f))
+            rows = list(csv.DictReader(f))
+        events = [e for e in rows if e["kind"] in ("setpoint", "disturbance")]
         self.assertEqual([e["label"] for e in events], LABELS)
         self.assertEqual([e["kind"] for e in events], ["setpoint"] * 4 + ["disturbance"] * 2)
         self.assertEqual(float(events[4]["y"]), 25.0)
         self.assertEqual(events[4]["target"], "vehicle2")
+        # Who applied each event, at the step it takes effect: both agents a
+        # setpoint, the plant a pulse; nothing was refused.
+        applied = {(int(e["sequence"]), e["by"], int(e["step"])) for e in rows if e["kind"] == "applied"}
+        for e in events:
+            appliers = ["agent 1", "agent 2"] if e["kind"] == "setpoint" else ["plant"]
+            for who in appliers:
+                self.assertIn((int(e["sequence"]), who, int(e["step"])), applied, e)
+        self.assertEqual(len(applied), 4 * 2 + 2)
+        self.assertEqual([e for e in rows if e["kind"] == "rejected"], [])
+
+    def check_timeline(self, summary):
+        self.assertTrue(summary["timeline_applied"])
+        self.assertEqual(summary["rejected"], [])
+        self.assertEqual([e["label"] for e in summary["timeline"]], LABELS)
 
 
 class ExperimentSimTest(TempDirTestCase, ExperimentChecks):
@@ -59,6 +74,7 @@ class ExperimentSimTest(TempDirTestCase, ExperimentChecks):
         result = run([binary("barsim"), "sim", str(EXPERIMENT), "--out", str(out), "--no-plots"])
         self.assertEqual(result.returncode, 0, result)
         self.check_summary(read_json(out / "summary.json"))
+        self.check_timeline(read_json(out / "summary.json"))
         self.check_events(out / "events.csv")
         self.assertIn("impulse on ASTEC-Neo", result.stdout)  # the printed phase table
 
@@ -71,6 +87,7 @@ class ExperimentRunTest(TempDirTestCase, ExperimentChecks):
         self.assertEqual(result.returncode, 0, result)
         summary = read_json(run_dir / "summary.json")
         self.check_summary(summary)
+        self.check_timeline(summary)
         self.check_events(run_dir / "events.csv")
         self.assertIn("hover", result.stdout)
         result = run([binary("barsim"), "sim", str(EXPERIMENT), "--out", str(sim_dir), "--no-plots", "--quiet"])

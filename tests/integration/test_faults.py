@@ -56,13 +56,17 @@ class WireInputTest(FaultTestCase):
 
     def _run_with_injection(self, domain, what):
         out = self.tmp / "out"
+        # A run id for everyone: the processes join the run before its
+        # supervisor announces it.
+        run_id = ["--run-id", f"inject-{domain}"]
         with Processes(self.tmp) as procs:
-            inject = procs.start("inject", node_args("barsim-inject", FAULTS, domain, what))
+            inject = procs.start("inject", node_args("barsim-inject", FAULTS, domain, what, *run_id))
             # The supervisor's grant starts the run: only once the injector
             # sees the plant's states, so that it injects at the step it means.
-            started = start_nodes(procs, FAULTS, domain, out, order=("plant", "agent1", "agent2", "recorder"))
+            started = start_nodes(procs, FAULTS, domain, out, order=("plant", "agent1", "agent2", "recorder"),
+                                  common=run_id)
             wait_for_text(procs, inject, "inject: matched the plant's state writer", 60)
-            started.update(start_nodes(procs, FAULTS, domain, out, order=("supervisor",)))
+            started.update(start_nodes(procs, FAULTS, domain, out, order=("supervisor",), common=run_id))
             self.assertEqual(procs.wait(inject, 60), 0, procs.output(inject))
             self.wait_all(procs, started)
             outputs = {name: procs.output(p) for name, p in started.items()}
@@ -82,6 +86,14 @@ class WireInputTest(FaultTestCase):
             self.assertIn(reason, plant)
         self.assertIn("5 commands and 0 disturbances rejected", plant)
         self.assertEqual(summary["rejected_commands"], 5)
+        # The run directory alone says what was refused, by whom and why.
+        rejected = summary["rejected"]
+        self.assertEqual(len(rejected), 5, rejected)
+        self.assertEqual({(r["by"], r["kind"]) for r in rejected}, {("plant", "command")})
+        for reason in ["unknown vehicle id: 7", "not from the assigned agent", "non-finite values",
+                       "implausibly large thrust", "wrong step"]:
+            self.assertTrue(any(r["reason"].startswith(reason) for r in rejected), reason)
+        self.assertTrue(summary["timeline_applied"])
 
     def test_agents_reject_bad_setpoints_and_report_them(self):
         outputs, _ = self._run_with_injection(121, "--setpoints")
@@ -95,6 +107,20 @@ class WireInputTest(FaultTestCase):
                 self.assertIn(reason, output)
             self.assertIn("keeping the previous setpoint", output)
             self.assertIn("5 setpoints rejected", output)
+        # The run directory alone says what was refused, by whom and why, and
+        # that the run's own setpoints were applied by both agents.
+        summary = read_json(self.tmp / "out" / "summary.json")
+        rejected = summary["rejected"]
+        self.assertEqual(len(rejected), 10, rejected)
+        for agent in ["agent 1", "agent 2"]:
+            mine = [r for r in rejected if r["by"] == agent]
+            self.assertEqual([r["kind"] for r in mine], ["setpoint"] * 5)
+            self.assertEqual(sorted(r["sequence"] for r in mine), [1, 2, 2, 2, 3])
+        self.assertTrue(summary["timeline_applied"])
+        events = rows(self.tmp / "out" / "events.csv")
+        self.assertEqual(len([e for e in events if e["kind"] == "rejected"]), 10)
+        self.assertEqual({(e["sequence"], e["by"]) for e in events if e["kind"] == "applied"},
+                         {("1", "agent 1"), ("1", "agent 2"), ("2", "agent 1"), ("2", "agent 2"), ("1", "plant")})
 
     def test_the_plant_rejects_bad_disturbances(self):
         outputs, _ = self._run_with_injection(122, "--disturbances")
@@ -102,6 +128,9 @@ class WireInputTest(FaultTestCase):
         self.assertIn("rejected disturbance 1 (t = 0.11 s): non-finite values", plant)
         self.assertIn("disturbance number 2 is not in this run (expected 1 to 1)", plant)
         self.assertIn("0 commands and 2 disturbances rejected", plant)
+        summary = read_json(self.tmp / "out" / "summary.json")
+        self.assertEqual([(r["by"], r["kind"], r["sequence"]) for r in summary["rejected"]],
+                         [("plant", "disturbance", 1), ("plant", "disturbance", 2)])
 
     def test_a_second_agent_for_a_vehicle_is_refused_by_name(self):
         out = self.tmp / "out"
@@ -189,10 +218,9 @@ class LostProcessTest(FaultTestCase):
         self.assertEqual(summary["steps"], step - 1)
 
     def _realtime_loss(self, domain, policy):
-        scenario, out = self.write_scenario("rt.toml", FAULTS.read_text().replace("duration = 20.0",
-                                                                                "duration = 4.0")), self.tmp / "out"
+        scenario, out = FAULTS, self.tmp / "out"
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, scenario, domain, out, clock="realtime",
+            started = start_nodes(procs, scenario, domain, out, clock="realtime", common=["--duration", 4],
                                   extra={"plant": ["--on-vehicle-loss", policy]})
             killed_at = self._kill_when_running(procs, started, "agent2", out, rows_before=100)
             seen = wait_for_text(procs, started["plant"], "vehicle 2 lost at step", 10)
@@ -372,14 +400,14 @@ class ScenarioRefusalTest(FaultTestCase):
                 self.assertIn(expected, result.stderr)
 
     def test_run_refuses_unstable_gains_unless_allowed_and_marks_the_summary(self):
-        path = self.write_scenario("slow.toml", FAULTS.read_text().replace("k_r = 6.0", "k_r = 0.5")
-                                   .replace("duration = 20.0", "duration = 1.0"))
+        path = self.write_scenario("slow.toml", FAULTS.read_text().replace("k_r = 6.0", "k_r = 0.5"))
         result = self._refused(path, 3)
         self.assertIn("not Hurwitz", result.stderr)
         self.assertIn("--allow-unstable", result.stderr)
         out = self.tmp / "run"
         result = run([binary("barsim"), "run", str(path), "--out", str(out), "--domain", "134",
-                      "--dds-config", str(LOOPBACK_CONFIG), "--quiet", "--no-plots", "--allow-unstable"], timeout=120)
+                      "--dds-config", str(LOOPBACK_CONFIG), "--quiet", "--no-plots", "--allow-unstable",
+                      "--duration", "1.0"], timeout=120)
         self.assertEqual(result.returncode, 0, result)
         summary = read_json(out / "summary.json")
         self.assertTrue(summary["unstable_allowed"])

@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -98,16 +99,22 @@ int exit_status(int raw) { return WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTER
 std::optional<int> ChildProcess::poll_exit() {
   if (status_) return status_;
   int raw = 0;
-  if (waitpid(pid_, &raw, WNOHANG) == pid_) status_ = exit_status(raw);
+  rusage usage{};
+  if (wait4(pid_, &raw, WNOHANG, &usage) == pid_) {
+    status_ = exit_status(raw);
+    max_rss_kib_ = usage.ru_maxrss;
+  }
   return status_;
 }
 
 int ChildProcess::wait() {
   if (!status_) {
     int raw = 0;
-    while (waitpid(pid_, &raw, 0) < 0 && errno == EINTR) {
+    rusage usage{};
+    while (wait4(pid_, &raw, 0, &usage) < 0 && errno == EINTR) {
     }
     status_ = exit_status(raw);
+    max_rss_kib_ = usage.ru_maxrss;
   }
   return *status_;
 }

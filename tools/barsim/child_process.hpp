@@ -34,6 +34,8 @@ class ChildProcess {
   std::optional<int> poll_exit();
   bool running() const { return !status_.has_value(); }
   std::optional<int> status() const { return status_; }
+  /// Its peak resident memory [KiB], once it ended.
+  long max_rss_kib() const { return max_rss_kib_; }
   /// The last lines it printed (for error reports).
   const std::deque<std::string>& last_lines() const { return tail_; }
 
@@ -49,6 +51,7 @@ class ChildProcess {
   std::string partial_;
   std::deque<std::string> tail_;
   std::optional<int> status_;
+  long max_rss_kib_ = 0;
 };
 
 /// The barsim program `name` installed next to the running executable.

@@ -15,6 +15,7 @@
 #include "core/sim/run_summary.hpp"
 #include "runtime/node.hpp"
 #include "runtime/peers.hpp"
+#include "runtime/run_identity.hpp"
 #include "tools/barsim/child_process.hpp"
 #include "tools/barsim/commands.hpp"
 #include "tools/barsim/progress_line.hpp"
@@ -30,13 +31,16 @@ struct ChildSpec {
   std::vector<std::string> extra;
 };
 
-/// What the launcher sees of the run on the status topic.
+/// What the launcher sees of its run on the status topic.
 class RunMonitor {
  public:
-  RunMonitor(const RunOptions& o, const std::filesystem::path& config)
-      : participant_(o.node.domain, dds::read_dds_config(config)),
-        statuses_(participant_, dds::kStatusTopic),
-        progress_(participant_, dds::kProgressTopic) {}
+  RunMonitor(const dds::NodeOptions& node, const std::filesystem::path& config)
+      : participant_(node.domain, dds::read_dds_config(config)),
+        lobby_(participant_, dds::kLobbyPartition),
+        run_(participant_, dds::run_partition(node.run_id)),
+        partitions_{&lobby_, &run_},
+        statuses_(partitions_, dds::kStatusTopic),
+        progress_(partitions_, dds::kProgressTopic) {}
   void poll() {
     statuses_.reader().take_each([&](const barsim_msg_Status& m, const dds_sample_info_t& info) {
       peers_.update(m, info);
@@ -54,6 +58,9 @@ class RunMonitor {
 
  private:
   dds::Participant participant_;
+  dds::Partition lobby_;
+  dds::Partition run_;
+  dds::Partitions partitions_;
   dds::Subscription<barsim_msg_Status> statuses_;
   dds::Subscription<barsim_msg_Progress> progress_;
   dds::PeerTable peers_;
@@ -71,9 +78,25 @@ std::string progress_text(const RunOptions& o, const Scenario& s, const RunMonit
                      monitor.plant_running() ? monitor.phase() : "starting");
 }
 
+/// summary.json gets what only the launcher knows: the analysis, and each
+/// process's exit status and peak memory.
+void complete_summary(nlohmann::json& summary, const RunOptions& o, const StabilityReport& stability,
+                      const std::vector<std::unique_ptr<ChildProcess>>& children) {
+  summary["unstable_allowed"] = o.allow_unstable && !stability.hurwitz;
+  summary["analysis"] = {{"hurwitz", stability.hurwitz}, {"max_real_part", stability.max_real_part}};
+  nlohmann::json processes = nlohmann::json::object();
+  for (const auto& c : children) {
+    processes[c->name()] = {{"exit_status", c->status() ? nlohmann::json(*c->status()) : nlohmann::json(nullptr)},
+                            {"max_rss_mib", static_cast<double>(c->max_rss_kib()) / 1024.0}};
+  }
+  summary["processes"] = processes;
+}
+
 }  // namespace
 
-int run(const RunOptions& o) {
+int run(const RunOptions& options) {
+  RunOptions o = options;
+  if (o.node.run_id = dds::given_run_id(options.node); o.node.run_id.empty()) o.node.run_id = dds::new_run_id();
   Scenario s = dds::load_node_scenario(o.node);
   const std::optional<StabilityReport> stability = stability_gate(s, o.allow_unstable, "run");
   if (!stability) return kExitRefusedUnstable;
@@ -82,8 +105,8 @@ int run(const RunOptions& o) {
   dds::read_dds_config(config);  // fail early and clearly
   std::filesystem::create_directories(o.out / "logs");
   std::filesystem::remove(o.out / "summary.json");
-  RunMonitor monitor(o, config);
-
+  RunMonitor monitor(o.node, config);
+  if (!o.quiet) fmt::print(stderr, "barsim run: run {} on domain {}\n", o.node.run_id, o.node.domain);
 
   const std::vector<ChildSpec> specs{
       {"recorder", "barsim-recorder", "recorder.log", {"--out", o.out.string()}},
@@ -182,11 +205,22 @@ int run(const RunOptions& o) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (std::filesystem::exists(o.out / "summary.json")) {
     nlohmann::json summary = nlohmann::json::parse(std::ifstream(o.out / "summary.json"));
-    summary["unstable_allowed"] = o.allow_unstable && !stability->hurwitz;
-    summary["analysis"] = {{"hurwitz", stability->hurwitz}, {"max_real_part", stability->max_real_part}};
+    if (summary.value("run_id", "") != o.node.run_id) {
+      fmt::print(stderr, "barsim run: {} holds the summary of run {}, not of this run {}\n", o.out.string(),
+                 summary.value("run_id", "?"), o.node.run_id);
+      return kExitFailure;
+    }
+    complete_summary(summary, o, *stability, owned);
     write_json_file(o.out / "summary.json", summary);
+    // Every process may have exited 0 and the run still not be whole.
+    const bool whole = summary["status"] == "completed" && summary["steps"] == s.simulation.steps() &&
+                       summary["missing_rows"].empty();
+    if (status == kExitOk && !whole) {
+      fmt::print(stderr, "barsim run: every process exited 0, but the run directory does not hold the whole run\n");
+      status = kExitFailure;
+    }
     if (!o.quiet || status != kExitOk) {
-      fmt::print("barsim run: {} ({} steps, {:.0f} steps/s, {:.3f} s wall); wrote {}\n",
+      fmt::print("barsim run: run {} {} ({} steps, {:.0f} steps/s, {:.3f} s wall); wrote {}\n", o.node.run_id,
                  summary["status"].get<std::string>(), summary["steps"].get<std::int64_t>(),
                  summary["steps_per_second"].get<double>(), wall, o.out.string());
       if (summary["status"] == "completed") {

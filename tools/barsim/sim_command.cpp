@@ -13,14 +13,12 @@ namespace barsim::cli {
 
 int sim(const SimOptions& options) {
   Scenario s = load_scenario(options.scenario);
-  if (options.duration) s.simulation.duration = *options.duration;
+  if (options.duration) override_duration(s, *options.duration);
   const std::optional<StabilityReport> gate = stability_gate(s, options.allow_unstable, "sim");
   if (!gate) return kExitRefusedUnstable;
   const StabilityReport& stability = *gate;
 
   RunRecorder recorder(s, options.out);
-  for (const SetpointEvent& e : s.setpoints) recorder.add_event(e);
-  for (const DisturbanceEvent& e : s.disturbances) recorder.add_event(e);
   ClosedLoopSimulation loop(s);
   const dds::ShutdownSignals signals;  // SIGINT/SIGTERM: stop after the current step, keep what was recorded
   std::int64_t last_step = -1;
@@ -30,7 +28,7 @@ int sim(const SimOptions& options) {
         recorder.add(record);
         last_step = record.step;
       },
-      [&] { return signals.received() != 0; });
+      [&] { return signals.received() != 0; }, [&](const AppliedEvent& e) { recorder.add_applied(e); });
   const bool interrupted = !fault && last_step < s.simulation.steps();
   if (fault) {
     recorder.add_incident(RunIncident{first_step_at(fault->t, s.simulation.control_period), fault->t, "fault", 0,

@@ -97,9 +97,9 @@ void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step
   node.subscribe(dds::kAssignmentTopic, [&](const barsim_msg_Assignment& m, const auto&) {
     if (m.vehicle_id == 1 && m.incarnation != 0) owner = m.incarnation;
   });
-  dds::Publication<barsim_msg_VehicleCommand> commands(node.participant(), dds::kCommandTopic);
-  dds::Publication<barsim_msg_Setpoint> setpoints(node.participant(), dds::kSetpointTopic);
-  dds::Publication<barsim_msg_Disturbance> disturbances(node.participant(), dds::kDisturbanceTopic);
+  dds::Publication<barsim_msg_VehicleCommand> commands(node.partitions(), dds::kCommandTopic);
+  dds::Publication<barsim_msg_Setpoint> setpoints(node.partitions(), dds::kSetpointTopic);
+  dds::Publication<barsim_msg_Disturbance> disturbances(node.partitions(), dds::kDisturbanceTopic);
   // Matched before the run starts (the caller starts the supervisor after
   // this line), so that no state before step K goes by unseen.
   node.wait_for_match(states.reader(), 1, "the plant's state writer", options.startup_timeout);

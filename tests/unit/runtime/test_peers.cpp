@@ -127,5 +127,37 @@ TEST(Peers, ReportsTheFirstFailure) {
   EXPECT_EQ(role_name(barsim_msg_ROLE_AGENT, 2), "agent 2");
 }
 
+TEST(Peers, ALossStandsOnlyWhenTheRuleSaysSo) {
+  // A process that was itself frozen sees live peers lapse: the rule holds
+  // such a loss back, and the peer may come back before it stands.
+  PeerClock::time_point now{};
+  PeerClock::time_point held_until{};
+  PeerTable t([&](PeerClock::time_point lost_at) {
+                return LossReview{std::max(lost_at, held_until), " after this process was frozen"};
+              },
+              [&] { return now; });
+  const barsim_msg_Status plant = status(barsim_msg_ROLE_PLANT, 0, barsim_msg_PHASE_RUNNING, "1@a");
+  t.update(plant, sample());
+  now += std::chrono::seconds(10);
+  held_until = now + std::chrono::seconds(2);
+  t.update(plant, gone());
+  EXPECT_TRUE(t.lapsed(barsim_msg_ROLE_PLANT, 0));
+  EXPECT_FALSE(t.lost({barsim_msg_ROLE_PLANT})) << "not yet: it may come back";
+  now += std::chrono::seconds(1);
+  t.update(plant, sample());  // it was alive: discovered again
+  EXPECT_FALSE(t.lapsed(barsim_msg_ROLE_PLANT, 0));
+  EXPECT_TRUE(t.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_RUNNING}));
+  now += std::chrono::seconds(5);
+  EXPECT_FALSE(t.lost({barsim_msg_ROLE_PLANT}));
+  // Lapsed again, and this time it does not come back: the loss stands at the rule's time.
+  held_until = now + std::chrono::seconds(2);
+  t.update(plant, gone());
+  now += std::chrono::seconds(1);
+  EXPECT_FALSE(t.lost({barsim_msg_ROLE_PLANT}));
+  now += std::chrono::seconds(1);
+  EXPECT_EQ(t.lost({barsim_msg_ROLE_PLANT}).value_or(""),
+            "the plant (1@a) is gone: its liveliness lapsed after this process was frozen");
+}
+
 }  // namespace
 }  // namespace barsim::dds

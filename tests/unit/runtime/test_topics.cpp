@@ -70,14 +70,16 @@ TEST(Topics, AReaderCreatedLateGetsEveryEventIssuedBefore) {
   // setpoint 1 as well as setpoint 2 (Cyclone keeps only the last sample for
   // late joiners unless the durability-service history says otherwise).
   Participant participant(211, loopback_config());
-  Publication<barsim_msg_Setpoint> setpoints(participant, kSetpointTopic);
+  const Partition run(participant, run_partition("late-joiner"));
+  const Partitions partitions{nullptr, &run};
+  Publication<barsim_msg_Setpoint> setpoints(partitions, kSetpointTopic);
   for (std::uint32_t k = 1; k <= 3; ++k) {
     barsim_msg_Setpoint m{};
     m.sequence_number = k;
     m.label = const_cast<char*>("");
     setpoints.write(m);
   }
-  Subscription<barsim_msg_Setpoint> late(participant, kSetpointTopic);
+  Subscription<barsim_msg_Setpoint> late(partitions, kSetpointTopic);
   std::vector<std::uint32_t> received;
   Watchdog watchdog(10.0);
   while (received.size() < 3 && !watchdog.expired()) {
@@ -87,6 +89,39 @@ TEST(Topics, AReaderCreatedLateGetsEveryEventIssuedBefore) {
     dds_sleepfor(DDS_MSECS(10));
   }
   EXPECT_EQ(received, (std::vector<std::uint32_t>{1, 2, 3}));
+}
+
+TEST(Topics, TwoRunsOnOneDomainDoNotSeeEachOthersSamples) {
+  // Each run's topics are in its own partition: a reader of run B never
+  // matches run A's writer, though both are on one domain and one participant.
+  Participant participant(212, loopback_config());
+  const Partition a(participant, run_partition("run-a")), b(participant, run_partition("run-b"));
+  Publication<barsim_msg_Progress> progress_a(Partitions{nullptr, &a}, kProgressTopic);
+  Subscription<barsim_msg_Progress> reader_a(Partitions{nullptr, &a}, kProgressTopic);
+  Subscription<barsim_msg_Progress> reader_b(Partitions{nullptr, &b}, kProgressTopic);
+  progress_a.write(barsim_msg_Progress{7, 0.07});
+  std::vector<std::int64_t> seen_a, seen_b;
+  Watchdog watchdog(10.0);
+  while (seen_a.empty() && !watchdog.expired()) {
+    reader_a.reader().take_each([&](const barsim_msg_Progress& m, const dds_sample_info_t&) { seen_a.push_back(m.step); });
+    dds_sleepfor(DDS_MSECS(10));
+  }
+  reader_b.reader().take_each([&](const barsim_msg_Progress& m, const dds_sample_info_t&) { seen_b.push_back(m.step); });
+  EXPECT_EQ(seen_a, (std::vector<std::int64_t>{7}));
+  EXPECT_TRUE(seen_b.empty());
+  EXPECT_EQ(progress_a.writer().matched(), 1);
+  EXPECT_EQ(reader_b.reader().matched(), 0);
+}
+
+TEST(Topics, OnlyTheRunAnnouncementIsInTheLobby) {
+  EXPECT_EQ(kRunTopic.scope, Scope::kLobby);
+  for (Scope scope : {kStateTopic.scope, kTrajectoryTopic.scope, kCommandTopic.scope, kSetpointTopic.scope,
+                      kDisturbanceTopic.scope, kGrantTopic.scope, kProgressTopic.scope, kStatusTopic.scope,
+                      kAssignmentTopic.scope, kIncidentTopic.scope, kVehicleTopic.scope, kRecordedTopic.scope,
+                      kReportTopic.scope}) {
+    EXPECT_EQ(scope, Scope::kRun);
+  }
+  EXPECT_EQ(run_partition("8f2c1a9e0b3d"), "barsim.run.8f2c1a9e0b3d");
 }
 
 TEST(Topics, NamesAreUnderBarsim) {

@@ -25,6 +25,7 @@ namespace {
 
 using ::testing::HasSubstr;
 using ::testing::Not;
+using ::testing::ThrowsMessage;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -789,8 +790,10 @@ TEST(ParseScenarioErrors, SimulationRanges) {
     std::string line, message;
   };
   const Case cases[] = {
-      {"control_period = 0", "simulation.control_period = 0 is invalid: expected a number in (0, 1]"},
-      {"control_period = 1.5", "simulation.control_period = 1.5 is invalid: expected a number in (0, 1]"},
+      {"control_period = 0", "simulation.control_period = 0 is invalid: expected a number in [1e-05, 1]"},
+      {"control_period = 1.5", "simulation.control_period = 1.5 is invalid: expected a number in [1e-05, 1]"},
+      // The summary keeps the last second of a phase: at most 1e5 rows.
+      {"control_period = 1e-9", "simulation.control_period = 1e-09 is invalid: expected a number in [1e-05, 1]"},
       {"substeps = 0", "simulation.substeps = 0 is invalid: expected an integer in [1, 1000]"},
       {"substeps = 1001", "simulation.substeps = 1001 is invalid: expected an integer in [1, 1000]"},
       {"duration = 0", "simulation.duration = 0 is invalid: expected a number in (0, 10000000]"},
@@ -801,22 +804,36 @@ TEST(ParseScenarioErrors, SimulationRanges) {
     const std::string text = minimal() + "[simulation]\n" + c.line + "\n";
     EXPECT_THAT(error_of(text), HasSubstr(at(text, c.line) + c.message)) << c.line;
   }
-  const std::string lambda = minimal() + "[analysis]\nlambda = 0\n";
-  EXPECT_THAT(error_of(lambda), HasSubstr(at(lambda, "lambda") + "analysis.lambda = 0 is invalid: expected a finite "
-                                          "number > 0"));
+  for (const char* value : {"0", "5e-324", "1e308"}) {
+    const std::string lambda = minimal() + "[analysis]\nlambda = " + value + "\n";
+    EXPECT_THAT(error_of(lambda), HasSubstr(at(lambda, "lambda") + "analysis.lambda = "));
+    EXPECT_THAT(error_of(lambda), HasSubstr(" is invalid: expected a number in [0.001, 1000]"));
+  }
 }
 
 TEST(ParseScenarioErrors, TooManySteps) {
-  const std::string text = minimal() + "[simulation]\ncontrol_period = 1e-6\nduration = 1e4\n";
-  EXPECT_THAT(error_of(text), HasSubstr(at(text, "duration") + "simulation.duration: 10000 s at a control period of "
-                                        "1e-06 s is 10000000000 steps: expected at most 2e9"));
+  const std::string text = minimal() + "[simulation]\ncontrol_period = 1e-5\nduration = 1e5\n";
+  EXPECT_THAT(error_of(text), HasSubstr(at(text, "duration") + "simulation.duration: 100000 s at a control period of "
+                                        "1e-05 s is 10000000000 steps: expected at most 2e9"));
 }
 
-// Parser bug (see the report): duration / control_period beyond the int64
-// range overflows in first_step_at() and slips past the 2e9-step check.
+// duration / control_period beyond the int64 range would overflow in
+// first_step_at(): the smallest control period keeps every count in range.
 TEST(ParseScenarioErrors, StepCountOverflowIsRejected) {
   const std::string text = minimal() + "[simulation]\ncontrol_period = 1e-15\nduration = 1e5\n";
-  EXPECT_THAT(error_of(text), HasSubstr("expected at most 2e9"));
+  EXPECT_THAT(error_of(text), HasSubstr(at(text, "control_period") + "simulation.control_period = 1e-15 is invalid"));
+}
+
+TEST(ParseScenarioErrors, DurationOverrideHasTheFilesLimits) {
+  Scenario s = parse(minimal() + "[simulation]\ncontrol_period = 0.01\n");
+  override_duration(s, 20000.0);
+  EXPECT_EQ(s.simulation.steps(), 2'000'000);
+  EXPECT_THAT([&] { override_duration(s, 2e7 + 1.0); }, ThrowsMessage<ScenarioError>(HasSubstr(
+                  "--duration 20000001: 20000001 s at a control period of 0.01 s is 2000000100 steps: expected at most "
+                  "2e9")));
+  EXPECT_THAT([&] { override_duration(s, -1.0); },
+              ThrowsMessage<ScenarioError>(HasSubstr("--duration -1: expected a finite duration > 0 s")));
+  EXPECT_EQ(s.simulation.steps(), 2'000'000) << "a refused override changes nothing";
 }
 
 // ---------------------------------------------------------------- timeline: setpoints
@@ -865,10 +882,20 @@ TEST(ParseScenarioErrors, SetpointValues) {
     std::string body, at_line, message;
   };
   const Case cases[] = {
+      // The limits of core/sim/event_limits.hpp, which the agents apply on the wire.
       {"time = 0\nposition = [0, 0, 1]\npitch_deg = 90\n", "pitch_deg",
-       "timeline.setpoint[0].pitch_deg = 90 is invalid: expected a number in (-90, 90)"},
+       "timeline.setpoint[0].pitch_deg = 90 is invalid: expected |pitch| <= 1.484 rad, 85 deg (pitch 1.571 rad)"},
       {"time = 0\nposition = [0, 0, 1]\npitch_deg = -90.0\n", "pitch_deg",
-       "timeline.setpoint[0].pitch_deg = -90.0 is invalid: expected a number in (-90, 90)"},
+       "timeline.setpoint[0].pitch_deg = -90.0 is invalid: expected |pitch| <= 1.484 rad, 85 deg (pitch -1.571 rad)"},
+      {"time = 0\nposition = [0, 0, 1]\npitch_deg = 89.99999\n", "pitch_deg",
+       "timeline.setpoint[0].pitch_deg = 89.99999 is invalid: expected |pitch| <= 1.484 rad, 85 deg"},
+      {"time = 0\nposition = [1500, 0, 0.4]\n", "position",
+       "timeline.setpoint[0].position = [1500, 0, 0.4] is invalid: expected within 1000 m (position 1500 m from the "
+       "origin)"},
+      {"time = 0\nposition = [1e308, 0, 0.4]\n", "position",
+       "timeline.setpoint[0].position = [1e+308, 0, 0.4] is invalid: expected within 1000 m"},
+      {"time = 1e308\nposition = [0, 0, 1]\n", "time = 1e308",
+       "timeline.setpoint[0].time = 1e+308 is invalid: expected a time within the run, 0 to 20 s (time 1e+308 s)"},
       {"time = 0\nposition = [0, 0, 1]\nyaw_deg = inf\n", "yaw_deg",
        "timeline.setpoint[0].yaw_deg = inf is invalid: expected a finite number"},
       {"time = -1\nposition = [0, 0, 1]\n", "time = -1",
@@ -952,6 +979,14 @@ TEST(ParseScenarioErrors, DisturbanceValues) {
                                        "force = [0, 1, 0]\n";
   EXPECT_THAT(error_of(zero), HasSubstr(at(zero, "duration = 0") + "timeline.disturbance[0].duration = 0 is invalid: "
                                         "expected a finite number > 0"));
+  // The limits of core/sim/event_limits.hpp, which the plant applies on the wire.
+  const std::string huge = head + "target = \"bar\"\nforce = [1e308, 0, 0]\n";
+  EXPECT_THAT(error_of(huge), HasSubstr(at(huge, "force") + "timeline.disturbance[0].force = [1e+308, 0, 0] is "
+                                        "invalid: expected at most 1e+05 N (|force| 1e+308 N)"));
+  const std::string late = minimal() + "[[timeline.disturbance]]\ntime = 25.0\nduration = 0.2\ntarget = \"bar\"\n"
+                                       "force = [0, 1, 0]\n";
+  EXPECT_THAT(error_of(late), HasSubstr(at(late, "time = 25") + "timeline.disturbance[0].time = 25.0 is invalid: "
+                                        "expected a time within the run, 0 to 20 s (time 25 s)"));
 }
 
 // ---------------------------------------------------------------- [initial]

@@ -1,6 +1,7 @@
 barsim_add_unit_test(test_projection)
 barsim_add_unit_test(test_plant)
 barsim_add_unit_test(test_timeline)
+barsim_add_unit_test(test_event_limits)
 barsim_add_unit_test(test_closed_loop)
 barsim_add_unit_test(test_trajectory_csv)
 barsim_add_unit_test(test_run_summary)

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "core/sim/closed_loop.hpp"
 
@@ -35,7 +37,39 @@ k_r = 4.0
 [simulation]
 duration = 1.0
 record_every = 7
+[[timeline.setpoint]]
+time = 0.0
+position = [0.0, 0.0, 1.0]
+[[timeline.disturbance]]
+time = 0.505
+duration = 0.1
+target = "vehicle2"
+force = [0.0, 3.0, 0.0]
+label = "kick"
 )";
+
+std::vector<std::vector<std::string>> csv_rows(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> out;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields;
+    bool quoted = false;
+    std::string field;
+    for (char c : line) {
+      if (c == '"') {
+        quoted = !quoted;
+      } else if (c == ',' && !quoted) {
+        fields.push_back(field);
+        field.clear();
+      } else {
+        field += c;
+      }
+    }
+    fields.push_back(field);
+    out.push_back(fields);
+  }
+  return out;
+}
 
 int count_lines(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -62,6 +96,35 @@ TEST(RunRecorder, WritesTheRunDirectory) {
   EXPECT_EQ(read["rows"], 16);
   EXPECT_EQ(read["steps"], 100);
   EXPECT_FALSE(std::filesystem::exists(dir / "nested" / "summary.json.tmp"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RunRecorder, EventsSayWhoAppliedAndRefusedWhatAndTheScenarioIsKept) {
+  const auto dir = std::filesystem::temp_directory_path() / "barsim_test_run_recorder_events";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / "source.toml";
+  std::ofstream(file) << kScenario;
+  const Scenario s = load_scenario(file);
+  RunRecorder recorder(s, dir / "run");
+  ClosedLoopSimulation(s).run([&](const StepRecord& r) { recorder.add(r); }, {},
+                              [&](const AppliedEvent& e) { recorder.add_applied(e); });
+  recorder.add_rejected(RejectedSample{"setpoint", 3, 12, "agent 2", "77@h", "setpoint number 3 is not in this run"});
+  const nlohmann::json summary = recorder.finish("completed", nlohmann::json::object());
+  EXPECT_EQ(load_scenario(dir / "run" / "scenario.toml").model.m_vehicle(1), 2.5) << "the run's own scenario";
+  const auto table = csv_rows(dir / "run" / "events.csv");
+  ASSERT_EQ(table.size(), 1u + 2 + 3 + 1);  // header, 2 events, 3 applied, 1 rejected
+  EXPECT_EQ(table[0].back(), "by");
+  for (const auto& row : table) EXPECT_EQ(row.size(), 14u) << row[1];
+  std::vector<std::string> kinds;
+  for (size_t k = 1; k < table.size(); ++k) kinds.push_back(table[k][1] + "/" + table[k][13] + "/" + table[k][12]);
+  EXPECT_EQ(kinds, (std::vector<std::string>{"setpoint/supervisor/0", "applied/agent 1/0", "applied/agent 2/0",
+                                             "rejected/agent 2/12", "applied/plant/50", "disturbance/supervisor/50"}))
+      << "by time: the step that applies the pulse starts at 0.5 s, the pulse at 0.505 s";
+  EXPECT_TRUE(summary["timeline_applied"]);
+  EXPECT_EQ(summary["timeline"][1]["applied"][0]["by"], "plant");
+  EXPECT_EQ(summary["timeline"][1]["step"], 50) << "the pulse acts from inside step 50";
+  EXPECT_EQ(summary["rejected"][0]["reason"], "setpoint number 3 is not in this run");
   std::filesystem::remove_all(dir);
 }
 

@@ -51,17 +51,11 @@ force = [0.0, 5.0, 0.0]
 label = "kick"
 )";
 
-RunSummaryBuilder builder_with_events(const Scenario& s) {
-  RunSummaryBuilder b(s);
-  for (const auto& e : s.setpoints) b.add_event(e);
-  for (const auto& e : s.disturbances) b.add_event(e);
-  return b;
-}
 
 /// A synthetic trajectory: the bar's position and yaw as functions of time.
 template <typename Position, typename Yaw>
 RunSummary synthetic(const Scenario& s, Position position, Yaw yaw_deg) {
-  RunSummaryBuilder b = builder_with_events(s);
+  RunSummaryBuilder b(s);
   for (std::int64_t k = 0; k <= s.simulation.steps(); ++k) {
     StepRecord r;
     r.step = k;
@@ -158,7 +152,7 @@ TEST(RunSummary, RecoveryTimeAfterAPulseAndAnUnsettledPhase) {
 
 TEST(RunSummary, VehiclesIntegratorsAndJson) {
   const Scenario s = parse_scenario(kScenario, "s.toml");
-  RunSummaryBuilder b = builder_with_events(s);
+  RunSummaryBuilder b(s);
   ClosedLoopSimulation(s).run([&](const StepRecord& r) { b.add(r); });
   const RunSummary sum = b.finish();
   EXPECT_EQ(sum.steps, 1000);

@@ -49,8 +49,20 @@ TEST(Timeline, BarPulseOffTheCentreAddsATorque) {
   const Loads l = d.over_step(0, 0.1, Vector3::UnitX());
   EXPECT_EQ(l.bar_force, Vector3(0, 2.0, 0));
   EXPECT_LT((l.bar_torque - Vector3(0, 0, 1.6)).norm(), 1e-15);  // 0.8 e1 x 2 e2
-  d.forget_before(1.5);
-  EXPECT_TRUE(d.events().empty());
+}
+
+TEST(Timeline, APulseStartsInTheFirstStepItActsInOnce) {
+  DisturbanceSchedule d;
+  const double h = 0.125;  // exact in binary: step 3 starts at exactly 0.375
+  d.add(DisturbanceEvent{1, 0.3, 0.2, DisturbanceTarget::kBar, Vector3(1, 0, 0), 0.0, "mid-step"});
+  d.add(DisturbanceEvent{2, 0.375, 0.2, DisturbanceTarget::kVehicle1, Vector3(1, 0, 0), 0.0, "on a step"});
+  std::vector<std::vector<std::uint32_t>> started;
+  for (std::int64_t k = 0; k < 6; ++k) started.push_back(d.starting(k, h));
+  // Pulse 1 acts from inside step 2; pulse 2 from the start of step 3; both
+  // act in step 3 too, but each starts once, where over_step() first applies it.
+  EXPECT_EQ(started, (std::vector<std::vector<std::uint32_t>>{{}, {}, {1}, {2}, {}, {}}));
+  EXPECT_GT(d.over_step(2, h, Vector3::UnitX()).bar_force.norm(), 0.0);
+  EXPECT_EQ(d.over_step(1, h, Vector3::UnitX()).bar_force.norm(), 0.0);
 }
 
 TEST(Timeline, ThrustIsAddedToTheDisturbance) {

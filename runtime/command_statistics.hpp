@@ -1,0 +1,28 @@
+// Command latency and deadline statistics of a run, from the states'
+// bookkeeping (the recorder's, for summary.json), in bounded memory.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+
+#include "runtime/convert.hpp"
+#include "runtime/latency_histogram.hpp"
+
+namespace barsim::dds {
+
+class CommandStatistics {
+ public:
+  /// next (state k+1, or the epilogue) tells which command was held over
+  /// step k and how old it was; a command for an earlier step is a deadline miss.
+  void add(std::int64_t k, const PlantSample& next);
+  /// Per vehicle: deadline misses, steps, command age mean, median, 99th
+  /// percentile and maximum [ms], and the age histogram.
+  nlohmann::json to_json() const;
+
+ private:
+  std::array<LatencyHistogram, 2> ages_;
+  std::array<std::int64_t, 2> misses_{0, 0};
+};
+
+}  // namespace barsim::dds

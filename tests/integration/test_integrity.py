@@ -1,0 +1,372 @@
+"""A run never ends as a success with wrong or partial data (docs/reliability.md):
+runs that know who they are (two runs on one domain stay apart), nothing lost
+when a process stalls (SIGSTOP: a debugger, a paused container, a suspended
+laptop), a replacement agent started at once, one set of limits for the
+scenario and the wire, bounded memory, and a run directory that says what
+every process applied and refused. Real processes on the loopback config,
+each test on its own DDS domain; every wait bounded, everything started is
+killed by PID on every path (tests/integration/barsim_testlib.py)."""
+import csv
+import filecmp
+import os
+import re
+import signal
+import subprocess
+import time
+import unittest
+
+from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, Processes, TempDirTestCase, binary,
+                            node_args, read_json, run, start_nodes, wait_for_text, wait_until_recorded)
+
+FAULTS = INTEGRATION_SCENARIOS / "faults.toml"
+QUICK = INTEGRATION_SCENARIOS / "quick.toml"
+LEASE = 1.0    # the default --liveliness-lease [s]
+FREEZE = 3.0   # how long a process is stopped: well past the lease
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def supervisor_run_id(procs, supervisor, timeout=30):
+    """The run id a supervisor made (it prints "supervisor: run ID on domain N")."""
+    wait_for_text(procs, supervisor, "supervisor: run ", timeout)
+    return re.search(r"supervisor: run (\S+) on domain", procs.output(supervisor)).group(1)
+
+
+def rss_mib(pid):
+    """A process's resident memory [MiB] from /proc (0 once it is gone)."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1]) / 1024.0
+    except (FileNotFoundError, ProcessLookupError):
+        pass
+    return 0.0
+
+
+class IntegrityTestCase(TempDirTestCase):
+    def long_scenario(self, steps=30000):
+        return self.write_scenario("long.toml", FAULTS.read_text().replace("duration = 20.0",
+                                                                            f"duration = {steps / 100}"))
+
+    def assert_complete(self, out, status="completed"):
+        summary = read_json(out / "summary.json")
+        self.assertEqual(summary["status"], status)
+        table = rows(out / "trajectory.csv")
+        self.assertEqual(len(table), summary["rows"])
+        self.assertEqual([int(r["step"]) for r in table], list(range(summary["steps"] + 1)))
+        self.assertEqual(summary["missing_rows"], [])
+        return summary
+
+    def assert_same_as_sim(self, scenario, out, *args):
+        sim = self.tmp / f"sim-{out.name}"
+        result = run([binary("barsim"), "sim", str(scenario), "--out", str(sim), "--quiet", "--no-plots", *args])
+        self.assertEqual(result.returncode, 0, result)
+        self.assertTrue(filecmp.cmp(out / "trajectory.csv", sim / "trajectory.csv", shallow=False),
+                        f"{out}/trajectory.csv differs from barsim sim")
+
+    def wait_all(self, procs, started, expected=0, timeout=120):
+        for name, p in started.items():
+            self.assertEqual(procs.wait(p, timeout), expected, f"{name}:\n{procs.output(p)}")
+
+    def freeze(self, process, seconds=FREEZE):
+        os.kill(process.pid, signal.SIGSTOP)
+        try:
+            time.sleep(seconds)
+        finally:
+            os.kill(process.pid, signal.SIGCONT)
+
+
+class TwoRunsOnOneDomainTest(IntegrityTestCase):
+    def test_two_barsim_runs_on_one_domain_stay_apart(self):
+        # Same scenario, same domain, at the same time: each run records its
+        # own plant only, adopts only its own agents, and equals barsim sim.
+        scenario = self.write_scenario("two.toml", QUICK.read_text().replace("duration = 8.0", "duration = 60.0"))
+        outs = [self.tmp / "a", self.tmp / "b"]
+        with Processes(self.tmp) as procs:
+            launchers = [procs.start(out.name, [binary("barsim"), "run", str(scenario), "--out", str(out),
+                                                "--domain", "140", "--dds-config", str(LOOPBACK_CONFIG),
+                                                "--no-plots"]) for out in outs]
+            for launcher in launchers:
+                self.assertEqual(procs.wait(launcher, 180), 0, procs.output(launcher))
+            printed = [re.search(r"barsim run: run (\S+) on domain 140", procs.output(p)).group(1) for p in launchers]
+        self.assertNotEqual(printed[0], printed[1])
+        for out, run_id in zip(outs, printed):
+            summary = self.assert_complete(out)
+            self.assertEqual(summary["run_id"], run_id)
+            self.assertEqual(summary["incidents"], [])
+            self.assertEqual(summary["rejected_commands"], 0)
+            self.assertEqual(summary["rejected"], [])
+            for log in (out / "logs").iterdir():
+                self.assertIn(f"run {run_id}", log.read_text(), log.name)  # every process took part in its own run
+            self.assert_same_as_sim(scenario, out)
+
+    def test_a_process_without_a_run_id_refuses_when_it_sees_two_runs(self):
+        with Processes(self.tmp) as procs:
+            supervisors = [procs.start(f"supervisor{k}", node_args("barsim-supervisor", QUICK, 141, "--no-recorder"))
+                           for k in (1, 2)]
+            ids = [supervisor_run_id(procs, s) for s in supervisors]
+            plant = procs.start("plant", node_args("barsim-plant", QUICK, 141))
+            self.assertEqual(procs.wait(plant, 30), 2, procs.output(plant))
+            message = procs.output(plant)
+        pids = {run_id: s.pid for run_id, s in zip(ids, supervisors)}
+        first, second = sorted(ids)
+        self.assertRegex(message, rf"plant: two runs on domain 141: {first} \(supervisor {pids[first]}@\S+\) and "
+                                  rf"{second} \(supervisor {pids[second]}@\S+\); pass --run-id")
+
+    def test_two_runs_started_by_hand_with_their_run_ids_complete_side_by_side(self):
+        outs = {"r1": self.tmp / "r1", "r2": self.tmp / "r2"}
+        with Processes(self.tmp) as procs:
+            started = {}
+            for run_id, out in outs.items():
+                nodes = start_nodes(procs, QUICK, 142, out, common=["--run-id", run_id])
+                started.update({f"{run_id}-{name}": p for name, p in nodes.items()})
+            self.wait_all(procs, started)
+        for run_id, out in outs.items():
+            summary = self.assert_complete(out)
+            self.assertEqual(summary["run_id"], run_id)
+            self.assertEqual(summary["incidents"], [])
+            self.assert_same_as_sim(QUICK, out)
+
+    def test_processes_without_a_run_id_join_the_one_run_on_the_domain(self):
+        out = self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, QUICK, 143, out, order=("agent1", "recorder", "plant", "agent2",
+                                                                  "supervisor"))
+            run_id = supervisor_run_id(procs, started["supervisor"])
+            self.wait_all(procs, started)
+            for name in ["plant", "agent1", "agent2", "recorder"]:
+                self.assertIn(f"run {run_id}", procs.output(started[name]), name)
+        self.assertEqual(self.assert_complete(out)["run_id"], run_id)
+
+
+class StalledProcessTest(IntegrityTestCase):
+    def test_a_stalled_recorder_loses_no_row_and_the_run_pauses_for_it(self):
+        scenario, out = self.long_scenario(), self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, scenario, 144, out)
+            wait_until_recorded(procs, started["recorder"], out, 200)
+            self.freeze(started["recorder"])
+            self.wait_all(procs, started)
+            outputs = {name: procs.output(p) for name, p in started.items()}
+        summary = self.assert_complete(out)
+        self.assertEqual(summary["rows"], 30001)
+        self.assert_same_as_sim(scenario, out)
+        self.assertIn("the recorder", outputs["plant"])
+        self.assertRegex(outputs["plant"], r"the recorder \d+@\S+ was lost at step \d+: its liveliness lapsed")
+        self.assertRegex(outputs["plant"], r"the recorder \d+@\S+ is back at step \d+: sending it the rows from \d+")
+        self.assertNotIn("is gone", outputs["recorder"])  # it was frozen: it does not blame the live plant
+        kinds = [(i["kind"], i["vehicle"]) for i in summary["incidents"]]
+        self.assertEqual(kinds, [("lost", 0), ("rejoined", 0)])
+
+    def test_a_recorder_stalled_in_a_realtime_run_loses_no_row(self):
+        out = self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, FAULTS, 145, out, clock="realtime", common=["--duration", 6])
+            wait_until_recorded(procs, started["recorder"], out, 100)
+            self.freeze(started["recorder"], 2.0)
+            self.wait_all(procs, started)
+        summary = self.assert_complete(out)
+        self.assertEqual(summary["rows"], 601)
+
+    def test_rows_the_plant_could_not_keep_are_never_a_success(self):
+        # Realtime, the recorder away for 3 s (300 states) and the plant
+        # keeping only 256: rows are lost, and nobody reports a success.
+        out = self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, FAULTS, 146, out, clock="realtime", common=["--duration", 8],
+                                  extra={"plant": ["--recording-buffer", 256]})
+            wait_until_recorded(procs, started["recorder"], out, 100)
+            self.freeze(started["recorder"])
+            statuses = {name: procs.wait(p, 60) for name, p in started.items()}
+            outputs = {name: procs.output(p) for name, p in started.items()}
+        for name in ["plant", "supervisor", "recorder"]:
+            self.assertEqual(statuses[name], 1, f"{name}:\n{outputs[name]}")
+        match = re.search(r"states (\d+) to (\d+) are lost", outputs["plant"])  # reported once the recorder is back
+        self.assertIsNotNone(match, outputs["plant"])
+        first, last = int(match.group(1)), int(match.group(2))
+        self.assertGreater(last - first, 20, outputs["plant"])
+        self.assertIn("plant: error: plant: the recording lost the states of steps", outputs["plant"])
+        summary = read_json(out / "summary.json")
+        self.assertTrue(summary["status"].startswith("failed: the recording misses the rows of steps"),
+                        summary["status"])
+        missing = summary["missing_rows"]
+        self.assertIn(missing[0][0], (first - 1, first))  # row first-1 needs state first, unless it was written
+        self.assertEqual(missing[-1][1], last)
+        recorded = [int(r["step"]) for r in rows(out / "trajectory.csv")]
+        self.assertEqual(len(recorded), summary["rows"])
+        self.assertEqual(len(recorded) + sum(b - a + 1 for a, b in missing), 801)  # every row there or listed
+        self.assertIn("rows lost", [i["kind"] for i in summary["incidents"]])
+
+    def test_a_frozen_agent_rejoins_and_the_run_stays_exact(self):
+        scenario, out = self.long_scenario(), self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, scenario, 147, out)
+            wait_until_recorded(procs, started["recorder"], out, 200)
+            self.freeze(started["agent2"])
+            self.wait_all(procs, started)
+            outputs = {name: procs.output(p) for name, p in started.items()}
+        summary = self.assert_complete(out)
+        self.assert_same_as_sim(scenario, out)
+        self.assertEqual([(i["kind"], i["vehicle"]) for i in summary["incidents"]], [("lost", 2), ("rejoined", 2)])
+        self.assertIn(f"agent {started['agent2'].pid}@", summary["incidents"][1]["message"])  # the same agent
+        self.assertIn("the plant gave vehicle 2 back", outputs["agent2"])
+        self.assertIn("rejoined at step", outputs["agent2"])
+        self.assertNotIn("is gone", outputs["agent2"])  # it was frozen: it does not blame the live plant
+
+    def test_a_frozen_plant_that_resumes_after_the_others_left_ends_at_once(self):
+        scenario, out = self.long_scenario(), self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, scenario, 148, out)
+            plant = started.pop("plant")
+            wait_until_recorded(procs, started["recorder"], out, 200)
+            os.kill(plant.pid, signal.SIGSTOP)
+            try:
+                for name, p in started.items():  # the others notice the plant's lease lapse and leave
+                    self.assertEqual(procs.wait(p, 30), 1, f"{name}:\n{procs.output(p)}")
+                    self.assertRegex(procs.output(p), rf"the plant \({plant.pid}@\S+\) is gone")
+            finally:
+                os.kill(plant.pid, signal.SIGCONT)
+            resumed = time.monotonic()
+            self.assertEqual(procs.wait(plant, 30), 1, procs.output(plant))
+            self.assertLess(time.monotonic() - resumed, 2 * LEASE + 3.0, procs.output(plant))
+            self.assertRegex(procs.output(plant), r"plant: error: plant: (stopping because|the supervisor)")
+        summary = read_json(out / "summary.json")
+        self.assertTrue(summary["status"].startswith("failed: the plant"), summary["status"])
+
+    def test_a_replacement_agent_started_at_once_takes_over(self):
+        # A service manager restarting a dead agent immediately: the new one
+        # waits for the dead one's lease instead of being refused.
+        scenario, out = self.long_scenario(), self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, scenario, 149, out)
+            wait_until_recorded(procs, started["recorder"], out, 200)
+            killed = started.pop("agent2")
+            os.kill(killed.pid, signal.SIGKILL)
+            started["agent2b"] = procs.start("agent2b", node_args("barsim-uav-agent", scenario, 149, "--vehicle", 2))
+            self.wait_all(procs, started)
+            replacement = procs.output(started["agent2b"])
+        self.assertNotIn("refused", replacement)
+        summary = self.assert_complete(out)
+        self.assert_same_as_sim(scenario, out)
+        self.assertEqual([(i["kind"], i["vehicle"]) for i in summary["incidents"]], [("lost", 2), ("rejoined", 2)])
+        self.assertIn(f"agent {started['agent2b'].pid}@", summary["incidents"][1]["message"])
+
+
+class OneValidationTest(IntegrityTestCase):
+    def test_a_setpoint_the_agents_would_refuse_is_refused_at_parse_time(self):
+        scenario = self.write_scenario("far.toml", FAULTS.read_text().replace("position = [0.3, 0.0, 0.6]",
+                                                                              "position = [1500.0, 0.0, 0.6]"))
+        self.assertIn("1500.0", scenario.read_text())
+        for command in (["sim"], ["run", "--domain", "150", "--dds-config", str(LOOPBACK_CONFIG)]):
+            out = self.tmp / command[0]
+            result = run([binary("barsim"), *command, str(scenario), "--out", str(out), "--no-plots"])
+            self.assertEqual(result.returncode, 2, result)
+            self.assertRegex(result.stderr, r"far\.toml:\d+: timeline\.setpoint\[1\]\.position = \[1500\.0, 0\.0, "
+                                            r"0\.6\] is invalid: expected within 1000 m")
+            self.assertFalse(out.exists(), "nothing may start")
+
+    def test_an_agent_that_refuses_a_setpoint_the_run_needs_ends_the_run_at_once(self):
+        # The supervisor's copy of the scenario moves setpoint 2; the agents'
+        # copies do not: they refuse the supervisor's setpoint 2, and the run
+        # ends with that reason as soon as it needs it, not a step timeout later.
+        agents = FAULTS
+        supervisor = self.write_scenario("faults.toml", FAULTS.read_text().replace("position = [0.3, 0.0, 0.6]",
+                                                                                    "position = [0.4, 0.0, 0.6]"))
+        out = self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, agents, 151, out, order=("plant", "agent1", "agent2", "recorder"),
+                                  step_timeout=20)
+            started.update(start_nodes(procs, supervisor, 151, out, order=("supervisor",), step_timeout=20))
+            wait_for_text(procs, started["agent1"], "rejected setpoint 2", 60)
+            begin = time.monotonic()
+            statuses = {name: procs.wait(p, 60) for name, p in started.items()}
+            elapsed = time.monotonic() - begin
+            outputs = {name: procs.output(p) for name, p in started.items()}
+        self.assertEqual(set(statuses.values()), {1}, outputs)
+        refusal = r"setpoint 2 was refused: it differs from this process's scenario: position \(0\.4, 0, 0\.6\) " \
+                  r"instead of \(0\.3, 0, 0\.6\); the run cannot go on without it \(state (\d+) waits for it\): " \
+                  r"stopping the run"
+        found = [re.search(refusal, outputs[a]) for a in ("agent1", "agent2")]
+        self.assertTrue(any(found), outputs)
+        waiting = int(next(m for m in found if m).group(1))
+        self.assertLess(elapsed, 10.0)  # at once: the run does not wait out the 20 s step timeout
+        summary = read_json(out / "summary.json")
+        self.assertIn("setpoint 2 was refused", summary["status"])
+        self.assertEqual(summary["steps"], waiting - 1)  # every row before the state that waited for it
+        self.assertLess(waiting, 1000)  # the grant that counts setpoint 2 comes before its step
+        rejected = summary["rejected"]
+        self.assertEqual({(r["by"], r["kind"], r["sequence"]) for r in rejected},
+                         {("agent 1", "setpoint", 2), ("agent 2", "setpoint", 2)})
+
+
+class BoundedMemoryTest(IntegrityTestCase):
+    def test_sim_refuses_a_control_period_below_the_limit(self):
+        scenario = self.write_scenario("fine.toml", QUICK.read_text().replace("control_period = 0.01",
+                                                                              "control_period = 1e-9"))
+        result = run([binary("barsim"), "sim", str(scenario), "--out", str(self.tmp / "out"), "--duration", "1",
+                      "--no-plots"])
+        self.assertEqual(result.returncode, 2, result)
+        self.assertIn("simulation.control_period = 1e-09 is invalid: expected a number in [1e-05, 1]", result.stderr)
+
+    def test_sim_of_two_billion_steps_runs_in_constant_memory(self):
+        # --duration 20000000 at 0.01 s: 2e9 steps, the documented limit.
+        # A row in the CSV every 10^6 steps; the summary streams.
+        scenario = self.write_scenario("long.toml", QUICK.read_text().replace("[simulation]",
+                                                                              "[simulation]\nrecord_every = 1000000"))
+        out = self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            sim = procs.start("sim", [binary("barsim"), "sim", str(scenario), "--out", str(out), "--duration",
+                                      "20000000", "--quiet", "--no-plots"])
+            time.sleep(2.0)
+            early = rss_mib(sim.pid)
+            time.sleep(6.0)
+            late = rss_mib(sim.pid)
+            self.assertIsNone(sim.poll(), procs.output(sim))
+            os.kill(sim.pid, signal.SIGINT)
+            self.assertEqual(procs.wait(sim, 30), 130, procs.output(sim))
+        self.assertGreater(early, 0.0)
+        self.assertLess(late - early, 1.0, f"RSS grew from {early:.1f} to {late:.1f} MiB")
+        summary = read_json(out / "summary.json")
+        self.assertEqual(summary["status"], "interrupted")
+        self.assertGreater(summary["steps"], 1_000_000)
+
+    def _recorder_peak(self, steps, domain):
+        """The recorder's peak memory [MiB] over a lockstep run of steps, watched from /proc."""
+        scenario = self.write_scenario(f"run{steps}.toml", QUICK.read_text().replace("duration = 8.0",
+                                                                                    f"duration = {steps / 100}"))
+        out = self.tmp / f"out{steps}"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, scenario, domain, out)
+            recorder, peak = started["recorder"], 0.0
+            deadline = time.monotonic() + 300
+            while recorder.poll() is None and time.monotonic() < deadline:
+                peak = max(peak, rss_mib(recorder.pid))
+                time.sleep(0.05)
+            self.wait_all(procs, started, timeout=300)
+        self.assertEqual(self.assert_complete(out)["rows"], steps + 1)
+        return peak
+
+    def test_the_recorders_memory_does_not_grow_with_the_run(self):
+        short, long = self._recorder_peak(2000, 152), self._recorder_peak(150000, 153)
+        # 148,000 more rows: at the 117 B a row that a per-row summary costs, 16 MiB more.
+        self.assertLess(long - short, 3.0, f"{short:.1f} MiB for 2,000 steps, {long:.1f} MiB for 150,000")
+
+    def test_barsim_run_reports_each_processes_peak_memory(self):
+        out = self.tmp / "out"
+        result = run([binary("barsim"), "run", str(QUICK), "--out", str(out), "--domain", "154", "--dds-config",
+                      str(LOOPBACK_CONFIG), "--quiet", "--no-plots"])
+        self.assertEqual(result.returncode, 0, result)
+        processes = read_json(out / "summary.json")["processes"]
+        self.assertEqual(set(processes), {"plant", "agent 1", "agent 2", "supervisor", "recorder"})
+        for name, p in processes.items():
+            self.assertEqual(p["exit_status"], 0, name)
+            self.assertGreater(p["max_rss_mib"], 1.0, name)
+            self.assertLess(p["max_rss_mib"], 64.0, name)
+
+
+if __name__ == "__main__":
+    unittest.main()
