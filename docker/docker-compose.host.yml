@@ -5,7 +5,9 @@
 #
 #   docker-compose -f docker/docker-compose.yml -f docker/docker-compose.host.yml up --exit-code-from supervisor
 #
-# On the host network, runs that share a machine need their own BARSIM_DOMAIN.
+# On the host network, runs that share a machine share the domain unless given
+# their own BARSIM_DOMAIN; they stay apart either way, but processes without a
+# BARSIM_RUN_ID refuse to guess which of two runs to join.
 x-host: &host
   network_mode: host
   environment:

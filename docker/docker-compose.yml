@@ -13,6 +13,9 @@
 #   BARSIM_CLOCK     lockstep or realtime (lockstep)
 #   BARSIM_IMAGE     the image tag (barsim:latest)
 #   BARSIM_DDS_CONFIG  the Cyclone configuration inside the containers
+#   BARSIM_RUN_ID    the run's id (default: the supervisor makes one and the
+#                    others join the one run on the domain); give each project
+#                    its own when several share a domain (docs/runtime.md)
 # Swap a vehicle for a hardware bridge: docs/docker.md.
 
 x-barsim: &barsim
@@ -22,6 +25,7 @@ x-barsim: &barsim
     dockerfile: docker/Dockerfile
   environment:
     BARSIM_DDS_CONFIG: ${BARSIM_DDS_CONFIG:-/opt/barsim/share/barsim/config/cyclonedds-compose.xml}
+    BARSIM_RUN_ID: ${BARSIM_RUN_ID:-}
   volumes:
     - ${BARSIM_SCENARIO:-../scenarios/experiment.toml}:/etc/barsim/scenario.toml:ro
   # Every program ends on its own when the run is over or has failed; the

@@ -17,6 +17,7 @@ using Roster = dds::VehicleRoster;
 constexpr std::int64_t kProgressEvery = 50;      // steps between progress reports
 constexpr double kResendPeriod = 0.5;            // [s] a rejoining agent gets the current state again this often
 constexpr std::uint32_t kRejectionsPrinted = 10;  // then every 100th
+constexpr auto kRecorderLagBeforePause = std::chrono::seconds(1);
 
 bool finite(const barsim_msg_Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -248,8 +249,9 @@ void PlantNode::start() {
     node_.wait_for_match(trajectory_.writer(), 1, "the recorder's trajectory reader", options_.startup_timeout);
   }
   fail_if_peer_failed();
-  fmt::print(stderr, "plant: run {}: vehicles 1 ({}) and 2 ({}) present; {} run of {} steps\n", node_.run_id(),
-             roster_.owner(1)->origin, roster_.owner(2)->origin, dds::clock_name(options_.clock), last_step_);
+  fmt::print(stderr, "plant: vehicles 1 ({}) and 2 ({}) present; {} run of {} steps (run {})\n",
+             roster_.owner(1)->origin, roster_.owner(2)->origin, dds::clock_name(options_.clock), last_step_,
+             node_.run_id());
   node_.publish_status(barsim_msg_PHASE_READY, 0, "ready");
   node_.publish_status(barsim_msg_PHASE_RUNNING, 0, "running");
 }
@@ -339,7 +341,7 @@ void PlantNode::advance() {
 }
 
 void PlantNode::watch_lost_vehicles(dds::Watchdog& rejoin) {
-  bool any_lost = recorder_.away;
+  bool any_lost = recorder_.away || recorder_behind();
   for (int id = 1; id <= 2; ++id) {
     if (!roster_.lost(id)) continue;
     any_lost = true;
@@ -354,6 +356,11 @@ void PlantNode::watch_lost_vehicles(dds::Watchdog& rejoin) {
                                            "(--rejoin-timeout): rows from {} on are not recorded",
                                            recorder_.away_at_step, rejoin.bound(),
                                            trajectory_.buffer().acknowledged()));
+  }
+  if (recorder_behind() && rejoin.expired()) {
+    throw dds::WatchdogExpired(fmt::format("plant: the recorder confirmed no row after {} within {} s "
+                                           "(--rejoin-timeout), and the run waits for it at step {}",
+                                           trajectory_.buffer().acknowledged() - 1, rejoin.bound(), k_));
   }
   if (!any_lost) rejoin.restart();
   // A rejoining agent needs the current state again (it missed it); the
@@ -392,6 +399,22 @@ void PlantNode::watch_recorder() {
   }
 }
 
+void PlantNode::note_recorder_lag() {
+  // Held at the recording window: the recorder is alive but behind (a slow
+  // disk). Called a pause only after a second, so that a recorder that keeps
+  // up just behind the window does not make the status flap.
+  const bool held = recording_ && !recorder_.away && answered(k_) && covered(k_ + 1) && !recording_allows(k_ + 1);
+  if (!held) {
+    recorder_.held_since.reset();
+  } else if (!recorder_.held_since) {
+    recorder_.held_since = std::chrono::steady_clock::now();
+  }
+}
+
+bool PlantNode::recorder_behind() const {
+  return recorder_.held_since && std::chrono::steady_clock::now() - *recorder_.held_since > kRecorderLagBeforePause;
+}
+
 std::string PlantNode::paused_for() const {
   std::vector<std::string> waiting;
   for (int id = 1; id <= 2; ++id) {
@@ -401,6 +424,10 @@ std::string PlantNode::paused_for() const {
     }
   }
   if (recorder_.away) waiting.emplace_back("the recorder");
+  if (recorder_behind()) {
+    waiting.push_back(fmt::format("the recorder (it confirmed the rows up to {})",
+                                  trajectory_.buffer().acknowledged() - 1));
+  }
   return fmt::format("{}", fmt::join(waiting, ", "));
 }
 
@@ -421,6 +448,7 @@ void PlantNode::follow_lockstep() {
     if (node_.shutdown_requested()) throw dds::Interrupted("plant: interrupted");
     fail_if_a_needed_disturbance_was_refused();
     watch_recorder();
+    note_recorder_lag();
     const std::string waiting = paused_for();
     // Without the supervisor the run cannot end: stop where it left us (at
     // the last step it granted, or paused, where no one else can resume it).

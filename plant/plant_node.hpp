@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <map>
 #include <optional>
 
@@ -67,6 +68,8 @@ class PlantNode {
     std::optional<std::uint32_t> incarnation;  ///< the one that takes part
     bool away = false;                         ///< its liveliness lapsed; the rows from `acknowledged` are kept
     std::int64_t away_at_step = 0;
+    /// Lockstep: since when the run has been held at the recording window (the recorder is alive but behind).
+    std::optional<std::chrono::steady_clock::time_point> held_since;
   };
 
   void on_command(const barsim_msg_VehicleCommand& m, const dds_sample_info_t& info);
@@ -94,6 +97,10 @@ class PlantNode {
   void watch_lost_vehicles(dds::Watchdog& rejoin);
   /// Notices the recorder going away and coming back (then sends it the kept states again).
   void watch_recorder();
+  /// Lockstep: notes whether the run is held at the recording window.
+  void note_recorder_lag();
+  /// Held at the recording window for more than a second: a pause, bounded by --rejoin-timeout.
+  bool recorder_behind() const;
   void run_realtime();
   void wait_for_deadline(std::int64_t k);
   std::string stall_reason(std::int64_t k, double bound) const;

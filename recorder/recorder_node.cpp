@@ -86,7 +86,7 @@ void RecorderNode::start() {
   recorder_.emplace(scenario_, out_);
   node_.wait_for_match(trajectory_->reader(), 1, "the plant's trajectory writer", options_.startup_timeout);
   node_.publish_status(barsim_msg_PHASE_READY, 0, "recording to " + out_.string());
-  fmt::print(stderr, "recorder: run {}: recording to {}\n", node_.run_id(), out_.string());
+  fmt::print(stderr, "recorder: recording to {} (run {})\n", out_.string(), node_.run_id());
 }
 
 bool RecorderNode::state_lost(std::int64_t step) const {

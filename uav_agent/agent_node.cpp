@@ -133,8 +133,8 @@ void AgentNode::start() {
   node_.wait_for_match(states_->reader(), 1, "the plant's state writer", options_.startup_timeout);
   node_.publish_status(barsim_msg_PHASE_READY, 0, "ready");
   wait_for_assignment();
-  fmt::print(stderr, "{}: run {}: ready ({} run), vehicle {} assigned\n", node_.name(), node_.run_id(),
-             dds::clock_name(options_.clock), vehicle_);
+  fmt::print(stderr, "{}: ready ({} run), vehicle {} assigned (run {})\n", node_.name(),
+             dds::clock_name(options_.clock), vehicle_, node_.run_id());
 }
 
 bool AgentNode::covered(std::int64_t k) const {

@@ -4,7 +4,6 @@
 // once, in Cyclone's delivery thread (the per-step hot path).
 #pragma once
 
-#include <chrono>
 #include <deque>
 #include <optional>
 

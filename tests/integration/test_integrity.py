@@ -194,12 +194,32 @@ class StalledProcessTest(IntegrityTestCase):
         self.assertTrue(summary["status"].startswith("failed: the recording misses the rows of steps"),
                         summary["status"])
         missing = summary["missing_rows"]
-        self.assertIn(missing[0][0], (first - 1, first))  # row first-1 needs state first, unless it was written
+        # Rows first-1 .. last need a lost state, unless the recorder had them
+        # before the plant knew (its confirmations lag what it has received).
+        self.assertGreaterEqual(missing[0][0], first - 1, missing)
         self.assertEqual(missing[-1][1], last)
         recorded = [int(r["step"]) for r in rows(out / "trajectory.csv")]
         self.assertEqual(len(recorded), summary["rows"])
         self.assertEqual(len(recorded) + sum(b - a + 1 for a, b in missing), 801)  # every row there or listed
         self.assertIn("rows lost", [i["kind"] for i in summary["incidents"]])
+
+    def test_a_killed_recorder_ends_the_run_after_the_rejoin_timeout(self):
+        # A recorder that does not come back cannot be replaced mid-run (its
+        # rows are in its own directory): the run fails after the timeout.
+        scenario, out = self.long_scenario(), self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, scenario, 155, out, extra={"plant": ["--rejoin-timeout", 2]})
+            wait_until_recorded(procs, started["recorder"], out, 200)
+            os.kill(started.pop("recorder").pid, signal.SIGKILL)
+            killed = time.monotonic()
+            self.assertEqual(procs.wait(started["plant"], 30), 1, procs.output(started["plant"]))
+            self.assertLess(time.monotonic() - killed, LEASE + 0.5 + 2 + 2)
+            plant = procs.output(started["plant"])
+            for name in ["agent1", "agent2", "supervisor"]:
+                self.assertEqual(procs.wait(started[name], 30), 1, procs.output(started[name]))
+        self.assertRegex(plant, r"plant: the recorder was lost at step \d+ and did not come back within 2 s "
+                                r"\(--rejoin-timeout\): rows from \d+ on are not recorded")
+        self.assertFalse((out / "summary.json").exists())
 
     def test_a_frozen_agent_rejoins_and_the_run_stays_exact(self):
         scenario, out = self.long_scenario(), self.tmp / "out"

@@ -36,9 +36,8 @@ class RunMonitor {
  public:
   RunMonitor(const dds::NodeOptions& node, const std::filesystem::path& config)
       : participant_(node.domain, dds::read_dds_config(config)),
-        lobby_(participant_, dds::kLobbyPartition),
         run_(participant_, dds::run_partition(node.run_id)),
-        partitions_{&lobby_, &run_},
+        partitions_{nullptr, &run_},
         statuses_(partitions_, dds::kStatusTopic),
         progress_(partitions_, dds::kProgressTopic) {}
   void poll() {
@@ -58,7 +57,6 @@ class RunMonitor {
 
  private:
   dds::Participant participant_;
-  dds::Partition lobby_;
   dds::Partition run_;
   dds::Partitions partitions_;
   dds::Subscription<barsim_msg_Status> statuses_;
