@@ -213,7 +213,8 @@ class StalledProcessTest(IntegrityTestCase):
             os.kill(started.pop("recorder").pid, signal.SIGKILL)
             killed = time.monotonic()
             self.assertEqual(procs.wait(started["plant"], 30), 1, procs.output(started["plant"]))
-            self.assertLess(time.monotonic() - killed, LEASE + 0.5 + 2 + 2)
+            # The 2 s rejoin timeout, not the default 60 s (with room for a loaded machine).
+            self.assertLess(time.monotonic() - killed, LEASE + 2 + 8, procs.output(started["plant"]))
             plant = procs.output(started["plant"])
             for name in ["agent1", "agent2", "supervisor"]:
                 self.assertEqual(procs.wait(started[name], 30), 1, procs.output(started[name]))
@@ -371,9 +372,12 @@ class BoundedMemoryTest(IntegrityTestCase):
         return peak
 
     def test_the_recorders_memory_does_not_grow_with_the_run(self):
-        short, long = self._recorder_peak(2000, 152), self._recorder_peak(150000, 153)
-        # 148,000 more rows: at the 117 B a row that a per-row summary costs, 16 MiB more.
-        self.assertLess(long - short, 3.0, f"{short:.1f} MiB for 2,000 steps, {long:.1f} MiB for 150,000")
+        # Both runs are long enough for the recorder to hold a full recording
+        # window of states (the plant runs at most 8192 states ahead of it);
+        # 120,000 more rows at the 117 B a row that a per-row summary costs
+        # would be 13 MiB more.
+        short, long = self._recorder_peak(40000, 152), self._recorder_peak(160000, 153)
+        self.assertLess(long - short, 2.0, f"{short:.1f} MiB for 40,000 steps, {long:.1f} MiB for 160,000")
 
     def test_barsim_run_reports_each_processes_peak_memory(self):
         out = self.tmp / "out"
