@@ -90,8 +90,13 @@ void RecorderNode::start() {
 }
 
 bool RecorderNode::state_lost(std::int64_t step) const {
-  return std::any_of(lost_states_.begin(), lost_states_.end(),
-                     [&](const dds::StepRange& r) { return step >= r.first && step <= r.last; });
+  // The plant reports the states it dropped before this recorder confirmed
+  // them; some of those may have arrived all the same. One that is still
+  // missing when a later state has arrived never will: the plant's stream
+  // is in order, and it sends again only the states it kept.
+  const bool reported = std::any_of(lost_states_.begin(), lost_states_.end(),
+                                    [&](const dds::StepRange& r) { return step >= r.first && step <= r.last; });
+  return reported && !pending_states_.contains(step) && pending_states_.upper_bound(step) != pending_states_.end();
 }
 
 std::int64_t RecorderNode::missing_rows() const {
@@ -113,8 +118,7 @@ void RecorderNode::emit_ready_rows() {
     const auto state = pending_states_.find(next_);
     // A row whose state, or the state after it, the plant reported lost is
     // missing for good: note it and go on.
-    if ((state == pending_states_.end() && state_lost(next_)) ||
-        (!pending_states_.contains(next_ + 1) && state_lost(next_ + 1))) {
+    if (state_lost(next_) || state_lost(next_ + 1)) {
       note_missing(next_);
       if (state != pending_states_.end()) pending_states_.erase(state);
       ++next_;

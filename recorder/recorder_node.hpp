@@ -12,7 +12,7 @@
 #include <map>
 #include <optional>
 
-#include "core/sim/run_recorder.hpp"
+#include "core/run/run_recorder.hpp"
 #include "runtime/command_statistics.hpp"
 #include "runtime/convert.hpp"
 #include "runtime/node.hpp"
@@ -36,7 +36,7 @@ class RecorderNode {
   bool finished() const { return next_ > last_step_; }
   /// Writes what arrived beyond a gap (the run ended without it), noting the rows in between as missing.
   void emit_rows_after_gaps();
-  /// The plant reported this state lost (it dropped it before this recorder confirmed it).
+  /// This state will never come: the plant dropped it before this recorder confirmed it, and a later one came.
   bool state_lost(std::int64_t step) const;
   void note_missing(std::int64_t row);
   std::int64_t missing_rows() const;

@@ -185,11 +185,13 @@ class StalledProcessTest(IntegrityTestCase):
             outputs = {name: procs.output(p) for name, p in started.items()}
         for name in ["plant", "supervisor", "recorder"]:
             self.assertEqual(statuses[name], 1, f"{name}:\n{outputs[name]}")
-        match = re.search(r"states (\d+) to (\d+) are lost", outputs["plant"])  # reported once the recorder is back
+        # Reported once the recorder is back (and again at the end, with what was dropped since).
+        match = re.search(r"states (\d+) to (\d+) were dropped before it confirmed them", outputs["plant"])
         self.assertIsNotNone(match, outputs["plant"])
         first, last = int(match.group(1)), int(match.group(2))
         self.assertGreater(last - first, 20, outputs["plant"])
-        self.assertIn("plant: error: plant: the recording lost the states of steps", outputs["plant"])
+        self.assertIn("plant: error: plant: the recording is not complete: the plant dropped states of steps",
+                      outputs["plant"])
         summary = read_json(out / "summary.json")
         self.assertTrue(summary["status"].startswith("failed: the recording misses the rows of steps"),
                         summary["status"])
