@@ -91,16 +91,17 @@ void PlantNode::on_command(const barsim_msg_VehicleCommand& m, const dds_sample_
                               roster_.owner(id) ? "vehicle assigned to another agent" : "vehicle unassigned"),
                   k_);
   }
-  if (!finite(m.u) || !finite(m.thrust) || !finite(m.r) || !std::isfinite(m.xi) || !finite(m.r_next) ||
-      !std::isfinite(m.xi_next)) {
+  const barsim_msg_Command& c = m.command;
+  if (!finite(c.u) || !finite(c.thrust) || !finite(c.r) || !std::isfinite(c.xi) || !finite(c.r_next) ||
+      !std::isfinite(c.xi_next)) {
     return reject(fmt::format("non-finite values: vehicle {}'s command for step {}", id, m.step), k_);
   }
   const double limit =
       plant_options_.max_thrust_factor * (scenario_.model.m_vehicle(id - 1) + scenario_.model.m()) * scenario_.model.g();
-  if (norm(m.thrust) > limit) {
+  if (norm(c.thrust) > limit) {
     return reject(fmt::format("implausibly large thrust: vehicle {}'s |thrust| = {:.4g} N for step {} (limit {:.4g} N "
                               "= {} (m_j + m) g)",
-                              id, norm(m.thrust), m.step, limit, plant_options_.max_thrust_factor),
+                              id, norm(c.thrust), m.step, limit, plant_options_.max_thrust_factor),
                   k_);
   }
   const bool wrong_step = lockstep_ ? m.step != k_ : (m.step > k_ || (v.valid && m.step <= v.command.step));
@@ -200,7 +201,7 @@ void PlantNode::on_status(const barsim_msg_Status& m, const dds_sample_info_t& i
 
 std::string PlantNode::missing_vehicles() const {
   std::vector<std::string> missing;
-  for (int id = 1; id <= 2; ++id) {
+  for (int id = 1; id <= kVehicles; ++id) {
     if (!roster_.owner(id)) missing.push_back(fmt::format("vehicle {}", id));
   }
   return fmt::format("{}", fmt::join(missing, ", "));
@@ -257,7 +258,7 @@ void PlantNode::start() {
 }
 
 bool PlantNode::answered(std::int64_t k) const {
-  for (int id = 1; id <= 2; ++id) {
+  for (int id = 1; id <= kVehicles; ++id) {
     const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
     if (!v.valid || v.command.step != k || !roster_.owner(id)) return false;
   }
@@ -290,7 +291,7 @@ void PlantNode::wait_for_grant(std::int64_t k, double timeout) {
 std::string PlantNode::stall_reason(std::int64_t k, double bound) const {
   if (k >= 0 && !answered(k)) {
     std::vector<std::string> late;
-    for (int id = 1; id <= 2; ++id) {
+    for (int id = 1; id <= kVehicles; ++id) {
       const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
       if (v.valid && v.command.step == k && roster_.owner(id)) continue;
       late.push_back(v.valid ? fmt::format("vehicle {} (last answered step {})", id, v.command.step)
@@ -342,7 +343,7 @@ void PlantNode::advance() {
 
 void PlantNode::watch_lost_vehicles(dds::Watchdog& rejoin) {
   bool any_lost = recorder_.away || recorder_behind();
-  for (int id = 1; id <= 2; ++id) {
+  for (int id = 1; id <= kVehicles; ++id) {
     if (!roster_.lost(id)) continue;
     any_lost = true;
     if (rejoin.expired()) {
@@ -417,7 +418,7 @@ bool PlantNode::recorder_behind() const {
 
 std::string PlantNode::paused_for() const {
   std::vector<std::string> waiting;
-  for (int id = 1; id <= 2; ++id) {
+  for (int id = 1; id <= kVehicles; ++id) {
     const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
     if (roster_.lost(id) || v.rejoining) {
       waiting.push_back(fmt::format("vehicle {} ({})", id, roster_.lost(id) ? "no agent" : "agent rejoining"));
@@ -510,7 +511,7 @@ void PlantNode::wait_for_deadline(std::int64_t k) {
     watch_recorder();
     node_.pump(static_cast<double>(deadline - dds_time()) * 1e-9);
   }
-  for (int id = 1; id <= 2; ++id) {
+  for (int id = 1; id <= kVehicles; ++id) {
     const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
     if (v.command.step < k) ++deadline_misses_;
     const std::int64_t age = k - v.command.step;
@@ -523,7 +524,7 @@ void PlantNode::wait_for_deadline(std::int64_t k) {
   }
 }
 
-dds::PlantSample PlantNode::sample(std::int64_t k, const std::array<dds::HeldCommand, 2>& held,
+dds::PlantSample PlantNode::sample(std::int64_t k, const std::array<dds::HeldCommand, kVehicles>& held,
                                    std::uint32_t flags) const {
   dds::PlantSample s;
   s.step = k;
@@ -577,7 +578,7 @@ void PlantNode::report_lost_rows() {
     const dds::StepRange& r = lost[k];
     const std::string message =
         fmt::format("the recorder was away longer than the {} states the plant keeps (--recording-buffer): states {} "
-                    "to {} are lost, with the rows that need them",
+                    "to {} were dropped before it confirmed them; the rows that need them are lost",
                     trajectory_.buffer().capacity(), r.first, r.last);
     barsim_msg_Incident m{r.first, static_cast<double>(r.first) * h_, barsim_msg_INCIDENT_ROWS_LOST, 0, 0.0,
                           const_cast<char*>(message.c_str()), r.last};
@@ -588,10 +589,10 @@ void PlantNode::report_lost_rows() {
   last_lost_reported_ = lost.back().last;
 }
 
-std::array<dds::HeldCommand, 2> PlantNode::hold() const {
+std::array<dds::HeldCommand, kVehicles> PlantNode::hold() const {
   const dds_time_t now = dds_time();
-  std::array<dds::HeldCommand, 2> out;
-  for (size_t j = 0; j < 2; ++j) {
+  std::array<dds::HeldCommand, kVehicles> out;
+  for (size_t j = 0; j < kVehicles; ++j) {
     const Vehicle& v = vehicles_[j];
     out[j] = dds::HeldCommand{v.command.step, seconds_between(v.received, now), v.command.command};
   }
@@ -646,8 +647,9 @@ std::optional<std::string> PlantNode::hand_over_the_recording(bool run_done) {
     return fmt::format("handing over the recording failed: {}", e.what());
   }
   if (!buffer.lost().empty()) {
-    return fmt::format("the recording lost the states of steps {} to {}: the recorder was away longer than the {} "
-                       "states the plant keeps (--recording-buffer)",
+    return fmt::format("the recording is not complete: the plant dropped states of steps {} to {} before the "
+                       "recorder confirmed them (it was away longer than the {} states the plant keeps, "
+                       "--recording-buffer)",
                        buffer.lost().front().first, buffer.lost().back().last, buffer.capacity());
   }
   if (confirmed()) return std::nullopt;
