@@ -20,7 +20,9 @@ add_library(barsim_warnings INTERFACE)
 target_compile_options(barsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                                  -Wno-sign-conversion $<$<BOOL:${BARSIM_WERROR}>:-Werror>)
 if(BARSIM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # -O1: the unit tests' long integrations stay fast enough to run in CI; the
+  # sanitizers keep their checks at this level.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -1,16 +1,16 @@
 // Speed of the core on the experiment scenario: one plant step, one
 // controller step, one closed-loop step (plant + both controllers + the
 // timeline), one full stability analysis, and the rows of trajectory.csv.
-// Target (issue 2): at least 500,000 closed-loop steps per second on one core
-// in Release.
+// Target: at least 500,000 closed-loop steps per second on one core in
+// Release, so that the in-process loop (`barsim sim`) never limits a study.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 
 #include "core/analysis/stability_report.hpp"
 #include "core/scenario/scenario.hpp"
-#include "core/sim/closed_loop.hpp"
-#include "core/sim/trajectory_csv.hpp"
+#include "core/run/closed_loop.hpp"
+#include "core/run/trajectory_csv.hpp"
 
 namespace barsim {
 namespace {
@@ -24,7 +24,7 @@ void BM_PlantStep(benchmark::State& state) {
   const Scenario& s = experiment();
   Plant plant(s.model, s.simulation.plant(), initial_state(s).x);
   Loads loads;
-  for (int i = 0; i < 2; ++i) loads.vehicle_force[i] = equilibrium_input(s.model, i) + Vector3(0.01, 0.02, 0.1);
+  for (int i = 0; i < kVehicles; ++i) loads.vehicle_force[i] = equilibrium_input(s.model, i) + Vector3(0.01, 0.02, 0.1);
   for (auto _ : state) benchmark::DoNotOptimize(plant.step(loads));
   state.SetItemsProcessed(state.iterations());
 }
@@ -45,7 +45,7 @@ void BM_ClosedLoopStep(benchmark::State& state) {
   const Scenario& s = experiment();
   const double h = s.simulation.control_period;
   Plant plant(s.model, s.simulation.plant(), initial_state(s).x);
-  std::array<VehicleController, 2> controllers{VehicleController(s.model, 0, s.control.vehicles[0]),
+  std::array<VehicleController, kVehicles> controllers{VehicleController(s.model, 0, s.control.vehicles[0]),
                                                VehicleController(s.model, 1, s.control.vehicles[1])};
   DisturbanceSchedule disturbances;
   for (const DisturbanceEvent& e : s.disturbances) disturbances.add(e);
@@ -85,7 +85,7 @@ BENCHMARK(BM_StabilityAnalysis)->Unit(benchmark::kMicrosecond);
 void BM_TrajectoryCsvRows(benchmark::State& state) {
   // The recorder's per-step work on its output: the experiment's rows
   // written to trajectory.csv (the recorder competes with the lockstep loop
-  // for the CPU, issue 3).
+  // for the CPU; docs/performance.md).
   const Scenario& s = experiment();
   std::vector<StepRecord> records;
   ClosedLoopSimulation(s).run([&](const StepRecord& r) { records.push_back(r); });

@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
 """Measures, in one run and on the project's loopback Cyclone config:
   - ddsperf ping-pong round trips per second: one ping, one pong, in listener
-    mode (ddsperf's default; the issue 3 reference) and in waitset mode;
+    mode (ddsperf's default; the reference of the target below) and in waitset mode;
   - ddsperf with one ping and two pongs, 512-byte samples (a SystemState):
     the DDS exchange of one lockstep step (the plant's state to both agents,
     both answers back) with nothing else, the ceiling for barsim;
   - barsim run lockstep steps per second on the experiment scenario (the
     plant's own measure, recorder and supervisor included);
-and prints them and their ratios. Target (issue 3): steps/s >= 0.5 x the
+and prints them and their ratios. Target: steps/s >= 0.5 x the
 ddsperf (default mode) round-trip rate.
 
 The measurements are interleaved over --rounds rounds, so that the load on

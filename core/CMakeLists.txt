@@ -1,4 +1,5 @@
-# The algorithms: no DDS, no generated IDL types.
+# The algorithms: no DDS, no generated IDL types. The folders depend one way:
+# model -> control -> analysis -> sim -> scenario -> run.
 add_library(barsim_core
   model/attitude_loop.cpp
   model/constraints.cpp
@@ -7,6 +8,7 @@ add_library(barsim_core
   model/state.cpp
   control/control_law.cpp
   control/gain_design.cpp
+  control/integral_equilibrium.cpp
   control/motion_constants.cpp
   control/saturation.cpp
   control/vehicle_controller.cpp
@@ -17,17 +19,17 @@ add_library(barsim_core
   analysis/predicted_blocks.cpp
   analysis/routh.cpp
   analysis/stability_report.cpp
-  scenario/scenario.cpp
-  scenario/toml_reader.cpp
-  sim/closed_loop.cpp
   sim/event_limits.cpp
   sim/physics_check.cpp
   sim/plant.cpp
   sim/projection.cpp
-  sim/run_recorder.cpp
-  sim/run_summary.cpp
   sim/timeline.cpp
-  sim/trajectory_csv.cpp
+  scenario/scenario.cpp
+  scenario/toml_reader.cpp
+  run/closed_loop.cpp
+  run/run_recorder.cpp
+  run/run_summary.cpp
+  run/trajectory_csv.cpp
 )
 target_include_directories(barsim_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(barsim_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus

@@ -13,6 +13,7 @@
 #include <map>
 #include <optional>
 
+#include "core/model/parameters.hpp"
 #include "core/sim/physics_check.hpp"
 #include "core/sim/plant.hpp"
 #include "runtime/convert.hpp"
@@ -107,14 +108,14 @@ class PlantNode {
   void publish_state(std::int64_t k);
   void publish_progress(std::int64_t k);
   /// The plant's current state as step k's sample.
-  dds::PlantSample sample(std::int64_t k, const std::array<dds::HeldCommand, 2>& held, std::uint32_t flags) const;
+  dds::PlantSample sample(std::int64_t k, const std::array<dds::HeldCommand, kVehicles>& held, std::uint32_t flags) const;
   void publish(const dds::PlantSample& sample);
   /// Writes the batches not sent yet (the node's own thread, lock released).
   void write_trajectory();
   /// Tells the recorder (an incident) of states dropped before it confirmed them.
   void report_lost_rows();
   /// The newest commands, as held from now on.
-  std::array<dds::HeldCommand, 2> hold() const;
+  std::array<dds::HeldCommand, kVehicles> hold() const;
   void integrate(std::int64_t k);
   /// After the final state: the answers to it, for the recorder.
   void publish_epilogue();
@@ -151,13 +152,13 @@ class PlantNode {
   std::optional<barsim_msg_TimeGrant> grant_;
   std::optional<dds::RunAnnouncement> run_;
   dds::VehicleRoster roster_;
-  std::array<Vehicle, 2> vehicles_;
+  std::array<Vehicle, kVehicles> vehicles_;
   Recorder recorder_;
   bool recording_ = false;                   ///< a recorder takes part (the run info says so)
   std::int64_t rows_closed_ = 0;
   size_t lost_reported_ = 0;                 ///< ranges of trajectory_.buffer().lost() reported
   std::int64_t last_lost_reported_ = -1;     ///< the end of the newest range as reported             ///< rows 0 .. rows_closed_-1 can be recorded from what was published
-  std::array<dds::HeldCommand, 2> applied_;  ///< held over the previous step
+  std::array<dds::HeldCommand, kVehicles> applied_;  ///< held over the previous step
   barsim_msg_SystemState last_state_{};      ///< re-sent to a rejoining agent
   std::int64_t k_ = 0;                       ///< the step whose state was published last
   std::int64_t progress_reported_ = -1;

@@ -3,7 +3,7 @@
 namespace barsim::dds {
 
 void CommandStatistics::add(std::int64_t k, const PlantSample& next) {
-  for (size_t j = 0; j < 2; ++j) {
+  for (size_t j = 0; j < kVehicles; ++j) {
     ages_[j].add(next.held[j].age);
     if (next.held[j].step < k) ++misses_[j];
   }
@@ -11,7 +11,7 @@ void CommandStatistics::add(std::int64_t k, const PlantSample& next) {
 
 nlohmann::json CommandStatistics::to_json() const {
   nlohmann::json out = nlohmann::json::object();
-  for (size_t j = 0; j < 2; ++j) {
+  for (size_t j = 0; j < kVehicles; ++j) {
     const LatencyHistogram& a = ages_[j];
     nlohmann::json v{{"deadline_misses", misses_[j]}, {"steps", a.count()}};
     if (a.count() > 0) {

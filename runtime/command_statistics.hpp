@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 
+#include "core/model/parameters.hpp"
 #include "runtime/convert.hpp"
 #include "runtime/latency_histogram.hpp"
 
@@ -21,8 +22,8 @@ class CommandStatistics {
   nlohmann::json to_json() const;
 
  private:
-  std::array<LatencyHistogram, 2> ages_;
-  std::array<std::int64_t, 2> misses_{0, 0};
+  std::array<LatencyHistogram, kVehicles> ages_;
+  std::array<std::int64_t, kVehicles> misses_{0, 0};
 };
 
 }  // namespace barsim::dds

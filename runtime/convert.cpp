@@ -2,28 +2,30 @@
 
 namespace barsim::dds {
 
+static_assert(barsim_msg_VEHICLES == kVehicles, "idl/barsim.idl's VEHICLES is barsim::kVehicles");
+
 barsim_msg_Vec3 to_msg(const Vector3& v) { return barsim_msg_Vec3{v(0), v(1), v(2)}; }
 Vector3 from_msg(const barsim_msg_Vec3& v) { return Vector3(v.x, v.y, v.z); }
 
-barsim_msg_HeldCommand to_msg(const HeldCommand& h) {
-  return barsim_msg_HeldCommand{h.step,        h.age,         to_msg(h.command.u),
-                                to_msg(h.command.thrust), to_msg(h.command.r), h.command.xi,
-                                h.command.saturated, to_msg(h.command.r_next), h.command.xi_next};
+barsim_msg_Command to_msg(const VehicleCommand& c) {
+  return barsim_msg_Command{to_msg(c.u), to_msg(c.thrust), to_msg(c.r), c.xi, c.saturated, to_msg(c.r_next), c.xi_next};
 }
 
-HeldCommand from_msg(const barsim_msg_HeldCommand& m) {
-  HeldCommand h;
-  h.step = m.step;
-  h.age = m.age;
-  h.command.u = from_msg(m.u);
-  h.command.thrust = from_msg(m.thrust);
-  h.command.r = from_msg(m.r);
-  h.command.xi = m.xi;
-  h.command.saturated = m.saturated;
-  h.command.r_next = from_msg(m.r_next);
-  h.command.xi_next = m.xi_next;
-  return h;
+VehicleCommand from_msg(const barsim_msg_Command& m) {
+  VehicleCommand c;
+  c.u = from_msg(m.u);
+  c.thrust = from_msg(m.thrust);
+  c.r = from_msg(m.r);
+  c.xi = m.xi;
+  c.saturated = m.saturated;
+  c.r_next = from_msg(m.r_next);
+  c.xi_next = m.xi_next;
+  return c;
 }
+
+barsim_msg_HeldCommand to_msg(const HeldCommand& h) { return barsim_msg_HeldCommand{h.step, h.age, to_msg(h.command)}; }
+
+HeldCommand from_msg(const barsim_msg_HeldCommand& m) { return HeldCommand{m.step, m.age, from_msg(m.command)}; }
 
 barsim_msg_SystemState to_msg(const PlantSample& s) {
   barsim_msg_SystemState m{};
@@ -33,7 +35,7 @@ barsim_msg_SystemState to_msg(const PlantSample& s) {
   m.n = to_msg(s.x.n());
   m.v = to_msg(s.x.v());
   m.w = to_msg(s.x.w());
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     m.p_vehicle[i] = to_msg(s.x.p_vehicle(i));
     m.v_vehicle[i] = to_msg(s.x.v_vehicle(i));
     m.tension[i] = s.tension[i];
@@ -53,7 +55,7 @@ PlantSample from_msg(const barsim_msg_SystemState& m) {
   s.x.n() = from_msg(m.n);
   s.x.v() = from_msg(m.v);
   s.x.w() = from_msg(m.w);
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     s.x.p_vehicle(i) = from_msg(m.p_vehicle[i]);
     s.x.v_vehicle(i) = from_msg(m.v_vehicle[i]);
     s.tension[i] = m.tension[i];
@@ -66,33 +68,11 @@ PlantSample from_msg(const barsim_msg_SystemState& m) {
 }
 
 barsim_msg_VehicleCommand to_msg(const CommandSample& c) {
-  barsim_msg_VehicleCommand m{};
-  m.vehicle_id = c.vehicle_id;
-  m.step = c.step;
-  m.u = to_msg(c.command.u);
-  m.thrust = to_msg(c.command.thrust);
-  m.r = to_msg(c.command.r);
-  m.xi = c.command.xi;
-  m.saturated = c.command.saturated;
-  m.incarnation = c.incarnation;
-  m.r_next = to_msg(c.command.r_next);
-  m.xi_next = c.command.xi_next;
-  return m;
+  return barsim_msg_VehicleCommand{c.vehicle_id, c.step, c.incarnation, to_msg(c.command)};
 }
 
 CommandSample from_msg(const barsim_msg_VehicleCommand& m) {
-  CommandSample c;
-  c.vehicle_id = m.vehicle_id;
-  c.step = m.step;
-  c.incarnation = m.incarnation;
-  c.command.u = from_msg(m.u);
-  c.command.thrust = from_msg(m.thrust);
-  c.command.r = from_msg(m.r);
-  c.command.xi = m.xi;
-  c.command.saturated = m.saturated;
-  c.command.r_next = from_msg(m.r_next);
-  c.command.xi_next = m.xi_next;
-  return c;
+  return CommandSample{m.vehicle_id, m.step, m.incarnation, from_msg(m.command)};
 }
 
 barsim_msg_Setpoint to_msg(const SetpointEvent& e) {
@@ -141,28 +121,19 @@ barsim_msg_RunInfo to_msg(const RunAnnouncement& a) {
 
 barsim_msg_VehicleDescription vehicle_description(const Model& model, int index, const ControllerParameters& c,
                                                   const std::string& origin) {
-  const VehicleGains& k = c.gains;
-  const SaturationLimits& s = c.saturation;
   barsim_msg_VehicleDescription m{};
   m.vehicle_id = index + 1;
   m.mass = model.m_vehicle(index);
   m.cable_length = model.l(index);
   m.attachment = model.d(index);
-  m.kp_x = k.kp_x;
-  m.kd_x = k.kd_x;
-  m.kp_y = k.kp_y;
-  m.kd_y = k.kd_y;
-  m.kp_psi = k.kp_psi;
-  m.kd_psi = k.kd_psi;
-  m.kp_z = k.kp_z;
-  m.kd_z = k.kd_z;
-  m.ki_z = k.ki_z;
-  m.k_r = k.k_r;
+  // The IDL names each gain as the scenario does (core/control/gains.hpp).
+#define BARSIM_COPY_GAIN(name, unit, positive) m.name = c.gains.name;
+  BARSIM_VEHICLE_GAINS(BARSIM_COPY_GAIN)
+#undef BARSIM_COPY_GAIN
   m.bar_mass_estimate = c.bar_mass_estimate;
   m.mass_estimate = c.vehicle_mass_estimate;
-  const double sigmas[8] = {s.position_x, s.velocity_x, s.position_y, s.velocity_y,
-                            s.position_z, s.velocity_z, s.yaw_rate, s.integral};
-  for (int ch = 0; ch < 8; ++ch) m.saturation[ch] = sigmas[ch];
+  static_assert(std::size(decltype(m.saturation){}) == kSaturationChannels.size());
+  for (size_t ch = 0; ch < kSaturationChannels.size(); ++ch) m.saturation[ch] = c.saturation.*kSaturationChannels[ch].member;
   m.origin = const_cast<char*>(origin.c_str());
   return m;
 }

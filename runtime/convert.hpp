@@ -8,7 +8,7 @@
 #include "core/control/control_law.hpp"
 #include "core/control/vehicle_controller.hpp"
 #include "core/model/parameters.hpp"
-#include "core/sim/step_record.hpp"
+#include "core/run/step_record.hpp"
 #include "core/sim/timeline.hpp"
 #include "idl/barsim.h"
 
@@ -16,6 +16,9 @@ namespace barsim::dds {
 
 barsim_msg_Vec3 to_msg(const Vector3& v);
 Vector3 from_msg(const barsim_msg_Vec3& v);
+
+barsim_msg_Command to_msg(const VehicleCommand& c);
+VehicleCommand from_msg(const barsim_msg_Command& m);
 
 /// A command as the plant held it over a step.
 struct HeldCommand {
@@ -32,9 +35,9 @@ struct PlantSample {
   std::int64_t step = 0;
   double t = 0.0;
   MechanicalState x;
-  std::array<double, 2> tension{};
+  std::array<double, kVehicles> tension{};
   double residual = 0.0;
-  std::array<HeldCommand, 2> held;  ///< over step k-1; for the epilogue, the answers to step k
+  std::array<HeldCommand, kVehicles> held;  ///< over step k-1; for the epilogue, the answers to step k
   std::uint32_t rejected_commands = 0;
   std::uint32_t flags = 0;
 };

@@ -2,53 +2,14 @@
 // explains each choice).
 #pragma once
 
+#include <array>
+#include <string>
+#include <string_view>
+
 #include "idl/barsim.h"
 #include "runtime/cyclone.hpp"
 
 namespace barsim::dds {
-
-template <> struct TopicTraits<barsim_msg_SystemState> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_SystemState_desc; }
-};
-template <> struct TopicTraits<barsim_msg_StateBatch> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_StateBatch_desc; }
-};
-template <> struct TopicTraits<barsim_msg_VehicleCommand> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_VehicleCommand_desc; }
-};
-template <> struct TopicTraits<barsim_msg_Setpoint> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Setpoint_desc; }
-};
-template <> struct TopicTraits<barsim_msg_Disturbance> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Disturbance_desc; }
-};
-template <> struct TopicTraits<barsim_msg_TimeGrant> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_TimeGrant_desc; }
-};
-template <> struct TopicTraits<barsim_msg_Progress> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Progress_desc; }
-};
-template <> struct TopicTraits<barsim_msg_Assignment> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Assignment_desc; }
-};
-template <> struct TopicTraits<barsim_msg_Incident> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Incident_desc; }
-};
-template <> struct TopicTraits<barsim_msg_Status> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Status_desc; }
-};
-template <> struct TopicTraits<barsim_msg_VehicleDescription> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_VehicleDescription_desc; }
-};
-template <> struct TopicTraits<barsim_msg_RunInfo> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_RunInfo_desc; }
-};
-template <> struct TopicTraits<barsim_msg_Recorded> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_Recorded_desc; }
-};
-template <> struct TopicTraits<barsim_msg_EventReport> {
-  static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_EventReport_desc; }
-};
 
 /// How a topic's data is delivered.
 enum class Delivery {
@@ -91,20 +52,48 @@ struct Partitions {
   const Partition& of(Scope scope) const;
 };
 
-inline constexpr TopicSpec<barsim_msg_SystemState> kStateTopic{"barsim/state", Delivery::kStream};
-inline constexpr TopicSpec<barsim_msg_StateBatch> kTrajectoryTopic{"barsim/trajectory", Delivery::kRecording};
-inline constexpr TopicSpec<barsim_msg_VehicleCommand> kCommandTopic{"barsim/command", Delivery::kStream};
-inline constexpr TopicSpec<barsim_msg_Setpoint> kSetpointTopic{"barsim/setpoint", Delivery::kEvents};
-inline constexpr TopicSpec<barsim_msg_Disturbance> kDisturbanceTopic{"barsim/disturbance", Delivery::kEvents};
-inline constexpr TopicSpec<barsim_msg_TimeGrant> kGrantTopic{"barsim/time_grant", Delivery::kLatest};
-inline constexpr TopicSpec<barsim_msg_Progress> kProgressTopic{"barsim/progress", Delivery::kLatest};
-inline constexpr TopicSpec<barsim_msg_Assignment> kAssignmentTopic{"barsim/assignment", Delivery::kLatest};
-inline constexpr TopicSpec<barsim_msg_Incident> kIncidentTopic{"barsim/incident", Delivery::kEvents};
-inline constexpr TopicSpec<barsim_msg_Status> kStatusTopic{"barsim/status", Delivery::kLatest};
-inline constexpr TopicSpec<barsim_msg_VehicleDescription> kVehicleTopic{"barsim/vehicle", Delivery::kLatest};
-inline constexpr TopicSpec<barsim_msg_RunInfo> kRunTopic{"barsim/run", Delivery::kLatest, Scope::kLobby};
-inline constexpr TopicSpec<barsim_msg_Recorded> kRecordedTopic{"barsim/recorded", Delivery::kLatest};
-inline constexpr TopicSpec<barsim_msg_EventReport> kReportTopic{"barsim/report", Delivery::kEvents};
+/// Every topic of barsim, once, as X(spec, type, name, delivery, scope): the
+/// TopicSpec constants the nodes use, the TopicTraits of their types and
+/// kTopics (which the tests check against docs/topics.md) are all made
+/// from this list.
+#define BARSIM_TOPICS(X)                                                        \
+  X(kStateTopic, SystemState, "barsim/state", kStream, kRun)                    \
+  X(kTrajectoryTopic, StateBatch, "barsim/trajectory", kRecording, kRun)        \
+  X(kCommandTopic, VehicleCommand, "barsim/command", kStream, kRun)             \
+  X(kSetpointTopic, Setpoint, "barsim/setpoint", kEvents, kRun)                 \
+  X(kDisturbanceTopic, Disturbance, "barsim/disturbance", kEvents, kRun)        \
+  X(kGrantTopic, TimeGrant, "barsim/time_grant", kLatest, kRun)                 \
+  X(kProgressTopic, Progress, "barsim/progress", kLatest, kRun)                 \
+  X(kAssignmentTopic, Assignment, "barsim/assignment", kLatest, kRun)           \
+  X(kIncidentTopic, Incident, "barsim/incident", kEvents, kRun)                 \
+  X(kStatusTopic, Status, "barsim/status", kLatest, kRun)                       \
+  X(kVehicleTopic, VehicleDescription, "barsim/vehicle", kLatest, kRun)         \
+  X(kRecordedTopic, Recorded, "barsim/recorded", kLatest, kRun)                 \
+  X(kReportTopic, EventReport, "barsim/report", kEvents, kRun)                  \
+  X(kRunTopic, RunInfo, "barsim/run", kLatest, kLobby)
+
+#define BARSIM_TOPIC_TRAITS(spec, type, name, delivery, scope)                         \
+  template <> struct TopicTraits<barsim_msg_##type> {                                   \
+    static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_##type##_desc; } \
+  };
+BARSIM_TOPICS(BARSIM_TOPIC_TRAITS)
+#undef BARSIM_TOPIC_TRAITS
+
+#define BARSIM_TOPIC_SPEC(spec, type, name, delivery, scope) \
+  inline constexpr TopicSpec<barsim_msg_##type> spec{name, Delivery::delivery, Scope::scope};
+BARSIM_TOPICS(BARSIM_TOPIC_SPEC)
+#undef BARSIM_TOPIC_SPEC
+
+/// A topic as the tests and tools see it.
+struct TopicInfo {
+  std::string_view name;
+  Delivery delivery;
+  Scope scope;
+};
+#define BARSIM_TOPIC_INFO(spec, type, name, delivery, scope) TopicInfo{name, Delivery::delivery, Scope::scope},
+/// Every topic.
+inline constexpr std::array kTopics{BARSIM_TOPICS(BARSIM_TOPIC_INFO)};
+#undef BARSIM_TOPIC_INFO
 
 /// Fills qos for a delivery kind and endpoint. `newest_only` turns a stream
 /// reader into keep-last 1 (a realtime agent wants the newest state, not a backlog).

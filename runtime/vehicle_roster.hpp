@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "core/model/parameters.hpp"
+
 namespace barsim::dds {
 
 class VehicleRoster {
@@ -60,7 +62,7 @@ class VehicleRoster {
   /// Gives the vehicle to agent.
   Event assign(int vehicle, const Agent& agent);
 
-  std::array<Slot, 2> slots_;
+  std::array<Slot, kVehicles> slots_;
 };
 
 }  // namespace barsim::dds

@@ -3,14 +3,14 @@
 # Usage: scripts/install-deps.sh [compile|build|test|runtime]
 #   compile  the toolchain and libraries that build the programs (docker/Dockerfile's build stage)
 #   build    compile + Python and matplotlib for the figures (scripts/main.sh)
-#   test     build + GoogleTest, Google Benchmark and the container tools (scripts/test.sh)
+#   test     build + GoogleTest, Google Benchmark, clang-format and the container tools (scripts/test.sh)
 #   runtime  the shared libraries the programs load (docker/Dockerfile's runtime stage)
 set -euo pipefail
 
 compile_packages=(cmake ninja-build g++ pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev
                   libtomlplusplus-dev libcli11-dev cyclonedds-dev cyclonedds-tools)
 figure_packages=(python3 python3-matplotlib)
-test_packages=(libgtest-dev libgmock-dev libbenchmark-dev)
+test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format)
 # The container test (tests/integration/test_compose.py): podman serves the
 # Docker API that the docker CLI and docker-compose talk to, dnsname resolves
 # service names on its networks (as Docker's DNS does), debootstrap makes the

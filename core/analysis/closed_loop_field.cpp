@@ -2,12 +2,12 @@
 
 namespace barsim {
 
-ClosedLoopLaw::ClosedLoopLaw(const Model& model, const std::array<ControllerParameters, 2>& c,
+ClosedLoopLaw::ClosedLoopLaw(const Model& model, const std::array<ControllerParameters, kVehicles>& c,
                              const PoseSetpoint& setpoint)
     : controllers(c),
       targets{make_vehicle_target(model, 0, setpoint, c[0]), make_vehicle_target(model, 1, setpoint, c[1])} {}
 
-std::array<VehicleLoopParameters, 2> ClosedLoopLaw::loop_parameters() const {
+std::array<VehicleLoopParameters, kVehicles> ClosedLoopLaw::loop_parameters() const {
   return {VehicleLoopParameters{controllers[0].gains.k_r, targets[0].p_target(2)},
           VehicleLoopParameters{controllers[1].gains.k_r, targets[1].p_target(2)}};
 }

@@ -6,24 +6,25 @@
 #include <array>
 
 #include "core/control/control_law.hpp"
+#include "core/model/parameters.hpp"
 #include "core/model/vector_field.hpp"
 
 namespace barsim {
 
 /// Both vehicles' laws for one setpoint.
 struct ClosedLoopLaw {
-  std::array<ControllerParameters, 2> controllers;
-  std::array<VehicleTarget, 2> targets;
+  std::array<ControllerParameters, kVehicles> controllers;
+  std::array<VehicleTarget, kVehicles> targets;
 
-  ClosedLoopLaw(const Model& model, const std::array<ControllerParameters, 2>& c, const PoseSetpoint& setpoint);
-  std::array<VehicleLoopParameters, 2> loop_parameters() const;
+  ClosedLoopLaw(const Model& model, const std::array<ControllerParameters, kVehicles>& c, const PoseSetpoint& setpoint);
+  std::array<VehicleLoopParameters, kVehicles> loop_parameters() const;
 };
 
 template <typename S>
 SystemStateT<S> closed_loop_field(const Model& model, const ClosedLoopLaw& law, const SystemStateT<S>& z) {
   const MechanicalStateT<S> x = z.mechanical();
-  std::array<Vec3<S>, 2> u;
-  for (int j = 0; j < 2; ++j) {
+  std::array<Vec3<S>, kVehicles> u;
+  for (int j = 0; j < kVehicles; ++j) {
     u[j] = control_input<S>(model, j, law.controllers[j], law.targets[j], x, z.xi(j));
   }
   return open_loop_field<S>(model, law.loop_parameters(), z, u);

@@ -15,7 +15,7 @@ RowVector32 unit_row(int k) {
   return e;
 }
 
-/// nu' for each motion (paper eq. 22, with ERRATA 9: rows, not columns).
+/// nu' for each motion (paper eq. 22, with errata E9: rows, not columns).
 RowVector32 seed_row(const Model& model, Motion motion) {
   const double d1 = model.d(0), d2 = model.d(1);
   const int xi1 = state_index::kXi, xi2 = state_index::kXi + 1;

@@ -1,6 +1,6 @@
 // The similarity transform of paper eq. 22 / companion eq. 74 that breaks the
 // projected Jacobian into the six motions, with the Krylov pieces as rows
-// nu' A^k (ERRATA 9), and the coupling blocks F_x, F_y, F_z read off P A P^-1.
+// nu' A^k (errata E9), and the coupling blocks F_x, F_y, F_z read off P A P^-1.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 // The blocks the theory predicts for the decoupled motions at theta* = 0,
-// F* = 0 (companion eqs. 87, 93, 99; ERRATA 6-8) for base gains.
+// F* = 0 (companion eqs. 87, 93, 99; errata E6-E8) for base gains.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,7 +25,7 @@ struct PredictedBlocks {
   const Eigen::MatrixXd& operator[](Motion m) const { return block[static_cast<size_t>(m)]; }
 };
 
-/// A_z = C3(gamma_z (ki_z, kp_z, kd_z)), A_theta likewise (99b-c; ERRATA 8),
+/// A_z = C3(gamma_z (ki_z, kp_z, kd_z)), A_theta likewise (99b-c; errata E8),
 /// A_x = Gamma5(q_x, (f_p,x, k_r), (kp_x, kd_x)), A_delta = Gamma3((f~_p,x, k_r), (kp_x, kd_x)) (87),
 /// A_y = Gamma5(q_y, (f_p,y, k_r), (kp_y, kd_y)), A_psi = Gamma5(q_psi, (f_p,psi, k_r), (kp_y, kd_y)) (93).
 PredictedBlocks predicted_blocks(const MotionConstants& c, const BaseGains& k);

@@ -15,7 +15,7 @@ Eigen::MatrixXd companion_matrix(const Eigen::VectorXd& a);
 Eigen::MatrixXd gamma3(double f_p, double f_d, double k_p, double k_d);
 
 /// Gamma_5(q, f, k) = C_5(f_d (f_p k_p, f_p k_d, k_p, k_d, 1) + f_p (1 + q) (0, 0, f_d, 1, 0))
-/// (companion 56b; ERRATA 7: the paper's eq. 17 lacks f_p in a_0).
+/// (companion 56b; errata E7: the paper's eq. 17 lacks f_p in a_0).
 Eigen::MatrixXd gamma5(double q, double f_p, double f_d, double k_p, double k_d);
 
 /// First column of the Routh table of s^n + a_{n-1} s^{n-1} + ... + a_0 and

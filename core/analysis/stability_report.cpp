@@ -4,23 +4,23 @@
 #include <fmt/format.h>
 
 #include "core/analysis/routh.hpp"
-#include "core/control/vehicle_controller.hpp"
+#include "core/control/integral_equilibrium.hpp"
 
 namespace barsim {
 namespace {
 
 /// Per-vehicle gains as the linearisation sees them: ki_z times the slope of
 /// the integral saturation at xi* (companion eq. 53).
-VehicleGainsPair linearised_gains(const Model& model, const std::array<ControllerParameters, 2>& c) {
+VehicleGainsPair linearised_gains(const Model& model, const std::array<ControllerParameters, kVehicles>& c) {
   VehicleGainsPair g{c[0].gains, c[1].gains};
-  const std::array<double, 2> alpha = integral_saturation_slopes(model, c);
-  for (int j = 0; j < 2; ++j) g[j].ki_z *= alpha[j];
+  const std::array<double, kVehicles> alpha = integral_saturation_slopes(model, c);
+  for (int j = 0; j < kVehicles; ++j) g[j].ki_z *= alpha[j];
   return g;
 }
 
-void add_input_bound_conditions(const Model& model, const std::array<ControllerParameters, 2>& c,
+void add_input_bound_conditions(const Model& model, const std::array<ControllerParameters, kVehicles>& c,
                                 std::vector<Condition>& out) {
-  for (int j = 0; j < 2; ++j) {
+  for (int j = 0; j < kVehicles; ++j) {
     if (!c[j].saturation.all_finite()) continue;
     const double bound = input_bound(model.m_vehicle(j), model.d(j), c[j].gains, c[j].saturation);
     const double feedforward = hover_input(model, j, c[j].bar_mass_estimate, c[j].vehicle_mass_estimate).norm();
@@ -35,7 +35,7 @@ double max_relative_block_difference(const Eigen::MatrixXd& actual, const Eigen:
 
 }  // namespace
 
-StabilityReport analyze_stability(const Model& model, const std::array<ControllerParameters, 2>& controllers,
+StabilityReport analyze_stability(const Model& model, const std::array<ControllerParameters, kVehicles>& controllers,
                                   double lambda) {
   StabilityReport r;
   r.lambda = lambda;

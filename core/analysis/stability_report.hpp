@@ -9,6 +9,7 @@
 #include "core/analysis/decomposition.hpp"
 #include "core/analysis/eigenvalue_matching.hpp"
 #include "core/control/gain_design.hpp"
+#include "core/model/parameters.hpp"
 
 namespace barsim {
 
@@ -22,7 +23,7 @@ struct StabilityReport {
   MotionConstants constants;
   AsymmetryReport asymmetry;
   std::vector<Condition> conditions;
-  std::array<double, 2> xi_equilibrium{};  ///< xi_j* (ERRATA 4 / companion eq. 51)
+  std::array<double, kVehicles> xi_equilibrium{};  ///< xi_j* (errata E4 / companion eq. 51)
 
   PredictedBlocks predicted;
   std::array<EigenvalueList, 6> block_eigenvalues;  ///< indexed by Motion
@@ -41,7 +42,7 @@ struct StabilityReport {
 /// Analyse the closed loop at the canonical equilibrium (p* = 0, n* = e1,
 /// theta* = 0, F* = 0); by the invariance of companion eq. 28 (Remark 13)
 /// the result holds for every setpoint with zero pitch.
-StabilityReport analyze_stability(const Model& model, const std::array<ControllerParameters, 2>& controllers,
+StabilityReport analyze_stability(const Model& model, const std::array<ControllerParameters, kVehicles>& controllers,
                                   double lambda);
 
 }  // namespace barsim

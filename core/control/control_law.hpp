@@ -1,8 +1,10 @@
 // One vehicle's PID-like law: paper eq. 12, companion eqs. 36-37 and 43 for
 // any desired yaw, bounded as in companion eq. 48, with the integral sign of
-// ERRATA 3 and the yaw-term sign of ERRATA 5.
+// errata E3 and the yaw-term sign of errata E5.
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <type_traits>
 
 #include "core/control/gains.hpp"
@@ -39,8 +41,8 @@ VehicleTarget make_vehicle_target(const Model& model, int j, const PoseSetpoint&
 /// u_j(z) of companion eq. 48 (eq. 43 when every sigma is infinite), in the
 /// world frame [N]:
 ///   u_hat_j - m_j R [kp sat(R'(p_j - p_j*)) + kd sat(R' v_j)]          (per axis)
-///           + m_j d_j (kp_psi e3' S(n*) n + kd_psi sat(e3' w)) R e2     (ERRATA 5)
-///           - m_j sat(ki_z xi_j) e3                                     (ERRATA 3)
+///           + m_j d_j (kp_psi e3' S(n*) n + kd_psi sat(e3' w)) R e2     (errata E5)
+///           - m_j sat(ki_z xi_j) e3                                     (errata E3)
 /// For S = double, writes which channels are saturated if asked.
 template <typename S>
 Vec3<S> control_input(const Model& model, int j, const ControllerParameters& c, const VehicleTarget& t,
@@ -63,12 +65,12 @@ Vec3<S> control_input(const Model& model, int j, const ControllerParameters& c, 
 
   if constexpr (std::is_same_v<S, double>) {
     if (saturated != nullptr) {
+      // Each channel's argument, in the order of kSaturationChannels.
+      const std::array<double, kSaturationChannels.size()> args{e_p(0), e_v(0), e_p(1), e_v(1),
+                                                                 e_p(2), e_v(2), yaw_rate, integral};
       unsigned flags = 0;
-      const double args[] = {e_p(0), e_v(0), e_p(1), e_v(1), e_p(2), e_v(2), yaw_rate, integral};
-      const double sigmas[] = {s.position_x, s.velocity_x, s.position_y, s.velocity_y,
-                               s.position_z, s.velocity_z, s.yaw_rate, s.integral};
-      for (unsigned b = 0; b < 8; ++b) {
-        if (std::abs(args[b]) > sigmas[b]) flags |= 1u << b;
+      for (size_t b = 0; b < args.size(); ++b) {
+        if (std::abs(args[b]) > s.*kSaturationChannels[b].member) flags |= 1u << b;
       }
       *saturated = flags;
     }

@@ -43,7 +43,7 @@ VehicleGainsPair design_gains(const Model& model, const BaseGains& b) {
   const double dl = d1 * l1 - d2 * l2;
   const double cable_asymmetry = (l2 - l1) / (l1 * l2);
   VehicleGainsPair out;
-  for (int j = 0; j < 2; ++j) {
+  for (int j = 0; j < kVehicles; ++j) {
     VehicleGains& k = out[j];
     const double w = lever(model, j);
     k.kp_x = b.kp_x + w * c.f_p_x * c.delta_x;                 // (85a)
@@ -78,7 +78,7 @@ InferredBaseGains infer_base_gains(const Model& model, const VehicleGainsPair& g
 
   const VehicleGainsPair designed = design_gains(model, b);
   double residual = 0.0;
-  for (int j = 0; j < 2; ++j) {
+  for (int j = 0; j < kVehicles; ++j) {
     const VehicleGains& a = gains[j];
     const VehicleGains& d = designed[j];
     for (auto [x, y] : {std::pair{a.kp_x, d.kp_x}, {a.kd_x, d.kd_x}, {a.kp_y, d.kp_y}, {a.kd_y, d.kd_y},

@@ -1,5 +1,5 @@
 // Per-vehicle gains from base gains (companion eqs. 85, 92a, 98 with the
-// f_p,x of ERRATA 6), the inverse relation for user-given per-vehicle gains,
+// f_p,x of errata E6), the inverse relation for user-given per-vehicle gains,
 // the stability conditions (88), (94), (100), and the asymmetry reading of
 // paper Remark 5 / companion Remark 24.
 #pragma once

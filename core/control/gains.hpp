@@ -1,38 +1,61 @@
 // Controller gains: the base gains a user chooses and the per-vehicle gains
-// each vehicle's law (paper eq. 12, companion eq. 48) uses.
+// each vehicle's law (paper eq. 12, companion eq. 48) uses. Each set is
+// listed once, as X(name, unit, positive); the structs, the key tables (the
+// scenario's keys, the analysis output) and the wire description
+// (runtime/convert.cpp) are all made from these lists.
 #pragma once
 
 #include <array>
+#include <string_view>
+
+#include "core/model/parameters.hpp"
 
 namespace barsim {
 
-/// Base gains of the design relations (companion eqs. 85, 92a, 98).
+/// The base gains of the design relations (companion eqs. 85, 92a, 98).
+#define BARSIM_BASE_GAINS(X)                                                                                    \
+  X(kp_x, "1/s^2", false) X(kd_x, "1/s", false) X(kp_y, "1/s^2", false) X(kd_y, "1/s", false)                  \
+  X(kp_z, "1/s^2", false) X(kd_z, "1/s", false) X(ki_z, "1/s^3", false) X(k_r, "1/s", true)
+
+/// The gains of one vehicle's law. kp_psi, kd_psi are the yaw gains as
+/// companion eq. 92a defines them (the law uses them with the sign of
+/// errata E5); k_r is the attitude inner-loop gain.
+#define BARSIM_VEHICLE_GAINS(X)                                                                                 \
+  X(kp_x, "1/s^2", false) X(kd_x, "1/s", false) X(kp_y, "1/s^2", false) X(kd_y, "1/s", false)                  \
+  X(kp_psi, "1/s^2", false) X(kd_psi, "1/s", false) X(kp_z, "1/s^2", false) X(kd_z, "1/s", false)              \
+  X(ki_z, "1/s^3", false) X(k_r, "1/s", true)
+
+#define BARSIM_GAIN_MEMBER(name, unit, positive) double name = 0.0;
+
 struct BaseGains {
-  double kp_x = 0.0;  ///< [1/s^2]
-  double kd_x = 0.0;  ///< [1/s]
-  double kp_y = 0.0;  ///< [1/s^2]
-  double kd_y = 0.0;  ///< [1/s]
-  double kp_z = 0.0;  ///< [1/s^2]
-  double kd_z = 0.0;  ///< [1/s]
-  double ki_z = 0.0;  ///< [1/s^3]
-  double k_r = 0.0;   ///< attitude inner-loop gain [1/s]
+  BARSIM_BASE_GAINS(BARSIM_GAIN_MEMBER)
 };
 
-/// Gains of one vehicle's law. kp_psi, kd_psi are the yaw gains as companion
-/// eq. 92a defines them (the law uses them with the sign of ERRATA 5).
 struct VehicleGains {
-  double kp_x = 0.0;    ///< [1/s^2]
-  double kd_x = 0.0;    ///< [1/s]
-  double kp_y = 0.0;    ///< [1/s^2]
-  double kd_y = 0.0;    ///< [1/s]
-  double kp_psi = 0.0;  ///< [1/s^2]
-  double kd_psi = 0.0;  ///< [1/s]
-  double kp_z = 0.0;    ///< [1/s^2]
-  double kd_z = 0.0;    ///< [1/s]
-  double ki_z = 0.0;    ///< [1/s^3]
-  double k_r = 0.0;     ///< [1/s]
+  BARSIM_VEHICLE_GAINS(BARSIM_GAIN_MEMBER)
 };
 
-using VehicleGainsPair = std::array<VehicleGains, 2>;
+#undef BARSIM_GAIN_MEMBER
+
+using VehicleGainsPair = std::array<VehicleGains, kVehicles>;
+
+/// One gain: its scenario key, its unit, where it is, and whether it must be > 0.
+template <typename Gains> struct GainKey {
+  std::string_view key;
+  std::string_view unit;
+  double Gains::*member;
+  bool positive;
+};
+
+#define BARSIM_BASE_GAIN_KEY(name, unit, positive) GainKey<BaseGains>{#name, unit, &BaseGains::name, positive},
+#define BARSIM_VEHICLE_GAIN_KEY(name, unit, positive) GainKey<VehicleGains>{#name, unit, &VehicleGains::name, positive},
+
+/// Every base gain, in the order of BARSIM_BASE_GAINS.
+inline constexpr std::array kBaseGainKeys{BARSIM_BASE_GAINS(BARSIM_BASE_GAIN_KEY)};
+/// Every per-vehicle gain, in the order of BARSIM_VEHICLE_GAINS.
+inline constexpr std::array kVehicleGainKeys{BARSIM_VEHICLE_GAINS(BARSIM_VEHICLE_GAIN_KEY)};
+
+#undef BARSIM_BASE_GAIN_KEY
+#undef BARSIM_VEHICLE_GAIN_KEY
 
 }  // namespace barsim

@@ -8,8 +8,8 @@
 namespace barsim {
 
 bool SaturationLimits::all_finite() const {
-  for (double s : {position_x, velocity_x, position_y, velocity_y, position_z, velocity_z, yaw_rate, integral}) {
-    if (!std::isfinite(s)) return false;
+  for (const SaturationChannel& c : kSaturationChannels) {
+    if (!std::isfinite(this->*c.member)) return false;
   }
   return true;
 }

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string_view>
 
 #include "core/control/gains.hpp"
 
@@ -12,27 +13,45 @@ namespace barsim {
 
 inline constexpr double kNoSaturation = std::numeric_limits<double>::infinity();
 
-/// Saturation constants sigma of companion eq. 48, per channel. Infinity
-/// (the default) turns a channel's saturation off, so the law degenerates into
-/// the unsaturated law of eq. 43 (paper eq. 12).
+/// The saturation channels of companion eq. 48, once, as X(name, unit,
+/// symbol): the order of a command's saturation bits (bit k is the k-th
+/// channel), of the scenario's [control.saturation] keys and of the wire's
+/// VehicleDescription.saturation.
+#define BARSIM_SATURATION_CHANNELS(X)                                                                             \
+  X(position_x, "m", "sigma_p,x") X(velocity_x, "m/s", "sigma_d,x") X(position_y, "m", "sigma_p,y")              \
+  X(velocity_y, "m/s", "sigma_d,y") X(position_z, "m", "sigma_p,z") X(velocity_z, "m/s", "sigma_d,z")            \
+  X(yaw_rate, "rad/s", "sigma_d,psi") X(integral, "m/s^2", "sigma_i,z")
+
+/// Saturation constants sigma of companion eq. 48, per channel (integral
+/// bounds ki_z xi). Infinity (the default) turns a channel's saturation off,
+/// so the law degenerates into the unsaturated law of eq. 43 (paper eq. 12).
 struct SaturationLimits {
-  double position_x = kNoSaturation;  ///< sigma_p,x [m]
-  double velocity_x = kNoSaturation;  ///< sigma_d,x [m/s]
-  double position_y = kNoSaturation;  ///< sigma_p,y [m]
-  double velocity_y = kNoSaturation;  ///< sigma_d,y [m/s]
-  double position_z = kNoSaturation;  ///< sigma_p,z [m]
-  double velocity_z = kNoSaturation;  ///< sigma_d,z [m/s]
-  double yaw_rate = kNoSaturation;    ///< sigma_d,psi [rad/s]
-  double integral = kNoSaturation;    ///< sigma_i,z [m/s^2], bounds ki_z xi
+#define BARSIM_SATURATION_MEMBER(name, unit, symbol) double name = kNoSaturation;
+  BARSIM_SATURATION_CHANNELS(BARSIM_SATURATION_MEMBER)
+#undef BARSIM_SATURATION_MEMBER
   bool all_finite() const;
 };
 
-/// Saturation channel bits reported in a command's flags (a channel counts
-/// as saturated when its argument exceeds its sigma).
-enum SaturationChannel : unsigned {
-  kSatPositionX = 1u << 0, kSatVelocityX = 1u << 1, kSatPositionY = 1u << 2, kSatVelocityY = 1u << 3,
-  kSatPositionZ = 1u << 4, kSatVelocityZ = 1u << 5, kSatYawRate = 1u << 6, kSatIntegral = 1u << 7,
+/// One saturation channel: its scenario key, unit, symbol and member.
+struct SaturationChannel {
+  std::string_view key;
+  std::string_view unit;
+  std::string_view symbol;
+  double SaturationLimits::*member;
 };
+
+#define BARSIM_SATURATION_KEY(name, unit, symbol) SaturationChannel{#name, unit, symbol, &SaturationLimits::name},
+/// Every channel in bit order: a command's `saturated` has bit k set when channel k saturated.
+inline constexpr std::array kSaturationChannels{BARSIM_SATURATION_CHANNELS(BARSIM_SATURATION_KEY)};
+#undef BARSIM_SATURATION_KEY
+
+/// The bit of a channel in a command's `saturated`, e.g. saturation_bit(&SaturationLimits::integral).
+constexpr unsigned saturation_bit(double SaturationLimits::*channel) {
+  for (size_t b = 0; b < kSaturationChannels.size(); ++b) {
+    if (kSaturationChannels[b].member == channel) return 1u << b;
+  }
+  return 0;
+}
 
 /// sat_sigma(x) = sigma x / sqrt(sigma^2 + x^2) (companion eq. 47's example):
 /// odd, sat(0) = 0, 0 < sat' <= 1, sat'(0) = 1, holomorphic.

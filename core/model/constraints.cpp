@@ -13,7 +13,7 @@ ConstraintJacobian constraint_jacobian(const Model& model, const SystemState& z)
   D.block<1, 3>(0, kN) = 2.0 * n.transpose();
   D.block<1, 3>(1, kN) = w.transpose();
   D.block<1, 3>(1, kW) = n.transpose();
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     const double d = model.d(i);
     const Vector3 e = cable_vector(model, z, i);
     const Vector3 rho = cable_relative_velocity(model, z, i);
@@ -38,7 +38,7 @@ ConstraintJacobian constraint_jacobian(const Model& model, const SystemState& z)
 
 double constraint_residual(const Model& model, const MechanicalState& x) {
   double worst = std::max(std::abs(x.n().norm() - 1.0), std::abs(x.n().dot(x.w())));
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     const Vector3 e = cable_vector(model, x, i);
     worst = std::max(worst, std::abs(e.norm() - model.l(i)));
     worst = std::max(worst, std::abs(e.dot(cable_relative_velocity(model, x, i))) / model.l(i));

@@ -31,7 +31,7 @@ template <typename S> ConstraintVector<S> constraints(const Model& model, const 
   ConstraintVector<S> f;
   f(0) = dot<S>(z.n(), z.n()) - S(1);
   f(1) = dot<S>(z.n(), z.w());
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     const Vec3<S> e = cable_vector(model, z, i);
     f(2 + i) = dot(e, e) - S(model.l(i) * model.l(i));
     f(4 + i) = dot(e, cable_relative_velocity(model, z, i));

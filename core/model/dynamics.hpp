@@ -17,7 +17,7 @@ namespace barsim {
 template <typename S> struct LoadsT {
   /// Total force on each vehicle: its thrust u_bar_i (companion 30b) plus any
   /// disturbance [N].
-  std::array<Vec3<S>, 2> vehicle_force{Vec3<S>::Zero(), Vec3<S>::Zero()};
+  std::array<Vec3<S>, kVehicles> vehicle_force{Vec3<S>::Zero(), Vec3<S>::Zero()};
   Vec3<S> bar_force = Vec3<S>::Zero();   ///< disturbance on the bar at its centre [N]
   Vec3<S> bar_torque = Vec3<S>::Zero();  ///< disturbance torque on the bar [N m]; the part along n is ignored
 };
@@ -26,20 +26,20 @@ using Loads = LoadsT<double>;
 /// Cable tensions T_1, T_2 [N] (companion eq. 13): the unique values for
 /// which the second time derivative of both cable-length constraints
 /// vanishes. With zero disturbances this is eq. 13 with u_i replaced by the
-/// thrust u_bar_i (ERRATA 2); disturbances enter the right-hand side the same
+/// thrust u_bar_i (errata E2); disturbances enter the right-hand side the same
 /// way the thrust and the bar's own motion do.
 template <typename S>
-std::array<S, 2> cable_tensions(const Model& model, const MechanicalStateT<S>& x, const LoadsT<S>& loads) {
+std::array<S, kVehicles> cable_tensions(const Model& model, const MechanicalStateT<S>& x, const LoadsT<S>& loads) {
   const S m(model.m());
   const S J(model.J());
   const Vec3<S> n = x.n();
   const Vec3<S> w = x.w();
   const Vec3<S> w_w_n = cross<S>(w, cross<S>(w, n));
   const Vec3<S> torque_arm = cross<S>(loads.bar_torque, n);
-  std::array<Vec3<S>, 2> n_cable;  // n_i = (p_i - (p + d_i n)) / l_i, eq. 9a
-  std::array<Vec3<S>, 2> a;        // S(n) n_i
-  std::array<S, 2> rhs;            // T(z) of eq. 13c, plus disturbances
-  for (int i = 0; i < 2; ++i) {
+  std::array<Vec3<S>, kVehicles> n_cable;  // n_i = (p_i - (p + d_i n)) / l_i, eq. 9a
+  std::array<Vec3<S>, kVehicles> a;        // S(n) n_i
+  std::array<S, kVehicles> rhs;            // T(z) of eq. 13c, plus disturbances
+  for (int i = 0; i < kVehicles; ++i) {
     n_cable[i] = -cable_vector(model, x, i) / S(model.l(i));
     a[i] = cross<S>(n, n_cable[i]);
     const Vec3<S> rho = cable_relative_velocity(model, x, i);
@@ -49,9 +49,9 @@ std::array<S, 2> cable_tensions(const Model& model, const MechanicalStateT<S>& x
              dot(n_cable[i], loads.bar_force) - m * d / J * dot(n_cable[i], torque_arm);
   }
   // M(z_p) of eq. 13b.
-  S M[2][2];
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) {
+  S M[kVehicles][kVehicles];
+  for (int i = 0; i < kVehicles; ++i) {
+    for (int j = 0; j < kVehicles; ++j) {
       M[i][j] = dot(n_cable[i], n_cable[j]) + m * S(model.d(i) * model.d(j)) / J * dot(a[i], a[j]);
     }
     M[i][i] += m / S(model.m_vehicle(i)) * dot(n_cable[i], n_cable[i]);
@@ -64,8 +64,8 @@ std::array<S, 2> cable_tensions(const Model& model, const MechanicalStateT<S>& x
 /// of paper eq. 5) under the given loads. Writes the tensions if asked.
 template <typename S>
 MechanicalStateT<S> mechanical_derivative(const Model& model, const MechanicalStateT<S>& x, const LoadsT<S>& loads,
-                                          std::array<S, 2>* tensions_out = nullptr) {
-  const std::array<S, 2> T = cable_tensions(model, x, loads);
+                                          std::array<S, kVehicles>* tensions_out = nullptr) {
+  const std::array<S, kVehicles> T = cable_tensions(model, x, loads);
   if (tensions_out != nullptr) *tensions_out = T;
   const S m(model.m());
   const S J(model.J());
@@ -77,7 +77,7 @@ MechanicalStateT<S> mechanical_derivative(const Model& model, const MechanicalSt
   dx.n() = cross<S>(x.w(), n);
   Vec3<S> force_bar = loads.bar_force;
   Vec3<S> torque_bar = loads.bar_torque - n * dot(n, loads.bar_torque) / dot(n, n);
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     const Vec3<S> n_i = -cable_vector(model, x, i) / S(model.l(i));
     const Vec3<S> tension_i = T[i] * n_i;  // T_i of eq. 9b
     force_bar += tension_i;
@@ -91,7 +91,7 @@ MechanicalStateT<S> mechanical_derivative(const Model& model, const MechanicalSt
 }
 
 /// Thrust of a vehicle whose thrust direction is r and whose desired force is
-/// u: u_bar = (u' r) r (companion eq. 30b; ERRATA 1).
+/// u: u_bar = (u' r) r (companion eq. 30b; errata E1).
 template <typename S> Vec3<S> thrust_from_input(const Vec3<S>& u, const Vec3<S>& r) {
   return dot(u, r) * r;
 }

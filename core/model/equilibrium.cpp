@@ -22,11 +22,11 @@ Vector3 vehicle_target_position(const Model& model, const PoseSetpoint& setpoint
   return setpoint.p_W + model.d(i) * bar_direction(setpoint.yaw, setpoint.pitch) + model.l(i) * kE3;
 }
 
-SystemState equilibrium_state(const Model& model, const PoseSetpoint& setpoint, const std::array<double, 2>& xi) {
+SystemState equilibrium_state(const Model& model, const PoseSetpoint& setpoint, const std::array<double, kVehicles>& xi) {
   SystemState z;
   z.p() = setpoint.p_W;
   z.n() = bar_direction(setpoint.yaw, setpoint.pitch);
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     z.p_vehicle(i) = vehicle_target_position(model, setpoint, i);
     z.r(i) = equilibrium_input(model, i).normalized();
     z.xi(i) = xi[i];

@@ -26,7 +26,7 @@ Model::Model(const ModelParameters& parameters) : p_(parameters) {
   require_positive(p_.g, "world.g");
   require_positive(p_.bar.mass, "world.bar.mass");
   require_positive(p_.bar.inertia, "world.bar.inertia");
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     const VehicleParameters& v = p_.vehicle[i];
     const std::string where = fmt::format("world.vehicle[{}]", i);
     if (v.id != i + 1) {

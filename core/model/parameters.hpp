@@ -8,6 +8,10 @@
 
 namespace barsim {
 
+/// How many vehicles carry the bar. Where code counts vehicles it says
+/// kVehicles; where it names one, it says 1 or 2 (an id) or 0 or 1 (an index).
+inline constexpr int kVehicles = 2;
+
 /// One vehicle and its cable. Vehicle j of the paper has id j (1 or 2).
 struct VehicleParameters {
   int id = 0;
@@ -24,7 +28,7 @@ struct BarParameters {
 struct ModelParameters {
   double g = 9.81;  ///< gravity [m/s^2], acting along -e3
   BarParameters bar;
-  std::array<VehicleParameters, 2> vehicle;
+  std::array<VehicleParameters, kVehicles> vehicle;
 };
 
 /// Validated, immutable model. Vehicle index 0 is vehicle id 1, index 1 is id 2.

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/model/linalg.hpp"
+#include "core/model/parameters.hpp"
 
 namespace barsim {
 
@@ -73,11 +74,11 @@ using SystemState = SystemStateT<double>;
 /// Assemble the 32-dimensional state from its mechanical part and the two
 /// vehicles' onboard states (thrust directions and integrators).
 template <typename S>
-SystemStateT<S> assemble_state(const MechanicalStateT<S>& mechanical, const std::array<Vec3<S>, 2>& r,
-                               const std::array<S, 2>& xi) {
+SystemStateT<S> assemble_state(const MechanicalStateT<S>& mechanical, const std::array<Vec3<S>, kVehicles>& r,
+                               const std::array<S, kVehicles>& xi) {
   SystemStateT<S> z;
   z.x.template head<state_index::kMechanical>() = mechanical.x;
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     z.r(i) = r[i];
     z.xi(i) = xi[i];
   }

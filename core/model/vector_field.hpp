@@ -1,6 +1,6 @@
 // The open-loop vector field Z(z, u) on R^32 of paper eq. 5 (companion
 // eqs. 30b and 40b): kinematics, dynamics under the thrust u_bar_i =
-// (u_i' r_i) r_i (ERRATA 1), the attitude inner loop (eq. 6) and the
+// (u_i' r_i) r_i (errata E1), the attitude inner loop (eq. 6) and the
 // vertical integrators xi_i' = e3'(p_i - p_i*) (eq. 7).
 #pragma once
 
@@ -8,6 +8,7 @@
 
 #include "core/model/attitude_loop.hpp"
 #include "core/model/dynamics.hpp"
+#include "core/model/parameters.hpp"
 
 namespace barsim {
 
@@ -18,15 +19,15 @@ struct VehicleLoopParameters {
 };
 
 template <typename S>
-SystemStateT<S> open_loop_field(const Model& model, const std::array<VehicleLoopParameters, 2>& vehicles,
-                                const SystemStateT<S>& z, const std::array<Vec3<S>, 2>& u,
+SystemStateT<S> open_loop_field(const Model& model, const std::array<VehicleLoopParameters, kVehicles>& vehicles,
+                                const SystemStateT<S>& z, const std::array<Vec3<S>, kVehicles>& u,
                                 const LoadsT<S>& disturbance = {}) {
   LoadsT<S> loads = disturbance;
-  for (int i = 0; i < 2; ++i) loads.vehicle_force[i] += thrust_from_input<S>(u[i], z.r(i));
+  for (int i = 0; i < kVehicles; ++i) loads.vehicle_force[i] += thrust_from_input<S>(u[i], z.r(i));
   const MechanicalStateT<S> dx = mechanical_derivative(model, z.mechanical(), loads);
   SystemStateT<S> dz;
   dz.x.template head<state_index::kMechanical>() = dx.x;
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     dz.r(i) = attitude_rate<S>(vehicles[i].k_r, z.r(i), u[i]);
     dz.xi(i) = z.p_vehicle(i)(2) - S(vehicles[i].target_height);
   }

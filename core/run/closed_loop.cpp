@@ -1,4 +1,4 @@
-#include "core/sim/closed_loop.hpp"
+#include "core/run/closed_loop.hpp"
 
 namespace barsim {
 
@@ -10,7 +10,7 @@ ClosedLoopSimulation::ClosedLoopSimulation(const Scenario& scenario, const Initi
       plant_(scenario.model, scenario.simulation.plant(), start.x),
       controllers_{VehicleController(scenario.model, 0, scenario.control.vehicles[0]),
                    VehicleController(scenario.model, 1, scenario.control.vehicles[1])} {
-  for (int j = 0; j < 2; ++j) controllers_[j].reset(start.r[j], start.xi[j]);
+  for (int j = 0; j < kVehicles; ++j) controllers_[j].reset(start.r[j], start.xi[j]);
   for (const SetpointEvent& e : scenario.setpoints) setpoints_.add(e);
   for (const DisturbanceEvent& e : scenario.disturbances) disturbances_.add(e);
 }
@@ -30,7 +30,7 @@ std::optional<PhysicsFault> ClosedLoopSimulation::run(const std::function<void(c
       applied("setpoint", event->sequence, k, "agent 2");
     }
     StepRecord record{k, plant_.time(), plant_.state(), {}, plant_.tensions(), plant_.residual()};
-    for (int j = 0; j < 2; ++j) record.command[j] = controllers_[j].update(record.x, h);
+    for (int j = 0; j < kVehicles; ++j) record.command[j] = controllers_[j].update(record.x, h);
     on_step(record);
     if (k == last || (stop && stop())) return std::nullopt;
     for (const std::uint32_t sequence : disturbances_.starting(k, h)) applied("disturbance", sequence, k, "plant");

@@ -5,10 +5,12 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 
+#include "core/model/parameters.hpp"
+#include "core/run/step_record.hpp"
 #include "core/scenario/scenario.hpp"
 #include "core/sim/physics_check.hpp"
-#include "core/sim/step_record.hpp"
 
 namespace barsim {
 
@@ -34,7 +36,7 @@ class ClosedLoopSimulation {
 
   const Scenario* scenario_;
   Plant plant_;
-  std::array<VehicleController, 2> controllers_;
+  std::array<VehicleController, kVehicles> controllers_;
   SetpointSchedule setpoints_;
   DisturbanceSchedule disturbances_;
 };

@@ -1,4 +1,4 @@
-#include "core/sim/run_recorder.hpp"
+#include "core/run/run_recorder.hpp"
 
 #include <algorithm>
 #include <fmt/format.h>

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "core/sim/run_summary.hpp"
-#include "core/sim/trajectory_csv.hpp"
+#include "core/run/run_summary.hpp"
+#include "core/run/trajectory_csv.hpp"
 
 namespace barsim {
 

@@ -1,11 +1,11 @@
-#include "core/sim/run_summary.hpp"
+#include "core/run/run_summary.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
 
-#include "core/control/vehicle_controller.hpp"
+#include "core/control/integral_equilibrium.hpp"
 
 namespace barsim {
 namespace {
@@ -68,7 +68,7 @@ void RunSummaryBuilder::accumulate(Accumulator& a, const Cut& cut, double t, dou
   } else if (!a.entered) {
     a.entered = t;
   }
-  for (size_t j = 0; j < 2; ++j) {
+  for (size_t j = 0; j < kVehicles; ++j) {
     a.min_tension[j] = std::min(a.min_tension[j], r.tension[j]);
     a.peak_input[j] = std::max(a.peak_input[j], r.command[j].u.norm());
     if (r.command[j].saturated != 0) a.saturation_time[j] += scenario_->simulation.control_period;
@@ -101,7 +101,7 @@ void RunSummaryBuilder::add(const StepRecord& r) {
   // Only the last kSteadyStateWindow seconds can count for the steady state.
   window_.push_back({r.t, e_pos, e_angle});
   while (window_.front().t < r.t - kSteadyStateWindow - 1e-12) window_.pop_front();
-  for (size_t j = 0; j < 2; ++j) {
+  for (size_t j = 0; j < kVehicles; ++j) {
     VehicleRunSummary& v = vehicles_[j];
     v.min_tension = std::min(v.min_tension, r.tension[j]);
     v.peak_input = std::max(v.peak_input, r.command[j].u.norm());
@@ -199,8 +199,8 @@ RunSummary RunSummaryBuilder::finish() const {
     s.phases.push_back(phase);
   }
 
-  const std::array<double, 2> xi_star = equilibrium_integrators(scenario_->model, scenario_->control.vehicles);
-  for (size_t j = 0; j < 2; ++j) {
+  const std::array<double, kVehicles> xi_star = equilibrium_integrators(scenario_->model, scenario_->control.vehicles);
+  for (size_t j = 0; j < kVehicles; ++j) {
     s.vehicle[j] = vehicles_[j];
     s.vehicle[j].xi_final = last.command[j].xi;
     s.vehicle[j].xi_equilibrium = xi_star[j];
@@ -210,7 +210,7 @@ RunSummary RunSummaryBuilder::finish() const {
 
 nlohmann::json to_json(const RunSummary& s) {
   nlohmann::json vehicles = nlohmann::json::object();
-  for (size_t j = 0; j < 2; ++j) {
+  for (size_t j = 0; j < kVehicles; ++j) {
     const VehicleRunSummary& v = s.vehicle[j];
     vehicles[std::to_string(j + 1)] = {{"xi_final", v.xi_final},
                                        {"xi_equilibrium", v.xi_equilibrium},

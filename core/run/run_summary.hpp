@@ -19,8 +19,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/model/parameters.hpp"
 #include "core/scenario/scenario.hpp"
-#include "core/sim/step_record.hpp"
+#include "core/run/step_record.hpp"
 
 namespace barsim {
 
@@ -73,14 +74,14 @@ struct PhaseSummary {
   std::optional<double> overshoot_deg;   ///< past the target yaw (yaw steps only)
   double steady_state_position_error = 0.0;  ///< mean over the last kSteadyStateWindow [m]
   double steady_state_angle_error_deg = 0.0;
-  std::array<double, 2> min_tension{};
-  std::array<double, 2> peak_input{};
-  std::array<double, 2> saturation_time{};   ///< [s] with any channel saturated
+  std::array<double, kVehicles> min_tension{};
+  std::array<double, kVehicles> peak_input{};
+  std::array<double, kVehicles> saturation_time{};   ///< [s] with any channel saturated
 };
 
 struct VehicleRunSummary {
   double xi_final = 0.0;
-  double xi_equilibrium = 0.0;  ///< xi_j* of the final setpoint (ERRATA 4 / companion 51)
+  double xi_equilibrium = 0.0;  ///< xi_j* of the final setpoint (errata E4 / companion 51)
   double min_tension = 0.0;     ///< smallest recorded tension [N]
   double peak_input = 0.0;      ///< largest |u_j| [N]
   std::int64_t saturated_steps = 0;
@@ -98,7 +99,7 @@ struct RunSummary {
   double max_residual = 0.0;
   bool converged = false;             ///< within kPositionTolerance and kAngleToleranceDeg at the end
   bool all_phases_settled = false;
-  std::array<VehicleRunSummary, 2> vehicle;
+  std::array<VehicleRunSummary, kVehicles> vehicle;
   std::vector<PhaseSummary> phases;
   std::vector<RunIncident> incidents;
   std::vector<TimelineEntry> timeline;
@@ -134,10 +135,10 @@ class RunSummaryBuilder {
     double max_angle_error_deg = 0.0;
     std::optional<double> overshoot;
     std::optional<double> overshoot_deg;
-    std::array<double, 2> min_tension{std::numeric_limits<double>::infinity(),
+    std::array<double, kVehicles> min_tension{std::numeric_limits<double>::infinity(),
                                       std::numeric_limits<double>::infinity()};
-    std::array<double, 2> peak_input{};
-    std::array<double, 2> saturation_time{};
+    std::array<double, kVehicles> peak_input{};
+    std::array<double, kVehicles> saturation_time{};
     double steady_position = 0.0, steady_angle = 0.0;  ///< sums over the window before the phase's end
     int steady_count = 0;
   };
@@ -165,7 +166,7 @@ class RunSummaryBuilder {
   std::vector<RejectedSample> rejected_;
   std::optional<StepRecord> last_;
   double max_residual_ = 0.0;
-  std::array<VehicleRunSummary, 2> vehicles_;
+  std::array<VehicleRunSummary, kVehicles> vehicles_;
 };
 
 nlohmann::json to_json(const RunSummary& summary);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/control/vehicle_controller.hpp"
+#include "core/model/parameters.hpp"
 #include "core/model/state.hpp"
 
 namespace barsim {
@@ -16,8 +17,8 @@ struct StepRecord {
   std::int64_t step = 0;
   double t = 0.0;  ///< k h [s]
   MechanicalState x;
-  std::array<VehicleCommand, 2> command;
-  std::array<double, 2> tension{};  ///< at t_k under the thrust of the previous step [N]
+  std::array<VehicleCommand, kVehicles> command;
+  std::array<double, kVehicles> tension{};  ///< at t_k under the thrust of the previous step [N]
   double residual = 0.0;            ///< constraint_residual(x)
 };
 

@@ -1,4 +1,4 @@
-#include "core/sim/trajectory_csv.hpp"
+#include "core/run/trajectory_csv.hpp"
 
 #include <cerrno>
 #include <cstring>
@@ -43,7 +43,7 @@ std::string TrajectoryCsvWriter::header() {
   fmt::format_to(std::back_inserter(out), "t");
   for (const std::string& name : state_names()) fmt::format_to(std::back_inserter(out), ",{}", name);
   fmt::format_to(std::back_inserter(out), ",T1,T2");
-  for (int j = 1; j <= 2; ++j) {
+  for (int j = 1; j <= kVehicles; ++j) {
     fmt::format_to(std::back_inserter(out), ",u{0}_x,u{0}_y,u{0}_z,thrust{0}_x,thrust{0}_y,thrust{0}_z", j);
   }
   fmt::format_to(std::back_inserter(out), ",residual,sat1,sat2,step\n");

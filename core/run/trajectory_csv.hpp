@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-#include "core/sim/step_record.hpp"
+#include "core/run/step_record.hpp"
 
 namespace barsim {
 

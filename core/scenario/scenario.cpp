@@ -7,7 +7,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "core/control/vehicle_controller.hpp"
+#include "core/control/integral_equilibrium.hpp"
 #include "core/sim/event_limits.hpp"
 #include "core/sim/projection.hpp"
 
@@ -35,7 +35,7 @@ VehicleParameters read_vehicle(TomlTable& t) {
 template <typename Read>
 void for_each_vehicle_entry(TomlTable& parent, std::string_view name, bool require_both, Read&& read) {
   std::vector<TomlTable> entries = parent.array_of_tables(name);
-  std::array<int, 2> line_of_id{0, 0};
+  std::array<int, kVehicles> line_of_id{0, 0};
   for (TomlTable& entry : entries) {
     const int id = static_cast<int>(entry.integer("id", std::nullopt, 1, 2));
     if (line_of_id[id - 1] != 0) {
@@ -60,7 +60,7 @@ Model read_world(TomlTable& top) {
   p.bar.mass = bar->number("mass", std::nullopt, NumberRange::positive());
   p.bar.inertia = bar->number("inertia", std::nullopt, NumberRange::positive());
   bar->reject_unknown_keys();
-  std::array<int, 2> attachment_line{0, 0};
+  std::array<int, kVehicles> attachment_line{0, 0};
   for_each_vehicle_entry(*world, "vehicle", true, [&](int i, TomlTable& entry) {
     p.vehicle[i] = read_vehicle(entry);
     attachment_line[i] = entry.line_of("attachment");
@@ -76,52 +76,30 @@ Model read_world(TomlTable& top) {
   return Model(p);
 }
 
-BaseGains read_base_gains(TomlTable& t) {
-  BaseGains b;
-  const NumberRange any = NumberRange::any();
-  b.kp_x = t.number("kp_x", std::nullopt, any);
-  b.kd_x = t.number("kd_x", std::nullopt, any);
-  b.kp_y = t.number("kp_y", std::nullopt, any);
-  b.kd_y = t.number("kd_y", std::nullopt, any);
-  b.kp_z = t.number("kp_z", std::nullopt, any);
-  b.kd_z = t.number("kd_z", std::nullopt, any);
-  b.ki_z = t.number("ki_z", std::nullopt, any);
-  b.k_r = t.number("k_r", std::nullopt, NumberRange::positive());
-  return b;
+/// Reads every gain of a key table (base or per-vehicle gains), each required.
+template <typename Gains, size_t N> Gains read_gains(TomlTable& t, const std::array<GainKey<Gains>, N>& keys) {
+  Gains g;
+  for (const GainKey<Gains>& k : keys) {
+    g.*k.member = t.number(k.key, std::nullopt, k.positive ? NumberRange::positive() : NumberRange::any());
+  }
+  return g;
 }
 
-constexpr std::array<const char*, 10> kVehicleGainKeys{"kp_x",   "kd_x", "kp_y", "kd_y", "kp_psi",
-                                                        "kd_psi", "kp_z", "kd_z", "ki_z", "k_r"};
-
-VehicleGains read_vehicle_gains(TomlTable& t) {
-  VehicleGains k;
-  const NumberRange any = NumberRange::any();
-  k.kp_x = t.number("kp_x", std::nullopt, any);
-  k.kd_x = t.number("kd_x", std::nullopt, any);
-  k.kp_y = t.number("kp_y", std::nullopt, any);
-  k.kd_y = t.number("kd_y", std::nullopt, any);
-  k.kp_psi = t.number("kp_psi", std::nullopt, any);
-  k.kd_psi = t.number("kd_psi", std::nullopt, any);
-  k.kp_z = t.number("kp_z", std::nullopt, any);
-  k.kd_z = t.number("kd_z", std::nullopt, any);
-  k.ki_z = t.number("ki_z", std::nullopt, any);
-  k.k_r = t.number("k_r", std::nullopt, NumberRange::positive());
-  return k;
+/// Refuses, with why, any key of the table that is in t.
+template <typename Gains, size_t N>
+void refuse_gain_keys(TomlTable& t, const std::array<GainKey<Gains>, N>& keys, std::string_view why) {
+  for (const GainKey<Gains>& k : keys) {
+    if (t.has(k.key)) t.fail(k.key, why);
+  }
 }
 
 SaturationLimits read_saturation(TomlTable& control) {
   SaturationLimits s;
   std::optional<TomlTable> t = control.table("saturation");
   if (!t) return s;
-  const NumberRange positive = NumberRange::positive();
-  s.position_x = t->number("position_x", kNoSaturation, positive);
-  s.velocity_x = t->number("velocity_x", kNoSaturation, positive);
-  s.position_y = t->number("position_y", kNoSaturation, positive);
-  s.velocity_y = t->number("velocity_y", kNoSaturation, positive);
-  s.position_z = t->number("position_z", kNoSaturation, positive);
-  s.velocity_z = t->number("velocity_z", kNoSaturation, positive);
-  s.yaw_rate = t->number("yaw_rate", kNoSaturation, positive);
-  s.integral = t->number("integral", kNoSaturation, positive);
+  for (const SaturationChannel& c : kSaturationChannels) {
+    s.*c.member = t->number(c.key, kNoSaturation, NumberRange::positive());
+  }
   t->reject_unknown_keys();
   return s;
 }
@@ -129,9 +107,9 @@ SaturationLimits read_saturation(TomlTable& control) {
 /// Companion eqs. 49-50: with every channel saturated, each vehicle's input
 /// must stay bounded away from zero (|u_j - u_hat_j| <= u_bar_j < |u_hat_j|),
 /// or the desired attitude u_j/|u_j| can become undefined.
-void check_input_bound(TomlTable& control, const Model& model, const std::array<ControllerParameters, 2>& c) {
+void check_input_bound(TomlTable& control, const Model& model, const std::array<ControllerParameters, kVehicles>& c) {
   if (!c[0].saturation.all_finite()) return;  // some channel unbounded: eq. 50 gives no bound to check
-  for (size_t j = 0; j < 2; ++j) {
+  for (size_t j = 0; j < kVehicles; ++j) {
     const double bound = input_bound(model.m_vehicle(static_cast<int>(j)), model.d(static_cast<int>(j)),
                                      c[j].gains, c[j].saturation);
     const double feedforward =
@@ -154,30 +132,25 @@ ControlSettings read_control(TomlTable& top, const Model& model) {
   c.mode = mode == "explicit" ? GainMode::kExplicit : GainMode::kDesigned;
   VehicleGainsPair gains{};
   if (c.mode == GainMode::kDesigned) {
-    c.base = read_base_gains(*control);
+    c.base = read_gains(*control, kBaseGainKeys);
   } else {
-    for (const char* key : {"kp_x", "kd_x", "kp_y", "kd_y", "kp_z", "kd_z", "ki_z", "k_r"}) {
-      if (control->has(key)) {
-        control->fail(key, "base gains are not used with gains = \"explicit\"; give each vehicle's gains in "
-                           "[[control.vehicle]] instead");
-      }
-    }
+    refuse_gain_keys(*control, kBaseGainKeys,
+                     "base gains are not used with gains = \"explicit\"; give each vehicle's gains in "
+                     "[[control.vehicle]] instead");
   }
   const double bar_mass_estimate = control->number("bar_mass_estimate", 0.0, NumberRange::non_negative());
   const SaturationLimits saturation = read_saturation(*control);
-  std::array<double, 2> mass_estimate{model.m_vehicle(0), model.m_vehicle(1)};
+  std::array<double, kVehicles> mass_estimate{model.m_vehicle(0), model.m_vehicle(1)};
   for_each_vehicle_entry(*control, "vehicle", c.mode == GainMode::kExplicit, [&](int i, TomlTable& entry) {
     mass_estimate[i] = entry.number("mass_estimate", model.m_vehicle(i), NumberRange::positive());
     if (c.mode == GainMode::kExplicit) {
-      gains[i] = read_vehicle_gains(entry);
+      gains[i] = read_gains(entry, kVehicleGainKeys);
     } else {
-      for (const char* key : kVehicleGainKeys) {
-        if (entry.has(key)) entry.fail(key, "per-vehicle gains need [control] gains = \"explicit\"");
-      }
+      refuse_gain_keys(entry, kVehicleGainKeys, "per-vehicle gains need [control] gains = \"explicit\"");
     }
     entry.reject_unknown_keys();
   });
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     const double needed = std::abs(hover_input(model, i, bar_mass_estimate, mass_estimate[i])(2) -
                                    equilibrium_input(model, i)(2)) / model.m_vehicle(i);
     if (!(needed < saturation.integral)) {
@@ -189,7 +162,7 @@ ControlSettings read_control(TomlTable& top, const Model& model) {
   if (c.mode == GainMode::kDesigned) {
     c.vehicles = designed_controllers(model, c.base, saturation, bar_mass_estimate, mass_estimate);
   } else {
-    for (size_t i = 0; i < 2; ++i) {
+    for (size_t i = 0; i < kVehicles; ++i) {
       c.vehicles[i] = ControllerParameters{gains[i], saturation, bar_mass_estimate, mass_estimate[i]};
     }
   }
@@ -395,7 +368,7 @@ InitialState initial_state(const Scenario& s) {
   x.n() = bar_direction(c.bar_yaw, c.bar_pitch);
   x.v() = c.bar_velocity;
   x.w() = c.bar_angular_velocity - x.n() * x.n().dot(c.bar_angular_velocity);
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     x.p_vehicle(i) = x.p() + model.d(i) * x.n() + model.l(i) * c.cable_direction[i];
     x.v_vehicle(i) = c.vehicle_velocity[i].value_or(x.v() + model.d(i) * cross<double>(x.w(), x.n()));
     out.r[i] = c.thrust_direction[i];

@@ -11,6 +11,7 @@
 
 #include "core/control/control_law.hpp"
 #include "core/control/gain_design.hpp"
+#include "core/model/parameters.hpp"
 #include "core/scenario/toml_reader.hpp"
 #include "core/sim/plant.hpp"
 #include "core/sim/timeline.hpp"
@@ -22,7 +23,7 @@ enum class GainMode { kDesigned, kExplicit };
 struct ControlSettings {
   GainMode mode = GainMode::kDesigned;
   BaseGains base;  ///< the [control] gains (designed mode)
-  std::array<ControllerParameters, 2> vehicles;  ///< what each vehicle's law uses
+  std::array<ControllerParameters, kVehicles> vehicles;  ///< what each vehicle's law uses
 };
 
 struct SimulationSettings {
@@ -41,10 +42,10 @@ struct InitialCondition {
   double bar_pitch = 0.0;  ///< [rad]
   Vector3 bar_velocity = Vector3::Zero();
   Vector3 bar_angular_velocity = Vector3::Zero();
-  std::array<Vector3, 2> cable_direction{kE3, kE3};    ///< n_i, unit
-  std::array<std::optional<Vector3>, 2> vehicle_velocity;  ///< default: that of the attachment point
-  std::array<Vector3, 2> thrust_direction{kE3, kE3};   ///< r_i, unit
-  std::array<double, 2> integral{0.0, 0.0};            ///< xi_i [m s]
+  std::array<Vector3, kVehicles> cable_direction{kE3, kE3};    ///< n_i, unit
+  std::array<std::optional<Vector3>, kVehicles> vehicle_velocity;  ///< default: that of the attachment point
+  std::array<Vector3, kVehicles> thrust_direction{kE3, kE3};   ///< r_i, unit
+  std::array<double, kVehicles> integral{0.0, 0.0};            ///< xi_i [m s]
   /// Start each integrator at its equilibrium xi_i* (a steady hover after
   /// take-off) instead of `integral`.
   bool integrators_at_equilibrium = false;
@@ -82,8 +83,8 @@ Scenario parse_scenario(std::string_view text, const std::string& source);
 /// (projected) and each vehicle's onboard state.
 struct InitialState {
   MechanicalState x;
-  std::array<Vector3, 2> r;
-  std::array<double, 2> xi;
+  std::array<Vector3, kVehicles> r;
+  std::array<double, kVehicles> xi;
 };
 InitialState initial_state(const Scenario& scenario);
 

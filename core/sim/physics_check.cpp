@@ -7,7 +7,7 @@ namespace barsim {
 
 std::optional<PhysicsFault> check_physics(const MechanicalState& x, const StepDiagnostics& step, double t,
                                           const DivergenceLimits& limits) {
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     const double tension = step.min_tension[i];
     if (!std::isfinite(tension)) {
       return PhysicsFault{t, fmt::format("T{}", i + 1), tension,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fmt/format.h>
+#include <limits>
 #include <stdexcept>
 
 #include "core/model/constraints.hpp"
@@ -16,7 +17,7 @@ Plant::Plant(const Model& model, const PlantSettings& settings, const Mechanical
                                             "and substeps >= 1",
                                             settings_.step, settings_.substeps));
   }
-  for (int i = 0; i < 2; ++i) previous_loads_.vehicle_force[i] = equilibrium_input(model, i);
+  for (int i = 0; i < kVehicles; ++i) previous_loads_.vehicle_force[i] = equilibrium_input(model, i);
   project_positions(model, x_, settings_.projection);
   project_velocities(model, x_);
 }
@@ -37,10 +38,10 @@ const StepDiagnostics& Plant::step(const Loads& loads) {
 }
 
 void Plant::rk4(double dt, const Loads& loads) {
-  std::array<double, 2> T{};
+  std::array<double, kVehicles> T{};
   const auto derivative = [&](const MechanicalState& x) {
     MechanicalState dx = mechanical_derivative(*model_, x, loads, &T);
-    for (int i = 0; i < 2; ++i) diagnostics_.min_tension[i] = std::min(diagnostics_.min_tension[i], T[i]);
+    for (int i = 0; i < kVehicles; ++i) diagnostics_.min_tension[i] = std::min(diagnostics_.min_tension[i], T[i]);
     return dx;
   };
   const MechanicalState k1 = derivative(x_);
@@ -50,7 +51,7 @@ void Plant::rk4(double dt, const Loads& loads) {
   x_.x += dt / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x);
 }
 
-std::array<double, 2> Plant::tensions() const { return cable_tensions(*model_, x_, previous_loads_); }
+std::array<double, kVehicles> Plant::tensions() const { return cable_tensions(*model_, x_, previous_loads_); }
 
 double Plant::residual() const { return constraint_residual(*model_, x_); }
 

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "core/model/dynamics.hpp"
+#include "core/model/parameters.hpp"
 #include "core/sim/projection.hpp"
 
 namespace barsim {
@@ -20,7 +21,7 @@ struct PlantSettings {
 
 /// What one step saw, for fault detection and statistics.
 struct StepDiagnostics {
-  std::array<double, 2> min_tension{};  ///< smallest tension over the RK4 stages [N]
+  std::array<double, kVehicles> min_tension{};  ///< smallest tension over the RK4 stages [N]
   int projection_iterations = 0;        ///< largest number of position iterations used
 };
 
@@ -40,7 +41,7 @@ class Plant {
   const PlantSettings& settings() const { return settings_; }
   /// Tensions at the current state under the loads held over the previous
   /// step; before the first step the vehicles are taken to hold u* (eq. 24).
-  std::array<double, 2> tensions() const;
+  std::array<double, kVehicles> tensions() const;
   double residual() const;
 
  private:

@@ -37,7 +37,7 @@ int project_positions(const Model& model, MechanicalState& x, const ProjectionSe
     g(0) = x.n().squaredNorm() - 1.0;
     G.block<1, 3>(0, 3) = 2.0 * x.n().transpose();
     double worst = std::abs(g(0));
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < kVehicles; ++i) {
       const Vector3 e = cable_vector(model, x, i);
       g(1 + i) = e.squaredNorm() - model.l(i) * model.l(i);
       G.block<1, 3>(1 + i, 0) = 2.0 * e.transpose();
@@ -56,7 +56,7 @@ void project_velocities(const Model& model, MechanicalState& x) {
   const Vector3 n = x.n();
   Jacobian3x12 H = Jacobian3x12::Zero();
   H.block<1, 3>(0, 3) = n.transpose();
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     const Vector3 e = cable_vector(model, x, i);
     H.block<1, 3>(1 + i, 0) = e.transpose();
     H.block<1, 3>(1 + i, 3) = model.d(i) * cross<double>(n, e).transpose();

@@ -87,8 +87,8 @@ Loads DisturbanceSchedule::over_step(std::int64_t k, double h, const Vector3& n)
 
 namespace barsim {
 
-Loads with_thrust(Loads disturbance, const std::array<Vector3, 2>& thrust) {
-  for (int i = 0; i < 2; ++i) disturbance.vehicle_force[i] += thrust[i];
+Loads with_thrust(Loads disturbance, const std::array<Vector3, kVehicles>& thrust) {
+  for (int i = 0; i < kVehicles; ++i) disturbance.vehicle_force[i] += thrust[i];
   return disturbance;
 }
 

@@ -10,6 +10,7 @@
 
 #include "core/model/dynamics.hpp"
 #include "core/model/equilibrium.hpp"
+#include "core/model/parameters.hpp"
 
 namespace barsim {
 
@@ -85,6 +86,6 @@ namespace barsim {
 /// The loads the plant holds over a step: the disturbances plus each
 /// vehicle's thrust (added in this order everywhere, so that the in-process
 /// and distributed runs produce the same bits).
-Loads with_thrust(Loads disturbance, const std::array<Vector3, 2>& thrust);
+Loads with_thrust(Loads disturbance, const std::array<Vector3, kVehicles>& thrust);
 
 }  // namespace barsim

@@ -22,6 +22,18 @@ target_link_libraries(barsim-inject PRIVATE barsim_runtime barsim_warnings)
 barsim_add_integration_test(test_faults)
 barsim_add_integration_test(test_integrity)
 
+# Under the sanitizers (the debug preset): a lockstep run of the five
+# processes, byte-identical to barsim sim (scripts/test.sh runs it).
+if(BARSIM_SANITIZE)
+  add_test(NAME sanitized_lockstep_run
+           COMMAND ${Python3_EXECUTABLE} -m unittest -v test_distributed.LockstepTest.test_run_is_byte_identical_to_sim
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(sanitized_lockstep_run PROPERTIES
+    LABELS sanitizer
+    TIMEOUT 900
+    ENVIRONMENT "BARSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};BARSIM_BIN_DIR=${PROJECT_BINARY_DIR}/bin;PYTHONDONTWRITEBYTECODE=1")
+endif()
+
 # docker/ for real (podman serving the Docker API, the docker CLI and
 # docker-compose): builds the image, so it runs alone.
 barsim_add_integration_test(test_compose)

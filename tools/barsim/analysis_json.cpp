@@ -8,15 +8,23 @@ nlohmann::json eigenvalues_json(const EigenvalueList& values) {
   return out;
 }
 
-nlohmann::json gains_json(const VehicleGains& k) {
-  return {{"kp_x", k.kp_x}, {"kd_x", k.kd_x}, {"kp_y", k.kp_y},     {"kd_y", k.kd_y},
-          {"kp_psi", k.kp_psi}, {"kd_psi", k.kd_psi}, {"kp_z", k.kp_z}, {"kd_z", k.kd_z},
-          {"ki_z", k.ki_z}, {"k_r", k.k_r}};
+namespace {
+
+/// Every gain of a key table, by key.
+template <typename Gains, size_t N>
+nlohmann::json keyed_gains_json(const Gains& g, const std::array<GainKey<Gains>, N>& keys) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const GainKey<Gains>& k : keys) out[std::string(k.key)] = g.*k.member;
+  return out;
 }
+
+}  // namespace
+
+nlohmann::json gains_json(const VehicleGains& k) { return keyed_gains_json(k, kVehicleGainKeys); }
 
 nlohmann::json pairing_json(const StabilityReport& r) {
   nlohmann::json gains = nlohmann::json::object();
-  for (int j = 0; j < 2; ++j) gains[std::to_string(j + 1)] = gains_json(r.gains[j]);
+  for (int j = 0; j < kVehicles; ++j) gains[std::to_string(j + 1)] = gains_json(r.gains[j]);
   nlohmann::json sign = nlohmann::json::array();
   for (const Condition& c : r.conditions) {
     if (c.kind == "sign") sign.push_back({{"name", c.name}, {"lhs", c.lhs}, {"rhs", c.rhs}, {"holds", c.holds}});
@@ -33,7 +41,7 @@ nlohmann::json pairing_json(const StabilityReport& r) {
 
 nlohmann::json analysis_json(const StabilityReport& r) {
   nlohmann::json gains = nlohmann::json::object();
-  for (int j = 0; j < 2; ++j) gains[std::to_string(j + 1)] = gains_json(r.gains[j]);
+  for (int j = 0; j < kVehicles; ++j) gains[std::to_string(j + 1)] = gains_json(r.gains[j]);
 
   nlohmann::json conditions = nlohmann::json::array();
   for (const Condition& c : r.conditions) {
@@ -45,12 +53,9 @@ nlohmann::json analysis_json(const StabilityReport& r) {
     blocks[std::string(motion_name(m))] = eigenvalues_json(r.block_eigenvalues[static_cast<size_t>(m)]);
   }
   const MotionConstants& c = r.constants;
-  const BaseGains& b = r.base;
   return {
       {"gains", gains},
-      {"base_gains",
-       {{"kp_x", b.kp_x}, {"kd_x", b.kd_x}, {"kp_y", b.kp_y}, {"kd_y", b.kd_y}, {"kp_z", b.kp_z},
-        {"kd_z", b.kd_z}, {"ki_z", b.ki_z}, {"k_r", b.k_r}}},
+      {"base_gains", keyed_gains_json(r.base, kBaseGainKeys)},
       {"design_relation_residual", r.design_relation_residual},
       {"asymmetry",
        {{"delta_x", r.asymmetry.delta_x}, {"delta_y", r.asymmetry.delta_y},

@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "core/analysis/stability_report.hpp"
-#include "core/control/vehicle_controller.hpp"
+#include "core/control/integral_equilibrium.hpp"
 #include "core/scenario/scenario.hpp"
 #include "tools/barsim/analysis_json.hpp"
 #include "tools/barsim/commands.hpp"
@@ -34,11 +34,13 @@ void print_gains(const Scenario& s, const StabilityReport& r) {
   fmt::print("Gains in use ({}):\n", s.control.mode == GainMode::kDesigned
                                           ? "designed from the base gains, companion eqs. 85, 92a, 98"
                                           : "explicit per-vehicle gains");
-  TextTable t({"vehicle", "kp_x", "kd_x", "kp_y", "kd_y", "kp_psi", "kd_psi", "kp_z", "kd_z", "ki_z", "k_r"});
-  for (int j = 0; j < 2; ++j) {
-    const VehicleGains& k = r.gains[j];
-    t.add_row({std::to_string(j + 1), number(k.kp_x), number(k.kd_x), number(k.kp_y), number(k.kd_y),
-               number(k.kp_psi), number(k.kd_psi), number(k.kp_z), number(k.kd_z), number(k.ki_z), number(k.k_r)});
+  std::vector<std::string> header{"vehicle"};
+  for (const GainKey<VehicleGains>& k : kVehicleGainKeys) header.emplace_back(k.key);
+  TextTable t(header);
+  for (int j = 0; j < kVehicles; ++j) {
+    std::vector<std::string> row{std::to_string(j + 1)};
+    for (const GainKey<VehicleGains>& k : kVehicleGainKeys) row.push_back(number(r.gains[j].*k.member));
+    t.add_row(row);
   }
   fmt::print("{}", t.render());
   if (r.design_relation_residual > 1e-9) {

@@ -1,4 +1,4 @@
-// barsim: the umbrella command line (analyze, sim).
+// barsim: the umbrella command line (analyze, sim, run, plot).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 

@@ -9,10 +9,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <memory>
 
-#include "core/sim/run_recorder.hpp"
-#include "core/sim/run_summary.hpp"
+#include "core/run/run_recorder.hpp"
+#include "core/run/run_summary.hpp"
 #include "runtime/node.hpp"
 #include "runtime/peers.hpp"
 #include "runtime/run_identity.hpp"

@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include "core/analysis/stability_report.hpp"
-#include "core/sim/closed_loop.hpp"
-#include "core/sim/run_recorder.hpp"
+#include "core/run/closed_loop.hpp"
+#include "core/run/run_recorder.hpp"
 #include "runtime/signals.hpp"
 #include "tools/barsim/commands.hpp"
 #include "tools/barsim/stability_gate.hpp"

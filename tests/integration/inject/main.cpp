@@ -34,8 +34,8 @@ barsim_msg_VehicleCommand command(std::int32_t vehicle, std::int64_t step, std::
   m.vehicle_id = vehicle;
   m.step = step;
   m.incarnation = incarnation;
-  m.thrust = m.u = barsim_msg_Vec3{0.0, 0.0, thrust};
-  m.r = m.r_next = barsim_msg_Vec3{0.0, 0.0, 1.0};
+  m.command.thrust = m.command.u = barsim_msg_Vec3{0.0, 0.0, thrust};
+  m.command.r = m.command.r_next = barsim_msg_Vec3{0.0, 0.0, 1.0};
   return m;
 }
 

@@ -2,14 +2,14 @@
 
 #include <gtest/gtest.h>
 
-#include "core/control/vehicle_controller.hpp"
+#include "core/control/integral_equilibrium.hpp"
 #include "tests/unit/support/test_models.hpp"
 
 namespace barsim {
 namespace {
 
 TEST(ClosedLoopField, VanishesAtTheClosedLoopEquilibrium) {
-  // Paper eq. 14 with xi* of ERRATA 4: Z^cl(z*) = 0.
+  // Paper eq. 14 with xi* of errata E4: Z^cl(z*) = 0.
   std::mt19937 rng(111);
   for (int trial = 0; trial < 10; ++trial) {
     const Model model = trial == 0 ? test::experiment_model() : test::random_asymmetric_model(rng);
@@ -27,8 +27,8 @@ TEST(ClosedLoopField, IsTheOpenLoopFieldUnderTheLaw) {
   const auto c = test::designed_controllers(model, test::paper_base_gains(), 0.5);
   const ClosedLoopLaw law(model, c, PoseSetpoint{Vector3(0, 1, 2), 0.4, 0.0});
   const SystemState z = test::random_manifold_state(model, rng);
-  std::array<Vector3, 2> u;
-  for (int j = 0; j < 2; ++j) u[j] = control_input<double>(model, j, c[j], law.targets[j], z.mechanical(), z.xi(j));
+  std::array<Vector3, kVehicles> u;
+  for (int j = 0; j < kVehicles; ++j) u[j] = control_input<double>(model, j, c[j], law.targets[j], z.mechanical(), z.xi(j));
   const SystemState expected = open_loop_field<double>(model, law.loop_parameters(), z, u);
   EXPECT_EQ(closed_loop_field<double>(model, law, z).x, expected.x);
   EXPECT_EQ(law.loop_parameters()[1].k_r, c[1].gains.k_r);

@@ -1,7 +1,8 @@
 // The paper's theorem, checked numerically (companion eqs. 82-99 with the
-// corrections of ERRATA.md): with the designed gains the projected Jacobian
+// corrections of docs/errata.md): with the designed gains the projected Jacobian
 // is similar to the predicted block-triangular form.
 #include "core/analysis/decomposition.hpp"
+#include "core/control/integral_equilibrium.hpp"
 
 #include <gtest/gtest.h>
 
@@ -67,8 +68,8 @@ TEST(Decomposition, BlocksAreTheKrylovCoordinatesOfRemark3) {
 }
 
 /// The printed law (paper eq. 12): the yaw term with the opposite sign, which
-/// is the ERRATA 5 law with kp_psi, kd_psi negated.
-std::array<ControllerParameters, 2> printed_yaw_sign(std::array<ControllerParameters, 2> c) {
+/// is the errata E5 law with kp_psi, kd_psi negated.
+std::array<ControllerParameters, kVehicles> printed_yaw_sign(std::array<ControllerParameters, kVehicles> c) {
   for (ControllerParameters& ci : c) {
     ci.gains.kp_psi = -ci.gains.kp_psi;
     ci.gains.kd_psi = -ci.gains.kd_psi;
@@ -77,7 +78,7 @@ std::array<ControllerParameters, 2> printed_yaw_sign(std::array<ControllerParame
 }
 
 TEST(Decomposition, PrintedYawSignBreaksTheLateralDecoupling) {
-  // Why ERRATA 5 is needed: with the printed sign F_y does not vanish, the
+  // Why errata E5 is needed: with the printed sign F_y does not vanish, the
   // Jacobian's eigenvalues are not the predicted ones, and for some
   // asymmetric parameters the closed loop is unstable although every
   // predicted block is Hurwitz.

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/control/vehicle_controller.hpp"
+#include "core/control/integral_equilibrium.hpp"
 #include "tests/unit/support/test_models.hpp"
 
 namespace barsim {
@@ -10,7 +10,7 @@ namespace {
 
 struct Fixture {
   Model model = test::experiment_model();
-  std::array<ControllerParameters, 2> controllers = test::designed_controllers(model, test::paper_base_gains());
+  std::array<ControllerParameters, kVehicles> controllers = test::designed_controllers(model, test::paper_base_gains());
   ClosedLoopLaw law{model, controllers, PoseSetpoint{}};
   SystemState z_star = equilibrium_state(model, PoseSetpoint{}, equilibrium_integrators(model, controllers));
 };

@@ -59,7 +59,7 @@ TEST(Routh, Gamma3AndGamma5AreHurwitzIffTheAttitudeGainIsLargeEnough) {
 }
 
 TEST(Routh, Gamma5HasTheCoefficientsOfCompanionEq56b) {
-  // ERRATA 7: a = f_d (f_p k_p, f_p k_d, k_p, k_d, 1) + f_p (1 + q) (0, 0, f_d, 1, 0).
+  // errata E7: a = f_d (f_p k_p, f_p k_d, k_p, k_d, 1) + f_p (1 + q) (0, 0, f_d, 1, 0).
   const double q = 0.3, fp = 7.0, fd = 4.0, kp = 1.0, kd = 1.5;
   const Eigen::VectorXd a = controllable_form_coefficients(gamma5(q, fp, fd, kp, kd));
   EXPECT_DOUBLE_EQ(a(0), fd * fp * kp);

@@ -1,5 +1,5 @@
 #include "core/analysis/stability_report.hpp"
-#include "core/control/vehicle_controller.hpp"
+#include "core/control/integral_equilibrium.hpp"
 
 #include <gtest/gtest.h>
 

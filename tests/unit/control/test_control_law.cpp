@@ -4,14 +4,14 @@
 #include <gtest/gtest.h>
 #include <numbers>
 
-#include "core/control/vehicle_controller.hpp"
+#include "core/control/integral_equilibrium.hpp"
 #include "tests/unit/support/test_models.hpp"
 
 namespace barsim {
 namespace {
 
 TEST(ControlLaw, GivesTheEquilibriumInputAtTheEquilibrium) {
-  // Paper Problem 1: u^cl(z*) = u*, with xi* of ERRATA 4 and m_hat = 0.
+  // Paper Problem 1: u^cl(z*) = u*, with xi* of errata E4 and m_hat = 0.
   std::mt19937 rng(81);
   for (int trial = 0; trial < 10; ++trial) {
     const Model model = trial == 0 ? test::experiment_model() : test::random_asymmetric_model(rng);
@@ -19,7 +19,7 @@ TEST(ControlLaw, GivesTheEquilibriumInputAtTheEquilibrium) {
     const PoseSetpoint sp{test::random_vector(rng), std::uniform_real_distribution<double>(-3, 3)(rng), 0.0};
     const auto xi = equilibrium_integrators(model, c);
     const SystemState z = equilibrium_state(model, sp, xi);
-    for (int j = 0; j < 2; ++j) {
+    for (int j = 0; j < kVehicles; ++j) {
       const VehicleTarget t = make_vehicle_target(model, j, sp, c[j]);
       const Vector3 u = control_input<double>(model, j, c[j], t, z.mechanical(), xi[j]);
       EXPECT_LT((u - equilibrium_input(model, j)).norm(), 1e-11);
@@ -27,8 +27,8 @@ TEST(ControlLaw, GivesTheEquilibriumInputAtTheEquilibrium) {
   }
 }
 
-/// Paper eq. 12 for n* = e1, written out, with the integral sign of ERRATA 3
-/// and the yaw term of ERRATA 5 (no factor l_j, sign reversed).
+/// Paper eq. 12 for n* = e1, written out, with the integral sign of errata E3
+/// and the yaw term of errata E5 (no factor l_j, sign reversed).
 Vector3 paper_eq12(const Model& model, int j, const VehicleGains& k, const Vector3& p_target, const Vector3& u_hat,
                    const MechanicalState& x, double xi) {
   const double m = model.m_vehicle(j), d = model.d(j);
@@ -49,7 +49,7 @@ TEST(ControlLaw, UnsaturatedLawIsPaperEq12WithTheErrata) {
   for (int trial = 0; trial < 20; ++trial) {
     const MechanicalState x = test::random_manifold_mechanical(model, rng);
     const double xi = std::normal_distribution<double>(0, 1)(rng);
-    for (int j = 0; j < 2; ++j) {
+    for (int j = 0; j < kVehicles; ++j) {
       const VehicleTarget t = make_vehicle_target(model, j, sp, c[j]);
       const Vector3 expected = paper_eq12(model, j, c[j].gains, t.p_target, t.u_feedforward, x, xi);
       EXPECT_LT((control_input<double>(model, j, c[j], t, x, xi) - expected).norm(), 1e-12);
@@ -64,7 +64,7 @@ TEST(ControlLaw, RotatesWithTheSetpoint) {
   const auto c = test::designed_controllers(model, test::paper_base_gains(), 0.0);
   const PoseSetpoint sp{Vector3(1.0, 2.0, 0.5), 1.1, 0.0};
   const MechanicalState x = test::random_manifold_mechanical(model, rng);
-  for (int j = 0; j < 2; ++j) {
+  for (int j = 0; j < kVehicles; ++j) {
     const VehicleTarget t = make_vehicle_target(model, j, sp, c[j]);
     const VehicleTarget canonical = make_vehicle_target(model, j, PoseSetpoint{}, c[j]);
     MechanicalState y = x;
@@ -72,7 +72,7 @@ TEST(ControlLaw, RotatesWithTheSetpoint) {
     y.n() = t.R.transpose() * x.n();
     y.v() = t.R.transpose() * x.v();
     y.w() = t.R.transpose() * x.w();
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < kVehicles; ++i) {
       y.p_vehicle(i) = t.R.transpose() * (x.p_vehicle(i) - sp.p_W);
       y.v_vehicle(i) = t.R.transpose() * x.v_vehicle(i);
     }
@@ -108,11 +108,11 @@ TEST(ControlLaw, SaturationBoundsEachChannelAndReportsIt) {
   x.p_vehicle(1) = model.d(1) * kE1 + model.l(1) * kE3;
   unsigned flags = 0;
   const Vector3 u = control_input<double>(model, 0, c[0], t, x, 100.0, &flags);
-  EXPECT_EQ(flags, kSatPositionX | kSatIntegral);
+  EXPECT_EQ(flags, saturation_bit(&SaturationLimits::position_x) | saturation_bit(&SaturationLimits::integral));
   EXPECT_NEAR(u(0), -model.m_vehicle(0) * c[0].gains.kp_x * saturate(0.2, 5.0), 1e-12);
   EXPECT_GT(u(2), t.u_feedforward(2) - model.m_vehicle(0) * 1.0);  // integral term within sigma
   control_input<double>(model, 0, c[0], t, x, 0.0, &flags);
-  EXPECT_EQ(flags, kSatPositionX);
+  EXPECT_EQ(flags, saturation_bit(&SaturationLimits::position_x));
 }
 
 }  // namespace

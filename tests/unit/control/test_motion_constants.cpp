@@ -27,7 +27,7 @@ TEST(MotionConstants, ReduceToTheSymmetricCase) {
 }
 
 TEST(MotionConstants, GeneralLongitudinalFrequencyDiffersFromThePrintedOne) {
-  // ERRATA 6: f_p,x = g (d1 l1 - d2 l2) / ((d1 - d2) l1 l2); the printed
+  // errata E6: f_p,x = g (d1 l1 - d2 l2) / ((d1 - d2) l1 l2); the printed
   // g (l1 + l2) / (2 l1 l2) holds only when d1 = -d2 or l1 = l2.
   const Model experiment = test::experiment_model();  // d1 = -d2
   const double l1 = experiment.l(0), l2 = experiment.l(1);

@@ -1,4 +1,5 @@
 #include "core/control/saturation.hpp"
+#include "core/control/integral_equilibrium.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+#include "core/control/integral_equilibrium.hpp"
 #include "core/control/vehicle_controller.hpp"
 
 #include <gmock/gmock.h>
@@ -24,7 +25,7 @@ TEST(VehicleController, UpdateReturnsThrustAndAdvancesItsOnboardState) {
   const VehicleCommand cmd = controller.update(x, dt);
   const VehicleTarget t = make_vehicle_target(model, 1, sp, c[1]);
   EXPECT_LT((cmd.u - control_input<double>(model, 1, c[1], t, x, 0.25)).norm(), 1e-15);
-  EXPECT_LT((cmd.thrust - cmd.u.dot(r0) * r0).norm(), 1e-12);  // u_bar = (u' r) r, ERRATA 1
+  EXPECT_LT((cmd.thrust - cmd.u.dot(r0) * r0).norm(), 1e-12);  // u_bar = (u' r) r, errata E1
   EXPECT_EQ(cmd.r, r0);
   EXPECT_EQ(cmd.xi, 0.25);
   // xi' = e3'(p_j - p_j*) (paper eq. 7), forward Euler over the step.
@@ -39,7 +40,7 @@ TEST(VehicleController, IntegratorEquilibriumIsErrata4) {
   for (double m_hat : {0.0, 0.4 * model.m(), model.m()}) {
     const auto c = test::designed_controllers(model, test::paper_base_gains(), m_hat);
     const auto xi = equilibrium_integrators(model, c);
-    for (int j = 0; j < 2; ++j) {
+    for (int j = 0; j < kVehicles; ++j) {
       const int i = 1 - j;
       const double expected = -model.g() * (model.m() - m_hat) * model.d(i) /
                               (model.m_vehicle(j) * c[j].gains.ki_z * (model.d(i) - model.d(j)));
@@ -53,7 +54,7 @@ TEST(VehicleController, SaturatedIntegratorEquilibriumIsEq51) {
   auto c = test::designed_controllers(model, test::paper_base_gains(), 0.0);
   for (auto& ci : c) ci.saturation.integral = 5.0;
   const auto xi = equilibrium_integrators(model, c);
-  for (int j = 0; j < 2; ++j) {
+  for (int j = 0; j < kVehicles; ++j) {
     const double needed = (hover_input(model, j, 0.0, model.m_vehicle(j))(2) - equilibrium_input(model, j)(2)) /
                           model.m_vehicle(j);
     EXPECT_NEAR(saturate(5.0, c[j].gains.ki_z * xi[j]), needed, 1e-12);

@@ -56,7 +56,7 @@ TEST(Constraints, JacobianHasFullRankAtTheEquilibrium) {
   const Model model = test::experiment_model();
   SystemState z;
   z.n() = kE1;
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     z.p_vehicle(i) = model.d(i) * kE1 + model.l(i) * kE3;
     z.r(i) = kE3;
   }

@@ -13,15 +13,15 @@ namespace {
 /// independently of the production code (bar: v', w'; vehicles: v_i').
 struct Accelerations {
   Vector3 a_bar, alpha_bar;
-  std::array<Vector3, 2> a_vehicle;
+  std::array<Vector3, kVehicles> a_vehicle;
 };
 
 Accelerations newton_euler(const Model& model, const MechanicalState& x, const Loads& loads,
-                           const std::array<double, 2>& T) {
+                           const std::array<double, kVehicles>& T) {
   const Vector3 g(0, 0, -model.g());
   Accelerations a;
   Vector3 force = loads.bar_force, torque = loads.bar_torque - x.n() * x.n().dot(loads.bar_torque);
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     const Vector3 n_i = (x.p_vehicle(i) - x.p() - model.d(i) * x.n()) / model.l(i);
     force += T[i] * n_i;
     torque += (model.d(i) * x.n()).cross(T[i] * n_i);
@@ -43,15 +43,15 @@ double constraint_acceleration(const Model& model, const MechanicalState& x, con
 
 /// The tensions for which both constraint accelerations vanish, by solving
 /// the 2x2 affine system directly.
-std::array<double, 2> direct_tensions(const Model& model, const MechanicalState& x, const Loads& loads) {
+std::array<double, kVehicles> direct_tensions(const Model& model, const MechanicalState& x, const Loads& loads) {
   Eigen::Vector2d c0;
   Eigen::Matrix2d A;
-  for (int i = 0; i < 2; ++i) c0(i) = constraint_acceleration(model, x, newton_euler(model, x, loads, {0, 0}), i);
-  for (int j = 0; j < 2; ++j) {
-    std::array<double, 2> unit{0, 0};
+  for (int i = 0; i < kVehicles; ++i) c0(i) = constraint_acceleration(model, x, newton_euler(model, x, loads, {0, 0}), i);
+  for (int j = 0; j < kVehicles; ++j) {
+    std::array<double, kVehicles> unit{0, 0};
     unit[j] = 1.0;
     const Accelerations a = newton_euler(model, x, loads, unit);
-    for (int i = 0; i < 2; ++i) A(i, j) = constraint_acceleration(model, x, a, i) - c0(i);
+    for (int i = 0; i < kVehicles; ++i) A(i, j) = constraint_acceleration(model, x, a, i) - c0(i);
   }
   const Eigen::Vector2d T = A.lu().solve(-c0);
   return {T(0), T(1)};
@@ -59,7 +59,7 @@ std::array<double, 2> direct_tensions(const Model& model, const MechanicalState&
 
 Loads random_loads(std::mt19937& rng, bool with_disturbance) {
   Loads loads;
-  for (int i = 0; i < 2; ++i) loads.vehicle_force[i] = test::random_vector(rng, 20.0) + Vector3(0, 0, 30.0);
+  for (int i = 0; i < kVehicles; ++i) loads.vehicle_force[i] = test::random_vector(rng, 20.0) + Vector3(0, 0, 30.0);
   if (with_disturbance) {
     loads.bar_force = test::random_vector(rng, 5.0);
     loads.bar_torque = test::random_vector(rng, 2.0);
@@ -75,7 +75,7 @@ TEST(Dynamics, TensionsOfEq13EqualTheDirectSolve) {
     const Loads loads = random_loads(rng, trial % 4 >= 2);
     const auto T = cable_tensions(model, x, loads);
     const auto expected = direct_tensions(model, x, loads);
-    for (int i = 0; i < 2; ++i) EXPECT_NEAR(T[i], expected[i], 1e-9 * std::max(1.0, std::abs(expected[i])));
+    for (int i = 0; i < kVehicles; ++i) EXPECT_NEAR(T[i], expected[i], 1e-9 * std::max(1.0, std::abs(expected[i])));
   }
 }
 
@@ -84,13 +84,13 @@ TEST(Dynamics, DerivativeKeepsBothCableLengthsAtSecondOrder) {
   const Model model = test::random_asymmetric_model(rng);
   const MechanicalState x = test::random_manifold_mechanical(model, rng);
   const Loads loads = random_loads(rng, true);
-  std::array<double, 2> T{};
+  std::array<double, kVehicles> T{};
   const MechanicalState dx = mechanical_derivative(model, x, loads, &T);
   Accelerations a;
   a.a_bar = dx.v();
   a.alpha_bar = dx.w();
   a.a_vehicle = {dx.v_vehicle(0), dx.v_vehicle(1)};
-  for (int i = 0; i < 2; ++i) EXPECT_NEAR(constraint_acceleration(model, x, a, i), 0.0, 1e-10);
+  for (int i = 0; i < kVehicles; ++i) EXPECT_NEAR(constraint_acceleration(model, x, a, i), 0.0, 1e-10);
   EXPECT_NEAR(x.n().dot(dx.w()), 0.0, 1e-12);  // the bar does not spin about itself
 }
 
@@ -122,7 +122,7 @@ TEST(Dynamics, TensionsDropOutOfTheAngularMomentum) {
     const MechanicalState dx = mechanical_derivative(model, x, loads);
     Vector3 dH = model.m() * x.p().cross(dx.v()) + model.J() * dx.w();
     Vector3 moment = x.p().cross(loads.bar_force - model.m() * model.g() * kE3) + loads.bar_torque;
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < kVehicles; ++i) {
       dH += model.m_vehicle(i) * x.p_vehicle(i).cross(dx.v_vehicle(i));
       moment += x.p_vehicle(i).cross(loads.vehicle_force[i] - model.m_vehicle(i) * model.g() * kE3);
     }
@@ -138,9 +138,9 @@ TEST(Dynamics, TensionsAtEquilibriumEqualTheVehiclesExcessThrust) {
     PoseSetpoint sp{test::random_vector(rng), std::uniform_real_distribution<double>(-3, 3)(rng), 0.0};
     const SystemState z = equilibrium_state(model, sp, {0, 0});
     Loads loads;
-    for (int i = 0; i < 2; ++i) loads.vehicle_force[i] = equilibrium_input(model, i);
+    for (int i = 0; i < kVehicles; ++i) loads.vehicle_force[i] = equilibrium_input(model, i);
     const auto T = cable_tensions(model, z.mechanical(), loads);
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < kVehicles; ++i) {
       const double expected = (equilibrium_input(model, i) - model.m_vehicle(i) * model.g() * kE3).norm();
       EXPECT_NEAR(T[i], expected, 1e-10 * expected);
       EXPECT_GT(T[i], 0.0);
@@ -152,7 +152,7 @@ TEST(Dynamics, ThrustIsTheInputProjectedOnTheThrustDirection) {
   const Vector3 u(1.0, 2.0, 10.0);
   const Vector3 r = Vector3(0.1, 0.0, 1.0).normalized();
   const Vector3 thrust = thrust_from_input<double>(u, r);
-  EXPECT_NEAR(thrust.cross(r).norm(), 0.0, 1e-15);   // along r (ERRATA 1)
+  EXPECT_NEAR(thrust.cross(r).norm(), 0.0, 1e-15);   // along r (errata E1)
   EXPECT_NEAR(thrust.dot(r), u.dot(r), 1e-12);      // throttle U = u' r
 }
 

@@ -17,8 +17,8 @@ TEST(Equilibrium, OpenLoopFieldVanishesAtTheEquilibrium) {
     std::uniform_real_distribution<double> angle(-3.0, 3.0), pitch(-1.0, 1.0);
     const PoseSetpoint sp{test::random_vector(rng), angle(rng), trial % 2 == 0 ? 0.0 : pitch(rng)};
     const SystemState z = equilibrium_state(model, sp, {0.3, -0.7});
-    std::array<VehicleLoopParameters, 2> loop;
-    for (int i = 0; i < 2; ++i) loop[i] = {4.0, vehicle_target_position(model, sp, i)(2)};
+    std::array<VehicleLoopParameters, kVehicles> loop;
+    for (int i = 0; i < kVehicles; ++i) loop[i] = {4.0, vehicle_target_position(model, sp, i)(2)};
     const SystemState dz = open_loop_field<double>(model, loop, z, {equilibrium_input(model, 0),
                                                                     equilibrium_input(model, 1)});
     EXPECT_LT(dz.x.cwiseAbs().maxCoeff(), 1e-12) << "trial " << trial;

@@ -1,9 +1,9 @@
-#include "core/sim/closed_loop.hpp"
+#include "core/run/closed_loop.hpp"
 
 #include <gtest/gtest.h>
 
-#include "core/control/vehicle_controller.hpp"
-#include "core/sim/run_summary.hpp"
+#include "core/control/integral_equilibrium.hpp"
+#include "core/run/run_summary.hpp"
 
 namespace barsim {
 namespace {
@@ -66,9 +66,9 @@ yaw_deg = 0.0
   EXPECT_LT((last.x.p() - Vector3(0, 0, 0.5)).norm(), 1e-3);
   EXPECT_LT(std::abs(yaw_of(last.x.n())), 1e-3);
   EXPECT_LT(last.x.v().norm(), 1e-3);
-  // m_hat = 0: the integrators converge to xi* of ERRATA 4.
+  // m_hat = 0: the integrators converge to xi* of errata E4.
   const auto xi_star = equilibrium_integrators(s.model, s.control.vehicles);
-  for (int j = 0; j < 2; ++j) {
+  for (int j = 0; j < kVehicles; ++j) {
     EXPECT_NEAR(last.command[j].xi, xi_star[j], 1e-3 * std::abs(xi_star[j])) << "vehicle " << j + 1;
   }
   double min_tension = 1e9, max_residual = 0.0;

@@ -1,4 +1,4 @@
-#include "core/sim/run_recorder.hpp"
+#include "core/run/run_recorder.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/sim/closed_loop.hpp"
+#include "core/run/closed_loop.hpp"
 
 namespace barsim {
 namespace {

@@ -1,10 +1,10 @@
-#include "core/sim/run_summary.hpp"
+#include "core/run/run_summary.hpp"
 
 #include <gtest/gtest.h>
 #include <numbers>
 
-#include "core/control/vehicle_controller.hpp"
-#include "core/sim/closed_loop.hpp"
+#include "core/control/integral_equilibrium.hpp"
+#include "core/run/closed_loop.hpp"
 
 namespace barsim {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/sim/trajectory_csv.hpp"
+#include "core/run/trajectory_csv.hpp"
 
 #include <fmt/format.h>
 #include <gmock/gmock.h>

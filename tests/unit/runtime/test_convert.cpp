@@ -44,7 +44,7 @@ TEST(Convert, StateRoundTripsBitForBit) {
   EXPECT_EQ(back.t, s.t);
   EXPECT_EQ(back.tension, s.tension);
   EXPECT_EQ(back.flags, s.flags);
-  for (size_t j = 0; j < 2; ++j) {
+  for (size_t j = 0; j < kVehicles; ++j) {
     EXPECT_EQ(back.held[j].step, s.held[j].step);
     EXPECT_EQ(back.held[j].command.thrust, s.held[j].command.thrust);
     EXPECT_EQ(back.held[j].command.xi, s.held[j].command.xi);

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <regex>
+#include <set>
 #include <sstream>
+#include <string>
 
 #include "runtime/watchdog.hpp"
 
@@ -114,22 +117,31 @@ TEST(Topics, TwoRunsOnOneDomainDoNotSeeEachOthersSamples) {
 }
 
 TEST(Topics, OnlyTheRunAnnouncementIsInTheLobby) {
-  EXPECT_EQ(kRunTopic.scope, Scope::kLobby);
-  for (Scope scope : {kStateTopic.scope, kTrajectoryTopic.scope, kCommandTopic.scope, kSetpointTopic.scope,
-                      kDisturbanceTopic.scope, kGrantTopic.scope, kProgressTopic.scope, kStatusTopic.scope,
-                      kAssignmentTopic.scope, kIncidentTopic.scope, kVehicleTopic.scope, kRecordedTopic.scope,
-                      kReportTopic.scope}) {
-    EXPECT_EQ(scope, Scope::kRun);
-  }
+  for (const TopicInfo& t : kTopics) EXPECT_EQ(t.scope == Scope::kLobby, t.name == "barsim/run") << t.name;
   EXPECT_EQ(run_partition("8f2c1a9e0b3d"), "barsim.run.8f2c1a9e0b3d");
 }
 
-TEST(Topics, NamesAreUnderBarsim) {
-  for (const char* name : {kStateTopic.name, kTrajectoryTopic.name, kCommandTopic.name, kSetpointTopic.name,
-                           kDisturbanceTopic.name, kGrantTopic.name, kProgressTopic.name, kStatusTopic.name,
-                           kVehicleTopic.name, kRunTopic.name}) {
-    EXPECT_EQ(std::string_view(name).substr(0, 7), "barsim/");
+TEST(Topics, NamesAreUnderBarsimAndUnique) {
+  std::set<std::string_view> names;
+  for (const TopicInfo& t : kTopics) {
+    EXPECT_EQ(t.name.substr(0, 7), "barsim/") << t.name;
+    EXPECT_TRUE(names.insert(t.name).second) << t.name << " twice";
   }
+}
+
+TEST(Topics, DocsListEveryTopicAndNoOther) {
+  // docs/topics.md's table has a row "| `barsim/...` | ..." per topic.
+  std::ifstream in(BARSIM_SOURCE_DIR "/docs/topics.md");
+  ASSERT_TRUE(in);
+  std::set<std::string> documented;
+  const std::regex row(R"(^\| `(barsim/[a-z_]+)` \|)");
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, row)) documented.insert(m[1]);
+  }
+  std::set<std::string> topics;
+  for (const TopicInfo& t : kTopics) topics.emplace(t.name);
+  EXPECT_EQ(documented, topics);
 }
 
 TEST(Check, NamesTheCallTheTopicAndCycloneReason) {

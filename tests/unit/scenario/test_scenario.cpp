@@ -10,13 +10,16 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
+#include <regex>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/control/gain_design.hpp"
 #include "core/control/saturation.hpp"
-#include "core/control/vehicle_controller.hpp"
+#include "core/control/integral_equilibrium.hpp"
 #include "core/model/constraints.hpp"
 #include "core/model/equilibrium.hpp"
 
@@ -199,7 +202,7 @@ TEST(ParseScenario, MinimalFileParsesWithDocumentedDefaults) {
   EXPECT_EQ(s.control.base.kd_z, 2.5);
   EXPECT_EQ(s.control.base.ki_z, 0.5);
   EXPECT_EQ(s.control.base.k_r, 4.0);
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     EXPECT_EQ(s.control.vehicles[i].bar_mass_estimate, 0.5);
     EXPECT_EQ(s.control.vehicles[i].vehicle_mass_estimate, s.model.m_vehicle(i));  // default: the true mass
     expect_unsaturated(s.control.vehicles[i].saturation);
@@ -230,7 +233,7 @@ TEST(ParseScenario, MinimalFileParsesWithDocumentedDefaults) {
   EXPECT_EQ(s.initial.bar_pitch, 0.0);
   EXPECT_EQ(s.initial.bar_velocity, Vector3::Zero());
   EXPECT_EQ(s.initial.bar_angular_velocity, Vector3::Zero());
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     EXPECT_EQ(s.initial.cable_direction[i], kE3);
     EXPECT_EQ(s.initial.thrust_direction[i], kE3);
     EXPECT_FALSE(s.initial.vehicle_velocity[i].has_value());
@@ -399,7 +402,7 @@ TEST(ParseScenario, DesignedModeIsTheDefaultAndCanBeNamed) {
   const Scenario a = parse(minimal());
   const Scenario b = parse(replace(minimal(), "[control]\n", "[control]\ngains = \"designed\"\n"));
   EXPECT_EQ(b.control.mode, GainMode::kDesigned);
-  for (int i = 0; i < 2; ++i) expect_gains_eq(a.control.vehicles[i].gains, b.control.vehicles[i].gains);
+  for (int i = 0; i < kVehicles; ++i) expect_gains_eq(a.control.vehicles[i].gains, b.control.vehicles[i].gains);
 }
 
 TEST(ParseScenario, DesignedModeReadsMassEstimates) {
@@ -420,7 +423,7 @@ TEST(ParseScenario, SaturationChannels) {
   const Scenario s = parse(minimal() + "[control.saturation]\nposition_x = 0.5\nvelocity_x = 0.6\n"
                                        "position_y = 0.7\nvelocity_y = 0.8\nposition_z = 0.9\n"
                                        "velocity_z = 1.0\nyaw_rate = 1.1\nintegral = 3.0\n");
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     const SaturationLimits& l = s.control.vehicles[i].saturation;
     EXPECT_EQ(l.position_x, 0.5);
     EXPECT_EQ(l.velocity_x, 0.6);
@@ -447,8 +450,8 @@ TEST(ParseScenario, SaturatedIntegralGainIsCompensatedInDesignedMode) {
   // the designed gain; the other gains are the designed ones.
   const Scenario s = parse(minimal() + "[control.saturation]\nintegral = 3.0\n");
   const VehicleGainsPair designed = design_gains(s.model, s.control.base);
-  const std::array<double, 2> alpha = integral_saturation_slopes(s.model, s.control.vehicles);
-  for (int i = 0; i < 2; ++i) {
+  const std::array<double, kVehicles> alpha = integral_saturation_slopes(s.model, s.control.vehicles);
+  for (int i = 0; i < kVehicles; ++i) {
     EXPECT_GT(alpha[i], 0.0);
     EXPECT_LT(alpha[i], 1.0);
     EXPECT_NEAR(s.control.vehicles[i].gains.ki_z * alpha[i], designed[i].ki_z, 1e-12);
@@ -485,7 +488,7 @@ TEST(ParseScenario, SaturationLimitsMustKeepTheInputAwayFromZero) {
   };
   const std::string small = minimal() + limits("0.2", "3.0");
   const Scenario s = parse(small);
-  for (int j = 0; j < 2; ++j) {
+  for (int j = 0; j < kVehicles; ++j) {
     const ControllerParameters& c = s.control.vehicles[static_cast<size_t>(j)];
     EXPECT_LT(input_bound(s.model.m_vehicle(j), s.model.d(j), c.gains, c.saturation),
               hover_input(s.model, j, c.bar_mass_estimate, c.vehicle_mass_estimate).norm());
@@ -1068,7 +1071,7 @@ TEST(InitialState, DefaultIsTheSetpointWithVerticalCables) {
   EXPECT_LT(constraint_residual(s.model, x0.x), 1e-12);
   expect_near(x0.x.p(), Vector3(0.4, -0.5, 1.0), 1e-12);
   expect_near(x0.x.n(), Vector3(0.0, 1.0, 0.0), 1e-12);
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     // p_i = p + d_i n + l_i e3
     expect_near(x0.x.p_vehicle(i), x0.x.p() + s.model.d(i) * x0.x.n() + s.model.l(i) * kE3, 1e-12);
     expect_near(x0.x.v_vehicle(i), Vector3::Zero(), 1e-12);
@@ -1092,7 +1095,7 @@ TEST(InitialState, HonoursCableDirectionsYawAndPitch) {
   expect_near(x0.x.p(), Vector3(0.3, -0.2, 0.9), 1e-12);
   expect_near(x0.x.n(), bar_direction(35.0 * kDeg, -12.0 * kDeg), 1e-12);
   const Vector3 directions[] = {Vector3(0.2, -0.1, 1.0).normalized(), Vector3(-0.3, 0.25, 0.9).normalized()};
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     // n_i = (p_i - (p + d_i n)) / l_i
     const Vector3 n_i = (x0.x.p_vehicle(i) - (x0.x.p() + m.d(i) * x0.x.n())) / m.l(i);
     expect_near(n_i, directions[i], 1e-12);
@@ -1103,7 +1106,7 @@ TEST(InitialState, HonoursCableDirectionsYawAndPitch) {
   expect_near(x0.x.w(), w - x0.x.n() * x0.x.n().dot(w), 1e-12);
   expect_near(x0.x.v(), Vector3(0.1, -0.2, 0.05), 1e-12);
   // Default vehicle velocities: those of the attachment points.
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     expect_near(x0.x.v_vehicle(i), x0.x.v() + m.d(i) * cross<double>(x0.x.w(), x0.x.n()), 1e-12);
   }
   expect_near(x0.r[0], Vector3(0.1, 0.0, 1.0).normalized(), 1e-15);
@@ -1131,6 +1134,33 @@ TEST(InitialState, ConsistentVehicleVelocityIsKept) {
   EXPECT_LT(constraint_residual(s.model, x0.x), 1e-12);
   expect_near(x0.x.v_vehicle(1), Vector3(0.0, 0.7, 0.0), 1e-12);
   expect_near(x0.x.v_vehicle(0), Vector3::Zero(), 1e-12);
+}
+
+TEST(ScenarioDocs, ListEveryGainAndSaturationKeyOnce) {
+  // docs/scenario.md has a table row "| `key` | unit | ..." for every key the
+  // parser reads from the gain and saturation tables (core/control).
+  std::ifstream in(BARSIM_SOURCE_DIR "/docs/scenario.md");
+  ASSERT_TRUE(in);
+  // key -> the unit column of each row naming it ("1/s²" written as "1/s^2")
+  std::map<std::string, std::vector<std::string>> units;
+  const std::regex row(R"(^\| ((?:`[a-z_]+`(?:, )?)+) \| ([^|]*) \|)"), key("`([a-z_]+)`");
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (!std::regex_search(line, m, row)) continue;
+    std::string unit = std::regex_replace(std::regex_replace(m[2].str(), std::regex("²"), "^2"), std::regex("³"), "^3");
+    const std::string keys = m[1];
+    for (auto k = std::sregex_iterator(keys.begin(), keys.end(), key); k != std::sregex_iterator(); ++k) {
+      units[(*k)[1]].push_back(unit);
+    }
+  }
+  for (const auto& k : kBaseGainKeys) EXPECT_TRUE(units.contains(std::string(k.key))) << k.key;
+  for (const auto& k : kVehicleGainKeys) {
+    ASSERT_TRUE(units.contains(std::string(k.key))) << k.key;
+    EXPECT_NE(std::find(units[std::string(k.key)].begin(), units[std::string(k.key)].end(), std::string(k.unit)),
+              units[std::string(k.key)].end())
+        << k.key << " documented without its unit " << k.unit;
+  }
+  for (const auto& c : kSaturationChannels) EXPECT_TRUE(units.contains(std::string(c.key))) << c.key;
 }
 
 }  // namespace

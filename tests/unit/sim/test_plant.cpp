@@ -20,7 +20,7 @@ Vector3 momentum(const Model& m, const MechanicalState& x) {
 /// Loads that cancel gravity on every body: free flight, no thrust.
 Loads weightless(const Model& m) {
   Loads loads;
-  for (int i = 0; i < 2; ++i) loads.vehicle_force[i] = m.m_vehicle(i) * m.g() * kE3;
+  for (int i = 0; i < kVehicles; ++i) loads.vehicle_force[i] = m.m_vehicle(i) * m.g() * kE3;
   loads.bar_force = m.m() * m.g() * kE3;
   return loads;
 }
@@ -71,7 +71,7 @@ TEST(Plant, HoverAtEquilibriumStaysPut) {
   Plant plant(model, PlantSettings{}, equilibrium_state(model, sp, {0, 0}).mechanical());
   const MechanicalState start = plant.state();
   Loads loads;
-  for (int i = 0; i < 2; ++i) loads.vehicle_force[i] = equilibrium_input(model, i);
+  for (int i = 0; i < kVehicles; ++i) loads.vehicle_force[i] = equilibrium_input(model, i);
   for (int k = 0; k < 1000; ++k) plant.step(loads);
   EXPECT_LT((plant.state().x - start.x).cwiseAbs().maxCoeff(), 1e-12);
 }
@@ -80,7 +80,7 @@ TEST(Plant, TensionsUseTheLoadsOfThePreviousStep) {
   const Model model = test::experiment_model();
   const MechanicalState x = equilibrium_state(model, PoseSetpoint{}, {0, 0}).mechanical();
   Plant plant(model, PlantSettings{}, x);
-  for (int i = 0; i < 2; ++i) {  // before any step: the hover thrust u*
+  for (int i = 0; i < kVehicles; ++i) {  // before any step: the hover thrust u*
     EXPECT_NEAR(plant.tensions()[i], (equilibrium_input(model, i) - model.m_vehicle(i) * model.g() * kE3).norm(),
                 1e-10);
   }

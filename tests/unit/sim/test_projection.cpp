@@ -52,7 +52,7 @@ TEST(Projection, VelocityProjectionIsExactInOneStep) {
   x.x.tail<12>() += Eigen::Matrix<double, 12, 1>::Random();
   project_velocities(model, x);
   EXPECT_LT(std::abs(x.n().dot(x.w())), 1e-14);
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     EXPECT_LT(std::abs(cable_vector(model, x, i).dot(cable_relative_velocity(model, x, i))), 1e-13);
   }
 }

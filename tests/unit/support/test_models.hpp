@@ -5,7 +5,7 @@
 
 #include "core/control/control_law.hpp"
 #include "core/control/gain_design.hpp"
-#include "core/control/vehicle_controller.hpp"
+#include "core/control/integral_equilibrium.hpp"
 #include "core/model/constraints.hpp"
 #include "core/model/parameters.hpp"
 #include "core/sim/projection.hpp"
@@ -43,10 +43,10 @@ inline Model random_asymmetric_model(std::mt19937& rng) {
   return Model(p);
 }
 
-/// The base gains of the example scenario.
+/// The base gains of the minimal scenario of docs/scenario.md (kp 1, kd 1.5, kp_z 2, kd_z 2.5, ki_z 0.5, k_r 4).
 inline BaseGains paper_base_gains() { return BaseGains{1.0, 1.5, 1.0, 1.5, 2.0, 2.5, 0.5, 4.0}; }
 
-inline std::array<ControllerParameters, 2> designed_controllers(const Model& model, const BaseGains& base,
+inline std::array<ControllerParameters, kVehicles> designed_controllers(const Model& model, const BaseGains& base,
                                                                 double bar_mass_estimate = 0.0) {
   return barsim::designed_controllers(model, base, SaturationLimits{}, bar_mass_estimate,
                                       {model.m_vehicle(0), model.m_vehicle(1)});
@@ -67,7 +67,7 @@ inline MechanicalState random_manifold_mechanical(const Model& model, std::mt199
   x.v() = random_vector(rng, 0.5);
   x.w() = random_vector(rng, 0.5);
   x.w() -= x.n() * x.n().dot(x.w());
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     Vector3 cable = random_unit(rng);
     cable(2) = std::abs(cable(2)) + 0.2;
     x.p_vehicle(i) = x.p() + model.d(i) * x.n() + model.l(i) * cable.normalized();
@@ -82,7 +82,7 @@ inline SystemState random_manifold_state(const Model& model, std::mt19937& rng) 
   SystemState z;
   z.x.head<24>() = random_manifold_mechanical(model, rng).x;
   std::normal_distribution<double> normal(0.0, 1.0);
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kVehicles; ++i) {
     Vector3 r = random_unit(rng);
     r(2) = std::abs(r(2)) + 0.5;
     z.r(i) = r.normalized();

@@ -1,0 +1,4 @@
+barsim_add_unit_test(test_closed_loop)
+barsim_add_unit_test(test_trajectory_csv)
+barsim_add_unit_test(test_run_summary)
+barsim_add_unit_test(test_run_recorder)
