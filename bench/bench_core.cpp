@@ -8,9 +8,9 @@
 #include <filesystem>
 
 #include "core/analysis/stability_report.hpp"
-#include "core/scenario/scenario.hpp"
 #include "core/run/closed_loop.hpp"
 #include "core/run/trajectory_csv.hpp"
+#include "core/scenario/scenario.hpp"
 
 namespace barsim {
 namespace {
@@ -46,7 +46,7 @@ void BM_ClosedLoopStep(benchmark::State& state) {
   const double h = s.simulation.control_period;
   Plant plant(s.model, s.simulation.plant(), initial_state(s).x);
   std::array<VehicleController, kVehicles> controllers{VehicleController(s.model, 0, s.control.vehicles[0]),
-                                               VehicleController(s.model, 1, s.control.vehicles[1])};
+                                                       VehicleController(s.model, 1, s.control.vehicles[1])};
   DisturbanceSchedule disturbances;
   for (const DisturbanceEvent& e : s.disturbances) disturbances.add(e);
   for (VehicleController& c : controllers) c.set_setpoint(s.setpoints.front().setpoint);

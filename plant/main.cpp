@@ -1,6 +1,7 @@
-// barsim-plant SCENARIO [--domain N] [--clock lockstep|realtime] [--rejoin-timeout S] [--on-vehicle-loss hold|abort] ...
-#include <CLI/CLI.hpp>
+// barsim-plant SCENARIO [--domain N] [--clock lockstep|realtime] [--rejoin-timeout S] [--on-vehicle-loss hold|abort]
+// ...
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "plant/plant_node.hpp"
 #include "runtime/main_support.hpp"

@@ -14,8 +14,8 @@ namespace {
 
 using Roster = dds::VehicleRoster;
 
-constexpr std::int64_t kProgressEvery = 50;      // steps between progress reports
-constexpr double kResendPeriod = 0.5;            // [s] a rejoining agent gets the current state again this often
+constexpr std::int64_t kProgressEvery = 50;       // steps between progress reports
+constexpr double kResendPeriod = 0.5;             // [s] a rejoining agent gets the current state again this often
 constexpr std::uint32_t kRejectionsPrinted = 10;  // then every 100th
 constexpr auto kRecorderLagBeforePause = std::chrono::seconds(1);
 
@@ -86,18 +86,18 @@ void PlantNode::on_command(const barsim_msg_VehicleCommand& m, const dds_sample_
   const int id = m.vehicle_id;
   Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
   if (!roster_.owns(id, m.incarnation)) {
-    return reject(fmt::format("not from the assigned agent: vehicle {}'s command from incarnation {} ({})", id,
-                              m.incarnation,
-                              roster_.owner(id) ? "vehicle assigned to another agent" : "vehicle unassigned"),
-                  k_);
+    return reject(
+        fmt::format("not from the assigned agent: vehicle {}'s command from incarnation {} ({})", id, m.incarnation,
+                    roster_.owner(id) ? "vehicle assigned to another agent" : "vehicle unassigned"),
+        k_);
   }
   const barsim_msg_Command& c = m.command;
   if (!finite(c.u) || !finite(c.thrust) || !finite(c.r) || !std::isfinite(c.xi) || !finite(c.r_next) ||
       !std::isfinite(c.xi_next)) {
     return reject(fmt::format("non-finite values: vehicle {}'s command for step {}", id, m.step), k_);
   }
-  const double limit =
-      plant_options_.max_thrust_factor * (scenario_.model.m_vehicle(id - 1) + scenario_.model.m()) * scenario_.model.g();
+  const double limit = plant_options_.max_thrust_factor * (scenario_.model.m_vehicle(id - 1) + scenario_.model.m()) *
+                       scenario_.model.g();
   if (norm(c.thrust) > limit) {
     return reject(fmt::format("implausibly large thrust: vehicle {}'s |thrust| = {:.4g} N for step {} (limit {:.4g} N "
                               "= {} (m_j + m) g)",
@@ -140,20 +140,20 @@ void PlantNode::vehicle_lost(int id, const Roster::Agent& agent) {
   v.rejoining = false;
   v.lost_at_step = k_;
   const double latency = v.valid ? seconds_between(v.received, dds_time()) : 0.0;
-  const std::string what =
-      lockstep_ ? fmt::format("paused at step {}, waiting up to {} s for an agent to rejoin", k_,
-                              plant_options_.rejoin_timeout)
-                : (plant_options_.on_vehicle_loss == PlantOptions::LossPolicy::kHold
-                       ? "holding its last command"
-                       : "aborting the run (--on-vehicle-loss abort)");
+  const std::string what = lockstep_ ? fmt::format("paused at step {}, waiting up to {} s for an agent to rejoin", k_,
+                                                   plant_options_.rejoin_timeout)
+                                     : (plant_options_.on_vehicle_loss == PlantOptions::LossPolicy::kHold
+                                            ? "holding its last command"
+                                            : "aborting the run (--on-vehicle-loss abort)");
   incident(barsim_msg_INCIDENT_LOST, id, latency,
            fmt::format("vehicle {} lost at step {}: agent {}'s liveliness lapsed, detected {:.3f} s after its last "
                        "command; {}",
                        id, k_, agent.origin, latency, what));
   if (!lockstep_ && plant_options_.on_vehicle_loss == PlantOptions::LossPolicy::kAbort) {
-    throw std::runtime_error(fmt::format("plant: vehicle {}'s agent {} was lost at step {} (detected {:.3f} s after "
-                                         "its last command)",
-                                         id, agent.origin, k_, latency));
+    throw std::runtime_error(
+        fmt::format("plant: vehicle {}'s agent {} was lost at step {} (detected {:.3f} s after "
+                    "its last command)",
+                    id, agent.origin, k_, latency));
   }
 }
 
@@ -347,21 +347,23 @@ void PlantNode::watch_lost_vehicles(dds::Watchdog& rejoin) {
     if (!roster_.lost(id)) continue;
     any_lost = true;
     if (rejoin.expired()) {
-      throw dds::WatchdogExpired(fmt::format("plant: vehicle {} was lost at step {} and no agent rejoined within "
-                                             "{} s (--rejoin-timeout)",
-                                             id, vehicles_[static_cast<size_t>(id - 1)].lost_at_step, rejoin.bound()));
+      throw dds::WatchdogExpired(
+          fmt::format("plant: vehicle {} was lost at step {} and no agent rejoined within "
+                      "{} s (--rejoin-timeout)",
+                      id, vehicles_[static_cast<size_t>(id - 1)].lost_at_step, rejoin.bound()));
     }
   }
   if (recorder_.away && rejoin.expired()) {
-    throw dds::WatchdogExpired(fmt::format("plant: the recorder was lost at step {} and did not come back within {} s "
-                                           "(--rejoin-timeout): rows from {} on are not recorded",
-                                           recorder_.away_at_step, rejoin.bound(),
-                                           trajectory_.buffer().acknowledged()));
+    throw dds::WatchdogExpired(
+        fmt::format("plant: the recorder was lost at step {} and did not come back within {} s "
+                    "(--rejoin-timeout): rows from {} on are not recorded",
+                    recorder_.away_at_step, rejoin.bound(), trajectory_.buffer().acknowledged()));
   }
   if (recorder_behind() && rejoin.expired()) {
-    throw dds::WatchdogExpired(fmt::format("plant: the recorder confirmed no row after {} within {} s "
-                                           "(--rejoin-timeout), and the run waits for it at step {}",
-                                           trajectory_.buffer().acknowledged() - 1, rejoin.bound(), k_));
+    throw dds::WatchdogExpired(
+        fmt::format("plant: the recorder confirmed no row after {} within {} s "
+                    "(--rejoin-timeout), and the run waits for it at step {}",
+                    trajectory_.buffer().acknowledged() - 1, rejoin.bound(), k_));
   }
   if (!any_lost) rejoin.restart();
   // A rejoining agent needs the current state again (it missed it); the
@@ -376,9 +378,10 @@ void PlantNode::watch_recorder() {
   if (r == nullptr) return;
   if (!recorder_.incarnation) recorder_.incarnation = r->incarnation;
   if (r->incarnation != *recorder_.incarnation) {
-    throw std::runtime_error(fmt::format("plant: the recorder was replaced by {} at step {}: a run keeps one recorder "
-                                         "(the rows before {} are in the first one's directory)",
-                                         r->origin, k_, trajectory_.buffer().acknowledged()));
+    throw std::runtime_error(
+        fmt::format("plant: the recorder was replaced by {} at step {}: a run keeps one recorder "
+                    "(the rows before {} are in the first one's directory)",
+                    r->origin, k_, trajectory_.buffer().acknowledged()));
   }
   const auto kept = [&] {
     return fmt::format("keeping the rows from {} for it (at most {} states)", trajectory_.buffer().acknowledged(),
@@ -426,8 +429,8 @@ std::string PlantNode::paused_for() const {
   }
   if (recorder_.away) waiting.emplace_back("the recorder");
   if (recorder_behind()) {
-    waiting.push_back(fmt::format("the recorder (it confirmed the rows up to {})",
-                                  trajectory_.buffer().acknowledged() - 1));
+    waiting.push_back(
+        fmt::format("the recorder (it confirmed the rows up to {})", trajectory_.buffer().acknowledged() - 1));
   }
   return fmt::format("{}", fmt::join(waiting, ", "));
 }
@@ -454,10 +457,11 @@ void PlantNode::follow_lockstep() {
     // Without the supervisor the run cannot end: stop where it left us (at
     // the last step it granted, or paused, where no one else can resume it).
     const bool held_by_grant = answered(k_) && !covered(k_ + 1);
-    if (const auto gone = node_.peers().lost({barsim_msg_ROLE_SUPERVISOR}); gone && (held_by_grant || !waiting.empty())) {
-      throw std::runtime_error(fmt::format("plant: {}: stopped at step {}, {}", *gone, k_,
-                                           held_by_grant ? "the last step it granted"
-                                                         : "paused waiting for " + waiting));
+    if (const auto gone = node_.peers().lost({barsim_msg_ROLE_SUPERVISOR});
+        gone && (held_by_grant || !waiting.empty())) {
+      throw std::runtime_error(
+          fmt::format("plant: {}: stopped at step {}, {}", *gone, k_,
+                      held_by_grant ? "the last step it granted" : "paused waiting for " + waiting));
     }
     watch_lost_vehicles(rejoin);
     if (waiting != paused) {
@@ -500,7 +504,8 @@ void PlantNode::wait_for_deadline(std::int64_t k) {
     wait_for_commands(0);
     wall_start_ = dds_time();
   }
-  const dds_time_t deadline = wall_start_ + static_cast<dds_time_t>(std::llround(static_cast<double>(k + 1) * h_ * 1e9));
+  const dds_time_t deadline =
+      wall_start_ + static_cast<dds_time_t>(std::llround(static_cast<double>(k + 1) * h_ * 1e9));
   while (dds_time() < deadline) {
     fail_if_peer_failed();
     if (const auto gone = node_.peers().lost({barsim_msg_ROLE_SUPERVISOR})) {  // no more events: the run cannot go on
@@ -516,10 +521,10 @@ void PlantNode::wait_for_deadline(std::int64_t k) {
     if (v.command.step < k) ++deadline_misses_;
     const std::int64_t age = k - v.command.step;
     if (!roster_.lost(id) && !v.rejoining && static_cast<double>(age) * h_ > options_.step_timeout) {
-      throw std::runtime_error(fmt::format("plant: vehicle {}'s newest command is for step {}, {} steps ({:.3f} s) "
-                                           "old at step {}: more than the step timeout of {} s",
-                                           id, v.command.step, age, static_cast<double>(age) * h_, k,
-                                           options_.step_timeout));
+      throw std::runtime_error(
+          fmt::format("plant: vehicle {}'s newest command is for step {}, {} steps ({:.3f} s) "
+                      "old at step {}: more than the step timeout of {} s",
+                      id, v.command.step, age, static_cast<double>(age) * h_, k, options_.step_timeout));
     }
   }
 }
@@ -552,7 +557,8 @@ void PlantNode::publish_progress(std::int64_t k) {
 void PlantNode::publish(const dds::PlantSample& sample) {
   state_published_ = true;
   // State k closes row k-1; the epilogue closes row k.
-  rows_closed_ = std::max(rows_closed_, (sample.flags & barsim_msg_STATE_EPILOGUE) != 0 ? sample.step + 1 : sample.step);
+  rows_closed_ =
+      std::max(rows_closed_, (sample.flags & barsim_msg_STATE_EPILOGUE) != 0 ? sample.step + 1 : sample.step);
   last_state_ = dds::to_msg(sample);
   states_.write(last_state_);
   if (trajectory_.add(last_state_)) node_.notify();
@@ -576,12 +582,17 @@ void PlantNode::report_lost_rows() {
   if (lost.empty() || (lost.size() == lost_reported_ && lost.back().last == last_lost_reported_)) return;
   for (size_t k = lost_reported_ == 0 ? 0 : lost_reported_ - 1; k < lost.size(); ++k) {
     const dds::StepRange& r = lost[k];
-    const std::string message =
-        fmt::format("the recorder was away longer than the {} states the plant keeps (--recording-buffer): states {} "
-                    "to {} were dropped before it confirmed them; the rows that need them are lost",
-                    trajectory_.buffer().capacity(), r.first, r.last);
-    barsim_msg_Incident m{r.first, static_cast<double>(r.first) * h_, barsim_msg_INCIDENT_ROWS_LOST, 0, 0.0,
-                          const_cast<char*>(message.c_str()), r.last};
+    const std::string message = fmt::format(
+        "the recorder was away longer than the {} states the plant keeps (--recording-buffer): states {} "
+        "to {} were dropped before it confirmed them; the rows that need them are lost",
+        trajectory_.buffer().capacity(), r.first, r.last);
+    barsim_msg_Incident m{r.first,
+                          static_cast<double>(r.first) * h_,
+                          barsim_msg_INCIDENT_ROWS_LOST,
+                          0,
+                          0.0,
+                          const_cast<char*>(message.c_str()),
+                          r.last};
     incidents_.write(m);
     fmt::print(stderr, "plant: {}\n", message);
   }
@@ -647,10 +658,11 @@ std::optional<std::string> PlantNode::hand_over_the_recording(bool run_done) {
     return fmt::format("handing over the recording failed: {}", e.what());
   }
   if (!buffer.lost().empty()) {
-    return fmt::format("the recording is not complete: the plant dropped states of steps {} to {} before the "
-                       "recorder confirmed them (it was away longer than the {} states the plant keeps, "
-                       "--recording-buffer)",
-                       buffer.lost().front().first, buffer.lost().back().last, buffer.capacity());
+    return fmt::format(
+        "the recording is not complete: the plant dropped states of steps {} to {} before the "
+        "recorder confirmed them (it was away longer than the {} states the plant keeps, "
+        "--recording-buffer)",
+        buffer.lost().front().first, buffer.lost().back().last, buffer.capacity());
   }
   if (confirmed()) return std::nullopt;
   return fmt::format("the recorder confirmed rows 0 to {} of {}{}", buffer.acknowledged() - 1, rows_closed_,
@@ -702,10 +714,11 @@ void PlantNode::run() {
     }
     if (fault_) throw PhysicsStopped("plant: " + fault_->message);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    report = fmt::format("done at step {} (t = {} s) in {:.3f} s wall: {:.0f} steps/s; {} commands and {} "
-                         "disturbances rejected; {} deadline misses",
-                         last_step_, plant_.time(), wall, static_cast<double>(last_step_) / wall, rejected_commands_,
-                         rejected_disturbances_, deadline_misses_);
+    report = fmt::format(
+        "done at step {} (t = {} s) in {:.3f} s wall: {:.0f} steps/s; {} commands and {} "
+        "disturbances rejected; {} deadline misses",
+        last_step_, plant_.time(), wall, static_cast<double>(last_step_) / wall, rejected_commands_,
+        rejected_disturbances_, deadline_misses_);
   } catch (const PhysicsStopped& e) {
     finish(barsim_msg_PHASE_STOPPED, fault_->message);
     throw;

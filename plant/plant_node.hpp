@@ -58,10 +58,10 @@ class PlantNode {
  private:
   /// The commands the plant has of one vehicle (who flies it is in roster_).
   struct Vehicle {
-    dds::CommandSample command;         ///< the newest valid command
-    dds_time_t received = 0;            ///< its source timestamp [ns]
-    bool valid = false;                 ///< a command was received from the current agent
-    bool rejoining = false;             ///< a new agent took over; state k is re-sent until it answers
+    dds::CommandSample command;  ///< the newest valid command
+    dds_time_t received = 0;     ///< its source timestamp [ns]
+    bool valid = false;          ///< a command was received from the current agent
+    bool rejoining = false;      ///< a new agent took over; state k is re-sent until it answers
     std::int64_t lost_at_step = 0;
   };
   /// What the plant knows of the recorder.
@@ -108,7 +108,8 @@ class PlantNode {
   void publish_state(std::int64_t k);
   void publish_progress(std::int64_t k);
   /// The plant's current state as step k's sample.
-  dds::PlantSample sample(std::int64_t k, const std::array<dds::HeldCommand, kVehicles>& held, std::uint32_t flags) const;
+  dds::PlantSample sample(std::int64_t k, const std::array<dds::HeldCommand, kVehicles>& held,
+                          std::uint32_t flags) const;
   void publish(const dds::PlantSample& sample);
   /// Writes the batches not sent yet (the node's own thread, lock released).
   void write_trajectory();
@@ -139,7 +140,7 @@ class PlantNode {
   dds::Node node_;
   const dds::Subscription<barsim_msg_VehicleCommand>* commands_ = nullptr;
   dds::Publication<barsim_msg_SystemState> states_;  ///< per step, for the agents
-  dds::TrajectoryBatcher trajectory_;                 ///< the same samples in batches, kept for the recorder
+  dds::TrajectoryBatcher trajectory_;                ///< the same samples in batches, kept for the recorder
   dds::Publication<barsim_msg_Progress> progress_;
   dds::Publication<barsim_msg_Assignment> assignments_;
   dds::Publication<barsim_msg_Incident> incidents_;
@@ -154,15 +155,16 @@ class PlantNode {
   dds::VehicleRoster roster_;
   std::array<Vehicle, kVehicles> vehicles_;
   Recorder recorder_;
-  bool recording_ = false;                   ///< a recorder takes part (the run info says so)
+  bool recording_ = false;  ///< a recorder takes part (the run info says so)
   std::int64_t rows_closed_ = 0;
-  size_t lost_reported_ = 0;                 ///< ranges of trajectory_.buffer().lost() reported
-  std::int64_t last_lost_reported_ = -1;     ///< the end of the newest range as reported             ///< rows 0 .. rows_closed_-1 can be recorded from what was published
+  size_t lost_reported_ = 0;              ///< ranges of trajectory_.buffer().lost() reported
+  std::int64_t last_lost_reported_ = -1;  ///< the end of the newest range as reported             ///< rows 0 ..
+                                          ///< rows_closed_-1 can be recorded from what was published
   std::array<dds::HeldCommand, kVehicles> applied_;  ///< held over the previous step
-  barsim_msg_SystemState last_state_{};      ///< re-sent to a rejoining agent
-  std::int64_t k_ = 0;                       ///< the step whose state was published last
+  barsim_msg_SystemState last_state_{};              ///< re-sent to a rejoining agent
+  std::int64_t k_ = 0;                               ///< the step whose state was published last
   std::int64_t progress_reported_ = -1;
-  bool stepping_ = false;                    ///< advance() may step (lockstep, after state 0)
+  bool stepping_ = false;  ///< advance() may step (lockstep, after state 0)
   bool finished_ = false;
   bool state_published_ = false;
   bool epilogue_published_ = false;

@@ -12,6 +12,5 @@ int main(int argc, char** argv) {
   barsim::dds::add_node_options(app, options);
   app.add_option("--out", out, "Run directory to write")->required();
   CLI11_PARSE(app, argc, argv);
-  return barsim::dds::run_main("barsim-recorder",
-                               [&] { barsim::recorder::RecorderNode(options, signals, out).run(); });
+  return barsim::dds::run_main("barsim-recorder", [&] { barsim::recorder::RecorderNode(options, signals, out).run(); });
 }

@@ -14,9 +14,12 @@ constexpr double kBatchPeriod = 0.02;  // [s] wall clock between batches of rows
 
 std::string report_kind(int kind) {
   switch (kind) {
-    case barsim_msg_REPORT_SETPOINT: return "setpoint";
-    case barsim_msg_REPORT_DISTURBANCE: return "disturbance";
-    case barsim_msg_REPORT_COMMAND: return "command";
+    case barsim_msg_REPORT_SETPOINT:
+      return "setpoint";
+    case barsim_msg_REPORT_DISTURBANCE:
+      return "disturbance";
+    case barsim_msg_REPORT_COMMAND:
+      return "command";
   }
   return fmt::format("kind {}", kind);
 }
@@ -35,12 +38,15 @@ RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals
   using Wake = dds::Node::Wake;
   trajectory_ = &node_.subscribe(dds::kTrajectoryTopic, [this](const auto& m, const auto&) { on_states(m); },
                                  {.wake = Wake::kBatch});
-  node_.subscribe(dds::kIncidentTopic, [this](const barsim_msg_Incident& m, const auto&) {
-    static const char* kinds[] = {"", "fault", "lost", "rejoined", "refused", "rows lost"};
-    incidents_.push_back(RunIncident{m.step, m.t, m.kind >= 1 && m.kind <= 5 ? kinds[m.kind] : "incident",
-                                     m.vehicle_id, m.latency, m.message});
-    if (m.kind == barsim_msg_INCIDENT_ROWS_LOST) lost_states_.push_back({m.step, m.last_step});
-  }, {.wake = Wake::kBatch});
+  node_.subscribe(
+      dds::kIncidentTopic,
+      [this](const barsim_msg_Incident& m, const auto&) {
+        static const char* kinds[] = {"", "fault", "lost", "rejoined", "refused", "rows lost"};
+        incidents_.push_back(RunIncident{m.step, m.t, m.kind >= 1 && m.kind <= 5 ? kinds[m.kind] : "incident",
+                                         m.vehicle_id, m.latency, m.message});
+        if (m.kind == barsim_msg_INCIDENT_ROWS_LOST) lost_states_.push_back({m.step, m.last_step});
+      },
+      {.wake = Wake::kBatch});
   node_.subscribe(dds::kReportTopic, [this](const auto& m, const auto&) { on_report(m); }, {.wake = Wake::kBatch});
 }
 
@@ -71,17 +77,22 @@ std::optional<std::string> RecorderNode::why_the_run_ended() const {
   const dds::PeerStatus* plant = node_.peers().find(barsim_msg_ROLE_PLANT, 0);
   if (plant == nullptr) return std::nullopt;
   switch (plant->phase) {
-    case barsim_msg_PHASE_STOPPED: return "stopped: " + plant->message;
-    case barsim_msg_PHASE_INTERRUPTED: return std::string("interrupted");
-    case barsim_msg_PHASE_FAILED: return "failed: " + plant->message;
-    default: return std::nullopt;
+    case barsim_msg_PHASE_STOPPED:
+      return "stopped: " + plant->message;
+    case barsim_msg_PHASE_INTERRUPTED:
+      return std::string("interrupted");
+    case barsim_msg_PHASE_FAILED:
+      return "failed: " + plant->message;
+    default:
+      return std::nullopt;
   }
 }
 
 void RecorderNode::start() {
   node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for the supervisor's run info");
-  node_.wait_until([&] { return node_.run_info().has_value(); }, options_.startup_timeout,
-                   [&] { return fmt::format("no run info from the supervisor within {} s", options_.startup_timeout); });
+  node_.wait_until(
+      [&] { return node_.run_info().has_value(); }, options_.startup_timeout,
+      [&] { return fmt::format("no run info from the supervisor within {} s", options_.startup_timeout); });
   dds::check_run_info(*node_.run_info(), scenario_, options_.clock, "recorder");
   recorder_.emplace(scenario_, out_);
   node_.wait_for_match(trajectory_->reader(), 1, "the plant's trajectory writer", options_.startup_timeout);
@@ -179,16 +190,17 @@ void RecorderNode::finish(const std::string& status) {
   for (const dds::StepRange& m : missing_) missing_rows.push_back({m.first, m.last});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   const double steps = static_cast<double>(std::max<std::int64_t>(0, next_ - 1));
-  recorder_->finish(status, {{"mode", "run"},
-                             {"run_id", node_.run_id()},
-                             {"clock", dds::clock_name(options_.clock)},
-                             {"wall_time_s", wall},
-                             {"steps_per_second", wall > 0.0 ? steps / wall : 0.0},
-                             {"real_time_factor", wall > 0.0 ? steps * scenario_.simulation.control_period / wall : 0.0},
-                             {"control_period_s", scenario_.simulation.control_period},
-                             {"rejected_commands", rejected_commands_},
-                             {"missing_rows", missing_rows},
-                             {"commands", statistics_.to_json()}});
+  recorder_->finish(status,
+                    {{"mode", "run"},
+                     {"run_id", node_.run_id()},
+                     {"clock", dds::clock_name(options_.clock)},
+                     {"wall_time_s", wall},
+                     {"steps_per_second", wall > 0.0 ? steps / wall : 0.0},
+                     {"real_time_factor", wall > 0.0 ? steps * scenario_.simulation.control_period / wall : 0.0},
+                     {"control_period_s", scenario_.simulation.control_period},
+                     {"rejected_commands", rejected_commands_},
+                     {"missing_rows", missing_rows},
+                     {"commands", statistics_.to_json()}});
 }
 
 void RecorderNode::run() {
@@ -212,8 +224,8 @@ void RecorderNode::run() {
       }
       if (idle.expired()) {
         finish("stalled");
-        throw dds::WatchdogExpired(fmt::format("recorder: no new step for {} s (have {} of {})", idle.bound(), next_,
-                                               last_step_ + 1));
+        throw dds::WatchdogExpired(
+            fmt::format("recorder: no new step for {} s (have {} of {})", idle.bound(), next_, last_step_ + 1));
       }
       node_.pump(std::min(kBatchPeriod, idle.remaining()));
       emit_ready_rows();

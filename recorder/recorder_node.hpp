@@ -61,8 +61,8 @@ class RecorderNode {
   std::uint32_t rejected_commands_ = 0;
   std::vector<dds::StepRange> lost_states_;  ///< reported by the plant
   std::vector<dds::StepRange> missing_;      ///< rows that will never be written
-  std::int64_t next_ = 0;       ///< rows 0 .. next_-1 are written or missing
-  std::int64_t confirmed_ = -1;  ///< the rows last confirmed to the plant
+  std::int64_t next_ = 0;                    ///< rows 0 .. next_-1 are written or missing
+  std::int64_t confirmed_ = -1;              ///< the rows last confirmed to the plant
   dds::CommandStatistics statistics_;
 };
 

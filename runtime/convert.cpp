@@ -76,8 +76,8 @@ CommandSample from_msg(const barsim_msg_VehicleCommand& m) {
 }
 
 barsim_msg_Setpoint to_msg(const SetpointEvent& e) {
-  return barsim_msg_Setpoint{e.sequence,         e.time, to_msg(e.setpoint.p_W), e.setpoint.yaw, e.setpoint.pitch,
-                             const_cast<char*>(e.label.c_str())};
+  return barsim_msg_Setpoint{e.sequence,     e.time,           to_msg(e.setpoint.p_W),
+                             e.setpoint.yaw, e.setpoint.pitch, const_cast<char*>(e.label.c_str())};
 }
 
 SetpointEvent from_msg(const barsim_msg_Setpoint& m) {
@@ -86,22 +86,27 @@ SetpointEvent from_msg(const barsim_msg_Setpoint& m) {
 }
 
 barsim_msg_Disturbance to_msg(const DisturbanceEvent& e) {
-  return barsim_msg_Disturbance{e.sequence,   e.time,     e.duration, static_cast<int32_t>(e.target),
-                                to_msg(e.force), e.bar_offset, const_cast<char*>(e.label.c_str())};
+  return barsim_msg_Disturbance{e.sequence,
+                                e.time,
+                                e.duration,
+                                static_cast<int32_t>(e.target),
+                                to_msg(e.force),
+                                e.bar_offset,
+                                const_cast<char*>(e.label.c_str())};
 }
 
 DisturbanceEvent from_msg(const barsim_msg_Disturbance& m) {
   return DisturbanceEvent{m.sequence_number, m.effective_time, m.duration, static_cast<DisturbanceTarget>(m.target),
-                          from_msg(m.force), m.bar_offset, m.label};
+                          from_msg(m.force), m.bar_offset,     m.label};
 }
 
 StepRecord step_record(const PlantSample& state, const PlantSample& next) {
-  return StepRecord{state.step, state.t, state.x, {next.held[0].command, next.held[1].command}, state.tension,
-                    state.residual};
+  return StepRecord{state.step,    state.t,       state.x, {next.held[0].command, next.held[1].command},
+                    state.tension, state.residual};
 }
 
 RunAnnouncement from_msg(const barsim_msg_RunInfo& m) {
-  return RunAnnouncement{m.run_id,    m.supervisor,      m.scenario,           m.clock, m.control_period,
+  return RunAnnouncement{m.run_id,    m.supervisor,      m.scenario,           m.clock,   m.control_period,
                          m.last_step, m.setpoints_total, m.disturbances_total, m.recorder};
 }
 
@@ -133,7 +138,8 @@ barsim_msg_VehicleDescription vehicle_description(const Model& model, int index,
   m.bar_mass_estimate = c.bar_mass_estimate;
   m.mass_estimate = c.vehicle_mass_estimate;
   static_assert(std::size(decltype(m.saturation){}) == kSaturationChannels.size());
-  for (size_t ch = 0; ch < kSaturationChannels.size(); ++ch) m.saturation[ch] = c.saturation.*kSaturationChannels[ch].member;
+  for (size_t ch = 0; ch < kSaturationChannels.size(); ++ch)
+    m.saturation[ch] = c.saturation.*kSaturationChannels[ch].member;
   m.origin = const_cast<char*>(origin.c_str());
   return m;
 }

@@ -1,7 +1,7 @@
 #include "runtime/cyclone.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <utility>
 
 namespace barsim::dds {

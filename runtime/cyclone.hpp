@@ -86,7 +86,7 @@ class Participant {
 
  private:
   dds_domainid_t domain_id_;
-  Entity domain_;       // destroyed last
+  Entity domain_;  // destroyed last
   Entity participant_;
 };
 
@@ -109,15 +109,17 @@ class Partition {
 };
 
 /// Maps a generated C type to its topic descriptor; specialised in topics.hpp.
-template <typename T> struct TopicTraits;
+template <typename T>
+struct TopicTraits;
 
-template <typename T> class Topic {
+template <typename T>
+class Topic {
  public:
   Topic(const Partition& partition, const std::string& name, const Qos& qos)
       : name_(name),
-        entity_(dds_create_topic(partition.participant(), TopicTraits<T>::descriptor(), name.c_str(), qos.get(),
-                                 nullptr),
-                "create topic " + name) {}
+        entity_(
+            dds_create_topic(partition.participant(), TopicTraits<T>::descriptor(), name.c_str(), qos.get(), nullptr),
+            "create topic " + name) {}
   dds_entity_t handle() const { return entity_.handle(); }
   const std::string& name() const { return name_; }
 
@@ -126,7 +128,8 @@ template <typename T> class Topic {
   Entity entity_;
 };
 
-template <typename T> class Writer {
+template <typename T>
+class Writer {
  public:
   Writer(const Partition& partition, const Topic<T>& topic, const Qos& qos)
       : topic_(topic.name()),
@@ -158,7 +161,8 @@ template <typename T> class Writer {
   Entity entity_;
 };
 
-template <typename T> class Reader {
+template <typename T>
+class Reader {
  public:
   Reader(const Partition& partition, const Topic<T>& topic, const Qos& qos)
       : topic_(topic.name()),
@@ -169,7 +173,8 @@ template <typename T> class Reader {
   /// for those carrying data; with state_changes also for instance state
   /// changes (info.valid_data false; only the key fields of the sample are
   /// set). Returns the number of samples handled.
-  template <typename F> int take_each(F&& f, bool state_changes = false) {
+  template <typename F>
+  int take_each(F&& f, bool state_changes = false) {
     constexpr int kBatch = 32;
     int handled = 0;
     for (;;) {

@@ -61,7 +61,8 @@ class NeededRefusal {
 /// process applies (core/sim/event_limits.hpp), numbered as an event of the
 /// run not held yet, and equal to this process's own scenario's event of
 /// that number. Event is SetpointEvent or DisturbanceEvent.
-template <typename Event> class EventIntake {
+template <typename Event>
+class EventIntake {
  public:
   /// kind names the events ("setpoint"); scenario_events are this process's, numbered 1..N.
   EventIntake(std::string kind, const std::vector<Event>& scenario_events, double run_end)

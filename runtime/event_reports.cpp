@@ -5,7 +5,9 @@ namespace barsim::dds {
 EventReporter::EventReporter(const Partitions& partitions, int role, int id, std::string origin)
     : publication_(partitions, kReportTopic), role_(role), id_(id), origin_(std::move(origin)) {}
 
-void EventReporter::applied(int kind, std::uint32_t sequence, std::int64_t step) { write(kind, sequence, true, step, ""); }
+void EventReporter::applied(int kind, std::uint32_t sequence, std::int64_t step) {
+  write(kind, sequence, true, step, "");
+}
 
 void EventReporter::rejected(int kind, std::uint32_t sequence, std::int64_t step, const std::string& reason) {
   if (++rejections_[kind] > kMaxRejectionReports) return;

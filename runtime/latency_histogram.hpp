@@ -22,8 +22,8 @@ class LatencyHistogram {
   nlohmann::json buckets_json() const;
 
  private:
-  static constexpr int kSubBits = 7;                     // 128 sub-buckets per power of two
-  static constexpr int kOctaves = 41;                    // 2^7 .. 2^47 ns
+  static constexpr int kSubBits = 7;   // 128 sub-buckets per power of two
+  static constexpr int kOctaves = 41;  // 2^7 .. 2^47 ns
   static constexpr std::size_t kBuckets = (1u << kSubBits) * (kOctaves + 1);
   static std::size_t bucket(std::uint64_t ns);
   static double upper_edge(std::size_t bucket);  ///< [s]

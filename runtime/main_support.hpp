@@ -10,10 +10,10 @@ namespace barsim::dds {
 
 /// Exit statuses shared by every barsim program.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;           ///< the run failed
-inline constexpr int kExitInvalidInput = 2;      ///< bad scenario or arguments; nothing started
-inline constexpr int kExitRefusedUnstable = 3;   ///< the gains fail the stability analysis
-inline constexpr int kExitInterrupted = 130;     ///< stopped by SIGINT or SIGTERM
+inline constexpr int kExitFailure = 1;          ///< the run failed
+inline constexpr int kExitInvalidInput = 2;     ///< bad scenario or arguments; nothing started
+inline constexpr int kExitRefusedUnstable = 3;  ///< the gains fail the stability analysis
+inline constexpr int kExitInterrupted = 130;    ///< stopped by SIGINT or SIGTERM
 
 /// Arguments that cannot be used as given (exit kExitInvalidInput; nothing started).
 class UsageError : public std::runtime_error {

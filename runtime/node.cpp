@@ -1,8 +1,8 @@
 #include "runtime/node.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdlib>
@@ -26,8 +26,7 @@ void add_node_options(CLI::App& app, NodeOptions& options) {
   app.add_option("--dds-config", options.dds_config,
                  "Cyclone DDS configuration file (default: $BARSIM_DDS_CONFIG, else config/cyclonedds-loopback.xml)")
       ->check(CLI::ExistingFile);
-  const std::map<std::string, ClockMode> clocks{{"lockstep", ClockMode::kLockstep},
-                                                {"realtime", ClockMode::kRealtime}};
+  const std::map<std::string, ClockMode> clocks{{"lockstep", ClockMode::kLockstep}, {"realtime", ClockMode::kRealtime}};
   app.add_option("--clock", options.clock, "lockstep (default) or realtime")
       ->transform(CLI::CheckedTransformer(clocks, CLI::ignore_case));
   app.add_option("--startup-timeout", options.startup_timeout, "Wall-clock bound for the others to appear [s]")
@@ -84,9 +83,10 @@ std::filesystem::path dds_config_path(const NodeOptions& options) {
 std::string read_dds_config(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) {
-    throw std::runtime_error(fmt::format("cannot read the DDS configuration {}: barsim never runs on Cyclone's "
-                                         "defaults; give --dds-config or BARSIM_DDS_CONFIG",
-                                         path.string()));
+    throw std::runtime_error(
+        fmt::format("cannot read the DDS configuration {}: barsim never runs on Cyclone's "
+                    "defaults; give --dds-config or BARSIM_DDS_CONFIG",
+                    path.string()));
   }
   std::stringstream text;
   text << in.rdbuf();
@@ -141,8 +141,8 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, int role, int i
       origin_(process_origin()),
       role_(role),
       id_(id),
-      incarnation_(static_cast<std::uint32_t>(
-          std::chrono::system_clock::now().time_since_epoch().count() ^ static_cast<long>(getpid()))),
+      incarnation_(static_cast<std::uint32_t>(std::chrono::system_clock::now().time_since_epoch().count() ^
+                                              static_cast<long>(getpid()))),
       lease_(options.liveliness_lease),
       domain_(options.domain),
       lock_(mutex_),
@@ -192,15 +192,16 @@ std::optional<RunAnnouncement> Node::run_info() const {
   return it == runs_.end() ? std::nullopt : std::optional(it->second);
 }
 
-std::string Node::join_the_run_on_the_domain(const NodeOptions& options,
-                                             const Subscription<barsim_msg_RunInfo>& runs) {
+std::string Node::join_the_run_on_the_domain(const NodeOptions& options, const Subscription<barsim_msg_RunInfo>& runs) {
   // Every supervisor has one announcement writer: once as many runs are known
   // as writers are matched, every supervisor discovered so far has been heard.
   wait_until([&] { return !runs_.empty() && runs.reader().matched() <= static_cast<std::int32_t>(runs_.size()); },
-             options.startup_timeout, [&] {
-               return fmt::format("no run announced on domain {} within {} s: start barsim-supervisor, or pass "
-                                  "--run-id",
-                                  domain_, options.startup_timeout);
+             options.startup_timeout,
+             [&] {
+               return fmt::format(
+                   "no run announced on domain {} within {} s: start barsim-supervisor, or pass "
+                   "--run-id",
+                   domain_, options.startup_timeout);
              });
   if (runs_.size() == 1) return runs_.begin()->first;
   std::vector<std::string> seen;
@@ -217,10 +218,10 @@ LossReview Node::review_loss(PeerClock::time_point lost_at) const {
       freeze && lost_at >= freeze->ended - kLossGrace && lost_at <= freeze->ended + to_duration(lease_);
   if (!after_a_freeze) return {lost_at + kLossGrace, ""};
   const auto wait = to_duration(lease_) + kRediscovery;
-  return {freeze->ended + wait,
-          fmt::format(" after this process had not run for {:.1f} s, and it did not come back within {:.1f} s",
-                      std::chrono::duration<double>(freeze->length).count(),
-                      std::chrono::duration<double>(wait).count())};
+  return {
+      freeze->ended + wait,
+      fmt::format(" after this process had not run for {:.1f} s, and it did not come back within {:.1f} s",
+                  std::chrono::duration<double>(freeze->length).count(), std::chrono::duration<double>(wait).count())};
 }
 
 Node::~Node() {
@@ -289,12 +290,12 @@ void Node::publish_status(int phase, std::int64_t step, const std::string& messa
   status_->write(s);
 }
 
-void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockMode clock,
-                    const std::string& who) {
+void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockMode clock, const std::string& who) {
   const auto mismatch = [&](const std::string& what, const std::string& theirs, const std::string& ours) {
-    throw std::runtime_error(fmt::format("{}: the supervisor of run {} ({}) runs {} = {}, but this process has {} = "
-                                         "{}: start every process with the same scenario and options",
-                                         who, run.run_id, run.supervisor, what, theirs, what, ours));
+    throw std::runtime_error(
+        fmt::format("{}: the supervisor of run {} ({}) runs {} = {}, but this process has {} = "
+                    "{}: start every process with the same scenario and options",
+                    who, run.run_id, run.supervisor, what, theirs, what, ours));
   };
   if (scenario.name != run.scenario) mismatch("scenario", run.scenario, scenario.name);
   const int ours = clock == ClockMode::kLockstep ? barsim_msg_CLOCK_LOCKSTEP : barsim_msg_CLOCK_REALTIME;
@@ -302,7 +303,8 @@ void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockM
     mismatch("clock", run.clock == barsim_msg_CLOCK_LOCKSTEP ? "lockstep" : "realtime", clock_name(clock));
   }
   if (run.control_period != scenario.simulation.control_period) {
-    mismatch("control_period", fmt::format("{}", run.control_period), fmt::format("{}", scenario.simulation.control_period));
+    mismatch("control_period", fmt::format("{}", run.control_period),
+             fmt::format("{}", scenario.simulation.control_period));
   }
   if (run.last_step != scenario.simulation.steps()) {
     mismatch("last step", fmt::format("{}", run.last_step), fmt::format("{}", scenario.simulation.steps()));

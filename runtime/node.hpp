@@ -4,10 +4,10 @@
 // of the others, and bounded waits.
 #pragma once
 
-#include <algorithm>
-#include <filesystem>
 #include <fmt/format.h>
+#include <algorithm>
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -41,10 +41,10 @@ struct NodeOptions {
   std::string run_id;
   std::filesystem::path dds_config;  ///< empty: $BARSIM_DDS_CONFIG, else the project's loopback config
   ClockMode clock = ClockMode::kLockstep;
-  double startup_timeout = 30.0;     ///< [s] wall clock, for other participants to appear
-  double step_timeout = 10.0;        ///< [s] wall clock, for one step's answer
-  std::optional<double> duration;    ///< overrides [simulation] duration [s]
-  double liveliness_lease = 1.0;     ///< [s] a dead process is noticed within about this
+  double startup_timeout = 30.0;   ///< [s] wall clock, for other participants to appear
+  double step_timeout = 10.0;      ///< [s] wall clock, for one step's answer
+  std::optional<double> duration;  ///< overrides [simulation] duration [s]
+  double liveliness_lease = 1.0;   ///< [s] a dead process is noticed within about this
 };
 
 /// Adds --domain, --run-id, --dds-config, --clock, --startup-timeout,
@@ -117,7 +117,9 @@ class Node {
     auto subscription = std::make_shared<Subscription<T>>(partitions_, spec, options.newest_only);
     Subscription<T>* raw = subscription.get();
     subscriptions_.push_back(subscription);
-    auto take = [raw, handler, changes = options.state_changes]() mutable { raw->reader().take_each(handler, changes); };
+    auto take = [raw, handler, changes = options.state_changes]() mutable {
+      raw->reader().take_each(handler, changes);
+    };
     const Wake wake = options.wake;
     if (wake == Wake::kListener) {
       attach_listener(raw->reader().handle(), std::move(take));
@@ -138,9 +140,9 @@ class Node {
   /// has not yet matched a writer drops what that writer sent before.
   template <typename Endpoint>
   void wait_for_match(const Endpoint& endpoint, std::int32_t count, const std::string& what, double timeout) {
-    wait_until([&] { return endpoint.matched() >= count; }, timeout, [&] {
-      return fmt::format("{}: {} of {} matched within {} s", what, endpoint.matched(), count, timeout);
-    });
+    wait_until(
+        [&] { return endpoint.matched() >= count; }, timeout,
+        [&] { return fmt::format("{}: {} of {} matched within {} s", what, endpoint.matched(), count, timeout); });
   }
 
   /// Detaches every listener, with the lock released so that callbacks in
@@ -164,7 +166,8 @@ class Node {
   /// may depend on matches or on listener data, which do not wake the
   /// waitset). Throws Interrupted on a shutdown signal and WatchdogExpired
   /// with "<name>: <what()>" after timeout seconds.
-  template <typename Done, typename Describe> void wait_until(Done done, double timeout, Describe what) {
+  template <typename Done, typename Describe>
+  void wait_until(Done done, double timeout, Describe what) {
     Watchdog watchdog(timeout);
     while (!done()) {
       if (shutdown_requested()) throw Interrupted(name_ + ": interrupted by a signal");
@@ -176,7 +179,8 @@ class Node {
 
   /// Runs f with the lock released: for calls that need Cyclone's delivery
   /// thread (waiting for acknowledgements), which may be waiting for the lock.
-  template <typename F> auto unlocked(F&& f) {
+  template <typename F>
+  auto unlocked(F&& f) {
     lock_.unlock();
     struct Relock {
       std::unique_lock<std::mutex>& lock;
@@ -228,12 +232,12 @@ class Node {
   std::function<void(const barsim_msg_Status&, const dds_sample_info_t&)> status_hook_;
   std::exception_ptr listener_failure_;
   ShutdownSignals* signals_;
-  std::optional<Publication<barsim_msg_Status>> status_;  ///< with a liveliness lease: the others notice when this process dies
+  std::optional<Publication<barsim_msg_Status>>
+      status_;  ///< with a liveliness lease: the others notice when this process dies
 };
 
 /// Throws std::runtime_error naming the first difference between the run
 /// the supervisor announced and this process's own scenario and clock.
-void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockMode clock,
-                    const std::string& who);
+void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockMode clock, const std::string& who);
 
 }  // namespace barsim::dds

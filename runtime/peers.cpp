@@ -8,11 +8,16 @@ namespace barsim::dds {
 
 std::string role_name(int role, int id) {
   switch (role) {
-    case barsim_msg_ROLE_PLANT: return "plant";
-    case barsim_msg_ROLE_AGENT: return fmt::format("agent {}", id);
-    case barsim_msg_ROLE_SUPERVISOR: return "supervisor";
-    case barsim_msg_ROLE_RECORDER: return "recorder";
-    case barsim_msg_ROLE_LAUNCHER: return "launcher";
+    case barsim_msg_ROLE_PLANT:
+      return "plant";
+    case barsim_msg_ROLE_AGENT:
+      return fmt::format("agent {}", id);
+    case barsim_msg_ROLE_SUPERVISOR:
+      return "supervisor";
+    case barsim_msg_ROLE_RECORDER:
+      return "recorder";
+    case barsim_msg_ROLE_LAUNCHER:
+      return "launcher";
   }
   return fmt::format("role {} id {}", role, id);
 }

@@ -32,8 +32,8 @@ struct PeerStatus {
   std::uint32_t incarnation = 0;
   std::string origin;
   std::string message;
-  bool gone = false;                 ///< its status instance went not-alive: the process left (or died)
-  PeerClock::time_point lost_at{};   ///< when this process noticed (gone)
+  bool gone = false;                ///< its status instance went not-alive: the process left (or died)
+  PeerClock::time_point lost_at{};  ///< when this process noticed (gone)
 };
 
 /// When a loss noticed at some time stands, and what to add to its message.

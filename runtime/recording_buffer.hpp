@@ -29,7 +29,8 @@ struct StepRange {
   std::int64_t last = 0;
 };
 
-template <typename State> class RecordingBuffer {
+template <typename State>
+class RecordingBuffer {
  public:
   using Clock = std::chrono::steady_clock;
   using Batch = std::vector<State>;

@@ -20,9 +20,8 @@ std::string new_run_id() {
 }
 
 std::string run_id_problem(const std::string& id) {
-  const bool allowed = std::all_of(id.begin(), id.end(), [](unsigned char c) {
-    return std::isalnum(c) != 0 || c == '-' || c == '_';
-  });
+  const bool allowed =
+      std::all_of(id.begin(), id.end(), [](unsigned char c) { return std::isalnum(c) != 0 || c == '-' || c == '_'; });
   if (id.empty() || id.size() > kMaxRunIdLength || !allowed) {
     return fmt::format("run id \"{}\" is invalid: expected 1 to {} characters of A-Z, a-z, 0-9, - and _", id,
                        kMaxRunIdLength);

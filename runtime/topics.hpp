@@ -22,7 +22,8 @@ enum class Delivery {
   /// Reliable, keep-all, volatile on both sides: lossless with flow control;
   /// written from a node's own thread only (trajectory).
   kRecording,
-  kEvents,  ///< reliable, keep-all, transient-local: the whole history to late joiners (setpoint, disturbance, incident)
+  kEvents,  ///< reliable, keep-all, transient-local: the whole history to late joiners (setpoint, disturbance,
+            ///< incident)
   kLatest,  ///< reliable, keep-last 1 per instance, transient-local: the current value (grant, status, vehicle, run)
 };
 
@@ -39,7 +40,8 @@ inline constexpr const char* kLobbyPartition = "barsim.lobby";
 std::string run_partition(const std::string& run_id);
 
 /// A topic's name, type, delivery and partition.
-template <typename T> struct TopicSpec {
+template <typename T>
+struct TopicSpec {
   const char* name;
   Delivery delivery;
   Scope scope = Scope::kRun;
@@ -56,24 +58,27 @@ struct Partitions {
 /// TopicSpec constants the nodes use, the TopicTraits of their types and
 /// kTopics (which the tests check against docs/topics.md) are all made
 /// from this list.
-#define BARSIM_TOPICS(X)                                                        \
-  X(kStateTopic, SystemState, "barsim/state", kStream, kRun)                    \
-  X(kTrajectoryTopic, StateBatch, "barsim/trajectory", kRecording, kRun)        \
-  X(kCommandTopic, VehicleCommand, "barsim/command", kStream, kRun)             \
-  X(kSetpointTopic, Setpoint, "barsim/setpoint", kEvents, kRun)                 \
-  X(kDisturbanceTopic, Disturbance, "barsim/disturbance", kEvents, kRun)        \
-  X(kGrantTopic, TimeGrant, "barsim/time_grant", kLatest, kRun)                 \
-  X(kProgressTopic, Progress, "barsim/progress", kLatest, kRun)                 \
-  X(kAssignmentTopic, Assignment, "barsim/assignment", kLatest, kRun)           \
-  X(kIncidentTopic, Incident, "barsim/incident", kEvents, kRun)                 \
-  X(kStatusTopic, Status, "barsim/status", kLatest, kRun)                       \
-  X(kVehicleTopic, VehicleDescription, "barsim/vehicle", kLatest, kRun)         \
-  X(kRecordedTopic, Recorded, "barsim/recorded", kLatest, kRun)                 \
-  X(kReportTopic, EventReport, "barsim/report", kEvents, kRun)                  \
-  X(kRunTopic, RunInfo, "barsim/run", kLatest, kLobby)
+// clang-format off
+#define BARSIM_TOPICS(X)                                                             \
+  X(kStateTopic,       SystemState,        "barsim/state",       kStream,    kRun)   \
+  X(kTrajectoryTopic,  StateBatch,         "barsim/trajectory",  kRecording, kRun)   \
+  X(kCommandTopic,     VehicleCommand,     "barsim/command",     kStream,    kRun)   \
+  X(kSetpointTopic,    Setpoint,           "barsim/setpoint",    kEvents,    kRun)   \
+  X(kDisturbanceTopic, Disturbance,        "barsim/disturbance", kEvents,    kRun)   \
+  X(kGrantTopic,       TimeGrant,          "barsim/time_grant",  kLatest,    kRun)   \
+  X(kProgressTopic,    Progress,           "barsim/progress",    kLatest,    kRun)   \
+  X(kAssignmentTopic,  Assignment,         "barsim/assignment",  kLatest,    kRun)   \
+  X(kIncidentTopic,    Incident,           "barsim/incident",    kEvents,    kRun)   \
+  X(kStatusTopic,      Status,             "barsim/status",      kLatest,    kRun)   \
+  X(kVehicleTopic,     VehicleDescription, "barsim/vehicle",     kLatest,    kRun)   \
+  X(kRecordedTopic,    Recorded,           "barsim/recorded",    kLatest,    kRun)   \
+  X(kReportTopic,      EventReport,        "barsim/report",      kEvents,    kRun)   \
+  X(kRunTopic,         RunInfo,            "barsim/run",         kLatest,    kLobby)
+// clang-format on
 
-#define BARSIM_TOPIC_TRAITS(spec, type, name, delivery, scope)                         \
-  template <> struct TopicTraits<barsim_msg_##type> {                                   \
+#define BARSIM_TOPIC_TRAITS(spec, type, name, delivery, scope)                              \
+  template <>                                                                               \
+  struct TopicTraits<barsim_msg_##type> {                                                   \
     static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_##type##_desc; } \
   };
 BARSIM_TOPICS(BARSIM_TOPIC_TRAITS)
@@ -100,11 +105,13 @@ inline constexpr std::array kTopics{BARSIM_TOPICS(BARSIM_TOPIC_INFO)};
 void apply_delivery(Qos& qos, Delivery delivery, Endpoint endpoint, bool newest_only = false);
 
 /// A topic with its reader or writer, created with the topic's QoS.
-template <typename T> class Subscription {
+template <typename T>
+class Subscription {
  public:
   Subscription(const Partitions& p, const TopicSpec<T>& spec, bool newest_only = false)
       : topic_(p.of(spec.scope), spec.name, qos(spec, Endpoint::kReader, false)),
-        reader_(p.of(spec.scope), topic_, qos(spec, Endpoint::kReader, newest_only)), condition_(reader_.handle()) {}
+        reader_(p.of(spec.scope), topic_, qos(spec, Endpoint::kReader, newest_only)),
+        condition_(reader_.handle()) {}
   Reader<T>& reader() { return reader_; }
   const Reader<T>& reader() const { return reader_; }
   dds_entity_t condition() const { return condition_.handle(); }
@@ -120,7 +127,8 @@ template <typename T> class Subscription {
   ReadCondition condition_;
 };
 
-template <typename T> class Publication {
+template <typename T>
+class Publication {
  public:
   /// liveliness_lease > 0: the writer's liveliness is automatic with that
   /// lease, so readers see its instances go not-alive within about the lease

@@ -16,7 +16,6 @@ int main(int argc, char** argv) {
   app.add_flag("--no-recorder", no_recorder, "Run without a recorder (nothing is written)");
   CLI11_PARSE(app, argc, argv);
   supervisor.recorder = !no_recorder;
-  return barsim::dds::run_main("barsim-supervisor", [&] {
-    barsim::supervisor::SupervisorNode(options, supervisor, signals).run();
-  });
+  return barsim::dds::run_main("barsim-supervisor",
+                               [&] { barsim::supervisor::SupervisorNode(options, supervisor, signals).run(); });
 }

@@ -58,16 +58,16 @@ std::string SupervisorNode::phase_at(std::int64_t step) const {
 }
 
 void SupervisorNode::wait_for_participants() {
-  const dds::RunAnnouncement run{node_.run_id(),
-                                 node_.origin(),
-                                 scenario_.name,
-                                 options_.clock == dds::ClockMode::kLockstep ? barsim_msg_CLOCK_LOCKSTEP
-                                                                             : barsim_msg_CLOCK_REALTIME,
-                                 h_,
-                                 last_step_,
-                                 static_cast<std::uint32_t>(scenario_.setpoints.size()),
-                                 static_cast<std::uint32_t>(scenario_.disturbances.size()),
-                                 supervisor_.recorder};
+  const dds::RunAnnouncement run{
+      node_.run_id(),
+      node_.origin(),
+      scenario_.name,
+      options_.clock == dds::ClockMode::kLockstep ? barsim_msg_CLOCK_LOCKSTEP : barsim_msg_CLOCK_REALTIME,
+      h_,
+      last_step_,
+      static_cast<std::uint32_t>(scenario_.setpoints.size()),
+      static_cast<std::uint32_t>(scenario_.disturbances.size()),
+      supervisor_.recorder};
   runs_.write(dds::to_msg(run));
   fmt::print(stderr, "supervisor: run {} on domain {}\n", node_.run_id(), options_.domain);
   node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for the plant");
@@ -91,7 +91,10 @@ void SupervisorNode::wait_for_participants() {
       },
       // The plant itself waits up to the startup timeout for the agents.
       2.0 * options_.startup_timeout,
-      [&] { return fmt::format("still waiting for {} after {} s", fmt::join(missing(), ", "), 2.0 * options_.startup_timeout); });
+      [&] {
+        return fmt::format("still waiting for {} after {} s", fmt::join(missing(), ", "),
+                           2.0 * options_.startup_timeout);
+      });
   fmt::print(stderr, "supervisor: everyone is ready; granting {} s ahead\n", static_cast<double>(horizon_steps_) * h_);
 }
 
@@ -131,8 +134,8 @@ void SupervisorNode::follow_the_plant() {
     }
     if (node_.shutdown_requested()) throw dds::Interrupted("supervisor: interrupted");
     if (progress.expired()) {
-      throw dds::WatchdogExpired(fmt::format("supervisor: the plant made no progress for {} s (at step {})",
-                                             progress.bound(), step));
+      throw dds::WatchdogExpired(
+          fmt::format("supervisor: the plant made no progress for {} s (at step {})", progress.bound(), step));
     }
     node_.pump(progress.remaining());
   }
@@ -145,7 +148,8 @@ void SupervisorNode::wait_for_recorder() {
         fail_if_peer_failed();
         return node_.peers().in_phase(barsim_msg_ROLE_RECORDER, 0, {barsim_msg_PHASE_DONE});
       },
-      options_.startup_timeout, [&] { return fmt::format("the recorder did not finish within {} s", options_.startup_timeout); });
+      options_.startup_timeout,
+      [&] { return fmt::format("the recorder did not finish within {} s", options_.startup_timeout); });
 }
 
 void SupervisorNode::run() {
@@ -161,7 +165,8 @@ void SupervisorNode::run() {
     throw;
   } catch (const std::exception& e) {
     node_.publish_status(barsim_msg_PHASE_FAILED, plant_step(), e.what());
-    dds::stay_until_ended(node_, node_.peers(), barsim_msg_ROLE_RECORDER, dds::EndOf::kStatus, options_.startup_timeout);
+    dds::stay_until_ended(node_, node_.peers(), barsim_msg_ROLE_RECORDER, dds::EndOf::kStatus,
+                          options_.startup_timeout);
     throw;
   }
 }

@@ -58,10 +58,10 @@ void AgentNode::on_assignment(const barsim_msg_Assignment& m) {
     advance();
   } else if (m.incarnation == 0 && !waiting_to_be_given_back_) {
     waiting_to_be_given_back_ = true;
-    const std::string message =
-        fmt::format("the plant lost vehicle {} (this agent did not answer within its lease); waiting to be given it "
-                    "back",
-                    vehicle_);
+    const std::string message = fmt::format(
+        "the plant lost vehicle {} (this agent did not answer within its lease); waiting to be given it "
+        "back",
+        vehicle_);
     fmt::print(stderr, "{}: {}\n", node_.name(), message);
     // A fresh status sample: the plant gives the vehicle back to a live agent.
     node_.publish_status(barsim_msg_PHASE_RUNNING, std::max<std::int64_t>(answered_, 0), message);
@@ -118,16 +118,19 @@ void AgentNode::wait_for_assignment() {
         return false;
       },
       options_.startup_timeout,
-      [&] { return fmt::format("the plant did not assign vehicle {} within {} s", vehicle_, options_.startup_timeout); });
+      [&] {
+        return fmt::format("the plant did not assign vehicle {} within {} s", vehicle_, options_.startup_timeout);
+      });
   epoch_ = assignment_->epoch;
 }
 
 void AgentNode::start() {
-  descriptions_.write(dds::vehicle_description(scenario_.model, index_,
-                                               scenario_.control.vehicles[static_cast<size_t>(index_)], node_.origin()));
+  descriptions_.write(dds::vehicle_description(
+      scenario_.model, index_, scenario_.control.vehicles[static_cast<size_t>(index_)], node_.origin()));
   node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for the supervisor's run info and the plant");
-  node_.wait_until([&] { return node_.run_info().has_value(); }, options_.startup_timeout,
-                   [&] { return fmt::format("no run info from the supervisor within {} s", options_.startup_timeout); });
+  node_.wait_until(
+      [&] { return node_.run_info().has_value(); }, options_.startup_timeout,
+      [&] { return fmt::format("no run info from the supervisor within {} s", options_.startup_timeout); });
   dds::check_run_info(*node_.run_info(), scenario_, options_.clock, node_.name());
   node_.wait_for_match(commands_.writer(), 1, "the plant's command reader", options_.startup_timeout);
   node_.wait_for_match(states_->reader(), 1, "the plant's state writer", options_.startup_timeout);
@@ -168,7 +171,8 @@ void AgentNode::answer(const dds::PlantSample& state) {
     const std::string message = fmt::format(
         "rejoined at step {}: integrator and attitude re-initialised from the plant's state (xi = {:.6g} m s, "
         "r = ({:.4f}, {:.4f}, {:.4f}))",
-        k, previous.command.xi_next, previous.command.r_next(0), previous.command.r_next(1), previous.command.r_next(2));
+        k, previous.command.xi_next, previous.command.r_next(0), previous.command.r_next(1),
+        previous.command.r_next(2));
     fmt::print(stderr, "{}: {}\n", node_.name(), message);
     node_.publish_status(barsim_msg_PHASE_RUNNING, k, message);
   }
@@ -201,12 +205,12 @@ std::string AgentNode::stall_reason(double bound) const {
   if (!pending_.empty()) {
     const auto& ledger = setpoint_intake_.ledger();
     const auto missing = grant_ ? ledger.first_missing(grant_->setpoints_issued) : std::nullopt;
-    return fmt::format("state {} arrived but {} within {} s", pending_.front().step,
-                       !grant_ || grant_->horizon_step < pending_.front().step
-                           ? "no time grant covering it"
-                           : fmt::format("not setpoint {} (granted with {} issued)", *missing,
-                                         grant_->setpoints_issued),
-                       bound);
+    return fmt::format(
+        "state {} arrived but {} within {} s", pending_.front().step,
+        !grant_ || grant_->horizon_step < pending_.front().step
+            ? "no time grant covering it"
+            : fmt::format("not setpoint {} (granted with {} issued)", *missing, grant_->setpoints_issued),
+        bound);
   }
   return fmt::format("no state from the plant within {} s after step {}", bound, answered_);
 }

@@ -75,9 +75,9 @@ class AgentNode {
   dds::EventIntake<SetpointEvent> setpoint_intake_;  ///< the setpoints admitted, by number
   std::optional<barsim_msg_TimeGrant> grant_;
   std::optional<Assignment> assignment_;
-  std::uint32_t epoch_ = 0;              ///< of the assignment this agent answers under
+  std::uint32_t epoch_ = 0;                ///< of the assignment this agent answers under
   bool waiting_to_be_given_back_ = false;  ///< the plant lost this vehicle; this agent is alive
-  dds::NeededRefusal needed_refusal_;    ///< a setpoint the run needs was refused
+  dds::NeededRefusal needed_refusal_;      ///< a setpoint the run needs was refused
   std::uint32_t setpoints_rejected_ = 0;
   std::deque<dds::PlantSample> pending_;  ///< states received and not answered, oldest first
   bool answering_ = false;                ///< start() is over

@@ -12,6 +12,5 @@ int main(int argc, char** argv) {
   barsim::dds::add_node_options(app, options);
   app.add_option("--vehicle", vehicle, "Vehicle id (1 or 2)")->required()->check(CLI::Range(1, 2));
   CLI11_PARSE(app, argc, argv);
-  return barsim::dds::run_main("barsim-uav-agent",
-                               [&] { barsim::agent::AgentNode(options, signals, vehicle).run(); });
+  return barsim::dds::run_main("barsim-uav-agent", [&] { barsim::agent::AgentNode(options, signals, vehicle).run(); });
 }

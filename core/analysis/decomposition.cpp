@@ -20,12 +20,18 @@ RowVector32 seed_row(const Model& model, Motion motion) {
   const double d1 = model.d(0), d2 = model.d(1);
   const int xi1 = state_index::kXi, xi2 = state_index::kXi + 1;
   switch (motion) {
-    case Motion::kZ: return (d2 * unit_row(xi1) - d1 * unit_row(xi2)) / (d2 - d1);
-    case Motion::kTheta: return (unit_row(xi1) - unit_row(xi2)) / (d2 - d1);
-    case Motion::kX: return unit_row(state_index::kP);
-    case Motion::kDelta: return unit_row(state_index::kPVehicle) - unit_row(state_index::kPVehicle + 3);
-    case Motion::kY: return unit_row(state_index::kP + 1);
-    case Motion::kPsi: return unit_row(state_index::kN + 1);
+    case Motion::kZ:
+      return (d2 * unit_row(xi1) - d1 * unit_row(xi2)) / (d2 - d1);
+    case Motion::kTheta:
+      return (unit_row(xi1) - unit_row(xi2)) / (d2 - d1);
+    case Motion::kX:
+      return unit_row(state_index::kP);
+    case Motion::kDelta:
+      return unit_row(state_index::kPVehicle) - unit_row(state_index::kPVehicle + 3);
+    case Motion::kY:
+      return unit_row(state_index::kP + 1);
+    case Motion::kPsi:
+      return unit_row(state_index::kN + 1);
   }
   return RowVector32::Zero();
 }
@@ -82,8 +88,8 @@ Decomposition decompose(const Model& model, const Matrix32& A, const ConstraintJ
       if (group_of(i) != group_of(j)) structural = std::max(structural, std::abs(d.T(i, j)));
     }
   }
-  for (auto [upper, lower] : {std::pair{Motion::kZ, Motion::kTheta}, {Motion::kX, Motion::kDelta},
-                              {Motion::kY, Motion::kPsi}}) {
+  for (auto [upper, lower] :
+       {std::pair{Motion::kZ, Motion::kTheta}, {Motion::kX, Motion::kDelta}, {Motion::kY, Motion::kPsi}}) {
     const int o = motion_offset(upper), n = motion_order(upper);
     const Eigen::MatrixXd shift_rows = d.T.block(o, motion_offset(lower), n - 1, motion_order(lower));
     structural = std::max(structural, shift_rows.cwiseAbs().maxCoeff());

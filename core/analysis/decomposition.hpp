@@ -12,12 +12,12 @@
 namespace barsim {
 
 struct Decomposition {
-  Matrix32 P;        ///< rows: P_z, P_theta, P_x, P_delta, P_y, P_psi (Krylov), then f'(z*)
-  Matrix32 T;        ///< P A P^-1
+  Matrix32 P;                            ///< rows: P_z, P_theta, P_x, P_delta, P_y, P_psi (Krylov), then f'(z*)
+  Matrix32 T;                            ///< P A P^-1
   std::array<Eigen::MatrixXd, 6> block;  ///< diagonal blocks, indexed by Motion
-  Eigen::VectorXd F_x;  ///< row x^(4) of the (x, delta) coupling block (paper eq. 24), R^3
-  Eigen::VectorXd F_y;  ///< row y^(4) of the (y, psi) coupling block (eq. 28), R^5
-  Eigen::VectorXd F_z;  ///< row z^(1) of the (z, theta) coupling block (eq. 29), R^3
+  Eigen::VectorXd F_x;                   ///< row x^(4) of the (x, delta) coupling block (paper eq. 24), R^3
+  Eigen::VectorXd F_y;                   ///< row y^(4) of the (y, psi) coupling block (eq. 28), R^5
+  Eigen::VectorXd F_z;                   ///< row z^(1) of the (z, theta) coupling block (eq. 29), R^3
   /// Largest entry of T that the decomposition says is zero structurally:
   /// between the vertical, longitudinal and lateral groups, below them in
   /// the constraint rows, and the shift rows of each block's coupling.

@@ -80,12 +80,12 @@ double max_matched_difference(const EigenvalueList& a, const EigenvalueList& b) 
 }
 
 void sort_eigenvalues(EigenvalueList& values) {
-  std::sort(values.begin(), values.end(), [](auto x, auto y) {
-    return x.real() != y.real() ? x.real() < y.real() : x.imag() < y.imag();
-  });
+  std::sort(values.begin(), values.end(),
+            [](auto x, auto y) { return x.real() != y.real() ? x.real() < y.real() : x.imag() < y.imag(); });
 }
 
-template <typename Matrix> EigenvalueList sorted_eigenvalues(const Matrix& m) {
+template <typename Matrix>
+EigenvalueList sorted_eigenvalues(const Matrix& m) {
   Eigen::EigenSolver<Eigen::MatrixXd> solver(Eigen::MatrixXd(m), false);
   EigenvalueList out(solver.eigenvalues().begin(), solver.eigenvalues().end());
   sort_eigenvalues(out);

@@ -17,6 +17,7 @@ double max_matched_difference(const EigenvalueList& a, const EigenvalueList& b);
 void sort_eigenvalues(EigenvalueList& values);
 
 /// Eigenvalues of a square matrix, sorted by real part, then imaginary part.
-template <typename Matrix> EigenvalueList sorted_eigenvalues(const Matrix& m);
+template <typename Matrix>
+EigenvalueList sorted_eigenvalues(const Matrix& m);
 
 }  // namespace barsim

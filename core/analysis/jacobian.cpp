@@ -17,15 +17,14 @@ Matrix32 closed_loop_jacobian_fd(const Model& model, const ClosedLoopLaw& law, c
     SystemState plus = z, minus = z;
     plus.x(k) += h;
     minus.x(k) -= h;
-    D.col(k) = (closed_loop_field<double>(model, law, plus).x - closed_loop_field<double>(model, law, minus).x) /
-               (2.0 * h);
+    D.col(k) =
+        (closed_loop_field<double>(model, law, plus).x - closed_loop_field<double>(model, law, minus).x) / (2.0 * h);
   }
   return D;
 }
 
 Matrix32 projected_jacobian(const Matrix32& DZ, const ConstraintJacobian& F, double lambda) {
-  const Eigen::Matrix<double, state_index::kFull, 8> pseudo_inverse =
-      F.transpose() * (F * F.transpose()).inverse();
+  const Eigen::Matrix<double, state_index::kFull, 8> pseudo_inverse = F.transpose() * (F * F.transpose()).inverse();
   const Matrix32 normal_projector = pseudo_inverse * F;
   return (Matrix32::Identity() - normal_projector) * DZ - lambda * normal_projector;
 }

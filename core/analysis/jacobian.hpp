@@ -16,7 +16,8 @@ using Vector32 = Eigen::Matrix<double, state_index::kFull, 1>;
 
 /// Df(z) e_k = Im(f(z + i h e_k)) / h for every k: no subtractive
 /// cancellation, so h can be tiny and the result is exact to round-off.
-template <int N, typename F> Eigen::Matrix<double, N, N> complex_step_jacobian(F&& f, const Eigen::Matrix<double, N, 1>& z) {
+template <int N, typename F>
+Eigen::Matrix<double, N, N> complex_step_jacobian(F&& f, const Eigen::Matrix<double, N, 1>& z) {
   constexpr double h = 1e-30;
   using Complex = std::complex<double>;
   Eigen::Matrix<double, N, N> D;

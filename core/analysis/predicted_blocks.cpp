@@ -6,12 +6,18 @@ namespace barsim {
 
 std::string_view motion_name(Motion motion) {
   switch (motion) {
-    case Motion::kZ: return "z";
-    case Motion::kTheta: return "theta";
-    case Motion::kX: return "x";
-    case Motion::kDelta: return "delta";
-    case Motion::kY: return "y";
-    case Motion::kPsi: return "psi";
+    case Motion::kZ:
+      return "z";
+    case Motion::kTheta:
+      return "theta";
+    case Motion::kX:
+      return "x";
+    case Motion::kDelta:
+      return "delta";
+    case Motion::kY:
+      return "y";
+    case Motion::kPsi:
+      return "psi";
   }
   return "?";
 }
@@ -20,8 +26,10 @@ int motion_order(Motion motion) {
   switch (motion) {
     case Motion::kX:
     case Motion::kY:
-    case Motion::kPsi: return 5;
-    default: return 3;
+    case Motion::kPsi:
+      return 5;
+    default:
+      return 3;
   }
 }
 

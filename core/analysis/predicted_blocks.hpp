@@ -13,8 +13,8 @@ namespace barsim {
 
 /// The six motions in the order of the similarity matrix P (paper eq. 22).
 enum class Motion { kZ, kTheta, kX, kDelta, kY, kPsi };
-inline constexpr std::array<Motion, 6> kMotions{Motion::kZ, Motion::kTheta, Motion::kX,
-                                                Motion::kDelta, Motion::kY, Motion::kPsi};
+inline constexpr std::array<Motion, 6> kMotions{Motion::kZ,     Motion::kTheta, Motion::kX,
+                                                Motion::kDelta, Motion::kY,     Motion::kPsi};
 /// "z", "theta", "x", "delta", "y", "psi".
 std::string_view motion_name(Motion motion);
 /// Order of the motion's block: 3, 3, 5, 3, 5, 5.

@@ -52,8 +52,6 @@ RouthResult routh_hurwitz(const Eigen::VectorXd& a) {
   return result;
 }
 
-Eigen::VectorXd controllable_form_coefficients(const Eigen::MatrixXd& c) {
-  return -c.row(c.rows() - 1).transpose();
-}
+Eigen::VectorXd controllable_form_coefficients(const Eigen::MatrixXd& c) { return -c.row(c.rows() - 1).transpose(); }
 
 }  // namespace barsim

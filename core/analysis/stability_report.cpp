@@ -1,7 +1,7 @@
 #include "core/analysis/stability_report.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 
 #include "core/analysis/routh.hpp"
 #include "core/control/integral_equilibrium.hpp"

@@ -14,7 +14,7 @@
 namespace barsim {
 
 struct StabilityReport {
-  VehicleGainsPair gains;          ///< the gains each vehicle's law uses
+  VehicleGainsPair gains;  ///< the gains each vehicle's law uses
   /// Base gains the predicted blocks are built from: read off the vehicles'
   /// gains, with ki_z scaled by the integral saturation's slope at xi*
   /// (companion Remark 14).
@@ -28,15 +28,15 @@ struct StabilityReport {
   PredictedBlocks predicted;
   std::array<EigenvalueList, 6> block_eigenvalues;  ///< indexed by Motion
   Decomposition decomposition;
-  EigenvalueList jacobian_eigenvalues;    ///< of the projected Jacobian (32)
-  EigenvalueList predicted_eigenvalues;   ///< {-lambda x8} united with the blocks' (32)
-  double max_eigenvalue_mismatch = 0.0;   ///< relative, after an optimal pairing
-  double max_block_mismatch = 0.0;        ///< max |T_block - A_block| / max(1, |A_block|)
-  double finite_difference_check = 0.0;   ///< max |DZ_cs - DZ_fd| / max(1, |DZ_cs|)
+  EigenvalueList jacobian_eigenvalues;   ///< of the projected Jacobian (32)
+  EigenvalueList predicted_eigenvalues;  ///< {-lambda x8} united with the blocks' (32)
+  double max_eigenvalue_mismatch = 0.0;  ///< relative, after an optimal pairing
+  double max_block_mismatch = 0.0;       ///< max |T_block - A_block| / max(1, |A_block|)
+  double finite_difference_check = 0.0;  ///< max |DZ_cs - DZ_fd| / max(1, |DZ_cs|)
   double lambda = 0.0;
-  bool hurwitz = false;                   ///< every Jacobian eigenvalue has a negative real part
+  bool hurwitz = false;  ///< every Jacobian eigenvalue has a negative real part
   double max_real_part = 0.0;
-  bool predicted_hurwitz = false;         ///< every predicted block is Hurwitz (Routh)
+  bool predicted_hurwitz = false;  ///< every predicted block is Hurwitz (Routh)
 };
 
 /// Analyse the closed loop at the canonical equilibrium (p* = 0, n* = e1,

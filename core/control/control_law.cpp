@@ -14,9 +14,9 @@ VehicleTarget make_vehicle_target(const Model& model, int j, const PoseSetpoint&
   const Vector3 horizontal(t.n_star(0), t.n_star(1), 0.0);  // Pi(e3) n*
   const double h = horizontal.norm();                       // sqrt(1 - (e3' n*)^2)
   if (!(h > 1e-9)) {
-    throw std::invalid_argument(fmt::format(
-        "setpoint pitch = {} rad is invalid: the law needs a bar that is not vertical (|pitch| < pi/2)",
-        setpoint.pitch));
+    throw std::invalid_argument(
+        fmt::format("setpoint pitch = {} rad is invalid: the law needs a bar that is not vertical (|pitch| < pi/2)",
+                    setpoint.pitch));
   }
   t.R.col(0) = horizontal / h;
   t.R.col(1) = cross<double>(kE3, t.n_star) / h;  // S(e3) n* / sqrt(1 - (e3' n*)^2)

@@ -19,18 +19,18 @@ namespace barsim {
 /// Everything one vehicle's law needs besides the state.
 struct ControllerParameters {
   VehicleGains gains;
-  SaturationLimits saturation;       ///< all infinite: the unsaturated law
-  double bar_mass_estimate = 0.0;    ///< m_hat [kg]; 0 when the bar's mass is unknown
-  double vehicle_mass_estimate = 0.0;///< the vehicle's own mass as its controller knows it [kg]
+  SaturationLimits saturation;         ///< all infinite: the unsaturated law
+  double bar_mass_estimate = 0.0;      ///< m_hat [kg]; 0 when the bar's mass is unknown
+  double vehicle_mass_estimate = 0.0;  ///< the vehicle's own mass as its controller knows it [kg]
 };
 
 /// The setpoint-dependent part of the law, computed once per setpoint so that
 /// the step loop does no trigonometry.
 struct VehicleTarget {
-  Matrix3 R = Matrix3::Identity();       ///< R_n* of companion eq. 35a (a rotation about e3 by yaw*)
-  Vector3 n_star = kE1;                  ///< n*
-  Vector3 p_target = Vector3::Zero();    ///< p_j* of companion eq. 25 [m]
-  Vector3 u_feedforward = Vector3::Zero();///< u_hat_j: eq. 24 with the estimated masses [N]
+  Matrix3 R = Matrix3::Identity();          ///< R_n* of companion eq. 35a (a rotation about e3 by yaw*)
+  Vector3 n_star = kE1;                     ///< n*
+  Vector3 p_target = Vector3::Zero();       ///< p_j* of companion eq. 25 [m]
+  Vector3 u_feedforward = Vector3::Zero();  ///< u_hat_j: eq. 24 with the estimated masses [N]
 };
 
 /// Throws std::invalid_argument when the setpoint asks for a vertical bar
@@ -53,7 +53,7 @@ Vec3<S> control_input(const Model& model, int j, const ControllerParameters& c, 
   const Vec3<S> e_p = R.transpose() * (x.p_vehicle(j) - lift<S>(t.p_target));
   const Vec3<S> e_v = R.transpose() * x.v_vehicle(j);
   const S yaw_error = cross<S>(lift<S>(t.n_star), x.n())(2);  // e3' S(n*) n
-  const S yaw_rate = x.w()(2);                                 // e3' w
+  const S yaw_rate = x.w()(2);                                // e3' w
   const S integral = S(k.ki_z) * xi;
 
   Vec3<S> pd_frame;  // the bracket of eq. 48, in the frame of R_n*
@@ -66,8 +66,8 @@ Vec3<S> control_input(const Model& model, int j, const ControllerParameters& c, 
   if constexpr (std::is_same_v<S, double>) {
     if (saturated != nullptr) {
       // Each channel's argument, in the order of kSaturationChannels.
-      const std::array<double, kSaturationChannels.size()> args{e_p(0), e_v(0), e_p(1), e_v(1),
-                                                                 e_p(2), e_v(2), yaw_rate, integral};
+      const std::array<double, kSaturationChannels.size()> args{e_p(0), e_v(0), e_p(1),   e_v(1),
+                                                                e_p(2), e_v(2), yaw_rate, integral};
       unsigned flags = 0;
       for (size_t b = 0; b < args.size(); ++b) {
         if (std::abs(args[b]) > s.*kSaturationChannels[b].member) flags |= 1u << b;

@@ -12,9 +12,7 @@ double lever(const Model& model, int j) {
 }
 
 /// The bracket of (92a) without its gain-dependent part: kp_psi^j = yaw_weight_j * (a + b kp_y).
-double yaw_weight(const Model& model, int j) {
-  return model.d(j) * model.l(j) / (model.d(0) - model.d(1));
-}
+double yaw_weight(const Model& model, int j) { return model.d(j) * model.l(j) / (model.d(0) - model.d(1)); }
 
 double vertical_share(const MotionConstants& c, int j) {
   return 2.0 * (j == 0 ? c.delta_z1 : c.delta_z2) / (c.delta_z1 + c.delta_z2);
@@ -46,17 +44,17 @@ VehicleGainsPair design_gains(const Model& model, const BaseGains& b) {
   for (int j = 0; j < kVehicles; ++j) {
     VehicleGains& k = out[j];
     const double w = lever(model, j);
-    k.kp_x = b.kp_x + w * c.f_p_x * c.delta_x;                 // (85a)
-    k.kd_x = b.kd_x + w * c.f_p_x / b.k_r * c.delta_x;         // (85a)
-    k.kp_y = b.kp_y + w * c.f_p_y * c.delta_y;                 // (92a)
-    k.kd_y = b.kd_y + w * c.f_p_y / b.k_r * c.delta_y;         // (92a)
+    k.kp_x = b.kp_x + w * c.f_p_x * c.delta_x;          // (85a)
+    k.kd_x = b.kd_x + w * c.f_p_x / b.k_r * c.delta_x;  // (85a)
+    k.kp_y = b.kp_y + w * c.f_p_y * c.delta_y;          // (92a)
+    k.kd_y = b.kd_y + w * c.f_p_y / b.k_r * c.delta_y;  // (92a)
     k.kp_psi = yaw_weight(model, j) * ((d1 - d2) / dl * c.f_p_y * c.delta_y + cable_asymmetry * b.kp_y);
     k.kd_psi = yaw_weight(model, j) * ((d1 - d2) / dl * c.f_p_y / b.k_r * c.delta_y + cable_asymmetry * b.kd_y);
-    const double share = vertical_share(c, j);                 // (98)
+    const double share = vertical_share(c, j);  // (98)
     k.kp_z = share * b.kp_z;
     k.kd_z = share * b.kd_z;
     k.ki_z = share * b.ki_z;
-    k.k_r = b.k_r;                                             // k_r^1 = k_r^2 = k_r
+    k.k_r = b.k_r;  // k_r^1 = k_r^2 = k_r
   }
   return out;
 }
@@ -81,9 +79,16 @@ InferredBaseGains infer_base_gains(const Model& model, const VehicleGainsPair& g
   for (int j = 0; j < kVehicles; ++j) {
     const VehicleGains& a = gains[j];
     const VehicleGains& d = designed[j];
-    for (auto [x, y] : {std::pair{a.kp_x, d.kp_x}, {a.kd_x, d.kd_x}, {a.kp_y, d.kp_y}, {a.kd_y, d.kd_y},
-                        {a.kp_psi, d.kp_psi}, {a.kd_psi, d.kd_psi}, {a.kp_z, d.kp_z}, {a.kd_z, d.kd_z},
-                        {a.ki_z, d.ki_z}, {a.k_r, d.k_r}}) {
+    for (auto [x, y] : {std::pair{a.kp_x, d.kp_x},
+                        {a.kd_x, d.kd_x},
+                        {a.kp_y, d.kp_y},
+                        {a.kd_y, d.kd_y},
+                        {a.kp_psi, d.kp_psi},
+                        {a.kd_psi, d.kd_psi},
+                        {a.kp_z, d.kp_z},
+                        {a.kd_z, d.kd_z},
+                        {a.ki_z, d.ki_z},
+                        {a.k_r, d.k_r}}) {
       residual = std::max(residual, relative_difference(x, y));
     }
   }
@@ -97,8 +102,13 @@ std::vector<Condition> design_conditions(const Model& model, const BaseGains& b)
   out.push_back(greater_than("k_r > kp_y/kd_y", "companion (94)", "stability", b.k_r, b.kp_y / b.kd_y));
   out.push_back(less_than("ki_z < min(gamma_z, gamma_theta) kp_z kd_z", "companion (100)", "stability", b.ki_z,
                           std::min(c.gamma_z, c.gamma_theta) * b.kp_z * b.kd_z));
-  for (auto [name, value] : {std::pair{"kp_x", b.kp_x}, {"kd_x", b.kd_x}, {"kp_y", b.kp_y}, {"kd_y", b.kd_y},
-                             {"kp_z", b.kp_z}, {"kd_z", b.kd_z}, {"ki_z", b.ki_z}}) {
+  for (auto [name, value] : {std::pair{"kp_x", b.kp_x},
+                             {"kd_x", b.kd_x},
+                             {"kp_y", b.kp_y},
+                             {"kd_y", b.kd_y},
+                             {"kp_z", b.kp_z},
+                             {"kd_z", b.kd_z},
+                             {"ki_z", b.ki_z}}) {
     out.push_back(greater_than(std::string(name) + " > 0", "companion (57), (55)", "stability", value, 0.0));
   }
   // Remark 24: both vehicles' gains positive iff the base gain exceeds
@@ -107,12 +117,12 @@ std::vector<Condition> design_conditions(const Model& model, const BaseGains& b)
   const double low_y = std::min(lever(model, 0) * c.delta_y, lever(model, 1) * c.delta_y);
   out.push_back(greater_than("kp_x > -f_p,x min_j(w_j Delta_x) (both kp_x^j > 0)", "companion Remark 24", "sign",
                              b.kp_x, -c.f_p_x * low_x));
-  out.push_back(greater_than("kd_x > -f_p,x/k_r min_j(w_j Delta_x) (both kd_x^j > 0)", "companion Remark 24",
-                             "sign", b.kd_x, -c.f_p_x / b.k_r * low_x));
+  out.push_back(greater_than("kd_x > -f_p,x/k_r min_j(w_j Delta_x) (both kd_x^j > 0)", "companion Remark 24", "sign",
+                             b.kd_x, -c.f_p_x / b.k_r * low_x));
   out.push_back(greater_than("kp_y > -f_p,y min_j(w_j Delta_y) (both kp_y^j > 0)", "companion Remark 24", "sign",
                              b.kp_y, -c.f_p_y * low_y));
-  out.push_back(greater_than("kd_y > -f_p,y/k_r min_j(w_j Delta_y) (both kd_y^j > 0)", "companion Remark 24",
-                             "sign", b.kd_y, -c.f_p_y / b.k_r * low_y));
+  out.push_back(greater_than("kd_y > -f_p,y/k_r min_j(w_j Delta_y) (both kd_y^j > 0)", "companion Remark 24", "sign",
+                             b.kd_y, -c.f_p_y / b.k_r * low_y));
   return out;
 }
 

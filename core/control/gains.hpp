@@ -13,17 +13,34 @@
 namespace barsim {
 
 /// The base gains of the design relations (companion eqs. 85, 92a, 98).
-#define BARSIM_BASE_GAINS(X)                                                                                    \
-  X(kp_x, "1/s^2", false) X(kd_x, "1/s", false) X(kp_y, "1/s^2", false) X(kd_y, "1/s", false)                  \
-  X(kp_z, "1/s^2", false) X(kd_z, "1/s", false) X(ki_z, "1/s^3", false) X(k_r, "1/s", true)
+// clang-format off
+#define BARSIM_BASE_GAINS(X) \
+  X(kp_x, "1/s^2", false)    \
+  X(kd_x, "1/s",   false)    \
+  X(kp_y, "1/s^2", false)    \
+  X(kd_y, "1/s",   false)    \
+  X(kp_z, "1/s^2", false)    \
+  X(kd_z, "1/s",   false)    \
+  X(ki_z, "1/s^3", false)    \
+  X(k_r,  "1/s",   true)
+// clang-format on
 
 /// The gains of one vehicle's law. kp_psi, kd_psi are the yaw gains as
 /// companion eq. 92a defines them (the law uses them with the sign of
 /// errata E5); k_r is the attitude inner-loop gain.
-#define BARSIM_VEHICLE_GAINS(X)                                                                                 \
-  X(kp_x, "1/s^2", false) X(kd_x, "1/s", false) X(kp_y, "1/s^2", false) X(kd_y, "1/s", false)                  \
-  X(kp_psi, "1/s^2", false) X(kd_psi, "1/s", false) X(kp_z, "1/s^2", false) X(kd_z, "1/s", false)              \
-  X(ki_z, "1/s^3", false) X(k_r, "1/s", true)
+// clang-format off
+#define BARSIM_VEHICLE_GAINS(X) \
+  X(kp_x,   "1/s^2", false)     \
+  X(kd_x,   "1/s",   false)     \
+  X(kp_y,   "1/s^2", false)     \
+  X(kd_y,   "1/s",   false)     \
+  X(kp_psi, "1/s^2", false)     \
+  X(kd_psi, "1/s",   false)     \
+  X(kp_z,   "1/s^2", false)     \
+  X(kd_z,   "1/s",   false)     \
+  X(ki_z,   "1/s^3", false)     \
+  X(k_r,    "1/s",   true)
+// clang-format on
 
 #define BARSIM_GAIN_MEMBER(name, unit, positive) double name = 0.0;
 
@@ -40,7 +57,8 @@ struct VehicleGains {
 using VehicleGainsPair = std::array<VehicleGains, kVehicles>;
 
 /// One gain: its scenario key, its unit, where it is, and whether it must be > 0.
-template <typename Gains> struct GainKey {
+template <typename Gains>
+struct GainKey {
   std::string_view key;
   std::string_view unit;
   double Gains::*member;

@@ -27,24 +27,23 @@ std::array<double, 2> equilibrium_integrators(const Model& model, const std::arr
     const double needed = missing_acceleration(model, c[j], j);
     if (c[j].gains.ki_z == 0.0) {
       if (needed != 0.0) {
-        throw std::invalid_argument(fmt::format(
-            "vehicle {}: ki_z = 0 but the feedforward misses the weight by {} m/s^2; expected ki_z != 0",
-            j + 1, needed));
+        throw std::invalid_argument(
+            fmt::format("vehicle {}: ki_z = 0 but the feedforward misses the weight by {} m/s^2; expected ki_z != 0",
+                        j + 1, needed));
       }
       continue;
     }
     try {
       xi[j] = saturate_inverse(c[j].saturation.integral, needed) / c[j].gains.ki_z;
     } catch (const std::domain_error&) {
-      throw std::invalid_argument(fmt::format(
-          "vehicle {}: integral saturation sigma_i,z = {} m/s^2 cannot supply the missing {} m/s^2 of the "
-          "feedforward; expected sigma_i,z > {} (companion, after eq. 50)",
-          j + 1, c[j].saturation.integral, std::abs(needed), std::abs(needed)));
+      throw std::invalid_argument(
+          fmt::format("vehicle {}: integral saturation sigma_i,z = {} m/s^2 cannot supply the missing {} m/s^2 of the "
+                      "feedforward; expected sigma_i,z > {} (companion, after eq. 50)",
+                      j + 1, c[j].saturation.integral, std::abs(needed), std::abs(needed)));
     }
   }
   return xi;
 }
-
 
 std::array<double, 2> integral_saturation_slopes(const Model& model, const std::array<ControllerParameters, 2>& c) {
   std::array<double, 2> alpha{};

@@ -7,8 +7,8 @@ MotionConstants motion_constants(const Model& model) {
   const double m1 = model.m_vehicle(0), m2 = model.m_vehicle(1);
   const double l1 = model.l(0), l2 = model.l(1);
   const double d1 = model.d(0), d2 = model.d(1);
-  const double dl = d1 * l1 - d2 * l2;             // > 0 or < 0, never 0 (d1 d2 < 0)
-  const double inertia_ratio = -m * d1 * d2 / J;   // > 0
+  const double dl = d1 * l1 - d2 * l2;            // > 0 or < 0, never 0 (d1 d2 < 0)
+  const double inertia_ratio = -m * d1 * d2 / J;  // > 0
   const double weighted = d1 * d1 * l1 * l1 * m1 + d2 * d2 * l2 * l2 * m2;
 
   MotionConstants c;

@@ -17,10 +17,17 @@ inline constexpr double kNoSaturation = std::numeric_limits<double>::infinity();
 /// symbol): the order of a command's saturation bits (bit k is the k-th
 /// channel), of the scenario's [control.saturation] keys and of the wire's
 /// VehicleDescription.saturation.
-#define BARSIM_SATURATION_CHANNELS(X)                                                                             \
-  X(position_x, "m", "sigma_p,x") X(velocity_x, "m/s", "sigma_d,x") X(position_y, "m", "sigma_p,y")              \
-  X(velocity_y, "m/s", "sigma_d,y") X(position_z, "m", "sigma_p,z") X(velocity_z, "m/s", "sigma_d,z")            \
-  X(yaw_rate, "rad/s", "sigma_d,psi") X(integral, "m/s^2", "sigma_i,z")
+// clang-format off
+#define BARSIM_SATURATION_CHANNELS(X)    \
+  X(position_x, "m",     "sigma_p,x")    \
+  X(velocity_x, "m/s",   "sigma_d,x")    \
+  X(position_y, "m",     "sigma_p,y")    \
+  X(velocity_y, "m/s",   "sigma_d,y")    \
+  X(position_z, "m",     "sigma_p,z")    \
+  X(velocity_z, "m/s",   "sigma_d,z")    \
+  X(yaw_rate,   "rad/s", "sigma_d,psi")  \
+  X(integral,   "m/s^2", "sigma_i,z")
+// clang-format on
 
 /// Saturation constants sigma of companion eq. 48, per channel (integral
 /// bounds ki_z xi). Infinity (the default) turns a channel's saturation off,
@@ -55,7 +62,8 @@ constexpr unsigned saturation_bit(double SaturationLimits::*channel) {
 
 /// sat_sigma(x) = sigma x / sqrt(sigma^2 + x^2) (companion eq. 47's example):
 /// odd, sat(0) = 0, 0 < sat' <= 1, sat'(0) = 1, holomorphic.
-template <typename S> S saturate(double sigma, const S& x) {
+template <typename S>
+S saturate(double sigma, const S& x) {
   using std::sqrt;
   if (std::isinf(sigma)) return x;
   return S(sigma) * x / sqrt(S(sigma * sigma) + x * x);

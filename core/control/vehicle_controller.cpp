@@ -6,7 +6,9 @@
 namespace barsim {
 
 VehicleController::VehicleController(const Model& model, int index, const ControllerParameters& parameters)
-    : model_(&model), index_(index), parameters_(parameters),
+    : model_(&model),
+      index_(index),
+      parameters_(parameters),
       target_(make_vehicle_target(model, index, PoseSetpoint{}, parameters)) {}
 
 void VehicleController::set_setpoint(const PoseSetpoint& setpoint) {

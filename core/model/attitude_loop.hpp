@@ -7,7 +7,8 @@
 namespace barsim {
 
 /// r' = S(k_r S(r) u/|u|) r (paper eq. 6).
-template <typename S> Vec3<S> attitude_rate(double k_r, const Vec3<S>& r, const Vec3<S>& u) {
+template <typename S>
+Vec3<S> attitude_rate(double k_r, const Vec3<S>& r, const Vec3<S>& u) {
   const Vec3<S> u_dir = u / euclidean_norm(u);
   return cross<S>(S(k_r) * cross<S>(r, u_dir), r);
 }

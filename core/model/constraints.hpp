@@ -10,7 +10,8 @@
 
 namespace barsim {
 
-template <typename S> using ConstraintVector = Eigen::Matrix<S, 8, 1>;
+template <typename S>
+using ConstraintVector = Eigen::Matrix<S, 8, 1>;
 using ConstraintJacobian = Eigen::Matrix<double, 8, state_index::kFull>;
 
 /// e_i = p + d_i n - p_i, the vector from vehicle i to its attachment point.
@@ -27,7 +28,8 @@ Vec3<S> cable_relative_velocity(const Model& model, const StateVectorT<S, N>& z,
 
 /// f(z) of paper eq. 3, in its order:
 /// (n'n - 1, n'w, |e1|^2 - l1^2, |e2|^2 - l2^2, e1'rho1, e2'rho2, r1'r1 - 1, r2'r2 - 1).
-template <typename S> ConstraintVector<S> constraints(const Model& model, const SystemStateT<S>& z) {
+template <typename S>
+ConstraintVector<S> constraints(const Model& model, const SystemStateT<S>& z) {
   ConstraintVector<S> f;
   f(0) = dot<S>(z.n(), z.n()) - S(1);
   f(1) = dot<S>(z.n(), z.w());

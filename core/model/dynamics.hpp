@@ -14,7 +14,8 @@
 namespace barsim {
 
 /// Forces acting on the bodies besides gravity and the cables (world frame).
-template <typename S> struct LoadsT {
+template <typename S>
+struct LoadsT {
   /// Total force on each vehicle: its thrust u_bar_i (companion 30b) plus any
   /// disturbance [N].
   std::array<Vec3<S>, kVehicles> vehicle_force{Vec3<S>::Zero(), Vec3<S>::Zero()};
@@ -44,9 +45,9 @@ std::array<S, kVehicles> cable_tensions(const Model& model, const MechanicalStat
     a[i] = cross<S>(n, n_cable[i]);
     const Vec3<S> rho = cable_relative_velocity(model, x, i);
     const S d(model.d(i));
-    rhs[i] = m / S(model.m_vehicle(i)) * dot(n_cable[i], loads.vehicle_force[i]) +
-             m * dot(rho, rho) / S(model.l(i)) - m * d * dot(n_cable[i], w_w_n) -
-             dot(n_cable[i], loads.bar_force) - m * d / J * dot(n_cable[i], torque_arm);
+    rhs[i] = m / S(model.m_vehicle(i)) * dot(n_cable[i], loads.vehicle_force[i]) + m * dot(rho, rho) / S(model.l(i)) -
+             m * d * dot(n_cable[i], w_w_n) - dot(n_cable[i], loads.bar_force) -
+             m * d / J * dot(n_cable[i], torque_arm);
   }
   // M(z_p) of eq. 13b.
   S M[kVehicles][kVehicles];
@@ -92,7 +93,8 @@ MechanicalStateT<S> mechanical_derivative(const Model& model, const MechanicalSt
 
 /// Thrust of a vehicle whose thrust direction is r and whose desired force is
 /// u: u_bar = (u' r) r (companion eq. 30b; errata E1).
-template <typename S> Vec3<S> thrust_from_input(const Vec3<S>& u, const Vec3<S>& r) {
+template <typename S>
+Vec3<S> thrust_from_input(const Vec3<S>& u, const Vec3<S>& r) {
   return dot(u, r) * r;
 }
 

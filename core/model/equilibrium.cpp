@@ -14,15 +14,14 @@ Vector3 hover_input(const Model& model, int i, double bar_mass, double vehicle_m
   return (vehicle_mass + share * bar_mass) * model.g() * kE3;
 }
 
-Vector3 equilibrium_input(const Model& model, int i) {
-  return hover_input(model, i, model.m(), model.m_vehicle(i));
-}
+Vector3 equilibrium_input(const Model& model, int i) { return hover_input(model, i, model.m(), model.m_vehicle(i)); }
 
 Vector3 vehicle_target_position(const Model& model, const PoseSetpoint& setpoint, int i) {
   return setpoint.p_W + model.d(i) * bar_direction(setpoint.yaw, setpoint.pitch) + model.l(i) * kE3;
 }
 
-SystemState equilibrium_state(const Model& model, const PoseSetpoint& setpoint, const std::array<double, kVehicles>& xi) {
+SystemState equilibrium_state(const Model& model, const PoseSetpoint& setpoint,
+                              const std::array<double, kVehicles>& xi) {
   SystemState z;
   z.p() = setpoint.p_W;
   z.n() = bar_direction(setpoint.yaw, setpoint.pitch);

@@ -30,6 +30,7 @@ Vector3 vehicle_target_position(const Model& model, const PoseSetpoint& setpoint
 
 /// z* of paper eq. 9 for the setpoint, with r_i* = u_i*/|u_i*| = e3 and the
 /// given integrator values (see control/integral_equilibrium.hpp).
-SystemState equilibrium_state(const Model& model, const PoseSetpoint& setpoint, const std::array<double, kVehicles>& xi);
+SystemState equilibrium_state(const Model& model, const PoseSetpoint& setpoint,
+                              const std::array<double, kVehicles>& xi);
 
 }  // namespace barsim

@@ -1,7 +1,7 @@
 #include "core/model/parameters.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <stdexcept>
 
 namespace barsim {
@@ -9,8 +9,7 @@ namespace {
 
 void require_positive(double value, const std::string& name) {
   if (!std::isfinite(value) || value <= 0.0) {
-    throw std::invalid_argument(
-        fmt::format("{} = {} is invalid: expected a finite number > 0", name, value));
+    throw std::invalid_argument(fmt::format("{} = {} is invalid: expected a finite number > 0", name, value));
   }
 }
 
@@ -30,8 +29,8 @@ Model::Model(const ModelParameters& parameters) : p_(parameters) {
     const VehicleParameters& v = p_.vehicle[i];
     const std::string where = fmt::format("world.vehicle[{}]", i);
     if (v.id != i + 1) {
-      throw std::invalid_argument(fmt::format(
-          "{}.id = {} is invalid: expected vehicle ids 1 and 2, in that order", where, v.id));
+      throw std::invalid_argument(
+          fmt::format("{}.id = {} is invalid: expected vehicle ids 1 and 2, in that order", where, v.id));
     }
     require_positive(v.mass, where + ".mass");
     require_positive(v.cable_length, where + ".cable_length");
@@ -42,10 +41,10 @@ Model::Model(const ModelParameters& parameters) : p_(parameters) {
   // Companion Remark 3: with d1, d2 of the same sign one cable would be in
   // compression at equilibrium, which a cable cannot sustain.
   if (!(d1 * d2 < 0.0)) {
-    throw std::invalid_argument(fmt::format(
-        "world.vehicle attachments d1 = {} and d2 = {} are invalid: expected opposite signs, "
-        "non-zero (companion Remark 3: otherwise one cable is in compression at equilibrium)",
-        d1, d2));
+    throw std::invalid_argument(
+        fmt::format("world.vehicle attachments d1 = {} and d2 = {} are invalid: expected opposite signs, "
+                    "non-zero (companion Remark 3: otherwise one cable is in compression at equilibrium)",
+                    d1, d2));
   }
 }
 

@@ -13,19 +13,20 @@
 namespace barsim {
 
 namespace state_index {
-inline constexpr int kP = 0;        // bar position p_W [m]
-inline constexpr int kN = 3;        // bar direction n (unit)
-inline constexpr int kPVehicle = 6; // p1, p2 [m]
-inline constexpr int kV = 12;       // bar velocity v_W [m/s]
-inline constexpr int kW = 15;       // bar angular velocity w [rad/s]
-inline constexpr int kVVehicle = 18;// v1, v2 [m/s]
-inline constexpr int kR = 24;       // thrust directions r1, r2 (unit)
-inline constexpr int kXi = 30;      // vertical integrators xi1, xi2 [m s]
+inline constexpr int kP = 0;          // bar position p_W [m]
+inline constexpr int kN = 3;          // bar direction n (unit)
+inline constexpr int kPVehicle = 6;   // p1, p2 [m]
+inline constexpr int kV = 12;         // bar velocity v_W [m/s]
+inline constexpr int kW = 15;         // bar angular velocity w [rad/s]
+inline constexpr int kVVehicle = 18;  // v1, v2 [m/s]
+inline constexpr int kR = 24;         // thrust directions r1, r2 (unit)
+inline constexpr int kXi = 30;        // vertical integrators xi1, xi2 [m s]
 inline constexpr int kMechanical = 24;
 inline constexpr int kFull = 32;
 }  // namespace state_index
 
-template <typename S, int N> class StateVectorT {
+template <typename S, int N>
+class StateVectorT {
   static_assert(N == state_index::kMechanical || N == state_index::kFull);
 
  public:
@@ -66,8 +67,10 @@ template <typename S, int N> class StateVectorT {
   Vec3<S> seg(int k) const { return x.template segment<3>(k); }
 };
 
-template <typename S> using MechanicalStateT = StateVectorT<S, state_index::kMechanical>;
-template <typename S> using SystemStateT = StateVectorT<S, state_index::kFull>;
+template <typename S>
+using MechanicalStateT = StateVectorT<S, state_index::kMechanical>;
+template <typename S>
+using SystemStateT = StateVectorT<S, state_index::kFull>;
 using MechanicalState = MechanicalStateT<double>;
 using SystemState = SystemStateT<double>;
 

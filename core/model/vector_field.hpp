@@ -14,8 +14,8 @@ namespace barsim {
 
 /// What the open-loop field needs from each vehicle's onboard stack.
 struct VehicleLoopParameters {
-  double k_r = 0.0;                ///< attitude gain [1/s]
-  double target_height = 0.0;      ///< e3' p_i* [m], the integrator's reference
+  double k_r = 0.0;            ///< attitude gain [1/s]
+  double target_height = 0.0;  ///< e3' p_i* [m], the integrator's reference
 };
 
 template <typename S>

@@ -1,7 +1,7 @@
 #include "core/run/run_recorder.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 #include <fstream>
 #include <numbers>
 #include <stdexcept>
@@ -92,16 +92,16 @@ void write_events_csv(const std::filesystem::path& path, const Scenario& scenari
                                        vehicle_target(i.vehicle), i.step));
   }
   for (const AppliedEvent& a : log.applied) {
-    rows.emplace_back(at_step(a.step), fmt::format("{},applied,{},{},,,,,,,,,{},{}", at_step(a.step), a.sequence,
-                                                   quoted(fmt::format("{} {} applied by {} ({})", a.kind, a.sequence,
-                                                                      a.by, a.origin)),
-                                                   a.step, a.by));
+    rows.emplace_back(
+        at_step(a.step),
+        fmt::format("{},applied,{},{},,,,,,,,,{},{}", at_step(a.step), a.sequence,
+                    quoted(fmt::format("{} {} applied by {} ({})", a.kind, a.sequence, a.by, a.origin)), a.step, a.by));
   }
   for (const RejectedSample& r : log.rejected) {
-    rows.emplace_back(at_step(r.step),
-                      fmt::format("{},rejected,{},{},,,,,,,,,{},{}", at_step(r.step), r.sequence,
-                                  quoted(fmt::format("{} refused by {} ({}): {}", r.kind, r.by, r.origin, r.reason)),
-                                  r.step, r.by));
+    rows.emplace_back(
+        at_step(r.step),
+        fmt::format("{},rejected,{},{},,,,,,,,,{},{}", at_step(r.step), r.sequence,
+                    quoted(fmt::format("{} refused by {} ({}): {}", r.kind, r.by, r.origin, r.reason)), r.step, r.by));
   }
   std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::ofstream out(path);

@@ -1,8 +1,8 @@
 #include "core/run/run_summary.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <numbers>
 
 #include "core/control/integral_equilibrium.hpp"
@@ -12,7 +12,8 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-template <typename T> nlohmann::json optional_json(const std::optional<T>& v) {
+template <typename T>
+nlohmann::json optional_json(const std::optional<T>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
@@ -27,8 +28,8 @@ RunSummaryBuilder::RunSummaryBuilder(const Scenario& scenario) : scenario_(&scen
   const std::vector<SetpointEvent>& setpoints = scenario.setpoints;
   cuts_.push_back({0.0, "start", setpoints.empty() ? "" : setpoints.front().label, setpoint_at(0.0), std::nullopt});
   for (size_t k = 1; k < setpoints.size(); ++k) {
-    cuts_.push_back({setpoints[k].time, "setpoint", setpoints[k].label, setpoint_at(setpoints[k].time),
-                     setpoints[k - 1].setpoint});
+    cuts_.push_back(
+        {setpoints[k].time, "setpoint", setpoints[k].label, setpoint_at(setpoints[k].time), setpoints[k - 1].setpoint});
   }
   for (const DisturbanceEvent& d : scenario.disturbances) {
     cuts_.push_back({d.time, "disturbance", d.label, setpoint_at(d.time), std::nullopt});
@@ -48,15 +49,16 @@ const PoseSetpoint& RunSummaryBuilder::setpoint_at(double t) const {
   return *current;
 }
 
-void RunSummaryBuilder::accumulate(Accumulator& a, const Cut& cut, double t, double e_pos, double e_yaw,
-                                   double e_angle, const StepRecord& r) const {
+void RunSummaryBuilder::accumulate(Accumulator& a, const Cut& cut, double t, double e_pos, double e_yaw, double e_angle,
+                                   const StepRecord& r) const {
   const PoseSetpoint& target = cut.target;
   a.reached = true;
   a.max_position_error = std::max(a.max_position_error, e_pos);
   a.max_angle_error_deg = std::max(a.max_angle_error_deg, e_angle);
   if (cut.previous) {
     const Vector3 move = target.p_W - cut.previous->p_W;
-    if (move.norm() > 1e-9) a.overshoot = std::max(a.overshoot.value_or(0.0), (r.x.p() - target.p_W).dot(move.normalized()));
+    if (move.norm() > 1e-9)
+      a.overshoot = std::max(a.overshoot.value_or(0.0), (r.x.p() - target.p_W).dot(move.normalized()));
     const double yaw_step = angle_difference(target.yaw, cut.previous->yaw);
     if (std::abs(yaw_step) > 1e-9) {
       a.overshoot_deg = std::max(a.overshoot_deg.value_or(0.0), std::copysign(1.0, yaw_step) * e_yaw);
@@ -167,9 +169,8 @@ RunSummary RunSummaryBuilder::finish() const {
   s.rejected = rejected_;
   if (!last_) return s;
   s.timeline = timeline(last_->step);
-  s.timeline_applied = std::all_of(s.timeline.begin(), s.timeline.end(), [&](const TimelineEntry& e) {
-    return e.step > last_->step || e.applied_by_all;
-  });
+  s.timeline_applied = std::all_of(s.timeline.begin(), s.timeline.end(),
+                                   [&](const TimelineEntry& e) { return e.step > last_->step || e.applied_by_all; });
   const StepRecord& last = *last_;
   const PoseSetpoint& target = setpoint_at(last.t);
   s.steps = last.step;
@@ -225,9 +226,10 @@ nlohmann::json to_json(const RunSummary& s) {
                       {"label", p.label},
                       {"start_s", p.start},
                       {"end_s", p.end},
-                      {"target", {{"position", {p.target.p_W(0), p.target.p_W(1), p.target.p_W(2)}},
-                                  {"yaw_deg", p.target.yaw * kRadToDeg},
-                                  {"pitch_deg", p.target.pitch * kRadToDeg}}},
+                      {"target",
+                       {{"position", {p.target.p_W(0), p.target.p_W(1), p.target.p_W(2)}},
+                        {"yaw_deg", p.target.yaw * kRadToDeg},
+                        {"pitch_deg", p.target.pitch * kRadToDeg}}},
                       {"settled", p.settled},
                       {"settling_time_s", optional_json(p.settling_time)},
                       {"max_position_error_m", p.max_position_error},
@@ -243,20 +245,33 @@ nlohmann::json to_json(const RunSummary& s) {
   }
   nlohmann::json incidents = nlohmann::json::array();
   for (const RunIncident& i : s.incidents) {
-    incidents.push_back({{"step", i.step}, {"t", i.t}, {"kind", i.kind}, {"vehicle", i.vehicle},
-                         {"latency_s", i.latency}, {"message", i.message}});
+    incidents.push_back({{"step", i.step},
+                         {"t", i.t},
+                         {"kind", i.kind},
+                         {"vehicle", i.vehicle},
+                         {"latency_s", i.latency},
+                         {"message", i.message}});
   }
   nlohmann::json timeline = nlohmann::json::array();
   for (const TimelineEntry& e : s.timeline) {
     nlohmann::json applied = nlohmann::json::array();
     for (const AppliedEvent& a : e.applied) applied.push_back({{"by", a.by}, {"origin", a.origin}, {"step", a.step}});
-    timeline.push_back({{"kind", e.kind}, {"sequence", e.sequence}, {"time_s", e.time}, {"label", e.label},
-                        {"step", e.step}, {"applied", applied}, {"applied_by_all", e.applied_by_all}});
+    timeline.push_back({{"kind", e.kind},
+                        {"sequence", e.sequence},
+                        {"time_s", e.time},
+                        {"label", e.label},
+                        {"step", e.step},
+                        {"applied", applied},
+                        {"applied_by_all", e.applied_by_all}});
   }
   nlohmann::json rejected = nlohmann::json::array();
   for (const RejectedSample& r : s.rejected) {
-    rejected.push_back({{"kind", r.kind}, {"sequence", r.sequence}, {"step", r.step}, {"by", r.by},
-                        {"origin", r.origin}, {"reason", r.reason}});
+    rejected.push_back({{"kind", r.kind},
+                        {"sequence", r.sequence},
+                        {"step", r.step},
+                        {"by", r.by},
+                        {"origin", r.origin},
+                        {"reason", r.reason}});
   }
   return {{"scenario", s.scenario},
           {"status", s.status},
@@ -273,8 +288,10 @@ nlohmann::json to_json(const RunSummary& s) {
             {"speed_m_s", s.final_speed}}},
           {"converged", s.converged},
           {"all_phases_settled", s.all_phases_settled},
-          {"tolerances", {{"position_m", kPositionTolerance}, {"angle_deg", kAngleToleranceDeg},
-                          {"steady_state_window_s", kSteadyStateWindow}}},
+          {"tolerances",
+           {{"position_m", kPositionTolerance},
+            {"angle_deg", kAngleToleranceDeg},
+            {"steady_state_window_s", kSteadyStateWindow}}},
           {"max_constraint_residual", s.max_residual},
           {"vehicles", vehicles},
           {"phases", phases}};

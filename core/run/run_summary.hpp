@@ -20,8 +20,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/model/parameters.hpp"
-#include "core/scenario/scenario.hpp"
 #include "core/run/step_record.hpp"
+#include "core/scenario/scenario.hpp"
 
 namespace barsim {
 
@@ -56,27 +56,28 @@ struct TimelineEntry {
   std::string label;
   std::int64_t step = 0;  ///< the step it takes effect at (a pulse: the first step it acts in)
   std::vector<AppliedEvent> applied;
-  /// Every process that should apply it did (both agents a setpoint, the plant a pulse); false if the run ended before its step.
+  /// Every process that should apply it did (both agents a setpoint, the plant a pulse); false if the run ended before
+  /// its step.
   bool applied_by_all = false;
 };
 
 struct PhaseSummary {
-  std::string kind;   ///< "start", "setpoint" or "disturbance"
+  std::string kind;  ///< "start", "setpoint" or "disturbance"
   std::string label;
-  double start = 0.0, end = 0.0;  ///< [s]
-  PoseSetpoint target;            ///< in force during the phase
-  bool settled = false;           ///< within tolerance from some time to the end of the phase
-  std::optional<double> settling_time;   ///< [s] after the phase start (a pulse: the recovery time)
-  double max_position_error = 0.0;       ///< [m]
-  double max_angle_error_deg = 0.0;      ///< largest of the yaw and pitch errors
-  std::optional<double> overshoot;       ///< [m] past the target along the move (setpoint moves only)
+  double start = 0.0, end = 0.0;        ///< [s]
+  PoseSetpoint target;                  ///< in force during the phase
+  bool settled = false;                 ///< within tolerance from some time to the end of the phase
+  std::optional<double> settling_time;  ///< [s] after the phase start (a pulse: the recovery time)
+  double max_position_error = 0.0;      ///< [m]
+  double max_angle_error_deg = 0.0;     ///< largest of the yaw and pitch errors
+  std::optional<double> overshoot;      ///< [m] past the target along the move (setpoint moves only)
   std::optional<double> overshoot_percent;
-  std::optional<double> overshoot_deg;   ///< past the target yaw (yaw steps only)
+  std::optional<double> overshoot_deg;       ///< past the target yaw (yaw steps only)
   double steady_state_position_error = 0.0;  ///< mean over the last kSteadyStateWindow [m]
   double steady_state_angle_error_deg = 0.0;
   std::array<double, kVehicles> min_tension{};
   std::array<double, kVehicles> peak_input{};
-  std::array<double, kVehicles> saturation_time{};   ///< [s] with any channel saturated
+  std::array<double, kVehicles> saturation_time{};  ///< [s] with any channel saturated
 };
 
 struct VehicleRunSummary {
@@ -95,9 +96,9 @@ struct RunSummary {
   double final_position_error = 0.0;  ///< |p - p*| [m]
   double final_yaw_error_deg = 0.0;
   double final_pitch_error_deg = 0.0;
-  double final_speed = 0.0;           ///< |v| [m/s]
+  double final_speed = 0.0;  ///< |v| [m/s]
   double max_residual = 0.0;
-  bool converged = false;             ///< within kPositionTolerance and kAngleToleranceDeg at the end
+  bool converged = false;  ///< within kPositionTolerance and kAngleToleranceDeg at the end
   bool all_phases_settled = false;
   std::array<VehicleRunSummary, kVehicles> vehicle;
   std::vector<PhaseSummary> phases;
@@ -124,19 +125,19 @@ class RunSummaryBuilder {
   struct Cut {
     double time;
     std::string kind, label;
-    PoseSetpoint target;            ///< in force during the phase
+    PoseSetpoint target;                   ///< in force during the phase
     std::optional<PoseSetpoint> previous;  ///< the setpoint before (a setpoint phase)
   };
   /// A phase's statistics so far.
   struct Accumulator {
-    bool reached = false;                  ///< a sample fell into it
-    std::optional<double> entered;         ///< since when the bar has stayed within tolerance
+    bool reached = false;           ///< a sample fell into it
+    std::optional<double> entered;  ///< since when the bar has stayed within tolerance
     double max_position_error = 0.0;
     double max_angle_error_deg = 0.0;
     std::optional<double> overshoot;
     std::optional<double> overshoot_deg;
     std::array<double, kVehicles> min_tension{std::numeric_limits<double>::infinity(),
-                                      std::numeric_limits<double>::infinity()};
+                                              std::numeric_limits<double>::infinity()};
     std::array<double, kVehicles> peak_input{};
     std::array<double, kVehicles> saturation_time{};
     double steady_position = 0.0, steady_angle = 0.0;  ///< sums over the window before the phase's end
@@ -157,7 +158,7 @@ class RunSummaryBuilder {
   std::vector<TimelineEntry> timeline(std::int64_t last_step) const;
 
   const Scenario* scenario_;
-  std::vector<Cut> cuts_;                 ///< sorted by time
+  std::vector<Cut> cuts_;                  ///< sorted by time
   std::vector<Accumulator> accumulators_;  ///< one per cut
   size_t current_ = 0;                     ///< the phase of the newest sample
   std::deque<WindowSample> window_;        ///< of the current phase

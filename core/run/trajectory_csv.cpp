@@ -1,9 +1,9 @@
 #include "core/run/trajectory_csv.hpp"
 
-#include <cerrno>
-#include <cstring>
 #include <fmt/compile.h>
 #include <fmt/format.h>
+#include <cerrno>
+#include <cstring>
 #include <iterator>
 #include <stdexcept>
 

@@ -1,8 +1,8 @@
 #include "core/scenario/scenario.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -19,7 +19,6 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 /// last second of a phase, so memory is bounded by 1 s / control_period.
 constexpr double kMinControlPeriod = 1e-5;
 constexpr double kMaxSteps = 2e9;
-
 
 VehicleParameters read_vehicle(TomlTable& t) {
   VehicleParameters v;
@@ -66,18 +65,19 @@ Model read_world(TomlTable& top) {
     attachment_line[i] = entry.line_of("attachment");
   });
   if (!(p.vehicle[0].attachment * p.vehicle[1].attachment < 0.0)) {
-    world->fail("vehicle", fmt::format("attachments d1 = {} (line {}) and d2 = {} (line {}) are invalid: expected "
-                                       "non-zero values of opposite signs (companion Remark 3: otherwise one cable "
-                                       "is in compression at equilibrium)",
-                                       p.vehicle[0].attachment, attachment_line[0], p.vehicle[1].attachment,
-                                       attachment_line[1]));
+    world->fail("vehicle",
+                fmt::format("attachments d1 = {} (line {}) and d2 = {} (line {}) are invalid: expected "
+                            "non-zero values of opposite signs (companion Remark 3: otherwise one cable "
+                            "is in compression at equilibrium)",
+                            p.vehicle[0].attachment, attachment_line[0], p.vehicle[1].attachment, attachment_line[1]));
   }
   world->reject_unknown_keys();
   return Model(p);
 }
 
 /// Reads every gain of a key table (base or per-vehicle gains), each required.
-template <typename Gains, size_t N> Gains read_gains(TomlTable& t, const std::array<GainKey<Gains>, N>& keys) {
+template <typename Gains, size_t N>
+Gains read_gains(TomlTable& t, const std::array<GainKey<Gains>, N>& keys) {
   Gains g;
   for (const GainKey<Gains>& k : keys) {
     g.*k.member = t.number(k.key, std::nullopt, k.positive ? NumberRange::positive() : NumberRange::any());
@@ -110,8 +110,8 @@ SaturationLimits read_saturation(TomlTable& control) {
 void check_input_bound(TomlTable& control, const Model& model, const std::array<ControllerParameters, kVehicles>& c) {
   if (!c[0].saturation.all_finite()) return;  // some channel unbounded: eq. 50 gives no bound to check
   for (size_t j = 0; j < kVehicles; ++j) {
-    const double bound = input_bound(model.m_vehicle(static_cast<int>(j)), model.d(static_cast<int>(j)),
-                                     c[j].gains, c[j].saturation);
+    const double bound =
+        input_bound(model.m_vehicle(static_cast<int>(j)), model.d(static_cast<int>(j)), c[j].gains, c[j].saturation);
     const double feedforward =
         hover_input(model, static_cast<int>(j), c[j].bar_mass_estimate, c[j].vehicle_mass_estimate).norm();
     if (!(bound < feedforward)) {
@@ -151,8 +151,9 @@ ControlSettings read_control(TomlTable& top, const Model& model) {
     entry.reject_unknown_keys();
   });
   for (int i = 0; i < kVehicles; ++i) {
-    const double needed = std::abs(hover_input(model, i, bar_mass_estimate, mass_estimate[i])(2) -
-                                   equilibrium_input(model, i)(2)) / model.m_vehicle(i);
+    const double needed =
+        std::abs(hover_input(model, i, bar_mass_estimate, mass_estimate[i])(2) - equilibrium_input(model, i)(2)) /
+        model.m_vehicle(i);
     if (!(needed < saturation.integral)) {
       control->fail("saturation", fmt::format("integral = {} m/s^2 cannot carry what vehicle {}'s feedforward "
                                               "misses ({} m/s^2); expected integral > {}",
@@ -213,8 +214,8 @@ std::vector<SetpointEvent> read_setpoints(TomlTable& timeline, double run_end) {
   std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.time < b.time; });
   if (out.empty()) out.push_back(SetpointEvent{});
   if (out.front().time != 0.0) {
-    timeline.fail("setpoint", fmt::format("the earliest setpoint is at time = {} s: expected one at time = 0",
-                                          out.front().time));
+    timeline.fail("setpoint",
+                  fmt::format("the earliest setpoint is at time = {} s: expected one at time = 0", out.front().time));
   }
   for (size_t k = 0; k < out.size(); ++k) out[k].sequence = static_cast<std::uint32_t>(k + 1);
   return out;
@@ -227,8 +228,9 @@ std::vector<DisturbanceEvent> read_disturbances(TomlTable& timeline, double run_
     e.time = t.number("time", std::nullopt, NumberRange::non_negative());
     e.duration = t.number("duration", std::nullopt, NumberRange::positive());
     const std::string target = t.text("target", std::nullopt, {"bar", "vehicle1", "vehicle2"});
-    e.target = target == "bar" ? DisturbanceTarget::kBar
-               : target == "vehicle1" ? DisturbanceTarget::kVehicle1 : DisturbanceTarget::kVehicle2;
+    e.target = target == "bar"        ? DisturbanceTarget::kBar
+               : target == "vehicle1" ? DisturbanceTarget::kVehicle1
+                                      : DisturbanceTarget::kVehicle2;
     e.force = t.vector3("force", std::nullopt);
     if (e.target == DisturbanceTarget::kBar) {
       e.bar_offset = t.number("bar_offset", 0.0, NumberRange::any());

@@ -22,7 +22,7 @@ enum class GainMode { kDesigned, kExplicit };
 
 struct ControlSettings {
   GainMode mode = GainMode::kDesigned;
-  BaseGains base;  ///< the [control] gains (designed mode)
+  BaseGains base;                                        ///< the [control] gains (designed mode)
   std::array<ControllerParameters, kVehicles> vehicles;  ///< what each vehicle's law uses
 };
 
@@ -42,10 +42,10 @@ struct InitialCondition {
   double bar_pitch = 0.0;  ///< [rad]
   Vector3 bar_velocity = Vector3::Zero();
   Vector3 bar_angular_velocity = Vector3::Zero();
-  std::array<Vector3, kVehicles> cable_direction{kE3, kE3};    ///< n_i, unit
+  std::array<Vector3, kVehicles> cable_direction{kE3, kE3};        ///< n_i, unit
   std::array<std::optional<Vector3>, kVehicles> vehicle_velocity;  ///< default: that of the attachment point
-  std::array<Vector3, kVehicles> thrust_direction{kE3, kE3};   ///< r_i, unit
-  std::array<double, kVehicles> integral{0.0, 0.0};            ///< xi_i [m s]
+  std::array<Vector3, kVehicles> thrust_direction{kE3, kE3};       ///< r_i, unit
+  std::array<double, kVehicles> integral{0.0, 0.0};                ///< xi_i [m s]
   /// Start each integrator at its equilibrium xi_i* (a steady hover after
   /// take-off) instead of `integral`.
   bool integrators_at_equilibrium = false;
@@ -60,7 +60,7 @@ struct Scenario {
   SimulationSettings simulation;
   double analysis_lambda = 10.0;
   InitialCondition initial;
-  std::vector<SetpointEvent> setpoints;      ///< sorted by time; the first at t = 0
+  std::vector<SetpointEvent> setpoints;  ///< sorted by time; the first at t = 0
   std::vector<DisturbanceEvent> disturbances;
 };
 

@@ -1,8 +1,8 @@
 #include "core/scenario/toml_reader.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <sstream>
 
 namespace barsim {
@@ -38,7 +38,8 @@ size_t edit_distance(std::string_view a, std::string_view b) {
   for (size_t i = 1; i <= a.size(); ++i) {
     for (size_t j = 1; j <= b.size(); ++j) {
       d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   }
   return d[a.size()][b.size()];
@@ -102,9 +103,7 @@ int TomlTable::line_of(std::string_view key) const {
   return node != nullptr ? static_cast<int>(node->source().begin.line) : line();
 }
 
-std::string TomlTable::location(int line) const {
-  return line > 0 ? fmt::format("{}:{}", *file_, line) : *file_;
-}
+std::string TomlTable::location(int line) const { return line > 0 ? fmt::format("{}:{}", *file_, line) : *file_; }
 
 void TomlTable::fail(std::string_view key, std::string_view message) const {
   throw ScenarioError(fmt::format("{}: {}: {}", location(line_of(key)), key_path(key), message));
@@ -194,7 +193,8 @@ std::vector<TomlTable> TomlTable::array_of_tables(std::string_view key) {
   const toml::node* node = lookup(key);
   if (node == nullptr) return out;
   const auto* a = node->as_array();
-  if (a == nullptr || !a->is_array_of_tables()) fail_value(key, fmt::format("an array of tables [[{}]]", key_path(key)));
+  if (a == nullptr || !a->is_array_of_tables())
+    fail_value(key, fmt::format("an array of tables [[{}]]", key_path(key)));
   for (size_t k = 0; k < a->size(); ++k) {
     out.emplace_back(*a->get(k)->as_table(), fmt::format("{}[{}]", key_path(key), k), file_);
   }
@@ -208,8 +208,9 @@ void TomlTable::reject_unknown_keys() const {
     const std::string suggestion = nearest_key(key.str(), candidates);
     const std::string hint = suggestion.empty() ? fmt::format("valid keys here: {}", fmt::join(candidates, ", "))
                                                 : fmt::format("did you mean '{}'?", suggestion);
-    throw ScenarioError(fmt::format("{}: unknown key {} in [{}]; {}", location(static_cast<int>(node.source().begin.line)),
-                                    key_path(key.str()), path_.empty() ? "top level" : path_, hint));
+    throw ScenarioError(fmt::format("{}: unknown key {} in [{}]; {}",
+                                    location(static_cast<int>(node.source().begin.line)), key_path(key.str()),
+                                    path_.empty() ? "top level" : path_, hint));
   }
 }
 

@@ -44,8 +44,7 @@ class TomlTable {
   bool has(std::string_view key) const;
   /// A required number when fallback is empty.
   double number(std::string_view key, std::optional<double> fallback, const NumberRange& range);
-  std::int64_t integer(std::string_view key, std::optional<std::int64_t> fallback, std::int64_t low,
-                       std::int64_t high);
+  std::int64_t integer(std::string_view key, std::optional<std::int64_t> fallback, std::int64_t low, std::int64_t high);
   std::string text(std::string_view key, std::optional<std::string> fallback,
                    const std::vector<std::string>& allowed = {});
   Vector3 vector3(std::string_view key, std::optional<Vector3> fallback);

@@ -1,7 +1,7 @@
 #include "core/sim/event_limits.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <numbers>
 
 namespace barsim {
@@ -63,9 +63,8 @@ std::optional<std::string> difference(const SetpointEvent& r, const SetpointEven
     return fmt::format("position {} instead of {}", text(r.setpoint.p_W), text(x.setpoint.p_W));
   }
   if (r.setpoint.yaw != x.setpoint.yaw || r.setpoint.pitch != x.setpoint.pitch) {
-    return fmt::format("yaw {:.6g} deg, pitch {:.6g} deg instead of {:.6g} deg, {:.6g} deg",
-                       r.setpoint.yaw * kRadToDeg, r.setpoint.pitch * kRadToDeg, x.setpoint.yaw * kRadToDeg,
-                       x.setpoint.pitch * kRadToDeg);
+    return fmt::format("yaw {:.6g} deg, pitch {:.6g} deg instead of {:.6g} deg, {:.6g} deg", r.setpoint.yaw * kRadToDeg,
+                       r.setpoint.pitch * kRadToDeg, x.setpoint.yaw * kRadToDeg, x.setpoint.pitch * kRadToDeg);
   }
   return std::nullopt;
 }

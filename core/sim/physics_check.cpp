@@ -1,7 +1,7 @@
 #include "core/sim/physics_check.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 namespace barsim {
 
@@ -27,17 +27,15 @@ std::optional<PhysicsFault> check_physics(const MechanicalState& x, const StepDi
   const auto check = [&](const std::string& name, double value, double bound, const char* unit) {
     return value > bound ? std::optional<PhysicsFault>(PhysicsFault{
                                t, name, value,
-                               fmt::format("the state diverged at t = {:.3f} s: {} = {:.4g} {} (bound {} {})", t,
-                                           name, value, unit, bound, unit)})
+                               fmt::format("the state diverged at t = {:.3f} s: {} = {:.4g} {} (bound {} {})", t, name,
+                                           value, unit, bound, unit)})
                          : std::nullopt;
   };
-  for (auto fault : {check("|p|", x.p().norm(), limits.position, "m"),
-                     check("|p1|", x.p_vehicle(0).norm(), limits.position, "m"),
-                     check("|p2|", x.p_vehicle(1).norm(), limits.position, "m"),
-                     check("|v|", x.v().norm(), limits.speed, "m/s"),
-                     check("|v1|", x.v_vehicle(0).norm(), limits.speed, "m/s"),
-                     check("|v2|", x.v_vehicle(1).norm(), limits.speed, "m/s"),
-                     check("|w|", x.w().norm(), limits.rate, "rad/s")}) {
+  for (auto fault :
+       {check("|p|", x.p().norm(), limits.position, "m"), check("|p1|", x.p_vehicle(0).norm(), limits.position, "m"),
+        check("|p2|", x.p_vehicle(1).norm(), limits.position, "m"), check("|v|", x.v().norm(), limits.speed, "m/s"),
+        check("|v1|", x.v_vehicle(0).norm(), limits.speed, "m/s"),
+        check("|v2|", x.v_vehicle(1).norm(), limits.speed, "m/s"), check("|w|", x.w().norm(), limits.rate, "rad/s")}) {
     if (fault) return fault;
   }
   return std::nullopt;

@@ -22,7 +22,7 @@ struct PhysicsFault {
   double t = 0.0;        ///< end of the step in which it happened [s]
   std::string quantity;  ///< e.g. "T2", "|v1|", "state"
   double value = 0.0;
-  std::string message;   ///< names the time, the cable or quantity and the value
+  std::string message;  ///< names the time, the cable or quantity and the value
 };
 
 /// Checks a completed step: tensions over its RK4 stages, then the state at

@@ -1,7 +1,7 @@
 #include "core/sim/plant.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -13,9 +13,10 @@ namespace barsim {
 Plant::Plant(const Model& model, const PlantSettings& settings, const MechanicalState& initial)
     : model_(&model), settings_(settings), x_(initial) {
   if (!(settings_.step > 0.0) || settings_.substeps < 1) {
-    throw std::invalid_argument(fmt::format("plant step = {} s with {} substeps is invalid: expected step > 0 "
-                                            "and substeps >= 1",
-                                            settings_.step, settings_.substeps));
+    throw std::invalid_argument(
+        fmt::format("plant step = {} s with {} substeps is invalid: expected step > 0 "
+                    "and substeps >= 1",
+                    settings_.step, settings_.substeps));
   }
   for (int i = 0; i < kVehicles; ++i) previous_loads_.vehicle_force[i] = equilibrium_input(model, i);
   project_positions(model, x_, settings_.projection);

@@ -22,7 +22,7 @@ struct PlantSettings {
 /// What one step saw, for fault detection and statistics.
 struct StepDiagnostics {
   std::array<double, kVehicles> min_tension{};  ///< smallest tension over the RK4 stages [N]
-  int projection_iterations = 0;        ///< largest number of position iterations used
+  int projection_iterations = 0;                ///< largest number of position iterations used
 };
 
 class Plant {

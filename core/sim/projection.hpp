@@ -9,8 +9,8 @@
 namespace barsim {
 
 struct ProjectionSettings {
-  int max_iterations = 6;      ///< Gauss-Newton iterations for the positions
-  double tolerance = 1e-14;    ///< on |n'n - 1| and |e_i'e_i - l_i^2| / l_i^2
+  int max_iterations = 6;    ///< Gauss-Newton iterations for the positions
+  double tolerance = 1e-14;  ///< on |n'n - 1| and |e_i'e_i - l_i^2| / l_i^2
 };
 
 /// Moves (p, n, p1, p2) to the nearest point, in the mass metric

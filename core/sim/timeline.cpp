@@ -15,18 +15,17 @@ double overlap(const DisturbanceEvent& e, std::int64_t k, double h) {
 
 }  // namespace
 
-std::int64_t first_step_at(double t, double h) {
-  return static_cast<std::int64_t>(std::ceil(t / h - 1e-9));
-}
+std::int64_t first_step_at(double t, double h) { return static_cast<std::int64_t>(std::ceil(t / h - 1e-9)); }
 
 std::uint32_t setpoints_due(const std::vector<SetpointEvent>& setpoints, std::int64_t k, double h) {
-  return static_cast<std::uint32_t>(std::count_if(setpoints.begin(), setpoints.end(),
-                                                  [&](const SetpointEvent& e) { return first_step_at(e.time, h) <= k; }));
+  return static_cast<std::uint32_t>(std::count_if(
+      setpoints.begin(), setpoints.end(), [&](const SetpointEvent& e) { return first_step_at(e.time, h) <= k; }));
 }
 
 std::uint32_t disturbances_due(const std::vector<DisturbanceEvent>& disturbances, std::int64_t k, double h) {
-  return static_cast<std::uint32_t>(std::count_if(disturbances.begin(), disturbances.end(),
-                                                  [&](const DisturbanceEvent& e) { return first_step_acting(e, h) <= k; }));
+  return static_cast<std::uint32_t>(
+      std::count_if(disturbances.begin(), disturbances.end(),
+                    [&](const DisturbanceEvent& e) { return first_step_acting(e, h) <= k; }));
 }
 
 void SetpointSchedule::add(const SetpointEvent& event) {
@@ -43,7 +42,6 @@ std::optional<SetpointEvent> SetpointSchedule::due(std::int64_t k, double h) {
   pending_.erase(pending_.begin(), it);
   return out;
 }
-
 
 std::int64_t first_step_acting(const DisturbanceEvent& e, double h) {
   const std::int64_t k = first_step_at(e.time, h);
@@ -76,8 +74,12 @@ Loads DisturbanceSchedule::over_step(std::int64_t k, double h, const Vector3& n)
         loads.bar_force += force;
         loads.bar_torque += e.bar_offset * cross<double>(n, force);
         break;
-      case DisturbanceTarget::kVehicle1: loads.vehicle_force[0] += force; break;
-      case DisturbanceTarget::kVehicle2: loads.vehicle_force[1] += force; break;
+      case DisturbanceTarget::kVehicle1:
+        loads.vehicle_force[0] += force;
+        break;
+      case DisturbanceTarget::kVehicle2:
+        loads.vehicle_force[1] += force;
+        break;
     }
   }
   return loads;

@@ -24,16 +24,15 @@ std::string eigenvalues_text(const EigenvalueList& values) {
   std::vector<std::string> parts;
   for (const auto& v : values) {
     if (v.imag() < 0.0) continue;
-    parts.push_back(v.imag() > 0.0 ? fmt::format("{} +- {}i", number(v.real()), number(v.imag()))
-                                   : number(v.real()));
+    parts.push_back(v.imag() > 0.0 ? fmt::format("{} +- {}i", number(v.real()), number(v.imag())) : number(v.real()));
   }
   return fmt::format("{}", fmt::join(parts, ", "));
 }
 
 void print_gains(const Scenario& s, const StabilityReport& r) {
   fmt::print("Gains in use ({}):\n", s.control.mode == GainMode::kDesigned
-                                          ? "designed from the base gains, companion eqs. 85, 92a, 98"
-                                          : "explicit per-vehicle gains");
+                                         ? "designed from the base gains, companion eqs. 85, 92a, 98"
+                                         : "explicit per-vehicle gains");
   std::vector<std::string> header{"vehicle"};
   for (const GainKey<VehicleGains>& k : kVehicleGainKeys) header.emplace_back(k.key);
   TextTable t(header);
@@ -44,9 +43,10 @@ void print_gains(const Scenario& s, const StabilityReport& r) {
   }
   fmt::print("{}", t.render());
   if (r.design_relation_residual > 1e-9) {
-    fmt::print("  note: these gains break the design relations by {} (relative); the coupling blocks below need "
-               "not vanish\n",
-               number(r.design_relation_residual));
+    fmt::print(
+        "  note: these gains break the design relations by {} (relative); the coupling blocks below need "
+        "not vanish\n",
+        number(r.design_relation_residual));
   }
   fmt::print("\n");
 }
@@ -64,8 +64,7 @@ void print_conditions(const StabilityReport& r) {
   fmt::print("Conditions:\n");
   TextTable t({"condition", "lhs", "rhs", "margin", "holds", "kind", "source"});
   for (const Condition& c : r.conditions) {
-    t.add_row({c.name, number(c.lhs), number(c.rhs), number(c.margin()), c.holds ? "yes" : "NO", c.kind,
-               c.equation});
+    t.add_row({c.name, number(c.lhs), number(c.rhs), number(c.margin()), c.holds ? "yes" : "NO", c.kind, c.equation});
   }
   fmt::print("{}\n", t.render());
 }
@@ -73,7 +72,7 @@ void print_conditions(const StabilityReport& r) {
 void print_blocks(const StabilityReport& r) {
   fmt::print("Predicted blocks (companion eqs. 87, 93, 99) and their eigenvalues:\n");
   TextTable t({"motion", "block", "eigenvalues"});
-  const char* formula[] = {"C3(gamma_z (ki_z, kp_z, kd_z))", "C3(gamma_theta (ki_z, kp_z, kd_z))",
+  const char* formula[] = {"C3(gamma_z (ki_z, kp_z, kd_z))",          "C3(gamma_theta (ki_z, kp_z, kd_z))",
                            "Gamma5(q_x, (f_p,x, k_r), (kp_x, kd_x))", "Gamma3((f~_p,x, k_r), (kp_x, kd_x))",
                            "Gamma5(q_y, (f_p,y, k_r), (kp_y, kd_y))", "Gamma5(q_psi, (f_p,psi, k_r), (kp_y, kd_y))"};
   for (Motion m : kMotions) {
@@ -159,8 +158,9 @@ void print_comparison(const StabilityReport& r, const Swapped& swapped) {
              number(std::abs(w.gains[0].kp_y - w.gains[1].kp_y))});
   t.add_row({"largest real part", number(r.max_real_part), number(w.max_real_part)});
   fmt::print("{}", t.render());
-  fmt::print("  With designed gains both pairings have the same decoupled blocks (Theorem 29); a bad asymmetry needs\n"
-             "  larger, more different gains per vehicle to get there and a larger base kp to keep them positive.\n\n");
+  fmt::print(
+      "  With designed gains both pairings have the same decoupled blocks (Theorem 29); a bad asymmetry needs\n"
+      "  larger, more different gains per vehicle to get there and a larger base kp to keep them positive.\n\n");
 }
 
 }  // namespace

@@ -8,10 +8,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
-#include <fmt/format.h>
 #include <stdexcept>
 #include <thread>
 
@@ -111,8 +111,7 @@ int ChildProcess::wait() {
   if (!status_) {
     int raw = 0;
     rusage usage{};
-    while (wait4(pid_, &raw, 0, &usage) < 0 && errno == EINTR) {
-    }
+    while (wait4(pid_, &raw, 0, &usage) < 0 && errno == EINTR) {}
     status_ = exit_status(raw);
     max_rss_kib_ = usage.ru_maxrss;
   }
@@ -134,8 +133,7 @@ int run_program(const std::vector<std::string>& argv) {
   pid_t pid = -1;
   check_posix(posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ), fmt::format("start {}", argv[0]));
   int raw = 0;
-  while (waitpid(pid, &raw, 0) < 0 && errno == EINTR) {
-  }
+  while (waitpid(pid, &raw, 0) < 0 && errno == EINTR) {}
   return exit_status(raw);
 }
 

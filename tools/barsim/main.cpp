@@ -1,6 +1,6 @@
 // barsim: the umbrella command line (analyze, sim, run, plot).
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <functional>
 
@@ -12,14 +12,16 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   AnalyzeOptions analyze_options;
-  CLI::App* analyze_cmd = app.add_subcommand("analyze", "Designed gains, stability conditions and the projected "
-                                                         "Jacobian against the theory's blocks");
+  CLI::App* analyze_cmd = app.add_subcommand("analyze",
+                                             "Designed gains, stability conditions and the projected "
+                                             "Jacobian against the theory's blocks");
   analyze_cmd->add_option("scenario", analyze_options.scenario, "Scenario file (TOML)")->required();
   analyze_cmd->add_flag("--json", analyze_options.json, "Print one JSON object instead of tables");
 
   SimOptions sim_options;
-  CLI::App* sim_cmd = app.add_subcommand("sim", "Run the closed loop in one process (no DDS) and write the run "
-                                                 "directory");
+  CLI::App* sim_cmd = app.add_subcommand("sim",
+                                         "Run the closed loop in one process (no DDS) and write the run "
+                                         "directory");
   sim_cmd->add_option("scenario", sim_options.scenario, "Scenario file (TOML)")->required();
   sim_cmd->add_option("--out", sim_options.out, "Run directory to write (created if missing)")->required();
   sim_cmd->add_option("--duration", sim_options.duration, "Override [simulation] duration [s]")
@@ -30,16 +32,18 @@ int main(int argc, char** argv) {
   sim_cmd->add_flag("--no-plots", sim_options.no_plots, "Do not draw the figures at the end");
 
   RunOptions run_options;
-  CLI::App* run_cmd = app.add_subcommand("run", "Run plant, agents, supervisor and recorder as separate processes "
-                                                 "over DDS and write the run directory");
+  CLI::App* run_cmd = app.add_subcommand("run",
+                                         "Run plant, agents, supervisor and recorder as separate processes "
+                                         "over DDS and write the run directory");
   barsim::dds::add_node_options(*run_cmd, run_options.node);
   run_cmd->add_option("--out", run_options.out, "Run directory to write (created if missing)")->required();
   run_cmd->add_flag("--allow-unstable", run_options.allow_unstable,
                     "Run even if the linearised closed loop is not Hurwitz");
   run_cmd->add_flag("--quiet", run_options.quiet, "Print nothing but errors");
   run_cmd->add_flag("--no-plots", run_options.no_plots, "Do not draw the figures at the end");
-  run_cmd->add_option("--external-agent", run_options.external_agent,
-                      "Do not start this vehicle's agent: a bridge (docs/bridge.md) takes its place")
+  run_cmd
+      ->add_option("--external-agent", run_options.external_agent,
+                   "Do not start this vehicle's agent: a bridge (docs/bridge.md) takes its place")
       ->check(CLI::Range(1, 2));
 
   PlotOptions plot_options;
@@ -54,9 +58,9 @@ int main(int argc, char** argv) {
     return status == 0 ? kExitOk : kExitInvalidInput;
   }
   return barsim::dds::run_main("barsim", std::function<int()>([&] {
-    if (analyze_cmd->parsed()) return analyze(analyze_options);
-    if (sim_cmd->parsed()) return sim(sim_options);
-    if (plot_cmd->parsed()) return plot(plot_options);
-    return run(run_options);
-  }));
+                                 if (analyze_cmd->parsed()) return analyze(analyze_options);
+                                 if (sim_cmd->parsed()) return sim(sim_options);
+                                 if (plot_cmd->parsed()) return plot(plot_options);
+                                 return run(run_options);
+                               }));
 }

@@ -18,7 +18,8 @@ int plot(const PlotOptions& options) {
 
 int plot_after_run(const std::filesystem::path& directory, const std::string& command, bool quiet) {
   if (plot(PlotOptions{directory, quiet}) == kExitOk) return kExitOk;
-  fmt::print(stderr, "barsim {}: the run completed, but drawing its figures failed (see above; --no-plots skips them)\n",
+  fmt::print(stderr,
+             "barsim {}: the run completed, but drawing its figures failed (see above; --no-plots skips them)\n",
              command);
   return kExitFailure;
 }

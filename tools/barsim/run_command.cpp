@@ -212,8 +212,8 @@ int run(const RunOptions& options) {
     complete_summary(summary, o, *stability, owned);
     write_json_file(o.out / "summary.json", summary);
     // Every process may have exited 0 and the run still not be whole.
-    const bool whole = summary["status"] == "completed" && summary["steps"] == s.simulation.steps() &&
-                       summary["missing_rows"].empty();
+    const bool whole =
+        summary["status"] == "completed" && summary["steps"] == s.simulation.steps() && summary["missing_rows"].empty();
     if (status == kExitOk && !whole) {
       fmt::print(stderr, "barsim run: every process exited 0, but the run directory does not hold the whole run\n");
       status = kExitFailure;

@@ -1,6 +1,6 @@
 // barsim sim: the closed loop in one process, no DDS.
-#include <chrono>
 #include <fmt/format.h>
+#include <chrono>
 
 #include "core/analysis/stability_report.hpp"
 #include "core/run/closed_loop.hpp"
@@ -31,19 +31,20 @@ int sim(const SimOptions& options) {
       [&] { return signals.received() != 0; }, [&](const AppliedEvent& e) { recorder.add_applied(e); });
   const bool interrupted = !fault && last_step < s.simulation.steps();
   if (fault) {
-    recorder.add_incident(RunIncident{first_step_at(fault->t, s.simulation.control_period), fault->t, "fault", 0,
-                                      0.0, fault->message});
+    recorder.add_incident(
+        RunIncident{first_step_at(fault->t, s.simulation.control_period), fault->t, "fault", 0, 0.0, fault->message});
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const double steps = static_cast<double>(std::max<std::int64_t>(last_step, 0));
-  const nlohmann::json summary = recorder.finish(
-      fault ? "stopped: " + fault->message : (interrupted ? "interrupted" : "completed"), {{"mode", "sim"},
-                    {"wall_time_s", wall},
-                    {"steps_per_second", wall > 0.0 ? steps / wall : 0.0},
-                    {"control_period_s", s.simulation.control_period},
-                    {"unstable_allowed", options.allow_unstable && !stability.hurwitz},
-                    {"analysis", {{"hurwitz", stability.hurwitz}, {"max_real_part", stability.max_real_part}}}});
+  const nlohmann::json summary =
+      recorder.finish(fault ? "stopped: " + fault->message : (interrupted ? "interrupted" : "completed"),
+                      {{"mode", "sim"},
+                       {"wall_time_s", wall},
+                       {"steps_per_second", wall > 0.0 ? steps / wall : 0.0},
+                       {"control_period_s", s.simulation.control_period},
+                       {"unstable_allowed", options.allow_unstable && !stability.hurwitz},
+                       {"analysis", {{"hurwitz", stability.hurwitz}, {"max_real_part", stability.max_real_part}}}});
   if (fault) {
     fmt::print(stderr, "barsim sim: stopped: {}; the run directory holds the steps up to then\n", fault->message);
     return kExitFailure;
@@ -53,9 +54,8 @@ int sim(const SimOptions& options) {
     return kExitInterrupted;
   }
   if (!options.quiet) {
-    fmt::print("barsim sim: {} steps of {} s ({} s simulated) in {:.3f} s wall; wrote {}\n",
-               s.simulation.steps(), s.simulation.control_period, summary["t_final"].get<double>(), wall,
-               options.out.string());
+    fmt::print("barsim sim: {} steps of {} s ({} s simulated) in {:.3f} s wall; wrote {}\n", s.simulation.steps(),
+               s.simulation.control_period, summary["t_final"].get<double>(), wall, options.out.string());
     fmt::print("  final position error {:.4g} m, yaw error {:.4g} deg; converged: {}\n",
                summary["final"]["position_error_m"].get<double>(), summary["final"]["yaw_error_deg"].get<double>(),
                summary["converged"].get<bool>() ? "yes" : "no");

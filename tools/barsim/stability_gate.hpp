@@ -11,6 +11,7 @@ namespace barsim::cli {
 
 /// The analysis of the scenario, or std::nullopt after printing why the
 /// command refuses to run it.
-std::optional<StabilityReport> stability_gate(const Scenario& scenario, bool allow_unstable, const std::string& command);
+std::optional<StabilityReport> stability_gate(const Scenario& scenario, bool allow_unstable,
+                                              const std::string& command);
 
 }  // namespace barsim::cli

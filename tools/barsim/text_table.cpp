@@ -1,9 +1,9 @@
 #include "tools/barsim/text_table.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fmt/format.h>
 
 namespace barsim::cli {
 namespace {

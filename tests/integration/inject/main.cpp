@@ -6,8 +6,8 @@
 // for a different reason), prints one line per sample, waits until they are
 // acknowledged and exits. tests/integration/test_faults.py checks that every
 // one was refused, counted, and left the run unchanged.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <limits>
@@ -80,8 +80,7 @@ DisturbanceEvent disturbance(std::uint32_t sequence, double time, double force) 
 
 /// Two disturbances the plant must reject.
 std::vector<Injection> bad_disturbances(double t, std::uint32_t total) {
-  return {{"non-finite values", disturbance(1, t, kNaN)},
-          {"is not in this run", disturbance(total + 1, t, 20.0)}};
+  return {{"non-finite values", disturbance(1, t, kNaN)}, {"is not in this run", disturbance(total + 1, t, 20.0)}};
 }
 
 enum class Target { kCommands, kSetpoints, kDisturbances };
@@ -106,8 +105,10 @@ void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step
   fmt::print("inject: matched the plant's state writer\n");
   std::fflush(stdout);
   node.wait_until([&] { return step && owner; }, options.startup_timeout,
-                  [&] { return fmt::format("no state {} and vehicle 1 assignment within {} s", at_step,
-                                           options.startup_timeout); });
+                  [&] {
+                    return fmt::format("no state {} and vehicle 1 assignment within {} s", at_step,
+                                       options.startup_timeout);
+                  });
   const double t = static_cast<double>(*step + 1) * scenario.simulation.control_period;
   const auto n_setpoints = static_cast<std::uint32_t>(scenario.setpoints.size());
   const auto n_disturbances = static_cast<std::uint32_t>(scenario.disturbances.size());
@@ -115,20 +116,23 @@ void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step
                                             : target == Target::kSetpoints ? bad_setpoints(t, n_setpoints)
                                                                            : bad_disturbances(t, n_disturbances);
   for (const Injection& i : injections) {
-    std::visit([&](const auto& sample) {
-      using T = std::decay_t<decltype(sample)>;
-      if constexpr (std::is_same_v<T, barsim_msg_VehicleCommand>) {
-        commands.write(sample);
-      } else if constexpr (std::is_same_v<T, SetpointEvent>) {
-        setpoints.write(dds::to_msg(sample));
-      } else {
-        disturbances.write(dds::to_msg(sample));
-      }
-    }, i.sample);
+    std::visit(
+        [&](const auto& sample) {
+          using T = std::decay_t<decltype(sample)>;
+          if constexpr (std::is_same_v<T, barsim_msg_VehicleCommand>) {
+            commands.write(sample);
+          } else if constexpr (std::is_same_v<T, SetpointEvent>) {
+            setpoints.write(dds::to_msg(sample));
+          } else {
+            disturbances.write(dds::to_msg(sample));
+          }
+        },
+        i.sample);
     fmt::print("inject: sent a sample at step {} that must be refused: {}\n", *step, i.why);
   }
   node.unlocked([&] {
-    return commands.writer().wait_for_acks(options.step_timeout) && setpoints.writer().wait_for_acks(options.step_timeout) &&
+    return commands.writer().wait_for_acks(options.step_timeout) &&
+           setpoints.writer().wait_for_acks(options.step_timeout) &&
            disturbances.writer().wait_for_acks(options.step_timeout);
   });
   fmt::print("inject: {} samples acknowledged\n", injections.size());
@@ -144,9 +148,12 @@ int main(int argc, char** argv) {
   std::int64_t at_step = 10;
   app.add_option("--at-step", at_step, "Inject once the plant published this step")->check(CLI::NonNegativeNumber);
   Target target = Target::kCommands;
-  app.add_flag_callback("--commands", [&] { target = Target::kCommands; }, "Bad vehicle commands");
-  app.add_flag_callback("--setpoints", [&] { target = Target::kSetpoints; }, "Bad setpoints");
-  app.add_flag_callback("--disturbances", [&] { target = Target::kDisturbances; }, "Bad disturbances");
+  app.add_flag_callback(
+      "--commands", [&] { target = Target::kCommands; }, "Bad vehicle commands");
+  app.add_flag_callback(
+      "--setpoints", [&] { target = Target::kSetpoints; }, "Bad setpoints");
+  app.add_flag_callback(
+      "--disturbances", [&] { target = Target::kDisturbances; }, "Bad disturbances");
   CLI11_PARSE(app, argc, argv);
   return barsim::dds::run_main("barsim-inject", [&] { inject(options, target, at_step, signals); });
 }

@@ -28,7 +28,8 @@ TEST(ClosedLoopField, IsTheOpenLoopFieldUnderTheLaw) {
   const ClosedLoopLaw law(model, c, PoseSetpoint{Vector3(0, 1, 2), 0.4, 0.0});
   const SystemState z = test::random_manifold_state(model, rng);
   std::array<Vector3, kVehicles> u;
-  for (int j = 0; j < kVehicles; ++j) u[j] = control_input<double>(model, j, c[j], law.targets[j], z.mechanical(), z.xi(j));
+  for (int j = 0; j < kVehicles; ++j)
+    u[j] = control_input<double>(model, j, c[j], law.targets[j], z.mechanical(), z.xi(j));
   const SystemState expected = open_loop_field<double>(model, law.loop_parameters(), z, u);
   EXPECT_EQ(closed_loop_field<double>(model, law, z).x, expected.x);
   EXPECT_EQ(law.loop_parameters()[1].k_r, c[1].gains.k_r);

@@ -1,7 +1,7 @@
 #include "core/analysis/eigenvalue_matching.hpp"
 
-#include <Eigen/Core>
 #include <gtest/gtest.h>
+#include <Eigen/Core>
 #include <random>
 
 namespace barsim {

@@ -1,7 +1,7 @@
 #include "core/analysis/routh.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 #include <random>
 
 namespace barsim {

@@ -92,8 +92,11 @@ TEST(ControlLaw, TargetFollowsCompanionEq35) {
   EXPECT_LT((t.R * kE3 - kE3).norm(), 1e-15);  // (35c)
   EXPECT_NEAR(t.R.determinant(), 1.0, 1e-15);
   EXPECT_NEAR(t.u_feedforward(2), (2.0 + 0.5 * 1.0) * 9.81, 1e-12);  // eq. 24 with the estimates
-  EXPECT_THAT([&] { make_vehicle_target(model, 0, PoseSetpoint{Vector3::Zero(), 0.0, std::numbers::pi / 2}, c); },
-              ::testing::Throws<std::invalid_argument>());
+  EXPECT_THAT(
+      [&] {
+        make_vehicle_target(model, 0, PoseSetpoint{Vector3::Zero(), 0.0, std::numbers::pi / 2}, c);
+      },
+      ::testing::Throws<std::invalid_argument>());
 }
 
 TEST(ControlLaw, SaturationBoundsEachChannelAndReportsIt) {

@@ -1,5 +1,5 @@
-#include "core/control/saturation.hpp"
 #include "core/control/integral_equilibrium.hpp"
+#include "core/control/saturation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -77,8 +77,7 @@ TEST(Saturation, PrintedEq49IsNotABound) {
   const double Y = k.kp_y * s.position_y + k.kd_y * s.velocity_y;
   const double Z = k.kp_z * s.position_z + k.kd_z * s.velocity_z;
   const double yaw = d * (std::abs(k.kp_psi) + std::abs(k.kd_psi) * s.yaw_rate);
-  const double printed =
-      model.m_vehicle(0) * std::sqrt(X * X + Y * Y + Z * Z + yaw * yaw + s.integral * s.integral);
+  const double printed = model.m_vehicle(0) * std::sqrt(X * X + Y * Y + Z * Z + yaw * yaw + s.integral * s.integral);
   const double triangle = input_bound(model.m_vehicle(0), d, k, s);
   EXPECT_GT(triangle, printed);
   // A state that drives the vertical P, D and integral channels to their limits together.

@@ -55,8 +55,8 @@ TEST(VehicleController, SaturatedIntegratorEquilibriumIsEq51) {
   for (auto& ci : c) ci.saturation.integral = 5.0;
   const auto xi = equilibrium_integrators(model, c);
   for (int j = 0; j < kVehicles; ++j) {
-    const double needed = (hover_input(model, j, 0.0, model.m_vehicle(j))(2) - equilibrium_input(model, j)(2)) /
-                          model.m_vehicle(j);
+    const double needed =
+        (hover_input(model, j, 0.0, model.m_vehicle(j))(2) - equilibrium_input(model, j)(2)) / model.m_vehicle(j);
     EXPECT_NEAR(saturate(5.0, c[j].gains.ki_z * xi[j]), needed, 1e-12);
   }
   for (auto& ci : c) ci.saturation.integral = 0.5;  // cannot carry the bar's weight

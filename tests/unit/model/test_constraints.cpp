@@ -1,7 +1,7 @@
 #include "core/model/constraints.hpp"
 
-#include <Eigen/LU>
 #include <gtest/gtest.h>
+#include <Eigen/LU>
 
 #include "core/analysis/jacobian.hpp"
 #include "tests/unit/support/test_models.hpp"
@@ -39,9 +39,7 @@ TEST(Constraints, AnalyticJacobianMatchesComplexStep) {
     SystemState z = test::random_manifold_state(model, rng);
     z.x += 0.1 * Vector32::Random();  // off the manifold too
     using C = std::complex<double>;
-    const auto f = [&](const Eigen::Matrix<C, 32, 1>& zc) {
-      return constraints<C>(model, SystemStateT<C>(zc));
-    };
+    const auto f = [&](const Eigen::Matrix<C, 32, 1>& zc) { return constraints<C>(model, SystemStateT<C>(zc)); };
     Eigen::Matrix<double, 8, 32> numeric;
     for (int k = 0; k < 32; ++k) {
       Eigen::Matrix<C, 32, 1> zc = z.x.cast<C>();

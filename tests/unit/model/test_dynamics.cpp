@@ -1,7 +1,7 @@
 #include "core/model/dynamics.hpp"
 
-#include <Eigen/LU>
 #include <gtest/gtest.h>
+#include <Eigen/LU>
 
 #include "core/model/equilibrium.hpp"
 #include "tests/unit/support/test_models.hpp"
@@ -46,7 +46,8 @@ double constraint_acceleration(const Model& model, const MechanicalState& x, con
 std::array<double, kVehicles> direct_tensions(const Model& model, const MechanicalState& x, const Loads& loads) {
   Eigen::Vector2d c0;
   Eigen::Matrix2d A;
-  for (int i = 0; i < kVehicles; ++i) c0(i) = constraint_acceleration(model, x, newton_euler(model, x, loads, {0, 0}), i);
+  for (int i = 0; i < kVehicles; ++i)
+    c0(i) = constraint_acceleration(model, x, newton_euler(model, x, loads, {0, 0}), i);
   for (int j = 0; j < kVehicles; ++j) {
     std::array<double, kVehicles> unit{0, 0};
     unit[j] = 1.0;
@@ -104,8 +105,8 @@ TEST(Dynamics, TensionsDropOutOfTheLinearMomentum) {
     const MechanicalState dx = mechanical_derivative(model, x, loads);
     const Vector3 dP = model.m() * dx.v() + model.m_vehicle(0) * dx.v_vehicle(0) + model.m_vehicle(1) * dx.v_vehicle(1);
     const double total_mass = model.m() + model.m_vehicle(0) + model.m_vehicle(1);
-    const Vector3 external = loads.bar_force + loads.vehicle_force[0] + loads.vehicle_force[1] -
-                             total_mass * model.g() * kE3;
+    const Vector3 external =
+        loads.bar_force + loads.vehicle_force[0] + loads.vehicle_force[1] - total_mass * model.g() * kE3;
     EXPECT_LT((dP - external).norm(), 1e-10 * std::max(1.0, external.norm()));
   }
 }
@@ -152,7 +153,7 @@ TEST(Dynamics, ThrustIsTheInputProjectedOnTheThrustDirection) {
   const Vector3 u(1.0, 2.0, 10.0);
   const Vector3 r = Vector3(0.1, 0.0, 1.0).normalized();
   const Vector3 thrust = thrust_from_input<double>(u, r);
-  EXPECT_NEAR(thrust.cross(r).norm(), 0.0, 1e-15);   // along r (errata E1)
+  EXPECT_NEAR(thrust.cross(r).norm(), 0.0, 1e-15);  // along r (errata E1)
   EXPECT_NEAR(thrust.dot(r), u.dot(r), 1e-12);      // throttle U = u' r
 }
 

@@ -19,8 +19,8 @@ TEST(Equilibrium, OpenLoopFieldVanishesAtTheEquilibrium) {
     const SystemState z = equilibrium_state(model, sp, {0.3, -0.7});
     std::array<VehicleLoopParameters, kVehicles> loop;
     for (int i = 0; i < kVehicles; ++i) loop[i] = {4.0, vehicle_target_position(model, sp, i)(2)};
-    const SystemState dz = open_loop_field<double>(model, loop, z, {equilibrium_input(model, 0),
-                                                                    equilibrium_input(model, 1)});
+    const SystemState dz =
+        open_loop_field<double>(model, loop, z, {equilibrium_input(model, 0), equilibrium_input(model, 1)});
     EXPECT_LT(dz.x.cwiseAbs().maxCoeff(), 1e-12) << "trial " << trial;
     EXPECT_LT(constraints<double>(model, z).cwiseAbs().maxCoeff(), 1e-14);
   }

@@ -91,7 +91,8 @@ TEST(ClosedLoop, IsDeterministic) {
 }
 
 TEST(ClosedLoop, SetpointTakesEffectAtItsStep) {
-  const std::string base = "[simulation]\nduration = 2.0\n[[timeline.setpoint]]\ntime = 0.0\nposition = [0.0, 0.0, 0.0]\n";
+  const std::string base =
+      "[simulation]\nduration = 2.0\n[[timeline.setpoint]]\ntime = 0.0\nposition = [0.0, 0.0, 0.0]\n";
   const auto still = run(scenario(base));
   const auto moved = run(scenario(base + "[[timeline.setpoint]]\ntime = 1.0\nposition = [0.5, 0.0, 0.0]\n"));
   for (size_t k = 0; k < 100; ++k) ASSERT_EQ(still[k].command[0].u, moved[k].command[0].u) << "step " << k;

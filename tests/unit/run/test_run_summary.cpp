@@ -51,7 +51,6 @@ force = [0.0, 5.0, 0.0]
 label = "kick"
 )";
 
-
 /// A synthetic trajectory: the bar's position and yaw as functions of time.
 template <typename Position, typename Yaw>
 RunSummary synthetic(const Scenario& s, Position position, Yaw yaw_deg) {
@@ -81,8 +80,9 @@ TEST(RunSummary, AnglesOfABarDirection) {
 
 TEST(RunSummary, PhasesAreCutAtEveryEvent) {
   const Scenario s = parse_scenario(kScenario, "s.toml");
-  const RunSummary sum = synthetic(s, [](double t) { return Vector3(t < 2.0 ? 0.0 : 1.0, 0.0, 1.0); },
-                                   [](double t) { return t < 2.0 ? 0.0 : 30.0; });
+  const RunSummary sum = synthetic(
+      s, [](double t) { return Vector3(t < 2.0 ? 0.0 : 1.0, 0.0, 1.0); },
+      [](double t) { return t < 2.0 ? 0.0 : 30.0; });
   ASSERT_EQ(sum.phases.size(), 3u);
   EXPECT_EQ(sum.phases[0].kind, "start");
   EXPECT_EQ(sum.phases[0].label, "hover");
@@ -102,11 +102,12 @@ TEST(RunSummary, SettlingOvershootAndSteadyStateOfAStep) {
   // x(t) = 1 - exp(-(t-2)) cos(3 (t-2)) after the move at t = 2: an overshoot
   // of about 0.35 m; yaw jumps to 33 deg, then 30.5 deg after t = 4.
   const Scenario s = parse_scenario(kScenario, "s.toml");
-  const auto x = [](double t) {
-    return t < 2.0 ? 0.0 : 1.0 - std::exp(-(t - 2.0)) * std::cos(3.0 * (t - 2.0));
-  };
-  const RunSummary sum = synthetic(s, [&](double t) { return Vector3(x(t), 0.0, 1.0); },
-                                   [](double t) { return t < 2.0 ? 0.0 : t < 4.0 ? 33.0 : 30.5; });
+  const auto x = [](double t) { return t < 2.0 ? 0.0 : 1.0 - std::exp(-(t - 2.0)) * std::cos(3.0 * (t - 2.0)); };
+  const RunSummary sum = synthetic(
+      s, [&](double t) { return Vector3(x(t), 0.0, 1.0); },
+      [](double t) { return t < 2.0   ? 0.0
+                            : t < 4.0 ? 33.0
+                                      : 30.5; });
   const PhaseSummary& move = sum.phases[1];
   double peak = 0.0;
   for (double t = 2.0; t < 6.0; t += 0.01) peak = std::max(peak, x(t) - 1.0);
@@ -133,17 +134,21 @@ TEST(RunSummary, SettlingOvershootAndSteadyStateOfAStep) {
 TEST(RunSummary, RecoveryTimeAfterAPulseAndAnUnsettledPhase) {
   const Scenario s = parse_scenario(kScenario, "s.toml");
   // After the kick at t = 6 the bar leaves by 10 cm and is back at t = 7.5.
-  const RunSummary sum = synthetic(s, [](double t) {
-    const double dy = t >= 6.0 && t < 7.5 ? 0.1 : 0.0;
-    return Vector3(t < 2.0 ? 0.0 : 1.0, dy, 1.0);
-  }, [](double t) { return t < 2.0 ? 0.0 : 30.0; });
+  const RunSummary sum = synthetic(
+      s,
+      [](double t) {
+        const double dy = t >= 6.0 && t < 7.5 ? 0.1 : 0.0;
+        return Vector3(t < 2.0 ? 0.0 : 1.0, dy, 1.0);
+      },
+      [](double t) { return t < 2.0 ? 0.0 : 30.0; });
   const PhaseSummary& kick = sum.phases[2];
   EXPECT_NEAR(*kick.settling_time, 1.5, 1e-9);
   EXPECT_NEAR(kick.max_position_error, 0.1, 1e-12);
   EXPECT_FALSE(kick.overshoot.has_value());
 
-  const RunSummary drift = synthetic(s, [](double t) { return Vector3(t < 2.0 ? 0.0 : 0.5, 0.0, 1.0); },
-                                     [](double t) { return t < 2.0 ? 0.0 : 30.0; });
+  const RunSummary drift = synthetic(
+      s, [](double t) { return Vector3(t < 2.0 ? 0.0 : 0.5, 0.0, 1.0); },
+      [](double t) { return t < 2.0 ? 0.0 : 30.0; });
   EXPECT_FALSE(drift.phases[1].settled);
   EXPECT_FALSE(drift.phases[1].settling_time.has_value());
   EXPECT_FALSE(drift.all_phases_settled);

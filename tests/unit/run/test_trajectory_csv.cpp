@@ -78,9 +78,22 @@ TEST(TrajectoryCsv, RowsHaveFmtsShortestRoundTripText) {
   StepRecord r;
   r.step = 7;
   r.t = 0.07;
-  const double edges[] = {1e-5,  1e-4, 0.1,   -0.0, 1e15, 1e16, 123456789012345678.0, 5e-324, 2.2250738585072014e-308,
-                          -1.5, 1.0 / 3.0, 1e300, 42.0, 0.30000000000000004};
-  for (Eigen::Index k = 0; k < 24; ++k) r.x.x(k) = edges[static_cast<size_t>(k) % std::size(edges)] * static_cast<double>(k + 1);
+  const double edges[] = {1e-5,
+                          1e-4,
+                          0.1,
+                          -0.0,
+                          1e15,
+                          1e16,
+                          123456789012345678.0,
+                          5e-324,
+                          2.2250738585072014e-308,
+                          -1.5,
+                          1.0 / 3.0,
+                          1e300,
+                          42.0,
+                          0.30000000000000004};
+  for (Eigen::Index k = 0; k < 24; ++k)
+    r.x.x(k) = edges[static_cast<size_t>(k) % std::size(edges)] * static_cast<double>(k + 1);
   r.command[0].xi = edges[0];
   r.command[1].u = Vector3(edges[1], edges[2], edges[3]);
   r.residual = edges[7];

@@ -50,8 +50,9 @@ TEST(EventIntake, HoldsOnlyEventsWithinTheLimitsNumberedRightAndAsTheScenarioSay
             "it differs from this process's scenario: position (0.9, 0, 1) instead of (1, 0, 1)");
   EXPECT_FALSE(intake.ledger().blocking_refusal(2)) << "number 1, the first missing, never came: it may still";
   EXPECT_FALSE(intake.admit(scenario[0]));
-  EXPECT_EQ(intake.ledger().blocking_refusal(2).value_or(""),
-            "setpoint 2 was refused: it differs from this process's scenario: position (0.9, 0, 1) instead of (1, 0, 1)");
+  EXPECT_EQ(
+      intake.ledger().blocking_refusal(2).value_or(""),
+      "setpoint 2 was refused: it differs from this process's scenario: position (0.9, 0, 1) instead of (1, 0, 1)");
   EXPECT_FALSE(intake.admit(scenario[1]));
   EXPECT_TRUE(intake.ledger().holds_first(2));
   EXPECT_EQ(intake.admit(scenario[1]).value_or(""), "setpoint number 2 was already received");

@@ -38,9 +38,9 @@ TEST(LatencyHistogram, QuantilesAreWithinABucketOfTheExactOnes) {
 
 TEST(LatencyHistogram, SmallLargeAndNegativeValuesLandInBuckets) {
   LatencyHistogram h;
-  h.add(-1.0);    // a clock step: counted as 0
-  h.add(50e-9);   // 50 ns: one bucket per nanosecond here
-  h.add(1e6);     // beyond the last bucket: counted in it
+  h.add(-1.0);   // a clock step: counted as 0
+  h.add(50e-9);  // 50 ns: one bucket per nanosecond here
+  h.add(1e6);    // beyond the last bucket: counted in it
   EXPECT_EQ(h.count(), 3u);
   EXPECT_NEAR(h.quantile(0.5), 51e-9, 1e-15);
   EXPECT_EQ(h.max(), 1e6);
@@ -53,7 +53,7 @@ TEST(CommandStatistics, CountsDeadlineMissesAndAgesPerVehicle) {
   CommandStatistics s;
   for (std::int64_t k = 0; k < 100; ++k) {
     PlantSample next;
-    next.held[0] = HeldCommand{k, 1e-3, {}};                      // on time, 1 ms old
+    next.held[0] = HeldCommand{k, 1e-3, {}};                        // on time, 1 ms old
     next.held[1] = HeldCommand{k % 10 == 0 ? k - 1 : k, 2e-3, {}};  // every tenth a step late
     s.add(k, next);
   }

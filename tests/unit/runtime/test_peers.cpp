@@ -99,8 +99,9 @@ TEST(Peers, NamesTheProcessASignalStoppedWhicheverStatusArrivedFirst) {
                   "supervisor: stopping because the agent 1 was interrupted"),
            sample());
   EXPECT_EQ(*t.interruption(), "the supervisor was interrupted");
-  t.update(status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_INTERRUPTED, "200@host", "agent 1: interrupted by a signal"),
-           sample());
+  t.update(
+      status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_INTERRUPTED, "200@host", "agent 1: interrupted by a signal"),
+      sample());
   EXPECT_EQ(*t.interruption(), "the agent 1 was interrupted");
 }
 
@@ -121,8 +122,7 @@ TEST(Peers, AnotherProcessLeavingDoesNotMakeTheFollowedOneGone) {
 TEST(Peers, ReportsTheFirstFailure) {
   PeerTable t;
   EXPECT_FALSE(t.failure());
-  t.update(status(barsim_msg_ROLE_PLANT, 0, barsim_msg_PHASE_FAILED, "1@a", "no command for step 3"),
-           sample());
+  t.update(status(barsim_msg_ROLE_PLANT, 0, barsim_msg_PHASE_FAILED, "1@a", "no command for step 3"), sample());
   EXPECT_EQ(*t.failure(), "plant failed: no command for step 3");
   EXPECT_EQ(role_name(barsim_msg_ROLE_AGENT, 2), "agent 2");
 }
@@ -132,10 +132,11 @@ TEST(Peers, ALossStandsOnlyWhenTheRuleSaysSo) {
   // such a loss back, and the peer may come back before it stands.
   PeerClock::time_point now{};
   PeerClock::time_point held_until{};
-  PeerTable t([&](PeerClock::time_point lost_at) {
-                return LossReview{std::max(lost_at, held_until), " after this process was frozen"};
-              },
-              [&] { return now; });
+  PeerTable t(
+      [&](PeerClock::time_point lost_at) {
+        return LossReview{std::max(lost_at, held_until), " after this process was frozen"};
+      },
+      [&] { return now; });
   const barsim_msg_Status plant = status(barsim_msg_ROLE_PLANT, 0, barsim_msg_PHASE_RUNNING, "1@a");
   t.update(plant, sample());
   now += std::chrono::seconds(10);

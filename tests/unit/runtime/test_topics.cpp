@@ -86,9 +86,8 @@ TEST(Topics, AReaderCreatedLateGetsEveryEventIssuedBefore) {
   std::vector<std::uint32_t> received;
   Watchdog watchdog(10.0);
   while (received.size() < 3 && !watchdog.expired()) {
-    late.reader().take_each([&](const barsim_msg_Setpoint& m, const dds_sample_info_t&) {
-      received.push_back(m.sequence_number);
-    });
+    late.reader().take_each(
+        [&](const barsim_msg_Setpoint& m, const dds_sample_info_t&) { received.push_back(m.sequence_number); });
     dds_sleepfor(DDS_MSECS(10));
   }
   EXPECT_EQ(received, (std::vector<std::uint32_t>{1, 2, 3}));
@@ -106,10 +105,12 @@ TEST(Topics, TwoRunsOnOneDomainDoNotSeeEachOthersSamples) {
   std::vector<std::int64_t> seen_a, seen_b;
   Watchdog watchdog(10.0);
   while (seen_a.empty() && !watchdog.expired()) {
-    reader_a.reader().take_each([&](const barsim_msg_Progress& m, const dds_sample_info_t&) { seen_a.push_back(m.step); });
+    reader_a.reader().take_each(
+        [&](const barsim_msg_Progress& m, const dds_sample_info_t&) { seen_a.push_back(m.step); });
     dds_sleepfor(DDS_MSECS(10));
   }
-  reader_b.reader().take_each([&](const barsim_msg_Progress& m, const dds_sample_info_t&) { seen_b.push_back(m.step); });
+  reader_b.reader().take_each(
+      [&](const barsim_msg_Progress& m, const dds_sample_info_t&) { seen_b.push_back(m.step); });
   EXPECT_EQ(seen_a, (std::vector<std::int64_t>{7}));
   EXPECT_TRUE(seen_b.empty());
   EXPECT_EQ(progress_a.writer().matched(), 1);

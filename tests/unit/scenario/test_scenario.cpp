@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "core/control/gain_design.hpp"
-#include "core/control/saturation.hpp"
 #include "core/control/integral_equilibrium.hpp"
+#include "core/control/saturation.hpp"
 #include "core/model/constraints.hpp"
 #include "core/model/equilibrium.hpp"
 
@@ -46,13 +46,17 @@ std::string world(const std::string& d1 = "1.0", const std::string& d2 = "-1.0")
          "id = 1\n"
          "mass = 2.22\n"
          "cable_length = 1.45\n"
-         "attachment = " + d1 + "\n"
+         "attachment = " +
+         d1 +
+         "\n"
          "\n"
          "[[world.vehicle]]\n"
          "id = 2\n"
          "mass = 3.53\n"
          "cable_length = 1.2\n"
-         "attachment = " + d2 + "\n"
+         "attachment = " +
+         d2 +
+         "\n"
          "\n";
 }
 
@@ -161,8 +165,8 @@ void expect_gains_eq(const VehicleGains& a, const VehicleGains& b) {
 }
 
 void expect_unsaturated(const SaturationLimits& s) {
-  for (double sigma : {s.position_x, s.velocity_x, s.position_y, s.velocity_y, s.position_z, s.velocity_z,
-                       s.yaw_rate, s.integral}) {
+  for (double sigma :
+       {s.position_x, s.velocity_x, s.position_y, s.velocity_y, s.position_z, s.velocity_z, s.yaw_rate, s.integral}) {
     EXPECT_TRUE(std::isinf(sigma) && sigma > 0.0);
   }
 }
@@ -251,8 +255,8 @@ TEST(ParseScenario, WorldHeaderAndBarMassEstimateAreOptional) {
 }
 
 TEST(ParseScenario, ScenarioTableAndGravity) {
-  const std::string text =
-      "[scenario]\nname = \"lift\"\ndescription = \"a test\"\n\n" + replace(minimal(), "[world]\n", "[world]\ng = 9.5\n");
+  const std::string text = "[scenario]\nname = \"lift\"\ndescription = \"a test\"\n\n" +
+                           replace(minimal(), "[world]\n", "[world]\ng = 9.5\n");
   const Scenario s = parse(text);
   EXPECT_EQ(s.name, "lift");
   EXPECT_EQ(s.description, "a test");
@@ -420,9 +424,10 @@ TEST(ParseScenario, DesignedModeRejectsPerVehicleGains) {
 }
 
 TEST(ParseScenario, SaturationChannels) {
-  const Scenario s = parse(minimal() + "[control.saturation]\nposition_x = 0.5\nvelocity_x = 0.6\n"
-                                       "position_y = 0.7\nvelocity_y = 0.8\nposition_z = 0.9\n"
-                                       "velocity_z = 1.0\nyaw_rate = 1.1\nintegral = 3.0\n");
+  const Scenario s = parse(minimal() +
+                           "[control.saturation]\nposition_x = 0.5\nvelocity_x = 0.6\n"
+                           "position_y = 0.7\nvelocity_y = 0.8\nposition_z = 0.9\n"
+                           "velocity_z = 1.0\nyaw_rate = 1.1\nintegral = 3.0\n");
   for (int i = 0; i < kVehicles; ++i) {
     const SaturationLimits& l = s.control.vehicles[i].saturation;
     EXPECT_EQ(l.position_x, 0.5);
@@ -467,8 +472,9 @@ TEST(ParseScenario, IntegralSaturationMustCarryTheMissingWeight) {
   const double missing = 0.98 * 0.5 * 9.81 / 2.22;
   const std::string text = minimal() + "[control.saturation]\nintegral = 1.2\n";
   const std::string message = error_of(text);
-  EXPECT_THAT(message, HasSubstr(at(text, "[control.saturation]") + "control.saturation: integral = 1.2 m/s^2 "
-                                 "cannot carry what vehicle 1's feedforward misses ("));
+  EXPECT_THAT(message,
+              HasSubstr(at(text, "[control.saturation]") + "control.saturation: integral = 1.2 m/s^2 "
+                                                           "cannot carry what vehicle 1's feedforward misses ("));
   EXPECT_NEAR(missing, 2.16527, 1e-5);
   EXPECT_THAT(message, HasSubstr("(2.16527"));
   EXPECT_THAT(message, HasSubstr("expected integral > 2.16527"));
@@ -496,7 +502,7 @@ TEST(ParseScenario, SaturationLimitsMustKeepTheInputAwayFromZero) {
   const std::string large = minimal() + limits("20.0", "30.0");
   const std::string message = error_of(large);
   EXPECT_THAT(message, HasSubstr(at(large, "[control.saturation]") + "control.saturation: the limits let vehicle 1's "
-                                 "input deviate by up to "));
+                                                                     "input deviate by up to "));
   EXPECT_THAT(message, HasSubstr("so its thrust could vanish: expected the bound of companion eqs. 49-50 below"));
   // With a channel unbounded eq. 50 gives no bound: nothing to check.
   EXPECT_NO_THROW(parse(minimal() + "[control.saturation]\nposition_x = 20.0\n"));
@@ -513,7 +519,8 @@ TEST(ParseScenario, SaturationMustBePositiveAndFinite) {
 }
 
 TEST(ParseScenario, ExplicitModeReadsPerVehicleGains) {
-  const Scenario s = parse(world() + "[control]\ngains = \"explicit\"\nbar_mass_estimate = 1.0\n\n" + kExplicitVehicles);
+  const Scenario s =
+      parse(world() + "[control]\ngains = \"explicit\"\nbar_mass_estimate = 1.0\n\n" + kExplicitVehicles);
   EXPECT_EQ(s.control.mode, GainMode::kExplicit);
   const VehicleGains& k1 = s.control.vehicles[0].gains;
   EXPECT_EQ(k1.kp_x, 1.0);
@@ -545,10 +552,10 @@ TEST(ParseScenario, ExplicitModeReadsPerVehicleGains) {
 
 TEST(ParseScenario, ExplicitModeRejectsBaseGains) {
   for (const char* key : {"kp_x", "kd_x", "kp_y", "kd_y", "kp_z", "kd_z", "ki_z", "k_r"}) {
-    const std::string text =
-        world() + "[control]\ngains = \"explicit\"\n" + key + " = 1.0\n\n" + kExplicitVehicles;
+    const std::string text = world() + "[control]\ngains = \"explicit\"\n" + key + " = 1.0\n\n" + kExplicitVehicles;
     const std::string message = error_of(text);
-    EXPECT_THAT(message, HasSubstr(at(text, std::string(key) + " = 1.0") + "control." + key + ": base gains are "
+    EXPECT_THAT(message, HasSubstr(at(text, std::string(key) + " = 1.0") + "control." + key +
+                                   ": base gains are "
                                    "not used with gains = \"explicit\"; give each vehicle's gains in "
                                    "[[control.vehicle]] instead"));
   }
@@ -558,8 +565,9 @@ TEST(ParseScenario, ExplicitModeNeedsBothVehicles) {
   const std::string one = kExplicitVehicles.substr(0, kExplicitVehicles.find("\n\n") + 2);
   const std::string text = world() + "[control]\ngains = \"explicit\"\n\n" + one;
   const std::string message = error_of(text);
-  EXPECT_THAT(message, HasSubstr(at(text, "[[control.vehicle]]") + "control.vehicle: expected two "
-                                 "[[control.vehicle]] entries, with id = 1 and id = 2"));
+  EXPECT_THAT(message,
+              HasSubstr(at(text, "[[control.vehicle]]") + "control.vehicle: expected two "
+                                                          "[[control.vehicle]] entries, with id = 1 and id = 2"));
   const std::string none = world() + "[control]\ngains = \"explicit\"\n";
   EXPECT_THAT(error_of(none), HasSubstr("expected two [[control.vehicle]] entries"));
 }
@@ -567,38 +575,42 @@ TEST(ParseScenario, ExplicitModeNeedsBothVehicles) {
 TEST(ParseScenario, ExplicitModeNeedsEveryGain) {
   const std::string text =
       world() + "[control]\ngains = \"explicit\"\n\n" + replace(kExplicitVehicles, "kd_psi = -0.4\n", "");
-  EXPECT_THAT(error_of(text), HasSubstr(at(text, "[[control.vehicle]]", 2) + "missing required key "
-                                        "control.vehicle[1].kd_psi (expected a finite number)"));
+  EXPECT_THAT(error_of(text),
+              HasSubstr(at(text, "[[control.vehicle]]", 2) + "missing required key "
+                                                             "control.vehicle[1].kd_psi (expected a finite number)"));
 }
 
 TEST(ParseScenario, UnknownGainMode) {
   const std::string text = replace(minimal(), "[control]\n", "[control]\ngains = \"Designed\"\n");
   EXPECT_THAT(error_of(text), HasSubstr(at(text, "gains =") + "control.gains = \"Designed\" is invalid: expected "
-                                        "one of \"designed\", \"explicit\""));
+                                                              "one of \"designed\", \"explicit\""));
 }
 
 TEST(ParseScenario, DesignedModeNeedsEveryBaseGain) {
   const std::string text = replace(minimal(), "ki_z = 0.5\n", "");
   EXPECT_THAT(error_of(text), HasSubstr(at(text, "[control]") + "missing required key control.ki_z (expected a "
-                                        "finite number)"));
+                                                                "finite number)"));
 }
 
 TEST(ParseScenario, AttitudeGainMustBePositive) {
   const std::string text = replace(minimal(), "k_r = 4.0", "k_r = 0.0");
-  EXPECT_THAT(error_of(text), HasSubstr(at(text, "k_r =") + "control.k_r = 0.0 is invalid: expected a finite number > 0"));
+  EXPECT_THAT(error_of(text),
+              HasSubstr(at(text, "k_r =") + "control.k_r = 0.0 is invalid: expected a finite number > 0"));
   const std::string explicit_text =
       world() + "[control]\ngains = \"explicit\"\n\n" + replace(kExplicitVehicles, "k_r = 5.0", "k_r = -5.0");
-  EXPECT_THAT(error_of(explicit_text), HasSubstr(at(explicit_text, "k_r = -5.0") + "control.vehicle[1].k_r = -5.0 "
-                                                 "is invalid: expected a finite number > 0"));
+  EXPECT_THAT(error_of(explicit_text),
+              HasSubstr(at(explicit_text, "k_r = -5.0") + "control.vehicle[1].k_r = -5.0 "
+                                                          "is invalid: expected a finite number > 0"));
 }
 
 TEST(ParseScenario, MassEstimatesMustBeValid) {
   const std::string negative = replace(minimal(), "bar_mass_estimate = 0.5", "bar_mass_estimate = -0.1");
-  EXPECT_THAT(error_of(negative), HasSubstr(at(negative, "bar_mass_estimate") + "control.bar_mass_estimate = -0.1 "
-                                            "is invalid: expected a finite number >= 0"));
+  EXPECT_THAT(error_of(negative),
+              HasSubstr(at(negative, "bar_mass_estimate") + "control.bar_mass_estimate = -0.1 "
+                                                            "is invalid: expected a finite number >= 0"));
   const std::string zero = minimal() + "[[control.vehicle]]\nid = 1\nmass_estimate = 0\n";
   EXPECT_THAT(error_of(zero), HasSubstr(at(zero, "mass_estimate = 0\n") + "control.vehicle[0].mass_estimate = 0 is "
-                                        "invalid: expected a finite number > 0"));
+                                                                          "invalid: expected a finite number > 0"));
 }
 
 // ---------------------------------------------------------------- errors: syntax, structure, types
@@ -619,27 +631,31 @@ TEST(ParseScenarioErrors, MissingRequiredTables) {
   EXPECT_THAT(error_of(""), HasSubstr("test.toml:1: world: missing required table [world] (bar and vehicles)"));
   EXPECT_THAT(error_of(kControl), HasSubstr("world: missing required table [world]"));
   const std::string no_bar = "[world]\ng = 9.81\n\n" + world().substr(world().find("[[world.vehicle]]")) + kControl;
-  EXPECT_THAT(error_of(no_bar), HasSubstr("test.toml:1: world.bar: missing required table [world.bar] (mass, inertia)"));
+  EXPECT_THAT(error_of(no_bar),
+              HasSubstr("test.toml:1: world.bar: missing required table [world.bar] (mass, inertia)"));
   EXPECT_THAT(error_of(world()), HasSubstr("control: missing required table [control] (gains)"));
 }
 
 TEST(ParseScenarioErrors, MissingRequiredKey) {
   const std::string text = replace(minimal(), "inertia = 1.2933\n", "");
   EXPECT_THAT(error_of(text), HasSubstr(at(text, "[world.bar]") + "missing required key world.bar.inertia "
-                                        "(expected a finite number > 0)"));
+                                                                  "(expected a finite number > 0)"));
   const std::string no_attachment = replace(minimal(), "attachment = -1.0\n", "");
-  EXPECT_THAT(error_of(no_attachment), HasSubstr(at(no_attachment, "[[world.vehicle]]", 2) + "missing required key "
+  EXPECT_THAT(error_of(no_attachment), HasSubstr(at(no_attachment, "[[world.vehicle]]", 2) +
+                                                 "missing required key "
                                                  "world.vehicle[1].attachment (expected a finite number)"));
   const std::string no_id = replace(minimal(), "id = 2\n", "");
-  EXPECT_THAT(error_of(no_id), HasSubstr(at(no_id, "[[world.vehicle]]", 2) + "missing required key "
-                                         "world.vehicle[1].id (expected an integer in [1, 2])"));
+  EXPECT_THAT(error_of(no_id),
+              HasSubstr(at(no_id, "[[world.vehicle]]", 2) + "missing required key "
+                                                            "world.vehicle[1].id (expected an integer in [1, 2])"));
 }
 
 TEST(ParseScenarioErrors, NeedsBothVehicles) {
   const std::string w = world();
   const std::string text = w.substr(0, w.find("[[world.vehicle]]", w.find("id = 1"))) + kControl;
-  EXPECT_THAT(error_of(text), HasSubstr(at(text, "[[world.vehicle]]") + "world.vehicle: expected two "
-                                        "[[world.vehicle]] entries, with id = 1 and id = 2"));
+  EXPECT_THAT(error_of(text),
+              HasSubstr(at(text, "[[world.vehicle]]") + "world.vehicle: expected two "
+                                                        "[[world.vehicle]] entries, with id = 1 and id = 2"));
   const std::string as_table = replace(minimal(), "[[world.vehicle]]", "[world.vehicle]");
   EXPECT_THAT(error_of(replace(as_table, "[[world.vehicle]]", "[world.vehicle2]")),
               HasSubstr("expected an array of tables [[world.vehicle]]"));
@@ -648,7 +664,7 @@ TEST(ParseScenarioErrors, NeedsBothVehicles) {
 TEST(ParseScenarioErrors, WrongType) {
   const std::string text = replace(minimal(), "mass = 1.48", "mass = \"heavy\"");
   EXPECT_THAT(error_of(text), HasSubstr(at(text, "\"heavy\"") + "world.bar.mass = \"heavy\" is invalid: expected "
-                                        "a finite number > 0"));
+                                                                "a finite number > 0"));
   const std::string boolean = replace(minimal(), "kd_z = 2.5", "kd_z = true");
   // (the value itself is rendered as 1, see WrongTypeRendersTheValueAsWritten)
   EXPECT_THAT(error_of(boolean), HasSubstr(at(boolean, "kd_z") + "control.kd_z = "));
@@ -658,7 +674,7 @@ TEST(ParseScenarioErrors, WrongType) {
                                          "number > 0"));
   const std::string substeps = minimal() + "[simulation]\nsubsteps = 2.5\n";
   EXPECT_THAT(error_of(substeps), HasSubstr(at(substeps, "substeps") + "simulation.substeps = 2.5 is invalid: "
-                                            "expected an integer in [1, 1000]"));
+                                                                       "expected an integer in [1, 1000]"));
   const std::string table = "simulation = 3\n" + minimal();
   EXPECT_THAT(error_of(table), HasSubstr("test.toml:1: simulation = 3 is invalid: expected a table [simulation]"));
 }
@@ -675,10 +691,12 @@ TEST(ParseScenarioErrors, NonFiniteAndOutOfRangeNumbers) {
       {"mass = 2.22", "mass = -2.22", "world.vehicle[0].mass = -2.22 is invalid: expected a finite number > 0"},
       {"cable_length = 1.2", "cable_length = 0.0",
        "world.vehicle[1].cable_length = 0.0 is invalid: expected a finite number > 0"},
-      {"attachment = -1.0", "attachment = -inf", "world.vehicle[1].attachment = -inf is invalid: expected a finite "
-                                                 "number"},
-      {"attachment = 1.0", "attachment = nan", "world.vehicle[0].attachment = nan is invalid: expected a finite "
-                                               "number"},
+      {"attachment = -1.0", "attachment = -inf",
+       "world.vehicle[1].attachment = -inf is invalid: expected a finite "
+       "number"},
+      {"attachment = 1.0", "attachment = nan",
+       "world.vehicle[0].attachment = nan is invalid: expected a finite "
+       "number"},
       {"id = 2", "id = 3", "world.vehicle[1].id = 3 is invalid: expected an integer in [1, 2]"},
       {"id = 1", "id = 0", "world.vehicle[0].id = 0 is invalid: expected an integer in [1, 2]"},
       {"kp_x = 1.0", "kp_x = inf", "control.kp_x = inf is invalid: expected a finite number"},
@@ -707,13 +725,16 @@ TEST(ParseScenarioErrors, AttachmentsOfTheSameSign) {
 TEST(ParseScenarioErrors, DuplicateVehicleIdNamesBothLines) {
   const std::string text = replace(minimal(), "id = 2", "id = 1");
   const std::string message = error_of(text);
-  EXPECT_THAT(message, HasSubstr(at(text, "id = 1", 2) + "world.vehicle[1].id: duplicate vehicle id 1: already "
-                                 "given at line " + std::to_string(line_of(text, "id = 1", 1)) +
-                                 "; expected ids 1 and 2 once each"));
+  EXPECT_THAT(message, HasSubstr(at(text, "id = 1", 2) +
+                                 "world.vehicle[1].id: duplicate vehicle id 1: already "
+                                 "given at line " +
+                                 std::to_string(line_of(text, "id = 1", 1)) + "; expected ids 1 and 2 once each"));
 
   const std::string initial = minimal() + "[[initial.vehicle]]\nid = 2\n\n[[initial.vehicle]]\nid = 2\n";
-  EXPECT_THAT(error_of(initial), HasSubstr(at(initial, "id = 2", 3) + "initial.vehicle[1].id: duplicate vehicle id 2: "
-                                           "already given at line " + std::to_string(line_of(initial, "id = 2", 2))));
+  EXPECT_THAT(error_of(initial), HasSubstr(at(initial, "id = 2", 3) +
+                                           "initial.vehicle[1].id: duplicate vehicle id 2: "
+                                           "already given at line " +
+                                           std::to_string(line_of(initial, "id = 2", 2))));
   const std::string control = minimal() + "[[control.vehicle]]\nid = 1\n\n[[control.vehicle]]\nid = 1\n";
   EXPECT_THAT(error_of(control), HasSubstr("control.vehicle[1].id: duplicate vehicle id 1"));
 }
@@ -723,16 +744,18 @@ TEST(ParseScenarioErrors, DuplicateVehicleIdNamesBothLines) {
 TEST(ParseScenarioErrors, UnknownKeySuggestsTheNearestKey) {
   const std::string text = minimal() + "[simulation]\nduraton = 3.0\n";
   EXPECT_THAT(error_of(text), HasSubstr(at(text, "duraton") + "unknown key simulation.duraton in [simulation]; did "
-                                        "you mean 'duration'?"));
+                                                              "you mean 'duration'?"));
   const std::string vehicle = replace(minimal(), "cable_length = 1.2\n", "cable_length = 1.2\ncable_lenght = 1.2\n");
-  EXPECT_THAT(error_of(vehicle), HasSubstr(at(vehicle, "cable_lenght") + "unknown key "
+  EXPECT_THAT(error_of(vehicle), HasSubstr(at(vehicle, "cable_lenght") +
+                                           "unknown key "
                                            "world.vehicle[1].cable_lenght in [world.vehicle[1]]; did you mean "
                                            "'cable_length'?"));
   const std::string saturation = minimal() + "[control.saturation]\npositon_x = 1.0\n";
   EXPECT_THAT(error_of(saturation), HasSubstr("unknown key control.saturation.positon_x in [control.saturation]; "
                                               "did you mean 'position_x'?"));
   const std::string timeline = minimal() + "[[timeline.setpoints]]\ntime = 0.0\nposition = [0, 0, 1]\n";
-  EXPECT_THAT(error_of(timeline), HasSubstr(at(timeline, "[[timeline.setpoints]]") + "unknown key "
+  EXPECT_THAT(error_of(timeline), HasSubstr(at(timeline, "[[timeline.setpoints]]") +
+                                            "unknown key "
                                             "timeline.setpoints in [timeline]; did you mean 'setpoint'?"));
   const std::string meta = "[scenario]\nnmae = \"x\"\n" + minimal();
   EXPECT_THAT(error_of(meta), HasSubstr("test.toml:2: unknown key scenario.nmae in [scenario]; did you mean 'name'?"));
@@ -753,8 +776,9 @@ TEST(ParseScenarioErrors, UnknownKeyWithoutSuggestionListsValidKeys) {
   EXPECT_THAT(error_of(text), HasSubstr("test.toml:1: unknown key title in [top level]; valid keys here: analysis, "
                                         "control, initial, scenario, simulation, timeline, world"));
   const std::string world_key = replace(minimal(), "[world]\n", "[world]\ngravity_vector = [0, 0, -1]\n");
-  EXPECT_THAT(error_of(world_key), HasSubstr(at(world_key, "gravity_vector") + "unknown key world.gravity_vector in "
-                                             "[world]; valid keys here: bar, g, vehicle"));
+  EXPECT_THAT(error_of(world_key),
+              HasSubstr(at(world_key, "gravity_vector") + "unknown key world.gravity_vector in "
+                                                          "[world]; valid keys here: bar, g, vehicle"));
   const std::string control = minimal() + "colour = \"red\"\n";  // still inside [control]
   EXPECT_THAT(error_of(control), HasSubstr("unknown key control.colour in [control]; valid keys here: "));
   EXPECT_THAT(error_of(control), HasSubstr("bar_mass_estimate"));
@@ -763,14 +787,15 @@ TEST(ParseScenarioErrors, UnknownKeyWithoutSuggestionListsValidKeys) {
 TEST(ParseScenarioErrors, UnknownTableIsReported) {
   const std::string text = minimal() + "[simulaton]\nduration = 3.0\n";
   EXPECT_THAT(error_of(text), HasSubstr(at(text, "[simulaton]") + "unknown key simulaton in [top level]; did you "
-                                        "mean 'simulation'?"));
+                                                                  "mean 'simulation'?"));
 }
 
 // ---------------------------------------------------------------- simulation and analysis
 
 TEST(ParseScenario, SimulationSettings) {
-  const Scenario s = parse(minimal() + "[simulation]\ncontrol_period = 0.005\nsubsteps = 4\nduration = 2.5\n"
-                                       "record_every = 10\n\n[analysis]\nlambda = 3.5\n");
+  const Scenario s = parse(minimal() +
+                           "[simulation]\ncontrol_period = 0.005\nsubsteps = 4\nduration = 2.5\n"
+                           "record_every = 10\n\n[analysis]\nlambda = 3.5\n");
   EXPECT_EQ(s.simulation.control_period, 0.005);
   EXPECT_EQ(s.simulation.substeps, 4);
   EXPECT_EQ(s.simulation.duration, 2.5);
@@ -783,8 +808,9 @@ TEST(ParseScenario, SimulationSettings) {
   EXPECT_EQ(parse(minimal() + "[simulation]\ncontrol_period = 0.1\nduration = 0.25\n").simulation.steps(), 3);
   EXPECT_EQ(parse(minimal() + "[simulation]\ncontrol_period = 0.1\nduration = 0.3\n").simulation.steps(), 3);
   // the limits themselves are admissible
-  const Scenario edge = parse(minimal() + "[simulation]\ncontrol_period = 1\nsubsteps = 1000\nduration = 1e7\n"
-                                          "record_every = 1000000\n");
+  const Scenario edge = parse(minimal() +
+                              "[simulation]\ncontrol_period = 1\nsubsteps = 1000\nduration = 1e7\n"
+                              "record_every = 1000000\n");
   EXPECT_EQ(edge.simulation.steps(), 10'000'000);
 }
 
@@ -817,7 +843,7 @@ TEST(ParseScenarioErrors, SimulationRanges) {
 TEST(ParseScenarioErrors, TooManySteps) {
   const std::string text = minimal() + "[simulation]\ncontrol_period = 1e-5\nduration = 1e5\n";
   EXPECT_THAT(error_of(text), HasSubstr(at(text, "duration") + "simulation.duration: 100000 s at a control period of "
-                                        "1e-05 s is 10000000000 steps: expected at most 2e9"));
+                                                               "1e-05 s is 10000000000 steps: expected at most 2e9"));
 }
 
 // duration / control_period beyond the int64 range would overflow in
@@ -831,7 +857,8 @@ TEST(ParseScenarioErrors, DurationOverrideHasTheFilesLimits) {
   Scenario s = parse(minimal() + "[simulation]\ncontrol_period = 0.01\n");
   override_duration(s, 20000.0);
   EXPECT_EQ(s.simulation.steps(), 2'000'000);
-  EXPECT_THAT([&] { override_duration(s, 2e7 + 1.0); }, ThrowsMessage<ScenarioError>(HasSubstr(
+  EXPECT_THAT([&] { override_duration(s, 2e7 + 1.0); },
+              ThrowsMessage<ScenarioError>(HasSubstr(
                   "--duration 20000001: 20000001 s at a control period of 0.01 s is 2000000100 steps: expected at most "
                   "2e9")));
   EXPECT_THAT([&] { override_duration(s, -1.0); },
@@ -873,10 +900,12 @@ TEST(ParseScenario, EmptyTimelineHasTheDefaultSetpoint) {
 }
 
 TEST(ParseScenarioErrors, FirstSetpointMustBeAtTimeZero) {
-  const std::string text = minimal() + "[[timeline.setpoint]]\ntime = 3.0\nposition = [0, 0, 1]\n\n"
-                                       "[[timeline.setpoint]]\ntime = 1.5\nposition = [0, 0, 1]\n";
-  EXPECT_THAT(error_of(text), HasSubstr(at(text, "[[timeline.setpoint]]") + "timeline.setpoint: the earliest "
-                                        "setpoint is at time = 1.5 s: expected one at time = 0"));
+  const std::string text = minimal() +
+                           "[[timeline.setpoint]]\ntime = 3.0\nposition = [0, 0, 1]\n\n"
+                           "[[timeline.setpoint]]\ntime = 1.5\nposition = [0, 0, 1]\n";
+  EXPECT_THAT(error_of(text),
+              HasSubstr(at(text, "[[timeline.setpoint]]") + "timeline.setpoint: the earliest "
+                                                            "setpoint is at time = 1.5 s: expected one at time = 0"));
 }
 
 TEST(ParseScenarioErrors, SetpointValues) {
@@ -913,7 +942,8 @@ TEST(ParseScenarioErrors, SetpointValues) {
       {"time = 0\nposition = [0, 0, 1]\nyaw_dg = 1.0\n", "yaw_dg",
        "unknown key timeline.setpoint[0].yaw_dg in [timeline.setpoint[0]]; did you mean 'yaw_deg'?"},
       {"time = 0\nposition = [0, 0, 1]\nyaw = 1.0\n", "yaw =",
-       "unknown key timeline.setpoint[0].yaw in [timeline.setpoint[0]]; valid keys here: label, pitch_deg, position, time, "
+       "unknown key timeline.setpoint[0].yaw in [timeline.setpoint[0]]; valid keys here: label, pitch_deg, position, "
+       "time, "
        "yaw_deg"},
   };
   for (const Case& c : cases) {
@@ -978,18 +1008,21 @@ TEST(ParseScenarioErrors, DisturbanceValues) {
     const std::string text = head + c.body;
     EXPECT_THAT(error_of(text), HasSubstr(at(text, c.at_line) + c.message)) << c.body;
   }
-  const std::string zero = minimal() + "[[timeline.disturbance]]\ntime = 1.0\nduration = 0\ntarget = \"bar\"\n"
-                                       "force = [0, 1, 0]\n";
+  const std::string zero = minimal() +
+                           "[[timeline.disturbance]]\ntime = 1.0\nduration = 0\ntarget = \"bar\"\n"
+                           "force = [0, 1, 0]\n";
   EXPECT_THAT(error_of(zero), HasSubstr(at(zero, "duration = 0") + "timeline.disturbance[0].duration = 0 is invalid: "
-                                        "expected a finite number > 0"));
+                                                                   "expected a finite number > 0"));
   // The limits of core/sim/event_limits.hpp, which the plant applies on the wire.
   const std::string huge = head + "target = \"bar\"\nforce = [1e308, 0, 0]\n";
   EXPECT_THAT(error_of(huge), HasSubstr(at(huge, "force") + "timeline.disturbance[0].force = [1e+308, 0, 0] is "
-                                        "invalid: expected at most 1e+05 N (|force| 1e+308 N)"));
-  const std::string late = minimal() + "[[timeline.disturbance]]\ntime = 25.0\nduration = 0.2\ntarget = \"bar\"\n"
-                                       "force = [0, 1, 0]\n";
-  EXPECT_THAT(error_of(late), HasSubstr(at(late, "time = 25") + "timeline.disturbance[0].time = 25.0 is invalid: "
-                                        "expected a time within the run, 0 to 20 s (time 25 s)"));
+                                                            "invalid: expected at most 1e+05 N (|force| 1e+308 N)"));
+  const std::string late = minimal() +
+                           "[[timeline.disturbance]]\ntime = 25.0\nduration = 0.2\ntarget = \"bar\"\n"
+                           "force = [0, 1, 0]\n";
+  EXPECT_THAT(error_of(late),
+              HasSubstr(at(late, "time = 25") + "timeline.disturbance[0].time = 25.0 is invalid: "
+                                                "expected a time within the run, 0 to 20 s (time 25 s)"));
 }
 
 // ---------------------------------------------------------------- [initial]
@@ -1042,7 +1075,7 @@ TEST(ParseScenarioErrors, InitialValues) {
   }
   const std::string pitch = minimal() + "[initial]\nbar_pitch_deg = 90\n";
   EXPECT_THAT(error_of(pitch), HasSubstr(at(pitch, "bar_pitch_deg") + "initial.bar_pitch_deg = 90 is invalid: "
-                                         "expected a number in (-90, 90)"));
+                                                                      "expected a number in (-90, 90)"));
   const std::string key = minimal() + "[initial]\nbar_yaw_dg = 10\n";
   EXPECT_THAT(error_of(key), HasSubstr("unknown key initial.bar_yaw_dg in [initial]; did you mean 'bar_yaw_deg'?"));
 }
@@ -1052,7 +1085,8 @@ TEST(ParseScenarioErrors, InitialValues) {
 // looks valid ("substeps = 2 is invalid: expected an integer").
 TEST(ParseScenarioErrors, WrongTypeRendersTheValueAsWritten) {
   EXPECT_THAT(error_of(replace(minimal(), "kd_z = 2.5", "kd_z = true")), HasSubstr("control.kd_z = true is invalid"));
-  EXPECT_THAT(error_of(minimal() + "[simulation]\nsubsteps = 2.0\n"), HasSubstr("simulation.substeps = 2.0 is invalid"));
+  EXPECT_THAT(error_of(minimal() + "[simulation]\nsubsteps = 2.0\n"),
+              HasSubstr("simulation.substeps = 2.0 is invalid"));
 }
 
 // Parser oddity (see the report): "velocity" is read only when present, so a
@@ -1065,8 +1099,7 @@ TEST(ParseScenarioErrors, MisspeltVehicleVelocitySuggestsVelocity) {
 // ---------------------------------------------------------------- initial_state()
 
 TEST(InitialState, DefaultIsTheSetpointWithVerticalCables) {
-  const Scenario s =
-      parse(minimal() + "[[timeline.setpoint]]\ntime = 0\nposition = [0.4, -0.5, 1.0]\nyaw_deg = 90\n");
+  const Scenario s = parse(minimal() + "[[timeline.setpoint]]\ntime = 0\nposition = [0.4, -0.5, 1.0]\nyaw_deg = 90\n");
   const InitialState x0 = initial_state(s);
   EXPECT_LT(constraint_residual(s.model, x0.x), 1e-12);
   expect_near(x0.x.p(), Vector3(0.4, -0.5, 1.0), 1e-12);
@@ -1117,8 +1150,9 @@ TEST(InitialState, HonoursCableDirectionsYawAndPitch) {
 }
 
 TEST(InitialState, InconsistentVehicleVelocityIsProjected) {
-  const Scenario s = parse(minimal() + "[[initial.vehicle]]\nid = 1\ncable_direction = [0.3, 0.0, 1.0]\n"
-                                       "velocity = [2.0, 0.0, 1.0]\n");
+  const Scenario s = parse(minimal() +
+                           "[[initial.vehicle]]\nid = 1\ncable_direction = [0.3, 0.0, 1.0]\n"
+                           "velocity = [2.0, 0.0, 1.0]\n");
   ASSERT_TRUE(s.initial.vehicle_velocity[0].has_value());
   const InitialState x0 = initial_state(s);
   EXPECT_LT(constraint_residual(s.model, x0.x), 1e-12);

@@ -20,7 +20,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// The message of the ScenarioError that f throws ("" if none is thrown).
-template <typename F> std::string error_of(F&& f) {
+template <typename F>
+std::string error_of(F&& f) {
   try {
     f();
   } catch (const ScenarioError& e) {
@@ -125,10 +126,10 @@ TEST(NearestKey, NothingWhenNoCandidateIsClose) {
 TEST(NearestKey, ToleranceGrowsWithKeyLength) {
   // At most 1 edit for keys of up to 3 characters, else max(2, |key| / 3);
   // a transposition counts as one edit.
-  EXPECT_EQ(nearest_key("kpx__", {"kp_x"}), "kp_x");       // 2 edits, short key
-  EXPECT_EQ(nearest_key("xy", {"g"}), "");                 // 2 edits on a 2-character key
-  EXPECT_EQ(nearest_key("nmae", {"name"}), "name");        // one transposition
-  EXPECT_EQ(nearest_key("k", {"kp_xy"}), "");              // 4 edits
+  EXPECT_EQ(nearest_key("kpx__", {"kp_x"}), "kp_x");                            // 2 edits, short key
+  EXPECT_EQ(nearest_key("xy", {"g"}), "");                                      // 2 edits on a 2-character key
+  EXPECT_EQ(nearest_key("nmae", {"name"}), "name");                             // one transposition
+  EXPECT_EQ(nearest_key("k", {"kp_xy"}), "");                                   // 4 edits
   EXPECT_EQ(nearest_key("control_prd", {"control_period"}), "control_period");  // 3 edits, 11/3 = 3
   EXPECT_EQ(nearest_key("contr_prd", {"control_period"}), "");                  // 5 edits, 9/3 = 3
 }
@@ -206,10 +207,14 @@ TEST(TomlTable, TextWithAndWithoutAllowedValues) {
   EXPECT_EQ(t.text("mode", std::nullopt, {"designed", "explicit"}), "explicit");
   EXPECT_EQ(t.text("bad", std::nullopt), "Explicit");
   EXPECT_EQ(t.text("absent", "fallback"), "fallback");
-  EXPECT_EQ(error_of([&] { t.text("bad", std::nullopt, {"designed", "explicit"}); }),
+  EXPECT_EQ(error_of([&] {
+              t.text("bad", std::nullopt, {"designed", "explicit"});
+            }),
             "t.toml:2: bad = \"Explicit\" is invalid: expected one of \"designed\", \"explicit\"");
   EXPECT_EQ(error_of([&] { t.text("num", std::nullopt); }), "t.toml:3: num = 3 is invalid: expected a string");
-  EXPECT_EQ(error_of([&] { t.text("absent", std::nullopt, {"a", "b"}); }),
+  EXPECT_EQ(error_of([&] {
+              t.text("absent", std::nullopt, {"a", "b"});
+            }),
             "t.toml:1: missing required key absent (expected one of \"a\", \"b\")");
 }
 
@@ -227,7 +232,8 @@ TEST(TomlTable, Vector3) {
     EXPECT_THAT(message, HasSubstr(expected)) << key;
   }
   EXPECT_THAT(error_of([&] { t.vector3("short", std::nullopt); }), HasSubstr("t.toml:2: short = "));
-  EXPECT_EQ(error_of([&] { t.vector3("absent", std::nullopt); }), "t.toml:1: missing required key absent (" + expected + ")");
+  EXPECT_EQ(error_of([&] { t.vector3("absent", std::nullopt); }),
+            "t.toml:1: missing required key absent (" + expected + ")");
 }
 
 // ---------------------------------------------------------------- TomlTable: structure
@@ -274,8 +280,7 @@ TEST(TomlTable, ArrayOfTablesOfWrongType) {
   TomlTable top = doc.top();
   EXPECT_EQ(error_of([&] { top.array_of_tables("scalar"); }),
             "t.toml:1: scalar = 1 is invalid: expected an array of tables [[scalar]]");
-  EXPECT_THAT(error_of([&] { top.array_of_tables("numbers"); }),
-              HasSubstr("expected an array of tables [[numbers]]"));
+  EXPECT_THAT(error_of([&] { top.array_of_tables("numbers"); }), HasSubstr("expected an array of tables [[numbers]]"));
   EXPECT_THAT(error_of([&] { top.array_of_tables("single"); }),
               HasSubstr("single = {table} is invalid: expected an array of tables [[single]]"));
 }

@@ -47,7 +47,7 @@ inline Model random_asymmetric_model(std::mt19937& rng) {
 inline BaseGains paper_base_gains() { return BaseGains{1.0, 1.5, 1.0, 1.5, 2.0, 2.5, 0.5, 4.0}; }
 
 inline std::array<ControllerParameters, kVehicles> designed_controllers(const Model& model, const BaseGains& base,
-                                                                double bar_mass_estimate = 0.0) {
+                                                                        double bar_mass_estimate = 0.0) {
   return barsim::designed_controllers(model, base, SaturationLimits{}, bar_mass_estimate,
                                       {model.m_vehicle(0), model.m_vehicle(1)});
 }
