@@ -19,10 +19,15 @@ option(BARSIM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 add_library(barsim_warnings INTERFACE)
 target_compile_options(barsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                                  -Wno-sign-conversion $<$<BOOL:${BARSIM_WERROR}>:-Werror>)
+option(BARSIM_SANITIZER_SUBSET "With BARSIM_SANITIZE: build only the programs and the unit tests of runtime/, sim/, run/, scenario/ and control/ (CI's time budget)" OFF)
 if(BARSIM_SANITIZE)
   # -O1: the unit tests' long integrations stay fast enough to run in CI; the
-  # sanitizers keep their checks at this level.
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all -O1)
+  # sanitizers keep their checks at this level. -g1 (line tables) is enough
+  # for the reports' stack traces and halves the compile time of -g.
+  # GCC 12's -Wmaybe-uninitialized gives false positives in libstdc++ under
+  # the sanitizers' instrumentation.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all -O1 -g1
+                      -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -1,30 +1,26 @@
-// barsim-plant SCENARIO [--domain N] [--clock lockstep|realtime] [--rejoin-timeout S] [--on-vehicle-loss hold|abort]
-// ...
-#include <fmt/format.h>
-#include <CLI/CLI.hpp>
-
+// barsim-plant SCENARIO [node options] [--rejoin-timeout S] [--on-vehicle-loss hold|abort] [--recording-buffer N]
 #include "plant/plant_node.hpp"
+#include "runtime/command_line.hpp"
 #include "runtime/main_support.hpp"
 
 int main(int argc, char** argv) {
+  using barsim::dds::Check;
+  using LossPolicy = barsim::plant::PlantOptions::LossPolicy;
   barsim::dds::ShutdownSignals signals;
-  CLI::App app{"barsim-plant: integrates the bar, the vehicles and the cables; owns sim time"};
   barsim::dds::NodeOptions options;
   barsim::plant::PlantOptions plant;
-  barsim::dds::add_node_options(app, options);
-  app.add_option("--rejoin-timeout", plant.rejoin_timeout,
-                 "How long to wait for an agent to rejoin a lost vehicle (lockstep), or for a recorder that is "
-                 "away to come back [s]")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--recording-buffer", plant.recording_buffer,
-                 "States kept for a recorder until it confirms them (about 0.5 kB each)")
-      ->check(CLI::Range(std::size_t{256}, std::size_t{1} << 24));
-  const std::map<std::string, barsim::plant::PlantOptions::LossPolicy> policies{
-      {"hold", barsim::plant::PlantOptions::LossPolicy::kHold},
-      {"abort", barsim::plant::PlantOptions::LossPolicy::kAbort}};
-  app.add_option("--on-vehicle-loss", plant.on_vehicle_loss,
-                 "Realtime: hold a lost vehicle's last command (default) or abort")
-      ->transform(CLI::CheckedTransformer(policies, CLI::ignore_case));
-  CLI11_PARSE(app, argc, argv);
+  barsim::dds::CommandLine command_line("barsim-plant: integrates the bar, the vehicles and the cables; owns sim time");
+  command_line.node_options(options)
+      .option("--rejoin-timeout", plant.rejoin_timeout,
+              "How long to wait for an agent to rejoin a lost vehicle (lockstep), or for a recorder that is away to "
+              "come back [s]",
+              Check::positive())
+      .option("--recording-buffer", plant.recording_buffer,
+              "States kept for a recorder until it confirms them (about 0.5 kB each)", Check::range(256, 1 << 24))
+      .choice(
+          "--on-vehicle-loss", [&](int policy) { plant.on_vehicle_loss = static_cast<LossPolicy>(policy); },
+          {{"hold", static_cast<int>(LossPolicy::kHold)}, {"abort", static_cast<int>(LossPolicy::kAbort)}},
+          "Realtime: hold a lost vehicle's last command (default) or abort");
+  if (const auto status = command_line.parse(argc, argv)) return *status;
   return barsim::dds::run_main("barsim-plant", [&] { barsim::plant::PlantNode(options, plant, signals).run(); });
 }

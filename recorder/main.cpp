@@ -1,16 +1,14 @@
-// barsim-recorder SCENARIO --out DIR [--domain N] [--clock lockstep|realtime] ...
-#include <CLI/CLI.hpp>
-
+// barsim-recorder SCENARIO --out DIR [node options]
 #include "recorder/recorder_node.hpp"
+#include "runtime/command_line.hpp"
 #include "runtime/main_support.hpp"
 
 int main(int argc, char** argv) {
   barsim::dds::ShutdownSignals signals;
-  CLI::App app{"barsim-recorder: writes the run directory from the topics"};
   barsim::dds::NodeOptions options;
   std::filesystem::path out;
-  barsim::dds::add_node_options(app, options);
-  app.add_option("--out", out, "Run directory to write")->required();
-  CLI11_PARSE(app, argc, argv);
+  barsim::dds::CommandLine command_line("barsim-recorder: writes the run directory from the topics");
+  command_line.node_options(options).option("--out", out, "Run directory to write").required();
+  if (const auto status = command_line.parse(argc, argv)) return *status;
   return barsim::dds::run_main("barsim-recorder", [&] { barsim::recorder::RecorderNode(options, signals, out).run(); });
 }

@@ -1,6 +1,7 @@
 # The distributed runtime: the C++ layer over Cyclone's C API, the topics and
 # their QoS, the IDL <-> core conversions and what every node shares.
 add_library(barsim_runtime
+  command_line.cpp
   command_statistics.cpp
   convert.cpp
   cyclone.cpp
@@ -20,7 +21,7 @@ add_library(barsim_runtime
   watchdog.cpp
 )
 target_include_directories(barsim_runtime PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(barsim_runtime PUBLIC barsim_core barsim_msg CLI11::CLI11 Threads::Threads
-                                     PRIVATE barsim_warnings)
+target_link_libraries(barsim_runtime PUBLIC barsim_core barsim_msg Threads::Threads
+                                     PRIVATE CLI11::CLI11 barsim_warnings)
 target_compile_definitions(barsim_runtime PRIVATE
   BARSIM_DEFAULT_DDS_CONFIG="${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 #include <unistd.h>
-#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdlib>
@@ -15,29 +14,6 @@
 namespace barsim::dds {
 
 const char* clock_name(ClockMode clock) { return clock == ClockMode::kLockstep ? "lockstep" : "realtime"; }
-
-void add_node_options(CLI::App& app, NodeOptions& options) {
-  app.add_option("scenario", options.scenario, "Scenario file (TOML)")->required()->check(CLI::ExistingFile);
-  app.add_option("--domain", options.domain, "DDS domain id")->check(CLI::Range(0, 230));
-  app.add_option("--run-id", options.run_id,
-                 "The run to take part in (default: $BARSIM_RUN_ID; else the supervisor makes one and the others "
-                 "join the one run on the domain)")
-      ->check([](const std::string& id) { return run_id_problem(id); });
-  app.add_option("--dds-config", options.dds_config,
-                 "Cyclone DDS configuration file (default: $BARSIM_DDS_CONFIG, else config/cyclonedds-loopback.xml)")
-      ->check(CLI::ExistingFile);
-  const std::map<std::string, ClockMode> clocks{{"lockstep", ClockMode::kLockstep}, {"realtime", ClockMode::kRealtime}};
-  app.add_option("--clock", options.clock, "lockstep (default) or realtime")
-      ->transform(CLI::CheckedTransformer(clocks, CLI::ignore_case));
-  app.add_option("--startup-timeout", options.startup_timeout, "Wall-clock bound for the others to appear [s]")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--step-timeout", options.step_timeout, "Wall-clock bound for one step's answer [s]")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--duration", options.duration, "Override [simulation] duration [s]")->check(CLI::PositiveNumber);
-  app.add_option("--liveliness-lease", options.liveliness_lease,
-                 "Liveliness lease of this process's status [s]: the others notice its death within about this")
-      ->check(CLI::Range(0.05, 60.0));
-}
 
 std::vector<std::string> node_arguments(const NodeOptions& o, const std::filesystem::path& dds_config) {
   std::vector<std::string> args{o.scenario.string(),

@@ -23,10 +23,6 @@
 #include "runtime/topics.hpp"
 #include "runtime/watchdog.hpp"
 
-namespace CLI {
-class App;
-}
-
 namespace barsim::dds {
 
 enum class ClockMode { kLockstep, kRealtime };
@@ -46,10 +42,6 @@ struct NodeOptions {
   std::optional<double> duration;  ///< overrides [simulation] duration [s]
   double liveliness_lease = 1.0;   ///< [s] a dead process is noticed within about this
 };
-
-/// Adds --domain, --run-id, --dds-config, --clock, --startup-timeout,
-/// --step-timeout, --duration, --liveliness-lease and the SCENARIO positional.
-void add_node_options(CLI::App& app, NodeOptions& options);
 
 /// The run id the options name (--run-id, else $BARSIM_RUN_ID), "" if none.
 /// Throws UsageError when it is not a valid run id.

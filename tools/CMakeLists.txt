@@ -10,7 +10,7 @@ add_executable(barsim
   barsim/stability_gate.cpp
   barsim/text_table.cpp
 )
-target_link_libraries(barsim PRIVATE barsim_runtime CLI11::CLI11 barsim_warnings)
+target_link_libraries(barsim PRIVATE barsim_runtime barsim_warnings)
 # barsim run starts these from its own directory.
 add_dependencies(barsim barsim-plant barsim-uav-agent barsim-supervisor barsim-recorder)
 

@@ -16,9 +16,12 @@ barsim_add_integration_test(test_distributed)
 barsim_add_integration_test(test_experiment)
 barsim_add_integration_test(test_plot)
 
-# A stray publisher for the fault tests (not installed, not part of barsim).
-add_executable(barsim-inject inject/main.cpp)
-target_link_libraries(barsim-inject PRIVATE barsim_runtime barsim_warnings)
+# A stray publisher for the fault tests (not installed, not part of barsim);
+# the sanitizer subset does not run them.
+if(NOT (BARSIM_SANITIZE AND BARSIM_SANITIZER_SUBSET))
+  add_executable(barsim-inject inject/main.cpp)
+  target_link_libraries(barsim-inject PRIVATE barsim_runtime barsim_warnings)
+endif()
 barsim_add_integration_test(test_faults)
 barsim_add_integration_test(test_integrity)
 

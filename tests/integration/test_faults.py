@@ -60,7 +60,7 @@ class WireInputTest(FaultTestCase):
         # supervisor announces it.
         run_id = ["--run-id", f"inject-{domain}"]
         with Processes(self.tmp) as procs:
-            inject = procs.start("inject", node_args("barsim-inject", FAULTS, domain, what, *run_id))
+            inject = procs.start("inject", node_args("barsim-inject", FAULTS, domain, "--what", what, *run_id))
             # The supervisor's grant starts the run: only once the injector
             # sees the plant's states, so that it injects at the step it means.
             started = start_nodes(procs, FAULTS, domain, out, order=("plant", "agent1", "agent2", "recorder"),
@@ -75,7 +75,7 @@ class WireInputTest(FaultTestCase):
         return outputs, summary
 
     def test_the_plant_rejects_bad_commands_counts_them_and_carries_on(self):
-        outputs, summary = self._run_with_injection(120, "--commands")
+        outputs, summary = self._run_with_injection(120, "commands")
         plant = outputs["plant"]
         for reason in ["unknown vehicle id: 7 (expected 1 or 2)",
                        "not from the assigned agent: vehicle 1's command from incarnation",
@@ -96,7 +96,7 @@ class WireInputTest(FaultTestCase):
         self.assertTrue(summary["timeline_applied"])
 
     def test_agents_reject_bad_setpoints_and_report_them(self):
-        outputs, _ = self._run_with_injection(121, "--setpoints")
+        outputs, _ = self._run_with_injection(121, "setpoints")
         for agent in ["agent1", "agent2"]:
             output = outputs[agent]
             self.assertEqual(output.count("rejected setpoint"), 5, output)
@@ -123,7 +123,7 @@ class WireInputTest(FaultTestCase):
                          {("1", "agent 1"), ("1", "agent 2"), ("2", "agent 1"), ("2", "agent 2"), ("1", "plant")})
 
     def test_the_plant_rejects_bad_disturbances(self):
-        outputs, _ = self._run_with_injection(122, "--disturbances")
+        outputs, _ = self._run_with_injection(122, "disturbances")
         plant = outputs["plant"]
         self.assertIn("rejected disturbance 1 (t = 0.11 s): non-finite values", plant)
         self.assertIn("disturbance number 2 is not in this run (expected 1 to 1)", plant)

@@ -1,4 +1,4 @@
-// barsim-inject SCENARIO --commands|--setpoints|--disturbances [--at-step K] [node options]
+// barsim-inject SCENARIO --what commands|setpoints|disturbances [--at-step K] [node options]
 //
 // A test tool, not part of barsim: a stray publisher on a run's topics, as a
 // broken bridge or a second supervisor would be. Once the plant has published
@@ -7,7 +7,6 @@
 // acknowledged and exits. tests/integration/test_faults.py checks that every
 // one was refused, counted, and left the run unchanged.
 #include <fmt/format.h>
-#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <limits>
@@ -16,6 +15,7 @@
 #include <variant>
 #include <vector>
 
+#include "runtime/command_line.hpp"
 #include "runtime/main_support.hpp"
 #include "runtime/node.hpp"
 
@@ -142,18 +142,19 @@ void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step
 
 int main(int argc, char** argv) {
   barsim::dds::ShutdownSignals signals;
-  CLI::App app{"barsim-inject: publishes samples barsim must refuse (a test tool)"};
   barsim::dds::NodeOptions options;
-  barsim::dds::add_node_options(app, options);
   std::int64_t at_step = 10;
-  app.add_option("--at-step", at_step, "Inject once the plant published this step")->check(CLI::NonNegativeNumber);
-  Target target = Target::kCommands;
-  app.add_flag_callback(
-      "--commands", [&] { target = Target::kCommands; }, "Bad vehicle commands");
-  app.add_flag_callback(
-      "--setpoints", [&] { target = Target::kSetpoints; }, "Bad setpoints");
-  app.add_flag_callback(
-      "--disturbances", [&] { target = Target::kDisturbances; }, "Bad disturbances");
-  CLI11_PARSE(app, argc, argv);
-  return barsim::dds::run_main("barsim-inject", [&] { inject(options, target, at_step, signals); });
+  int target = static_cast<int>(Target::kCommands);
+  barsim::dds::CommandLine command_line("barsim-inject: publishes samples barsim must refuse (a test tool)");
+  command_line.node_options(options)
+      .option("--at-step", at_step, "Inject once the plant published this step", barsim::dds::Check::non_negative())
+      .choice(
+          "--what", [&](int t) { target = t; },
+          {{"commands", static_cast<int>(Target::kCommands)},
+           {"setpoints", static_cast<int>(Target::kSetpoints)},
+           {"disturbances", static_cast<int>(Target::kDisturbances)}},
+          "What to inject: commands (default), setpoints or disturbances");
+  if (const auto status = command_line.parse(argc, argv)) return *status;
+  return barsim::dds::run_main("barsim-inject",
+                               [&] { inject(options, static_cast<Target>(target), at_step, signals); });
 }
