@@ -16,12 +16,23 @@ namespace {
 
 void apply(CLI::Option* option, const Check& check) {
   switch (check.kind) {
-    case Check::Kind::kNone: break;
-    case Check::Kind::kPositive: option->check(CLI::PositiveNumber); break;
-    case Check::Kind::kNonNegative: option->check(CLI::NonNegativeNumber); break;
-    case Check::Kind::kRange: option->check(CLI::Range(check.low, check.high)); break;
-    case Check::Kind::kExistingFile: option->check(CLI::ExistingFile); break;
-    case Check::Kind::kCustom: option->check(check.problem); break;
+    case Check::Kind::kNone:
+      break;
+    case Check::Kind::kPositive:
+      option->check(CLI::PositiveNumber);
+      break;
+    case Check::Kind::kNonNegative:
+      option->check(CLI::NonNegativeNumber);
+      break;
+    case Check::Kind::kRange:
+      option->check(CLI::Range(check.low, check.high));
+      break;
+    case Check::Kind::kExistingFile:
+      option->check(CLI::ExistingFile);
+      break;
+    case Check::Kind::kCustom:
+      option->check(check.problem);
+      break;
   }
 }
 
@@ -34,12 +45,12 @@ CommandLine::CommandLine(CLI::App* app) : app_(app) {}
 
 CommandLine::~CommandLine() = default;
 
-#define BARSIM_OPTION(Type)                                                                                  \
+#define BARSIM_OPTION(Type)                                                                                      \
   CommandLine& CommandLine::option(const std::string& name, Type& value, const std::string& help, Check check) { \
-    CLI::Option* o = app_->add_option(name, value, help);                                                     \
-    apply(o, check);                                                                                          \
-    last_ = o;                                                                                                \
-    return *this;                                                                                             \
+    CLI::Option* o = app_->add_option(name, value, help);                                                        \
+    apply(o, check);                                                                                             \
+    last_ = o;                                                                                                   \
+    return *this;                                                                                                \
   }
 BARSIM_OPTION(double)
 BARSIM_OPTION(std::optional<double>)
@@ -79,9 +90,10 @@ CommandLine& CommandLine::node_options(NodeOptions& o) {
   option("--dds-config", o.dds_config,
          "DDS configuration file (default: $BARSIM_DDS_CONFIG, else config/cyclonedds-loopback.xml)",
          Check::existing_file());
-  choice("--clock", [&o](int clock) { o.clock = static_cast<ClockMode>(clock); },
-         {{"lockstep", static_cast<int>(ClockMode::kLockstep)}, {"realtime", static_cast<int>(ClockMode::kRealtime)}},
-         "lockstep (default) or realtime");
+  choice(
+      "--clock", [&o](int clock) { o.clock = static_cast<ClockMode>(clock); },
+      {{"lockstep", static_cast<int>(ClockMode::kLockstep)}, {"realtime", static_cast<int>(ClockMode::kRealtime)}},
+      "lockstep (default) or realtime");
   option("--startup-timeout", o.startup_timeout, "Wall-clock bound for the others to appear [s]", Check::positive());
   option("--step-timeout", o.step_timeout, "Wall-clock bound for one step's answer [s]", Check::positive());
   option("--duration", o.duration, "Override [simulation] duration [s]", Check::positive());

@@ -40,16 +40,13 @@ class CommandLine {
   CommandLine& operator=(const CommandLine&) = delete;
 
   CommandLine& option(const std::string& name, double& value, const std::string& help, Check check = {});
-  CommandLine& option(const std::string& name, std::optional<double>& value, const std::string& help,
-                      Check check = {});
+  CommandLine& option(const std::string& name, std::optional<double>& value, const std::string& help, Check check = {});
   CommandLine& option(const std::string& name, int& value, const std::string& help, Check check = {});
-  CommandLine& option(const std::string& name, std::optional<int>& value, const std::string& help,
-                      Check check = {});
+  CommandLine& option(const std::string& name, std::optional<int>& value, const std::string& help, Check check = {});
   CommandLine& option(const std::string& name, std::int64_t& value, const std::string& help, Check check = {});
   CommandLine& option(const std::string& name, std::size_t& value, const std::string& help, Check check = {});
   CommandLine& option(const std::string& name, std::string& value, const std::string& help, Check check = {});
-  CommandLine& option(const std::string& name, std::filesystem::path& value, const std::string& help,
-                      Check check = {});
+  CommandLine& option(const std::string& name, std::filesystem::path& value, const std::string& help, Check check = {});
   /// One of the given names (case-insensitive); set receives its number.
   CommandLine& choice(const std::string& name, std::function<void(int)> set, const std::map<std::string, int>& names,
                       const std::string& help);
@@ -73,7 +70,7 @@ class CommandLine {
   struct Owned;
   std::unique_ptr<Owned> owned_;  ///< the root's app; null for a subcommand
   CLI::App* app_;
-  void* last_ = nullptr;          ///< the CLI::Option added last
+  void* last_ = nullptr;  ///< the CLI::Option added last
   std::vector<std::unique_ptr<CommandLine>> subcommands_;
 };
 

@@ -4,7 +4,7 @@
 # Format a file with: clang-format -i FILE
 set -euo pipefail
 cd "$(dirname "$0")/.."
-mapfile -t files < <(git ls-files '*.cpp' '*.hpp' '*.h' ':!:examples/**/build/**')
+mapfile -t files < <(git ls-files --cached --others --exclude-standard '*.cpp' '*.hpp' '*.h')
 bad=()
 for f in "${files[@]}"; do
   clang-format --dry-run --Werror "$f" > /dev/null 2>&1 || bad+=("$f")
