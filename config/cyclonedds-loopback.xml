@@ -1,6 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- barsim's Cyclone DDS configuration for runs on one machine: every
-     participant binds to 127.0.0.1, multicast is off and discovery is by
+     participant uses the interface 127.0.0.1 only (it advertises and sends
+     from 127.0.0.1; Cyclone 0.10 still binds its unicast receive sockets to
+     0.0.0.0, docs/runtime.md), multicast is off and discovery is by
      unicast to the participant indices on 127.0.0.1. Every barsim program,
      test and benchmark uses this file unless given another with
      dds_config / BARSIM_DDS_CONFIG (multi-host deployments, docker). -->

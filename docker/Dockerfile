@@ -13,7 +13,7 @@ COPY scripts/install-deps.sh /tmp/install-deps.sh
 RUN bash /tmp/install-deps.sh compile && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
-RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/opt/barsim \
+RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON -DCMAKE_INSTALL_PREFIX=/opt/barsim \
           -DBARSIM_BUILD_TESTS=OFF -DBARSIM_BUILD_BENCHMARKS=OFF \
  && cmake --build /build \
  && cmake --install /build --strip

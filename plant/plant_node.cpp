@@ -19,10 +19,6 @@ constexpr double kResendPeriod = 0.5;             // [s] a rejoining agent gets 
 constexpr std::uint32_t kRejectionsPrinted = 10;  // then every 100th
 constexpr auto kRecorderLagBeforePause = std::chrono::seconds(1);
 
-bool finite(const barsim_msg_Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
-double norm(const barsim_msg_Vec3& v) { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); }
-
 double seconds_between(dds_time_t from, dds_time_t to) { return static_cast<double>(to - from) * 1e-9; }
 
 bool terminal(int phase) {
@@ -46,12 +42,15 @@ PlantNode::PlantNode(const dds::NodeOptions& options, const PlantOptions& plant_
       assignments_(node_.partitions(), dds::kAssignmentTopic),
       incidents_(node_.partitions(), dds::kIncidentTopic),
       reports_(node_.partitions(), barsim_msg_ROLE_PLANT, 0, node_.origin()),
+      admission_(scenario_.model, options.clock, plant_options.max_thrust_factor),
       plant_(scenario_.model, scenario_.simulation.plant(), initial_state(scenario_).x),
-      disturbance_intake_("disturbance", scenario_.disturbances, scenario_.simulation.duration) {
+      disturbance_intake_("disturbance", scenario_.disturbances, scenario_.simulation.duration),
+      gate_(disturbance_intake_.ledger(), static_cast<std::int64_t>(trajectory_.buffer().capacity() / 2)) {
   using Wake = dds::Node::Wake;
   commands_ = &node_.subscribe(dds::kCommandTopic, [this](const auto& m, const auto& info) { on_command(m, info); },
                                {.wake = Wake::kListener});
-  node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { grant_ = m; }, {.wake = Wake::kListener});
+  node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { gate_.set_grant(dds::from_msg(m)); },
+                  {.wake = Wake::kListener});
   node_.subscribe(dds::kDisturbanceTopic, [this](const auto& m, const auto&) { on_disturbance(m); },
                   {.wake = Wake::kListener});
   node_.subscribe(dds::kRecordedTopic, [this](const auto& m, const auto&) { on_recorded(m); },
@@ -80,36 +79,15 @@ void PlantNode::on_command(const barsim_msg_VehicleCommand& m, const dds_sample_
   // The policy (docs/reliability.md): a rejected command is dropped and
   // counted; the plant keeps waiting for a valid one (lockstep, up to the
   // step timeout) or holds the previous one (realtime).
-  if (m.vehicle_id != 1 && m.vehicle_id != 2) {
-    return reject(fmt::format("unknown vehicle id: {} (expected 1 or 2)", m.vehicle_id), k_);
+  const dds::CommandSample c = dds::from_msg(m);
+  std::optional<std::int64_t> newest;  // of the vehicle's current agent
+  if (c.vehicle_id >= 1 && c.vehicle_id <= kVehicles) {
+    const Vehicle& held = vehicles_[static_cast<size_t>(c.vehicle_id - 1)];
+    if (held.valid) newest = held.command.step;
   }
-  const int id = m.vehicle_id;
-  Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
-  if (!roster_.owns(id, m.incarnation)) {
-    return reject(
-        fmt::format("not from the assigned agent: vehicle {}'s command from incarnation {} ({})", id, m.incarnation,
-                    roster_.owner(id) ? "vehicle assigned to another agent" : "vehicle unassigned"),
-        k_);
-  }
-  const barsim_msg_Command& c = m.command;
-  if (!finite(c.u) || !finite(c.thrust) || !finite(c.r) || !std::isfinite(c.xi) || !finite(c.r_next) ||
-      !std::isfinite(c.xi_next)) {
-    return reject(fmt::format("non-finite values: vehicle {}'s command for step {}", id, m.step), k_);
-  }
-  const double limit = plant_options_.max_thrust_factor * (scenario_.model.m_vehicle(id - 1) + scenario_.model.m()) *
-                       scenario_.model.g();
-  if (norm(c.thrust) > limit) {
-    return reject(fmt::format("implausibly large thrust: vehicle {}'s |thrust| = {:.4g} N for step {} (limit {:.4g} N "
-                              "= {} (m_j + m) g)",
-                              id, norm(c.thrust), m.step, limit, plant_options_.max_thrust_factor),
-                  k_);
-  }
-  const bool wrong_step = lockstep_ ? m.step != k_ : (m.step > k_ || (v.valid && m.step <= v.command.step));
-  if (wrong_step) {
-    return reject(
-        fmt::format("wrong step: vehicle {}'s command for step {} while the plant is at step {}", id, m.step, k_), k_);
-  }
-  v.command = dds::from_msg(m);
+  if (const auto reason = admission_.reason_to_reject(c, roster_, k_, newest)) return reject(*reason, k_);
+  Vehicle& v = vehicles_[static_cast<size_t>(c.vehicle_id - 1)];
+  v.command = c;
   v.received = info.source_timestamp;
   v.valid = true;
   v.rejoining = false;  // the new agent answered
@@ -127,6 +105,7 @@ void PlantNode::on_disturbance(const barsim_msg_Disturbance& m) {
 void PlantNode::on_recorded(const barsim_msg_Recorded& m) {
   if (recorder_.incarnation && m.incarnation != *recorder_.incarnation) return;  // not the run's recorder
   trajectory_.buffer().acknowledge(m.rows);
+  gate_.set_recorded(trajectory_.buffer().acknowledged());
 }
 
 void PlantNode::incident(int kind, int vehicle, double latency, const std::string& message) {
@@ -212,7 +191,7 @@ void PlantNode::fail_if_peer_failed() const { node_.peers().throw_if_ended("plan
 void PlantNode::fail_if_a_needed_disturbance_was_refused() {
   // Lockstep integrates only with every disturbance the grant counts.
   std::uint32_t needed = disturbances_due(scenario_.disturbances, k_, h_);
-  if (lockstep_ && grant_) needed = std::max(needed, grant_->disturbances_issued);
+  if (lockstep_ && gate_.grant()) needed = std::max(needed, gate_.grant()->disturbances_issued);
   std::optional<std::string> refusal = disturbance_intake_.ledger().blocking_refusal(needed);
   if (refusal) *refusal = fmt::format("{}; the run cannot go on without it (step {} waits for it)", *refusal, k_);
   if (const auto given_up = needed_refusal_.check(refusal)) {
@@ -244,6 +223,7 @@ void PlantNode::start() {
   }
   dds::check_run_info(*run_, scenario_, options_.clock, "plant");
   recording_ = run_->recorder;
+  gate_.set_recording(recording_);
   node_.wait_for_match(states_.writer(), 2, "the agents' state readers", options_.startup_timeout);
   node_.wait_for_match(commands_->reader(), 2, "the agents' command writers", options_.startup_timeout);
   if (recording_) {
@@ -257,23 +237,16 @@ void PlantNode::start() {
   node_.publish_status(barsim_msg_PHASE_RUNNING, 0, "running");
 }
 
-bool PlantNode::answered(std::int64_t k) const {
+dds::LockstepGate::Answers PlantNode::answers() const {
+  dds::LockstepGate::Answers a;
   for (int id = 1; id <= kVehicles; ++id) {
     const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
-    if (!v.valid || v.command.step != k || !roster_.owner(id)) return false;
+    if (v.valid && roster_.owner(id)) a[static_cast<size_t>(id - 1)] = v.command.step;
   }
-  return true;
+  return a;
 }
 
-bool PlantNode::covered(std::int64_t k) const {
-  return grant_ && grant_->horizon_step >= k && disturbance_intake_.ledger().holds_first(grant_->disturbances_issued);
-}
-
-bool PlantNode::recording_allows(std::int64_t k) const {
-  // The kept states cover the recorder's lag; half of them bounds the lead.
-  const auto window = static_cast<std::int64_t>(trajectory_.buffer().capacity() / 2);
-  return !recording_ || k - trajectory_.buffer().acknowledged() < window;
-}
+bool PlantNode::answered(std::int64_t k) const { return dds::LockstepGate::answered(k, answers()); }
 
 bool PlantNode::streams_matched() const {
   return states_.writer().matched() >= 2 && commands_->reader().matched() >= 2;
@@ -283,37 +256,13 @@ void PlantNode::wait_for_grant(std::int64_t k, double timeout) {
   node_.wait_until(
       [&] {
         fail_if_peer_failed();
-        return covered(k);
+        return gate_.covered(k);
       },
       timeout, [&] { return stall_reason(k - 1, timeout); });
 }
 
 std::string PlantNode::stall_reason(std::int64_t k, double bound) const {
-  if (k >= 0 && !answered(k)) {
-    std::vector<std::string> late;
-    for (int id = 1; id <= kVehicles; ++id) {
-      const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
-      if (v.valid && v.command.step == k && roster_.owner(id)) continue;
-      late.push_back(v.valid ? fmt::format("vehicle {} (last answered step {})", id, v.command.step)
-                             : fmt::format("vehicle {} (no command yet)", id));
-    }
-    return fmt::format("no command for step {} from {} within {} s", k, fmt::join(late, ", "), bound);
-  }
-  if (!grant_) return fmt::format("no time grant from the supervisor within {} s", bound);
-  if (grant_->horizon_step < k + 1) {
-    return fmt::format("no time grant covering step {} within {} s (granted up to step {})", k + 1, bound,
-                       grant_->horizon_step);
-  }
-  if (const auto refused = disturbance_intake_.ledger().blocking_refusal(grant_->disturbances_issued)) {
-    return fmt::format("{}; the run cannot go on without it (step {} waits for it)", *refused, k + 1);
-  }
-  if (!disturbance_intake_.ledger().holds_first(grant_->disturbances_issued)) {
-    return fmt::format("disturbance {} not received within {} s (granted with {} issued)",
-                       *disturbance_intake_.ledger().first_missing(grant_->disturbances_issued), bound,
-                       grant_->disturbances_issued);
-  }
-  return fmt::format("the recorder confirmed no row after {} within {} s (step {} waits for it)",
-                     trajectory_.buffer().acknowledged() - 1, bound, k + 1);
+  return gate_.stall_reason(k, answers(), bound);
 }
 
 void PlantNode::wait_for_commands(std::int64_t k) {
@@ -328,7 +277,7 @@ void PlantNode::wait_for_commands(std::int64_t k) {
 
 void PlantNode::advance() {
   if (!stepping_ || finished_ || fault_) return;
-  while (k_ < last_step_ && answered(k_) && covered(k_ + 1) && recording_allows(k_ + 1)) {
+  while (k_ < last_step_ && gate_.open(k_, answers())) {
     integrate(k_);
     if (fault_) return node_.notify();
     publish_state(++k_);
@@ -407,7 +356,8 @@ void PlantNode::note_recorder_lag() {
   // Held at the recording window: the recorder is alive but behind (a slow
   // disk). Called a pause only after a second, so that a recorder that keeps
   // up just behind the window does not make the status flap.
-  const bool held = recording_ && !recorder_.away && answered(k_) && covered(k_ + 1) && !recording_allows(k_ + 1);
+  const bool held =
+      recording_ && !recorder_.away && answered(k_) && gate_.covered(k_ + 1) && !gate_.recording_allows(k_ + 1);
   if (!held) {
     recorder_.held_since.reset();
   } else if (!recorder_.held_since) {
@@ -456,7 +406,7 @@ void PlantNode::follow_lockstep() {
     const std::string waiting = paused_for();
     // Without the supervisor the run cannot end: stop where it left us (at
     // the last step it granted, or paused, where no one else can resume it).
-    const bool held_by_grant = answered(k_) && !covered(k_ + 1);
+    const bool held_by_grant = answered(k_) && !gate_.covered(k_ + 1);
     if (const auto gone = node_.peers().lost({barsim_msg_ROLE_SUPERVISOR});
         gone && (held_by_grant || !waiting.empty())) {
       throw std::runtime_error(

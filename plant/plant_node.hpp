@@ -16,9 +16,11 @@
 #include "core/model/parameters.hpp"
 #include "core/sim/physics_check.hpp"
 #include "core/sim/plant.hpp"
+#include "runtime/command_admission.hpp"
 #include "runtime/convert.hpp"
 #include "runtime/event_ledger.hpp"
 #include "runtime/event_reports.hpp"
+#include "runtime/lockstep_gate.hpp"
 #include "runtime/node.hpp"
 #include "runtime/trajectory_batcher.hpp"
 #include "runtime/vehicle_roster.hpp"
@@ -82,10 +84,9 @@ class PlantNode {
   void vehicle_lost(int vehicle, const dds::VehicleRoster::Agent& agent);
   void incident(int kind, int vehicle, double latency, const std::string& message);
   void start();
+  /// What each vehicle's assigned agent answered last (for the lockstep gate).
+  dds::LockstepGate::Answers answers() const;
   bool answered(std::int64_t k) const;
-  bool covered(std::int64_t k) const;
-  /// The recorder is close enough behind for state k to be published (lockstep).
-  bool recording_allows(std::int64_t k) const;
   bool streams_matched() const;
   void wait_for_grant(std::int64_t k, double timeout);
   void wait_for_commands(std::int64_t k);
@@ -145,12 +146,13 @@ class PlantNode {
   dds::Publication<barsim_msg_Assignment> assignments_;
   dds::Publication<barsim_msg_Incident> incidents_;
   dds::EventReporter reports_;
+  dds::CommandAdmission admission_;
   Plant plant_;
   DisturbanceSchedule disturbances_;
   dds::EventIntake<DisturbanceEvent> disturbance_intake_;  ///< the disturbances admitted, by number
   std::uint32_t rejected_disturbances_ = 0;
   dds::NeededRefusal needed_refusal_;  ///< a disturbance the run needs was refused
-  std::optional<barsim_msg_TimeGrant> grant_;
+  dds::LockstepGate gate_;             ///< lockstep: when state k+1 may come, and why not
   std::optional<dds::RunAnnouncement> run_;
   dds::VehicleRoster roster_;
   std::array<Vehicle, kVehicles> vehicles_;

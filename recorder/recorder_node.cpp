@@ -48,6 +48,13 @@ RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals
       },
       {.wake = Wake::kBatch});
   node_.subscribe(dds::kReportTopic, [this](const auto& m, const auto&) { on_report(m); }, {.wake = Wake::kBatch});
+  node_.subscribe(dds::kVehicleTopic,
+                  [this](const barsim_msg_VehicleDescription& m, const auto&) {
+                    if (m.vehicle_id < 1 || m.vehicle_id > kVehicles) return;
+                    const auto index = static_cast<size_t>(m.vehicle_id - 1);
+                    laws_[index] = dds::law_of(m, scenario_.control.vehicles[index]);
+                  },
+                  {.wake = Wake::kBatch});
 }
 
 void RecorderNode::on_states(const barsim_msg_StateBatch& batch) {
@@ -186,6 +193,7 @@ void RecorderNode::finish(const std::string& status) {
   for (const RunIncident& i : incidents_) recorder_->add_incident(i);
   for (const AppliedEvent& e : applied_) recorder_->add_applied(e);
   for (const RejectedSample& r : rejected_) recorder_->add_rejected(r);
+  for (size_t j = 0; j < kVehicles; ++j) recorder_->set_law(j, laws_[j]);
   nlohmann::json missing_rows = nlohmann::json::array();
   for (const dds::StepRange& m : missing_) missing_rows.push_back({m.first, m.last});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();

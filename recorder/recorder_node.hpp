@@ -7,6 +7,7 @@
 // so that the plant keeps what it has not confirmed and can send it again.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -64,6 +65,8 @@ class RecorderNode {
   std::int64_t next_ = 0;                    ///< rows 0 .. next_-1 are written or missing
   std::int64_t confirmed_ = -1;              ///< the rows last confirmed to the plant
   dds::CommandStatistics statistics_;
+  /// From each vehicle's description (barsim/vehicle): unknown until one arrives.
+  std::array<VehicleLaw, kVehicles> laws_{VehicleLaw::kUnknown, VehicleLaw::kUnknown};
 };
 
 }  // namespace barsim::recorder

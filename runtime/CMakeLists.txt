@@ -1,6 +1,7 @@
 # The distributed runtime: the C++ layer over Cyclone's C API, the topics and
 # their QoS, the IDL <-> core conversions and what every node shares.
 add_library(barsim_runtime
+  command_admission.cpp
   command_line.cpp
   command_statistics.cpp
   convert.cpp
@@ -9,7 +10,9 @@ add_library(barsim_runtime
   event_reports.cpp
   freeze_watch.cpp
   latency_histogram.cpp
+  lockstep_gate.cpp
   main_support.cpp
+  messages.cpp
   node.cpp
   peers.cpp
   run_close.cpp

@@ -1,5 +1,7 @@
 #include "runtime/convert.hpp"
 
+#include "core/model/equilibrium.hpp"
+
 namespace barsim::dds {
 
 static_assert(barsim_msg_VEHICLES == kVehicles, "idl/barsim.idl's VEHICLES is barsim::kVehicles");
@@ -105,6 +107,14 @@ StepRecord step_record(const PlantSample& state, const PlantSample& next) {
                     state.tension, state.residual};
 }
 
+TimeGrant from_msg(const barsim_msg_TimeGrant& m) {
+  return TimeGrant{m.horizon_step, m.horizon_time, m.setpoints_issued, m.disturbances_issued};
+}
+
+barsim_msg_TimeGrant to_msg(const TimeGrant& g) {
+  return barsim_msg_TimeGrant{g.horizon_step, g.horizon_time, g.setpoints_issued, g.disturbances_issued};
+}
+
 RunAnnouncement from_msg(const barsim_msg_RunInfo& m) {
   return RunAnnouncement{m.run_id,    m.supervisor,      m.scenario,           m.clock,   m.control_period,
                          m.last_step, m.setpoints_total, m.disturbances_total, m.recorder};
@@ -124,6 +134,14 @@ barsim_msg_RunInfo to_msg(const RunAnnouncement& a) {
   return m;
 }
 
+VehicleLaw law_of(const barsim_msg_VehicleDescription& m, const ControllerParameters& scenario) {
+  bool same = m.bar_mass_estimate == scenario.bar_mass_estimate && m.mass_estimate == scenario.vehicle_mass_estimate;
+#define BARSIM_SAME_GAIN(name, unit, positive) same = same && m.name == scenario.gains.name;
+  BARSIM_VEHICLE_GAINS(BARSIM_SAME_GAIN)
+#undef BARSIM_SAME_GAIN
+  return same ? VehicleLaw::kBarsim : VehicleLaw::kOwn;
+}
+
 barsim_msg_VehicleDescription vehicle_description(const Model& model, int index, const ControllerParameters& c,
                                                   const std::string& origin) {
   barsim_msg_VehicleDescription m{};
@@ -140,6 +158,7 @@ barsim_msg_VehicleDescription vehicle_description(const Model& model, int index,
   static_assert(std::size(decltype(m.saturation){}) == kSaturationChannels.size());
   for (size_t ch = 0; ch < kSaturationChannels.size(); ++ch)
     m.saturation[ch] = c.saturation.*kSaturationChannels[ch].member;
+  m.hover_thrust = to_msg(equilibrium_input(model, index));  // companion eq. 24
   m.origin = const_cast<char*>(origin.c_str());
   return m;
 }

@@ -8,9 +8,11 @@
 #include "core/control/control_law.hpp"
 #include "core/control/vehicle_controller.hpp"
 #include "core/model/parameters.hpp"
+#include "core/run/run_summary.hpp"
 #include "core/run/step_record.hpp"
 #include "core/sim/timeline.hpp"
 #include "idl/barsim.h"
+#include "runtime/messages.hpp"
 
 namespace barsim::dds {
 
@@ -20,37 +22,12 @@ Vector3 from_msg(const barsim_msg_Vec3& v);
 barsim_msg_Command to_msg(const VehicleCommand& c);
 VehicleCommand from_msg(const barsim_msg_Command& m);
 
-/// A command as the plant held it over a step.
-struct HeldCommand {
-  std::int64_t step = -1;  ///< the state step it answered
-  double age = 0.0;        ///< wall-clock age when applied [s]
-  VehicleCommand command;
-};
-
 barsim_msg_HeldCommand to_msg(const HeldCommand& h);
 HeldCommand from_msg(const barsim_msg_HeldCommand& m);
 
-/// What the plant publishes for step k.
-struct PlantSample {
-  std::int64_t step = 0;
-  double t = 0.0;
-  MechanicalState x;
-  std::array<double, kVehicles> tension{};
-  double residual = 0.0;
-  std::array<HeldCommand, kVehicles> held;  ///< over step k-1; for the epilogue, the answers to step k
-  std::uint32_t rejected_commands = 0;
-  std::uint32_t flags = 0;
-};
 barsim_msg_SystemState to_msg(const PlantSample& s);
 PlantSample from_msg(const barsim_msg_SystemState& m);
 
-/// A vehicle command as it travels: who sent it and for which step.
-struct CommandSample {
-  int vehicle_id = 0;
-  std::int64_t step = 0;
-  std::uint32_t incarnation = 0;
-  VehicleCommand command;
-};
 barsim_msg_VehicleCommand to_msg(const CommandSample& c);
 CommandSample from_msg(const barsim_msg_VehicleCommand& m);
 
@@ -64,21 +41,16 @@ DisturbanceEvent from_msg(const barsim_msg_Disturbance& m);
 /// over step k, which the next sample (state k+1, or the epilogue) carries.
 StepRecord step_record(const PlantSample& state, const PlantSample& next);
 
-/// What the supervisor announced about the run (owning copy of RunInfo).
-struct RunAnnouncement {
-  std::string run_id;
-  std::string supervisor;  ///< the supervisor's pid@host
-  std::string scenario;
-  int clock = 0;
-  double control_period = 0.0;
-  std::int64_t last_step = 0;
-  std::uint32_t setpoints_total = 0;
-  std::uint32_t disturbances_total = 0;
-  bool recorder = false;
-};
 RunAnnouncement from_msg(const barsim_msg_RunInfo& m);
+TimeGrant from_msg(const barsim_msg_TimeGrant& m);
+barsim_msg_TimeGrant to_msg(const TimeGrant& g);
 /// The message points into the announcement's strings: write it while they live.
 barsim_msg_RunInfo to_msg(const RunAnnouncement& a);
+
+/// Which law a described vehicle flies: barsim's when the description's
+/// gains and mass estimates are the scenario's for it (the summary's xi_j*
+/// is computed from those), else its own.
+VehicleLaw law_of(const barsim_msg_VehicleDescription& m, const ControllerParameters& scenario);
 
 /// A vehicle's description; origin must outlive the message.
 barsim_msg_VehicleDescription vehicle_description(const Model& model, int index, const ControllerParameters& c,

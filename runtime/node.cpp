@@ -13,8 +13,6 @@
 
 namespace barsim::dds {
 
-const char* clock_name(ClockMode clock) { return clock == ClockMode::kLockstep ? "lockstep" : "realtime"; }
-
 std::vector<std::string> node_arguments(const NodeOptions& o, const std::filesystem::path& dds_config) {
   std::vector<std::string> args{o.scenario.string(),
                                 "--domain",
@@ -274,9 +272,9 @@ void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockM
                     who, run.run_id, run.supervisor, what, theirs, what, ours));
   };
   if (scenario.name != run.scenario) mismatch("scenario", run.scenario, scenario.name);
-  const int ours = clock == ClockMode::kLockstep ? barsim_msg_CLOCK_LOCKSTEP : barsim_msg_CLOCK_REALTIME;
+  const int ours = clock == ClockMode::kLockstep ? barsim_msg_RUN_CLOCK_LOCKSTEP : barsim_msg_RUN_CLOCK_REALTIME;
   if (run.clock != ours) {
-    mismatch("clock", run.clock == barsim_msg_CLOCK_LOCKSTEP ? "lockstep" : "realtime", clock_name(clock));
+    mismatch("clock", run.clock == barsim_msg_RUN_CLOCK_LOCKSTEP ? "lockstep" : "realtime", clock_name(clock));
   }
   if (run.control_period != scenario.simulation.control_period) {
     mismatch("control_period", fmt::format("{}", run.control_period),

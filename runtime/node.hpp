@@ -25,9 +25,6 @@
 
 namespace barsim::dds {
 
-enum class ClockMode { kLockstep, kRealtime };
-const char* clock_name(ClockMode clock);
-
 struct NodeOptions {
   std::filesystem::path scenario;
   int domain = 0;

@@ -62,7 +62,7 @@ void SupervisorNode::wait_for_participants() {
       node_.run_id(),
       node_.origin(),
       scenario_.name,
-      options_.clock == dds::ClockMode::kLockstep ? barsim_msg_CLOCK_LOCKSTEP : barsim_msg_CLOCK_REALTIME,
+      options_.clock == dds::ClockMode::kLockstep ? barsim_msg_RUN_CLOCK_LOCKSTEP : barsim_msg_RUN_CLOCK_REALTIME,
       h_,
       last_step_,
       static_cast<std::uint32_t>(scenario_.setpoints.size()),
@@ -107,9 +107,9 @@ void SupervisorNode::grant(std::int64_t horizon) {
          first_step_at(scenario_.disturbances[disturbances_issued_].time, h_) <= horizon) {
     disturbances_.write(dds::to_msg(scenario_.disturbances[disturbances_issued_++]));
   }
-  barsim_msg_TimeGrant g{horizon, static_cast<double>(horizon) * h_, static_cast<std::uint32_t>(setpoints_issued_),
-                         static_cast<std::uint32_t>(disturbances_issued_)};
-  grants_.write(g);
+  grants_.write(dds::to_msg(dds::TimeGrant{horizon, static_cast<double>(horizon) * h_,
+                                           static_cast<std::uint32_t>(setpoints_issued_),
+                                           static_cast<std::uint32_t>(disturbances_issued_)}));
   granted_ = horizon;
 }
 

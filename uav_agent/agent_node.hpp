@@ -73,7 +73,7 @@ class AgentNode {
   VehicleController controller_;
   SetpointSchedule setpoints_;
   dds::EventIntake<SetpointEvent> setpoint_intake_;  ///< the setpoints admitted, by number
-  std::optional<barsim_msg_TimeGrant> grant_;
+  std::optional<dds::TimeGrant> grant_;
   std::optional<Assignment> assignment_;
   std::uint32_t epoch_ = 0;                ///< of the assignment this agent answers under
   bool waiting_to_be_given_back_ = false;  ///< the plant lost this vehicle; this agent is alive

@@ -3,13 +3,12 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <fstream>
-#include <numbers>
 #include <stdexcept>
+
+#include "core/model/units.hpp"
 
 namespace barsim {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 std::filesystem::path created(const std::filesystem::path& directory) {
   std::filesystem::create_directories(directory);
@@ -78,8 +77,8 @@ void write_events_csv(const std::filesystem::path& path, const Scenario& scenari
   for (const SetpointEvent& e : scenario.setpoints) {
     const Vector3& p = e.setpoint.p_W;
     rows.emplace_back(e.time, fmt::format("{},setpoint,{},{},{},{},{},{},{},,,,{},supervisor", e.time, e.sequence,
-                                          quoted(e.label), p(0), p(1), p(2), e.setpoint.yaw * kRadToDeg,
-                                          e.setpoint.pitch * kRadToDeg, first_step_at(e.time, h)));
+                                          quoted(e.label), p(0), p(1), p(2), e.setpoint.yaw * kDegreesPerRadian,
+                                          e.setpoint.pitch * kDegreesPerRadian, first_step_at(e.time, h)));
   }
   const char* targets[] = {"bar", "vehicle1", "vehicle2"};
   for (const DisturbanceEvent& e : scenario.disturbances) {

@@ -26,6 +26,8 @@ class RunRecorder {
   /// What the processes applied and refused: into the summary and events.csv.
   void add_applied(const AppliedEvent& e);
   void add_rejected(const RejectedSample& r);
+  /// Which law flies vehicle index (0-based): the summary judges its integrator only under barsim's.
+  void set_law(std::size_t index, VehicleLaw law) { summary_.set_law(index, law); }
   /// Pushes the CSV rows buffered so far to the file.
   void flush() { csv_.flush(); }
   RunSummary summary() const { return summary_.finish(); }

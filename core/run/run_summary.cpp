@@ -6,11 +6,10 @@
 #include <numbers>
 
 #include "core/control/integral_equilibrium.hpp"
+#include "core/model/units.hpp"
 
 namespace barsim {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 template <typename T>
 nlohmann::json optional_json(const std::optional<T>& v) {
@@ -96,8 +95,8 @@ void RunSummaryBuilder::add(const StepRecord& r) {
   }
   const Cut& cut = cuts_[current_];
   const double e_pos = (r.x.p() - cut.target.p_W).norm();
-  const double e_yaw = angle_difference(yaw_of(r.x.n()), cut.target.yaw) * kRadToDeg;
-  const double e_pitch = angle_difference(pitch_of(r.x.n()), cut.target.pitch) * kRadToDeg;
+  const double e_yaw = angle_difference(yaw_of(r.x.n()), cut.target.yaw) * kDegreesPerRadian;
+  const double e_pitch = angle_difference(pitch_of(r.x.n()), cut.target.pitch) * kDegreesPerRadian;
   const double e_angle = std::max(std::abs(e_yaw), std::abs(e_pitch));
   accumulate(accumulators_[current_], cut, r.t, e_pos, e_yaw, e_angle, r);
   // Only the last kSteadyStateWindow seconds can count for the steady state.
@@ -176,8 +175,8 @@ RunSummary RunSummaryBuilder::finish() const {
   s.steps = last.step;
   s.t_final = last.t;
   s.final_position_error = (last.x.p() - target.p_W).norm();
-  s.final_yaw_error_deg = angle_difference(yaw_of(last.x.n()), target.yaw) * kRadToDeg;
-  s.final_pitch_error_deg = angle_difference(pitch_of(last.x.n()), target.pitch) * kRadToDeg;
+  s.final_yaw_error_deg = angle_difference(yaw_of(last.x.n()), target.yaw) * kDegreesPerRadian;
+  s.final_pitch_error_deg = angle_difference(pitch_of(last.x.n()), target.pitch) * kDegreesPerRadian;
   s.final_speed = last.x.v().norm();
   s.converged = s.final_position_error < kPositionTolerance && std::abs(s.final_yaw_error_deg) < kAngleToleranceDeg &&
                 std::abs(s.final_pitch_error_deg) < kAngleToleranceDeg;
@@ -203,19 +202,39 @@ RunSummary RunSummaryBuilder::finish() const {
   const std::array<double, kVehicles> xi_star = equilibrium_integrators(scenario_->model, scenario_->control.vehicles);
   for (size_t j = 0; j < kVehicles; ++j) {
     s.vehicle[j] = vehicles_[j];
+    s.vehicle[j].law = laws_[j];
     s.vehicle[j].xi_final = last.command[j].xi;
-    s.vehicle[j].xi_equilibrium = xi_star[j];
+    if (laws_[j] == VehicleLaw::kBarsim) s.vehicle[j].xi_equilibrium = xi_star[j];
   }
   return s;
+}
+
+const char* law_name(VehicleLaw law) {
+  switch (law) {
+    case VehicleLaw::kBarsim:
+      return "barsim";
+    case VehicleLaw::kOwn:
+      return "own";
+    case VehicleLaw::kUnknown:
+      break;
+  }
+  return "unknown";
 }
 
 nlohmann::json to_json(const RunSummary& s) {
   nlohmann::json vehicles = nlohmann::json::object();
   for (size_t j = 0; j < kVehicles; ++j) {
     const VehicleRunSummary& v = s.vehicle[j];
-    vehicles[std::to_string(j + 1)] = {{"xi_final", v.xi_final},
-                                       {"xi_equilibrium", v.xi_equilibrium},
-                                       {"xi_error", v.xi_final - v.xi_equilibrium},
+    // Under barsim's law only (null otherwise).
+    nlohmann::json xi_star = nullptr, xi_error = nullptr;
+    if (v.xi_equilibrium) {
+      xi_star = *v.xi_equilibrium;
+      xi_error = v.xi_final - *v.xi_equilibrium;
+    }
+    vehicles[std::to_string(j + 1)] = {{"law", law_name(v.law)},
+                                       {"xi_final", v.xi_final},
+                                       {"xi_equilibrium", xi_star},
+                                       {"xi_error", xi_error},
                                        {"min_tension_N", v.min_tension},
                                        {"peak_input_N", v.peak_input},
                                        {"saturated_steps", v.saturated_steps}};
@@ -228,8 +247,8 @@ nlohmann::json to_json(const RunSummary& s) {
                       {"end_s", p.end},
                       {"target",
                        {{"position", {p.target.p_W(0), p.target.p_W(1), p.target.p_W(2)}},
-                        {"yaw_deg", p.target.yaw * kRadToDeg},
-                        {"pitch_deg", p.target.pitch * kRadToDeg}}},
+                        {"yaw_deg", p.target.yaw * kDegreesPerRadian},
+                        {"pitch_deg", p.target.pitch * kDegreesPerRadian}}},
                       {"settled", p.settled},
                       {"settling_time_s", optional_json(p.settling_time)},
                       {"max_position_error_m", p.max_position_error},
@@ -295,6 +314,13 @@ nlohmann::json to_json(const RunSummary& s) {
           {"max_constraint_residual", s.max_residual},
           {"vehicles", vehicles},
           {"phases", phases}};
+}
+
+std::string outcome_text(const nlohmann::json& summary) {
+  return fmt::format("  final position error {:.4g} m, yaw error {:.4g} deg; converged: {}\n{}",
+                     summary["final"]["position_error_m"].get<double>(),
+                     summary["final"]["yaw_error_deg"].get<double>(), summary["converged"].get<bool>() ? "yes" : "no",
+                     phases_table(summary));
 }
 
 std::string phases_table(const nlohmann::json& summary) {

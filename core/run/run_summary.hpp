@@ -80,11 +80,21 @@ struct PhaseSummary {
   std::array<double, kVehicles> saturation_time{};  ///< [s] with any channel saturated
 };
 
+/// Which law flew a vehicle, as far as the recording knows.
+enum class VehicleLaw {
+  kBarsim,   ///< barsim's law (paper eq. 12) with the scenario's gains and its integrator xi_j
+  kOwn,      ///< a law of its own (a bridge's): barsim knows no integrator of it
+  kUnknown,  ///< nobody described the vehicle (a bridge that publishes no barsim/vehicle)
+};
+/// "barsim", "own", "unknown".
+const char* law_name(VehicleLaw law);
+
 struct VehicleRunSummary {
-  double xi_final = 0.0;
-  double xi_equilibrium = 0.0;  ///< xi_j* of the final setpoint (errata E4 / companion 51)
-  double min_tension = 0.0;     ///< smallest recorded tension [N]
-  double peak_input = 0.0;      ///< largest |u_j| [N]
+  VehicleLaw law = VehicleLaw::kBarsim;
+  double xi_final = 0.0;                 ///< the integrator the vehicle last reported
+  std::optional<double> xi_equilibrium;  ///< xi_j* of the final setpoint (errata E4 / companion 51); barsim's law only
+  double min_tension = 0.0;              ///< smallest recorded tension [N]
+  double peak_input = 0.0;               ///< largest |u_j| [N]
   std::int64_t saturated_steps = 0;
 };
 
@@ -98,7 +108,9 @@ struct RunSummary {
   double final_pitch_error_deg = 0.0;
   double final_speed = 0.0;  ///< |v| [m/s]
   double max_residual = 0.0;
-  bool converged = false;  ///< within kPositionTolerance and kAngleToleranceDeg at the end
+  /// The bar within kPositionTolerance and kAngleToleranceDeg of the final
+  /// setpoint at the end: judged on the bar alone, whatever law flew the vehicles.
+  bool converged = false;
   bool all_phases_settled = false;
   std::array<VehicleRunSummary, kVehicles> vehicle;
   std::vector<PhaseSummary> phases;
@@ -116,6 +128,8 @@ class RunSummaryBuilder {
   void add_incident(const RunIncident& incident) { incidents_.push_back(incident); }
   void add_applied(const AppliedEvent& e) { applied_.push_back(e); }
   void add_rejected(const RejectedSample& r) { rejected_.push_back(r); }
+  /// The law that flies vehicle index (0-based); kBarsim unless told.
+  void set_law(std::size_t index, VehicleLaw law) { laws_.at(index) = law; }
   /// Takes the next step (in time order; steps may be missing).
   void add(const StepRecord& record);
   RunSummary finish() const;
@@ -168,11 +182,15 @@ class RunSummaryBuilder {
   std::optional<StepRecord> last_;
   double max_residual_ = 0.0;
   std::array<VehicleRunSummary, kVehicles> vehicles_;
+  std::array<VehicleLaw, kVehicles> laws_{VehicleLaw::kBarsim, VehicleLaw::kBarsim};
 };
 
 nlohmann::json to_json(const RunSummary& summary);
 
 /// A printed table of the phases of a summary.json document, for the end of a run.
 std::string phases_table(const nlohmann::json& summary);
+/// What `barsim sim` and `barsim run` print after a completed run: the final
+/// errors, whether it converged, and the phases table.
+std::string outcome_text(const nlohmann::json& summary);
 
 }  // namespace barsim

@@ -4,17 +4,16 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <numbers>
 #include <sstream>
 
 #include "core/control/integral_equilibrium.hpp"
+#include "core/model/units.hpp"
 #include "core/sim/event_limits.hpp"
 #include "core/sim/projection.hpp"
 
 namespace barsim {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 /// [simulation] control_period at least this [s]: the summary keeps the
 /// last second of a phase, so memory is bounded by 1 s / control_period.
 constexpr double kMinControlPeriod = 1e-5;
@@ -204,8 +203,8 @@ std::vector<SetpointEvent> read_setpoints(TomlTable& timeline, double run_end) {
     SetpointEvent e;
     e.time = t.number("time", std::nullopt, NumberRange::non_negative());
     e.setpoint.p_W = t.vector3("position", std::nullopt);
-    e.setpoint.yaw = t.number("yaw_deg", 0.0, NumberRange::any()) * kDeg;
-    e.setpoint.pitch = t.number("pitch_deg", 0.0, NumberRange::any()) * kDeg;
+    e.setpoint.yaw = t.number("yaw_deg", 0.0, NumberRange::any()) * kRadiansPerDegree;
+    e.setpoint.pitch = t.number("pitch_deg", 0.0, NumberRange::any()) * kRadiansPerDegree;
     e.label = t.text("label", "", {});
     check_event(t, setpoint_problem(e, run_end));
     t.reject_unknown_keys();
@@ -261,8 +260,9 @@ InitialCondition read_initial(TomlTable& top, const SetpointEvent& first) {
   std::optional<TomlTable> t = top.table("initial");
   if (!t) return c;
   c.bar_position = t->vector3("bar_position", c.bar_position);
-  c.bar_yaw = t->number("bar_yaw_deg", c.bar_yaw / kDeg, NumberRange::any()) * kDeg;
-  c.bar_pitch = t->number("bar_pitch_deg", c.bar_pitch / kDeg, {-90.0, 90.0, false, false}) * kDeg;
+  c.bar_yaw = t->number("bar_yaw_deg", c.bar_yaw / kRadiansPerDegree, NumberRange::any()) * kRadiansPerDegree;
+  c.bar_pitch =
+      t->number("bar_pitch_deg", c.bar_pitch / kRadiansPerDegree, {-90.0, 90.0, false, false}) * kRadiansPerDegree;
   c.bar_velocity = t->vector3("bar_velocity", c.bar_velocity);
   c.bar_angular_velocity = t->vector3("bar_angular_velocity", c.bar_angular_velocity);
   c.integrators_at_equilibrium = t->text("integrators", "zero", {"zero", "equilibrium"}) == "equilibrium";

@@ -2,12 +2,11 @@
 
 #include <fmt/format.h>
 #include <cmath>
-#include <numbers>
+
+#include "core/model/units.hpp"
 
 namespace barsim {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 std::optional<EventProblem> time_problem(double time, double run_end) {
   if (!std::isfinite(time)) return EventProblem{"time", "non-finite values", "finite numbers"};
@@ -31,7 +30,7 @@ std::optional<EventProblem> setpoint_problem(const SetpointEvent& e, double run_
     return EventProblem{"position", fmt::format("position {:.4g} m from the origin", p.stableNorm()),
                         fmt::format("within {} m", kMaxSetpointDistance)};
   }
-  const double max_pitch = kMaxSetpointPitchDeg / kRadToDeg;
+  const double max_pitch = kMaxSetpointPitchDeg / kDegreesPerRadian;
   if (std::abs(e.setpoint.pitch) > max_pitch) {
     return EventProblem{"pitch_deg", fmt::format("pitch {:.4g} rad", e.setpoint.pitch),
                         fmt::format("|pitch| <= {:.4g} rad, {} deg", max_pitch, kMaxSetpointPitchDeg)};
@@ -63,8 +62,9 @@ std::optional<std::string> difference(const SetpointEvent& r, const SetpointEven
     return fmt::format("position {} instead of {}", text(r.setpoint.p_W), text(x.setpoint.p_W));
   }
   if (r.setpoint.yaw != x.setpoint.yaw || r.setpoint.pitch != x.setpoint.pitch) {
-    return fmt::format("yaw {:.6g} deg, pitch {:.6g} deg instead of {:.6g} deg, {:.6g} deg", r.setpoint.yaw * kRadToDeg,
-                       r.setpoint.pitch * kRadToDeg, x.setpoint.yaw * kRadToDeg, x.setpoint.pitch * kRadToDeg);
+    return fmt::format("yaw {:.6g} deg, pitch {:.6g} deg instead of {:.6g} deg, {:.6g} deg",
+                       r.setpoint.yaw * kDegreesPerRadian, r.setpoint.pitch * kDegreesPerRadian,
+                       x.setpoint.yaw * kDegreesPerRadian, x.setpoint.pitch * kDegreesPerRadian);
   }
   return std::nullopt;
 }

@@ -25,6 +25,9 @@
 namespace barsim::cli {
 namespace {
 
+/// The child that writes the run directory: stopped last.
+constexpr std::string_view kRecorder = "recorder";
+
 struct ChildSpec {
   std::string name;
   std::string program;
@@ -77,8 +80,10 @@ std::string progress_text(const RunOptions& o, const Scenario& s, const RunMonit
                      monitor.plant_running() ? monitor.phase() : "starting");
 }
 
-/// summary.json gets what only the launcher knows: the analysis, and each
-/// process's exit status and peak memory.
+/// The recorder writes summary.json (everything it learnt from the run); the
+/// launcher then adds what only it knows (the analysis, each process's exit
+/// status and peak memory) and writes the file again, atomically, before
+/// judging the run by it (docs/runtime.md, "The run directory").
 void complete_summary(nlohmann::json& summary, const RunOptions& o, const StabilityReport& stability,
                       const std::vector<std::unique_ptr<ChildProcess>>& children) {
   summary["unstable_allowed"] = o.allow_unstable && !stability.hurwitz;
@@ -108,7 +113,7 @@ int run(const RunOptions& options) {
   if (!o.quiet) fmt::print(stderr, "barsim run: run {} on domain {}\n", o.node.run_id, o.node.domain);
 
   const std::vector<ChildSpec> specs{
-      {"recorder", "barsim-recorder", "recorder.log", {"--out", o.out.string()}},
+      {std::string(kRecorder), "barsim-recorder", "recorder.log", {"--out", o.out.string()}},
       {"plant", "barsim-plant", "plant.log", {}},
       {"agent 1", "barsim-uav-agent", "agent-1.log", {"--vehicle", "1"}},
       {"agent 2", "barsim-uav-agent", "agent-2.log", {"--vehicle", "2"}},
@@ -170,11 +175,12 @@ int run(const RunOptions& options) {
       progress.finish();
       fmt::print(stderr, "barsim run: stopping on signal {}\n", signals.received());
       // The recorder last, so that it collects every state the plant sent.
-      std::vector<ChildProcess*> recorder{children.front()}, others(children.begin() + 1, children.end());
+      std::vector<ChildProcess*> recorder, others;
+      for (ChildProcess* c : children) (c->name() == kRecorder ? recorder : others).push_back(c);
       stop_children(others, 10.0);
       for (ChildProcess* c : others) c->drain(sink);
       if (!wait_for_children(recorder, 5.0)) stop_children(recorder, 10.0);
-      children.front()->drain(sink);
+      for (ChildProcess* c : recorder) c->drain(sink);
       status = kExitInterrupted;
       break;
     }
@@ -222,12 +228,7 @@ int run(const RunOptions& options) {
       fmt::print("barsim run: run {} {} ({} steps, {:.0f} steps/s, {:.3f} s wall); wrote {}\n", o.node.run_id,
                  summary["status"].get<std::string>(), summary["steps"].get<std::int64_t>(),
                  summary["steps_per_second"].get<double>(), wall, o.out.string());
-      if (summary["status"] == "completed") {
-        fmt::print("  final position error {:.4g} m, yaw error {:.4g} deg; converged: {}\n",
-                   summary["final"]["position_error_m"].get<double>(), summary["final"]["yaw_error_deg"].get<double>(),
-                   summary["converged"].get<bool>() ? "yes" : "no");
-        fmt::print("{}", phases_table(summary));
-      }
+      if (summary["status"] == "completed") fmt::print("{}", outcome_text(summary));
     }
   } else if (status == kExitOk) {
     fmt::print(stderr, "barsim run: every process finished but {} has no summary.json\n", o.out.string());

@@ -56,10 +56,7 @@ int sim(const SimOptions& options) {
   if (!options.quiet) {
     fmt::print("barsim sim: {} steps of {} s ({} s simulated) in {:.3f} s wall; wrote {}\n", s.simulation.steps(),
                s.simulation.control_period, summary["t_final"].get<double>(), wall, options.out.string());
-    fmt::print("  final position error {:.4g} m, yaw error {:.4g} deg; converged: {}\n",
-               summary["final"]["position_error_m"].get<double>(), summary["final"]["yaw_error_deg"].get<double>(),
-               summary["converged"].get<bool>() ? "yes" : "no");
-    fmt::print("{}", phases_table(summary));
+    fmt::print("{}", outcome_text(summary));
   }
   return options.no_plots ? kExitOk : plot_after_run(options.out, "sim", options.quiet);
 }

@@ -170,6 +170,29 @@ TEST(RunSummary, VehiclesIntegratorsAndJson) {
   EXPECT_TRUE(j["phases"][0].contains("settling_time_s"));
   EXPECT_EQ(j["phases"][2]["overshoot_m"], nullptr);
   EXPECT_NE(phases_table(j).find("kick"), std::string::npos);
+  EXPECT_EQ(j["vehicles"]["1"]["law"], "barsim");
+  EXPECT_EQ(j["vehicles"]["1"]["xi_error"], sum.vehicle[0].xi_final - *sum.vehicle[0].xi_equilibrium);
+}
+
+TEST(RunSummary, AVehicleOnItsOwnLawHasNoIntegratorToJudgeAndTheBarDecides) {
+  const Scenario s = parse_scenario(kScenario, "s.toml");
+  RunSummaryBuilder barsim(s), bridged(s);
+  bridged.set_law(1, VehicleLaw::kOwn);
+  bridged.set_law(0, VehicleLaw::kUnknown);
+  ClosedLoopSimulation(s).run([&](const StepRecord& r) {
+    barsim.add(r);
+    bridged.add(r);
+  });
+  const nlohmann::json ours = to_json(barsim.finish()), theirs = to_json(bridged.finish());
+  for (const char* vehicle : {"1", "2"}) {
+    EXPECT_EQ(theirs["vehicles"][vehicle]["xi_equilibrium"], nullptr) << vehicle;
+    EXPECT_EQ(theirs["vehicles"][vehicle]["xi_error"], nullptr) << vehicle;
+    EXPECT_EQ(theirs["vehicles"][vehicle]["xi_final"], ours["vehicles"][vehicle]["xi_final"]) << vehicle;
+  }
+  EXPECT_EQ(theirs["vehicles"]["1"]["law"], "unknown");
+  EXPECT_EQ(theirs["vehicles"]["2"]["law"], "own");
+  EXPECT_EQ(theirs["converged"], ours["converged"]);  // the same bar, the same verdict
+  EXPECT_EQ(theirs["final"], ours["final"]);
 }
 
 }  // namespace

@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 #include <random>
+
+#include "core/model/equilibrium.hpp"
+#include "tests/unit/support/test_models.hpp"
 
 namespace barsim::dds {
 namespace {
@@ -89,6 +93,19 @@ TEST(Convert, CommandCarriesItsVehicleStepAndIncarnation) {
   EXPECT_EQ(back.step, 41);
   EXPECT_EQ(back.incarnation, 99u);
   EXPECT_EQ(back.command.thrust, c.command.thrust);
+}
+
+TEST(Convert, AVehicleDescriptionSaysItsHoverThrustAndWhichLawFliesIt) {
+  const Model model = test::experiment_model();
+  const auto controllers = test::designed_controllers(model, test::paper_base_gains());
+  const std::string origin = "1@host";
+  barsim_msg_VehicleDescription m = vehicle_description(model, 1, controllers[1], origin);
+  EXPECT_EQ(m.vehicle_id, 2);
+  EXPECT_EQ(from_msg(m.hover_thrust), equilibrium_input(model, 1));  // companion eq. 24
+  EXPECT_EQ(law_of(m, controllers[1]), VehicleLaw::kBarsim);
+  EXPECT_EQ(law_of(m, controllers[0]), VehicleLaw::kOwn);  // vehicle 1's gains differ
+  m.ki_z = std::numeric_limits<double>::quiet_NaN();       // a bridge with no integrator
+  EXPECT_EQ(law_of(m, controllers[1]), VehicleLaw::kOwn);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // QoS of each delivery kind, read back from Cyclone's QoS objects, and the messages of check().
 #include "runtime/topics.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/control/saturation.hpp"
 #include "runtime/watchdog.hpp"
 
 namespace barsim::dds {
@@ -143,6 +145,24 @@ TEST(Topics, DocsListEveryTopicAndNoOther) {
   std::set<std::string> topics;
   for (const TopicInfo& t : kTopics) topics.emplace(t.name);
   EXPECT_EQ(documented, topics);
+}
+
+/// A document's text with every run of white space made one space.
+std::string words_of(const char* path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return std::regex_replace(text.str(), std::regex(R"(\s+)"), " ");
+}
+
+TEST(Topics, DocsGiveTheSaturationBitsInTheCodesOrder) {
+  std::string numbered, listed;
+  for (size_t b = 0; b < kSaturationChannels.size(); ++b) {
+    numbered += fmt::format("{}{} {}", b == 0 ? "" : ", ", kSaturationChannels[b].key, b);
+    listed += fmt::format("{}{}", b == 0 ? "" : ", ", kSaturationChannels[b].key);
+  }
+  EXPECT_NE(words_of(BARSIM_SOURCE_DIR "/docs/topics.md").find(numbered), std::string::npos) << numbered;
+  EXPECT_NE(words_of(BARSIM_SOURCE_DIR "/docs/bridge.md").find(listed), std::string::npos) << listed;
 }
 
 TEST(Check, NamesTheCallTheTopicAndCycloneReason) {
