@@ -42,9 +42,17 @@ find_package(Threads REQUIRED)
 # Every program lands in build/<preset>/bin.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
+include(GNUInstallDirs)
 add_subdirectory(core)
 add_subdirectory(idl)
 add_subdirectory(runtime)
+# Linked into the bridge kit's shared library too; no interposition, so
+# calls within them stay as fast as in a position-dependent build.
+foreach(library barsim_core barsim_msg barsim_runtime)
+  set_target_properties(${library} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${library} PRIVATE -fno-semantic-interposition)
+endforeach()
+add_subdirectory(bridge)
 add_subdirectory(plant)
 add_subdirectory(uav_agent)
 add_subdirectory(supervisor)
@@ -52,9 +60,9 @@ add_subdirectory(recorder)
 add_subdirectory(tools)
 
 # cmake --install: the programs in bin/ (barsim run starts its children from
-# there), the DDS configurations and shipped scenarios in share/barsim/. The
-# container image (docker/Dockerfile) is built this way.
-include(GNUInstallDirs)
+# there), the bridge kit (lib/, include/barsim/, lib/cmake/barsim/), the DDS
+# configurations and shipped scenarios in share/barsim/. The container image
+# (docker/Dockerfile) is built this way.
 install(TARGETS barsim barsim-plant barsim-uav-agent barsim-supervisor barsim-recorder
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS ${PROJECT_BINARY_DIR}/bin/barsim-plot DESTINATION ${CMAKE_INSTALL_BINDIR})

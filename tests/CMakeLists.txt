@@ -33,4 +33,5 @@ add_subdirectory(unit/scenario)
 add_subdirectory(unit/run)
 
 add_subdirectory(unit/runtime)
+add_subdirectory(unit/bridge)
 add_subdirectory(integration)

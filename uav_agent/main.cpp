@@ -1,17 +1,13 @@
-// barsim-uav-agent SCENARIO --vehicle N [node options]
-#include "runtime/command_line.hpp"
-#include "runtime/main_support.hpp"
-#include "uav_agent/agent_node.hpp"
+// barsim-uav-agent SCENARIO --vehicle N [node options]: one vehicle's
+// onboard stack (barsim's law, integrator and attitude loop), flown through
+// the bridge kit like any bridge.
+#include <memory>
+
+#include "barsim/bridge.hpp"
+#include "uav_agent/reference_law.hpp"
 
 int main(int argc, char** argv) {
-  barsim::dds::ShutdownSignals signals;
-  barsim::dds::NodeOptions options;
-  int vehicle = 0;
-  barsim::dds::CommandLine command_line(
-      "barsim-uav-agent: one vehicle's onboard stack (law, integrator, attitude loop)");
-  command_line.node_options(options)
-      .option("--vehicle", vehicle, "Vehicle id (1 or 2)", barsim::dds::Check::range(1, 2))
-      .required();
-  if (const auto status = command_line.parse(argc, argv)) return *status;
-  return barsim::dds::run_main("barsim-uav-agent", [&] { barsim::agent::AgentNode(options, signals, vehicle).run(); });
+  return barsim::bridge::run_agent(argc, argv, "barsim-uav-agent", [](const barsim::bridge::Vehicle& vehicle) {
+    return std::make_unique<barsim::agent::ReferenceLaw>(vehicle);
+  });
 }

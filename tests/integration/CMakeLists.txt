@@ -24,6 +24,7 @@ if(NOT (BARSIM_SANITIZE AND BARSIM_SANITIZER_SUBSET))
 endif()
 barsim_add_integration_test(test_faults)
 barsim_add_integration_test(test_integrity)
+barsim_add_integration_test(test_bridge_kit)
 
 # Under the sanitizers (the debug preset): a lockstep run of the five
 # processes, byte-identical to barsim sim (scripts/test.sh runs it).

@@ -1,19 +1,20 @@
-// barsim-uav-agent --vehicle N: one vehicle's onboard stack. For each state
-// it computes the vehicle's command with its own law, integrator and
-// attitude loop (core VehicleController) and publishes the thrust vector, at
-// once, in Cyclone's delivery thread (the per-step hot path).
+// The bridge kit's agent: the agent side of the protocol for one vehicle
+// (docs/bridge.md). For each state it asks the vehicle's law for the command
+// and publishes it at once, in Cyclone's delivery thread (the per-step hot
+// path). barsim-uav-agent is this with barsim's law (uav_agent/).
 #pragma once
 
 #include <deque>
+#include <memory>
 #include <optional>
 
-#include "core/control/vehicle_controller.hpp"
+#include "barsim/bridge.hpp"
 #include "runtime/convert.hpp"
 #include "runtime/event_ledger.hpp"
 #include "runtime/event_reports.hpp"
 #include "runtime/node.hpp"
 
-namespace barsim::agent {
+namespace barsim::bridge {
 
 /// Another agent flies this vehicle: this one leaves without claiming it.
 class Refused : public std::runtime_error {
@@ -23,8 +24,8 @@ class Refused : public std::runtime_error {
 
 class AgentNode {
  public:
-  /// vehicle is 1 or 2.
-  AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& signals, int vehicle);
+  /// vehicle is 1 or 2; the law is made once the scenario is read.
+  AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& signals, int vehicle, const LawFactory& make_law);
   ~AgentNode() { node_.stop_listening(); }
   AgentNode(const AgentNode&) = delete;
   AgentNode& operator=(const AgentNode&) = delete;
@@ -46,7 +47,7 @@ class AgentNode {
   bool covered(std::int64_t k) const;
   /// This agent flies the vehicle now.
   bool flying() const;
-  void answer(const dds::PlantSample& state);
+  void answer(const dds::PlantSample& sample);
   /// Waits, with a watchdog on progress, until the final state is answered.
   void follow_the_plant();
   /// Lockstep: throws once the run waits for a setpoint this agent refused.
@@ -65,12 +66,16 @@ class AgentNode {
   int index_;
   double h_;
   bool lockstep_;
+  // The law, made before the node joins the domain (a bad one joins nothing).
+  Vehicle vehicle_description_;  ///< what the law is told of its vehicle
+  std::unique_ptr<Law> law_;
+  ControllerParameters described_;  ///< the law's gains as barsim/vehicle says them
   dds::Node node_;
   const dds::Subscription<barsim_msg_SystemState>* states_ = nullptr;
   dds::Publication<barsim_msg_VehicleCommand> commands_;
   dds::Publication<barsim_msg_VehicleDescription> descriptions_;
   dds::EventReporter reports_;
-  VehicleController controller_;
+  Setpoint setpoint_;  ///< in force
   SetpointSchedule setpoints_;
   dds::EventIntake<SetpointEvent> setpoint_intake_;  ///< the setpoints admitted, by number
   std::optional<dds::TimeGrant> grant_;
@@ -86,4 +91,4 @@ class AgentNode {
   bool final_answered_ = false;
 };
 
-}  // namespace barsim::agent
+}  // namespace barsim::bridge

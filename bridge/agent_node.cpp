@@ -1,28 +1,40 @@
-#include "uav_agent/agent_node.hpp"
+#include "bridge/agent_node.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
+#include "bridge/kit_types.hpp"
+#include "runtime/main_support.hpp"
 #include "runtime/run_close.hpp"
 
-namespace barsim::agent {
+namespace barsim::bridge {
+namespace {
 
-AgentNode::AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& signals, int vehicle)
+std::unique_ptr<Law> made(const LawFactory& make_law, const Vehicle& vehicle) {
+  std::unique_ptr<Law> law = make_law(vehicle);
+  if (!law) throw dds::UsageError(fmt::format("agent {}: the law factory made no law", vehicle.id));
+  return law;
+}
+
+}  // namespace
+
+AgentNode::AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& signals, int vehicle,
+                     const LawFactory& make_law)
     : options_(options),
       scenario_(dds::load_node_scenario(options)),
       vehicle_(vehicle),
       index_(Model::index_of_id(vehicle)),
       h_(scenario_.simulation.control_period),
       lockstep_(options.clock == dds::ClockMode::kLockstep),
+      vehicle_description_(vehicle_of(scenario_, index_, options.scenario.string())),
+      law_(made(make_law, vehicle_description_)),
+      described_(described_parameters(law_->parameters())),
       node_(options, signals, barsim_msg_ROLE_AGENT, vehicle, fmt::format("agent {}", vehicle)),
       commands_(node_.partitions(), dds::kCommandTopic),
       descriptions_(node_.partitions(), dds::kVehicleTopic),
       reports_(node_.partitions(), barsim_msg_ROLE_AGENT, vehicle, node_.origin()),
-      controller_(scenario_.model, index_, scenario_.control.vehicles[static_cast<size_t>(index_)]),
       setpoint_intake_("setpoint", scenario_.setpoints, scenario_.simulation.duration) {
-  const InitialState start = initial_state(scenario_);
-  controller_.reset(start.r[static_cast<size_t>(index_)], start.xi[static_cast<size_t>(index_)]);
   using Wake = dds::Node::Wake;
   states_ = &node_.subscribe(dds::kStateTopic, [this](const auto& m, const auto&) { on_state(m); },
                              {.wake = Wake::kListener, .newest_only = !lockstep_});
@@ -126,8 +138,7 @@ void AgentNode::wait_for_assignment() {
 }
 
 void AgentNode::start() {
-  descriptions_.write(dds::vehicle_description(
-      scenario_.model, index_, scenario_.control.vehicles[static_cast<size_t>(index_)], node_.origin()));
+  descriptions_.write(dds::vehicle_description(scenario_.model, index_, described_, node_.origin()));
   node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for the supervisor's run info and the plant");
   node_.wait_until(
       [&] { return node_.run_info().has_value(); }, options_.startup_timeout,
@@ -161,14 +172,16 @@ void AgentNode::advance() {
   if (final_answered_) node_.notify();
 }
 
-void AgentNode::answer(const dds::PlantSample& state) {
-  const std::int64_t k = state.step;
-  const dds::HeldCommand& previous = state.held[static_cast<size_t>(index_)];
+void AgentNode::answer(const dds::PlantSample& sample) {
+  const std::int64_t k = sample.step;
+  const dds::HeldCommand& previous = sample.held[static_cast<size_t>(index_)];
+  State state = state_of(sample);
+  state.final = (sample.flags & barsim_msg_STATE_FINAL) != 0;
   if (answered_ < 0 && previous.step >= 0) {
     // Joining a run in progress (a restarted agent, or one given its vehicle
-    // back): resume from the onboard state the previous answer reported with
-    // the command the plant holds.
-    controller_.reset(previous.command.r_next, previous.command.xi_next);
+    // back): the law resumes from the onboard state the previous answer
+    // reported with the command the plant holds.
+    state.resume_from = Onboard{vector_of(previous.command.r_next), previous.command.xi_next};
     const std::string message = fmt::format(
         "rejoined at step {}: integrator and attitude re-initialised from the plant's state (xi = {:.6g} m s, "
         "r = ({:.4f}, {:.4f}, {:.4f}))",
@@ -178,14 +191,15 @@ void AgentNode::answer(const dds::PlantSample& state) {
     node_.publish_status(barsim_msg_PHASE_RUNNING, k, message);
   }
   if (const auto event = setpoints_.due(k, h_)) {
-    controller_.set_setpoint(event->setpoint);
+    setpoint_ = setpoint_of(*event);
     reports_.applied(barsim_msg_REPORT_SETPOINT, event->sequence, k);
   }
-  const dds::CommandSample sample{vehicle_, k, node_.incarnation(), controller_.update(state.x, h_)};
-  commands_.write(dds::to_msg(sample));
+  const dds::CommandSample command{vehicle_, k, node_.incarnation(),
+                                   command_of(law_->update(state, setpoint_, vehicle_description_))};
+  commands_.write(dds::to_msg(command));
   if (answered_ >= 0 && k > answered_ + 1) skipped_states_ += static_cast<std::uint64_t>(k - answered_ - 1);
   answered_ = k;
-  final_answered_ = (state.flags & barsim_msg_STATE_FINAL) != 0;
+  final_answered_ = state.final;
 }
 
 void AgentNode::fail_if_a_needed_setpoint_was_refused() {
@@ -260,4 +274,4 @@ void AgentNode::run() {
   }
 }
 
-}  // namespace barsim::agent
+}  // namespace barsim::bridge

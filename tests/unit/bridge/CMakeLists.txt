@@ -1,0 +1,2 @@
+barsim_add_unit_test(test_kit_types)
+target_link_libraries(test_kit_types PRIVATE barsim_kit)
