@@ -30,10 +30,10 @@ AgentNode::AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& sign
       vehicle_description_(vehicle_of(scenario_, index_, options.scenario.string())),
       law_(made(make_law, vehicle_description_)),
       described_(described_parameters(law_->parameters())),
-      node_(options, signals, barsim_msg_ROLE_AGENT, vehicle, fmt::format("agent {}", vehicle)),
+      node_(options, signals, dds::Role::kAgent, vehicle, fmt::format("agent {}", vehicle)),
       commands_(node_.partitions(), dds::kCommandTopic),
       descriptions_(node_.partitions(), dds::kVehicleTopic),
-      reports_(node_.partitions(), barsim_msg_ROLE_AGENT, vehicle, node_.origin()),
+      reports_(node_.partitions(), dds::Role::kAgent, vehicle, node_.origin()),
       setpoint_intake_("setpoint", scenario_.setpoints, scenario_.simulation.duration) {
   using Wake = dds::Node::Wake;
   states_ = &node_.subscribe(dds::kStateTopic, [this](const auto& m, const auto&) { on_state(m); },
@@ -77,7 +77,7 @@ void AgentNode::on_assignment(const barsim_msg_Assignment& m) {
         vehicle_);
     fmt::print(stderr, "{}: {}\n", node_.name(), message);
     // A fresh status sample: the plant gives the vehicle back to a live agent.
-    node_.publish_status(barsim_msg_PHASE_RUNNING, std::max<std::int64_t>(answered_, 0), message);
+    node_.publish_status(dds::Phase::kRunning, std::max<std::int64_t>(answered_, 0), message);
   }
 }
 
@@ -93,20 +93,20 @@ void AgentNode::on_setpoint(const barsim_msg_Setpoint& m) {
       fmt::format("rejected setpoint {} (t = {} s): {}; keeping the previous setpoint", e.sequence, e.time, *problem);
   fmt::print(stderr, "{}: {}\n", node_.name(), message);
   reports_.rejected(barsim_msg_REPORT_SETPOINT, e.sequence, std::max<std::int64_t>(answered_, 0), *problem);
-  node_.publish_status(answering_ ? barsim_msg_PHASE_RUNNING : barsim_msg_PHASE_STARTING,
-                       std::max<std::int64_t>(answered_, 0), message);
+  node_.publish_status(answering_ ? dds::Phase::kRunning : dds::Phase::kStarting, std::max<std::int64_t>(answered_, 0),
+                       message);
 }
 
 void AgentNode::fail_if_plant_failed() const {
   const dds::PeerTable& peers = node_.peers();
-  if (peers.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_INTERRUPTED})) {
+  if (peers.in_phase(dds::Role::kPlant, 0, {dds::Phase::kInterrupted})) {
     throw dds::Interrupted(fmt::format("agent {}: stopping because the plant was interrupted", vehicle_));
   }
-  if (peers.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_FAILED, barsim_msg_PHASE_STOPPED})) {
+  if (peers.in_phase(dds::Role::kPlant, 0, {dds::Phase::kFailed, dds::Phase::kStopped})) {
     throw std::runtime_error(
-        fmt::format("agent {}: the plant ended the run: {}", vehicle_, peers.find(barsim_msg_ROLE_PLANT, 0)->message));
+        fmt::format("agent {}: the plant ended the run: {}", vehicle_, peers.find(dds::Role::kPlant, 0)->message));
   }
-  if (const auto gone = peers.lost({barsim_msg_ROLE_PLANT})) {
+  if (const auto gone = peers.lost({dds::Role::kPlant})) {
     throw std::runtime_error(fmt::format("agent {}: {}; stopping", vehicle_, *gone));
   }
 }
@@ -139,14 +139,14 @@ void AgentNode::wait_for_assignment() {
 
 void AgentNode::start() {
   descriptions_.write(dds::vehicle_description(scenario_.model, index_, described_, node_.origin()));
-  node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for the supervisor's run info and the plant");
+  node_.publish_status(dds::Phase::kStarting, 0, "waiting for the supervisor's run info and the plant");
   node_.wait_until(
       [&] { return node_.run_info().has_value(); }, options_.startup_timeout,
       [&] { return fmt::format("no run info from the supervisor within {} s", options_.startup_timeout); });
   dds::check_run_info(*node_.run_info(), scenario_, options_.clock, node_.name());
   node_.wait_for_match(commands_.writer(), 1, "the plant's command reader", options_.startup_timeout);
   node_.wait_for_match(states_->reader(), 1, "the plant's state writer", options_.startup_timeout);
-  node_.publish_status(barsim_msg_PHASE_READY, 0, "ready");
+  node_.publish_status(dds::Phase::kReady, 0, "ready");
   wait_for_assignment();
   fmt::print(stderr, "{}: ready ({} run), vehicle {} assigned (run {})\n", node_.name(),
              dds::clock_name(options_.clock), vehicle_, node_.run_id());
@@ -188,7 +188,7 @@ void AgentNode::answer(const dds::PlantSample& sample) {
         k, previous.command.xi_next, previous.command.r_next(0), previous.command.r_next(1),
         previous.command.r_next(2));
     fmt::print(stderr, "{}: {}\n", node_.name(), message);
-    node_.publish_status(barsim_msg_PHASE_RUNNING, k, message);
+    node_.publish_status(dds::Phase::kRunning, k, message);
   }
   if (const auto event = setpoints_.due(k, h_)) {
     setpoint_ = setpoint_of(*event);
@@ -259,16 +259,16 @@ void AgentNode::run() {
     node_.unlocked([&] { return commands_.writer().wait_for_acks(options_.step_timeout); });
     const std::string report = fmt::format("done at step {}; {} states skipped; {} setpoints rejected", answered_,
                                            skipped_states_, setpoints_rejected_);
-    node_.publish_status(barsim_msg_PHASE_DONE, answered_, report);
+    node_.publish_status(dds::Phase::kDone, answered_, report);
     fmt::print(stderr, "{}: {}\n", node_.name(), report);
     dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
   } catch (const Refused&) {
     throw;  // it does not fly the vehicle: leave its status to the agent that does
   } catch (const dds::Interrupted& e) {
-    node_.publish_status(barsim_msg_PHASE_INTERRUPTED, answered_, e.what());
+    node_.publish_status(dds::Phase::kInterrupted, answered_, e.what());
     throw;
   } catch (const std::exception& e) {
-    node_.publish_status(barsim_msg_PHASE_FAILED, answered_, e.what());
+    node_.publish_status(dds::Phase::kFailed, answered_, e.what());
     dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
     throw;
   }

@@ -21,11 +21,6 @@ constexpr auto kRecorderLagBeforePause = std::chrono::seconds(1);
 
 double seconds_between(dds_time_t from, dds_time_t to) { return static_cast<double>(to - from) * 1e-9; }
 
-bool terminal(int phase) {
-  return phase == barsim_msg_PHASE_DONE || phase == barsim_msg_PHASE_FAILED || phase == barsim_msg_PHASE_STOPPED ||
-         phase == barsim_msg_PHASE_INTERRUPTED;
-}
-
 }  // namespace
 
 PlantNode::PlantNode(const dds::NodeOptions& options, const PlantOptions& plant_options, dds::ShutdownSignals& signals)
@@ -35,13 +30,13 @@ PlantNode::PlantNode(const dds::NodeOptions& options, const PlantOptions& plant_
       h_(scenario_.simulation.control_period),
       last_step_(scenario_.simulation.steps()),
       lockstep_(options.clock == dds::ClockMode::kLockstep),
-      node_(options, signals, barsim_msg_ROLE_PLANT, 0, "plant"),
+      node_(options, signals, dds::Role::kPlant, 0, "plant"),
       states_(node_.partitions(), dds::kStateTopic),
       trajectory_(node_.partitions(), plant_options.recording_buffer),
       progress_(node_.partitions(), dds::kProgressTopic),
       assignments_(node_.partitions(), dds::kAssignmentTopic),
       incidents_(node_.partitions(), dds::kIncidentTopic),
-      reports_(node_.partitions(), barsim_msg_ROLE_PLANT, 0, node_.origin()),
+      reports_(node_.partitions(), dds::Role::kPlant, 0, node_.origin()),
       admission_(scenario_.model, options.clock, plant_options.max_thrust_factor),
       plant_(scenario_.model, scenario_.simulation.plant(), initial_state(scenario_).x),
       disturbance_intake_("disturbance", scenario_.disturbances, scenario_.simulation.duration),
@@ -164,16 +159,16 @@ void PlantNode::apply(const std::vector<Roster::Event>& events) {
   }
 }
 
-void PlantNode::on_status(const barsim_msg_Status& m, const dds_sample_info_t& info) {
-  if (m.role != barsim_msg_ROLE_AGENT || (m.id != 1 && m.id != 2)) return;
-  if (info.instance_state != DDS_IST_ALIVE) {
+void PlantNode::on_status(const dds::StatusMessage& m, const dds::SampleInfo& info) {
+  if (m.role != dds::Role::kAgent || m.id < 1 || m.id > kVehicles) return;
+  if (!info.alive) {
     // A process's status instance went not-alive (its own sample, or on a
     // status still unread): it left; lost if it flew its vehicle unfinished.
-    const dds::PeerStatus* peer = node_.peers().find(barsim_msg_ROLE_AGENT, m.id);
-    const bool finished = peer != nullptr && peer->incarnation == m.incarnation && terminal(peer->phase);
+    const dds::PeerStatus* peer = node_.peers().find(dds::Role::kAgent, m.id);
+    const bool finished = peer != nullptr && peer->incarnation == m.incarnation && dds::terminal(peer->phase);
     return apply(roster_.left(m.id, m.incarnation, finished));
   }
-  if (m.phase == barsim_msg_PHASE_READY || m.phase == barsim_msg_PHASE_RUNNING) {
+  if (m.phase == dds::Phase::kReady || m.phase == dds::Phase::kRunning) {
     apply(roster_.ready(m.id, Roster::Agent{m.incarnation, m.origin}));
   }
 }
@@ -200,7 +195,7 @@ void PlantNode::fail_if_a_needed_disturbance_was_refused() {
 }
 
 void PlantNode::start() {
-  node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for vehicles 1, 2 and the supervisor's run info");
+  node_.publish_status(dds::Phase::kStarting, 0, "waiting for vehicles 1, 2 and the supervisor's run info");
   std::string waiting_for;
   dds::Watchdog watchdog(options_.startup_timeout);
   for (;;) {
@@ -212,7 +207,7 @@ void PlantNode::start() {
     if (missing != waiting_for) {
       waiting_for = missing;
       fmt::print(stderr, "plant: waiting for {}\n", waiting_for);
-      node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for " + waiting_for);
+      node_.publish_status(dds::Phase::kStarting, 0, "waiting for " + waiting_for);
     }
     if (node_.shutdown_requested()) throw dds::Interrupted("plant: interrupted while starting");
     if (watchdog.expired()) {
@@ -233,8 +228,8 @@ void PlantNode::start() {
   fmt::print(stderr, "plant: vehicles 1 ({}) and 2 ({}) present; {} run of {} steps (run {})\n",
              roster_.owner(1)->origin, roster_.owner(2)->origin, dds::clock_name(options_.clock), last_step_,
              node_.run_id());
-  node_.publish_status(barsim_msg_PHASE_READY, 0, "ready");
-  node_.publish_status(barsim_msg_PHASE_RUNNING, 0, "running");
+  node_.publish_status(dds::Phase::kReady, 0, "ready");
+  node_.publish_status(dds::Phase::kRunning, 0, "running");
 }
 
 dds::LockstepGate::Answers PlantNode::answers() const {
@@ -323,7 +318,7 @@ void PlantNode::watch_lost_vehicles(dds::Watchdog& rejoin) {
 
 void PlantNode::watch_recorder() {
   if (!recording_) return;
-  const dds::PeerStatus* r = node_.peers().find(barsim_msg_ROLE_RECORDER, 0);
+  const dds::PeerStatus* r = node_.peers().find(dds::Role::kRecorder, 0);
   if (r == nullptr) return;
   if (!recorder_.incarnation) recorder_.incarnation = r->incarnation;
   if (r->incarnation != *recorder_.incarnation) {
@@ -336,13 +331,13 @@ void PlantNode::watch_recorder() {
     return fmt::format("keeping the rows from {} for it (at most {} states)", trajectory_.buffer().acknowledged(),
                        trajectory_.buffer().capacity());
   };
-  if (r->phase == dds::kPhaseLost && !recorder_.away) {
+  if (r->phase == dds::Phase::kLost && !recorder_.away) {
     recorder_.away = true;
     recorder_.away_at_step = k_;
     incident(barsim_msg_INCIDENT_LOST, 0, 0.0,
              fmt::format("the recorder {} was lost at step {}: its liveliness lapsed; {}{}", r->origin, k_, kept(),
                          lockstep_ ? fmt::format(", paused for up to {} s", plant_options_.rejoin_timeout) : ""));
-  } else if (r->phase != dds::kPhaseLost && recorder_.away && trajectory_.writer().matched() >= 1) {
+  } else if (r->phase != dds::Phase::kLost && recorder_.away && trajectory_.writer().matched() >= 1) {
     recorder_.away = false;
     report_lost_rows();
     trajectory_.buffer().resend();
@@ -407,15 +402,14 @@ void PlantNode::follow_lockstep() {
     // Without the supervisor the run cannot end: stop where it left us (at
     // the last step it granted, or paused, where no one else can resume it).
     const bool held_by_grant = answered(k_) && !gate_.covered(k_ + 1);
-    if (const auto gone = node_.peers().lost({barsim_msg_ROLE_SUPERVISOR});
-        gone && (held_by_grant || !waiting.empty())) {
+    if (const auto gone = node_.peers().lost({dds::Role::kSupervisor}); gone && (held_by_grant || !waiting.empty())) {
       throw std::runtime_error(
           fmt::format("plant: {}: stopped at step {}, {}", *gone, k_,
                       held_by_grant ? "the last step it granted" : "paused waiting for " + waiting));
     }
     watch_lost_vehicles(rejoin);
     if (waiting != paused) {
-      node_.publish_status(!waiting.empty() ? barsim_msg_PHASE_PAUSED : barsim_msg_PHASE_RUNNING, k_,
+      node_.publish_status(!waiting.empty() ? dds::Phase::kPaused : dds::Phase::kRunning, k_,
                            !waiting.empty() ? fmt::format("paused at step {}: waiting for {}", k_, waiting)
                                             : fmt::format("resumed at step {}", k_));
       paused = waiting;
@@ -458,7 +452,7 @@ void PlantNode::wait_for_deadline(std::int64_t k) {
       wall_start_ + static_cast<dds_time_t>(std::llround(static_cast<double>(k + 1) * h_ * 1e9));
   while (dds_time() < deadline) {
     fail_if_peer_failed();
-    if (const auto gone = node_.peers().lost({barsim_msg_ROLE_SUPERVISOR})) {  // no more events: the run cannot go on
+    if (const auto gone = node_.peers().lost({dds::Role::kSupervisor})) {  // no more events: the run cannot go on
       throw std::runtime_error(fmt::format("plant: {}: stopped at step {}", *gone, k));
     }
     if (node_.shutdown_requested()) throw dds::Interrupted("plant: interrupted");
@@ -621,19 +615,19 @@ std::optional<std::string> PlantNode::hand_over_the_recording(bool run_done) {
                                     : fmt::format(" and no more within {} s", options_.step_timeout));
 }
 
-std::optional<std::string> PlantNode::finish(int phase, std::string message) {
+std::optional<std::string> PlantNode::finish(dds::Phase phase, std::string message) {
   // A run that ends early still closes the row of its last state when that
   // state's commands are in (a physical fault closed it already).
   if (state_published_ && !epilogue_published_ && !fault_ && (!lockstep_ || answered(k_))) publish_epilogue();
   trajectory_.buffer().close();
   write_trajectory();
   std::optional<std::string> failure;
-  if (recording_ && phase != barsim_msg_PHASE_INTERRUPTED) {
+  if (recording_ && phase != dds::Phase::kInterrupted) {
     // A recording that is not complete is never a success.
-    if (const auto incomplete = hand_over_the_recording(phase == barsim_msg_PHASE_DONE)) {
+    if (const auto incomplete = hand_over_the_recording(phase == dds::Phase::kDone)) {
       fmt::print(stderr, "plant: {}\n", *incomplete);
-      if (phase == barsim_msg_PHASE_DONE) {
-        phase = barsim_msg_PHASE_FAILED;
+      if (phase == dds::Phase::kDone) {
+        phase = dds::Phase::kFailed;
         message = "plant: " + *incomplete;
         failure = message;
       }
@@ -642,11 +636,11 @@ std::optional<std::string> PlantNode::finish(int phase, std::string message) {
   // The agents' acknowledgements matter only when the run completes (the
   // final state), and a dead agent would never give them.
   node_.unlocked([&] {
-    return (phase != barsim_msg_PHASE_DONE || states_.writer().wait_for_acks(options_.step_timeout)) &&
+    return (phase != dds::Phase::kDone || states_.writer().wait_for_acks(options_.step_timeout)) &&
            trajectory_.writer().wait_for_acks(options_.step_timeout);
   });
   node_.publish_status(phase, k_, message);
-  if (phase != barsim_msg_PHASE_INTERRUPTED) {
+  if (phase != dds::Phase::kInterrupted) {
     dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
   }
   return failure;
@@ -670,17 +664,17 @@ void PlantNode::run() {
         last_step_, plant_.time(), wall, static_cast<double>(last_step_) / wall, rejected_commands_,
         rejected_disturbances_, deadline_misses_);
   } catch (const PhysicsStopped& e) {
-    finish(barsim_msg_PHASE_STOPPED, fault_->message);
+    finish(dds::Phase::kStopped, fault_->message);
     throw;
   } catch (const dds::Interrupted& e) {
-    finish(barsim_msg_PHASE_INTERRUPTED, fmt::format("{} (at step {})", e.what(), k_));
+    finish(dds::Phase::kInterrupted, fmt::format("{} (at step {})", e.what(), k_));
     throw;
   } catch (const std::exception& e) {
-    finish(barsim_msg_PHASE_FAILED, e.what());
+    finish(dds::Phase::kFailed, e.what());
     throw;
   }
   fmt::print(stderr, "plant: {}\n", report);
-  if (const auto failure = finish(barsim_msg_PHASE_DONE, report)) throw std::runtime_error(*failure);
+  if (const auto failure = finish(dds::Phase::kDone, report)) throw std::runtime_error(*failure);
 }
 
 }  // namespace barsim::plant

@@ -79,7 +79,7 @@ class PlantNode {
   void reject(const std::string& reason, std::int64_t step);
   void on_disturbance(const barsim_msg_Disturbance& m);
   void on_recorded(const barsim_msg_Recorded& m);
-  void on_status(const barsim_msg_Status& m, const dds_sample_info_t& info);
+  void on_status(const dds::StatusMessage& m, const dds::SampleInfo& info);
   void apply(const std::vector<dds::VehicleRoster::Event>& events);
   void vehicle_lost(int vehicle, const dds::VehicleRoster::Agent& agent);
   void incident(int kind, int vehicle, double latency, const std::string& message);
@@ -130,7 +130,7 @@ class PlantNode {
   std::optional<std::string> hand_over_the_recording(bool run_done);
   /// Hands the recorder every state published, then says why the run ended;
   /// returns why a run that was done failed after all (its recording is not complete).
-  std::optional<std::string> finish(int phase, std::string message);
+  std::optional<std::string> finish(dds::Phase phase, std::string message);
 
   dds::NodeOptions options_;
   PlantOptions plant_options_;

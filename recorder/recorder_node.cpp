@@ -31,7 +31,7 @@ RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals
       scenario_(dds::load_node_scenario(options)),
       last_step_(scenario_.simulation.steps()),
       out_(std::move(out)),
-      node_(options, signals, barsim_msg_ROLE_RECORDER, 0, "recorder"),
+      node_(options, signals, dds::Role::kRecorder, 0, "recorder"),
       recorded_(node_.partitions(), dds::kRecordedTopic) {
   // The recorder is not on the critical path: it handles its topics in
   // batches (every kBatchPeriod) instead of waking for every sample.
@@ -69,7 +69,7 @@ void RecorderNode::on_states(const barsim_msg_StateBatch& batch) {
 }
 
 void RecorderNode::on_report(const barsim_msg_EventReport& m) {
-  const std::string by = dds::role_name(m.role, m.id);
+  const std::string by = dds::role_name(static_cast<dds::Role>(m.role), m.id);
   if (m.applied) {
     applied_.push_back(AppliedEvent{report_kind(m.kind), m.sequence_number, m.step, by, m.origin});
   } else {
@@ -80,15 +80,15 @@ void RecorderNode::on_report(const barsim_msg_EventReport& m) {
 std::optional<std::string> RecorderNode::why_the_run_ended() const {
   // Only the plant's end counts: it reacts to every other process's failure,
   // and it says why it ended only once the recorder has every state it sent.
-  if (const auto gone = node_.peers().lost({barsim_msg_ROLE_PLANT})) return "failed: " + *gone;
-  const dds::PeerStatus* plant = node_.peers().find(barsim_msg_ROLE_PLANT, 0);
+  if (const auto gone = node_.peers().lost({dds::Role::kPlant})) return "failed: " + *gone;
+  const dds::PeerStatus* plant = node_.peers().find(dds::Role::kPlant, 0);
   if (plant == nullptr) return std::nullopt;
   switch (plant->phase) {
-    case barsim_msg_PHASE_STOPPED:
+    case dds::Phase::kStopped:
       return "stopped: " + plant->message;
-    case barsim_msg_PHASE_INTERRUPTED:
+    case dds::Phase::kInterrupted:
       return std::string("interrupted");
-    case barsim_msg_PHASE_FAILED:
+    case dds::Phase::kFailed:
       return "failed: " + plant->message;
     default:
       return std::nullopt;
@@ -96,14 +96,14 @@ std::optional<std::string> RecorderNode::why_the_run_ended() const {
 }
 
 void RecorderNode::start() {
-  node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for the supervisor's run info");
+  node_.publish_status(dds::Phase::kStarting, 0, "waiting for the supervisor's run info");
   node_.wait_until(
       [&] { return node_.run_info().has_value(); }, options_.startup_timeout,
       [&] { return fmt::format("no run info from the supervisor within {} s", options_.startup_timeout); });
   dds::check_run_info(*node_.run_info(), scenario_, options_.clock, "recorder");
   recorder_.emplace(scenario_, out_);
   node_.wait_for_match(trajectory_->reader(), 1, "the plant's trajectory writer", options_.startup_timeout);
-  node_.publish_status(barsim_msg_PHASE_READY, 0, "recording to " + out_.string());
+  node_.publish_status(dds::Phase::kReady, 0, "recording to " + out_.string());
   fmt::print(stderr, "recorder: recording to {} (run {})\n", out_.string(), node_.run_id());
 }
 
@@ -222,7 +222,7 @@ void RecorderNode::run() {
         finish(*ended);
         if (*ended == "interrupted") {
           throw dds::Interrupted("recorder: stopping because the plant was interrupted: " +
-                                 node_.peers().find(barsim_msg_ROLE_PLANT, 0)->message);
+                                 node_.peers().find(dds::Role::kPlant, 0)->message);
         }
         throw std::runtime_error("recorder: the run ended early: " + *ended);
       }
@@ -255,14 +255,14 @@ void RecorderNode::run() {
       throw std::runtime_error("recorder: " + status.substr(8));
     }
     finish("completed");
-    node_.publish_status(barsim_msg_PHASE_DONE, last_step_, fmt::format("wrote {} rows", recorder_->rows()));
+    node_.publish_status(dds::Phase::kDone, last_step_, fmt::format("wrote {} rows", recorder_->rows()));
     fmt::print(stderr, "recorder: wrote {} rows to {}\n", recorder_->rows(), out_.string());
     dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
   } catch (const dds::Interrupted& e) {
-    node_.publish_status(barsim_msg_PHASE_INTERRUPTED, next_, e.what());
+    node_.publish_status(dds::Phase::kInterrupted, next_, e.what());
     throw;
   } catch (const std::exception& e) {
-    node_.publish_status(barsim_msg_PHASE_FAILED, next_, e.what());
+    node_.publish_status(dds::Phase::kFailed, next_, e.what());
     dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
     throw;
   }

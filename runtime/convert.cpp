@@ -107,6 +107,26 @@ StepRecord step_record(const PlantSample& state, const PlantSample& next) {
                     state.tension, state.residual};
 }
 
+StatusMessage from_msg(const barsim_msg_Status& m) {
+  return StatusMessage{static_cast<Role>(m.role),
+                       m.id,
+                       m.incarnation,
+                       static_cast<Phase>(m.phase),
+                       m.step,
+                       m.origin != nullptr ? m.origin : "",
+                       m.message != nullptr ? m.message : ""};
+}
+
+barsim_msg_Status to_msg(const StatusMessage& s) {
+  return barsim_msg_Status{static_cast<std::int32_t>(s.role),   s.id,   s.incarnation,
+                           static_cast<std::int32_t>(s.phase),  s.step, const_cast<char*>(s.origin.c_str()),
+                           const_cast<char*>(s.message.c_str())};
+}
+
+SampleInfo info_of(const dds_sample_info_t& info) {
+  return SampleInfo{info.valid_data, info.instance_state == DDS_IST_ALIVE, info.source_timestamp};
+}
+
 TimeGrant from_msg(const barsim_msg_TimeGrant& m) {
   return TimeGrant{m.horizon_step, m.horizon_time, m.setpoints_issued, m.disturbances_issued};
 }

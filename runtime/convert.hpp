@@ -11,6 +11,7 @@
 #include "core/run/run_summary.hpp"
 #include "core/run/step_record.hpp"
 #include "core/sim/timeline.hpp"
+#include "dds/dds.h"
 #include "idl/barsim.h"
 #include "runtime/messages.hpp"
 
@@ -40,6 +41,12 @@ DisturbanceEvent from_msg(const barsim_msg_Disturbance& m);
 /// The row of trajectory.csv for state k: the state with the commands held
 /// over step k, which the next sample (state k+1, or the epilogue) carries.
 StepRecord step_record(const PlantSample& state, const PlantSample& next);
+
+/// The key fields are set even for an instance change without data.
+StatusMessage from_msg(const barsim_msg_Status& m);
+/// The message points into the status's strings: write it while they live.
+barsim_msg_Status to_msg(const StatusMessage& s);
+SampleInfo info_of(const dds_sample_info_t& info);
 
 RunAnnouncement from_msg(const barsim_msg_RunInfo& m);
 TimeGrant from_msg(const barsim_msg_TimeGrant& m);

@@ -2,7 +2,7 @@
 
 namespace barsim::dds {
 
-EventReporter::EventReporter(const Partitions& partitions, int role, int id, std::string origin)
+EventReporter::EventReporter(const Partitions& partitions, Role role, int id, std::string origin)
     : publication_(partitions, kReportTopic), role_(role), id_(id), origin_(std::move(origin)) {}
 
 void EventReporter::applied(int kind, std::uint32_t sequence, std::int64_t step) {
@@ -17,7 +17,7 @@ void EventReporter::rejected(int kind, std::uint32_t sequence, std::int64_t step
 void EventReporter::write(int kind, std::uint32_t sequence, bool applied, std::int64_t step,
                           const std::string& reason) {
   barsim_msg_EventReport m{};
-  m.role = role_;
+  m.role = static_cast<std::int32_t>(role_);
   m.id = id_;
   m.origin = const_cast<char*>(origin_.c_str());
   m.kind = kind;

@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 
+#include "runtime/messages.hpp"
 #include "runtime/topics.hpp"
 
 namespace barsim::dds {
@@ -17,7 +18,7 @@ class EventReporter {
   /// process's own counts say how many there were in all.
   static constexpr std::uint32_t kMaxRejectionReports = 100;
 
-  EventReporter(const Partitions& partitions, int role, int id, std::string origin);
+  EventReporter(const Partitions& partitions, Role role, int id, std::string origin);
   /// kind is REPORT_*.
   void applied(int kind, std::uint32_t sequence, std::int64_t step);
   void rejected(int kind, std::uint32_t sequence, std::int64_t step, const std::string& reason);
@@ -26,7 +27,7 @@ class EventReporter {
   void write(int kind, std::uint32_t sequence, bool applied, std::int64_t step, const std::string& reason);
 
   Publication<barsim_msg_EventReport> publication_;
-  int role_;
+  Role role_;
   int id_;
   std::string origin_;
   std::map<int, std::uint32_t> rejections_;  ///< reported so far, by kind

@@ -15,6 +15,45 @@
 
 namespace barsim::dds {
 
+/// Who a status is from (the wire's ROLE_*).
+enum class Role : std::int32_t { kPlant = 1, kAgent = 2, kSupervisor = 3, kRecorder = 4, kLauncher = 5 };
+
+/// A process's phase (the wire's PHASE_*; docs/bridge.md has an agent's
+/// state machine).
+enum class Phase : std::int32_t {
+  kLost = -1,  ///< not on the wire: its status lost its liveliness before it finished (it died)
+  kStarting = 0,
+  kReady = 1,
+  kRunning = 2,
+  kFailed = 3,
+  kDone = 4,
+  kStopped = 5,      ///< the run stopped on a physical fault
+  kInterrupted = 6,  ///< stopped by SIGINT or SIGTERM
+  kPaused = 7,       ///< lockstep plant: waiting for a lost vehicle's agent or the recorder
+};
+
+/// Done, failed, stopped or interrupted: the process has finished.
+bool terminal(Phase phase);
+
+/// A process's health and phase (barsim/status; one instance per process,
+/// keyed by role, id and incarnation).
+struct StatusMessage {
+  Role role = Role::kPlant;
+  int id = 0;  ///< the vehicle id for agents, 0 otherwise
+  std::uint32_t incarnation = 0;
+  Phase phase = Phase::kStarting;
+  std::int64_t step = 0;
+  std::string origin;  ///< pid@host
+  std::string message;
+};
+
+/// What a node learns of a sample besides its contents.
+struct SampleInfo {
+  bool valid_data = true;           ///< false: only an instance change (the key fields are set)
+  bool alive = true;                ///< its instance has a live writer (false: the writer left or died)
+  std::int64_t source_time_ns = 0;  ///< when it was written [ns since the epoch]
+};
+
 enum class ClockMode { kLockstep, kRealtime };
 /// "lockstep", "realtime".
 const char* clock_name(ClockMode clock);

@@ -110,7 +110,7 @@ struct Node::ListenerSlot {
   dds_entity_t reader;
 };
 
-Node::Node(const NodeOptions& options, ShutdownSignals& signals, int role, int id, std::string name)
+Node::Node(const NodeOptions& options, ShutdownSignals& signals, Role role, int id, std::string name)
     : name_(std::move(name)),
       origin_(process_origin()),
       role_(role),
@@ -136,14 +136,16 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, int role, int i
                                  {.state_changes = true});
     run_id_ = given_run_id(options);
     if (run_id_.empty()) {
-      run_id_ = role == barsim_msg_ROLE_SUPERVISOR ? new_run_id() : join_the_run_on_the_domain(options, runs);
+      run_id_ = role == Role::kSupervisor ? new_run_id() : join_the_run_on_the_domain(options, runs);
     }
     run_.emplace(participant_, run_partition(run_id_));
     partitions_.run = &*run_;
     subscribe(kStatusTopic,
-              [this](const barsim_msg_Status& m, const dds_sample_info_t& info) {
-                peers_.update(m, info);
-                if (status_hook_) status_hook_(m, info);
+              [this](const barsim_msg_Status& m, const dds_sample_info_t& dds_info) {
+                const StatusMessage status = from_msg(m);
+                const SampleInfo info = info_of(dds_info);
+                peers_.update(status, info);
+                if (status_hook_) status_hook_(status, info);
               },
               {.state_changes = true});
     status_.emplace(partitions_, kStatusTopic, options.liveliness_lease);
@@ -252,16 +254,8 @@ void Node::pump(double timeout) {
   for (dds_attach_t token : batched_) handlers_[static_cast<size_t>(token)]();
 }
 
-void Node::publish_status(int phase, std::int64_t step, const std::string& message) {
-  barsim_msg_Status s{};
-  s.role = role_;
-  s.id = id_;
-  s.phase = phase;
-  s.step = step;
-  s.incarnation = incarnation_;
-  s.origin = const_cast<char*>(origin_.c_str());
-  s.message = const_cast<char*>(message.c_str());
-  status_->write(s);
+void Node::publish_status(Phase phase, std::int64_t step, const std::string& message) {
+  status_->write(to_msg(StatusMessage{role_, id_, incarnation_, phase, step, origin_, message}));
 }
 
 void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockMode clock, const std::string& who) {

@@ -62,12 +62,12 @@ std::string process_origin();
 /// blocks in the waitset, and listener handlers take the same lock.
 class Node {
  public:
-  /// role is ROLE_*, id the vehicle id for agents (0 otherwise). The
+  /// id is the vehicle id for agents (0 otherwise). The
   /// supervisor makes its run (the options' run id, else a new one); every
   /// other process takes part in the run the options name, else in the one
   /// run announced on the domain: it waits for one (up to the startup
   /// timeout) and throws UsageError if it sees several.
-  Node(const NodeOptions& options, ShutdownSignals& signals, int role, int id, std::string name);
+  Node(const NodeOptions& options, ShutdownSignals& signals, Role role, int id, std::string name);
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
@@ -81,9 +81,7 @@ class Node {
   /// What this process knows of the others (from barsim/status).
   const PeerTable& peers() const { return peers_; }
   /// Called for every status sample (and instance change), after the peer table took it.
-  void on_status(std::function<void(const barsim_msg_Status&, const dds_sample_info_t&)> hook) {
-    status_hook_ = std::move(hook);
-  }
+  void on_status(std::function<void(const StatusMessage&, const SampleInfo&)> hook) { status_hook_ = std::move(hook); }
   /// The latest time this process was frozen, if it was.
   std::optional<FreezeWatch::Freeze> last_freeze() const { return freeze_.last(); }
 
@@ -179,7 +177,7 @@ class Node {
   }
 
   bool shutdown_requested() const { return shutdown_.triggered(); }
-  void publish_status(int phase, std::int64_t step, const std::string& message);
+  void publish_status(Phase phase, std::int64_t step, const std::string& message);
   std::uint32_t incarnation() const { return incarnation_; }
 
  private:
@@ -195,7 +193,7 @@ class Node {
 
   std::string name_;
   std::string origin_;
-  int role_;
+  Role role_;
   int id_;
   std::uint32_t incarnation_;
   double lease_;
@@ -218,7 +216,7 @@ class Node {
   std::vector<std::unique_ptr<ListenerSlot>> listeners_;
   std::vector<std::shared_ptr<void>> subscriptions_;  ///< deleted after the listeners are detached
   std::function<void()> reaction_;
-  std::function<void(const barsim_msg_Status&, const dds_sample_info_t&)> status_hook_;
+  std::function<void(const StatusMessage&, const SampleInfo&)> status_hook_;
   std::exception_ptr listener_failure_;
   ShutdownSignals* signals_;
   std::optional<Publication<barsim_msg_Status>>

@@ -6,37 +6,32 @@
 
 namespace barsim::dds {
 
-std::string role_name(int role, int id) {
+std::string role_name(Role role, int id) {
   switch (role) {
-    case barsim_msg_ROLE_PLANT:
+    case Role::kPlant:
       return "plant";
-    case barsim_msg_ROLE_AGENT:
+    case Role::kAgent:
       return fmt::format("agent {}", id);
-    case barsim_msg_ROLE_SUPERVISOR:
+    case Role::kSupervisor:
       return "supervisor";
-    case barsim_msg_ROLE_RECORDER:
+    case Role::kRecorder:
       return "recorder";
-    case barsim_msg_ROLE_LAUNCHER:
+    case Role::kLauncher:
       return "launcher";
   }
-  return fmt::format("role {} id {}", role, id);
+  return fmt::format("role {} id {}", static_cast<int>(role), id);
 }
 
 namespace {
 
-bool terminal(int phase) {
-  return phase == barsim_msg_PHASE_DONE || phase == barsim_msg_PHASE_FAILED || phase == barsim_msg_PHASE_STOPPED ||
-         phase == barsim_msg_PHASE_INTERRUPTED;
-}
-
-bool live(int phase) { return !terminal(phase) && phase != kPhaseLost; }
+bool live(Phase phase) { return !terminal(phase) && phase != Phase::kLost; }
 
 }  // namespace
 
 PeerTable::PeerTable(LossRule rule, std::function<PeerClock::time_point()> clock)
     : rule_(std::move(rule)), clock_(std::move(clock)) {}
 
-void PeerTable::update(const barsim_msg_Status& s, const dds_sample_info_t& info) {
+void PeerTable::update(const StatusMessage& s, const SampleInfo& info) {
   // Each process has its own status instance (the key holds its incarnation);
   // the table follows the first live process for each role and id.
   auto it = peers_.find({s.role, s.id});
@@ -47,33 +42,33 @@ void PeerTable::update(const barsim_msg_Status& s, const dds_sample_info_t& info
   }
   // The instance went not-alive: as its own sample, or on a status sample
   // still unread when the process left.
-  if (info.instance_state == DDS_IST_ALIVE || it == peers_.end() || it->second.incarnation != s.incarnation) return;
+  if (info.alive || it == peers_.end() || it->second.incarnation != s.incarnation) return;
   if (it->second.gone) return;
   it->second.gone = true;
   it->second.lost_at = clock_();
-  if (!terminal(it->second.phase)) it->second.phase = kPhaseLost;
+  if (!terminal(it->second.phase)) it->second.phase = Phase::kLost;
 }
 
-const PeerStatus* PeerTable::find(int role, int id) const {
+const PeerStatus* PeerTable::find(Role role, int id) const {
   const auto it = peers_.find({role, id});
   return it == peers_.end() ? nullptr : &it->second;
 }
 
-bool PeerTable::in_phase(int role, int id, std::initializer_list<int> phases) const {
+bool PeerTable::in_phase(Role role, int id, std::initializer_list<Phase> phases) const {
   const PeerStatus* p = find(role, id);
   if (p == nullptr) return false;
-  for (int phase : phases) {
+  for (Phase phase : phases) {
     if (p->phase == phase) return true;
   }
   return false;
 }
 
-bool PeerTable::finished(int role, int id) const {
+bool PeerTable::finished(Role role, int id) const {
   const PeerStatus* p = find(role, id);
   return p != nullptr && terminal(p->phase);
 }
 
-bool PeerTable::gone(int role, int id) const {
+bool PeerTable::gone(Role role, int id) const {
   const PeerStatus* p = find(role, id);
   return p != nullptr && p->gone;
 }
@@ -81,8 +76,8 @@ bool PeerTable::gone(int role, int id) const {
 std::optional<std::string> PeerTable::failure() const {
   for (const auto& [key, p] : peers_) {
     const std::string who = role_name(key.first, key.second);
-    if (p.phase == barsim_msg_PHASE_FAILED) return fmt::format("{} failed: {}", who, p.message);
-    if (p.phase == barsim_msg_PHASE_STOPPED) return fmt::format("{} stopped the run: {}", who, p.message);
+    if (p.phase == Phase::kFailed) return fmt::format("{} failed: {}", who, p.message);
+    if (p.phase == Phase::kStopped) return fmt::format("{} stopped the run: {}", who, p.message);
   }
   return std::nullopt;
 }
@@ -92,7 +87,7 @@ std::optional<std::string> PeerTable::interruption() const {
   // one a signal reached is named, whichever status arrived first.
   std::optional<std::string> followed;
   for (const auto& [key, p] : peers_) {
-    if (p.phase != barsim_msg_PHASE_INTERRUPTED) continue;
+    if (p.phase != Phase::kInterrupted) continue;
     const std::string what = fmt::format("the {} was interrupted", role_name(key.first, key.second));
     if (p.message.find(kStoppingBecause) == std::string::npos) return what;
     if (!followed) followed = what;
@@ -107,9 +102,9 @@ void PeerTable::throw_if_ended(const std::string& who) const {
   if (const auto failed = failure()) throw std::runtime_error(fmt::format("{}: {} {}", who, kStoppingBecause, *failed));
 }
 
-std::optional<std::string> PeerTable::lost(std::initializer_list<int> roles) const {
+std::optional<std::string> PeerTable::lost(std::initializer_list<Role> roles) const {
   for (const auto& [key, p] : peers_) {
-    if (p.phase != kPhaseLost || std::find(roles.begin(), roles.end(), key.first) == roles.end()) continue;
+    if (p.phase != Phase::kLost || std::find(roles.begin(), roles.end(), key.first) == roles.end()) continue;
     const LossReview review = rule_ ? rule_(p.lost_at) : LossReview{p.lost_at, ""};
     if (clock_() < review.stands_from) continue;  // it may still come back
     return fmt::format("the {} ({}) is gone: its liveliness lapsed{}", role_name(key.first, key.second), p.origin,
@@ -118,6 +113,6 @@ std::optional<std::string> PeerTable::lost(std::initializer_list<int> roles) con
   return std::nullopt;
 }
 
-bool PeerTable::lapsed(int role, int id) const { return in_phase(role, id, {kPhaseLost}); }
+bool PeerTable::lapsed(Role role, int id) const { return in_phase(role, id, {Phase::kLost}); }
 
 }  // namespace barsim::dds

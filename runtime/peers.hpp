@@ -11,14 +11,10 @@
 #include <utility>
 #include <vector>
 
-#include "idl/barsim.h"
-#include "runtime/cyclone.hpp"
+#include "runtime/messages.hpp"
 #include "runtime/watchdog.hpp"
 
 namespace barsim::dds {
-
-/// A process whose status lost its liveliness before it finished (killed).
-inline constexpr int kPhaseLost = -1;
 
 /// How a process that ends because of another one says so in its status
 /// ("plant: stopping because the agent 1 was interrupted").
@@ -27,7 +23,7 @@ inline constexpr std::string_view kStoppingBecause = "stopping because";
 using PeerClock = std::chrono::steady_clock;
 
 struct PeerStatus {
-  int phase = barsim_msg_PHASE_STARTING;  ///< PHASE_* or kPhaseLost
+  Phase phase = Phase::kStarting;
   std::int64_t step = 0;
   std::uint32_t incarnation = 0;
   std::string origin;
@@ -51,21 +47,21 @@ class PeerTable {
   /// rule decides when a loss stands (default: at once); clock is the time source (tests).
   explicit PeerTable(LossRule rule = {}, std::function<PeerClock::time_point()> clock = &PeerClock::now);
   /// Records a status sample, or an instance state change (a process gone:
-  /// kPhaseLost unless it had finished). While a process holds a role and
+  /// Phase::kLost unless it had finished). While a process holds a role and
   /// id, samples from another process claiming them are ignored; a new
   /// sample from a process that was lost brings it back.
-  void update(const barsim_msg_Status& status, const dds_sample_info_t& info);
+  void update(const StatusMessage& status, const SampleInfo& info);
   /// Whether (role, id) finished (done, failed, stopped, interrupted).
-  bool finished(int role, int id) const;
+  bool finished(Role role, int id) const;
   /// Whether the process followed for (role, id) has left: deleted its
   /// participant after finishing, or died.
-  bool gone(int role, int id) const;
-  const PeerStatus* find(int role, int id) const;
+  bool gone(Role role, int id) const;
+  const PeerStatus* find(Role role, int id) const;
   /// Whether (role, id) reported one of the phases.
-  bool in_phase(int role, int id, std::initializer_list<int> phases) const;
+  bool in_phase(Role role, int id, std::initializer_list<Phase> phases) const;
   /// The plant is paused, waiting for a lost vehicle's agent or the recorder
   /// (progress watchdogs wait too: the plant's own rejoin timeout bounds the pause).
-  bool plant_paused() const { return in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_PAUSED}); }
+  bool plant_paused() const { return in_phase(Role::kPlant, 0, {Phase::kPaused}); }
   /// The first peer that failed or stopped the run, as "name failed: message".
   std::optional<std::string> failure() const;
   /// The peer a signal stopped, as "the agent 2 was interrupted" (else the
@@ -76,17 +72,17 @@ class PeerTable {
   void throw_if_ended(const std::string& who) const;
   /// The first peer among roles whose loss stands, as "the plant (4290@host)
   /// is gone: its liveliness lapsed".
-  std::optional<std::string> lost(std::initializer_list<int> roles) const;
+  std::optional<std::string> lost(std::initializer_list<Role> roles) const;
   /// Whether (role, id) was lost, whether or not the loss stands yet.
-  bool lapsed(int role, int id) const;
+  bool lapsed(Role role, int id) const;
 
  private:
-  std::map<std::pair<int, int>, PeerStatus> peers_;
+  std::map<std::pair<Role, int>, PeerStatus> peers_;
   LossRule rule_;
   std::function<PeerClock::time_point()> clock_;
 };
 
 /// "plant", "agent 2", "supervisor", "recorder".
-std::string role_name(int role, int id);
+std::string role_name(Role role, int id);
 
 }  // namespace barsim::dds

@@ -10,7 +10,7 @@
 
 namespace barsim::dds {
 
-void stay_until_ended(Node& node, const PeerTable& peers, int role, EndOf end, double timeout) noexcept {
+void stay_until_ended(Node& node, const PeerTable& peers, Role role, EndOf end, double timeout) noexcept {
   if (peers.find(role, 0) == nullptr) return;
   const auto ended = [&] { return peers.gone(role, 0) || (end == EndOf::kStatus && peers.finished(role, 0)); };
   try {

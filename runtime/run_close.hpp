@@ -23,12 +23,12 @@ enum class EndOf {
 /// and a container orchestrator that ends the whole project on the first
 /// exit (`docker-compose up --exit-code-from supervisor`) takes the run's
 /// status from it with every file in place.
-void stay_until_ended(Node& node, const PeerTable& peers, int role, EndOf end, double timeout) noexcept;
+void stay_until_ended(Node& node, const PeerTable& peers, Role role, EndOf end, double timeout) noexcept;
 
 /// What the plant, the agents and the recorder do last: wait for the
 /// supervisor's process to leave (bounded by their --startup-timeout).
 inline void leave_after_the_supervisor(Node& node, const PeerTable& peers, double timeout) noexcept {
-  stay_until_ended(node, peers, barsim_msg_ROLE_SUPERVISOR, EndOf::kProcess, timeout);
+  stay_until_ended(node, peers, Role::kSupervisor, EndOf::kProcess, timeout);
 }
 
 }  // namespace barsim::dds

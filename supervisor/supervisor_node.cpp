@@ -17,7 +17,7 @@ SupervisorNode::SupervisorNode(const dds::NodeOptions& options, const Supervisor
       h_(scenario_.simulation.control_period),
       last_step_(scenario_.simulation.steps()),
       horizon_steps_(std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(supervisor.horizon / h_)))),
-      node_(options, signals, barsim_msg_ROLE_SUPERVISOR, 0, "supervisor"),
+      node_(options, signals, dds::Role::kSupervisor, 0, "supervisor"),
       runs_(node_.partitions(), dds::kRunTopic, options.liveliness_lease),
       setpoints_(node_.partitions(), dds::kSetpointTopic),
       disturbances_(node_.partitions(), dds::kDisturbanceTopic),
@@ -29,7 +29,7 @@ void SupervisorNode::fail_if_peer_failed() const {
   node_.peers().throw_if_ended("supervisor");
   // A recorder that is away holds the run up (the plant pauses for it and
   // ends the run if it does not come back); a lost plant ends it.
-  if (const auto gone = node_.peers().lost({barsim_msg_ROLE_PLANT})) {
+  if (const auto gone = node_.peers().lost({dds::Role::kPlant})) {
     throw std::runtime_error("supervisor: stopping because " + *gone);
   }
 }
@@ -70,16 +70,15 @@ void SupervisorNode::wait_for_participants() {
       supervisor_.recorder};
   runs_.write(dds::to_msg(run));
   fmt::print(stderr, "supervisor: run {} on domain {}\n", node_.run_id(), options_.domain);
-  node_.publish_status(barsim_msg_PHASE_STARTING, 0, "waiting for the plant");
+  node_.publish_status(dds::Phase::kStarting, 0, "waiting for the plant");
   const dds::PeerTable& peers = node_.peers();
 
   const auto missing = [&] {
     std::vector<std::string> out;
-    if (!peers.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_READY, barsim_msg_PHASE_RUNNING})) {
+    if (!peers.in_phase(dds::Role::kPlant, 0, {dds::Phase::kReady, dds::Phase::kRunning})) {
       out.emplace_back("plant");
     }
-    if (supervisor_.recorder &&
-        !peers.in_phase(barsim_msg_ROLE_RECORDER, 0, {barsim_msg_PHASE_READY, barsim_msg_PHASE_RUNNING})) {
+    if (supervisor_.recorder && !peers.in_phase(dds::Role::kRecorder, 0, {dds::Phase::kReady, dds::Phase::kRunning})) {
       out.emplace_back("recorder");
     }
     return out;
@@ -117,7 +116,7 @@ void SupervisorNode::follow_the_plant() {
   std::string phase;
   dds::Watchdog progress(3.0 * options_.step_timeout + options_.startup_timeout);
   std::int64_t seen = -1;
-  while (!node_.peers().in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_DONE})) {
+  while (!node_.peers().in_phase(dds::Role::kPlant, 0, {dds::Phase::kDone})) {
     fail_if_peer_failed();
     const std::int64_t step = plant_step();
     if (step != seen || node_.peers().plant_paused()) {
@@ -130,7 +129,7 @@ void SupervisorNode::follow_the_plant() {
     }
     if (const std::string now = phase_at(step); now != phase) {
       phase = now;
-      node_.publish_status(barsim_msg_PHASE_RUNNING, step, "phase: " + phase);
+      node_.publish_status(dds::Phase::kRunning, step, "phase: " + phase);
     }
     if (node_.shutdown_requested()) throw dds::Interrupted("supervisor: interrupted");
     if (progress.expired()) {
@@ -146,7 +145,7 @@ void SupervisorNode::wait_for_recorder() {
   node_.wait_until(
       [&] {
         fail_if_peer_failed();
-        return node_.peers().in_phase(barsim_msg_ROLE_RECORDER, 0, {barsim_msg_PHASE_DONE});
+        return node_.peers().in_phase(dds::Role::kRecorder, 0, {dds::Phase::kDone});
       },
       options_.startup_timeout,
       [&] { return fmt::format("the recorder did not finish within {} s", options_.startup_timeout); });
@@ -158,15 +157,14 @@ void SupervisorNode::run() {
     grant(std::min(last_step_, horizon_steps_));
     follow_the_plant();
     wait_for_recorder();
-    node_.publish_status(barsim_msg_PHASE_DONE, last_step_, "the run is over");
+    node_.publish_status(dds::Phase::kDone, last_step_, "the run is over");
     fmt::print(stderr, "supervisor: the run is over ({} steps)\n", last_step_);
   } catch (const dds::Interrupted& e) {
-    node_.publish_status(barsim_msg_PHASE_INTERRUPTED, plant_step(), e.what());
+    node_.publish_status(dds::Phase::kInterrupted, plant_step(), e.what());
     throw;
   } catch (const std::exception& e) {
-    node_.publish_status(barsim_msg_PHASE_FAILED, plant_step(), e.what());
-    dds::stay_until_ended(node_, node_.peers(), barsim_msg_ROLE_RECORDER, dds::EndOf::kStatus,
-                          options_.startup_timeout);
+    node_.publish_status(dds::Phase::kFailed, plant_step(), e.what());
+    dds::stay_until_ended(node_, node_.peers(), dds::Role::kRecorder, dds::EndOf::kStatus, options_.startup_timeout);
     throw;
   }
 }

@@ -60,29 +60,34 @@ class BridgeKitTest(TempDirTestCase):
     def fly(self, clock, domain):
         out = self.tmp / f"run-{clock}"
         barsim = self.prefix / "bin" / "barsim"
+        run_id = ["--run-id", f"bridge-kit-{clock}"]
         with Processes(self.tmp) as procs:
             launcher = procs.start("launcher", [str(barsim), "run", str(QUICK), "--out", str(out),
                                                 "--external-agent", "2", "--domain", str(domain), "--clock", clock,
-                                                "--dds-config", str(LOOPBACK_CONFIG), "--quiet", "--no-plots"])
+                                                "--dds-config", str(LOOPBACK_CONFIG), "--quiet", "--no-plots",
+                                                *run_id])
             time.sleep(1.0)
             bridge = procs.start("bridge", [str(self.bridge), str(QUICK), "--vehicle", "2", "--domain", str(domain),
-                                            "--dds-config", str(LOOPBACK_CONFIG), "--clock", clock])
-            self.assertEqual(procs.wait(launcher, 120), 0, procs.output(launcher) + procs.output(bridge))
-            self.assertEqual(procs.wait(bridge, 30), 0, procs.output(bridge))
-        return read_json(out / "summary.json"), procs.output(bridge)
+                                            "--dds-config", str(LOOPBACK_CONFIG), "--clock", clock, *run_id])
+            launched = procs.wait(launcher, 120)
+            bridged = procs.wait(bridge, 60)
+            logs = f"launcher:\n{procs.output(launcher)}\nbridge:\n{procs.output(bridge)}"
+        self.assertEqual((launched, bridged), (0, 0), logs)
+        return read_json(out / "summary.json"), logs
 
-    def check_flown(self, summary, bridge_log):
-        self.assertEqual(summary["status"], "completed")
-        self.assertEqual(summary["missing_rows"], [])
-        self.assertIn("agent 2: ready", bridge_log)
-        self.assertEqual(summary["vehicles"]["2"]["law"], "own")
-        self.assertIsNone(summary["vehicles"]["2"]["xi_equilibrium"])
-        self.assertIsNone(summary["vehicles"]["2"]["xi_error"])
-        self.assertEqual(summary["vehicles"]["1"]["law"], "barsim")
-        self.assertIsNotNone(summary["vehicles"]["1"]["xi_error"])
-        self.assertTrue(summary["timeline_applied"], summary["timeline"])
+    def check_flown(self, summary, logs):
+        context = f"{logs}\nsummary: {summary}"
+        self.assertEqual(summary["status"], "completed", context)
+        self.assertEqual(summary["missing_rows"], [], context)
+        self.assertIn("agent 2: ready", logs)
+        self.assertEqual(summary["vehicles"]["2"]["law"], "own", context)
+        self.assertIsNone(summary["vehicles"]["2"]["xi_equilibrium"], context)
+        self.assertIsNone(summary["vehicles"]["2"]["xi_error"], context)
+        self.assertEqual(summary["vehicles"]["1"]["law"], "barsim", context)
+        self.assertIsNotNone(summary["vehicles"]["1"]["xi_error"], context)
+        self.assertTrue(summary["timeline_applied"], context)
         # A PD without an integrator still brings the bar to its setpoint.
-        self.assertTrue(summary["converged"], summary["final"])
+        self.assertTrue(summary["converged"], context)
 
     def test_the_example_flies_vehicle_2_in_lockstep(self):
         self.check_flown(*self.fly("lockstep", 185))

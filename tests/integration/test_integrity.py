@@ -173,14 +173,16 @@ class StalledProcessTest(IntegrityTestCase):
         self.assertEqual(summary["rows"], 601)
 
     def test_rows_the_plant_could_not_keep_are_never_a_success(self):
-        # Realtime, the recorder away for 3 s (300 states) and the plant
-        # keeping only 256: rows are lost, and nobody reports a success.
+        # Realtime, the recorder away for 5 s (500 states) and the plant
+        # keeping only 256: rows are lost, and nobody reports a success. The
+        # states sent in the first lease of the freeze may still reach the
+        # recorder (its socket holds them); 5 s leaves about 400 that cannot.
         out = self.tmp / "out"
         with Processes(self.tmp) as procs:
             started = start_nodes(procs, FAULTS, 146, out, clock="realtime", common=["--duration", 8],
                                   extra={"plant": ["--recording-buffer", 256]})
             wait_until_recorded(procs, started["recorder"], out, 100)
-            self.freeze(started["recorder"])
+            self.freeze(started["recorder"], 5.0)
             statuses = {name: procs.wait(p, 60) for name, p in started.items()}
             outputs = {name: procs.output(p) for name, p in started.items()}
         for name in ["plant", "supervisor", "recorder"]:

@@ -45,17 +45,16 @@ class RunMonitor {
         statuses_(partitions_, dds::kStatusTopic),
         progress_(partitions_, dds::kProgressTopic) {}
   void poll() {
-    statuses_.reader().take_each([&](const barsim_msg_Status& m, const dds_sample_info_t& info) {
-      peers_.update(m, info);
-      if (m.role == barsim_msg_ROLE_SUPERVISOR && std::string_view(m.message).starts_with("phase: ")) {
-        phase_ = std::string(m.message).substr(7);
-      }
+    statuses_.reader().take_each([&](const barsim_msg_Status& wire, const dds_sample_info_t& info) {
+      const dds::StatusMessage m = dds::from_msg(wire);
+      peers_.update(m, dds::info_of(info));
+      if (m.role == dds::Role::kSupervisor && m.message.starts_with("phase: ")) phase_ = m.message.substr(7);
     });
     progress_.reader().take_each([&](const barsim_msg_Progress& m, const dds_sample_info_t&) { step_ = m.step; });
   }
   std::int64_t plant_step() const { return step_; }
   bool plant_running() const {
-    return peers_.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_RUNNING, barsim_msg_PHASE_DONE});
+    return peers_.in_phase(dds::Role::kPlant, 0, {dds::Phase::kRunning, dds::Phase::kDone});
   }
   const std::string& phase() const { return phase_; }
 

@@ -87,7 +87,7 @@ enum class Target { kCommands, kSetpoints, kDisturbances };
 
 void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step, dds::ShutdownSignals& signals) {
   const Scenario scenario = dds::load_node_scenario(options);
-  dds::Node node(options, signals, barsim_msg_ROLE_LAUNCHER, 0, "inject");
+  dds::Node node(options, signals, dds::Role::kLauncher, 0, "inject");
   std::optional<std::int64_t> step;
   std::optional<std::uint32_t> owner;
   auto& states = node.subscribe(dds::kStateTopic, [&](const barsim_msg_SystemState& m, const auto&) {

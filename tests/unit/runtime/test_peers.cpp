@@ -8,123 +8,105 @@
 namespace barsim::dds {
 namespace {
 
-barsim_msg_Status status(int role, int id, int phase, const char* origin, const char* message = "") {
-  barsim_msg_Status s{};
-  s.role = role;
-  s.id = id;
-  s.incarnation = static_cast<std::uint32_t>(std::hash<std::string>{}(origin));  // one per process
-  s.phase = phase;
-  s.origin = const_cast<char*>(origin);
-  s.message = const_cast<char*>(message);
-  return s;
+StatusMessage status(Role role, int id, Phase phase, const char* origin, const char* message = "") {
+  const auto incarnation = static_cast<std::uint32_t>(std::hash<std::string>{}(origin));  // one per process
+  return StatusMessage{role, id, incarnation, phase, 0, origin, message};
 }
 
-dds_sample_info_t sample() {
-  dds_sample_info_t info{};
-  info.valid_data = true;
-  info.instance_state = DDS_IST_ALIVE;
-  return info;
-}
+SampleInfo sample() { return SampleInfo{true, true, 0}; }
 
 /// The instance of the process that wrote s went not-alive (it died or left).
-dds_sample_info_t gone() {
-  dds_sample_info_t info{};
-  info.valid_data = false;
-  info.instance_state = DDS_IST_NOT_ALIVE_NO_WRITERS;
-  return info;
-}
+SampleInfo gone() { return SampleInfo{false, false, 0}; }
 
 TEST(Peers, TracksPhasesPerRoleAndId) {
   PeerTable t;
-  t.update(status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_READY, "1@a"), sample());
-  EXPECT_TRUE(t.in_phase(barsim_msg_ROLE_AGENT, 1, {barsim_msg_PHASE_READY}));
-  EXPECT_FALSE(t.in_phase(barsim_msg_ROLE_AGENT, 2, {barsim_msg_PHASE_READY}));
-  t.update(status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_RUNNING, "1@a"), sample());
-  EXPECT_TRUE(t.in_phase(barsim_msg_ROLE_AGENT, 1, {barsim_msg_PHASE_READY, barsim_msg_PHASE_RUNNING}));
-  EXPECT_EQ(t.find(barsim_msg_ROLE_AGENT, 1)->origin, "1@a");
+  t.update(status(Role::kAgent, 1, Phase::kReady, "1@a"), sample());
+  EXPECT_TRUE(t.in_phase(Role::kAgent, 1, {Phase::kReady}));
+  EXPECT_FALSE(t.in_phase(Role::kAgent, 2, {Phase::kReady}));
+  t.update(status(Role::kAgent, 1, Phase::kRunning, "1@a"), sample());
+  EXPECT_TRUE(t.in_phase(Role::kAgent, 1, {Phase::kReady, Phase::kRunning}));
+  EXPECT_EQ(t.find(Role::kAgent, 1)->origin, "1@a");
 }
 
 TEST(Peers, ASecondLiveProcessForOneRoleIsIgnoredAndItsExitChangesNothing) {
   PeerTable t;
-  t.update(status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_RUNNING, "100@host"), sample());
-  const barsim_msg_Status second = status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_READY, "200@host");
+  t.update(status(Role::kAgent, 2, Phase::kRunning, "100@host"), sample());
+  const StatusMessage second = status(Role::kAgent, 2, Phase::kReady, "200@host");
   t.update(second, sample());
-  EXPECT_EQ(t.find(barsim_msg_ROLE_AGENT, 2)->origin, "100@host");
+  EXPECT_EQ(t.find(Role::kAgent, 2)->origin, "100@host");
   t.update(second, gone());
-  EXPECT_EQ(t.find(barsim_msg_ROLE_AGENT, 2)->phase, barsim_msg_PHASE_RUNNING);
-  EXPECT_FALSE(t.lost({barsim_msg_ROLE_AGENT}));
+  EXPECT_EQ(t.find(Role::kAgent, 2)->phase, Phase::kRunning);
+  EXPECT_FALSE(t.lost({Role::kAgent}));
 }
 
 TEST(Peers, AProcessThatDiesBeforeFinishingIsLostAndMayBeReplaced) {
   PeerTable t;
-  const barsim_msg_Status first = status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_RUNNING, "100@host");
+  const StatusMessage first = status(Role::kAgent, 1, Phase::kRunning, "100@host");
   t.update(first, sample());
   t.update(first, gone());
-  EXPECT_EQ(t.find(barsim_msg_ROLE_AGENT, 1)->phase, kPhaseLost);
-  EXPECT_EQ(*t.lost({barsim_msg_ROLE_AGENT}), "the agent 1 (100@host) is gone: its liveliness lapsed");
-  EXPECT_FALSE(t.lost({barsim_msg_ROLE_PLANT}));
-  t.update(status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_READY, "300@host"), sample());
-  EXPECT_EQ(t.find(barsim_msg_ROLE_AGENT, 1)->origin, "300@host");
-  EXPECT_FALSE(t.lost({barsim_msg_ROLE_AGENT}));
+  EXPECT_EQ(t.find(Role::kAgent, 1)->phase, Phase::kLost);
+  EXPECT_EQ(*t.lost({Role::kAgent}), "the agent 1 (100@host) is gone: its liveliness lapsed");
+  EXPECT_FALSE(t.lost({Role::kPlant}));
+  t.update(status(Role::kAgent, 1, Phase::kReady, "300@host"), sample());
+  EXPECT_EQ(t.find(Role::kAgent, 1)->origin, "300@host");
+  EXPECT_FALSE(t.lost({Role::kAgent}));
 }
 
 TEST(Peers, AFinishedProcessIsNotLostWhenItLeavesAndMayBeFollowedByAnother) {
   PeerTable t;
-  const barsim_msg_Status done = status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_DONE, "100@host");
+  const StatusMessage done = status(Role::kAgent, 2, Phase::kDone, "100@host");
   t.update(done, sample());
-  EXPECT_FALSE(t.gone(barsim_msg_ROLE_AGENT, 2));
+  EXPECT_FALSE(t.gone(Role::kAgent, 2));
   t.update(done, gone());
-  EXPECT_TRUE(t.finished(barsim_msg_ROLE_AGENT, 2));
-  EXPECT_TRUE(t.gone(barsim_msg_ROLE_AGENT, 2));
-  t.update(status(barsim_msg_ROLE_AGENT, 2, barsim_msg_PHASE_READY, "200@host"), sample());
-  EXPECT_EQ(t.find(barsim_msg_ROLE_AGENT, 2)->origin, "200@host");
-  EXPECT_FALSE(t.gone(barsim_msg_ROLE_AGENT, 2));
+  EXPECT_TRUE(t.finished(Role::kAgent, 2));
+  EXPECT_TRUE(t.gone(Role::kAgent, 2));
+  t.update(status(Role::kAgent, 2, Phase::kReady, "200@host"), sample());
+  EXPECT_EQ(t.find(Role::kAgent, 2)->origin, "200@host");
+  EXPECT_FALSE(t.gone(Role::kAgent, 2));
 }
 
 TEST(Peers, AStatusReadAfterItsProcessLeftTellsBothTheStatusAndTheLeaving) {
   PeerTable t;
-  dds_sample_info_t left = sample();
-  left.instance_state = DDS_IST_NOT_ALIVE_DISPOSED;
-  t.update(status(barsim_msg_ROLE_SUPERVISOR, 0, barsim_msg_PHASE_DONE, "100@host"), left);
-  EXPECT_TRUE(t.finished(barsim_msg_ROLE_SUPERVISOR, 0));
-  EXPECT_TRUE(t.gone(barsim_msg_ROLE_SUPERVISOR, 0));
-  EXPECT_FALSE(t.lost({barsim_msg_ROLE_SUPERVISOR}));
-  t.update(status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_RUNNING, "200@host"), left);
-  EXPECT_EQ(*t.lost({barsim_msg_ROLE_AGENT}), "the agent 1 (200@host) is gone: its liveliness lapsed");
+  SampleInfo left = sample();
+  left.alive = false;  // the data, and its instance already not alive
+  t.update(status(Role::kSupervisor, 0, Phase::kDone, "100@host"), left);
+  EXPECT_TRUE(t.finished(Role::kSupervisor, 0));
+  EXPECT_TRUE(t.gone(Role::kSupervisor, 0));
+  EXPECT_FALSE(t.lost({Role::kSupervisor}));
+  t.update(status(Role::kAgent, 1, Phase::kRunning, "200@host"), left);
+  EXPECT_EQ(*t.lost({Role::kAgent}), "the agent 1 (200@host) is gone: its liveliness lapsed");
 }
 
 TEST(Peers, NamesTheProcessASignalStoppedWhicheverStatusArrivedFirst) {
   PeerTable t;
-  t.update(status(barsim_msg_ROLE_SUPERVISOR, 0, barsim_msg_PHASE_INTERRUPTED, "100@host",
+  t.update(status(Role::kSupervisor, 0, Phase::kInterrupted, "100@host",
                   "supervisor: stopping because the agent 1 was interrupted"),
            sample());
   EXPECT_EQ(*t.interruption(), "the supervisor was interrupted");
-  t.update(
-      status(barsim_msg_ROLE_AGENT, 1, barsim_msg_PHASE_INTERRUPTED, "200@host", "agent 1: interrupted by a signal"),
-      sample());
+  t.update(status(Role::kAgent, 1, Phase::kInterrupted, "200@host", "agent 1: interrupted by a signal"), sample());
   EXPECT_EQ(*t.interruption(), "the agent 1 was interrupted");
 }
 
 TEST(Peers, AnotherProcessLeavingDoesNotMakeTheFollowedOneGone) {
   PeerTable t;
-  const barsim_msg_Status followed = status(barsim_msg_ROLE_SUPERVISOR, 0, barsim_msg_PHASE_RUNNING, "100@host");
-  const barsim_msg_Status stray = status(barsim_msg_ROLE_SUPERVISOR, 0, barsim_msg_PHASE_DONE, "200@host");
+  const StatusMessage followed = status(Role::kSupervisor, 0, Phase::kRunning, "100@host");
+  const StatusMessage stray = status(Role::kSupervisor, 0, Phase::kDone, "200@host");
   t.update(followed, sample());
   t.update(stray, sample());
   t.update(stray, gone());
-  EXPECT_FALSE(t.gone(barsim_msg_ROLE_SUPERVISOR, 0));
-  EXPECT_FALSE(t.finished(barsim_msg_ROLE_SUPERVISOR, 0));
+  EXPECT_FALSE(t.gone(Role::kSupervisor, 0));
+  EXPECT_FALSE(t.finished(Role::kSupervisor, 0));
   t.update(followed, gone());
-  EXPECT_TRUE(t.gone(barsim_msg_ROLE_SUPERVISOR, 0));
-  EXPECT_TRUE(t.lost({barsim_msg_ROLE_SUPERVISOR}));
+  EXPECT_TRUE(t.gone(Role::kSupervisor, 0));
+  EXPECT_TRUE(t.lost({Role::kSupervisor}));
 }
 
 TEST(Peers, ReportsTheFirstFailure) {
   PeerTable t;
   EXPECT_FALSE(t.failure());
-  t.update(status(barsim_msg_ROLE_PLANT, 0, barsim_msg_PHASE_FAILED, "1@a", "no command for step 3"), sample());
+  t.update(status(Role::kPlant, 0, Phase::kFailed, "1@a", "no command for step 3"), sample());
   EXPECT_EQ(*t.failure(), "plant failed: no command for step 3");
-  EXPECT_EQ(role_name(barsim_msg_ROLE_AGENT, 2), "agent 2");
+  EXPECT_EQ(role_name(Role::kAgent, 2), "agent 2");
 }
 
 TEST(Peers, ALossStandsOnlyWhenTheRuleSaysSo) {
@@ -137,26 +119,26 @@ TEST(Peers, ALossStandsOnlyWhenTheRuleSaysSo) {
         return LossReview{std::max(lost_at, held_until), " after this process was frozen"};
       },
       [&] { return now; });
-  const barsim_msg_Status plant = status(barsim_msg_ROLE_PLANT, 0, barsim_msg_PHASE_RUNNING, "1@a");
+  const StatusMessage plant = status(Role::kPlant, 0, Phase::kRunning, "1@a");
   t.update(plant, sample());
   now += std::chrono::seconds(10);
   held_until = now + std::chrono::seconds(2);
   t.update(plant, gone());
-  EXPECT_TRUE(t.lapsed(barsim_msg_ROLE_PLANT, 0));
-  EXPECT_FALSE(t.lost({barsim_msg_ROLE_PLANT})) << "not yet: it may come back";
+  EXPECT_TRUE(t.lapsed(Role::kPlant, 0));
+  EXPECT_FALSE(t.lost({Role::kPlant})) << "not yet: it may come back";
   now += std::chrono::seconds(1);
   t.update(plant, sample());  // it was alive: discovered again
-  EXPECT_FALSE(t.lapsed(barsim_msg_ROLE_PLANT, 0));
-  EXPECT_TRUE(t.in_phase(barsim_msg_ROLE_PLANT, 0, {barsim_msg_PHASE_RUNNING}));
+  EXPECT_FALSE(t.lapsed(Role::kPlant, 0));
+  EXPECT_TRUE(t.in_phase(Role::kPlant, 0, {Phase::kRunning}));
   now += std::chrono::seconds(5);
-  EXPECT_FALSE(t.lost({barsim_msg_ROLE_PLANT}));
+  EXPECT_FALSE(t.lost({Role::kPlant}));
   // Lapsed again, and this time it does not come back: the loss stands at the rule's time.
   held_until = now + std::chrono::seconds(2);
   t.update(plant, gone());
   now += std::chrono::seconds(1);
-  EXPECT_FALSE(t.lost({barsim_msg_ROLE_PLANT}));
+  EXPECT_FALSE(t.lost({Role::kPlant}));
   now += std::chrono::seconds(1);
-  EXPECT_EQ(t.lost({barsim_msg_ROLE_PLANT}).value_or(""),
+  EXPECT_EQ(t.lost({Role::kPlant}).value_or(""),
             "the plant (1@a) is gone: its liveliness lapsed after this process was frozen");
 }
 
