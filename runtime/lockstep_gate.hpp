@@ -1,5 +1,5 @@
 // When the lockstep plant may integrate from state k to k+1, without DDS
-// (docs/runtime.md, "Time management"): both vehicles' assigned agents
+// (docs/runtime.md, "Time"): both vehicles' assigned agents
 // answered state k, the supervisor's time grant covers k+1 with every
 // disturbance it counts received, and the recorder is less than half its
 // kept states behind. And, when it may not, why: the first condition that
