@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
-
 #include "bridge/kit_types.hpp"
 #include "runtime/main_support.hpp"
 #include "runtime/run_close.hpp"

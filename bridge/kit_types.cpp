@@ -13,6 +13,9 @@
 
 namespace barsim::bridge {
 
+// The public header cannot include core: its count must stay barsim's.
+static_assert(kVehicles == barsim::kVehicles);
+
 Vector vector_of(const Vector3& v) { return {v(0), v(1), v(2)}; }
 
 Vector3 vector3_of(const Vector& v) { return {v[0], v[1], v[2]}; }
