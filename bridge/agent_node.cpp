@@ -29,32 +29,32 @@ AgentNode::AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& sign
       law_(made(make_law, vehicle_description_)),
       described_(described_parameters(law_->parameters())),
       node_(options, signals, dds::Role::kAgent, vehicle, fmt::format("agent {}", vehicle)),
-      commands_(node_.partitions(), dds::kCommandTopic),
-      descriptions_(node_.partitions(), dds::kVehicleTopic),
-      reports_(node_.partitions(), dds::Role::kAgent, vehicle, node_.origin()),
+      commands_(node_.participant(), dds::kCommandTopic),
+      descriptions_(node_.participant(), dds::kVehicleTopic),
+      reports_(node_.participant(), dds::Role::kAgent, vehicle, node_.origin()),
       setpoint_intake_("setpoint", scenario_.setpoints, scenario_.simulation.duration) {
   using Wake = dds::Node::Wake;
   states_ = &node_.subscribe(dds::kStateTopic, [this](const auto& m, const auto&) { on_state(m); },
                              {.wake = Wake::kListener, .newest_only = !lockstep_});
   node_.subscribe(dds::kSetpointTopic, [this](const auto& m, const auto&) { on_setpoint(m); },
                   {.wake = Wake::kListener});
-  node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { grant_ = dds::from_msg(m); },
+  node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { grant_ = m; },
                   {.wake = Wake::kListener});
   node_.subscribe(dds::kAssignmentTopic, [this](const auto& m, const auto&) { on_assignment(m); });
   node_.set_reaction([this] { advance(); });
 }
 
-void AgentNode::on_state(const barsim_msg_SystemState& m) {
-  if ((m.flags & barsim_msg_STATE_EPILOGUE) != 0 || m.step <= answered_) return;
+void AgentNode::on_state(const dds::PlantSample& m) {
+  if ((m.flags & dds::kStateEpilogue) != 0 || m.step <= answered_) return;
   if (!lockstep_) {
     pending_.clear();  // realtime: only the newest state matters
   } else if (!pending_.empty() && m.step <= pending_.back().step) {
     return;  // the current state again (the plant re-sends it while an agent rejoins)
   }
-  pending_.push_back(dds::from_msg(m));
+  pending_.push_back(m);
 }
 
-void AgentNode::on_assignment(const barsim_msg_Assignment& m) {
+void AgentNode::on_assignment(const dds::Assignment& m) {
   if (m.vehicle_id != vehicle_) return;
   assignment_ = Assignment{m.incarnation, m.origin, m.epoch};
   if (!answering_) return;  // start() takes the first assignment
@@ -79,8 +79,7 @@ void AgentNode::on_assignment(const barsim_msg_Assignment& m) {
   }
 }
 
-void AgentNode::on_setpoint(const barsim_msg_Setpoint& m) {
-  const SetpointEvent e = dds::from_msg(m);
+void AgentNode::on_setpoint(const SetpointEvent& e) {
   const std::optional<std::string> problem = setpoint_intake_.admit(e);
   if (!problem) {
     setpoints_.add(e);
@@ -90,7 +89,7 @@ void AgentNode::on_setpoint(const barsim_msg_Setpoint& m) {
   const std::string message =
       fmt::format("rejected setpoint {} (t = {} s): {}; keeping the previous setpoint", e.sequence, e.time, *problem);
   fmt::print(stderr, "{}: {}\n", node_.name(), message);
-  reports_.rejected(barsim_msg_REPORT_SETPOINT, e.sequence, std::max<std::int64_t>(answered_, 0), *problem);
+  reports_.rejected(dds::ReportKind::kSetpoint, e.sequence, std::max<std::int64_t>(answered_, 0), *problem);
   node_.publish_status(answering_ ? dds::Phase::kRunning : dds::Phase::kStarting, std::max<std::int64_t>(answered_, 0),
                        message);
 }
@@ -143,7 +142,7 @@ void AgentNode::start() {
       [&] { return fmt::format("no run info from the supervisor within {} s", options_.startup_timeout); });
   dds::check_run_info(*node_.run_info(), scenario_, options_.clock, node_.name());
   node_.wait_for_match(commands_.writer(), 1, "the plant's command reader", options_.startup_timeout);
-  node_.wait_for_match(states_->reader(), 1, "the plant's state writer", options_.startup_timeout);
+  node_.wait_for_match(*states_, 1, "the plant's state writer", options_.startup_timeout);
   node_.publish_status(dds::Phase::kReady, 0, "ready");
   wait_for_assignment();
   fmt::print(stderr, "{}: ready ({} run), vehicle {} assigned (run {})\n", node_.name(),
@@ -174,7 +173,7 @@ void AgentNode::answer(const dds::PlantSample& sample) {
   const std::int64_t k = sample.step;
   const dds::HeldCommand& previous = sample.held[static_cast<size_t>(index_)];
   State state = state_of(sample);
-  state.final = (sample.flags & barsim_msg_STATE_FINAL) != 0;
+  state.final = (sample.flags & dds::kStateFinal) != 0;
   if (answered_ < 0 && previous.step >= 0) {
     // Joining a run in progress (a restarted agent, or one given its vehicle
     // back): the law resumes from the onboard state the previous answer
@@ -190,11 +189,11 @@ void AgentNode::answer(const dds::PlantSample& sample) {
   }
   if (const auto event = setpoints_.due(k, h_)) {
     setpoint_ = setpoint_of(*event);
-    reports_.applied(barsim_msg_REPORT_SETPOINT, event->sequence, k);
+    reports_.applied(dds::ReportKind::kSetpoint, event->sequence, k);
   }
   const dds::CommandSample command{vehicle_, k, node_.incarnation(),
                                    command_of(law_->update(state, setpoint_, vehicle_description_))};
-  commands_.write(dds::to_msg(command));
+  commands_.write(command);
   if (answered_ >= 0 && k > answered_ + 1) skipped_states_ += static_cast<std::uint64_t>(k - answered_ - 1);
   answered_ = k;
   final_answered_ = state.final;

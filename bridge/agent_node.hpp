@@ -9,7 +9,8 @@
 #include <optional>
 
 #include "barsim/bridge.hpp"
-#include "runtime/convert.hpp"
+#include "runtime/messages.hpp"
+#include "runtime/vehicle_description.hpp"
 #include "runtime/event_ledger.hpp"
 #include "runtime/event_reports.hpp"
 #include "runtime/node.hpp"
@@ -40,8 +41,8 @@ class AgentNode {
   };
 
   void start();
-  void on_state(const barsim_msg_SystemState& m);
-  void on_assignment(const barsim_msg_Assignment& m);
+  void on_state(const dds::PlantSample& m);
+  void on_assignment(const dds::Assignment& m);
   /// Answers every pending state it can (lockstep: once its setpoints are in).
   void advance();
   bool covered(std::int64_t k) const;
@@ -54,7 +55,7 @@ class AgentNode {
   void fail_if_a_needed_setpoint_was_refused();
   std::string stall_reason(double bound) const;
   void fail_if_plant_failed() const;
-  void on_setpoint(const barsim_msg_Setpoint& m);
+  void on_setpoint(const SetpointEvent& e);
   /// Waits for the plant's assignment of this vehicle. While another live
   /// agent flies it, waits up to about two leases (that agent may have just
   /// died: a service manager's immediate restart), then throws Refused.
@@ -71,9 +72,9 @@ class AgentNode {
   std::unique_ptr<Law> law_;
   ControllerParameters described_;  ///< the law's gains as barsim/vehicle says them
   dds::Node node_;
-  const dds::Subscription<barsim_msg_SystemState>* states_ = nullptr;
-  dds::Publication<barsim_msg_VehicleCommand> commands_;
-  dds::Publication<barsim_msg_VehicleDescription> descriptions_;
+  const dds::Reader* states_ = nullptr;
+  dds::Publication<dds::CommandSample> commands_;
+  dds::Publication<dds::VehicleDescription> descriptions_;
   dds::EventReporter reports_;
   Setpoint setpoint_;  ///< in force
   SetpointSchedule setpoints_;

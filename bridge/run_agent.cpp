@@ -10,7 +10,7 @@
 namespace barsim::bridge {
 
 int run_agent(int argc, char** argv, const std::string& program, const LawFactory& make_law) {
-  dds::ShutdownSignals signals;  // before any DDS thread exists
+  dds::ShutdownSignals signals;  // before any middleware thread exists
   dds::NodeOptions options;
   int vehicle = 0;
   dds::CommandLine command_line(fmt::format("{}: flies one vehicle of a barsim run", program));

@@ -18,7 +18,7 @@ constexpr double kResendPeriod = 0.5;             // [s] a rejoining agent gets 
 constexpr std::uint32_t kRejectionsPrinted = 10;  // then every 100th
 constexpr auto kRecorderLagBeforePause = std::chrono::seconds(1);
 
-double seconds_between(dds_time_t from, dds_time_t to) { return static_cast<double>(to - from) * 1e-9; }
+double seconds_between(std::int64_t from, std::int64_t to) { return static_cast<double>(to - from) * 1e-9; }
 
 }  // namespace
 
@@ -30,12 +30,12 @@ PlantNode::PlantNode(const dds::NodeOptions& options, const PlantOptions& plant_
       last_step_(scenario_.simulation.steps()),
       lockstep_(options.clock == dds::ClockMode::kLockstep),
       node_(options, signals, dds::Role::kPlant, 0, "plant"),
-      states_(node_.partitions(), dds::kStateTopic),
-      trajectory_(node_.partitions(), plant_options.recording_buffer),
-      progress_(node_.partitions(), dds::kProgressTopic),
-      assignments_(node_.partitions(), dds::kAssignmentTopic),
-      incidents_(node_.partitions(), dds::kIncidentTopic),
-      reports_(node_.partitions(), dds::Role::kPlant, 0, node_.origin()),
+      states_(node_.participant(), dds::kStateTopic),
+      trajectory_(node_.participant(), plant_options.recording_buffer),
+      progress_(node_.participant(), dds::kProgressTopic),
+      assignments_(node_.participant(), dds::kAssignmentTopic),
+      incidents_(node_.participant(), dds::kIncidentTopic),
+      reports_(node_.participant(), dds::Role::kPlant, 0, node_.origin()),
       admission_(scenario_.model, options.clock, plant_options.max_thrust_factor),
       plant_(scenario_.model, scenario_.simulation.plant(), initial_state(scenario_).x),
       disturbance_intake_("disturbance", scenario_.disturbances, scenario_.simulation.duration),
@@ -43,7 +43,7 @@ PlantNode::PlantNode(const dds::NodeOptions& options, const PlantOptions& plant_
   using Wake = dds::Node::Wake;
   commands_ = &node_.subscribe(dds::kCommandTopic, [this](const auto& m, const auto& info) { on_command(m, info); },
                                {.wake = Wake::kListener});
-  node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { gate_.set_grant(dds::from_msg(m)); },
+  node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { gate_.set_grant(m); },
                   {.wake = Wake::kListener});
   node_.subscribe(dds::kDisturbanceTopic, [this](const auto& m, const auto&) { on_disturbance(m); },
                   {.wake = Wake::kListener});
@@ -66,14 +66,13 @@ void PlantNode::reject(const std::string& reason, std::int64_t step) {
   if (n <= kRejectionsPrinted || n % 100 == 0) {
     fmt::print(stderr, "plant: rejected a command ({} so far): {}\n", rejected_commands_, reason);
   }
-  reports_.rejected(barsim_msg_REPORT_COMMAND, 0, step, reason);
+  reports_.rejected(dds::ReportKind::kCommand, 0, step, reason);
 }
 
-void PlantNode::on_command(const barsim_msg_VehicleCommand& m, const dds_sample_info_t& info) {
+void PlantNode::on_command(const dds::CommandSample& c, const dds::SampleInfo& info) {
   // The policy (docs/reliability.md): a rejected command is dropped and
   // counted; the plant keeps waiting for a valid one (lockstep, up to the
   // step timeout) or holds the previous one (realtime).
-  const dds::CommandSample c = dds::from_msg(m);
   std::optional<std::int64_t> newest;  // of the vehicle's current agent
   if (c.vehicle_id >= 1 && c.vehicle_id <= kVehicles) {
     const Vehicle& held = vehicles_[static_cast<size_t>(c.vehicle_id - 1)];
@@ -82,29 +81,27 @@ void PlantNode::on_command(const barsim_msg_VehicleCommand& m, const dds_sample_
   if (const auto reason = admission_.reason_to_reject(c, roster_, k_, newest)) return reject(*reason, k_);
   Vehicle& v = vehicles_[static_cast<size_t>(c.vehicle_id - 1)];
   v.command = c;
-  v.received = info.source_timestamp;
+  v.received = info.source_time_ns;
   v.valid = true;
   v.rejoining = false;  // the new agent answered
 }
 
-void PlantNode::on_disturbance(const barsim_msg_Disturbance& m) {
-  const DisturbanceEvent e = dds::from_msg(m);
+void PlantNode::on_disturbance(const DisturbanceEvent& e) {
   const std::optional<std::string> problem = disturbance_intake_.admit(e);
   if (!problem) return disturbances_.add(e);
   ++rejected_disturbances_;
   fmt::print(stderr, "plant: rejected disturbance {} (t = {} s): {}\n", e.sequence, e.time, *problem);
-  reports_.rejected(barsim_msg_REPORT_DISTURBANCE, e.sequence, k_, *problem);
+  reports_.rejected(dds::ReportKind::kDisturbance, e.sequence, k_, *problem);
 }
 
-void PlantNode::on_recorded(const barsim_msg_Recorded& m) {
+void PlantNode::on_recorded(const dds::Recorded& m) {
   if (recorder_.incarnation && m.incarnation != *recorder_.incarnation) return;  // not the run's recorder
   trajectory_.buffer().acknowledge(m.rows);
   gate_.set_recorded(trajectory_.buffer().acknowledged());
 }
 
-void PlantNode::incident(int kind, int vehicle, double latency, const std::string& message) {
-  barsim_msg_Incident m{k_, plant_.time(), kind, vehicle, latency, const_cast<char*>(message.c_str()), k_};
-  incidents_.write(m);
+void PlantNode::incident(dds::IncidentKind kind, int vehicle, double latency, const std::string& message) {
+  incidents_.write(dds::Incident{k_, plant_.time(), kind, vehicle, latency, message, k_});
   fmt::print(stderr, "plant: {}\n", message);
 }
 
@@ -112,13 +109,13 @@ void PlantNode::vehicle_lost(int id, const Roster::Agent& agent) {
   Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
   v.rejoining = false;
   v.lost_at_step = k_;
-  const double latency = v.valid ? seconds_between(v.received, dds_time()) : 0.0;
+  const double latency = v.valid ? seconds_between(v.received, dds::wall_clock_ns()) : 0.0;
   const std::string what = lockstep_ ? fmt::format("paused at step {}, waiting up to {} s for an agent to rejoin", k_,
                                                    plant_options_.rejoin_timeout)
                                      : (plant_options_.on_vehicle_loss == PlantOptions::LossPolicy::kHold
                                             ? "holding its last command"
                                             : "aborting the run (--on-vehicle-loss abort)");
-  incident(barsim_msg_INCIDENT_LOST, id, latency,
+  incident(dds::IncidentKind::kLost, id, latency,
            fmt::format("vehicle {} lost at step {}: agent {}'s liveliness lapsed, detected {:.3f} s after its last "
                        "command; {}",
                        id, k_, agent.origin, latency, what));
@@ -136,21 +133,20 @@ void PlantNode::apply(const std::vector<Roster::Event>& events) {
     switch (e.change) {
       case Roster::Change::kAssigned:
       case Roster::Change::kRejoined:
-        assignments_.write(barsim_msg_Assignment{e.vehicle, e.agent.incarnation,
-                                                 const_cast<char*>(e.agent.origin.c_str()), roster_.epoch(e.vehicle)});
+        assignments_.write(dds::Assignment{e.vehicle, e.agent.incarnation, e.agent.origin, roster_.epoch(e.vehicle)});
         if (e.change == Roster::Change::kRejoined) {
           v.valid = false;  // the agent answers state k again, from the onboard state the plant holds
           v.rejoining = true;
-          incident(barsim_msg_INCIDENT_REJOINED, e.vehicle, 0.0,
+          incident(dds::IncidentKind::kRejoined, e.vehicle, 0.0,
                    fmt::format("vehicle {} rejoined at step {}: agent {} took it over", e.vehicle, k_, e.agent.origin));
         }
         break;
       case Roster::Change::kLost:
-        assignments_.write(barsim_msg_Assignment{e.vehicle, 0, const_cast<char*>(""), roster_.epoch(e.vehicle)});
+        assignments_.write(dds::Assignment{e.vehicle, 0, "", roster_.epoch(e.vehicle)});
         vehicle_lost(e.vehicle, e.agent);
         break;
       case Roster::Change::kRefused:
-        incident(barsim_msg_INCIDENT_REFUSED, e.vehicle, 0.0,
+        incident(dds::IncidentKind::kRefused, e.vehicle, 0.0,
                  fmt::format("refused agent {} for vehicle {}: it is flown by agent {}", e.agent.origin, e.vehicle,
                              e.owner ? e.owner->origin : std::string("another agent")));
         break;
@@ -219,7 +215,7 @@ void PlantNode::start() {
   recording_ = run_->recorder;
   gate_.set_recording(recording_);
   node_.wait_for_match(states_.writer(), 2, "the agents' state readers", options_.startup_timeout);
-  node_.wait_for_match(commands_->reader(), 2, "the agents' command writers", options_.startup_timeout);
+  node_.wait_for_match(*commands_, 2, "the agents' command writers", options_.startup_timeout);
   if (recording_) {
     node_.wait_for_match(trajectory_.writer(), 1, "the recorder's trajectory reader", options_.startup_timeout);
   }
@@ -243,7 +239,7 @@ dds::LockstepGate::Answers PlantNode::answers() const {
 bool PlantNode::answered(std::int64_t k) const { return dds::LockstepGate::answered(k, answers()); }
 
 bool PlantNode::streams_matched() const {
-  return states_.writer().matched() >= 2 && commands_->reader().matched() >= 2;
+  return states_.writer().matched() >= 2 && commands_->matched() >= 2;
 }
 
 void PlantNode::wait_for_grant(std::int64_t k, double timeout) {
@@ -333,14 +329,14 @@ void PlantNode::watch_recorder() {
   if (r->phase == dds::Phase::kLost && !recorder_.away) {
     recorder_.away = true;
     recorder_.away_at_step = k_;
-    incident(barsim_msg_INCIDENT_LOST, 0, 0.0,
+    incident(dds::IncidentKind::kLost, 0, 0.0,
              fmt::format("the recorder {} was lost at step {}: its liveliness lapsed; {}{}", r->origin, k_, kept(),
                          lockstep_ ? fmt::format(", paused for up to {} s", plant_options_.rejoin_timeout) : ""));
   } else if (r->phase != dds::Phase::kLost && recorder_.away && trajectory_.writer().matched() >= 1) {
     recorder_.away = false;
     report_lost_rows();
     trajectory_.buffer().resend();
-    incident(barsim_msg_INCIDENT_REJOINED, 0, 0.0,
+    incident(dds::IncidentKind::kRejoined, 0, 0.0,
              fmt::format("the recorder {} is back at step {}: sending it the rows from {} again", r->origin, k_,
                          trajectory_.buffer().acknowledged()));
   }
@@ -445,11 +441,11 @@ void PlantNode::wait_for_deadline(std::int64_t k) {
   // commands arrived by then (zero-order hold).
   if (k == 0) {
     wait_for_commands(0);
-    wall_start_ = dds_time();
+    wall_start_ = dds::wall_clock_ns();
   }
-  const dds_time_t deadline =
-      wall_start_ + static_cast<dds_time_t>(std::llround(static_cast<double>(k + 1) * h_ * 1e9));
-  while (dds_time() < deadline) {
+  const std::int64_t deadline =
+      wall_start_ + static_cast<std::int64_t>(std::llround(static_cast<double>(k + 1) * h_ * 1e9));
+  while (dds::wall_clock_ns() < deadline) {
     fail_if_peer_failed();
     if (const auto gone = node_.peers().lost({dds::Role::kSupervisor})) {  // no more events: the run cannot go on
       throw std::runtime_error(fmt::format("plant: {}: stopped at step {}", *gone, k));
@@ -457,7 +453,7 @@ void PlantNode::wait_for_deadline(std::int64_t k) {
     if (node_.shutdown_requested()) throw dds::Interrupted("plant: interrupted");
     fail_if_a_needed_disturbance_was_refused();
     watch_recorder();
-    node_.pump(static_cast<double>(deadline - dds_time()) * 1e-9);
+    node_.pump(static_cast<double>(deadline - dds::wall_clock_ns()) * 1e-9);
   }
   for (int id = 1; id <= kVehicles; ++id) {
     const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
@@ -487,22 +483,22 @@ dds::PlantSample PlantNode::sample(std::int64_t k, const std::array<dds::HeldCom
 }
 
 void PlantNode::publish_state(std::int64_t k) {
-  publish(sample(k, applied_, k == last_step_ ? barsim_msg_STATE_FINAL : 0u));
+  publish(sample(k, applied_, k == last_step_ ? dds::kStateFinal : 0u));
   if (k % kProgressEvery == 0 || k == last_step_) publish_progress(k);
 }
 
 void PlantNode::publish_progress(std::int64_t k) {
   if (k == progress_reported_) return;
   progress_reported_ = k;
-  progress_.write(barsim_msg_Progress{k, static_cast<double>(k) * h_});
+  progress_.write(dds::Progress{k, static_cast<double>(k) * h_});
 }
 
 void PlantNode::publish(const dds::PlantSample& sample) {
   state_published_ = true;
   // State k closes row k-1; the epilogue closes row k.
   rows_closed_ =
-      std::max(rows_closed_, (sample.flags & barsim_msg_STATE_EPILOGUE) != 0 ? sample.step + 1 : sample.step);
-  last_state_ = dds::to_msg(sample);
+      std::max(rows_closed_, (sample.flags & dds::kStateEpilogue) != 0 ? sample.step + 1 : sample.step);
+  last_state_ = sample;
   states_.write(last_state_);
   if (trajectory_.add(last_state_)) node_.notify();
   if (!recording_) trajectory_.buffer().acknowledge(rows_closed_);  // nobody to keep them for
@@ -529,14 +525,8 @@ void PlantNode::report_lost_rows() {
         "the recorder was away longer than the {} states the plant keeps (--recording-buffer): states {} "
         "to {} were dropped before it confirmed them; the rows that need them are lost",
         trajectory_.buffer().capacity(), r.first, r.last);
-    barsim_msg_Incident m{r.first,
-                          static_cast<double>(r.first) * h_,
-                          barsim_msg_INCIDENT_ROWS_LOST,
-                          0,
-                          0.0,
-                          const_cast<char*>(message.c_str()),
-                          r.last};
-    incidents_.write(m);
+    incidents_.write(
+        dds::Incident{r.first, static_cast<double>(r.first) * h_, dds::IncidentKind::kRowsLost, 0, 0.0, message, r.last});
     fmt::print(stderr, "plant: {}\n", message);
   }
   lost_reported_ = lost.size();
@@ -544,7 +534,7 @@ void PlantNode::report_lost_rows() {
 }
 
 std::array<dds::HeldCommand, kVehicles> PlantNode::hold() const {
-  const dds_time_t now = dds_time();
+  const std::int64_t now = dds::wall_clock_ns();
   std::array<dds::HeldCommand, kVehicles> out;
   for (size_t j = 0; j < kVehicles; ++j) {
     const Vehicle& v = vehicles_[j];
@@ -556,7 +546,7 @@ std::array<dds::HeldCommand, kVehicles> PlantNode::hold() const {
 void PlantNode::integrate(std::int64_t k) {
   applied_ = hold();
   for (const std::uint32_t sequence : disturbances_.starting(k, h_)) {
-    reports_.applied(barsim_msg_REPORT_DISTURBANCE, sequence, k);
+    reports_.applied(dds::ReportKind::kDisturbance, sequence, k);
   }
   const Loads disturbance = disturbances_.over_step(k, h_, plant_.state().n());
   const StepDiagnostics& step =
@@ -565,13 +555,13 @@ void PlantNode::integrate(std::int64_t k) {
   if (!fault_) return;
   // The state after the step is not valid physics: publish it flagged so that
   // the recorder can close the row of step k, and stop.
-  publish(sample(k + 1, applied_, barsim_msg_STATE_FAULT));
-  incident(barsim_msg_INCIDENT_FAULT, 0, 0.0, fault_->message);
+  publish(sample(k + 1, applied_, dds::kStateFault));
+  incident(dds::IncidentKind::kFault, 0, 0.0, fault_->message);
 }
 
 void PlantNode::publish_epilogue() {
   epilogue_published_ = true;
-  publish(sample(k_, hold(), barsim_msg_STATE_EPILOGUE));
+  publish(sample(k_, hold(), dds::kStateEpilogue));
   trajectory_.buffer().close();
 }
 

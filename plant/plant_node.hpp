@@ -17,7 +17,7 @@
 #include "core/sim/physics_check.hpp"
 #include "core/sim/plant.hpp"
 #include "runtime/command_admission.hpp"
-#include "runtime/convert.hpp"
+#include "runtime/messages.hpp"
 #include "runtime/event_ledger.hpp"
 #include "runtime/event_reports.hpp"
 #include "runtime/lockstep_gate.hpp"
@@ -61,7 +61,7 @@ class PlantNode {
   /// The commands the plant has of one vehicle (who flies it is in roster_).
   struct Vehicle {
     dds::CommandSample command;  ///< the newest valid command
-    dds_time_t received = 0;     ///< its source timestamp [ns]
+    std::int64_t received = 0;   ///< its source timestamp [ns since the epoch]
     bool valid = false;          ///< a command was received from the current agent
     bool rejoining = false;      ///< a new agent took over; state k is re-sent until it answers
     std::int64_t lost_at_step = 0;
@@ -75,14 +75,14 @@ class PlantNode {
     std::optional<std::chrono::steady_clock::time_point> held_since;
   };
 
-  void on_command(const barsim_msg_VehicleCommand& m, const dds_sample_info_t& info);
+  void on_command(const dds::CommandSample& c, const dds::SampleInfo& info);
   void reject(const std::string& reason, std::int64_t step);
-  void on_disturbance(const barsim_msg_Disturbance& m);
-  void on_recorded(const barsim_msg_Recorded& m);
+  void on_disturbance(const DisturbanceEvent& e);
+  void on_recorded(const dds::Recorded& m);
   void on_status(const dds::StatusMessage& m, const dds::SampleInfo& info);
   void apply(const std::vector<dds::VehicleRoster::Event>& events);
   void vehicle_lost(int vehicle, const dds::VehicleRoster::Agent& agent);
-  void incident(int kind, int vehicle, double latency, const std::string& message);
+  void incident(dds::IncidentKind kind, int vehicle, double latency, const std::string& message);
   void start();
   /// What each vehicle's assigned agent answered last (for the lockstep gate).
   dds::LockstepGate::Answers answers() const;
@@ -139,12 +139,12 @@ class PlantNode {
   std::int64_t last_step_;
   bool lockstep_;
   dds::Node node_;
-  const dds::Subscription<barsim_msg_VehicleCommand>* commands_ = nullptr;
-  dds::Publication<barsim_msg_SystemState> states_;  ///< per step, for the agents
-  dds::TrajectoryBatcher trajectory_;                ///< the same samples in batches, kept for the recorder
-  dds::Publication<barsim_msg_Progress> progress_;
-  dds::Publication<barsim_msg_Assignment> assignments_;
-  dds::Publication<barsim_msg_Incident> incidents_;
+  const dds::Reader* commands_ = nullptr;
+  dds::Publication<dds::PlantSample> states_;  ///< per step, for the agents
+  dds::TrajectoryBatcher trajectory_;          ///< the same samples in batches, kept for the recorder
+  dds::Publication<dds::Progress> progress_;
+  dds::Publication<dds::Assignment> assignments_;
+  dds::Publication<dds::Incident> incidents_;
   dds::EventReporter reports_;
   dds::CommandAdmission admission_;
   Plant plant_;
@@ -163,7 +163,7 @@ class PlantNode {
   std::int64_t last_lost_reported_ = -1;  ///< the end of the newest range as reported             ///< rows 0 ..
                                           ///< rows_closed_-1 can be recorded from what was published
   std::array<dds::HeldCommand, kVehicles> applied_;  ///< held over the previous step
-  barsim_msg_SystemState last_state_{};              ///< re-sent to a rejoining agent
+  dds::PlantSample last_state_;                      ///< re-sent to a rejoining agent
   std::int64_t k_ = 0;                               ///< the step whose state was published last
   std::int64_t progress_reported_ = -1;
   bool stepping_ = false;  ///< advance() may step (lockstep, after state 0)
@@ -174,7 +174,7 @@ class PlantNode {
   std::uint32_t rejected_commands_ = 0;
   std::map<std::string, std::uint32_t> rejection_reasons_;
   std::uint64_t deadline_misses_ = 0;
-  dds_time_t wall_start_ = 0;
+  std::int64_t wall_start_ = 0;  ///< realtime: when step 0 was integrated [ns since the epoch]
 };
 
 }  // namespace barsim::plant

@@ -6,23 +6,12 @@
 #include <chrono>
 
 #include "runtime/run_close.hpp"
+#include "runtime/vehicle_description.hpp"
 
 namespace barsim::recorder {
 namespace {
 
 constexpr double kBatchPeriod = 0.02;  // [s] wall clock between batches of rows
-
-std::string report_kind(int kind) {
-  switch (kind) {
-    case barsim_msg_REPORT_SETPOINT:
-      return "setpoint";
-    case barsim_msg_REPORT_DISTURBANCE:
-      return "disturbance";
-    case barsim_msg_REPORT_COMMAND:
-      return "command";
-  }
-  return fmt::format("kind {}", kind);
-}
 
 }  // namespace
 
@@ -32,7 +21,7 @@ RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals
       last_step_(scenario_.simulation.steps()),
       out_(std::move(out)),
       node_(options, signals, dds::Role::kRecorder, 0, "recorder"),
-      recorded_(node_.partitions(), dds::kRecordedTopic) {
+      recorded_(node_.participant(), dds::kRecordedTopic) {
   // The recorder is not on the critical path: it handles its topics in
   // batches (every kBatchPeriod) instead of waking for every sample.
   using Wake = dds::Node::Wake;
@@ -40,16 +29,14 @@ RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals
                                  {.wake = Wake::kBatch});
   node_.subscribe(
       dds::kIncidentTopic,
-      [this](const barsim_msg_Incident& m, const auto&) {
-        static const char* kinds[] = {"", "fault", "lost", "rejoined", "refused", "rows lost"};
-        incidents_.push_back(RunIncident{m.step, m.t, m.kind >= 1 && m.kind <= 5 ? kinds[m.kind] : "incident",
-                                         m.vehicle_id, m.latency, m.message});
-        if (m.kind == barsim_msg_INCIDENT_ROWS_LOST) lost_states_.push_back({m.step, m.last_step});
+      [this](const dds::Incident& m, const auto&) {
+        incidents_.push_back(RunIncident{m.step, m.t, dds::incident_name(m.kind), m.vehicle_id, m.latency, m.message});
+        if (m.kind == dds::IncidentKind::kRowsLost) lost_states_.push_back({m.step, m.last_step});
       },
       {.wake = Wake::kBatch});
   node_.subscribe(dds::kReportTopic, [this](const auto& m, const auto&) { on_report(m); }, {.wake = Wake::kBatch});
   node_.subscribe(dds::kVehicleTopic,
-                  [this](const barsim_msg_VehicleDescription& m, const auto&) {
+                  [this](const dds::VehicleDescription& m, const auto&) {
                     if (m.vehicle_id < 1 || m.vehicle_id > kVehicles) return;
                     const auto index = static_cast<size_t>(m.vehicle_id - 1);
                     laws_[index] = dds::law_of(m, scenario_.control.vehicles[index]);
@@ -57,23 +44,22 @@ RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals
                   {.wake = Wake::kBatch});
 }
 
-void RecorderNode::on_states(const barsim_msg_StateBatch& batch) {
-  for (std::uint32_t k = 0; k < batch.states._length; ++k) {
-    const barsim_msg_SystemState& state = batch.states._buffer[k];
-    if ((state.flags & barsim_msg_STATE_EPILOGUE) != 0) {
-      epilogue_ = dds::from_msg(state);
+void RecorderNode::on_states(const dds::StateBatch& batch) {
+  for (const dds::PlantSample& state : batch.states) {
+    if ((state.flags & dds::kStateEpilogue) != 0) {
+      epilogue_ = state;
     } else if (state.step >= next_ && !pending_states_.contains(state.step)) {
-      pending_states_.emplace(state.step, dds::from_msg(state));  // the plant sends kept states again after a gap
+      pending_states_.emplace(state.step, state);  // the plant sends kept states again after a gap
     }
   }
 }
 
-void RecorderNode::on_report(const barsim_msg_EventReport& m) {
-  const std::string by = dds::role_name(static_cast<dds::Role>(m.role), m.id);
+void RecorderNode::on_report(const dds::EventReport& m) {
+  const std::string by = dds::role_name(m.role, m.id);
   if (m.applied) {
-    applied_.push_back(AppliedEvent{report_kind(m.kind), m.sequence_number, m.step, by, m.origin});
+    applied_.push_back(AppliedEvent{dds::report_name(m.kind), m.sequence_number, m.step, by, m.origin});
   } else {
-    rejected_.push_back(RejectedSample{report_kind(m.kind), m.sequence_number, m.step, by, m.origin, m.reason});
+    rejected_.push_back(RejectedSample{dds::report_name(m.kind), m.sequence_number, m.step, by, m.origin, m.reason});
   }
 }
 
@@ -102,7 +88,7 @@ void RecorderNode::start() {
       [&] { return fmt::format("no run info from the supervisor within {} s", options_.startup_timeout); });
   dds::check_run_info(*node_.run_info(), scenario_, options_.clock, "recorder");
   recorder_.emplace(scenario_, out_);
-  node_.wait_for_match(trajectory_->reader(), 1, "the plant's trajectory writer", options_.startup_timeout);
+  node_.wait_for_match(*trajectory_, 1, "the plant's trajectory writer", options_.startup_timeout);
   node_.publish_status(dds::Phase::kReady, 0, "recording to " + out_.string());
   fmt::print(stderr, "recorder: recording to {} (run {})\n", out_.string(), node_.run_id());
 }
@@ -164,7 +150,7 @@ void RecorderNode::emit_ready_rows() {
 void RecorderNode::confirm_rows() {
   if (next_ == confirmed_) return;
   confirmed_ = next_;
-  recorded_.write(barsim_msg_Recorded{node_.incarnation(), next_});
+  recorded_.write(dds::Recorded{node_.incarnation(), next_});
 }
 
 void RecorderNode::emit_rows_after_gaps() {

@@ -15,7 +15,7 @@
 
 #include "core/run/run_recorder.hpp"
 #include "runtime/command_statistics.hpp"
-#include "runtime/convert.hpp"
+#include "runtime/messages.hpp"
 #include "runtime/node.hpp"
 #include "runtime/recording_buffer.hpp"
 
@@ -28,8 +28,8 @@ class RecorderNode {
 
  private:
   void start();
-  void on_states(const barsim_msg_StateBatch& batch);
-  void on_report(const barsim_msg_EventReport& m);
+  void on_states(const dds::StateBatch& batch);
+  void on_report(const dds::EventReport& m);
   /// Writes every row whose state and held commands have arrived, in order.
   void emit_ready_rows();
   /// Tells the plant how far the recording is, when that changed.
@@ -50,8 +50,8 @@ class RecorderNode {
   std::int64_t last_step_;
   std::filesystem::path out_;
   dds::Node node_;
-  const dds::Subscription<barsim_msg_StateBatch>* trajectory_ = nullptr;
-  dds::Publication<barsim_msg_Recorded> recorded_;
+  const dds::Reader* trajectory_ = nullptr;
+  dds::Publication<dds::Recorded> recorded_;
   std::optional<RunRecorder> recorder_;
   std::chrono::steady_clock::time_point started_;
   std::map<std::int64_t, dds::PlantSample> pending_states_;

@@ -1,11 +1,11 @@
-# The distributed runtime: the C++ layer over Cyclone's C API, the topics and
-# their QoS, the IDL <-> core conversions and what every node shares.
+# The distributed runtime: the topics, the nodes' protocol pieces and what
+# every node shares, on the middleware interface (middleware.hpp); its
+# Cyclone implementation is in cyclone/.
+add_subdirectory(cyclone)
 add_library(barsim_runtime
   command_admission.cpp
   command_line.cpp
   command_statistics.cpp
-  convert.cpp
-  cyclone.cpp
   event_ledger.cpp
   event_reports.cpp
   freeze_watch.cpp
@@ -20,11 +20,12 @@ add_library(barsim_runtime
   signals.cpp
   topics.cpp
   trajectory_batcher.cpp
+  vehicle_description.cpp
   vehicle_roster.cpp
   watchdog.cpp
 )
 target_include_directories(barsim_runtime PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(barsim_runtime PUBLIC barsim_core barsim_msg Threads::Threads
-                                     PRIVATE CLI11::CLI11 barsim_warnings)
+target_link_libraries(barsim_runtime PUBLIC barsim_core Threads::Threads
+                                     PRIVATE barsim_cyclone CLI11::CLI11 barsim_warnings)
 target_compile_definitions(barsim_runtime PRIVATE
   BARSIM_DEFAULT_DDS_CONFIG="${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")

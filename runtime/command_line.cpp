@@ -87,7 +87,7 @@ CommandLine& CommandLine::node_options(NodeOptions& o) {
          "The run to take part in (default: $BARSIM_RUN_ID; else the supervisor makes one and the others join the one "
          "run on the domain)",
          Check::custom(run_id_problem));
-  option("--dds-config", o.dds_config,
+  option("--dds-config", o.middleware_config,
          "DDS configuration file (default: $BARSIM_DDS_CONFIG, else config/cyclonedds-loopback.xml)",
          Check::existing_file());
   choice(

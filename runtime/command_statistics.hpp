@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/model/parameters.hpp"
-#include "runtime/convert.hpp"
+#include "runtime/messages.hpp"
 #include "runtime/latency_histogram.hpp"
 
 namespace barsim::dds {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "runtime/messages.hpp"
-#include "runtime/topics.hpp"
+#include "runtime/middleware.hpp"
 
 namespace barsim::dds {
 
@@ -18,19 +18,18 @@ class EventReporter {
   /// process's own counts say how many there were in all.
   static constexpr std::uint32_t kMaxRejectionReports = 100;
 
-  EventReporter(const Partitions& partitions, Role role, int id, std::string origin);
-  /// kind is REPORT_*.
-  void applied(int kind, std::uint32_t sequence, std::int64_t step);
-  void rejected(int kind, std::uint32_t sequence, std::int64_t step, const std::string& reason);
+  EventReporter(Participant& participant, Role role, int id, std::string origin);
+  void applied(ReportKind kind, std::uint32_t sequence, std::int64_t step);
+  void rejected(ReportKind kind, std::uint32_t sequence, std::int64_t step, const std::string& reason);
 
  private:
-  void write(int kind, std::uint32_t sequence, bool applied, std::int64_t step, const std::string& reason);
+  void write(ReportKind kind, std::uint32_t sequence, bool applied, std::int64_t step, const std::string& reason);
 
-  Publication<barsim_msg_EventReport> publication_;
+  Publication<EventReport> publication_;
   Role role_;
   int id_;
   std::string origin_;
-  std::map<int, std::uint32_t> rejections_;  ///< reported so far, by kind
+  std::map<ReportKind, std::uint32_t> rejections_;  ///< reported so far, by kind
 };
 
 }  // namespace barsim::dds

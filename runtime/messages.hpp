@@ -1,17 +1,22 @@
 // What barsim's processes say to each other, in barsim's own types: the
 // vocabulary of the nodes' protocol pieces (command admission, the lockstep
 // gate, the recording), which name no middleware type. The conversions to
-// and from the wire types are in one place (runtime/convert.hpp); every
+// and from the wire types are in one place (runtime/cyclone/convert.hpp for Cyclone); every
 // value is copied bit for bit. docs/topics.md describes every field.
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
+#include "core/control/gains.hpp"
+#include "core/control/saturation.hpp"
 #include "core/control/vehicle_controller.hpp"
 #include "core/model/parameters.hpp"
 #include "core/model/state.hpp"
+#include "core/run/step_record.hpp"
 
 namespace barsim::dds {
 
@@ -47,6 +52,9 @@ struct StatusMessage {
   std::string message;
 };
 
+/// The wall clock that SampleInfo::source_time_ns is on [ns since the epoch].
+std::int64_t wall_clock_ns();
+
 /// What a node learns of a sample besides its contents.
 struct SampleInfo {
   bool valid_data = true;           ///< false: only an instance change (the key fields are set)
@@ -65,6 +73,12 @@ struct HeldCommand {
   VehicleCommand command;
 };
 
+/// PlantSample::flags (the wire's STATE_*).
+inline constexpr std::uint32_t kStateFinal = 1;     ///< the last step of the run: nothing is integrated after it
+inline constexpr std::uint32_t kStateSlack = 2;     ///< a cable tension reached zero during the step that led here
+inline constexpr std::uint32_t kStateEpilogue = 4;  ///< after the final state: `held` carries the answers to it
+inline constexpr std::uint32_t kStateFault = 8;     ///< the step that led here broke the model; the run stops
+
 /// What the plant publishes for step k (barsim/state, and batched on barsim/trajectory).
 struct PlantSample {
   std::int64_t step = 0;
@@ -75,6 +89,16 @@ struct PlantSample {
   std::array<HeldCommand, kVehicles> held;  ///< over step k-1; for the epilogue, the answers to step k
   std::uint32_t rejected_commands = 0;
   std::uint32_t flags = 0;
+};
+
+/// The row of trajectory.csv for state k: the state with the commands held
+/// over step k, which the next sample (state k+1, or the epilogue) carries.
+StepRecord step_record(const PlantSample& state, const PlantSample& next);
+
+/// States as the plant batches them for the recorder (barsim/trajectory).
+struct StateBatch {
+  static constexpr std::size_t kCapacity = 32;  ///< the wire's TRAJECTORY_BATCH
+  std::vector<PlantSample> states;              ///< at most kCapacity, in step order
 };
 
 /// A vehicle command as it travels: who sent it and for which step (barsim/command).
@@ -95,12 +119,79 @@ struct TimeGrant {
   std::uint32_t disturbances_issued = 0;
 };
 
+/// How far the plant is (barsim/progress).
+struct Progress {
+  std::int64_t step = 0;
+  double t = 0.0;  ///< [s]
+};
+
+/// Which agent flies a vehicle (barsim/assignment; one instance per vehicle).
+struct Assignment {
+  int vehicle_id = 0;
+  std::uint32_t incarnation = 0;  ///< of the assigned agent; 0 while the vehicle has none (lost)
+  std::string origin;             ///< its pid@host
+  std::uint32_t epoch = 0;        ///< one more at every assignment
+};
+
+/// What an incident is about (the wire's INCIDENT_*).
+enum class IncidentKind : std::int32_t { kFault = 1, kLost = 2, kRejoined = 3, kRefused = 4, kRowsLost = 5 };
+/// "fault", "lost", "rejoined", "refused", "rows lost" ("incident" for a value off the list).
+const char* incident_name(IncidentKind kind);
+
+/// Something that happened to the run (barsim/incident).
+struct Incident {
+  std::int64_t step = 0;
+  double t = 0.0;  ///< sim time [s]
+  IncidentKind kind = IncidentKind::kFault;
+  int vehicle_id = 0;    ///< 0 when not about a vehicle
+  double latency = 0.0;  ///< detection latency [s] (lost), else 0
+  std::string message;
+  std::int64_t last_step = 0;  ///< kRowsLost: the last state lost (step: the first); else step
+};
+
+/// A vehicle as its agent flies it (barsim/vehicle; one instance per vehicle).
+struct VehicleDescription {
+  int vehicle_id = 0;
+  double mass = 0.0;          ///< [kg]
+  double cable_length = 0.0;  ///< [m]
+  double attachment = 0.0;    ///< d_j [m]
+  VehicleGains gains;
+  double bar_mass_estimate = 0.0;  ///< [kg]
+  double mass_estimate = 0.0;      ///< [kg]
+  std::array<double, kSaturationChannels.size()> saturation{};  ///< sigma per channel, in the bit order of saturated
+  Vector3 hover_thrust = Vector3::Zero();                        ///< u_j* [N] (companion eq. 24)
+  std::string origin;
+};
+
+/// How far the recorder has written (barsim/recorded).
+struct Recorded {
+  std::uint32_t incarnation = 0;  ///< the recorder's
+  std::int64_t rows = 0;          ///< rows 0 .. rows-1 are in the recording
+};
+
+/// What an event report is about (the wire's REPORT_*).
+enum class ReportKind : std::int32_t { kSetpoint = 1, kDisturbance = 2, kCommand = 3 };
+/// "setpoint", "disturbance", "command" ("kind N" off the list).
+std::string report_name(ReportKind kind);
+
+/// What a process did with an event or command it received (barsim/report).
+struct EventReport {
+  Role role = Role::kPlant;
+  int id = 0;  ///< its vehicle id (agents), else 0
+  std::string origin;
+  ReportKind kind = ReportKind::kSetpoint;
+  std::uint32_t sequence_number = 0;  ///< the event's number as received (0 for commands)
+  bool applied = false;               ///< false: rejected
+  std::int64_t step = 0;              ///< applied at this step; rejected while at this step
+  std::string reason;                 ///< why it was rejected ("" when applied)
+};
+
 /// What the supervisor announced about the run (barsim/run).
 struct RunAnnouncement {
   std::string run_id;
   std::string supervisor;  ///< the supervisor's pid@host
   std::string scenario;
-  int clock = 0;  ///< the wire's RUN_CLOCK_* value, checked against the process's own ClockMode
+  ClockMode clock = ClockMode::kLockstep;
   double control_period = 0.0;
   std::int64_t last_step = 0;
   std::uint32_t setpoints_total = 0;

@@ -13,12 +13,12 @@
 
 namespace barsim::dds {
 
-std::vector<std::string> node_arguments(const NodeOptions& o, const std::filesystem::path& dds_config) {
+std::vector<std::string> node_arguments(const NodeOptions& o, const std::filesystem::path& middleware_config) {
   std::vector<std::string> args{o.scenario.string(),
                                 "--domain",
                                 std::to_string(o.domain),
                                 "--dds-config",
-                                dds_config.string(),
+                                middleware_config.string(),
                                 "--clock",
                                 clock_name(o.clock),
                                 "--startup-timeout",
@@ -48,13 +48,13 @@ std::string given_run_id(const NodeOptions& options) {
   return env;
 }
 
-std::filesystem::path dds_config_path(const NodeOptions& options) {
-  if (!options.dds_config.empty()) return options.dds_config;
+std::filesystem::path middleware_config_path(const NodeOptions& options) {
+  if (!options.middleware_config.empty()) return options.middleware_config;
   if (const char* env = std::getenv("BARSIM_DDS_CONFIG"); env != nullptr && *env != '\0') return env;
   return BARSIM_DEFAULT_DDS_CONFIG;
 }
 
-std::string read_dds_config(const std::filesystem::path& path) {
+std::string read_middleware_config(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) {
     throw std::runtime_error(
@@ -81,9 +81,6 @@ std::string process_origin() {
 
 namespace {
 
-constexpr dds_attach_t kShutdownToken = -1;
-constexpr dds_attach_t kWakeToken = -2;
-
 /// Every loss waits this long before it stands, so that a freeze the watch
 /// has not reported yet is not taken for the peer's death.
 constexpr auto kLossGrace = std::chrono::milliseconds(100);
@@ -103,13 +100,6 @@ PeerClock::duration to_duration(double seconds) {
 
 }  // namespace
 
-struct Node::ListenerSlot {
-  Node* node;
-  std::function<void()> take;
-  dds_listener_t* listener;
-  dds_entity_t reader;
-};
-
 Node::Node(const NodeOptions& options, ShutdownSignals& signals, Role role, int id, std::string name)
     : name_(std::move(name)),
       origin_(process_origin()),
@@ -120,17 +110,14 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, Role role, int 
       lease_(options.liveliness_lease),
       domain_(options.domain),
       lock_(mutex_),
-      participant_(options.domain, read_dds_config(dds_config_path(options)), options.liveliness_lease),
-      shutdown_(participant_),
-      wake_(participant_),
-      waitset_(participant_),
+      participant_(open_participant(ParticipantConfig{
+          options.domain, read_middleware_config(middleware_config_path(options)), options.liveliness_lease})),
       peers_([this](PeerClock::time_point lost_at) { return review_loss(lost_at); }),
-      lobby_(participant_, kLobbyPartition),
-      partitions_{&lobby_, nullptr},
       signals_(&signals) {
-  signals.attach(shutdown_);
-  waitset_.attach(shutdown_.handle(), kShutdownToken);
-  waitset_.attach(wake_.handle(), kWakeToken);
+  signals.attach(this, [this] {
+    shutdown_.store(true);
+    participant_->wake();
+  });
   try {
     const auto& runs = subscribe(kRunTopic, [this](const auto& m, const auto& info) { on_run_info(m, info); },
                                  {.state_changes = true});
@@ -138,28 +125,25 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, Role role, int 
     if (run_id_.empty()) {
       run_id_ = role == Role::kSupervisor ? new_run_id() : join_the_run_on_the_domain(options, runs);
     }
-    run_.emplace(participant_, run_partition(run_id_));
-    partitions_.run = &*run_;
+    participant_->join_run(run_partition(run_id_));
     subscribe(kStatusTopic,
-              [this](const barsim_msg_Status& m, const dds_sample_info_t& dds_info) {
-                const StatusMessage status = from_msg(m);
-                const SampleInfo info = info_of(dds_info);
+              [this](const StatusMessage& status, const SampleInfo& info) {
                 peers_.update(status, info);
                 if (status_hook_) status_hook_(status, info);
               },
               {.state_changes = true});
-    status_.emplace(partitions_, kStatusTopic, options.liveliness_lease);
+    status_.emplace(*participant_, kStatusTopic, options.liveliness_lease);
   } catch (...) {
-    signals.detach(shutdown_);  // the destructor does not run
+    signals.detach(this);  // the destructor does not run
     throw;
   }
 }
 
-void Node::on_run_info(const barsim_msg_RunInfo& m, const dds_sample_info_t& info) {
-  if (info.valid_data && info.instance_state == DDS_IST_ALIVE) {
-    runs_.insert_or_assign(m.run_id, from_msg(m));
-  } else if (info.instance_state != DDS_IST_ALIVE) {
-    runs_.erase(m.run_id);  // its supervisor left or died
+void Node::on_run_info(const RunAnnouncement& run, const SampleInfo& info) {
+  if (info.valid_data && info.alive) {
+    runs_.insert_or_assign(run.run_id, run);
+  } else if (!info.alive) {
+    runs_.erase(run.run_id);  // its supervisor left or died
   }
 }
 
@@ -168,10 +152,10 @@ std::optional<RunAnnouncement> Node::run_info() const {
   return it == runs_.end() ? std::nullopt : std::optional(it->second);
 }
 
-std::string Node::join_the_run_on_the_domain(const NodeOptions& options, const Subscription<barsim_msg_RunInfo>& runs) {
+std::string Node::join_the_run_on_the_domain(const NodeOptions& options, const Reader& runs) {
   // Every supervisor has one announcement writer: once as many runs are known
   // as writers are matched, every supervisor discovered so far has been heard.
-  wait_until([&] { return !runs_.empty() && runs.reader().matched() <= static_cast<std::int32_t>(runs_.size()); },
+  wait_until([&] { return !runs_.empty() && runs.matched() <= static_cast<std::int32_t>(runs_.size()); },
              options.startup_timeout,
              [&] {
                return fmt::format(
@@ -201,61 +185,43 @@ LossReview Node::review_loss(PeerClock::time_point lost_at) const {
 }
 
 Node::~Node() {
-  signals_->detach(shutdown_);
+  signals_->detach(this);
   stop_listening();
   lock_.unlock();
-  subscriptions_.clear();
+  status_.reset();
+  readers_.clear();
 }
 
 void Node::stop_listening() {
-  if (listeners_.empty()) return;
   unlocked([&] {
-    for (const auto& slot : listeners_) {
-      dds_set_listener(slot->reader, nullptr);
-      dds_delete_listener(slot->listener);
-    }
+    participant_->stop_listeners();
     return true;
   });
-  listeners_.clear();
 }
 
-void Node::attach_listener(dds_entity_t reader, std::function<void()> take) {
-  auto slot = std::make_unique<ListenerSlot>(ListenerSlot{this, std::move(take), dds_create_listener(nullptr), reader});
-  dds_lset_data_available_arg(slot->listener, &Node::on_data_available, slot.get(), false);
-  check(dds_set_listener(reader, slot->listener), "set listener");
-  ListenerSlot& installed = *slot;
-  listeners_.push_back(std::move(slot));
-  installed.take();  // samples that arrived before the listener was set
-}
-
-void Node::on_data_available(dds_entity_t, void* arg) {
-  auto* slot = static_cast<ListenerSlot*>(arg);
-  Node& node = *slot->node;
-  std::lock_guard lock(node.mutex_);
-  if (node.listener_failure_) return;
+void Node::on_data_available(Reader& reader) {
+  std::lock_guard lock(mutex_);
+  if (listener_failure_) return;
   try {
-    slot->take();
-    if (node.reaction_) node.reaction_();
+    reader.take();
+    if (reaction_) reaction_();
   } catch (...) {
-    node.listener_failure_ = std::current_exception();
-    node.notify();
+    listener_failure_ = std::current_exception();
+    notify();
   }
 }
 
-void Node::notify() { wake_.trigger(); }
+void Node::notify() { participant_->wake(); }
 
 void Node::pump(double timeout) {
-  const std::vector<dds_attach_t> triggered = unlocked([&] { return waitset_.wait(timeout); });
+  const std::vector<Reader*> ready = unlocked([&] { return participant_->wait(timeout); });
   if (listener_failure_) std::rethrow_exception(listener_failure_);
-  for (dds_attach_t token : triggered) {
-    if (token == kWakeToken) check(dds_set_guardcondition(wake_.handle(), false), "reset guard condition");
-    if (token >= 0) handlers_[static_cast<size_t>(token)]();
-  }
-  for (dds_attach_t token : batched_) handlers_[static_cast<size_t>(token)]();
+  for (Reader* reader : ready) reader->take();
+  for (Reader* reader : batched_) reader->take();
 }
 
 void Node::publish_status(Phase phase, std::int64_t step, const std::string& message) {
-  status_->write(to_msg(StatusMessage{role_, id_, incarnation_, phase, step, origin_, message}));
+  status_->write(StatusMessage{role_, id_, incarnation_, phase, step, origin_, message});
 }
 
 void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockMode clock, const std::string& who) {
@@ -266,10 +232,7 @@ void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockM
                     who, run.run_id, run.supervisor, what, theirs, what, ours));
   };
   if (scenario.name != run.scenario) mismatch("scenario", run.scenario, scenario.name);
-  const int ours = clock == ClockMode::kLockstep ? barsim_msg_RUN_CLOCK_LOCKSTEP : barsim_msg_RUN_CLOCK_REALTIME;
-  if (run.clock != ours) {
-    mismatch("clock", run.clock == barsim_msg_RUN_CLOCK_LOCKSTEP ? "lockstep" : "realtime", clock_name(clock));
-  }
+  if (run.clock != clock) mismatch("clock", clock_name(run.clock), clock_name(clock));
   if (run.control_period != scenario.simulation.control_period) {
     mismatch("control_period", fmt::format("{}", run.control_period),
              fmt::format("{}", scenario.simulation.control_period));

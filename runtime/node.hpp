@@ -1,11 +1,13 @@
 // What every barsim process shares: its options, its participant (on the
-// configured DDS config, never Cyclone's defaults), the run it belongs to
-// (its partition), an event loop over one waitset, its status, what it knows
-// of the others, and bounded waits.
+// configured middleware config, never a vendor's defaults), the run it
+// belongs to (its partition), an event loop over the participant's wait, its
+// status, what it knows of the others, and bounded waits. Speaks only the
+// middleware interface (runtime/middleware.hpp).
 #pragma once
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <atomic>
 #include <exception>
 #include <filesystem>
 #include <functional>
@@ -16,8 +18,8 @@
 #include <vector>
 
 #include "core/scenario/scenario.hpp"
-#include "runtime/convert.hpp"
 #include "runtime/freeze_watch.hpp"
+#include "runtime/middleware.hpp"
 #include "runtime/peers.hpp"
 #include "runtime/signals.hpp"
 #include "runtime/topics.hpp"
@@ -32,7 +34,7 @@ struct NodeOptions {
   /// the supervisor makes a new run and every other process joins the one
   /// run announced on the domain (and refuses if there are several).
   std::string run_id;
-  std::filesystem::path dds_config;  ///< empty: $BARSIM_DDS_CONFIG, else the project's loopback config
+  std::filesystem::path middleware_config;  ///< --dds-config; empty: $BARSIM_DDS_CONFIG, else the project's loopback config
   ClockMode clock = ClockMode::kLockstep;
   double startup_timeout = 30.0;   ///< [s] wall clock, for other participants to appear
   double step_timeout = 10.0;      ///< [s] wall clock, for one step's answer
@@ -45,11 +47,11 @@ struct NodeOptions {
 std::string given_run_id(const NodeOptions& options);
 
 /// A node's options as arguments for another barsim program (barsim run).
-std::vector<std::string> node_arguments(const NodeOptions& options, const std::filesystem::path& dds_config);
+std::vector<std::string> node_arguments(const NodeOptions& options, const std::filesystem::path& middleware_config);
 
-/// The DDS configuration file to use and its text. Throws when it is missing.
-std::filesystem::path dds_config_path(const NodeOptions& options);
-std::string read_dds_config(const std::filesystem::path& path);
+/// The middleware's configuration file to use and its text. Throws when it is missing.
+std::filesystem::path middleware_config_path(const NodeOptions& options);
+std::string read_middleware_config(const std::filesystem::path& path);
 
 /// The scenario with the options' overrides applied.
 Scenario load_node_scenario(const NodeOptions& options);
@@ -57,7 +59,7 @@ Scenario load_node_scenario(const NodeOptions& options);
 /// "pid@host".
 std::string process_origin();
 
-/// A process's DDS presence and its event loop. Handlers never run
+/// A process's middleware presence and its event loop. Handlers never run
 /// concurrently: the node's own thread holds the node's lock except while it
 /// blocks in the waitset, and listener handlers take the same lock.
 class Node {
@@ -72,7 +74,8 @@ class Node {
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
 
-  const Partitions& partitions() const { return partitions_; }
+  /// Where the node's members make their writers (Publication).
+  Participant& participant() { return *participant_; }
   const std::string& name() const { return name_; }
   const std::string& origin() const { return origin_; }
   const std::string& run_id() const { return run_id_; }
@@ -85,12 +88,11 @@ class Node {
   /// The latest time this process was frozen, if it was.
   std::optional<FreezeWatch::Freeze> last_freeze() const { return freeze_.last(); }
 
-  /// How a subscription's samples reach its handler.
-  enum class Wake {
-    kOnData,    ///< the node's thread wakes from its waitset as soon as a sample arrives
-    kBatch,     ///< samples wait in the reader and are handled at every pump (a passive consumer)
-    kListener,  ///< handled at once in Cyclone's delivery thread, then the reaction runs (the per-step hot path)
-  };
+  /// How a subscription's samples reach its handler: kOnData wakes the
+  /// node's thread, kBatch is handled at every pump (a passive consumer),
+  /// kListener at once on the middleware's delivery thread, followed by the
+  /// reaction (the per-step hot path).
+  using Wake = dds::Wake;
 
   struct SubscribeOptions {
     Wake wake = Wake::kOnData;
@@ -98,28 +100,17 @@ class Node {
     bool state_changes = false;  ///< the handler also sees instance state changes (info.valid_data false)
   };
 
-  /// Subscribes to a topic (owned by the node) and calls handler for every sample.
+  /// Subscribes to a topic (the reader is the node's) and calls
+  /// handler(const T&, const SampleInfo&) for every sample.
   template <typename T, typename Handler>
-  const Subscription<T>& subscribe(const TopicSpec<T>& spec, Handler handler, SubscribeOptions options = {}) {
-    auto subscription = std::make_shared<Subscription<T>>(partitions_, spec, options.newest_only);
-    Subscription<T>* raw = subscription.get();
-    subscriptions_.push_back(subscription);
-    auto take = [raw, handler, changes = options.state_changes]() mutable {
-      raw->reader().take_each(handler, changes);
-    };
-    const Wake wake = options.wake;
-    if (wake == Wake::kListener) {
-      attach_listener(raw->reader().handle(), std::move(take));
-      return *raw;
-    }
-    const dds_attach_t token = static_cast<dds_attach_t>(handlers_.size());
-    handlers_.push_back(std::move(take));
-    if (wake == Wake::kOnData) {
-      waitset_.attach(raw->condition(), token);
-    } else {
-      batched_.push_back(token);
-    }
-    return *raw;
+  const Reader& subscribe(const TopicSpec<T>& spec, Handler handler, SubscribeOptions options = {}) {
+    ReaderOptions reader_options{options.wake, options.newest_only, options.state_changes, {}};
+    if (options.wake == Wake::kListener) reader_options.on_data = [this](Reader& r) { on_data_available(r); };
+    readers_.push_back(participant_->create_reader(spec, std::move(reader_options), SampleHandler<T>(std::move(handler))));
+    Reader& reader = *readers_.back();
+    if (options.wake == Wake::kBatch) batched_.push_back(&reader);
+    if (options.wake == Wake::kListener) reader.take();  // samples that arrived before the listener was set
+    return reader;
   }
 
   /// Waits until an endpoint has matched at least `count` peers. A stream
@@ -133,9 +124,9 @@ class Node {
   }
 
   /// Detaches every listener, with the lock released so that callbacks in
-  /// flight (Cyclone delivers instance changes from other threads too) can
-  /// finish. Idempotent. Classes that own DDS entities next to the node call
-  /// this first in their destructor, before those entities go.
+  /// flight (a middleware may deliver instance changes from other threads
+  /// too) can finish. Idempotent. Classes that own endpoints next to the
+  /// node call this first in their destructor, before those endpoints go.
   void stop_listening();
 
   /// Runs after every listener handler, with the lock held: where a node
@@ -164,8 +155,8 @@ class Node {
   }
   static constexpr double kPollPeriod = 0.05;  ///< [s]
 
-  /// Runs f with the lock released: for calls that need Cyclone's delivery
-  /// thread (waiting for acknowledgements), which may be waiting for the lock.
+  /// Runs f with the lock released: for calls that need the middleware's
+  /// delivery thread (waiting for acknowledgements), which may be waiting for the lock.
   template <typename F>
   auto unlocked(F&& f) {
     lock_.unlock();
@@ -176,17 +167,16 @@ class Node {
     return f();
   }
 
-  bool shutdown_requested() const { return shutdown_.triggered(); }
+  bool shutdown_requested() const { return shutdown_.load(); }
   void publish_status(Phase phase, std::int64_t step, const std::string& message);
   std::uint32_t incarnation() const { return incarnation_; }
 
  private:
-  struct ListenerSlot;
-  void attach_listener(dds_entity_t reader, std::function<void()> take);
-  static void on_data_available(dds_entity_t reader, void* slot);
-  void on_run_info(const barsim_msg_RunInfo& m, const dds_sample_info_t& info);
+  /// A listener's data, on the middleware's delivery thread.
+  void on_data_available(Reader& reader);
+  void on_run_info(const RunAnnouncement& run, const SampleInfo& info);
   /// The run id of the one run announced on the domain (waits for it).
-  std::string join_the_run_on_the_domain(const NodeOptions& options, const Subscription<barsim_msg_RunInfo>& runs);
+  std::string join_the_run_on_the_domain(const NodeOptions& options, const Reader& runs);
   /// When a peer's loss noticed at lost_at stands: a loss noticed just after
   /// this process was frozen stands only if the peer does not come back.
   LossReview review_loss(PeerClock::time_point lost_at) const;
@@ -200,27 +190,19 @@ class Node {
   int domain_;
   std::mutex mutex_;
   std::unique_lock<std::mutex> lock_;  ///< held by the node's thread between waits
-  Participant participant_;
-  GuardCondition shutdown_;
-  GuardCondition wake_;
-  WaitSet waitset_;
+  std::unique_ptr<Participant> participant_;
+  std::atomic<bool> shutdown_{false};  ///< set by the signal thread
   FreezeWatch freeze_;
   PeerTable peers_;
-  Partition lobby_;
-  std::optional<Partition> run_;
-  Partitions partitions_;
   std::string run_id_;
   std::map<std::string, RunAnnouncement> runs_;  ///< the live runs announced in the lobby, by run id
-  std::vector<std::function<void()>> handlers_;
-  std::vector<dds_attach_t> batched_;
-  std::vector<std::unique_ptr<ListenerSlot>> listeners_;
-  std::vector<std::shared_ptr<void>> subscriptions_;  ///< deleted after the listeners are detached
+  std::vector<std::unique_ptr<Reader>> readers_;  ///< deleted after the listeners are stopped
+  std::vector<Reader*> batched_;
   std::function<void()> reaction_;
   std::function<void(const StatusMessage&, const SampleInfo&)> status_hook_;
   std::exception_ptr listener_failure_;
   ShutdownSignals* signals_;
-  std::optional<Publication<barsim_msg_Status>>
-      status_;  ///< with a liveliness lease: the others notice when this process dies
+  std::optional<Publication<StatusMessage>> status_;  ///< with a liveliness lease: the others notice when this process dies
 };
 
 /// Throws std::runtime_error naming the first difference between the run

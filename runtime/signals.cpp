@@ -3,7 +3,7 @@
 #include <pthread.h>
 #include <unistd.h>
 
-#include <algorithm>
+#include <exception>
 
 namespace barsim::dds {
 namespace {
@@ -27,15 +27,15 @@ ShutdownSignals::~ShutdownSignals() {
   thread_.join();
 }
 
-void ShutdownSignals::attach(GuardCondition& guard) {
+void ShutdownSignals::attach(const void* owner, std::function<void()> wake) {
   std::lock_guard lock(mutex_);
-  guards_.push_back(&guard);
-  if (received_.load() != 0) guard.trigger();
+  if (received_.load() != 0) wake();
+  wakes_.insert_or_assign(owner, std::move(wake));
 }
 
-void ShutdownSignals::detach(GuardCondition& guard) {
+void ShutdownSignals::detach(const void* owner) {
   std::lock_guard lock(mutex_);
-  std::erase(guards_, &guard);
+  wakes_.erase(owner);
 }
 
 void ShutdownSignals::run() {
@@ -44,11 +44,11 @@ void ShutdownSignals::run() {
     if (sigwait(&set_, &signal) != 0 || signal == kStopSignal) return;
     if (received_.exchange(signal) != 0) _exit(128 + signal);  // a second signal: stop now
     std::lock_guard lock(mutex_);
-    for (GuardCondition* g : guards_) {
+    for (const auto& [owner, wake] : wakes_) {
       try {
-        g->trigger();
-      } catch (const DdsError&) {
-        // The domain is being torn down; the process is on its way out anyway.
+        wake();
+      } catch (const std::exception&) {
+        // The middleware is being torn down; the process is on its way out anyway.
       }
     }
   }

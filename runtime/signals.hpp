@@ -1,17 +1,16 @@
-// SIGINT and SIGTERM only set a guard condition. The signals are blocked in
-// every thread (construct this before any DDS entity, so Cyclone's threads
-// inherit the mask) and a dedicated thread takes them with sigwait() and
-// triggers the guards attached to it. A second signal ends the process
-// at once.
+// SIGINT and SIGTERM only set a guard. The signals are blocked in every
+// thread (construct this before any middleware entity, so the middleware's
+// threads inherit the mask) and a dedicated thread takes them with sigwait()
+// and calls the wake-ups attached to it (a node's sets its guard and wakes
+// its participant). A second signal ends the process at once.
 #pragma once
 
 #include <atomic>
 #include <csignal>
+#include <functional>
+#include <map>
 #include <mutex>
 #include <thread>
-#include <vector>
-
-#include "runtime/cyclone.hpp"
 
 namespace barsim::dds {
 
@@ -22,10 +21,11 @@ class ShutdownSignals {
   ShutdownSignals(const ShutdownSignals&) = delete;
   ShutdownSignals& operator=(const ShutdownSignals&) = delete;
 
-  /// Triggers this guard on the first signal (at once if one already came).
-  void attach(GuardCondition& guard);
-  /// Forgets a guard (before it is deleted).
-  void detach(GuardCondition& guard);
+  /// Calls wake (on the signal thread) at the first signal, at once if one
+  /// already came; owner names it for detach(). wake must not block.
+  void attach(const void* owner, std::function<void()> wake);
+  /// Forgets owner's wake-up (before what it wakes is deleted).
+  void detach(const void* owner);
   /// The first signal received, 0 if none.
   int received() const { return received_.load(); }
 
@@ -35,7 +35,7 @@ class ShutdownSignals {
   sigset_t set_{};
   std::atomic<int> received_{0};
   std::mutex mutex_;
-  std::vector<GuardCondition*> guards_;
+  std::map<const void*, std::function<void()>> wakes_;
   std::thread thread_;
 };
 

@@ -2,21 +2,19 @@
 
 namespace barsim::dds {
 
-TrajectoryBatcher::TrajectoryBatcher(const Partitions& partitions, std::size_t capacity, double max_age_seconds)
-    : publication_(partitions, kTrajectoryTopic),
-      buffer_(barsim_msg_TRAJECTORY_BATCH,
+TrajectoryBatcher::TrajectoryBatcher(Participant& participant, std::size_t capacity, double max_age_seconds)
+    : publication_(participant, kTrajectoryTopic),
+      buffer_(StateBatch::kCapacity,
               std::chrono::duration_cast<Buffer::Clock::duration>(std::chrono::duration<double>(max_age_seconds)),
-              capacity) {}
+              capacity) {
+  batch_.states.reserve(StateBatch::kCapacity);
+}
 
-bool TrajectoryBatcher::add(const barsim_msg_SystemState& state) { return buffer_.add(state, Buffer::Clock::now()); }
+bool TrajectoryBatcher::add(const PlantSample& state) { return buffer_.add(state, Buffer::Clock::now()); }
 
 void TrajectoryBatcher::write(const Buffer::Batch& states) {
-  barsim_msg_StateBatch batch{};
-  batch.states._maximum = barsim_msg_TRAJECTORY_BATCH;
-  batch.states._length = static_cast<std::uint32_t>(states.size());
-  batch.states._buffer = const_cast<barsim_msg_SystemState*>(states.data());
-  batch.states._release = false;
-  publication_.write(batch);
+  batch_.states.assign(states.begin(), states.end());
+  publication_.write(batch_);
 }
 
 }  // namespace barsim::dds

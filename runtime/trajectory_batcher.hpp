@@ -7,28 +7,29 @@
 
 #include <vector>
 
+#include "runtime/middleware.hpp"
 #include "runtime/recording_buffer.hpp"
-#include "runtime/topics.hpp"
 
 namespace barsim::dds {
 
 class TrajectoryBatcher {
  public:
-  using Buffer = RecordingBuffer<barsim_msg_SystemState>;
+  using Buffer = RecordingBuffer<PlantSample>;
 
   /// capacity: the states kept for a recorder that is away (recording_buffer.hpp).
-  TrajectoryBatcher(const Partitions& partitions, std::size_t capacity, double max_age_seconds = 0.1);
+  TrajectoryBatcher(Participant& participant, std::size_t capacity, double max_age_seconds = 0.1);
   /// Adds a state; returns true when this closed a batch (time to write).
-  bool add(const barsim_msg_SystemState& state);
+  bool add(const PlantSample& state);
   Buffer& buffer() { return buffer_; }
   const Buffer& buffer() const { return buffer_; }
   void write(const Buffer::Batch& batch);
-  Writer<barsim_msg_StateBatch>& writer() { return publication_.writer(); }
-  const Writer<barsim_msg_StateBatch>& writer() const { return publication_.writer(); }
+  Writer<StateBatch>& writer() { return publication_.writer(); }
+  const Writer<StateBatch>& writer() const { return publication_.writer(); }
 
  private:
-  Publication<barsim_msg_StateBatch> publication_;
+  Publication<StateBatch> publication_;
   Buffer buffer_;
+  StateBatch batch_;  ///< write()'s, reused
 };
 
 }  // namespace barsim::dds

@@ -18,10 +18,10 @@ SupervisorNode::SupervisorNode(const dds::NodeOptions& options, const Supervisor
       last_step_(scenario_.simulation.steps()),
       horizon_steps_(std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(supervisor.horizon / h_)))),
       node_(options, signals, dds::Role::kSupervisor, 0, "supervisor"),
-      runs_(node_.partitions(), dds::kRunTopic, options.liveliness_lease),
-      setpoints_(node_.partitions(), dds::kSetpointTopic),
-      disturbances_(node_.partitions(), dds::kDisturbanceTopic),
-      grants_(node_.partitions(), dds::kGrantTopic) {
+      runs_(node_.participant(), dds::kRunTopic, options.liveliness_lease),
+      setpoints_(node_.participant(), dds::kSetpointTopic),
+      disturbances_(node_.participant(), dds::kDisturbanceTopic),
+      grants_(node_.participant(), dds::kGrantTopic) {
   node_.subscribe(dds::kProgressTopic, [this](const auto& m, const auto&) { plant_step_ = m.step; });
 }
 
@@ -62,13 +62,13 @@ void SupervisorNode::wait_for_participants() {
       node_.run_id(),
       node_.origin(),
       scenario_.name,
-      options_.clock == dds::ClockMode::kLockstep ? barsim_msg_RUN_CLOCK_LOCKSTEP : barsim_msg_RUN_CLOCK_REALTIME,
+      options_.clock,
       h_,
       last_step_,
       static_cast<std::uint32_t>(scenario_.setpoints.size()),
       static_cast<std::uint32_t>(scenario_.disturbances.size()),
       supervisor_.recorder};
-  runs_.write(dds::to_msg(run));
+  runs_.write(run);
   fmt::print(stderr, "supervisor: run {} on domain {}\n", node_.run_id(), options_.domain);
   node_.publish_status(dds::Phase::kStarting, 0, "waiting for the plant");
   const dds::PeerTable& peers = node_.peers();
@@ -100,15 +100,15 @@ void SupervisorNode::wait_for_participants() {
 void SupervisorNode::grant(std::int64_t horizon) {
   while (setpoints_issued_ < scenario_.setpoints.size() &&
          first_step_at(scenario_.setpoints[setpoints_issued_].time, h_) <= horizon) {
-    setpoints_.write(dds::to_msg(scenario_.setpoints[setpoints_issued_++]));
+    setpoints_.write(scenario_.setpoints[setpoints_issued_++]);
   }
   while (disturbances_issued_ < scenario_.disturbances.size() &&
          first_step_at(scenario_.disturbances[disturbances_issued_].time, h_) <= horizon) {
-    disturbances_.write(dds::to_msg(scenario_.disturbances[disturbances_issued_++]));
+    disturbances_.write(scenario_.disturbances[disturbances_issued_++]);
   }
-  grants_.write(dds::to_msg(dds::TimeGrant{horizon, static_cast<double>(horizon) * h_,
-                                           static_cast<std::uint32_t>(setpoints_issued_),
-                                           static_cast<std::uint32_t>(disturbances_issued_)}));
+  grants_.write(dds::TimeGrant{horizon, static_cast<double>(horizon) * h_,
+                               static_cast<std::uint32_t>(setpoints_issued_),
+                               static_cast<std::uint32_t>(disturbances_issued_)});
   granted_ = horizon;
 }
 

@@ -6,7 +6,6 @@
 
 #include <optional>
 
-#include "runtime/convert.hpp"
 #include "runtime/node.hpp"
 
 namespace barsim::supervisor {
@@ -38,10 +37,10 @@ class SupervisorNode {
   std::int64_t last_step_;
   std::int64_t horizon_steps_;
   dds::Node node_;
-  dds::Publication<barsim_msg_RunInfo> runs_;
-  dds::Publication<barsim_msg_Setpoint> setpoints_;
-  dds::Publication<barsim_msg_Disturbance> disturbances_;
-  dds::Publication<barsim_msg_TimeGrant> grants_;
+  dds::Publication<dds::RunAnnouncement> runs_;
+  dds::Publication<SetpointEvent> setpoints_;
+  dds::Publication<DisturbanceEvent> disturbances_;
+  dds::Publication<dds::TimeGrant> grants_;
   size_t setpoints_issued_ = 0;
   size_t disturbances_issued_ = 0;
   std::int64_t granted_ = -1;

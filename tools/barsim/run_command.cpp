@@ -1,5 +1,5 @@
 // barsim run: the plant, both agents, the supervisor and the recorder as
-// child processes on the configured (loopback) DDS config; progress on one
+// child processes on the configured (loopback) middleware config; progress on one
 // line; every child stopped when one fails or on Ctrl-C.
 #include <poll.h>
 #include <signal.h>
@@ -39,18 +39,22 @@ struct ChildSpec {
 class RunMonitor {
  public:
   RunMonitor(const dds::NodeOptions& node, const std::filesystem::path& config)
-      : participant_(node.domain, dds::read_dds_config(config)),
-        run_(participant_, dds::run_partition(node.run_id)),
-        partitions_{nullptr, &run_},
-        statuses_(partitions_, dds::kStatusTopic),
-        progress_(partitions_, dds::kProgressTopic) {}
+      : participant_(dds::open_participant({node.domain, dds::read_middleware_config(config), 0.0})),
+        statuses_(joined(*participant_, node.run_id)
+                      .create_reader(dds::kStatusTopic, {.wake = dds::Wake::kBatch},
+                                     [this](const dds::StatusMessage& m, const dds::SampleInfo& info) {
+                                       peers_.update(m, info);
+                                       if (m.role == dds::Role::kSupervisor && m.message.starts_with("phase: ")) {
+                                         phase_ = m.message.substr(7);
+                                       }
+                                     })),
+        progress_(participant_->create_reader(dds::kProgressTopic, {.wake = dds::Wake::kBatch},
+                                              [this](const dds::Progress& m, const dds::SampleInfo&) {
+                                                step_ = m.step;
+                                              })) {}
   void poll() {
-    statuses_.reader().take_each([&](const barsim_msg_Status& wire, const dds_sample_info_t& info) {
-      const dds::StatusMessage m = dds::from_msg(wire);
-      peers_.update(m, dds::info_of(info));
-      if (m.role == dds::Role::kSupervisor && m.message.starts_with("phase: ")) phase_ = m.message.substr(7);
-    });
-    progress_.reader().take_each([&](const barsim_msg_Progress& m, const dds_sample_info_t&) { step_ = m.step; });
+    statuses_->take();
+    progress_->take();
   }
   std::int64_t plant_step() const { return step_; }
   bool plant_running() const {
@@ -59,12 +63,14 @@ class RunMonitor {
   const std::string& phase() const { return phase_; }
 
  private:
-  dds::Participant participant_;
-  dds::Partition run_;
-  dds::Partitions partitions_;
-  dds::Subscription<barsim_msg_Status> statuses_;
-  dds::Subscription<barsim_msg_Progress> progress_;
-  dds::PeerTable peers_;
+  static dds::Participant& joined(dds::Participant& participant, const std::string& run_id) {
+    participant.join_run(dds::run_partition(run_id));
+    return participant;
+  }
+  std::unique_ptr<dds::Participant> participant_;
+  dds::PeerTable peers_;  ///< before the readers: their handlers use it
+  std::unique_ptr<dds::Reader> statuses_;
+  std::unique_ptr<dds::Reader> progress_;
   std::int64_t step_ = -1;
   std::string phase_ = "starting";
 };
@@ -103,9 +109,9 @@ int run(const RunOptions& options) {
   Scenario s = dds::load_node_scenario(o.node);
   const std::optional<StabilityReport> stability = stability_gate(s, o.allow_unstable, "run");
   if (!stability) return kExitRefusedUnstable;
-  dds::ShutdownSignals signals;  // before any DDS thread exists
-  const std::filesystem::path config = std::filesystem::absolute(dds::dds_config_path(o.node));
-  dds::read_dds_config(config);  // fail early and clearly
+  dds::ShutdownSignals signals;  // before any middleware thread exists
+  const std::filesystem::path config = std::filesystem::absolute(dds::middleware_config_path(o.node));
+  dds::read_middleware_config(config);  // fail early and clearly
   std::filesystem::create_directories(o.out / "logs");
   std::filesystem::remove(o.out / "summary.json");
   RunMonitor monitor(o.node, config);

@@ -26,17 +26,17 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Injection {
   std::string why;  ///< what barsim must say when it refuses it
-  std::variant<barsim_msg_VehicleCommand, SetpointEvent, DisturbanceEvent> sample;
+  std::variant<dds::CommandSample, SetpointEvent, DisturbanceEvent> sample;
 };
 
-barsim_msg_VehicleCommand command(std::int32_t vehicle, std::int64_t step, std::uint32_t incarnation, double thrust) {
-  barsim_msg_VehicleCommand m{};
-  m.vehicle_id = vehicle;
-  m.step = step;
-  m.incarnation = incarnation;
-  m.command.thrust = m.command.u = barsim_msg_Vec3{0.0, 0.0, thrust};
-  m.command.r = m.command.r_next = barsim_msg_Vec3{0.0, 0.0, 1.0};
-  return m;
+dds::CommandSample command(int vehicle, std::int64_t step, std::uint32_t incarnation, double thrust) {
+  dds::CommandSample c;
+  c.vehicle_id = vehicle;
+  c.step = step;
+  c.incarnation = incarnation;
+  c.command.thrust = c.command.u = Vector3(0.0, 0.0, thrust);
+  c.command.r = c.command.r_next = Vector3(0.0, 0.0, 1.0);
+  return c;
 }
 
 /// Five commands the plant must reject: an unknown vehicle, an agent it did
@@ -90,18 +90,18 @@ void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step
   dds::Node node(options, signals, dds::Role::kLauncher, 0, "inject");
   std::optional<std::int64_t> step;
   std::optional<std::uint32_t> owner;
-  auto& states = node.subscribe(dds::kStateTopic, [&](const barsim_msg_SystemState& m, const auto&) {
+  auto& states = node.subscribe(dds::kStateTopic, [&](const dds::PlantSample& m, const auto&) {
     if (m.step >= at_step && !step) step = m.step;
   });
-  node.subscribe(dds::kAssignmentTopic, [&](const barsim_msg_Assignment& m, const auto&) {
+  node.subscribe(dds::kAssignmentTopic, [&](const dds::Assignment& m, const auto&) {
     if (m.vehicle_id == 1 && m.incarnation != 0) owner = m.incarnation;
   });
-  dds::Publication<barsim_msg_VehicleCommand> commands(node.partitions(), dds::kCommandTopic);
-  dds::Publication<barsim_msg_Setpoint> setpoints(node.partitions(), dds::kSetpointTopic);
-  dds::Publication<barsim_msg_Disturbance> disturbances(node.partitions(), dds::kDisturbanceTopic);
+  dds::Publication<dds::CommandSample> commands(node.participant(), dds::kCommandTopic);
+  dds::Publication<SetpointEvent> setpoints(node.participant(), dds::kSetpointTopic);
+  dds::Publication<DisturbanceEvent> disturbances(node.participant(), dds::kDisturbanceTopic);
   // Matched before the run starts (the caller starts the supervisor after
   // this line), so that no state before step K goes by unseen.
-  node.wait_for_match(states.reader(), 1, "the plant's state writer", options.startup_timeout);
+  node.wait_for_match(states, 1, "the plant's state writer", options.startup_timeout);
   fmt::print("inject: matched the plant's state writer\n");
   std::fflush(stdout);
   node.wait_until([&] { return step && owner; }, options.startup_timeout,
@@ -119,12 +119,12 @@ void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step
     std::visit(
         [&](const auto& sample) {
           using T = std::decay_t<decltype(sample)>;
-          if constexpr (std::is_same_v<T, barsim_msg_VehicleCommand>) {
+          if constexpr (std::is_same_v<T, dds::CommandSample>) {
             commands.write(sample);
           } else if constexpr (std::is_same_v<T, SetpointEvent>) {
-            setpoints.write(dds::to_msg(sample));
+            setpoints.write(sample);
           } else {
-            disturbances.write(dds::to_msg(sample));
+            disturbances.write(sample);
           }
         },
         i.sample);

@@ -1,10 +1,12 @@
-#include "runtime/cyclone.hpp"
+#include "runtime/cyclone/entities.hpp"
 
 #include <fmt/format.h>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <utility>
 
-namespace barsim::dds {
+namespace barsim::dds::cyclone {
 
 dds_return_t check(dds_return_t rc, std::string_view what) {
   if (rc < 0) throw DdsError(fmt::format("{}: {}", what, dds_strretcode(rc)));
@@ -101,6 +103,29 @@ Qos& Qos::liveliness_automatic(double lease_seconds) {
 
 namespace {
 
+/// The domains this process has open, with their configurations.
+struct OpenDomain {
+  std::weak_ptr<Entity> entity;
+  std::string config_xml;
+};
+std::mutex domains_mutex;
+std::map<dds_domainid_t, OpenDomain> open_domains;
+
+std::shared_ptr<Entity> open_domain(dds_domainid_t domain, const std::string& config_xml) {
+  std::lock_guard lock(domains_mutex);
+  OpenDomain& open = open_domains[domain];
+  if (std::shared_ptr<Entity> existing = open.entity.lock()) {
+    if (open.config_xml != config_xml) {
+      throw DdsError(fmt::format("create DDS domain {}: this process has it open with another configuration", domain));
+    }
+    return existing;
+  }
+  auto created = std::make_shared<Entity>(dds_create_domain(domain, config_xml.c_str()),
+                                          fmt::format("create DDS domain {}", domain));
+  open = OpenDomain{created, config_xml};
+  return created;
+}
+
 Qos participant_qos(double lease_seconds) {
   Qos qos;
   if (lease_seconds > 0.0) qos.liveliness_automatic(lease_seconds);  // Cyclone: the participant's lease
@@ -109,9 +134,9 @@ Qos participant_qos(double lease_seconds) {
 
 }  // namespace
 
-Participant::Participant(dds_domainid_t domain, const std::string& config_xml, double lease_seconds)
+DomainParticipant::DomainParticipant(dds_domainid_t domain, const std::string& config_xml, double lease_seconds)
     : domain_id_(domain),
-      domain_(dds_create_domain(domain, config_xml.c_str()), fmt::format("create DDS domain {}", domain)),
+      domain_(open_domain(domain, config_xml)),
       participant_(dds_create_participant(domain, participant_qos(lease_seconds).get(), nullptr),
                    fmt::format("create participant in domain {}", domain)) {}
 
@@ -125,7 +150,7 @@ Qos partition_qos(const std::string& name) {
 
 }  // namespace
 
-Partition::Partition(const Participant& participant, const std::string& name)
+Partition::Partition(const DomainParticipant& participant, const std::string& name)
     : participant_(participant.handle()),
       name_(name),
       publisher_(dds_create_publisher(participant.handle(), partition_qos(name).get(), nullptr),
@@ -136,7 +161,7 @@ Partition::Partition(const Participant& participant, const std::string& name)
 ReadCondition::ReadCondition(dds_entity_t reader)
     : entity_(dds_create_readcondition(reader, DDS_ANY_STATE), "create read condition") {}
 
-GuardCondition::GuardCondition(const Participant& participant)
+GuardCondition::GuardCondition(const DomainParticipant& participant)
     : entity_(dds_create_guardcondition(participant.handle()), "create guard condition") {}
 
 void GuardCondition::trigger() { check(dds_set_guardcondition(entity_.handle(), true), "set guard condition"); }
@@ -147,7 +172,7 @@ bool GuardCondition::triggered() const {
   return value;
 }
 
-WaitSet::WaitSet(const Participant& participant)
+WaitSet::WaitSet(const DomainParticipant& participant)
     : entity_(dds_create_waitset(participant.handle()), "create waitset") {}
 
 void WaitSet::attach(dds_entity_t condition, dds_attach_t token) {
@@ -164,4 +189,4 @@ std::vector<dds_attach_t> WaitSet::wait(double timeout_seconds) {
   return triggered;
 }
 
-}  // namespace barsim::dds
+}  // namespace barsim::dds::cyclone

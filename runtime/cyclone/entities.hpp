@@ -1,22 +1,25 @@
 // A small C++ layer over the Cyclone DDS C API: RAII entities, a QoS
-// builder, typed topics, readers and writers, waitsets. Every return code is
-// checked and reported with dds_strretcode. Deleting a participant deletes
-// every entity created under it.
+// builder, topics, readers and writers of the generated wire types,
+// waitsets. Every return code is checked and reported with dds_strretcode.
+// Deleting a participant deletes every entity created under it.
 #pragma once
 
 #include <dds/dds.h>
 
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
-namespace barsim::dds {
+#include "runtime/middleware.hpp"
 
-class DdsError : public std::runtime_error {
+namespace barsim::dds::cyclone {
+
+class DdsError : public MiddlewareError {
  public:
-  using std::runtime_error::runtime_error;
+  using MiddlewareError::MiddlewareError;
 };
 
 /// Returns rc, or throws DdsError "what: <dds_strretcode(rc)>" when rc < 0.
@@ -72,21 +75,22 @@ class Qos {
   dds_qos_t* qos_;
 };
 
-/// A participant in its own domain, created from an explicit configuration
-/// (never Cyclone's defaults). The domain is deleted with the participant.
-class Participant {
+/// A participant in a domain created from an explicit configuration (never
+/// Cyclone's defaults). The participants of one domain in a process share it
+/// (they must give the same configuration); it is deleted with the last.
+class DomainParticipant {
  public:
   /// config_xml is the text of a Cyclone configuration file. lease_seconds
   /// > 0: the participant's lease (a Cyclone extension of the liveliness
   /// QoS), after which the others drop a participant they no longer hear
   /// from, with its readers and writers; otherwise the configured default.
-  Participant(dds_domainid_t domain, const std::string& config_xml, double lease_seconds = 0.0);
+  DomainParticipant(dds_domainid_t domain, const std::string& config_xml, double lease_seconds = 0.0);
   dds_entity_t handle() const { return participant_.handle(); }
   dds_domainid_t domain_id() const { return domain_id_; }
 
  private:
   dds_domainid_t domain_id_;
-  Entity domain_;  // destroyed last
+  std::shared_ptr<Entity> domain_;  // destroyed last; shared by the participants of one domain in this process
   Entity participant_;
 };
 
@@ -95,7 +99,7 @@ class Participant {
 /// can share a domain without seeing each other's samples.
 class Partition {
  public:
-  Partition(const Participant& participant, const std::string& name);
+  Partition(const DomainParticipant& participant, const std::string& name);
   dds_entity_t participant() const { return participant_; }
   dds_entity_t publisher() const { return publisher_.handle(); }
   dds_entity_t subscriber() const { return subscriber_.handle(); }
@@ -108,14 +112,14 @@ class Partition {
   Entity subscriber_;
 };
 
-/// Maps a generated C type to its topic descriptor; specialised in topics.hpp.
+/// Maps a generated C type to its topic descriptor; specialised in wire.hpp.
 template <typename T>
 struct TopicTraits;
 
 template <typename T>
-class Topic {
+class WireTopic {
  public:
-  Topic(const Partition& partition, const std::string& name, const Qos& qos)
+  WireTopic(const Partition& partition, const std::string& name, const Qos& qos)
       : name_(name),
         entity_(
             dds_create_topic(partition.participant(), TopicTraits<T>::descriptor(), name.c_str(), qos.get(), nullptr),
@@ -129,9 +133,9 @@ class Topic {
 };
 
 template <typename T>
-class Writer {
+class WireWriter {
  public:
-  Writer(const Partition& partition, const Topic<T>& topic, const Qos& qos)
+  WireWriter(const Partition& partition, const WireTopic<T>& topic, const Qos& qos)
       : topic_(topic.name()),
         entity_(dds_create_writer(partition.publisher(), topic.handle(), qos.get(), nullptr),
                 "create writer on " + topic.name()) {}
@@ -162,9 +166,9 @@ class Writer {
 };
 
 template <typename T>
-class Reader {
+class WireReader {
  public:
-  Reader(const Partition& partition, const Topic<T>& topic, const Qos& qos)
+  WireReader(const Partition& partition, const WireTopic<T>& topic, const Qos& qos)
       : topic_(topic.name()),
         entity_(dds_create_reader(partition.subscriber(), topic.handle(), qos.get(), nullptr),
                 "create reader on " + topic.name()) {}
@@ -218,7 +222,7 @@ class ReadCondition {
 /// Set from any thread to wake a waitset (shutdown requests).
 class GuardCondition {
  public:
-  explicit GuardCondition(const Participant& participant);
+  explicit GuardCondition(const DomainParticipant& participant);
   void trigger();
   bool triggered() const;
   dds_entity_t handle() const { return entity_.handle(); }
@@ -229,7 +233,7 @@ class GuardCondition {
 
 class WaitSet {
  public:
-  explicit WaitSet(const Participant& participant);
+  explicit WaitSet(const DomainParticipant& participant);
   void attach(dds_entity_t condition, dds_attach_t token);
   /// Blocks until something attached triggers or the timeout passes; returns
   /// the tokens of what triggered (empty on timeout).
@@ -240,4 +244,4 @@ class WaitSet {
   size_t attached_ = 0;
 };
 
-}  // namespace barsim::dds
+}  // namespace barsim::dds::cyclone

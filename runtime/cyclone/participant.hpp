@@ -1,0 +1,65 @@
+// barsim's middleware interface (runtime/middleware.hpp) on Cyclone DDS: one
+// domain participant with a publisher and a subscriber per partition (the
+// lobby and the run's), the typed endpoints of runtime/cyclone/wire.hpp, a
+// waitset for the readers that wake the node's thread, and listeners for
+// those read on Cyclone's delivery thread.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "runtime/cyclone/entities.hpp"
+#include "runtime/middleware.hpp"
+
+namespace barsim::dds::cyclone {
+
+/// A reader whose samples may be announced by a Cyclone listener.
+class ListenedReader : public Reader {
+ public:
+  virtual dds_entity_t handle() const = 0;
+  std::function<void(Reader&)> on_data;
+};
+
+class CycloneParticipant final : public Participant {
+ public:
+  explicit CycloneParticipant(const ParticipantConfig& config);
+  ~CycloneParticipant() override;
+
+  void join_run(const std::string& partition) override;
+
+#define BARSIM_ENDPOINT_FACTORIES(spec, type, name, delivery, scope)                                    \
+  std::unique_ptr<Writer<type>> create_writer(const TopicSpec<type>& topic, double liveliness_lease) override; \
+  std::unique_ptr<Reader> create_reader(const TopicSpec<type>& topic, ReaderOptions options,                   \
+                                        SampleHandler<type> handler) override;
+  BARSIM_TOPICS(BARSIM_ENDPOINT_FACTORIES)
+#undef BARSIM_ENDPOINT_FACTORIES
+
+  std::vector<Reader*> wait(double timeout_seconds) override;
+  void wake() override;
+  void stop_listeners() override;
+
+ private:
+  template <typename T>
+  std::unique_ptr<Writer<T>> make_writer(const TopicSpec<T>& topic, double liveliness_lease);
+  template <typename T>
+  std::unique_ptr<Reader> make_reader(const TopicSpec<T>& topic, ReaderOptions options, SampleHandler<T> handler);
+  const Partition& partition(Scope scope) const;
+  void listen(ListenedReader& reader);
+
+  DomainParticipant participant_;
+  GuardCondition wake_;
+  WaitSet waitset_;
+  Partition lobby_;
+  std::optional<Partition> run_;
+  std::vector<Reader*> waking_;  ///< by waitset token
+  struct Listener {
+    dds_entity_t reader;
+    dds_listener_t* listener;
+  };
+  std::vector<Listener> listeners_;
+  std::vector<dds_attach_t> triggered_;  ///< wait()'s buffer
+};
+
+}  // namespace barsim::dds::cyclone

@@ -1,0 +1,69 @@
+// barsim's message types on Cyclone's wire: the generated C type of each
+// (idl/barsim.idl), its topic descriptor, and the codec that copies between
+// the two (runtime/cyclone/convert.hpp, bit for bit).
+#pragma once
+
+#include <vector>
+
+#include "idl/barsim.h"
+#include "runtime/cyclone/convert.hpp"
+#include "runtime/cyclone/entities.hpp"
+#include "runtime/topics.hpp"
+
+namespace barsim::dds::cyclone {
+
+/// Each message type of topics.hpp and its generated C type, as X(type, wire).
+// clang-format off
+#define BARSIM_WIRE_TYPES(X)                  \
+  X(PlantSample,        SystemState)          \
+  X(StateBatch,         StateBatch)           \
+  X(CommandSample,      VehicleCommand)       \
+  X(SetpointEvent,      Setpoint)             \
+  X(DisturbanceEvent,   Disturbance)          \
+  X(TimeGrant,          TimeGrant)            \
+  X(Progress,           Progress)             \
+  X(Assignment,         Assignment)           \
+  X(Incident,           Incident)             \
+  X(StatusMessage,      Status)               \
+  X(VehicleDescription, VehicleDescription)   \
+  X(Recorded,           Recorded)             \
+  X(EventReport,        EventReport)          \
+  X(RunAnnouncement,    RunInfo)
+// clang-format on
+
+/// The generated C type of a message type.
+template <typename T>
+struct Wire;
+
+#define BARSIM_WIRE_TRAITS(type, wire)                                                       \
+  template <>                                                                                \
+  struct Wire<type> {                                                                        \
+    using Type = barsim_msg_##wire;                                                          \
+  };                                                                                         \
+  template <>                                                                                \
+  struct TopicTraits<barsim_msg_##wire> {                                                    \
+    static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_##wire##_desc; } \
+  };
+BARSIM_WIRE_TYPES(BARSIM_WIRE_TRAITS)
+#undef BARSIM_WIRE_TRAITS
+
+/// Copies a message type to its wire type and back. An encoded message may
+/// point into the value's strings (and the codec's own buffer): write it
+/// while both live.
+template <typename T>
+struct Codec {
+  using W = typename Wire<T>::Type;
+  W encode(const T& value) { return to_msg(value); }
+  void decode(const W& m, T& out) { out = from_msg(m); }
+};
+
+/// A batch's states are copied into a buffer the codec keeps (no allocation
+/// once it has grown to a batch).
+template <>
+struct Codec<StateBatch> {
+  barsim_msg_StateBatch encode(const StateBatch& batch);
+  void decode(const barsim_msg_StateBatch& m, StateBatch& out);
+  std::vector<barsim_msg_SystemState> buffer;
+};
+
+}  // namespace barsim::dds::cyclone

@@ -1,0 +1,128 @@
+// What barsim needs of a middleware, and nothing more: a participant in a
+// domain with a lease, in the lobby and in its run's partition; typed
+// writers and readers of barsim's own message types for the four delivery
+// kinds of topics.hpp; whether a peer's writer is alive; waiting for
+// acknowledgements; and a wake-up that any thread (a signal's) may call.
+// The nodes speak only these types. An implementation is one folder
+// (runtime/cyclone/ is the first) that maps each message type to its wire
+// type, each delivery kind to its QoS, and provides open_participant().
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "runtime/messages.hpp"
+#include "runtime/topics.hpp"
+
+namespace barsim::dds {
+
+/// What a middleware reports when it fails (with its own error text).
+class MiddlewareError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Writes one topic's samples.
+template <typename T>
+class Writer {
+ public:
+  virtual ~Writer() = default;
+  virtual void write(const T& sample) = 0;
+  /// Number of readers currently matched.
+  virtual std::int32_t matched() const = 0;
+  /// Blocks until every matched reader acknowledged what was written; false
+  /// on timeout. Never call it from a listener: the acknowledgements arrive
+  /// on the middleware's delivery thread.
+  virtual bool wait_for_acks(double seconds) = 0;
+};
+
+/// Handles one decoded sample (or, for a reader that asks for them, an
+/// instance change: info.valid_data false, only the key fields set).
+template <typename T>
+using SampleHandler = std::function<void(const T&, const SampleInfo&)>;
+
+/// Reads one topic and hands its samples to the handler it was made with.
+class Reader {
+ public:
+  virtual ~Reader() = default;
+  /// Takes every available sample and hands each to the handler; returns how many.
+  virtual int take() = 0;
+  /// Number of writers currently matched.
+  virtual std::int32_t matched() const = 0;
+};
+
+/// How a reader's samples reach its handler.
+enum class Wake {
+  kOnData,    ///< Participant::wait() returns as soon as a sample arrives, naming the reader
+  kBatch,     ///< nothing wakes: the owner calls take() when it pleases (a passive consumer)
+  kListener,  ///< on_data runs as soon as a sample arrives, on the middleware's delivery thread (for a writer in
+              ///< the same process, possibly the writer's thread): the hot path
+};
+
+struct ReaderOptions {
+  Wake wake = Wake::kOnData;
+  bool newest_only = false;    ///< a stream reader keeps only the latest sample
+  bool state_changes = false;  ///< the handler also sees instance changes (info.valid_data false)
+  /// For Wake::kListener: called with the reader that has data; it calls take() itself.
+  std::function<void(Reader&)> on_data = nullptr;
+};
+
+/// A participant, its partitions, its endpoints and its wake-up.
+class Participant {
+ public:
+  virtual ~Participant() = default;
+
+  /// Joins the run's partition (run_partition()); the endpoints of
+  /// Scope::kRun topics are created in it. Once, before any of them.
+  virtual void join_run(const std::string& partition) = 0;
+
+  /// The endpoint factories, one pair per topic type. liveliness_lease > 0:
+  /// the writer's liveliness is automatic with that lease, so readers see
+  /// its instances go not-alive within about the lease when the process dies.
+#define BARSIM_ENDPOINT_FACTORIES(spec, type, name, delivery, scope)                                         \
+  virtual std::unique_ptr<Writer<type>> create_writer(const TopicSpec<type>& topic, double liveliness_lease) = 0; \
+  virtual std::unique_ptr<Reader> create_reader(const TopicSpec<type>& topic, ReaderOptions options,             \
+                                                SampleHandler<type> handler) = 0;
+  BARSIM_TOPICS(BARSIM_ENDPOINT_FACTORIES)
+#undef BARSIM_ENDPOINT_FACTORIES
+
+  /// Blocks until a Wake::kOnData reader has data, wake() was called or the
+  /// timeout passed; returns the readers that have data (empty otherwise).
+  virtual std::vector<Reader*> wait(double timeout_seconds) = 0;
+  /// Makes wait() return; callable from any thread.
+  virtual void wake() = 0;
+  /// Stops every listener and returns once none is running. Call it with no
+  /// lock held that a listener takes.
+  virtual void stop_listeners() = 0;
+};
+
+/// How to open a participant.
+struct ParticipantConfig {
+  int domain = 0;
+  std::string config_text;      ///< the middleware's configuration (barsim never runs on a vendor's defaults)
+  double lease_seconds = 0.0;   ///< > 0: the others drop this participant after this long without hearing it
+};
+
+/// A participant of the middleware barsim is built with.
+std::unique_ptr<Participant> open_participant(const ParticipantConfig& config);
+
+/// A writer made for a topic, as a node member.
+template <typename T>
+class Publication {
+ public:
+  Publication(Participant& participant, const TopicSpec<T>& topic, double liveliness_lease = 0.0)
+      : writer_(participant.create_writer(topic, liveliness_lease)) {}
+  void write(const T& sample) { writer_->write(sample); }
+  Writer<T>& writer() { return *writer_; }
+  const Writer<T>& writer() const { return *writer_; }
+
+ private:
+  std::unique_ptr<Writer<T>> writer_;
+};
+
+}  // namespace barsim::dds
