@@ -230,45 +230,39 @@ std::string AgentNode::stall_reason(double bound) const {
 void AgentNode::follow_the_plant() {
   answering_ = true;
   advance();  // states that came during start-up
-  dds::Watchdog watchdog(options_.startup_timeout);
-  std::int64_t seen = answered_;
-  while (!final_answered_) {
-    fail_if_plant_failed();
-    if (assignment_ && assignment_->incarnation != 0 && assignment_->incarnation != node_.incarnation()) {
-      throw Refused(fmt::format("agent {}: vehicle {} was taken over by agent {} while this agent was not answering",
-                                vehicle_, vehicle_, assignment_->origin));
+  struct Turn {
+    AgentNode& a;
+    bool done() const { return a.final_answered_; }
+    void before_pump() {
+      a.fail_if_plant_failed();
+      const std::optional<Assignment>& given = a.assignment_;
+      if (given && given->incarnation != 0 && given->incarnation != a.node_.incarnation()) {
+        throw Refused(fmt::format("agent {}: vehicle {} was taken over by agent {} while this agent was not answering",
+                                  a.vehicle_, a.vehicle_, given->origin));
+      }
+      a.fail_if_a_needed_setpoint_was_refused();
     }
-    if (node_.shutdown_requested()) throw dds::Interrupted(node_.name() + ": interrupted");
-    fail_if_a_needed_setpoint_was_refused();
-    if (answered_ != seen || node_.peers().plant_paused() || waiting_to_be_given_back_) {
-      seen = answered_;
-      watchdog = dds::Watchdog(2.0 * options_.step_timeout);  // the plant waits up to one step timeout for us
-    }
-    if (watchdog.expired()) throw dds::WatchdogExpired(node_.name() + ": " + stall_reason(watchdog.bound()));
-    node_.pump(std::min(0.25, watchdog.remaining()));
-  }
+    std::int64_t progress() const { return a.answered_; }
+    bool held() const { return a.node_.peers().plant_paused() || a.waiting_to_be_given_back_; }
+    std::string stall(double bound) const { return a.stall_reason(bound); }
+    void after_pump() {}
+  } turn{*this};
+  // The plant waits up to one step timeout for this agent; it waits two for the plant.
+  dds::follow(node_, {options_.startup_timeout, 2.0 * options_.step_timeout, 0.25}, turn);
+}
+
+std::string AgentNode::on_done() {
+  node_.unlocked([&] { return commands_.writer().wait_for_acks(options_.step_timeout); });
+  const std::string report = fmt::format("done at step {}; {} states skipped; {} setpoints rejected", answered_,
+                                         skipped_states_, setpoints_rejected_);
+  fmt::print(stderr, "{}: {}\n", node_.name(), report);
+  return report;
 }
 
 void AgentNode::run() {
-  try {
-    start();
-    follow_the_plant();
-    node_.unlocked([&] { return commands_.writer().wait_for_acks(options_.step_timeout); });
-    const std::string report = fmt::format("done at step {}; {} states skipped; {} setpoints rejected", answered_,
-                                           skipped_states_, setpoints_rejected_);
-    node_.publish_status(dds::Phase::kDone, answered_, report);
-    fmt::print(stderr, "{}: {}\n", node_.name(), report);
-    dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
-  } catch (const Refused&) {
-    throw;  // it does not fly the vehicle: leave its status to the agent that does
-  } catch (const dds::Interrupted& e) {
-    node_.publish_status(dds::Phase::kInterrupted, answered_, e.what());
-    throw;
-  } catch (const std::exception& e) {
-    node_.publish_status(dds::Phase::kFailed, answered_, e.what());
-    dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
-    throw;
-  }
+  // A refused agent does not fly the vehicle: its status is the flying agent's.
+  dds::drive(node_, *this, {dds::Departure::kAfterTheSupervisor, dds::Departure::kAfterTheSupervisor},
+             options_.startup_timeout);
 }
 
 }  // namespace barsim::bridge

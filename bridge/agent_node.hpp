@@ -9,21 +9,22 @@
 #include <optional>
 
 #include "barsim/bridge.hpp"
-#include "runtime/messages.hpp"
-#include "runtime/vehicle_description.hpp"
 #include "runtime/event_ledger.hpp"
 #include "runtime/event_reports.hpp"
+#include "runtime/lifecycle.hpp"
+#include "runtime/messages.hpp"
 #include "runtime/node.hpp"
+#include "runtime/vehicle_description.hpp"
 
 namespace barsim::bridge {
 
 /// Another agent flies this vehicle: this one leaves without claiming it.
-class Refused : public std::runtime_error {
+class Refused : public dds::Withdrawn {
  public:
-  using std::runtime_error::runtime_error;
+  using dds::Withdrawn::Withdrawn;
 };
 
-class AgentNode {
+class AgentNode : private dds::Lifecycle {
  public:
   /// vehicle is 1 or 2; the law is made once the scenario is read.
   AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& signals, int vehicle, const LawFactory& make_law);
@@ -33,6 +34,13 @@ class AgentNode {
   void run();
 
  private:
+  // The lifecycle (dds::drive).
+  void on_start() override { start(); }
+  void on_follow() override { follow_the_plant(); }
+  std::string on_done() override;
+  void on_end(dds::Phase, const std::exception&) override {}
+  std::int64_t step() const override { return answered_; }
+
   /// The plant's latest word on who flies this vehicle.
   struct Assignment {
     std::uint32_t incarnation = 0;  ///< 0: nobody (the vehicle was lost)

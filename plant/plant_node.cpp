@@ -383,41 +383,39 @@ void PlantNode::follow_lockstep() {
   publish_state(0);
   stepping_ = true;
   advance();
-  dds::Watchdog watchdog(options_.startup_timeout);
-  dds::Watchdog rejoin(plant_options_.rejoin_timeout);
-  std::int64_t seen = k_;
-  std::string paused;
-  while (!finished_ && !fault_) {
-    fail_if_peer_failed();
-    if (node_.shutdown_requested()) throw dds::Interrupted("plant: interrupted");
-    fail_if_a_needed_disturbance_was_refused();
-    watch_recorder();
-    note_recorder_lag();
-    const std::string waiting = paused_for();
-    // Without the supervisor the run cannot end: stop where it left us (at
-    // the last step it granted, or paused, where no one else can resume it).
-    const bool held_by_grant = answered(k_) && !gate_.covered(k_ + 1);
-    if (const auto gone = node_.peers().lost({dds::Role::kSupervisor}); gone && (held_by_grant || !waiting.empty())) {
-      throw std::runtime_error(
-          fmt::format("plant: {}: stopped at step {}, {}", *gone, k_,
-                      held_by_grant ? "the last step it granted" : "paused waiting for " + waiting));
+  struct Turn {
+    PlantNode& p;
+    dds::Watchdog rejoin;
+    std::string paused;  ///< what the run waits for, as last published; empty while it runs
+    bool done() const { return p.finished_ || p.fault_; }
+    void before_pump() {
+      p.fail_if_peer_failed();
+      p.fail_if_a_needed_disturbance_was_refused();
+      p.watch_recorder();
+      p.note_recorder_lag();
+      const std::string waiting = p.paused_for();
+      // Without the supervisor the run cannot end: stop where it left us (at
+      // the last step it granted, or paused, where no one else can resume it).
+      const bool held_by_grant = p.answered(p.k_) && !p.gate_.covered(p.k_ + 1);
+      if (const auto gone = p.node_.peers().lost({dds::Role::kSupervisor}); gone && (held_by_grant || !waiting.empty())) {
+        throw std::runtime_error(fmt::format("plant: {}: stopped at step {}, {}", *gone, p.k_,
+                                             held_by_grant ? "the last step it granted" : "paused waiting for " + waiting));
+      }
+      p.watch_lost_vehicles(rejoin);
+      if (waiting != paused) {
+        p.node_.publish_status(!waiting.empty() ? dds::Phase::kPaused : dds::Phase::kRunning, p.k_,
+                               !waiting.empty() ? fmt::format("paused at step {}: waiting for {}", p.k_, waiting)
+                                                : fmt::format("resumed at step {}", p.k_));
+        paused = waiting;
+        p.advance();  // a recorder that came back may let the run go on
+      }
     }
-    watch_lost_vehicles(rejoin);
-    if (waiting != paused) {
-      node_.publish_status(!waiting.empty() ? dds::Phase::kPaused : dds::Phase::kRunning, k_,
-                           !waiting.empty() ? fmt::format("paused at step {}: waiting for {}", k_, waiting)
-                                            : fmt::format("resumed at step {}", k_));
-      paused = waiting;
-      advance();  // a recorder that came back may let the run go on
-    }
-    if (k_ != seen || !waiting.empty()) {
-      seen = k_;
-      watchdog = dds::Watchdog(options_.step_timeout);
-    }
-    if (watchdog.expired()) throw dds::WatchdogExpired("plant: " + stall_reason(k_, watchdog.bound()));
-    node_.pump(std::min(kResendPeriod, watchdog.remaining()));
-    write_trajectory();
-  }
+    std::int64_t progress() const { return p.k_; }
+    bool held() const { return !paused.empty(); }
+    std::string stall(double bound) const { return p.stall_reason(p.k_, bound); }
+    void after_pump() { p.write_trajectory(); }
+  } turn{*this, dds::Watchdog(plant_options_.rejoin_timeout), ""};
+  dds::follow(node_, {options_.startup_timeout, options_.step_timeout, kResendPeriod}, turn);
   write_trajectory();
 }
 
@@ -604,66 +602,64 @@ std::optional<std::string> PlantNode::hand_over_the_recording(bool run_done) {
                                     : fmt::format(" and no more within {} s", options_.step_timeout));
 }
 
-std::optional<std::string> PlantNode::finish(dds::Phase phase, std::string message) {
+std::optional<std::string> PlantNode::close_the_recording(dds::Phase phase) {
+  if (recording_closed_) return std::nullopt;
+  recording_closed_ = true;
   // A run that ends early still closes the row of its last state when that
   // state's commands are in (a physical fault closed it already).
   if (state_published_ && !epilogue_published_ && !fault_ && (!lockstep_ || answered(k_))) publish_epilogue();
   trajectory_.buffer().close();
   write_trajectory();
-  std::optional<std::string> failure;
-  if (recording_ && phase != dds::Phase::kInterrupted) {
-    // A recording that is not complete is never a success.
-    if (const auto incomplete = hand_over_the_recording(phase == dds::Phase::kDone)) {
-      fmt::print(stderr, "plant: {}\n", *incomplete);
-      if (phase == dds::Phase::kDone) {
-        phase = dds::Phase::kFailed;
-        message = "plant: " + *incomplete;
-        failure = message;
-      }
-    }
-  }
-  // The agents' acknowledgements matter only when the run completes (the
-  // final state), and a dead agent would never give them.
+  if (!recording_ || phase == dds::Phase::kInterrupted) return std::nullopt;
+  const std::optional<std::string> incomplete = hand_over_the_recording(phase == dds::Phase::kDone);
+  if (incomplete) fmt::print(stderr, "plant: {}\n", *incomplete);
+  return phase == dds::Phase::kDone ? incomplete : std::nullopt;  // a recording that is not complete is never a success
+}
+
+void PlantNode::wait_for_acknowledgements(bool states) {
   node_.unlocked([&] {
-    return (phase != dds::Phase::kDone || states_.writer().wait_for_acks(options_.step_timeout)) &&
+    return (!states || states_.writer().wait_for_acks(options_.step_timeout)) &&
            trajectory_.writer().wait_for_acks(options_.step_timeout);
   });
-  node_.publish_status(phase, k_, message);
-  if (phase != dds::Phase::kInterrupted) {
-    dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
+}
+
+void PlantNode::on_start() {
+  start();
+  started_ = std::chrono::steady_clock::now();
+}
+
+void PlantNode::on_follow() {
+  if (lockstep_) {
+    follow_lockstep();
+  } else {
+    run_realtime();
   }
-  return failure;
+  if (fault_) throw dds::Stopped("plant: " + fault_->message, fault_->message);
+}
+
+std::string PlantNode::on_done() {
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  const std::string report = fmt::format(
+      "done at step {} (t = {} s) in {:.3f} s wall: {:.0f} steps/s; {} commands and {} "
+      "disturbances rejected; {} deadline misses",
+      last_step_, plant_.time(), wall, static_cast<double>(last_step_) / wall, rejected_commands_,
+      rejected_disturbances_, deadline_misses_);
+  fmt::print(stderr, "plant: {}\n", report);
+  if (const auto incomplete = close_the_recording(dds::Phase::kDone)) throw std::runtime_error("plant: " + *incomplete);
+  // The agents' acknowledgements matter only when the run completes (the
+  // final state), and a dead agent would never give them.
+  wait_for_acknowledgements(true);
+  return report;
+}
+
+void PlantNode::on_end(dds::Phase phase, const std::exception&) {
+  close_the_recording(phase);
+  wait_for_acknowledgements(false);
 }
 
 void PlantNode::run() {
-  std::string report;
-  try {
-    start();
-    const auto started = std::chrono::steady_clock::now();
-    if (lockstep_) {
-      follow_lockstep();
-    } else {
-      run_realtime();
-    }
-    if (fault_) throw PhysicsStopped("plant: " + fault_->message);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    report = fmt::format(
-        "done at step {} (t = {} s) in {:.3f} s wall: {:.0f} steps/s; {} commands and {} "
-        "disturbances rejected; {} deadline misses",
-        last_step_, plant_.time(), wall, static_cast<double>(last_step_) / wall, rejected_commands_,
-        rejected_disturbances_, deadline_misses_);
-  } catch (const PhysicsStopped& e) {
-    finish(dds::Phase::kStopped, fault_->message);
-    throw;
-  } catch (const dds::Interrupted& e) {
-    finish(dds::Phase::kInterrupted, fmt::format("{} (at step {})", e.what(), k_));
-    throw;
-  } catch (const std::exception& e) {
-    finish(dds::Phase::kFailed, e.what());
-    throw;
-  }
-  fmt::print(stderr, "plant: {}\n", report);
-  if (const auto failure = finish(dds::Phase::kDone, report)) throw std::runtime_error(*failure);
+  dds::drive(node_, *this, {dds::Departure::kAfterTheSupervisor, dds::Departure::kAfterTheSupervisor},
+             options_.startup_timeout);
 }
 
 }  // namespace barsim::plant

@@ -17,6 +17,7 @@
 #include "core/sim/physics_check.hpp"
 #include "core/sim/plant.hpp"
 #include "runtime/command_admission.hpp"
+#include "runtime/lifecycle.hpp"
 #include "runtime/messages.hpp"
 #include "runtime/event_ledger.hpp"
 #include "runtime/event_reports.hpp"
@@ -42,13 +43,7 @@ struct PlantOptions {
   std::size_t recording_buffer = 16384;
 };
 
-/// The run stopped on a physical fault.
-class PhysicsStopped : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-class PlantNode {
+class PlantNode : private dds::Lifecycle {
  public:
   PlantNode(const dds::NodeOptions& options, const PlantOptions& plant_options, dds::ShutdownSignals& signals);
   ~PlantNode() { node_.stop_listening(); }
@@ -58,6 +53,15 @@ class PlantNode {
   void run();
 
  private:
+  // The lifecycle (dds::drive).
+  void on_start() override;
+  /// Lockstep or realtime to the last step; throws dds::Stopped on a physical fault.
+  void on_follow() override;
+  /// The recording handed over and the final state acknowledged; fails a run whose recording is not complete.
+  std::string on_done() override;
+  void on_end(dds::Phase phase, const std::exception& why) override;
+  std::int64_t step() const override { return k_; }
+
   /// The commands the plant has of one vehicle (who flies it is in roster_).
   struct Vehicle {
     dds::CommandSample command;  ///< the newest valid command
@@ -128,9 +132,13 @@ class PlantNode {
   /// Waits (bounded) until the recorder confirmed every row; why not, if it
   /// did not. Waits for a recorder that is away only when the run is done.
   std::optional<std::string> hand_over_the_recording(bool run_done);
-  /// Hands the recorder every state published, then says why the run ended;
-  /// returns why a run that was done failed after all (its recording is not complete).
-  std::optional<std::string> finish(dds::Phase phase, std::string message);
+  /// Publishes the epilogue if the last state's answers are in, writes the
+  /// rest of the trajectory and hands the recording over (not after an
+  /// interruption); once. Returns why a run that is done cannot count as
+  /// a success (its recording is not complete).
+  std::optional<std::string> close_the_recording(dds::Phase phase);
+  /// Waits (bounded, lock released) for the recorder's acknowledgements, and the agents' with `states`.
+  void wait_for_acknowledgements(bool states);
 
   dds::NodeOptions options_;
   PlantOptions plant_options_;
@@ -170,6 +178,8 @@ class PlantNode {
   bool finished_ = false;
   bool state_published_ = false;
   bool epilogue_published_ = false;
+  bool recording_closed_ = false;
+  std::chrono::steady_clock::time_point started_;  ///< when the run started (after start-up)
   std::optional<PhysicsFault> fault_;
   std::uint32_t rejected_commands_ = 0;
   std::map<std::string, std::uint32_t> rejection_reasons_;

@@ -81,7 +81,7 @@ std::optional<std::string> RecorderNode::why_the_run_ended() const {
   }
 }
 
-void RecorderNode::start() {
+void RecorderNode::on_start() {
   node_.publish_status(dds::Phase::kStarting, 0, "waiting for the supervisor's run info");
   node_.wait_until(
       [&] { return node_.run_info().has_value(); }, options_.startup_timeout,
@@ -91,6 +91,7 @@ void RecorderNode::start() {
   node_.wait_for_match(*trajectory_, 1, "the plant's trajectory writer", options_.startup_timeout);
   node_.publish_status(dds::Phase::kReady, 0, "recording to " + out_.string());
   fmt::print(stderr, "recorder: recording to {} (run {})\n", out_.string(), node_.run_id());
+  started_ = std::chrono::steady_clock::now();
 }
 
 bool RecorderNode::state_lost(std::int64_t step) const {
@@ -172,7 +173,8 @@ void RecorderNode::emit_rows_after_gaps() {
 }
 
 void RecorderNode::finish(const std::string& status) {
-  if (!recorder_) return;
+  if (!recorder_ || written_) return;
+  written_ = true;
   node_.pump(0.0);  // what is still in the readers
   emit_ready_rows();
   if (status != "completed") emit_rows_after_gaps();
@@ -197,61 +199,61 @@ void RecorderNode::finish(const std::string& status) {
                      {"commands", statistics_.to_json()}});
 }
 
-void RecorderNode::run() {
-  try {
-    start();
-    started_ = std::chrono::steady_clock::now();
-    dds::Watchdog idle(options_.startup_timeout + 3.0 * options_.step_timeout);
-    std::int64_t seen = next_;
-    while (!finished()) {
-      if (const auto ended = why_the_run_ended()) {
-        finish(*ended);
-        if (*ended == "interrupted") {
-          throw dds::Interrupted("recorder: stopping because the plant was interrupted: " +
-                                 node_.peers().find(dds::Role::kPlant, 0)->message);
-        }
-        throw std::runtime_error("recorder: the run ended early: " + *ended);
+void RecorderNode::on_follow() {
+  struct Turn {
+    RecorderNode& r;
+    std::int64_t flushed;
+    bool done() const { return r.finished(); }
+    void before_pump() {
+      const auto ended = r.why_the_run_ended();
+      if (!ended) return;
+      r.finish(*ended);
+      if (*ended == "interrupted") {
+        throw dds::Interrupted("recorder: stopping because the plant was interrupted: " +
+                               r.node_.peers().find(dds::Role::kPlant, 0)->message);
       }
-      if (node_.shutdown_requested()) {
-        finish("interrupted");
-        throw dds::Interrupted(fmt::format("recorder: interrupted after {} steps", next_));
-      }
-      if (idle.expired()) {
-        finish("stalled");
-        throw dds::WatchdogExpired(
-            fmt::format("recorder: no new step for {} s (have {} of {})", idle.bound(), next_, last_step_ + 1));
-      }
-      node_.pump(std::min(kBatchPeriod, idle.remaining()));
-      emit_ready_rows();
+      throw std::runtime_error("recorder: the run ended early: " + *ended);
+    }
+    std::int64_t progress() const { return r.next_; }
+    bool held() const { return r.node_.peers().plant_paused(); }
+    std::string stall(double bound) const {
+      return fmt::format("no new step for {} s (have {} of {})", bound, r.next_, r.last_step_ + 1);
+    }
+    void after_pump() {
+      r.emit_ready_rows();
       // Rows reach the file once per batch period: a live run can be followed
       // in trajectory.csv, and a killed recorder loses at most one period's rows.
-      if (next_ != seen) recorder_->flush();
-      confirm_rows();
-      if (next_ != seen || node_.peers().plant_paused()) {
-        seen = next_;
-        idle.restart();
-      }
+      if (r.next_ != flushed) r.recorder_->flush();
+      flushed = r.next_;
+      r.confirm_rows();
     }
-    if (!missing_.empty()) {  // the plant dropped states this recorder had not confirmed: never a success
-      const std::string status = fmt::format(
-          "failed: the recording misses the rows of steps {} to {} ({} rows): the plant dropped states before this "
-          "recorder confirmed them",
-          missing_.front().first, missing_.back().last, missing_rows());
-      finish(status);
-      throw std::runtime_error("recorder: " + status.substr(8));
-    }
-    finish("completed");
-    node_.publish_status(dds::Phase::kDone, last_step_, fmt::format("wrote {} rows", recorder_->rows()));
-    fmt::print(stderr, "recorder: wrote {} rows to {}\n", recorder_->rows(), out_.string());
-    dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
-  } catch (const dds::Interrupted& e) {
-    node_.publish_status(dds::Phase::kInterrupted, next_, e.what());
-    throw;
-  } catch (const std::exception& e) {
-    node_.publish_status(dds::Phase::kFailed, next_, e.what());
-    dds::leave_after_the_supervisor(node_, node_.peers(), options_.startup_timeout);
-    throw;
+  } turn{*this, next_};
+  const double bound = options_.startup_timeout + 3.0 * options_.step_timeout;
+  dds::follow(node_, {bound, bound, kBatchPeriod}, turn);
+}
+
+std::string RecorderNode::on_done() {
+  if (!missing_.empty()) {  // the plant dropped states this recorder had not confirmed: never a success
+    const std::string status = fmt::format(
+        "failed: the recording misses the rows of steps {} to {} ({} rows): the plant dropped states before this "
+        "recorder confirmed them",
+        missing_.front().first, missing_.back().last, missing_rows());
+    finish(status);
+    throw std::runtime_error("recorder: " + status.substr(8));
   }
+  finish("completed");
+  fmt::print(stderr, "recorder: wrote {} rows to {}\n", recorder_->rows(), out_.string());
+  return fmt::format("wrote {} rows", recorder_->rows());
+}
+
+void RecorderNode::on_end(dds::Phase phase, const std::exception& why) {
+  if (phase == dds::Phase::kInterrupted) return finish("interrupted");
+  finish(dynamic_cast<const dds::WatchdogExpired*>(&why) != nullptr ? "stalled" : fmt::format("failed: {}", why.what()));
+}
+
+void RecorderNode::run() {
+  dds::drive(node_, *this, {dds::Departure::kAfterTheSupervisor, dds::Departure::kAfterTheSupervisor},
+             options_.startup_timeout);
 }
 
 }  // namespace barsim::recorder

@@ -15,19 +15,27 @@
 
 #include "core/run/run_recorder.hpp"
 #include "runtime/command_statistics.hpp"
+#include "runtime/lifecycle.hpp"
 #include "runtime/messages.hpp"
 #include "runtime/node.hpp"
 #include "runtime/recording_buffer.hpp"
 
 namespace barsim::recorder {
 
-class RecorderNode {
+class RecorderNode : private dds::Lifecycle {
  public:
   RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals& signals, std::filesystem::path out);
   void run();
 
  private:
-  void start();
+  // The lifecycle (dds::drive).
+  void on_start() override;
+  void on_follow() override;
+  std::string on_done() override;
+  /// Writes the run directory with what ended the run, unless it is written.
+  void on_end(dds::Phase phase, const std::exception& why) override;
+  std::int64_t step() const override { return next_; }
+
   void on_states(const dds::StateBatch& batch);
   void on_report(const dds::EventReport& m);
   /// Writes every row whose state and held commands have arrived, in order.
@@ -41,6 +49,7 @@ class RecorderNode {
   bool state_lost(std::int64_t step) const;
   void note_missing(std::int64_t row);
   std::int64_t missing_rows() const;
+  /// Writes the run directory's summary with this status (once).
   void finish(const std::string& status);
   /// The summary's status if another participant ended the run early.
   std::optional<std::string> why_the_run_ended() const;
@@ -53,7 +62,8 @@ class RecorderNode {
   const dds::Reader* trajectory_ = nullptr;
   dds::Publication<dds::Recorded> recorded_;
   std::optional<RunRecorder> recorder_;
-  std::chrono::steady_clock::time_point started_;
+  bool written_ = false;  ///< finish() wrote the run directory
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();  ///< reset once ready
   std::map<std::int64_t, dds::PlantSample> pending_states_;
   std::optional<dds::PlantSample> epilogue_;
   std::vector<RunIncident> incidents_;

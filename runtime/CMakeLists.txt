@@ -10,6 +10,7 @@ add_library(barsim_runtime
   event_reports.cpp
   freeze_watch.cpp
   latency_histogram.cpp
+  lifecycle.cpp
   lockstep_gate.cpp
   main_support.cpp
   messages.cpp

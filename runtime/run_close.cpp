@@ -29,4 +29,35 @@ void stay_until_ended(Node& node, const PeerTable& peers, Role role, EndOf end, 
   }
 }
 
+namespace {
+
+class NodeHost final : public LifecycleHost {
+ public:
+  NodeHost(Node& node, double timeout) : node_(node), timeout_(timeout) {}
+  void publish_status(Phase phase, std::int64_t step, const std::string& message) override {
+    node_.publish_status(phase, step, message);
+  }
+  void depart(Departure departure) noexcept override {
+    switch (departure) {
+      case Departure::kAtOnce:
+        return;
+      case Departure::kAfterTheSupervisor:
+        return leave_after_the_supervisor(node_, node_.peers(), timeout_);
+      case Departure::kAfterTheRecorder:
+        return stay_until_ended(node_, node_.peers(), Role::kRecorder, EndOf::kStatus, timeout_);
+    }
+  }
+
+ private:
+  Node& node_;
+  double timeout_;
+};
+
+}  // namespace
+
+void drive(Node& node, Lifecycle& lifecycle, const Departures& departures, double timeout) {
+  NodeHost host(node, timeout);
+  drive(host, lifecycle, departures);
+}
+
 }  // namespace barsim::dds

@@ -1,6 +1,7 @@
 // How a process that has done its part leaves a run: the supervisor first.
 #pragma once
 
+#include "runtime/lifecycle.hpp"
 #include "runtime/node.hpp"
 #include "runtime/peers.hpp"
 
@@ -30,5 +31,9 @@ void stay_until_ended(Node& node, const PeerTable& peers, Role role, EndOf end, 
 inline void leave_after_the_supervisor(Node& node, const PeerTable& peers, double timeout) noexcept {
   stay_until_ended(node, peers, Role::kSupervisor, EndOf::kProcess, timeout);
 }
+
+/// drive() for a node: the node publishes the statuses, and each departure
+/// waits at most `timeout` seconds (the node's --startup-timeout).
+void drive(Node& node, Lifecycle& lifecycle, const Departures& departures, double timeout);
 
 }  // namespace barsim::dds

@@ -113,31 +113,31 @@ void SupervisorNode::grant(std::int64_t horizon) {
 }
 
 void SupervisorNode::follow_the_plant() {
-  std::string phase;
-  dds::Watchdog progress(3.0 * options_.step_timeout + options_.startup_timeout);
-  std::int64_t seen = -1;
-  while (!node_.peers().in_phase(dds::Role::kPlant, 0, {dds::Phase::kDone})) {
-    fail_if_peer_failed();
-    const std::int64_t step = plant_step();
-    if (step != seen || node_.peers().plant_paused()) {
-      seen = step;
-      progress.restart();
+  struct Turn {
+    SupervisorNode& s;
+    std::string phase;
+    bool done() const { return s.node_.peers().in_phase(dds::Role::kPlant, 0, {dds::Phase::kDone}); }
+    void before_pump() {
+      s.fail_if_peer_failed();
+      const std::int64_t step = s.plant_step();
+      // Keep the grant at least half a horizon ahead of the plant.
+      if (s.granted_ < s.last_step_ && step + s.horizon_steps_ / 2 >= s.granted_) {
+        s.grant(std::min(s.last_step_, step + s.horizon_steps_));
+      }
+      if (const std::string now = s.phase_at(step); now != phase) {
+        phase = now;
+        s.node_.publish_status(dds::Phase::kRunning, step, "phase: " + phase);
+      }
     }
-    // Keep the grant at least half a horizon ahead of the plant.
-    if (granted_ < last_step_ && step + horizon_steps_ / 2 >= granted_) {
-      grant(std::min(last_step_, step + horizon_steps_));
+    std::int64_t progress() const { return s.plant_step(); }
+    bool held() const { return s.node_.peers().plant_paused(); }
+    std::string stall(double bound) const {
+      return fmt::format("the plant made no progress for {} s (at step {})", bound, s.plant_step());
     }
-    if (const std::string now = phase_at(step); now != phase) {
-      phase = now;
-      node_.publish_status(dds::Phase::kRunning, step, "phase: " + phase);
-    }
-    if (node_.shutdown_requested()) throw dds::Interrupted("supervisor: interrupted");
-    if (progress.expired()) {
-      throw dds::WatchdogExpired(
-          fmt::format("supervisor: the plant made no progress for {} s (at step {})", progress.bound(), step));
-    }
-    node_.pump(progress.remaining());
-  }
+    void after_pump() {}
+  } turn{*this, ""};
+  const double bound = 3.0 * options_.step_timeout + options_.startup_timeout;
+  dds::follow(node_, {bound, bound, bound}, turn);
 }
 
 void SupervisorNode::wait_for_recorder() {
@@ -151,22 +151,21 @@ void SupervisorNode::wait_for_recorder() {
       [&] { return fmt::format("the recorder did not finish within {} s", options_.startup_timeout); });
 }
 
+void SupervisorNode::on_start() {
+  wait_for_participants();
+  grant(std::min(last_step_, horizon_steps_));
+}
+
+std::string SupervisorNode::on_done() {
+  wait_for_recorder();
+  fmt::print(stderr, "supervisor: the run is over ({} steps)\n", last_step_);
+  return "the run is over";
+}
+
 void SupervisorNode::run() {
-  try {
-    wait_for_participants();
-    grant(std::min(last_step_, horizon_steps_));
-    follow_the_plant();
-    wait_for_recorder();
-    node_.publish_status(dds::Phase::kDone, last_step_, "the run is over");
-    fmt::print(stderr, "supervisor: the run is over ({} steps)\n", last_step_);
-  } catch (const dds::Interrupted& e) {
-    node_.publish_status(dds::Phase::kInterrupted, plant_step(), e.what());
-    throw;
-  } catch (const std::exception& e) {
-    node_.publish_status(dds::Phase::kFailed, plant_step(), e.what());
-    dds::stay_until_ended(node_, node_.peers(), dds::Role::kRecorder, dds::EndOf::kStatus, options_.startup_timeout);
-    throw;
-  }
+  // The first to leave a run, once the recorder has written it; when the run
+  // failed, after the recorder's final status.
+  dds::drive(node_, *this, {dds::Departure::kAtOnce, dds::Departure::kAfterTheRecorder}, options_.startup_timeout);
 }
 
 }  // namespace barsim::supervisor

@@ -6,6 +6,7 @@
 
 #include <optional>
 
+#include "runtime/lifecycle.hpp"
 #include "runtime/node.hpp"
 
 namespace barsim::supervisor {
@@ -15,12 +16,19 @@ struct SupervisorOptions {
   bool recorder = true;  ///< a recorder takes part; wait for it and announce it
 };
 
-class SupervisorNode {
+class SupervisorNode : private dds::Lifecycle {
  public:
   SupervisorNode(const dds::NodeOptions& options, const SupervisorOptions& supervisor, dds::ShutdownSignals& signals);
   void run();
 
  private:
+  // The lifecycle (dds::drive).
+  void on_start() override;
+  void on_follow() override { follow_the_plant(); }
+  std::string on_done() override;
+  void on_end(dds::Phase, const std::exception&) override {}
+  std::int64_t step() const override { return plant_step(); }
+
   void wait_for_participants();
   /// Issues every event effective at or before step horizon, then the grant.
   void grant(std::int64_t horizon);

@@ -1,0 +1,50 @@
+// The seam to the middleware holds: outside the middleware's folder
+// (runtime/cyclone/), the IDL and the middleware's own tests, no source file
+// includes Cyclone's headers, calls its C API or names a generated type.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+bool in_the_middleware(const fs::path& relative) {
+  const std::string p = relative.generic_string();
+  return p.starts_with("runtime/cyclone/") || p.starts_with("idl/") || p.starts_with("tests/unit/runtime/cyclone/");
+}
+
+TEST(Seam, NoSourceOutsideTheMiddlewareNamesCyclone) {
+  const fs::path root = BARSIM_SOURCE_DIR;
+  const std::regex cyclone(R"(\bbarsim_msg_|\bdds_[a-z]|\bDDS_[A-Z]+_|[<"]dds/)");
+  std::vector<std::string> offenders;
+  std::size_t scanned = 0;
+  for (const char* dir : {"core", "runtime", "plant", "supervisor", "recorder", "bridge", "uav_agent", "tools",
+                          "examples", "tests", "bench"}) {
+    if (!fs::exists(root / dir)) continue;
+    for (const auto& entry : fs::recursive_directory_iterator(root / dir)) {
+      const std::string ext = entry.path().extension().string();
+      if (!entry.is_regular_file() || (ext != ".cpp" && ext != ".hpp")) continue;
+      const fs::path relative = fs::relative(entry.path(), root);
+      if (in_the_middleware(relative)) continue;
+      ++scanned;
+      std::ifstream in(entry.path());
+      int number = 0;
+      for (std::string line; std::getline(in, line);) {
+        ++number;
+        if (std::regex_search(line, cyclone)) offenders.push_back(relative.generic_string() + ":" + std::to_string(number) + ": " + line);
+      }
+    }
+  }
+  EXPECT_GT(scanned, 100u) << "the source tree was not found at " << root;
+  std::ostringstream listed;
+  for (const std::string& o : offenders) listed << "\n  " << o;
+  EXPECT_TRUE(offenders.empty()) << "Cyclone named outside runtime/cyclone/:" << listed.str();
+}
+
+}  // namespace
