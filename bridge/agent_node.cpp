@@ -38,8 +38,7 @@ AgentNode::AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& sign
                              {.wake = Wake::kListener, .newest_only = !lockstep_});
   node_.subscribe(dds::kSetpointTopic, [this](const auto& m, const auto&) { on_setpoint(m); },
                   {.wake = Wake::kListener});
-  node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { grant_ = m; },
-                  {.wake = Wake::kListener});
+  node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { grant_ = m; }, {.wake = Wake::kListener});
   node_.subscribe(dds::kAssignmentTopic, [this](const auto& m, const auto&) { on_assignment(m); });
   node_.set_reaction([this] { advance(); });
 }

@@ -238,9 +238,7 @@ dds::LockstepGate::Answers PlantNode::answers() const {
 
 bool PlantNode::answered(std::int64_t k) const { return dds::LockstepGate::answered(k, answers()); }
 
-bool PlantNode::streams_matched() const {
-  return states_.writer().matched() >= 2 && commands_->matched() >= 2;
-}
+bool PlantNode::streams_matched() const { return states_.writer().matched() >= 2 && commands_->matched() >= 2; }
 
 void PlantNode::wait_for_grant(std::int64_t k, double timeout) {
   node_.wait_until(
@@ -397,9 +395,11 @@ void PlantNode::follow_lockstep() {
       // Without the supervisor the run cannot end: stop where it left us (at
       // the last step it granted, or paused, where no one else can resume it).
       const bool held_by_grant = p.answered(p.k_) && !p.gate_.covered(p.k_ + 1);
-      if (const auto gone = p.node_.peers().lost({dds::Role::kSupervisor}); gone && (held_by_grant || !waiting.empty())) {
-        throw std::runtime_error(fmt::format("plant: {}: stopped at step {}, {}", *gone, p.k_,
-                                             held_by_grant ? "the last step it granted" : "paused waiting for " + waiting));
+      if (const auto gone = p.node_.peers().lost({dds::Role::kSupervisor});
+          gone && (held_by_grant || !waiting.empty())) {
+        throw std::runtime_error(
+            fmt::format("plant: {}: stopped at step {}, {}", *gone, p.k_,
+                        held_by_grant ? "the last step it granted" : "paused waiting for " + waiting));
       }
       p.watch_lost_vehicles(rejoin);
       if (waiting != paused) {
@@ -494,8 +494,7 @@ void PlantNode::publish_progress(std::int64_t k) {
 void PlantNode::publish(const dds::PlantSample& sample) {
   state_published_ = true;
   // State k closes row k-1; the epilogue closes row k.
-  rows_closed_ =
-      std::max(rows_closed_, (sample.flags & dds::kStateEpilogue) != 0 ? sample.step + 1 : sample.step);
+  rows_closed_ = std::max(rows_closed_, (sample.flags & dds::kStateEpilogue) != 0 ? sample.step + 1 : sample.step);
   last_state_ = sample;
   states_.write(last_state_);
   if (trajectory_.add(last_state_)) node_.notify();
@@ -523,8 +522,8 @@ void PlantNode::report_lost_rows() {
         "the recorder was away longer than the {} states the plant keeps (--recording-buffer): states {} "
         "to {} were dropped before it confirmed them; the rows that need them are lost",
         trajectory_.buffer().capacity(), r.first, r.last);
-    incidents_.write(
-        dds::Incident{r.first, static_cast<double>(r.first) * h_, dds::IncidentKind::kRowsLost, 0, 0.0, message, r.last});
+    incidents_.write(dds::Incident{r.first, static_cast<double>(r.first) * h_, dds::IncidentKind::kRowsLost, 0, 0.0,
+                                   message, r.last});
     fmt::print(stderr, "plant: {}\n", message);
   }
   lost_reported_ = lost.size();

@@ -248,7 +248,8 @@ std::string RecorderNode::on_done() {
 
 void RecorderNode::on_end(dds::Phase phase, const std::exception& why) {
   if (phase == dds::Phase::kInterrupted) return finish("interrupted");
-  finish(dynamic_cast<const dds::WatchdogExpired*>(&why) != nullptr ? "stalled" : fmt::format("failed: {}", why.what()));
+  finish(dynamic_cast<const dds::WatchdogExpired*>(&why) != nullptr ? "stalled"
+                                                                    : fmt::format("failed: {}", why.what()));
 }
 
 void RecorderNode::run() {

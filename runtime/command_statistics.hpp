@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/model/parameters.hpp"
-#include "runtime/messages.hpp"
 #include "runtime/latency_histogram.hpp"
+#include "runtime/messages.hpp"
 
 namespace barsim::dds {
 

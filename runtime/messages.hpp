@@ -156,10 +156,10 @@ struct VehicleDescription {
   double cable_length = 0.0;  ///< [m]
   double attachment = 0.0;    ///< d_j [m]
   VehicleGains gains;
-  double bar_mass_estimate = 0.0;  ///< [kg]
-  double mass_estimate = 0.0;      ///< [kg]
+  double bar_mass_estimate = 0.0;                               ///< [kg]
+  double mass_estimate = 0.0;                                   ///< [kg]
   std::array<double, kSaturationChannels.size()> saturation{};  ///< sigma per channel, in the bit order of saturated
-  Vector3 hover_thrust = Vector3::Zero();                        ///< u_j* [N] (companion eq. 24)
+  Vector3 hover_thrust = Vector3::Zero();                       ///< u_j* [N] (companion eq. 24)
   std::string origin;
 };
 

@@ -84,9 +84,9 @@ class Participant {
   /// The endpoint factories, one pair per topic type. liveliness_lease > 0:
   /// the writer's liveliness is automatic with that lease, so readers see
   /// its instances go not-alive within about the lease when the process dies.
-#define BARSIM_ENDPOINT_FACTORIES(spec, type, name, delivery, scope)                                         \
+#define BARSIM_ENDPOINT_FACTORIES(spec, type, name, delivery, scope)                                              \
   virtual std::unique_ptr<Writer<type>> create_writer(const TopicSpec<type>& topic, double liveliness_lease) = 0; \
-  virtual std::unique_ptr<Reader> create_reader(const TopicSpec<type>& topic, ReaderOptions options,             \
+  virtual std::unique_ptr<Reader> create_reader(const TopicSpec<type>& topic, ReaderOptions options,              \
                                                 SampleHandler<type> handler) = 0;
   BARSIM_TOPICS(BARSIM_ENDPOINT_FACTORIES)
 #undef BARSIM_ENDPOINT_FACTORIES
@@ -104,8 +104,8 @@ class Participant {
 /// How to open a participant.
 struct ParticipantConfig {
   int domain = 0;
-  std::string config_text;      ///< the middleware's configuration (barsim never runs on a vendor's defaults)
-  double lease_seconds = 0.0;   ///< > 0: the others drop this participant after this long without hearing it
+  std::string config_text;     ///< the middleware's configuration (barsim never runs on a vendor's defaults)
+  double lease_seconds = 0.0;  ///< > 0: the others drop this participant after this long without hearing it
 };
 
 /// A participant of the middleware barsim is built with.

@@ -34,7 +34,8 @@ struct NodeOptions {
   /// the supervisor makes a new run and every other process joins the one
   /// run announced on the domain (and refuses if there are several).
   std::string run_id;
-  std::filesystem::path middleware_config;  ///< --dds-config; empty: $BARSIM_DDS_CONFIG, else the project's loopback config
+  std::filesystem::path
+      middleware_config;  ///< --dds-config; empty: $BARSIM_DDS_CONFIG, else the project's loopback config
   ClockMode clock = ClockMode::kLockstep;
   double startup_timeout = 30.0;   ///< [s] wall clock, for other participants to appear
   double step_timeout = 10.0;      ///< [s] wall clock, for one step's answer
@@ -106,7 +107,8 @@ class Node {
   const Reader& subscribe(const TopicSpec<T>& spec, Handler handler, SubscribeOptions options = {}) {
     ReaderOptions reader_options{options.wake, options.newest_only, options.state_changes, {}};
     if (options.wake == Wake::kListener) reader_options.on_data = [this](Reader& r) { on_data_available(r); };
-    readers_.push_back(participant_->create_reader(spec, std::move(reader_options), SampleHandler<T>(std::move(handler))));
+    readers_.push_back(
+        participant_->create_reader(spec, std::move(reader_options), SampleHandler<T>(std::move(handler))));
     Reader& reader = *readers_.back();
     if (options.wake == Wake::kBatch) batched_.push_back(&reader);
     if (options.wake == Wake::kListener) reader.take();  // samples that arrived before the listener was set
@@ -195,14 +197,15 @@ class Node {
   FreezeWatch freeze_;
   PeerTable peers_;
   std::string run_id_;
-  std::map<std::string, RunAnnouncement> runs_;  ///< the live runs announced in the lobby, by run id
+  std::map<std::string, RunAnnouncement> runs_;   ///< the live runs announced in the lobby, by run id
   std::vector<std::unique_ptr<Reader>> readers_;  ///< deleted after the listeners are stopped
   std::vector<Reader*> batched_;
   std::function<void()> reaction_;
   std::function<void(const StatusMessage&, const SampleInfo&)> status_hook_;
   std::exception_ptr listener_failure_;
   ShutdownSignals* signals_;
-  std::optional<Publication<StatusMessage>> status_;  ///< with a liveliness lease: the others notice when this process dies
+  std::optional<Publication<StatusMessage>>
+      status_;  ///< with a liveliness lease: the others notice when this process dies
 };
 
 /// Throws std::runtime_error naming the first difference between the run

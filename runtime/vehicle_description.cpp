@@ -14,7 +14,8 @@ VehicleDescription vehicle_description(const Model& model, int index, const Cont
   d.gains = c.gains;
   d.bar_mass_estimate = c.bar_mass_estimate;
   d.mass_estimate = c.vehicle_mass_estimate;
-  for (size_t ch = 0; ch < kSaturationChannels.size(); ++ch) d.saturation[ch] = c.saturation.*kSaturationChannels[ch].member;
+  for (size_t ch = 0; ch < kSaturationChannels.size(); ++ch)
+    d.saturation[ch] = c.saturation.*kSaturationChannels[ch].member;
   d.hover_thrust = equilibrium_input(model, index);  // companion eq. 24
   d.origin = origin;
   return d;

@@ -58,16 +58,15 @@ std::string SupervisorNode::phase_at(std::int64_t step) const {
 }
 
 void SupervisorNode::wait_for_participants() {
-  const dds::RunAnnouncement run{
-      node_.run_id(),
-      node_.origin(),
-      scenario_.name,
-      options_.clock,
-      h_,
-      last_step_,
-      static_cast<std::uint32_t>(scenario_.setpoints.size()),
-      static_cast<std::uint32_t>(scenario_.disturbances.size()),
-      supervisor_.recorder};
+  const dds::RunAnnouncement run{node_.run_id(),
+                                 node_.origin(),
+                                 scenario_.name,
+                                 options_.clock,
+                                 h_,
+                                 last_step_,
+                                 static_cast<std::uint32_t>(scenario_.setpoints.size()),
+                                 static_cast<std::uint32_t>(scenario_.disturbances.size()),
+                                 supervisor_.recorder};
   runs_.write(run);
   fmt::print(stderr, "supervisor: run {} on domain {}\n", node_.run_id(), options_.domain);
   node_.publish_status(dds::Phase::kStarting, 0, "waiting for the plant");

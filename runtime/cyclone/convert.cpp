@@ -118,7 +118,7 @@ CommandSample from_msg(const barsim_msg_VehicleCommand& m) {
 }
 
 barsim_msg_Setpoint to_msg(const SetpointEvent& e) {
-  return barsim_msg_Setpoint{e.sequence,       e.time,           to_msg(e.setpoint.p_W),
+  return barsim_msg_Setpoint{e.sequence,     e.time,           to_msg(e.setpoint.p_W),
                              e.setpoint.yaw, e.setpoint.pitch, c_str(e.label)};
 }
 
@@ -128,23 +128,32 @@ SetpointEvent from_msg(const barsim_msg_Setpoint& m) {
 }
 
 barsim_msg_Disturbance to_msg(const DisturbanceEvent& e) {
-  return barsim_msg_Disturbance{
-      e.sequence, e.time, e.duration, static_cast<int32_t>(e.target), to_msg(e.force), e.bar_offset, c_str(e.label)};
+  return barsim_msg_Disturbance{e.sequence,      e.time,       e.duration,    static_cast<int32_t>(e.target),
+                                to_msg(e.force), e.bar_offset, c_str(e.label)};
 }
 
 DisturbanceEvent from_msg(const barsim_msg_Disturbance& m) {
-  return DisturbanceEvent{m.sequence_number, m.effective_time, m.duration, static_cast<DisturbanceTarget>(m.target),
+  return DisturbanceEvent{m.sequence_number, m.effective_time, m.duration,   static_cast<DisturbanceTarget>(m.target),
                           from_msg(m.force), m.bar_offset,     text(m.label)};
 }
 
 StatusMessage from_msg(const barsim_msg_Status& m) {
-  return StatusMessage{static_cast<Role>(m.role),   m.id,   m.incarnation,     static_cast<Phase>(m.phase),
-                       m.step,                      text(m.origin), text(m.message)};
+  return StatusMessage{static_cast<Role>(m.role),
+                       m.id,
+                       m.incarnation,
+                       static_cast<Phase>(m.phase),
+                       m.step,
+                       text(m.origin),
+                       text(m.message)};
 }
 
 barsim_msg_Status to_msg(const StatusMessage& s) {
-  return barsim_msg_Status{static_cast<std::int32_t>(s.role),  s.id,   s.incarnation,
-                           static_cast<std::int32_t>(s.phase), s.step, c_str(s.origin),
+  return barsim_msg_Status{static_cast<std::int32_t>(s.role),
+                           s.id,
+                           s.incarnation,
+                           static_cast<std::int32_t>(s.phase),
+                           s.step,
+                           c_str(s.origin),
                            c_str(s.message)};
 }
 
@@ -161,15 +170,12 @@ barsim_msg_TimeGrant to_msg(const TimeGrant& g) {
 }
 
 RunAnnouncement from_msg(const barsim_msg_RunInfo& m) {
-  return RunAnnouncement{text(m.run_id),
-                         text(m.supervisor),
-                         text(m.scenario),
-                         m.clock == barsim_msg_RUN_CLOCK_REALTIME ? ClockMode::kRealtime : ClockMode::kLockstep,
-                         m.control_period,
-                         m.last_step,
-                         m.setpoints_total,
-                         m.disturbances_total,
-                         m.recorder};
+  return RunAnnouncement{
+      text(m.run_id),    text(m.supervisor),
+      text(m.scenario),  m.clock == barsim_msg_RUN_CLOCK_REALTIME ? ClockMode::kRealtime : ClockMode::kLockstep,
+      m.control_period,  m.last_step,
+      m.setpoints_total, m.disturbances_total,
+      m.recorder};
 }
 
 barsim_msg_RunInfo to_msg(const RunAnnouncement& a) {
@@ -197,12 +203,12 @@ Assignment from_msg(const barsim_msg_Assignment& m) {
 }
 
 barsim_msg_Incident to_msg(const Incident& i) {
-  return barsim_msg_Incident{i.step,       i.t, static_cast<std::int32_t>(i.kind), i.vehicle_id,
-                             i.latency,    c_str(i.message), i.last_step};
+  return barsim_msg_Incident{i.step,           i.t,        static_cast<std::int32_t>(i.kind), i.vehicle_id, i.latency,
+                             c_str(i.message), i.last_step};
 }
 Incident from_msg(const barsim_msg_Incident& m) {
-  return Incident{m.step, m.t, static_cast<IncidentKind>(m.kind), m.vehicle_id, m.latency, text(m.message),
-                  m.last_step};
+  return Incident{m.step,          m.t,        static_cast<IncidentKind>(m.kind), m.vehicle_id, m.latency,
+                  text(m.message), m.last_step};
 }
 
 barsim_msg_VehicleDescription to_msg(const VehicleDescription& d) {
@@ -245,9 +251,14 @@ barsim_msg_Recorded to_msg(const Recorded& r) { return barsim_msg_Recorded{r.inc
 Recorded from_msg(const barsim_msg_Recorded& m) { return Recorded{m.incarnation, m.rows}; }
 
 barsim_msg_EventReport to_msg(const EventReport& r) {
-  return barsim_msg_EventReport{static_cast<std::int32_t>(r.role), r.id,   c_str(r.origin),
-                                static_cast<std::int32_t>(r.kind), r.sequence_number,
-                                r.applied,                         r.step, c_str(r.reason)};
+  return barsim_msg_EventReport{static_cast<std::int32_t>(r.role),
+                                r.id,
+                                c_str(r.origin),
+                                static_cast<std::int32_t>(r.kind),
+                                r.sequence_number,
+                                r.applied,
+                                r.step,
+                                c_str(r.reason)};
 }
 EventReport from_msg(const barsim_msg_EventReport& m) {
   return EventReport{static_cast<Role>(m.role), m.id,      text(m.origin), static_cast<ReportKind>(m.kind),

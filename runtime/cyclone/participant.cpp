@@ -169,14 +169,14 @@ std::vector<Reader*> CycloneParticipant::wait(double timeout_seconds) {
 
 void CycloneParticipant::wake() { wake_.trigger(); }
 
-#define BARSIM_ENDPOINT_FACTORIES(spec, type, name, delivery, scope)                                          \
-  std::unique_ptr<Writer<type>> CycloneParticipant::create_writer(const TopicSpec<type>& topic,               \
-                                                                  double liveliness_lease) {                  \
-    return make_writer(topic, liveliness_lease);                                                              \
-  }                                                                                                           \
+#define BARSIM_ENDPOINT_FACTORIES(spec, type, name, delivery, scope)                                             \
+  std::unique_ptr<Writer<type>> CycloneParticipant::create_writer(const TopicSpec<type>& topic,                  \
+                                                                  double liveliness_lease) {                     \
+    return make_writer(topic, liveliness_lease);                                                                 \
+  }                                                                                                              \
   std::unique_ptr<Reader> CycloneParticipant::create_reader(const TopicSpec<type>& topic, ReaderOptions options, \
-                                                            SampleHandler<type> handler) {                    \
-    return make_reader(topic, std::move(options), std::move(handler));                                        \
+                                                            SampleHandler<type> handler) {                       \
+    return make_reader(topic, std::move(options), std::move(handler));                                           \
   }
 BARSIM_TOPICS(BARSIM_ENDPOINT_FACTORIES)
 #undef BARSIM_ENDPOINT_FACTORIES

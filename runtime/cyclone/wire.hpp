@@ -35,13 +35,13 @@ namespace barsim::dds::cyclone {
 template <typename T>
 struct Wire;
 
-#define BARSIM_WIRE_TRAITS(type, wire)                                                       \
-  template <>                                                                                \
-  struct Wire<type> {                                                                        \
-    using Type = barsim_msg_##wire;                                                          \
-  };                                                                                         \
-  template <>                                                                                \
-  struct TopicTraits<barsim_msg_##wire> {                                                    \
+#define BARSIM_WIRE_TRAITS(type, wire)                                                      \
+  template <>                                                                               \
+  struct Wire<type> {                                                                       \
+    using Type = barsim_msg_##wire;                                                         \
+  };                                                                                        \
+  template <>                                                                               \
+  struct TopicTraits<barsim_msg_##wire> {                                                   \
     static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_##wire##_desc; } \
   };
 BARSIM_WIRE_TYPES(BARSIM_WIRE_TRAITS)

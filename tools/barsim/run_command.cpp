@@ -48,10 +48,9 @@ class RunMonitor {
                                          phase_ = m.message.substr(7);
                                        }
                                      })),
-        progress_(participant_->create_reader(dds::kProgressTopic, {.wake = dds::Wake::kBatch},
-                                              [this](const dds::Progress& m, const dds::SampleInfo&) {
-                                                step_ = m.step;
-                                              })) {}
+        progress_(
+            participant_->create_reader(dds::kProgressTopic, {.wake = dds::Wake::kBatch},
+                                        [this](const dds::Progress& m, const dds::SampleInfo&) { step_ = m.step; })) {}
   void poll() {
     statuses_->take();
     progress_->take();

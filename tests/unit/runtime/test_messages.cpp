@@ -36,7 +36,7 @@ TEST(Messages, AVehicleDescriptionSaysItsHoverThrustAndWhichLawFliesIt) {
   EXPECT_EQ(d.mass, model.m_vehicle(1));
   EXPECT_EQ(d.hover_thrust, equilibrium_input(model, 1));  // companion eq. 24
   EXPECT_EQ(law_of(d, controllers[1]), VehicleLaw::kBarsim);
-  EXPECT_EQ(law_of(d, controllers[0]), VehicleLaw::kOwn);  // vehicle 1's gains differ
+  EXPECT_EQ(law_of(d, controllers[0]), VehicleLaw::kOwn);   // vehicle 1's gains differ
   d.gains.ki_z = std::numeric_limits<double>::quiet_NaN();  // a bridge with no integrator
   EXPECT_EQ(law_of(d, controllers[1]), VehicleLaw::kOwn);
 }

@@ -86,12 +86,11 @@ TEST(Middleware, TwoRunsOnOneDomainDoNotSeeEachOthersSamples) {
 TEST(Middleware, AnOnDataReaderEndsTheWaitAndIsNamed) {
   auto p = participant_in(213);
   std::vector<TimeGrant> grants;
-  auto reader = p->create_reader(kGrantTopic, {.wake = Wake::kOnData},
-                                 [&](const TimeGrant& g, const SampleInfo& info) {
-                                   EXPECT_TRUE(info.valid_data);
-                                   EXPECT_TRUE(info.alive);
-                                   grants.push_back(g);
-                                 });
+  auto reader = p->create_reader(kGrantTopic, {.wake = Wake::kOnData}, [&](const TimeGrant& g, const SampleInfo& info) {
+    EXPECT_TRUE(info.valid_data);
+    EXPECT_TRUE(info.alive);
+    grants.push_back(g);
+  });
   auto writer = p->create_writer(kGrantTopic, 0.0);
   writer->write(TimeGrant{40, 0.4, 1, 0});
   std::vector<Reader*> ready;

@@ -37,7 +37,8 @@ TEST(Seam, NoSourceOutsideTheMiddlewareNamesCyclone) {
       int number = 0;
       for (std::string line; std::getline(in, line);) {
         ++number;
-        if (std::regex_search(line, cyclone)) offenders.push_back(relative.generic_string() + ":" + std::to_string(number) + ": " + line);
+        if (std::regex_search(line, cyclone))
+          offenders.push_back(relative.generic_string() + ":" + std::to_string(number) + ": " + line);
       }
     }
   }
