@@ -17,8 +17,8 @@ namespace barsim::dds::cyclone {
 barsim_msg_Vec3 to_msg(const Vector3& v);
 Vector3 from_msg(const barsim_msg_Vec3& v);
 
-barsim_msg_Command to_msg(const VehicleCommand& c);
-VehicleCommand from_msg(const barsim_msg_Command& m);
+barsim_msg_AgentCommand to_msg(const VehicleCommand& c);
+VehicleCommand from_msg(const barsim_msg_AgentCommand& m);
 
 barsim_msg_HeldCommand to_msg(const HeldCommand& h);
 HeldCommand from_msg(const barsim_msg_HeldCommand& m);
