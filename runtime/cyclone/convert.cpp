@@ -50,7 +50,8 @@ barsim_msg_Vec3 to_msg(const Vector3& v) { return barsim_msg_Vec3{v(0), v(1), v(
 Vector3 from_msg(const barsim_msg_Vec3& v) { return Vector3(v.x, v.y, v.z); }
 
 barsim_msg_AgentCommand to_msg(const VehicleCommand& c) {
-  return barsim_msg_AgentCommand{to_msg(c.u), to_msg(c.thrust), to_msg(c.r), c.xi, c.saturated, to_msg(c.r_next), c.xi_next};
+  return barsim_msg_AgentCommand{to_msg(c.u), to_msg(c.thrust), to_msg(c.r), c.xi,
+                                 c.saturated, to_msg(c.r_next), c.xi_next};
 }
 
 VehicleCommand from_msg(const barsim_msg_AgentCommand& m) {
