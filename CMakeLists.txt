@@ -48,7 +48,7 @@ add_subdirectory(idl)
 add_subdirectory(runtime)
 # Linked into the bridge kit's shared library too; no interposition, so
 # calls within them stay as fast as in a position-dependent build.
-foreach(library barsim_core barsim_msg barsim_cyclone barsim_runtime)
+foreach(library barsim_core barsim_msg barsim_cyclone barsim_fastdds_types barsim_fastdds barsim_runtime)
   set_target_properties(${library} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${library} PRIVATE -fno-semantic-interposition)
 endforeach()

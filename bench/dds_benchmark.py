@@ -6,9 +6,11 @@
     the DDS exchange of one lockstep step (the plant's state to both agents,
     both answers back) with nothing else, the ceiling for barsim;
   - barsim run lockstep steps per second on the experiment scenario (the
-    plant's own measure, recorder and supervisor included);
-and prints them and their ratios. Target: steps/s >= 0.5 x the
-ddsperf (default mode) round-trip rate.
+    plant's own measure, recorder and supervisor included), with every
+    process on Cyclone, every process on Fast DDS (config/fastdds-loopback.xml),
+    and mixed: the plant and agent 1 on Fast DDS, the others on Cyclone;
+and prints them and their ratios. Targets: Cyclone steps/s >= 0.5 x the
+ddsperf (default mode) round-trip rate; Fast DDS steps/s >= 0.8 x Cyclone's.
 
 The measurements are interleaved over --rounds rounds, so that the load on
 the machine (a shared VM varies by +-15 % within minutes) affects all alike,
@@ -30,6 +32,10 @@ from pathlib import Path
 
 SOURCE = Path(__file__).resolve().parents[1]
 CONFIG = SOURCE / "config" / "cyclonedds-loopback.xml"
+CONFIGS = {"cyclone": CONFIG, "fastdds": SOURCE / "config" / "fastdds-loopback.xml"}
+# The middlewares of barsim run: --dds, then --dds-for ROLE=IMPL.
+SETUPS = {"cyclone": ("cyclone", []), "fastdds": ("fastdds", []),
+          "mixed": ("cyclone", ["--dds-for", "plant=fastdds", "--dds-for", "agent1=fastdds"])}
 STATE_BYTES = 512  # sizeof(barsim_msg_SystemState)
 
 
@@ -60,14 +66,15 @@ def ddsperf_rounds(seconds, domain, mode, pongs=1, size=None):
     return sum(steady) / len(steady)
 
 
-def barsim_steps(binaries, steps, domain):
+def barsim_steps(binaries, steps, domain, setup="cyclone"):
     """Lockstep steps per second of barsim run (the plant's own measure, from
-    its first state to its last)."""
+    its first state to its last), with the middlewares of SETUPS[setup]."""
+    dds, mixed = SETUPS[setup]
     with tempfile.TemporaryDirectory(prefix="barsim-bench-") as out:
         duration = steps * 0.01
         result = subprocess.run([str(binaries / "barsim"), "run", str(SOURCE / "scenarios" / "experiment.toml"),
-                                 "--out", out, "--domain", str(domain), "--dds-config", str(CONFIG),
-                                 "--duration", str(duration), "--quiet", "--no-plots"],
+                                 "--out", out, "--domain", str(domain), "--dds", dds, "--dds-config",
+                                 str(CONFIGS[dds]), *mixed, "--duration", str(duration), "--quiet", "--no-plots"],
                                 capture_output=True, text=True, timeout=600, start_new_session=True)
         if result.returncode != 0:
             raise SystemExit(f"barsim run failed:\n{result.stdout}\n{result.stderr}")
@@ -91,25 +98,31 @@ def main():
     parser.add_argument("--domain", type=int, default=150)
     args = parser.parse_args()
 
-    listener, waitset, two_pongs, steps = [], [], [], []
+    listener, waitset, two_pongs = [], [], []
+    steps = {setup: [] for setup in SETUPS}
     for r in range(args.rounds):
-        domain = args.domain + 4 * r
+        domain = args.domain + 6 * r
         listener.append(ddsperf_rounds(args.seconds, domain, "listener"))
-        steps.append(barsim_steps(Path(args.bin), args.steps, domain + 1))
-        two_pongs.append(ddsperf_rounds(args.seconds, domain + 2, "listener", pongs=2, size=STATE_BYTES))
-        waitset.append(ddsperf_rounds(args.seconds, domain + 3, "waitset"))
+        for k, setup in enumerate(SETUPS):
+            steps[setup].append(barsim_steps(Path(args.bin), args.steps, domain + 1 + k, setup))
+        two_pongs.append(ddsperf_rounds(args.seconds, domain + 4, "listener", pongs=2, size=STATE_BYTES))
+        waitset.append(ddsperf_rounds(args.seconds, domain + 5, "waitset"))
         print(f"round {r + 1}: ddsperf listener {listener[-1]:.0f} rt/s, waitset {waitset[-1]:.0f} rt/s, "
-              f"two pongs {two_pongs[-1]:.0f} rounds/s; barsim {steps[-1]:.0f} steps/s "
-              f"(ratio {steps[-1] / listener[-1]:.2f})", flush=True)
-    rt, rate = statistics.median(listener), statistics.median(steps)
+              f"two pongs {two_pongs[-1]:.0f} rounds/s; barsim " +
+              ", ".join(f"{setup} {steps[setup][-1]:.0f}" for setup in SETUPS) + " steps/s", flush=True)
+    rt, rate = statistics.median(listener), statistics.median(steps["cyclone"])
     print(f"medians of {args.rounds} rounds:")
     print(f"  ddsperf ping-pong (listener, default):        {spread(listener)} round trips/s")
     print(f"  ddsperf ping-pong (waitset):                  {spread(waitset)} round trips/s")
     print(f"  ddsperf one ping, two pongs, {STATE_BYTES} B (listener): {spread(two_pongs)} rounds/s")
-    print(f"  barsim run lockstep ({args.steps} steps):          {spread(steps)} steps/s")
+    for setup in SETUPS:
+        print(f"  barsim run lockstep, {setup:7} ({args.steps} steps): {spread(steps[setup])} steps/s")
     print(f"ratio steps / round trips: {rate / rt:.2f} (listener), {rate / statistics.median(waitset):.2f} (waitset); "
           f"target >= 0.50 (listener): {'met' if rate >= 0.5 * rt else 'NOT met'}")
     print(f"barsim / the same exchange in ddsperf (two pongs): {rate / statistics.median(two_pongs):.2f}")
+    fast, mixed = statistics.median(steps["fastdds"]), statistics.median(steps["mixed"])
+    print(f"Fast DDS / Cyclone: {fast / rate:.2f}, target >= 0.80: {'met' if fast >= 0.8 * rate else 'NOT met'}; "
+          f"mixed (plant and agent 1 on Fast DDS) / Cyclone: {mixed / rate:.2f}")
 
 
 if __name__ == "__main__":

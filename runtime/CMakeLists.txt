@@ -1,7 +1,8 @@
 # The distributed runtime: the topics, the nodes' protocol pieces and what
 # every node shares, on the middleware interface (middleware.hpp); its
-# Cyclone implementation is in cyclone/.
+# implementations are in cyclone/ and fastdds/.
 add_subdirectory(cyclone)
+add_subdirectory(fastdds)
 add_library(barsim_runtime
   command_admission.cpp
   command_line.cpp
@@ -14,6 +15,7 @@ add_library(barsim_runtime
   lockstep_gate.cpp
   main_support.cpp
   messages.cpp
+  middleware.cpp
   node.cpp
   peers.cpp
   run_close.cpp
@@ -27,6 +29,6 @@ add_library(barsim_runtime
 )
 target_include_directories(barsim_runtime PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(barsim_runtime PUBLIC barsim_core Threads::Threads
-                                     PRIVATE barsim_cyclone CLI11::CLI11 barsim_warnings)
-target_compile_definitions(barsim_runtime PRIVATE
-  BARSIM_DEFAULT_DDS_CONFIG="${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
+                                     PRIVATE barsim_cyclone barsim_fastdds CLI11::CLI11 barsim_warnings)
+# The loopback configurations of a program run from the build tree.
+target_compile_definitions(barsim_runtime PRIVATE BARSIM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

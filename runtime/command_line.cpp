@@ -60,6 +60,7 @@ BARSIM_OPTION(std::int64_t)
 BARSIM_OPTION(std::size_t)
 BARSIM_OPTION(std::string)
 BARSIM_OPTION(std::filesystem::path)
+BARSIM_OPTION(std::vector<std::string>)
 #undef BARSIM_OPTION
 
 CommandLine& CommandLine::choice(const std::string& name, std::function<void(int)> set,
@@ -87,8 +88,13 @@ CommandLine& CommandLine::node_options(NodeOptions& o) {
          "The run to take part in (default: $BARSIM_RUN_ID; else the supervisor makes one and the others join the one "
          "run on the domain)",
          Check::custom(run_id_problem));
+  choice(
+      "--dds", [&o](int m) { o.middleware = static_cast<Middleware>(m); },
+      {{"cyclone", static_cast<int>(Middleware::kCyclone)}, {"fastdds", static_cast<int>(Middleware::kFastdds)}},
+      "The middleware: cyclone or fastdds (default: $BARSIM_DDS, else cyclone)");
   option("--dds-config", o.middleware_config,
-         "DDS configuration file (default: $BARSIM_DDS_CONFIG, else config/cyclonedds-loopback.xml)",
+         "The middleware's configuration file (default: $BARSIM_DDS_CONFIG, else config/cyclonedds-loopback.xml or "
+         "config/fastdds-loopback.xml)",
          Check::existing_file());
   choice(
       "--clock", [&o](int clock) { o.clock = static_cast<ClockMode>(clock); },

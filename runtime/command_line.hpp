@@ -47,6 +47,9 @@ class CommandLine {
   CommandLine& option(const std::string& name, std::size_t& value, const std::string& help, Check check = {});
   CommandLine& option(const std::string& name, std::string& value, const std::string& help, Check check = {});
   CommandLine& option(const std::string& name, std::filesystem::path& value, const std::string& help, Check check = {});
+  /// Repeatable: every occurrence is appended.
+  CommandLine& option(const std::string& name, std::vector<std::string>& value, const std::string& help,
+                      Check check = {});
   /// One of the given names (case-insensitive); set receives its number.
   CommandLine& choice(const std::string& name, std::function<void(int)> set, const std::map<std::string, int>& names,
                       const std::string& help);

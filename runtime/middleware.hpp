@@ -4,16 +4,20 @@
 // kinds of topics.hpp; whether a peer's writer is alive; waiting for
 // acknowledgements; and a wake-up that any thread (a signal's) may call.
 // The nodes speak only these types. An implementation is one folder
-// (runtime/cyclone/ is the first) that maps each message type to its wire
-// type, each delivery kind to its QoS, and provides open_participant().
+// (runtime/cyclone/, runtime/fastdds/) that maps each message type to its
+// wire type, each delivery kind to its QoS, and opens its participant
+// (runtime/middlewares.hpp); open_participant() picks the one configured.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "runtime/messages.hpp"
@@ -84,7 +88,7 @@ class Participant {
   /// The endpoint factories, one pair per topic type. liveliness_lease > 0:
   /// the writer's liveliness is automatic with that lease, so readers see
   /// its instances go not-alive within about the lease when the process dies.
-#define BARSIM_ENDPOINT_FACTORIES(spec, type, name, delivery, scope)                                              \
+#define BARSIM_ENDPOINT_FACTORIES(spec, type, idl, name, delivery, scope)                                         \
   virtual std::unique_ptr<Writer<type>> create_writer(const TopicSpec<type>& topic, double liveliness_lease) = 0; \
   virtual std::unique_ptr<Reader> create_reader(const TopicSpec<type>& topic, ReaderOptions options,              \
                                                 SampleHandler<type> handler) = 0;
@@ -101,14 +105,23 @@ class Participant {
   virtual void stop_listeners() = 0;
 };
 
+/// The middlewares barsim is built with (every program's --dds).
+enum class Middleware { kCyclone, kFastdds };
+inline constexpr std::array kMiddlewares{Middleware::kCyclone, Middleware::kFastdds};
+/// "cyclone", "fastdds".
+const char* middleware_name(Middleware middleware);
+/// The middleware of that name, if there is one.
+std::optional<Middleware> middleware_named(std::string_view name);
+
 /// How to open a participant.
 struct ParticipantConfig {
   int domain = 0;
   std::string config_text;     ///< the middleware's configuration (barsim never runs on a vendor's defaults)
   double lease_seconds = 0.0;  ///< > 0: the others drop this participant after this long without hearing it
+  Middleware middleware = Middleware::kCyclone;
 };
 
-/// A participant of the middleware barsim is built with.
+/// A participant of the middleware the configuration names.
 std::unique_ptr<Participant> open_participant(const ParticipantConfig& config);
 
 /// A writer made for a topic, as a node member.

@@ -17,6 +17,8 @@ std::vector<std::string> node_arguments(const NodeOptions& o, const std::filesys
   std::vector<std::string> args{o.scenario.string(),
                                 "--domain",
                                 std::to_string(o.domain),
+                                "--dds",
+                                middleware_name(chosen_middleware(o)),
                                 "--dds-config",
                                 middleware_config.string(),
                                 "--clock",
@@ -48,22 +50,55 @@ std::string given_run_id(const NodeOptions& options) {
   return env;
 }
 
+Middleware chosen_middleware(const NodeOptions& options) {
+  if (options.middleware) return *options.middleware;
+  const char* env = std::getenv("BARSIM_DDS");
+  if (env == nullptr || *env == '\0') return Middleware::kCyclone;
+  if (const auto named = middleware_named(env)) return *named;
+  throw UsageError(fmt::format("$BARSIM_DDS is \"{}\": expected cyclone or fastdds", env));
+}
+
+std::filesystem::path loopback_config(Middleware middleware) {
+  const char* file = middleware == Middleware::kFastdds ? "fastdds-loopback.xml" : "cyclonedds-loopback.xml";
+  // An installed program (cmake --install, the container image) finds its
+  // prefix's copy: <prefix>/bin/<program>, <prefix>/share/barsim/config/.
+  std::error_code error;
+  const std::filesystem::path program = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed = program.parent_path().parent_path() / "share/barsim/config" / file;
+    if (std::filesystem::exists(installed, error)) return installed;
+  }
+  return std::filesystem::path(BARSIM_CONFIG_DIR) / file;
+}
+
 std::filesystem::path middleware_config_path(const NodeOptions& options) {
   if (!options.middleware_config.empty()) return options.middleware_config;
   if (const char* env = std::getenv("BARSIM_DDS_CONFIG"); env != nullptr && *env != '\0') return env;
-  return BARSIM_DEFAULT_DDS_CONFIG;
+  return loopback_config(chosen_middleware(options));
 }
 
-std::string read_middleware_config(const std::filesystem::path& path) {
+std::string read_middleware_config(const std::filesystem::path& path, Middleware middleware) {
   std::ifstream in(path);
   if (!in) {
     throw std::runtime_error(
-        fmt::format("cannot read the DDS configuration {}: barsim never runs on Cyclone's "
+        fmt::format("cannot read the DDS configuration {}: barsim never runs on a middleware's "
                     "defaults; give --dds-config or BARSIM_DDS_CONFIG",
                     path.string()));
   }
   std::stringstream text;
   text << in.rdbuf();
+  // Each middleware's file has its own root element: <CycloneDDS>, <dds> (or <profiles>) for Fast DDS.
+  const bool cyclone = text.str().find("<CycloneDDS") != std::string::npos;
+  const bool fastdds =
+      text.str().find("<dds") != std::string::npos || text.str().find("<profiles") != std::string::npos;
+  if ((middleware == Middleware::kFastdds && cyclone && !fastdds) ||
+      (middleware == Middleware::kCyclone && fastdds && !cyclone)) {
+    throw UsageError(
+        fmt::format("{} is a configuration of {}, but this process runs on {}: give --dds-config (or "
+                    "BARSIM_DDS_CONFIG) a file of the middleware --dds chose",
+                    path.string(), cyclone ? "Cyclone DDS" : "Fast DDS",
+                    middleware == Middleware::kFastdds ? "Fast DDS" : "Cyclone DDS"));
+  }
   return text.str();
 }
 
@@ -111,7 +146,8 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, Role role, int 
       domain_(options.domain),
       lock_(mutex_),
       participant_(open_participant(ParticipantConfig{
-          options.domain, read_middleware_config(middleware_config_path(options)), options.liveliness_lease})),
+          options.domain, read_middleware_config(middleware_config_path(options), chosen_middleware(options)),
+          options.liveliness_lease, chosen_middleware(options)})),
       peers_([this](PeerClock::time_point lost_at) { return review_loss(lost_at); }),
       signals_(&signals) {
   signals.attach(this, [this] {

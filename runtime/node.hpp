@@ -34,8 +34,9 @@ struct NodeOptions {
   /// the supervisor makes a new run and every other process joins the one
   /// run announced on the domain (and refuses if there are several).
   std::string run_id;
-  std::filesystem::path
-      middleware_config;  ///< --dds-config; empty: $BARSIM_DDS_CONFIG, else the project's loopback config
+  std::optional<Middleware> middleware;  ///< --dds; empty: $BARSIM_DDS, else Cyclone DDS
+  /// --dds-config; empty: $BARSIM_DDS_CONFIG, else the middleware's loopback config.
+  std::filesystem::path middleware_config;
   ClockMode clock = ClockMode::kLockstep;
   double startup_timeout = 30.0;   ///< [s] wall clock, for other participants to appear
   double step_timeout = 10.0;      ///< [s] wall clock, for one step's answer
@@ -50,9 +51,18 @@ std::string given_run_id(const NodeOptions& options);
 /// A node's options as arguments for another barsim program (barsim run).
 std::vector<std::string> node_arguments(const NodeOptions& options, const std::filesystem::path& middleware_config);
 
-/// The middleware's configuration file to use and its text. Throws when it is missing.
+/// The middleware the options name (--dds, else $BARSIM_DDS, else Cyclone).
+/// Throws UsageError for a name that is not one.
+Middleware chosen_middleware(const NodeOptions& options);
+
+/// The project's loopback configuration of a middleware.
+std::filesystem::path loopback_config(Middleware middleware);
+
+/// The middleware's configuration file to use (--dds-config, else
+/// $BARSIM_DDS_CONFIG, else its loopback config) and its text. Throws when
+/// it is missing, and UsageError when it is the other middleware's.
 std::filesystem::path middleware_config_path(const NodeOptions& options);
-std::string read_middleware_config(const std::filesystem::path& path);
+std::string read_middleware_config(const std::filesystem::path& path, Middleware middleware);
 
 /// The scenario with the options' overrides applied.
 Scenario load_node_scenario(const NodeOptions& options);

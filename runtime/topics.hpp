@@ -48,30 +48,30 @@ struct TopicSpec {
   Scope scope = Scope::kRun;
 };
 
-/// Every topic of barsim, once, as X(spec, type, name, delivery, scope), type
-/// being barsim's message type: the TopicSpec constants the nodes use, the
-/// middleware interface's endpoint factories, each middleware's wire types
-/// and kTopics (which the tests check against docs/topics.md) are all made
-/// from this list.
+/// Every topic of barsim, once, as X(spec, type, idl, name, delivery, scope):
+/// type is barsim's message type, idl the struct of idl/barsim.idl it
+/// travels as. The TopicSpec constants the nodes use, the middleware
+/// interface's endpoint factories, each middleware's wire types and kTopics
+/// (which the tests check against docs/topics.md) are all made from this list.
 // clang-format off
-#define BARSIM_TOPICS(X)                                                             \
-  X(kStateTopic,       PlantSample,        "barsim/state",       kStream,    kRun)   \
-  X(kTrajectoryTopic,  StateBatch,         "barsim/trajectory",  kRecording, kRun)   \
-  X(kCommandTopic,     CommandSample,      "barsim/command",     kStream,    kRun)   \
-  X(kSetpointTopic,    SetpointEvent,      "barsim/setpoint",    kEvents,    kRun)   \
-  X(kDisturbanceTopic, DisturbanceEvent,   "barsim/disturbance", kEvents,    kRun)   \
-  X(kGrantTopic,       TimeGrant,          "barsim/time_grant",  kLatest,    kRun)   \
-  X(kProgressTopic,    Progress,           "barsim/progress",    kLatest,    kRun)   \
-  X(kAssignmentTopic,  Assignment,         "barsim/assignment",  kLatest,    kRun)   \
-  X(kIncidentTopic,    Incident,           "barsim/incident",    kEvents,    kRun)   \
-  X(kStatusTopic,      StatusMessage,      "barsim/status",      kLatest,    kRun)   \
-  X(kVehicleTopic,     VehicleDescription, "barsim/vehicle",     kLatest,    kRun)   \
-  X(kRecordedTopic,    Recorded,           "barsim/recorded",    kLatest,    kRun)   \
-  X(kReportTopic,      EventReport,        "barsim/report",      kEvents,    kRun)   \
-  X(kRunTopic,         RunAnnouncement,    "barsim/run",         kLatest,    kLobby)
+#define BARSIM_TOPICS(X)                                                                               \
+  X(kStateTopic,       PlantSample,        SystemState,        "barsim/state",       kStream,    kRun)   \
+  X(kTrajectoryTopic,  StateBatch,         StateBatch,         "barsim/trajectory",  kRecording, kRun)   \
+  X(kCommandTopic,     CommandSample,      VehicleCommand,     "barsim/command",     kStream,    kRun)   \
+  X(kSetpointTopic,    SetpointEvent,      Setpoint,           "barsim/setpoint",    kEvents,    kRun)   \
+  X(kDisturbanceTopic, DisturbanceEvent,   Disturbance,        "barsim/disturbance", kEvents,    kRun)   \
+  X(kGrantTopic,       TimeGrant,          TimeGrant,          "barsim/time_grant",  kLatest,    kRun)   \
+  X(kProgressTopic,    Progress,           Progress,           "barsim/progress",    kLatest,    kRun)   \
+  X(kAssignmentTopic,  Assignment,         Assignment,         "barsim/assignment",  kLatest,    kRun)   \
+  X(kIncidentTopic,    Incident,           Incident,           "barsim/incident",    kEvents,    kRun)   \
+  X(kStatusTopic,      StatusMessage,      Status,             "barsim/status",      kLatest,    kRun)   \
+  X(kVehicleTopic,     VehicleDescription, VehicleDescription, "barsim/vehicle",     kLatest,    kRun)   \
+  X(kRecordedTopic,    Recorded,           Recorded,           "barsim/recorded",    kLatest,    kRun)   \
+  X(kReportTopic,      EventReport,        EventReport,        "barsim/report",      kEvents,    kRun)   \
+  X(kRunTopic,         RunAnnouncement,    RunInfo,            "barsim/run",         kLatest,    kLobby)
 // clang-format on
 
-#define BARSIM_TOPIC_SPEC(spec, type, name, delivery, scope) \
+#define BARSIM_TOPIC_SPEC(spec, type, idl, name, delivery, scope) \
   inline constexpr TopicSpec<type> spec{name, Delivery::delivery, Scope::scope};
 BARSIM_TOPICS(BARSIM_TOPIC_SPEC)
 #undef BARSIM_TOPIC_SPEC
@@ -82,7 +82,7 @@ struct TopicInfo {
   Delivery delivery;
   Scope scope;
 };
-#define BARSIM_TOPIC_INFO(spec, type, name, delivery, scope) TopicInfo{name, Delivery::delivery, Scope::scope},
+#define BARSIM_TOPIC_INFO(spec, type, idl, name, delivery, scope) TopicInfo{name, Delivery::delivery, Scope::scope},
 /// Every topic.
 inline constexpr std::array kTopics{BARSIM_TOPICS(BARSIM_TOPIC_INFO)};
 #undef BARSIM_TOPIC_INFO

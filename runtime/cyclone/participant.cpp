@@ -4,6 +4,7 @@
 
 #include "runtime/cyclone/qos.hpp"
 #include "runtime/cyclone/wire.hpp"
+#include "runtime/middlewares.hpp"
 
 namespace barsim::dds::cyclone {
 namespace {
@@ -169,7 +170,7 @@ std::vector<Reader*> CycloneParticipant::wait(double timeout_seconds) {
 
 void CycloneParticipant::wake() { wake_.trigger(); }
 
-#define BARSIM_ENDPOINT_FACTORIES(spec, type, name, delivery, scope)                                             \
+#define BARSIM_ENDPOINT_FACTORIES(spec, type, idl, name, delivery, scope)                                        \
   std::unique_ptr<Writer<type>> CycloneParticipant::create_writer(const TopicSpec<type>& topic,                  \
                                                                   double liveliness_lease) {                     \
     return make_writer(topic, liveliness_lease);                                                                 \
@@ -181,12 +182,8 @@ void CycloneParticipant::wake() { wake_.trigger(); }
 BARSIM_TOPICS(BARSIM_ENDPOINT_FACTORIES)
 #undef BARSIM_ENDPOINT_FACTORIES
 
-}  // namespace barsim::dds::cyclone
-
-namespace barsim::dds {
-
 std::unique_ptr<Participant> open_participant(const ParticipantConfig& config) {
-  return std::make_unique<cyclone::CycloneParticipant>(config);
+  return std::make_unique<CycloneParticipant>(config);
 }
 
-}  // namespace barsim::dds
+}  // namespace barsim::dds::cyclone

@@ -29,7 +29,7 @@ class CycloneParticipant final : public Participant {
 
   void join_run(const std::string& partition) override;
 
-#define BARSIM_ENDPOINT_FACTORIES(spec, type, name, delivery, scope)                                           \
+#define BARSIM_ENDPOINT_FACTORIES(spec, type, idl, name, delivery, scope)                                      \
   std::unique_ptr<Writer<type>> create_writer(const TopicSpec<type>& topic, double liveliness_lease) override; \
   std::unique_ptr<Reader> create_reader(const TopicSpec<type>& topic, ReaderOptions options,                   \
                                         SampleHandler<type> handler) override;

@@ -12,39 +12,20 @@
 
 namespace barsim::dds::cyclone {
 
-/// Each message type of topics.hpp and its generated C type, as X(type, wire).
-// clang-format off
-#define BARSIM_WIRE_TYPES(X)                  \
-  X(PlantSample,        SystemState)          \
-  X(StateBatch,         StateBatch)           \
-  X(CommandSample,      VehicleCommand)       \
-  X(SetpointEvent,      Setpoint)             \
-  X(DisturbanceEvent,   Disturbance)          \
-  X(TimeGrant,          TimeGrant)            \
-  X(Progress,           Progress)             \
-  X(Assignment,         Assignment)           \
-  X(Incident,           Incident)             \
-  X(StatusMessage,      Status)               \
-  X(VehicleDescription, VehicleDescription)   \
-  X(Recorded,           Recorded)             \
-  X(EventReport,        EventReport)          \
-  X(RunAnnouncement,    RunInfo)
-// clang-format on
-
-/// The generated C type of a message type.
+/// The generated C type of a message type (the idl column of BARSIM_TOPICS).
 template <typename T>
 struct Wire;
 
-#define BARSIM_WIRE_TRAITS(type, wire)                                                      \
-  template <>                                                                               \
-  struct Wire<type> {                                                                       \
-    using Type = barsim_msg_##wire;                                                         \
-  };                                                                                        \
-  template <>                                                                               \
-  struct TopicTraits<barsim_msg_##wire> {                                                   \
-    static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_##wire##_desc; } \
+#define BARSIM_WIRE_TRAITS(spec, type, idl, name, delivery, scope)                         \
+  template <>                                                                              \
+  struct Wire<type> {                                                                      \
+    using Type = barsim_msg_##idl;                                                         \
+  };                                                                                       \
+  template <>                                                                              \
+  struct TopicTraits<barsim_msg_##idl> {                                                   \
+    static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_##idl##_desc; } \
   };
-BARSIM_WIRE_TYPES(BARSIM_WIRE_TRAITS)
+BARSIM_TOPICS(BARSIM_WIRE_TRAITS)
 #undef BARSIM_WIRE_TRAITS
 
 /// Copies a message type to its wire type and back. An encoded message may

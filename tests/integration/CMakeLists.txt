@@ -15,6 +15,7 @@ barsim_add_integration_test(test_cli)
 barsim_add_integration_test(test_distributed)
 barsim_add_integration_test(test_experiment)
 barsim_add_integration_test(test_plot)
+barsim_add_integration_test(test_fastdds)
 
 # A stray publisher for the fault tests (not installed, not part of barsim);
 # the sanitizer subset does not run them.
@@ -27,15 +28,20 @@ barsim_add_integration_test(test_integrity)
 barsim_add_integration_test(test_bridge_kit)
 
 # Under the sanitizers (the debug preset): a lockstep run of the five
-# processes, byte-identical to barsim sim (scripts/test.sh runs it).
+# processes on each middleware, byte-identical to barsim sim (scripts/test.sh
+# runs them).
 if(BARSIM_SANITIZE)
-  add_test(NAME sanitized_lockstep_run
-           COMMAND ${Python3_EXECUTABLE} -m unittest -v test_distributed.LockstepTest.test_run_is_byte_identical_to_sim
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(sanitized_lockstep_run PROPERTIES
-    LABELS sanitizer
-    TIMEOUT 900
-    ENVIRONMENT "BARSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};BARSIM_BIN_DIR=${PROJECT_BINARY_DIR}/bin;PYTHONDONTWRITEBYTECODE=1")
+  foreach(sanitized IN ITEMS "lockstep_run\;test_distributed.LockstepTest.test_run_is_byte_identical_to_sim"
+                             "fastdds_run\;test_fastdds.SameTrajectoryTest.test_every_process_on_fastdds_gives_the_trajectory_of_sim")
+    list(GET sanitized 0 name)
+    list(GET sanitized 1 case)
+    add_test(NAME sanitized_${name} COMMAND ${Python3_EXECUTABLE} -m unittest -v ${case}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(sanitized_${name} PROPERTIES
+      LABELS sanitizer
+      TIMEOUT 900
+      ENVIRONMENT "BARSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};BARSIM_BIN_DIR=${PROJECT_BINARY_DIR}/bin;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
 endif()
 
 # docker/ for real (podman serving the Docker API, the docker CLI and

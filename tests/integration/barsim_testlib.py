@@ -81,6 +81,8 @@ force = {force}
 
 
 LOOPBACK_CONFIG = SOURCE_DIR / "config" / "cyclonedds-loopback.xml"
+FASTDDS_LOOPBACK_CONFIG = SOURCE_DIR / "config" / "fastdds-loopback.xml"
+LOOPBACK_CONFIGS = {"cyclone": LOOPBACK_CONFIG, "fastdds": FASTDDS_LOOPBACK_CONFIG}
 INTEGRATION_SCENARIOS = Path(__file__).resolve().parent / "scenarios"
 
 
@@ -135,10 +137,12 @@ class Processes:
             p.log_file.close()
 
 
-def node_args(program, scenario, domain, *extra, clock="lockstep", startup_timeout=20, step_timeout=5):
-    return [binary(program), str(scenario), "--domain", str(domain), "--dds-config", str(LOOPBACK_CONFIG),
-            "--clock", clock, "--startup-timeout", str(startup_timeout), "--step-timeout", str(step_timeout),
-            *map(str, extra)]
+def node_args(program, scenario, domain, *extra, clock="lockstep", startup_timeout=20, step_timeout=5,
+              dds="cyclone"):
+    """A barsim program's arguments on the middleware dds and its loopback config."""
+    return [binary(program), str(scenario), "--domain", str(domain), "--dds", dds,
+            "--dds-config", str(LOOPBACK_CONFIGS[dds]), "--clock", clock, "--startup-timeout", str(startup_timeout),
+            "--step-timeout", str(step_timeout), *map(str, extra)]
 
 
 NODES = {
@@ -151,11 +155,12 @@ NODES = {
 
 
 def start_nodes(procs, scenario, domain, out, order=("plant", "agent1", "agent2", "supervisor", "recorder"),
-                delays=None, extra=None, common=(), **node_kw):
+                delays=None, extra=None, common=(), dds=None, **node_kw):
     """Starts the run's processes by hand in the given order (the recorder
     writing to out), each after its delay [s], with the common arguments and
-    its own extra ones; returns them by name."""
-    delays, extra = delays or {}, extra or {}
+    its own extra ones, each on the middleware dds names for it (default
+    cyclone); returns them by name."""
+    delays, extra, dds = delays or {}, extra or {}, dds or {}
     started = {}
     for name in order:
         program, *args = NODES[name]
@@ -163,7 +168,7 @@ def start_nodes(procs, scenario, domain, out, order=("plant", "agent1", "agent2"
             args = [*args, out]
         time.sleep(delays.get(name, 0))
         started[name] = procs.start(name, node_args(program, scenario, domain, *args, *common, *extra.get(name, ()),
-                                                    **node_kw))
+                                                    dds=dds.get(name, "cyclone"), **node_kw))
     return started
 
 

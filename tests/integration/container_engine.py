@@ -95,16 +95,16 @@ class ContainerEngine:
 
 class ComposeProject:
     """docker-compose on docker/docker-compose.yml (and the host-network
-    override, when host_network), as its own project (containers, network and
-    volume named after it), with the settings given as environment
-    variables."""
+    override, when host_network, and the given override files), as its own
+    project (containers, network and volume named after it), with the
+    settings given as environment variables."""
 
-    def __init__(self, engine, name, settings, host_network=True):
+    def __init__(self, engine, name, settings, host_network=True, overrides=()):
         self.engine, self.name = engine, name
-        files = ["docker-compose.yml"] + (["docker-compose.host.yml"] if host_network else [])
+        files = [DOCKER_DIR / "docker-compose.yml"] + ([DOCKER_DIR / "docker-compose.host.yml"] if host_network else [])
         self.base = ["docker-compose", "--project-name", name, "--project-directory", str(DOCKER_DIR)]
-        for f in files:
-            self.base += ["-f", str(DOCKER_DIR / f)]
+        for f in [*files, *overrides]:
+            self.base += ["-f", str(f)]
         self.settings = settings
 
     def compose(self, *args, timeout):

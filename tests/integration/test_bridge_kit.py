@@ -10,7 +10,7 @@ import time
 import unittest
 from pathlib import Path
 
-from barsim_testlib import (BIN_DIR, INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SOURCE_DIR, Processes, TempDirTestCase,
+from barsim_testlib import (BIN_DIR, INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, LOOPBACK_CONFIGS, SOURCE_DIR, Processes, TempDirTestCase,
                             read_json, run)
 
 QUICK = INTEGRATION_SCENARIOS / "quick.toml"
@@ -57,10 +57,11 @@ class BridgeKitTest(TempDirTestCase):
         self.assertTrue(any("barsim::bridge::run_agent" in line for line in exported), symbols)
         self.assertFalse([line for line in exported if "barsim::" in line and "run_agent" not in line], exported)
 
-    def fly(self, clock, domain):
-        out = self.tmp / f"run-{clock}"
+    def fly(self, clock, domain, bridge_dds="cyclone"):
+        """barsim run on Cyclone with vehicle 2 left to the example bridge, on bridge_dds."""
+        out = self.tmp / f"run-{clock}-{bridge_dds}"
         barsim = self.prefix / "bin" / "barsim"
-        run_id = ["--run-id", f"bridge-kit-{clock}"]
+        run_id = ["--run-id", f"bridge-kit-{clock}-{bridge_dds}"]
         with Processes(self.tmp) as procs:
             launcher = procs.start("launcher", [str(barsim), "run", str(QUICK), "--out", str(out),
                                                 "--external-agent", "2", "--domain", str(domain), "--clock", clock,
@@ -68,7 +69,8 @@ class BridgeKitTest(TempDirTestCase):
                                                 *run_id])
             time.sleep(1.0)
             bridge = procs.start("bridge", [str(self.bridge), str(QUICK), "--vehicle", "2", "--domain", str(domain),
-                                            "--dds-config", str(LOOPBACK_CONFIG), "--clock", clock, *run_id])
+                                            "--dds", bridge_dds, "--dds-config", str(LOOPBACK_CONFIGS[bridge_dds]),
+                                            "--clock", clock, *run_id])
             launched = procs.wait(launcher, 120)
             bridged = procs.wait(bridge, 60)
             logs = f"launcher:\n{procs.output(launcher)}\nbridge:\n{procs.output(bridge)}"
@@ -91,6 +93,9 @@ class BridgeKitTest(TempDirTestCase):
 
     def test_the_example_flies_vehicle_2_in_lockstep(self):
         self.check_flown(*self.fly("lockstep", 185))
+
+    def test_the_example_flies_vehicle_2_on_fastdds_beside_cyclone(self):
+        self.check_flown(*self.fly("lockstep", 187, bridge_dds="fastdds"))
 
     def test_the_example_flies_vehicle_2_in_realtime(self):
         summary, log = self.fly("realtime", 186)

@@ -19,6 +19,13 @@ IMAGE = "barsim:compose-test"
 BUILD_STAGE_IMAGE = "barsim-build:compose-test"
 RUN_DIR = "/var/lib/barsim/run"
 EXPERIMENT = SCENARIOS / "experiment.toml"
+# One service on Fast DDS, on the host network's loopback configuration of Fast DDS.
+FASTDDS_AGENT2 = """services:
+  agent2:
+    environment:
+      BARSIM_DDS: fastdds
+      BARSIM_DDS_CONFIG: /opt/barsim/share/barsim/config/fastdds-loopback.xml
+"""
 READY_LINES = ["recorder: recording to", "agent 1: ready", "plant: vehicles 1 (", "supervisor: everyone is ready",
                "supervisor: the run is over (13000 steps)"]
 
@@ -45,13 +52,13 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         cls.engine.__exit__(None, None, None)
         cls.engine_dir.cleanup()
 
-    def compose_run(self, name, scenario, domain, host_network=True, up_options=()):
+    def compose_run(self, name, scenario, domain, host_network=True, up_options=(), overrides=()):
         """Runs the project to its end: returns the result of `up` and the
         run directory copied out of the volume, after checking that `down`
         left no container, network or volume of the project."""
         project = ComposeProject(self.engine, f"{name}{os.getpid()}",
                                  {"BARSIM_SCENARIO": str(scenario), "BARSIM_DOMAIN": str(domain),
-                                  "BARSIM_IMAGE": IMAGE}, host_network)
+                                  "BARSIM_IMAGE": IMAGE}, host_network, overrides)
         try:
             up = project.compose("up", "--no-build", "--exit-code-from", "supervisor", *up_options, timeout=600)
             out = self.tmp / name
@@ -72,9 +79,14 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         self.check_events(out / "events.csv")
 
     def test_the_experiment_on_the_host_network_matches_barsim_sim(self):
-        up, out = self.compose_run("barsimhost", EXPERIMENT, 140)
+        """With vehicle 2's agent on Fast DDS (BARSIM_DDS for its service
+        alone), the others on Cyclone: the image carries both."""
+        fastdds_agent = self.tmp / "fastdds-agent2.yml"
+        fastdds_agent.write_text(FASTDDS_AGENT2)
+        up, out = self.compose_run("barsimhost", EXPERIMENT, 140, overrides=(fastdds_agent,))
         self.check_experiment(up, out)
         self.assertIn("agent 2: ready", up.stdout)
+        self.assertEqual(read_json(out / "summary.json")["vehicles"]["2"]["law"], "barsim")
         sim = self.tmp / "sim"
         result = run([binary("barsim"), "sim", str(EXPERIMENT), "--out", str(sim), "--no-plots", "--quiet"])
         self.assertEqual(result.returncode, 0, result)

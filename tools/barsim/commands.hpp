@@ -40,6 +40,9 @@ struct RunOptions {
   bool quiet = false;
   bool no_plots = false;
   std::optional<int> external_agent;  ///< this vehicle's agent is a bridge started by the user
+  /// --dds-for ROLE=IMPL: a child on another middleware than --dds (roles
+  /// plant, agent1, agent2, supervisor, recorder).
+  std::vector<std::string> middleware_for;
 };
 int run(const RunOptions& options);
 

@@ -40,7 +40,10 @@ int main(int argc, char** argv) {
       .flag("--quiet", run_options.quiet, "Print nothing but errors")
       .flag("--no-plots", run_options.no_plots, "Do not draw the figures at the end")
       .option("--external-agent", run_options.external_agent,
-              "Do not start this vehicle's agent: a bridge (docs/bridge.md) takes its place", Check::range(1, 2));
+              "Do not start this vehicle's agent: a bridge (docs/bridge.md) takes its place", Check::range(1, 2))
+      .option("--dds-for", run_options.middleware_for,
+              "ROLE=IMPL: this child on another middleware than --dds (roles plant, agent1, agent2, supervisor, "
+              "recorder; IMPL cyclone or fastdds; repeatable)");
 
   PlotOptions plot_options;
   barsim::dds::CommandLine& plot_cmd = app.subcommand("plot", "Draw the figures of a run directory (PNG files in it)");

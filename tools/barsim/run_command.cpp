@@ -10,10 +10,12 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <memory>
 
 #include "core/run/run_recorder.hpp"
 #include "core/run/run_summary.hpp"
+#include "runtime/main_support.hpp"
 #include "runtime/node.hpp"
 #include "runtime/peers.hpp"
 #include "runtime/run_identity.hpp"
@@ -30,16 +32,40 @@ constexpr std::string_view kRecorder = "recorder";
 
 struct ChildSpec {
   std::string name;
+  std::string role;  ///< as --dds-for names it
   std::string program;
   std::string log;
   std::vector<std::string> extra;
 };
 
+/// Each child's middleware: --dds, or --dds-for ROLE=IMPL. Throws UsageError
+/// for an entry that names no role or no middleware.
+std::map<std::string, dds::Middleware> middlewares_for(const RunOptions& o, const std::vector<ChildSpec>& specs) {
+  std::map<std::string, dds::Middleware> chosen;
+  for (const ChildSpec& spec : specs) chosen[spec.role] = dds::chosen_middleware(o.node);
+  for (const std::string& entry : o.middleware_for) {
+    const auto equals = entry.find('=');
+    const std::string role = entry.substr(0, equals);
+    const auto middleware =
+        equals == std::string::npos ? std::nullopt : dds::middleware_named(entry.substr(equals + 1));
+    if (!chosen.contains(role) || !middleware) {
+      throw dds::UsageError(fmt::format(
+          "--dds-for {}: expected ROLE=IMPL, ROLE one of plant, agent1, agent2, supervisor, recorder and IMPL cyclone "
+          "or fastdds",
+          entry));
+    }
+    chosen[role] = *middleware;
+  }
+  return chosen;
+}
+
 /// What the launcher sees of its run on the status topic.
 class RunMonitor {
  public:
   RunMonitor(const dds::NodeOptions& node, const std::filesystem::path& config)
-      : participant_(dds::open_participant({node.domain, dds::read_middleware_config(config), 0.0})),
+      : participant_(
+            dds::open_participant({node.domain, dds::read_middleware_config(config, dds::chosen_middleware(node)), 0.0,
+                                   dds::chosen_middleware(node)})),
         statuses_(joined(*participant_, node.run_id)
                       .create_reader(dds::kStatusTopic, {.wake = dds::Wake::kBatch},
                                      [this](const dds::StatusMessage& m, const dds::SampleInfo& info) {
@@ -89,13 +115,15 @@ std::string progress_text(const RunOptions& o, const Scenario& s, const RunMonit
 /// status and peak memory) and writes the file again, atomically, before
 /// judging the run by it (docs/runtime.md, "The run directory").
 void complete_summary(nlohmann::json& summary, const RunOptions& o, const StabilityReport& stability,
-                      const std::vector<std::unique_ptr<ChildProcess>>& children) {
+                      const std::vector<std::unique_ptr<ChildProcess>>& children,
+                      const std::map<std::string, std::string>& middleware_of) {
   summary["unstable_allowed"] = o.allow_unstable && !stability.hurwitz;
   summary["analysis"] = {{"hurwitz", stability.hurwitz}, {"max_real_part", stability.max_real_part}};
   nlohmann::json processes = nlohmann::json::object();
   for (const auto& c : children) {
     processes[c->name()] = {{"exit_status", c->status() ? nlohmann::json(*c->status()) : nlohmann::json(nullptr)},
-                            {"max_rss_mib", static_cast<double>(c->max_rss_kib()) / 1024.0}};
+                            {"max_rss_mib", static_cast<double>(c->max_rss_kib()) / 1024.0},
+                            {"dds", middleware_of.at(c->name())}};
   }
   summary["processes"] = processes;
 }
@@ -110,25 +138,34 @@ int run(const RunOptions& options) {
   if (!stability) return kExitRefusedUnstable;
   dds::ShutdownSignals signals;  // before any middleware thread exists
   const std::filesystem::path config = std::filesystem::absolute(dds::middleware_config_path(o.node));
-  dds::read_middleware_config(config);  // fail early and clearly
+  dds::read_middleware_config(config, dds::chosen_middleware(o.node));  // fail early and clearly
   std::filesystem::create_directories(o.out / "logs");
   std::filesystem::remove(o.out / "summary.json");
   RunMonitor monitor(o.node, config);
   if (!o.quiet) fmt::print(stderr, "barsim run: run {} on domain {}\n", o.node.run_id, o.node.domain);
 
   const std::vector<ChildSpec> specs{
-      {std::string(kRecorder), "barsim-recorder", "recorder.log", {"--out", o.out.string()}},
-      {"plant", "barsim-plant", "plant.log", {}},
-      {"agent 1", "barsim-uav-agent", "agent-1.log", {"--vehicle", "1"}},
-      {"agent 2", "barsim-uav-agent", "agent-2.log", {"--vehicle", "2"}},
-      {"supervisor", "barsim-supervisor", "supervisor.log", {}},
+      {std::string(kRecorder), "recorder", "barsim-recorder", "recorder.log", {"--out", o.out.string()}},
+      {"plant", "plant", "barsim-plant", "plant.log", {}},
+      {"agent 1", "agent1", "barsim-uav-agent", "agent-1.log", {"--vehicle", "1"}},
+      {"agent 2", "agent2", "barsim-uav-agent", "agent-2.log", {"--vehicle", "2"}},
+      {"supervisor", "supervisor", "barsim-supervisor", "supervisor.log", {}},
   };
+  const std::map<std::string, dds::Middleware> middlewares = middlewares_for(o, specs);
+  std::map<std::string, std::string> middleware_of;  ///< by child name, for summary.json
   std::vector<std::unique_ptr<ChildProcess>> owned;
   std::vector<ChildProcess*> children;
   for (const ChildSpec& spec : specs) {
     if (o.external_agent && spec.name == fmt::format("agent {}", *o.external_agent)) continue;
+    // A child on the launcher's middleware gets its configuration; one on the
+    // other, that middleware's loopback configuration.
+    dds::NodeOptions child = o.node;
+    child.middleware = middlewares.at(spec.role);
+    const bool own = *child.middleware == dds::chosen_middleware(o.node);
+    const std::filesystem::path child_config = own ? config : dds::loopback_config(*child.middleware);
+    middleware_of[spec.name] = dds::middleware_name(*child.middleware);
     std::vector<std::string> argv{sibling_program(spec.program).string()};
-    for (const std::string& a : dds::node_arguments(o.node, config)) argv.push_back(a);
+    for (const std::string& a : dds::node_arguments(child, child_config)) argv.push_back(a);
     argv.insert(argv.end(), spec.extra.begin(), spec.extra.end());
     owned.push_back(std::make_unique<ChildProcess>(spec.name, argv, o.out / "logs" / spec.log));
     children.push_back(owned.back().get());
@@ -219,7 +256,7 @@ int run(const RunOptions& options) {
                  summary.value("run_id", "?"), o.node.run_id);
       return kExitFailure;
     }
-    complete_summary(summary, o, *stability, owned);
+    complete_summary(summary, o, *stability, owned, middleware_of);
     write_json_file(o.out / "summary.json", summary);
     // Every process may have exited 0 and the run still not be whole.
     const bool whole =

@@ -1,8 +1,9 @@
-// The middleware interface as the nodes rely on it, on the middleware barsim
-// is built with (open_participant), over the loopback config, one domain per
-// test: late joiners get every event, runs do not see each other, readers
-// wake the node's wait or run on the delivery thread, a writer's instances go
-// not-alive when it leaves, acknowledgements are awaited.
+// The middleware interface as the nodes rely on it, on every middleware
+// barsim is built with (open_participant), over each one's loopback config,
+// one domain per test and middleware: late joiners get every event, runs do
+// not see each other, readers wake the node's wait or run on the delivery
+// thread, a writer's instances go not-alive when it leaves, acknowledgements
+// are awaited.
 #include "runtime/middleware.hpp"
 
 #include <gtest/gtest.h>
@@ -20,14 +21,27 @@
 namespace barsim::dds {
 namespace {
 
-std::unique_ptr<Participant> participant_in(int domain, const std::string& run_id = "test") {
-  std::ifstream in(BARSIM_LOOPBACK_CONFIG);
+std::string loopback_config_of(Middleware middleware) {
+  std::ifstream in(middleware == Middleware::kFastdds ? BARSIM_FASTDDS_LOOPBACK_CONFIG : BARSIM_LOOPBACK_CONFIG);
   std::stringstream text;
   text << in.rdbuf();
-  std::unique_ptr<Participant> p = open_participant({domain, text.str(), 1.0});
+  return text.str();
+}
+
+/// A participant of `middleware` in the run; domains 211-216 for Cyclone, 224-229 for Fast DDS.
+std::unique_ptr<Participant> participant_in(Middleware middleware, int test, const std::string& run_id = "test") {
+  const int domain = (middleware == Middleware::kFastdds ? 224 : 211) + test;
+  std::unique_ptr<Participant> p = open_participant({domain, loopback_config_of(middleware), 1.0, middleware});
   p->join_run(run_partition(run_id));
   return p;
 }
+
+class OnEachMiddleware : public testing::TestWithParam<Middleware> {
+ protected:
+  std::unique_ptr<Participant> participant(int test, const std::string& run_id = "test") const {
+    return participant_in(GetParam(), test, run_id);
+  }
+};
 
 /// Takes from reader until done() or 10 s passed.
 template <typename Done>
@@ -46,10 +60,10 @@ SetpointEvent setpoint(std::uint32_t sequence) {
   return e;
 }
 
-TEST(Middleware, AReaderCreatedLateGetsEveryEventIssuedBefore) {
+TEST_P(OnEachMiddleware, AReaderCreatedLateGetsEveryEventIssuedBefore) {
   // A restarted agent must get setpoint 1 as well as setpoint 2 (Cyclone
   // keeps only the last sample for late joiners unless told otherwise).
-  auto p = participant_in(211);
+  auto p = participant(0);
   auto setpoints = p->create_writer(kSetpointTopic, 0.0);
   for (std::uint32_t k = 1; k <= 3; ++k) setpoints->write(setpoint(k));
   std::vector<std::uint32_t> received;
@@ -63,11 +77,11 @@ TEST(Middleware, AReaderCreatedLateGetsEveryEventIssuedBefore) {
   EXPECT_EQ(labels.back(), "number 3");
 }
 
-TEST(Middleware, TwoRunsOnOneDomainDoNotSeeEachOthersSamples) {
+TEST_P(OnEachMiddleware, TwoRunsOnOneDomainDoNotSeeEachOthersSamples) {
   // Each run's topics are in its own partition: a reader of run B never
   // matches run A's writer, though both are on one domain.
-  auto a = participant_in(212, "run-a");
-  auto b = participant_in(212, "run-b");
+  auto a = participant(1, "run-a");
+  auto b = participant(1, "run-b");
   std::vector<std::int64_t> seen_a, seen_b;
   auto writer_a = a->create_writer(kProgressTopic, 0.0);
   auto reader_a = a->create_reader(kProgressTopic, {.wake = Wake::kBatch},
@@ -83,8 +97,8 @@ TEST(Middleware, TwoRunsOnOneDomainDoNotSeeEachOthersSamples) {
   EXPECT_EQ(reader_b->matched(), 0);
 }
 
-TEST(Middleware, AnOnDataReaderEndsTheWaitAndIsNamed) {
-  auto p = participant_in(213);
+TEST_P(OnEachMiddleware, AnOnDataReaderEndsTheWaitAndIsNamed) {
+  auto p = participant(2);
   std::vector<TimeGrant> grants;
   auto reader = p->create_reader(kGrantTopic, {.wake = Wake::kOnData}, [&](const TimeGrant& g, const SampleInfo& info) {
     EXPECT_TRUE(info.valid_data);
@@ -104,8 +118,8 @@ TEST(Middleware, AnOnDataReaderEndsTheWaitAndIsNamed) {
   EXPECT_EQ(grants[0].setpoints_issued, 1u);
 }
 
-TEST(Middleware, WakeEndsTheWaitFromAnotherThread) {
-  auto p = participant_in(214);
+TEST_P(OnEachMiddleware, WakeEndsTheWaitFromAnotherThread) {
+  auto p = participant(3);
   const auto start = std::chrono::steady_clock::now();
   std::thread waker([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -118,9 +132,9 @@ TEST(Middleware, WakeEndsTheWaitFromAnotherThread) {
   EXPECT_LT(waited, 20.0);  // woken, not timed out
 }
 
-TEST(Middleware, AListenerTakesSamplesAsTheyArriveUntilStopped) {
-  auto p = participant_in(215);
-  auto other = participant_in(215);  // the writer's: a listener in the writer's own participant may run on its thread
+TEST_P(OnEachMiddleware, AListenerTakesSamplesAsTheyArriveUntilStopped) {
+  auto p = participant(4);
+  auto other = participant(4);  // the writer's: a listener in the writer's own participant may run on its thread
   std::atomic<int> delivered{0};
   ReaderOptions options{.wake = Wake::kListener};
   options.on_data = [&](Reader& r) { r.take(); };
@@ -143,8 +157,8 @@ TEST(Middleware, AListenerTakesSamplesAsTheyArriveUntilStopped) {
   EXPECT_EQ(delivered.load(), 2);
 }
 
-TEST(Middleware, AWritersInstancesGoNotAliveWhenItLeaves) {
-  auto p = participant_in(216);
+TEST_P(OnEachMiddleware, AWritersInstancesGoNotAliveWhenItLeaves) {
+  auto p = participant(5);
   std::vector<std::pair<StatusMessage, SampleInfo>> seen;
   auto reader = p->create_reader(kStatusTopic, {.wake = Wake::kBatch, .state_changes = true},
                                  [&](const StatusMessage& m, const SampleInfo& info) { seen.emplace_back(m, info); });
@@ -162,6 +176,11 @@ TEST(Middleware, AWritersInstancesGoNotAliveWhenItLeaves) {
   EXPECT_EQ(seen[1].first.role, Role::kRecorder);  // the key fields say whose status it was
   EXPECT_EQ(seen[1].first.incarnation, 5u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Middleware, OnEachMiddleware, testing::ValuesIn(kMiddlewares),
+                         [](const testing::TestParamInfo<Middleware>& param) {
+                           return std::string(middleware_name(param.param));
+                         });
 
 }  // namespace
 }  // namespace barsim::dds

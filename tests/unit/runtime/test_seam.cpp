@@ -1,6 +1,7 @@
-// The seam to the middleware holds: outside the middleware's folder
-// (runtime/cyclone/), the IDL and the middleware's own tests, no source file
-// includes Cyclone's headers, calls its C API or names a generated type.
+// The seam to the middleware holds: outside the middlewares' folders
+// (runtime/cyclone/, runtime/fastdds/), the IDL and Cyclone's own tests, no
+// source file includes a middleware's headers, calls its API or names a
+// generated type.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -16,12 +17,15 @@ namespace fs = std::filesystem;
 
 bool in_the_middleware(const fs::path& relative) {
   const std::string p = relative.generic_string();
-  return p.starts_with("runtime/cyclone/") || p.starts_with("idl/") || p.starts_with("tests/unit/runtime/cyclone/");
+  return p.starts_with("runtime/cyclone/") || p.starts_with("runtime/fastdds/") || p.starts_with("idl/") ||
+         p.starts_with("tests/unit/runtime/cyclone/");
 }
 
-TEST(Seam, NoSourceOutsideTheMiddlewareNamesCyclone) {
+TEST(Seam, NoSourceOutsideTheMiddlewaresNamesOne) {
   const fs::path root = BARSIM_SOURCE_DIR;
-  const std::regex cyclone(R"(\bbarsim_msg_|\bdds_[a-z]|\bDDS_[A-Z]+_|[<"]dds/)");
+  // Cyclone's C API and generated types; Fast DDS's namespaces, headers and generated types.
+  const std::regex named(R"(\bbarsim_msg_|\bdds_[a-z]|\bDDS_[A-Z]+_|[<"]dds/|\beprosima\b|[<"]fast(dds|rtps|cdr)/|)"
+                         R"(\bbarsim::msg::|PubSubTypes\.h)");
   std::vector<std::string> offenders;
   std::size_t scanned = 0;
   for (const char* dir : {"core", "runtime", "plant", "supervisor", "recorder", "bridge", "uav_agent", "tools",
@@ -37,7 +41,7 @@ TEST(Seam, NoSourceOutsideTheMiddlewareNamesCyclone) {
       int number = 0;
       for (std::string line; std::getline(in, line);) {
         ++number;
-        if (std::regex_search(line, cyclone))
+        if (std::regex_search(line, named))
           offenders.push_back(relative.generic_string() + ":" + std::to_string(number) + ": " + line);
       }
     }
@@ -45,7 +49,7 @@ TEST(Seam, NoSourceOutsideTheMiddlewareNamesCyclone) {
   EXPECT_GT(scanned, 100u) << "the source tree was not found at " << root;
   std::ostringstream listed;
   for (const std::string& o : offenders) listed << "\n  " << o;
-  EXPECT_TRUE(offenders.empty()) << "Cyclone named outside runtime/cyclone/:" << listed.str();
+  EXPECT_TRUE(offenders.empty()) << "a middleware named outside its folder:" << listed.str();
 }
 
 }  // namespace

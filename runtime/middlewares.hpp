@@ -1,0 +1,21 @@
+// The implementations of the middleware interface barsim is built with, one
+// folder each; open_participant() (runtime/middleware.hpp) picks one.
+#pragma once
+
+#include <memory>
+
+#include "runtime/middleware.hpp"
+
+namespace barsim::dds {
+
+namespace cyclone {
+/// Eclipse Cyclone DDS (runtime/cyclone/).
+std::unique_ptr<Participant> open_participant(const ParticipantConfig& config);
+}  // namespace cyclone
+
+namespace fastdds {
+/// eProsima Fast DDS (runtime/fastdds/).
+std::unique_ptr<Participant> open_participant(const ParticipantConfig& config);
+}  // namespace fastdds
+
+}  // namespace barsim::dds

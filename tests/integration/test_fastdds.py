@@ -1,0 +1,200 @@
+"""Fast DDS as barsim's second middleware, with real processes on the
+loopback configs: every process on Fast DDS, and runs that mix the two
+middlewares (started by hand and through barsim run --dds-for), give the
+trajectory of barsim sim byte for byte; a killed agent, a killed plant and
+SIGINT behave on Fast DDS as on Cyclone; a realtime run reports its command
+ages; and no datagram leaves the loopback interface. Each test has its own
+DDS domain id (190-199), bounds every wait and kills what it started."""
+import filecmp
+import os
+import re
+import signal
+import time
+import unittest
+from pathlib import Path
+
+from barsim_testlib import (FASTDDS_LOOPBACK_CONFIG, INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, Processes,
+                            binary, node_args, read_json, run, start_nodes, wait_for_text, wait_until_recorded)
+from test_faults import DETECTION_BOUND, LONG_STEPS, FaultTestCase, rows
+
+QUICK = INTEGRATION_SCENARIOS / "quick.toml"
+EXPERIMENT = SCENARIOS / "experiment.toml"
+ROLES = ("plant", "agent1", "agent2", "supervisor", "recorder")
+# (a): plant and agent 1 on Fast DDS, the others on Cyclone; (b): the reverse.
+MIXED_A = {"plant": "fastdds", "agent1": "fastdds"}
+MIXED_B = {"agent2": "fastdds", "supervisor": "fastdds", "recorder": "fastdds"}
+
+
+def barsim_run(scenario, out, domain, *extra, dds="fastdds"):
+    config = FASTDDS_LOOPBACK_CONFIG if dds == "fastdds" else LOOPBACK_CONFIG
+    return [binary("barsim"), "run", str(scenario), "--out", str(out), "--domain", str(domain), "--dds", dds,
+            "--dds-config", str(config), "--quiet", "--no-plots", *map(str, extra)]
+
+
+def tx_packets():
+    """Datagrams sent so far on every interface but loopback."""
+    total = 0
+    for iface in Path("/sys/class/net").iterdir():
+        if iface.name != "lo":
+            total += int((iface / "statistics" / "tx_packets").read_text())
+    return total
+
+
+def udp_addresses(pid):
+    """The local addresses of a process's UDP sockets, from /proc."""
+    inodes = set()
+    for fd in Path(f"/proc/{pid}/fd").iterdir():
+        try:
+            target = os.readlink(fd)
+        except OSError:
+            continue
+        if target.startswith("socket:["):
+            inodes.add(target[8:-1])
+    addresses = []
+    for table in ("udp", "udp6"):
+        for line in Path(f"/proc/{pid}/net/{table}").read_text().splitlines()[1:]:
+            fields = line.split()
+            if fields[9] in inodes:
+                address = fields[1].split(":")[0]
+                addresses.append(".".join(str(int(address[i:i + 2], 16)) for i in (6, 4, 2, 0))
+                                 if table == "udp" else address)
+    return addresses
+
+
+class SameTrajectoryTest(FaultTestCase):
+    def assert_run_is_sim(self, scenario, out, duration=None):
+        sim = self.tmp / "sim"
+        extra = ["--duration", str(duration)] if duration else []
+        result = run([binary("barsim"), "sim", str(scenario), "--out", str(sim), "--quiet", "--no-plots", *extra])
+        self.assertEqual(result.returncode, 0, result)
+        self.assertTrue(filecmp.cmp(out / "trajectory.csv", sim / "trajectory.csv", shallow=False),
+                        "the trajectory differs from barsim sim")
+        summary = read_json(out / "summary.json")
+        self.assertEqual(summary["status"], "completed")
+        return summary
+
+    def test_every_process_on_fastdds_gives_the_trajectory_of_sim(self):
+        out = self.tmp / "run"
+        result = run(barsim_run(EXPERIMENT, out, 190, "--duration", 12), timeout=180)
+        self.assertEqual(result.returncode, 0, result)
+        summary = self.assert_run_is_sim(EXPERIMENT, out, duration=12)
+        self.assertEqual(summary["rows"], 1201)
+        self.assertEqual({name: p["dds"] for name, p in summary["processes"].items()},
+                         dict.fromkeys(["recorder", "plant", "agent 1", "agent 2", "supervisor"], "fastdds"))
+
+    def test_mixed_runs_through_barsim_run_give_the_trajectory_of_sim(self):
+        for case, (domain, dds, mixed) in {"a": (191, "cyclone", MIXED_A), "b": (192, "fastdds", {
+                role: "cyclone" for role in ("plant", "agent1")})}.items():
+            with self.subTest(case=case):
+                out = self.tmp / f"run-{case}"
+                for_args = [arg for role, impl in mixed.items() for arg in ("--dds-for", f"{role}={impl}")]
+                result = run(barsim_run(QUICK, out, domain, *for_args, dds=dds), timeout=180)
+                self.assertEqual(result.returncode, 0, result)
+                summary = self.assert_run_is_sim(QUICK, out)
+                on_fastdds = {name for name, p in summary["processes"].items() if p["dds"] == "fastdds"}
+                self.assertEqual(on_fastdds, {"plant", "agent 1"} if case == "a"
+                                 else {"agent 2", "supervisor", "recorder"})
+
+    def test_mixed_runs_started_by_hand_give_the_trajectory_of_sim(self):
+        for case, (domain, mixed) in {"a": (193, MIXED_A), "b": (194, MIXED_B)}.items():
+            with self.subTest(case=case):
+                out = self.tmp / f"hand-{case}"
+                with Processes(self.tmp) as procs:
+                    started = start_nodes(procs, QUICK, domain, out, dds=mixed)
+                    self.wait_all(procs, started)
+                self.assert_run_is_sim(QUICK, out)
+
+    def test_a_process_given_the_other_middlewares_configuration_refuses_it(self):
+        result = run([binary("barsim-plant"), str(QUICK), "--domain", "195", "--dds", "fastdds",
+                      "--dds-config", str(LOOPBACK_CONFIG), "--startup-timeout", "2"], timeout=30)
+        self.assertEqual(result.returncode, 2, result)
+        self.assertIn("is a configuration of Cyclone DDS, but this process runs on Fast DDS", result.stderr)
+
+    def test_barsim_run_refuses_a_bad_dds_for(self):
+        result = run(barsim_run(QUICK, self.tmp / "bad", 195, "--dds-for", "pilot=fastdds"))
+        self.assertEqual(result.returncode, 2, result)
+        self.assertIn("--dds-for pilot=fastdds: expected ROLE=IMPL", result.stderr)
+
+
+class FastddsFaultTest(FaultTestCase):
+    def test_a_killed_agent_is_named_in_time_and_a_restarted_one_resumes_exactly(self):
+        scenario, out = self.long_scenario(), self.tmp / "out"
+        on_fastdds = dict.fromkeys(ROLES, "fastdds")
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, scenario, 196, out, dds=on_fastdds)
+            plant, killed = started["plant"], started["agent2"]
+            wait_until_recorded(procs, started["recorder"], out, 200)
+            os.kill(killed.pid, signal.SIGKILL)
+            killed_at = time.monotonic()
+            del started["agent2"]
+            seen = wait_for_text(procs, plant, "vehicle 2 lost at step", 10)
+            self.assertLess(seen - killed_at, DETECTION_BOUND)
+            match = re.search(rf"vehicle 2 lost at step (\d+): agent {killed.pid}@\S+'s liveliness lapsed",
+                              procs.output(plant))
+            self.assertIsNotNone(match, procs.output(plant))
+            step = int(match.group(1))
+            restarted = procs.start("agent2b", node_args("barsim-uav-agent", scenario, 196, "--vehicle", 2,
+                                                         dds="fastdds"))
+            started["agent2b"] = restarted
+            self.wait_all(procs, started)
+            self.assertIn(f"vehicle 2 rejoined at step {step}: agent {restarted.pid}@", procs.output(plant))
+        summary = self.assert_complete(out, "completed")
+        self.assertEqual(summary["rows"], LONG_STEPS + 1)
+        self.assertEqual([i["kind"] for i in summary["incidents"]], ["lost", "rejoined"])
+        self.assert_same_as_sim(scenario, out)
+
+    def test_a_killed_plant_makes_everyone_exit_with_a_clear_message(self):
+        scenario, out = self.long_scenario(), self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, scenario, 197, out, dds=dict.fromkeys(ROLES, "fastdds"))
+            wait_until_recorded(procs, started["recorder"], out, 200)
+            os.kill(started["plant"].pid, signal.SIGKILL)
+            begin = time.monotonic()
+            for name in ["agent1", "agent2", "supervisor", "recorder"]:
+                self.assertEqual(procs.wait(started[name], 30), 1, procs.output(started[name]))
+                self.assertRegex(procs.output(started[name]),
+                                 rf"the plant \({started['plant'].pid}@\S+\) is gone: its liveliness lapsed")
+            self.assertLess(time.monotonic() - begin, DETECTION_BOUND + 1.0)
+        summary = read_json(out / "summary.json")
+        self.assertRegex(summary["status"], rf"^failed: the plant \({started['plant'].pid}@\S+\) is gone")
+        self.assertEqual(len(rows(out / "trajectory.csv")), summary["rows"])
+
+    def test_sigint_to_barsim_run_leaves_a_complete_run_marked_interrupted(self):
+        scenario, out = self.long_scenario(), self.tmp / "run"
+        with Processes(self.tmp) as procs:
+            launcher = procs.start("launcher", [binary("barsim"), "run", str(scenario), "--out", str(out),
+                                                "--domain", "198", "--dds", "fastdds",
+                                                "--dds-config", str(FASTDDS_LOOPBACK_CONFIG), "--no-plots"])
+            wait_until_recorded(procs, launcher, out, 200)
+            os.kill(launcher.pid, signal.SIGINT)
+            self.assertEqual(procs.wait(launcher, 60), 130, procs.output(launcher))
+        summary = self.assert_complete(out, "interrupted")
+        self.assertLess(summary["steps"], LONG_STEPS)
+
+    def test_a_realtime_run_reports_its_command_ages_and_stays_on_loopback(self):
+        out = self.tmp / "run"
+        sent_before = tx_packets()
+        with Processes(self.tmp) as procs:
+            launcher = procs.start("launcher", [binary("barsim"), "run", str(QUICK), "--out", str(out), "--clock",
+                                                "realtime", "--domain", "199", "--dds", "fastdds", "--dds-config",
+                                                str(FASTDDS_LOOPBACK_CONFIG), "--quiet", "--no-plots"])
+            wait_until_recorded(procs, launcher, out, 100)
+            children = [int(pid) for pid in Path(f"/proc/{launcher.pid}/task/{launcher.pid}/children")
+                        .read_text().split()]
+            self.assertEqual(len(children), 5, procs.output(launcher))
+            for pid in children:
+                addresses = udp_addresses(pid)
+                self.assertTrue(addresses, f"process {pid} has no UDP socket")
+                self.assertEqual(set(addresses), {"127.0.0.1"}, f"process {pid} binds {addresses}")
+            self.assertEqual(procs.wait(launcher, 120), 0, procs.output(launcher))
+        self.assertEqual(tx_packets(), sent_before, "datagrams left the loopback interface")
+        summary = read_json(out / "summary.json")
+        self.assertEqual(summary["status"], "completed")
+        self.assertEqual(summary["clock"], "realtime")
+        for vehicle in summary["commands"].values():
+            self.assertGreater(vehicle["age_mean_ms"], 5.0)
+            self.assertLess(vehicle["age_mean_ms"], 15.0)
+
+
+if __name__ == "__main__":
+    unittest.main()
