@@ -6,7 +6,7 @@
      multicast one), and discovery by unicast to 127.0.0.1 over the
      participant indices Cyclone's MaxAutoParticipantIndex allows (0-120), so
      Fast DDS and Cyclone participants find each other. barsim sets the
-     participant lease (leaseDuration, announced four times per lease) from
+     participant lease (leaseDuration, announced eight times per lease) from
      --liveliness-lease. Every barsim program on Fast DDS reads the
      participant profile "barsim" of this file unless given another with
      dds_config / BARSIM_DDS_CONFIG. -->

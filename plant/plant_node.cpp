@@ -281,14 +281,22 @@ void PlantNode::advance() {
 void PlantNode::watch_lost_vehicles(dds::Watchdog& rejoin) {
   bool any_lost = recorder_.away || recorder_behind();
   for (int id = 1; id <= kVehicles; ++id) {
-    if (!roster_.lost(id)) continue;
+    const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
+    // A rejoining agent that never answers holds the run as a lost vehicle
+    // does: within the same bound.
+    if (!roster_.lost(id) && !v.rejoining) continue;
     any_lost = true;
-    if (rejoin.expired()) {
+    if (!rejoin.expired()) continue;
+    if (roster_.lost(id)) {
       throw dds::WatchdogExpired(
           fmt::format("plant: vehicle {} was lost at step {} and no agent rejoined within "
                       "{} s (--rejoin-timeout)",
-                      id, vehicles_[static_cast<size_t>(id - 1)].lost_at_step, rejoin.bound()));
+                      id, v.lost_at_step, rejoin.bound()));
     }
+    throw dds::WatchdogExpired(fmt::format(
+        "plant: vehicle {}'s agent {} took it over at step {} but has not answered state {} within {} s "
+        "(--rejoin-timeout)",
+        id, roster_.owner(id) ? roster_.owner(id)->origin : std::string("?"), k_, k_, rejoin.bound()));
   }
   if (recorder_.away && rejoin.expired()) {
     throw dds::WatchdogExpired(

@@ -65,15 +65,20 @@ enum class Wake {
   kOnData,    ///< Participant::wait() returns as soon as a sample arrives, naming the reader
   kBatch,     ///< nothing wakes: the owner calls take() when it pleases (a passive consumer)
   kListener,  ///< on_data runs as soon as a sample arrives, on the middleware's delivery thread (for a writer in
-              ///< the same process, possibly the writer's thread): the hot path
+              ///< the same process, possibly the writer's thread): the hot path. When on_data cannot run
+              ///< now (it returns false), the reader is handed to wait() as a kOnData one is.
 };
 
 struct ReaderOptions {
   Wake wake = Wake::kOnData;
   bool newest_only = false;    ///< a stream reader keeps only the latest sample
   bool state_changes = false;  ///< the handler also sees instance changes (info.valid_data false)
-  /// For Wake::kListener: called with the reader that has data; it calls take() itself.
-  std::function<void(Reader&)> on_data = nullptr;
+  /// For Wake::kListener: called with the reader that has data; it calls
+  /// take() itself, or returns false at once when it cannot now (its owner
+  /// is busy): it never waits, because a middleware may hold the reader's
+  /// own lock while it calls (Fast DDS does), and the owner may be waiting
+  /// for that lock.
+  std::function<bool(Reader&)> on_data = nullptr;
 };
 
 /// A participant, its partitions, its endpoints and its wake-up.

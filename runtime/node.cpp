@@ -235,9 +235,10 @@ void Node::stop_listening() {
   });
 }
 
-void Node::on_data_available(Reader& reader) {
-  std::lock_guard lock(mutex_);
-  if (listener_failure_) return;
+bool Node::on_data_available(Reader& reader) {
+  std::unique_lock lock(mutex_, std::try_to_lock);
+  if (!lock) return false;
+  if (listener_failure_) return true;
   try {
     reader.take();
     if (reaction_) reaction_();
@@ -245,6 +246,7 @@ void Node::on_data_available(Reader& reader) {
     listener_failure_ = std::current_exception();
     notify();
   }
+  return true;
 }
 
 void Node::notify() { participant_->wake(); }
@@ -252,8 +254,13 @@ void Node::notify() { participant_->wake(); }
 void Node::pump(double timeout) {
   const std::vector<Reader*> ready = unlocked([&] { return participant_->wait(timeout); });
   if (listener_failure_) std::rethrow_exception(listener_failure_);
-  for (Reader* reader : ready) reader->take();
+  bool listened = false;  // a listener's reader handed over: the reaction runs after it, as in the listener
+  for (Reader* reader : ready) {
+    reader->take();
+    listened = listened || std::find(listened_.begin(), listened_.end(), reader) != listened_.end();
+  }
   for (Reader* reader : batched_) reader->take();
+  if (listened && reaction_) reaction_();
 }
 
 void Node::publish_status(Phase phase, std::int64_t step, const std::string& message) {

@@ -72,7 +72,9 @@ std::string process_origin();
 
 /// A process's middleware presence and its event loop. Handlers never run
 /// concurrently: the node's own thread holds the node's lock except while it
-/// blocks in the waitset, and listener handlers take the same lock.
+/// waits on its participant, and a listener runs its handler only when it
+/// gets the same lock at once (else the node's thread takes the reader at
+/// its next pump): no middleware thread ever waits for the node's lock.
 class Node {
  public:
   /// id is the vehicle id for agents (0 otherwise). The
@@ -116,11 +118,12 @@ class Node {
   template <typename T, typename Handler>
   const Reader& subscribe(const TopicSpec<T>& spec, Handler handler, SubscribeOptions options = {}) {
     ReaderOptions reader_options{options.wake, options.newest_only, options.state_changes, {}};
-    if (options.wake == Wake::kListener) reader_options.on_data = [this](Reader& r) { on_data_available(r); };
+    if (options.wake == Wake::kListener) reader_options.on_data = [this](Reader& r) { return on_data_available(r); };
     readers_.push_back(
         participant_->create_reader(spec, std::move(reader_options), SampleHandler<T>(std::move(handler))));
     Reader& reader = *readers_.back();
     if (options.wake == Wake::kBatch) batched_.push_back(&reader);
+    if (options.wake == Wake::kListener) listened_.push_back(&reader);
     if (options.wake == Wake::kListener) reader.take();  // samples that arrived before the listener was set
     return reader;
   }
@@ -184,8 +187,10 @@ class Node {
   std::uint32_t incarnation() const { return incarnation_; }
 
  private:
-  /// A listener's data, on the middleware's delivery thread.
-  void on_data_available(Reader& reader);
+  /// A listener's data, on the middleware's delivery thread: handled at
+  /// once if the node's lock is free; false if not (the node's thread has
+  /// it, and takes the reader at its next pump).
+  bool on_data_available(Reader& reader);
   void on_run_info(const RunAnnouncement& run, const SampleInfo& info);
   /// The run id of the one run announced on the domain (waits for it).
   std::string join_the_run_on_the_domain(const NodeOptions& options, const Reader& runs);
@@ -210,6 +215,7 @@ class Node {
   std::map<std::string, RunAnnouncement> runs_;   ///< the live runs announced in the lobby, by run id
   std::vector<std::unique_ptr<Reader>> readers_;  ///< deleted after the listeners are stopped
   std::vector<Reader*> batched_;
+  std::vector<const Reader*> listened_;  ///< kListener readers: the reaction runs after them
   std::function<void()> reaction_;
   std::function<void(const StatusMessage&, const SampleInfo&)> status_hook_;
   std::exception_ptr listener_failure_;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "runtime/cyclone/qos.hpp"
 #include "runtime/cyclone/wire.hpp"
 #include "runtime/middlewares.hpp"
@@ -88,7 +90,7 @@ class WakingReader final : public Reader {
 
 void on_data_available(dds_entity_t, void* arg) {
   auto* reader = static_cast<ListenedReader*>(arg);
-  reader->on_data(*reader);
+  if (!reader->on_data(*reader)) reader->owner->hand_over(reader);
 }
 
 }  // namespace
@@ -134,6 +136,7 @@ std::unique_ptr<Reader> CycloneParticipant::make_reader(const TopicSpec<T>& topi
       return reader;
     case Wake::kListener:
       reader->on_data = std::move(options.on_data);
+      reader->owner = this;
       listen(*reader);
       return reader;
   }
@@ -165,7 +168,20 @@ std::vector<Reader*> CycloneParticipant::wait(double timeout_seconds) {
       ready.push_back(waking_.at(static_cast<std::size_t>(token)));
     }
   }
+  std::lock_guard lock(handed_over_mutex_);
+  for (Reader* r : handed_over_) {
+    if (std::find(ready.begin(), ready.end(), r) == ready.end()) ready.push_back(r);
+  }
+  handed_over_.clear();
   return ready;
+}
+
+void CycloneParticipant::hand_over(Reader* reader) {
+  {
+    std::lock_guard lock(handed_over_mutex_);
+    handed_over_.push_back(reader);
+  }
+  wake_.trigger();
 }
 
 void CycloneParticipant::wake() { wake_.trigger(); }

@@ -5,7 +5,9 @@
 // those read on Cyclone's delivery thread.
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,11 +17,14 @@
 
 namespace barsim::dds::cyclone {
 
+class CycloneParticipant;
+
 /// A reader whose samples may be announced by a Cyclone listener.
 class ListenedReader : public Reader {
  public:
   virtual dds_entity_t handle() const = 0;
-  std::function<void(Reader&)> on_data;
+  std::function<bool(Reader&)> on_data;
+  CycloneParticipant* owner = nullptr;  ///< where it goes when on_data cannot run now
 };
 
 class CycloneParticipant final : public Participant {
@@ -39,6 +44,8 @@ class CycloneParticipant final : public Participant {
   std::vector<Reader*> wait(double timeout_seconds) override;
   void wake() override;
   void stop_listeners() override;
+  /// A listener's reader whose handler could not run now: wait() returns it.
+  void hand_over(Reader* reader);
 
  private:
   template <typename T>
@@ -59,7 +66,8 @@ class CycloneParticipant final : public Participant {
     dds_listener_t* listener;
   };
   std::vector<Listener> listeners_;
-  std::vector<dds_attach_t> triggered_;  ///< wait()'s buffer
+  std::mutex handed_over_mutex_;
+  std::vector<Reader*> handed_over_;  ///< listeners' readers for the next wait()
 };
 
 }  // namespace barsim::dds::cyclone

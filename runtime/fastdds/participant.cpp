@@ -289,7 +289,9 @@ class FastddsReader final : public ListenedReader {
       case Wake::kOnData:
         return [this] { owner_.ready(this); };
       case Wake::kListener:
-        return [this, on_data = std::move(options.on_data)] { on_data(*this); };
+        return [this, on_data = std::move(options.on_data)] {
+          if (!on_data(*this)) owner_.ready(this);  // its owner is busy: its next wait() takes it
+        };
       case Wake::kBatch:
         break;
     }
@@ -349,10 +351,11 @@ fdds::DomainParticipantQos participant_qos(const ParticipantConfig& config) {
     throw FastddsError(fmt::format("the Fast DDS configuration has no participant profile named \"{}\"", kProfile));
   }
   if (config.lease_seconds > 0.0) {
-    // The others drop this participant after the lease; it announces itself four times per lease.
+    // The others drop this participant after the lease; it announces itself eight times per lease, so that a
+    // loaded machine delaying one or two announcements does not make it look dead.
     qos.wire_protocol().builtin.discovery_config.leaseDuration = duration_from_seconds(config.lease_seconds);
     qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
-        duration_from_seconds(config.lease_seconds / 4.0);
+        duration_from_seconds(config.lease_seconds / 8.0);
   }
   return qos;
 }

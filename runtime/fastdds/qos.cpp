@@ -66,7 +66,7 @@ fdds::DataWriterQos writer_qos(Delivery delivery, double liveliness_lease) {
   if (liveliness_lease > 0.0) {
     qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
     qos.liveliness().lease_duration = duration_from_seconds(liveliness_lease);
-    qos.liveliness().announcement_period = duration_from_seconds(liveliness_lease / 4.0);
+    qos.liveliness().announcement_period = duration_from_seconds(liveliness_lease / 8.0);  // as the participant's
   }
   return qos;
 }

@@ -137,7 +137,7 @@ TEST_P(OnEachMiddleware, AListenerTakesSamplesAsTheyArriveUntilStopped) {
   auto other = participant(4);  // the writer's: a listener in the writer's own participant may run on its thread
   std::atomic<int> delivered{0};
   ReaderOptions options{.wake = Wake::kListener};
-  options.on_data = [&](Reader& r) { r.take(); };
+  options.on_data = [&](Reader& r) { return r.take() >= 0; };
   auto reader = p->create_reader(kCommandTopic, std::move(options), [&](const CommandSample& c, const SampleInfo&) {
     EXPECT_EQ(c.vehicle_id, 2);
     ++delivered;
