@@ -5,7 +5,7 @@
      0.0.0.0, docs/runtime.md), multicast is off and discovery is by
      unicast to the participant indices on 127.0.0.1. Every barsim program,
      test and benchmark uses this file unless given another with
-     dds_config / BARSIM_DDS_CONFIG (multi-host deployments, docker). -->
+     --dds-config / BARSIM_DDS_CONFIG (multi-host deployments, docker). -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>

@@ -9,7 +9,7 @@
      participant lease (leaseDuration, announced eight times per lease) from
      --liveliness-lease. Every barsim program on Fast DDS reads the
      participant profile "barsim" of this file unless given another with
-     dds_config / BARSIM_DDS_CONFIG. -->
+     --dds-config / BARSIM_DDS_CONFIG. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>

@@ -293,10 +293,10 @@ void PlantNode::watch_lost_vehicles(dds::Watchdog& rejoin) {
                       "{} s (--rejoin-timeout)",
                       id, v.lost_at_step, rejoin.bound()));
     }
-    throw dds::WatchdogExpired(fmt::format(
-        "plant: vehicle {}'s agent {} took it over at step {} but has not answered state {} within {} s "
-        "(--rejoin-timeout)",
-        id, roster_.owner(id) ? roster_.owner(id)->origin : std::string("?"), k_, k_, rejoin.bound()));
+    throw dds::WatchdogExpired(
+        fmt::format("plant: vehicle {}'s agent {} took it over at step {} but has not answered state {} within {} s "
+                    "(--rejoin-timeout)",
+                    id, roster_.owner(id) ? roster_.owner(id)->origin : std::string("?"), k_, k_, rejoin.bound()));
   }
   if (recorder_.away && rejoin.expired()) {
     throw dds::WatchdogExpired(

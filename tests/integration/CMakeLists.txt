@@ -31,17 +31,17 @@ barsim_add_integration_test(test_bridge_kit)
 # processes on each middleware, byte-identical to barsim sim (scripts/test.sh
 # runs them).
 if(BARSIM_SANITIZE)
-  foreach(sanitized IN ITEMS "lockstep_run\;test_distributed.LockstepTest.test_run_is_byte_identical_to_sim"
-                             "fastdds_run\;test_fastdds.SameTrajectoryTest.test_every_process_on_fastdds_gives_the_trajectory_of_sim")
-    list(GET sanitized 0 name)
-    list(GET sanitized 1 case)
+  function(barsim_add_sanitized_run name case)
     add_test(NAME sanitized_${name} COMMAND ${Python3_EXECUTABLE} -m unittest -v ${case}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     set_tests_properties(sanitized_${name} PROPERTIES
       LABELS sanitizer
       TIMEOUT 900
       ENVIRONMENT "BARSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};BARSIM_BIN_DIR=${PROJECT_BINARY_DIR}/bin;PYTHONDONTWRITEBYTECODE=1")
-  endforeach()
+  endfunction()
+  barsim_add_sanitized_run(lockstep_run test_distributed.LockstepTest.test_run_is_byte_identical_to_sim)
+  barsim_add_sanitized_run(fastdds_run
+    test_fastdds.SameTrajectoryTest.test_every_process_on_fastdds_gives_the_trajectory_of_sim)
 endif()
 
 # docker/ for real (podman serving the Docker API, the docker CLI and

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from barsim_testlib import (FASTDDS_LOOPBACK_CONFIG, INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, Processes,
                             binary, node_args, read_json, run, start_nodes, wait_for_text, wait_until_recorded)
-from test_faults import DETECTION_BOUND, LONG_STEPS, FaultTestCase, rows
+from test_faults import DETECTION_BOUND, LONG_STEPS, FaultTestCase
 
 QUICK = INTEGRATION_SCENARIOS / "quick.toml"
 EXPERIMENT = SCENARIOS / "experiment.toml"
@@ -144,20 +144,7 @@ class FastddsFaultTest(FaultTestCase):
         self.assert_same_as_sim(scenario, out)
 
     def test_a_killed_plant_makes_everyone_exit_with_a_clear_message(self):
-        scenario, out = self.long_scenario(), self.tmp / "out"
-        with Processes(self.tmp) as procs:
-            started = start_nodes(procs, scenario, 197, out, dds=dict.fromkeys(ROLES, "fastdds"))
-            wait_until_recorded(procs, started["recorder"], out, 200)
-            os.kill(started["plant"].pid, signal.SIGKILL)
-            begin = time.monotonic()
-            for name in ["agent1", "agent2", "supervisor", "recorder"]:
-                self.assertEqual(procs.wait(started[name], 30), 1, procs.output(started[name]))
-                self.assertRegex(procs.output(started[name]),
-                                 rf"the plant \({started['plant'].pid}@\S+\) is gone: its liveliness lapsed")
-            self.assertLess(time.monotonic() - begin, DETECTION_BOUND + 1.0)
-        summary = read_json(out / "summary.json")
-        self.assertRegex(summary["status"], rf"^failed: the plant \({started['plant'].pid}@\S+\) is gone")
-        self.assertEqual(len(rows(out / "trajectory.csv")), summary["rows"])
+        self.check_a_killed_plant(197, dds="fastdds")
 
     def test_sigint_to_barsim_run_leaves_a_complete_run_marked_interrupted(self):
         scenario, out = self.long_scenario(), self.tmp / "run"

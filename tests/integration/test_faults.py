@@ -10,8 +10,8 @@ import subprocess
 import time
 import unittest
 
-from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, Processes, TempDirTestCase, binary, node_args,
-                            read_json, run, start_nodes, wait_for_text, wait_until_recorded)
+from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, NODES, Processes, TempDirTestCase, binary,
+                            node_args, read_json, run, start_nodes, wait_for_text, wait_until_recorded)
 
 FAULTS = INTEGRATION_SCENARIOS / "faults.toml"
 LEASE = 1.0                    # the default --liveliness-lease [s]
@@ -49,6 +49,25 @@ class FaultTestCase(TempDirTestCase):
     def wait_all(self, procs, started, expected=0, timeout=120):
         for name, p in started.items():
             self.assertEqual(procs.wait(p, timeout), expected, f"{name}:\n{procs.output(p)}")
+
+    def check_a_killed_plant(self, domain, dds="cyclone"):
+        """Every process on dds; SIGKILL to the plant mid-run: the others exit 1
+        within the lease, naming it, and the recording is whole up to its end."""
+        scenario, out = self.long_scenario(), self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, scenario, domain, out, dds=dict.fromkeys(NODES, dds))
+            wait_until_recorded(procs, started["recorder"], out, 200)
+            os.kill(started["plant"].pid, signal.SIGKILL)
+            begin = time.monotonic()
+            for name in ["agent1", "agent2", "supervisor", "recorder"]:
+                self.assertEqual(procs.wait(started[name], 30), 1, procs.output(started[name]))
+                self.assertRegex(procs.output(started[name]),
+                                 rf"the plant \({started['plant'].pid}@\S+\) is gone: its liveliness lapsed")
+            self.assertLess(time.monotonic() - begin, DETECTION_BOUND + 1.0)
+        summary = read_json(out / "summary.json")
+        self.assertRegex(summary["status"], rf"^failed: the plant \({started['plant'].pid}@\S+\) is gone")
+        self.assertEqual(len(rows(out / "trajectory.csv")), summary["rows"])
+        self.assertGreater(summary["rows"], 0)
 
 
 class WireInputTest(FaultTestCase):
@@ -257,20 +276,7 @@ class LostProcessTest(FaultTestCase):
         self.assertGreaterEqual(summary["steps"], step - 1)
 
     def test_a_killed_plant_makes_everyone_exit_with_a_clear_message(self):
-        scenario, out = self.long_scenario(), self.tmp / "out"
-        with Processes(self.tmp) as procs:
-            started = start_nodes(procs, scenario, 128, out)
-            self._kill_when_running(procs, started, "plant", out)
-            begin = time.monotonic()
-            for name in ["agent1", "agent2", "supervisor", "recorder"]:
-                self.assertEqual(procs.wait(started[name], 30), 1, procs.output(started[name]))
-                self.assertRegex(procs.output(started[name]),
-                                 rf"the plant \({started['plant'].pid}@\S+\) is gone: its liveliness lapsed")
-            self.assertLess(time.monotonic() - begin, DETECTION_BOUND + 1.0)
-        summary = read_json(out / "summary.json")
-        self.assertRegex(summary["status"], rf"^failed: the plant \({started['plant'].pid}@\S+\) is gone")
-        self.assertEqual(len(rows(out / "trajectory.csv")), summary["rows"])
-        self.assertGreater(summary["rows"], 0)
+        self.check_a_killed_plant(128)
 
     def test_a_killed_supervisor_stops_the_plant_at_the_last_granted_step(self):
         scenario, out = self.long_scenario(), self.tmp / "out"

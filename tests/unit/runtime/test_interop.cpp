@@ -16,32 +16,20 @@
 
 #include "runtime/middleware.hpp"
 #include "runtime/watchdog.hpp"
+#include "tests/unit/runtime/middleware_support.hpp"
+#include "tests/unit/support/random_bits.hpp"
 
 namespace barsim::dds {
 namespace {
 
-std::string text_of(const char* path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 std::unique_ptr<Participant> joined(Middleware middleware, int domain) {
-  const char* config = middleware == Middleware::kFastdds ? BARSIM_FASTDDS_LOOPBACK_CONFIG : BARSIM_LOOPBACK_CONFIG;
-  auto p = open_participant({domain, text_of(config), 1.0, middleware});
+  auto p = open_participant({domain, test::loopback_config_text(middleware), 1.0, middleware});
   p->join_run(run_partition("interop"));
   return p;
 }
 
-double random_double(std::mt19937_64& rng) {
-  for (;;) {
-    const std::uint64_t bits = rng();
-    double d;
-    std::memcpy(&d, &bits, sizeof d);
-    if (std::isfinite(d)) return d;
-  }
-}
+using barsim::test::random_double;
+using test::take_until;
 
 PlantSample random_state(std::mt19937_64& rng, std::int64_t step) {
   PlantSample s;
@@ -70,16 +58,6 @@ bool same_bits(const PlantSample& a, const PlantSample& b) {
          a.held[0].command.saturated == b.held[0].command.saturated &&
          a.held[1].command.xi_next == b.held[1].command.xi_next && a.flags == b.flags &&
          a.rejected_commands == b.rejected_commands;
-}
-
-/// Takes from reader until done() or 10 s passed.
-template <typename Done>
-void take_until(Reader& reader, Done done) {
-  Watchdog watchdog(10.0);
-  while (!done() && !watchdog.expired()) {
-    reader.take();
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
 }
 
 /// From the first middleware to the second.

@@ -17,21 +17,15 @@
 #include <vector>
 
 #include "runtime/watchdog.hpp"
+#include "tests/unit/runtime/middleware_support.hpp"
 
 namespace barsim::dds {
 namespace {
 
-std::string loopback_config_of(Middleware middleware) {
-  std::ifstream in(middleware == Middleware::kFastdds ? BARSIM_FASTDDS_LOOPBACK_CONFIG : BARSIM_LOOPBACK_CONFIG);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 /// A participant of `middleware` in the run; domains 211-216 for Cyclone, 224-229 for Fast DDS.
 std::unique_ptr<Participant> participant_in(Middleware middleware, int test, const std::string& run_id = "test") {
   const int domain = (middleware == Middleware::kFastdds ? 224 : 211) + test;
-  std::unique_ptr<Participant> p = open_participant({domain, loopback_config_of(middleware), 1.0, middleware});
+  std::unique_ptr<Participant> p = open_participant({domain, test::loopback_config_text(middleware), 1.0, middleware});
   p->join_run(run_partition(run_id));
   return p;
 }
@@ -43,15 +37,7 @@ class OnEachMiddleware : public testing::TestWithParam<Middleware> {
   }
 };
 
-/// Takes from reader until done() or 10 s passed.
-template <typename Done>
-void take_until(Reader& reader, Done done) {
-  Watchdog watchdog(10.0);
-  while (!done() && !watchdog.expired()) {
-    reader.take();
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-}
+using test::take_until;
 
 SetpointEvent setpoint(std::uint32_t sequence) {
   SetpointEvent e;

@@ -8,21 +8,13 @@
 #include <random>
 
 #include "runtime/cyclone/wire.hpp"
+#include "tests/unit/support/random_bits.hpp"
 
 namespace barsim::dds::cyclone {
 namespace {
 
-double random_double(std::mt19937_64& rng) {
-  // Any bit pattern that is a finite double, including subnormals.
-  for (;;) {
-    const std::uint64_t bits = rng();
-    double d;
-    std::memcpy(&d, &bits, sizeof d);
-    if (std::isfinite(d)) return d;
-  }
-}
-
-Vector3 random_vector(std::mt19937_64& rng) { return {random_double(rng), random_double(rng), random_double(rng)}; }
+using barsim::test::random_double;
+using barsim::test::random_vector;
 
 TEST(Convert, StateRoundTripsBitForBit) {
   std::mt19937_64 rng(201);
