@@ -83,14 +83,16 @@ std::optional<std::string> PeerTable::failure() const {
 }
 
 std::optional<std::string> PeerTable::interruption() const {
-  // A process that stopped because another one was interrupted says so; the
-  // one a signal reached is named, whichever status arrived first.
+  // A process that stopped because another one was interrupted says so
+  // ("... stopping because the agent 1 was interrupted"); the one a signal
+  // reached is named, whichever status arrived first: its own, or the last
+  // link of a follower's.
   std::optional<std::string> followed;
   for (const auto& [key, p] : peers_) {
     if (p.phase != Phase::kInterrupted) continue;
-    const std::string what = fmt::format("the {} was interrupted", role_name(key.first, key.second));
-    if (p.message.find(kStoppingBecause) == std::string::npos) return what;
-    if (!followed) followed = what;
+    const std::size_t because = p.message.rfind(kStoppingBecause);
+    if (because == std::string::npos) return fmt::format("the {} was interrupted", role_name(key.first, key.second));
+    if (!followed) followed = p.message.substr(because + kStoppingBecause.size() + 1);
   }
   return followed;
 }

@@ -23,7 +23,6 @@
 #include <cstring>
 #include <map>
 #include <mutex>
-#include <set>
 #include <stdexcept>
 
 #include "runtime/fastdds/convert.hpp"

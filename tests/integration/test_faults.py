@@ -236,6 +236,28 @@ class LostProcessTest(FaultTestCase):
                                             "rejoined within 2 s (--rejoin-timeout)")
         self.assertEqual(summary["steps"], step - 1)
 
+    def test_an_agent_that_takes_a_vehicle_over_and_never_answers_fails_the_run_after_the_rejoin_timeout(self):
+        """A bridge that hangs once given its vehicle must not hold a paused
+        run forever: the rejoin timeout bounds it as it bounds a lost vehicle."""
+        scenario, out = self.long_scenario(), self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, scenario, 116, out, extra={"plant": ["--rejoin-timeout", 3]})
+            plant = started["plant"]
+            self._kill_when_running(procs, started, "agent2", out)
+            wait_for_text(procs, plant, "vehicle 2 lost at step", 10)
+            mute = procs.start("mute", node_args("barsim-inject", scenario, 116, "--what", "mute-agent"))
+            wait_for_text(procs, plant, f"vehicle 2 rejoined at step", 10)
+            begin = time.monotonic()
+            self.assertEqual(procs.wait(plant, 30), 1, procs.output(plant))
+            self.assertLess(time.monotonic() - begin, 3 + 2)
+            step, _ = self._lost_line(procs.output(plant), 2, started["agent2"].pid)
+            self.assertIn(f"vehicle 2's agent {mute.pid}@", procs.output(plant))
+            self.assertIn(f"took it over at step {step} but has not answered state {step} within 3 s "
+                          "(--rejoin-timeout)", procs.output(plant))
+            for name in ["agent1", "supervisor", "recorder"]:
+                self.assertEqual(procs.wait(started[name], 30), 1, procs.output(started[name]))
+            self.assertEqual(procs.wait(mute, 30), 0, procs.output(mute))
+
     def _realtime_loss(self, domain, policy):
         scenario, out = FAULTS, self.tmp / "out"
         with Processes(self.tmp) as procs:

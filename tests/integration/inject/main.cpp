@@ -1,11 +1,15 @@
-// barsim-inject SCENARIO --what commands|setpoints|disturbances [--at-step K] [node options]
+// barsim-inject SCENARIO --what commands|setpoints|disturbances|mute-agent [--at-step K] [--vehicle N]
+//               [node options]
 //
 // A test tool, not part of barsim: a stray publisher on a run's topics, as a
 // broken bridge or a second supervisor would be. Once the plant has published
 // state K it writes a fixed set of samples that barsim must refuse (each one
 // for a different reason), prints one line per sample, waits until they are
 // acknowledged and exits. tests/integration/test_faults.py checks that every
-// one was refused, counted, and left the run unchanged.
+// one was refused, counted, and left the run unchanged. `--what mute-agent`
+// is an agent for vehicle N that says READY, matches both streams and never
+// answers a state (a bridge hung after it was given its vehicle); it leaves
+// when the plant has ended.
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -18,6 +22,7 @@
 #include "runtime/command_line.hpp"
 #include "runtime/main_support.hpp"
 #include "runtime/node.hpp"
+#include "runtime/vehicle_description.hpp"
 
 namespace {
 
@@ -83,7 +88,30 @@ std::vector<Injection> bad_disturbances(double t, std::uint32_t total) {
   return {{"non-finite values", disturbance(1, t, kNaN)}, {"is not in this run", disturbance(total + 1, t, 20.0)}};
 }
 
-enum class Target { kCommands, kSetpoints, kDisturbances };
+enum class Target { kCommands, kSetpoints, kDisturbances, kMuteAgent };
+
+/// An agent for the vehicle that is ready, is matched, and never answers.
+void mute_agent(const dds::NodeOptions& options, int vehicle, dds::ShutdownSignals& signals) {
+  const Scenario scenario = dds::load_node_scenario(options);
+  dds::Node node(options, signals, dds::Role::kAgent, vehicle, fmt::format("mute agent {}", vehicle));
+  dds::Publication<dds::CommandSample> commands(node.participant(), dds::kCommandTopic);
+  dds::Publication<dds::VehicleDescription> descriptions(node.participant(), dds::kVehicleTopic);
+  const auto& states = node.subscribe(dds::kStateTopic, [](const dds::PlantSample&, const auto&) {});
+  const int index = Model::index_of_id(vehicle);
+  descriptions.write(dds::vehicle_description(scenario.model, index,
+                                              scenario.control.vehicles[static_cast<size_t>(index)], node.origin()));
+  node.wait_for_match(commands.writer(), 1, "the plant's command reader", options.startup_timeout);
+  node.wait_for_match(states, 1, "the plant's state writer", options.startup_timeout);
+  node.publish_status(dds::Phase::kReady, 0, "ready, and never answering");
+  fmt::print("inject: a mute agent for vehicle {} is ready\n", vehicle);
+  std::fflush(stdout);
+  node.wait_until(
+      [&] {
+        const dds::PeerStatus* plant = node.peers().find(dds::Role::kPlant, 0);
+        return plant != nullptr && (dds::terminal(plant->phase) || plant->phase == dds::Phase::kLost);
+      },
+      options.startup_timeout + 120.0, [] { return std::string("the plant did not end"); });
+}
 
 void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step, dds::ShutdownSignals& signals) {
   const Scenario scenario = dds::load_node_scenario(options);
@@ -145,6 +173,7 @@ int main(int argc, char** argv) {
   barsim::dds::NodeOptions options;
   std::int64_t at_step = 10;
   int target = static_cast<int>(Target::kCommands);
+  int vehicle = 2;
   barsim::dds::CommandLine command_line("barsim-inject: publishes samples barsim must refuse (a test tool)");
   command_line.node_options(options)
       .option("--at-step", at_step, "Inject once the plant published this step", barsim::dds::Check::non_negative())
@@ -152,9 +181,13 @@ int main(int argc, char** argv) {
           "--what", [&](int t) { target = t; },
           {{"commands", static_cast<int>(Target::kCommands)},
            {"setpoints", static_cast<int>(Target::kSetpoints)},
-           {"disturbances", static_cast<int>(Target::kDisturbances)}},
-          "What to inject: commands (default), setpoints or disturbances");
+           {"disturbances", static_cast<int>(Target::kDisturbances)},
+           {"mute-agent", static_cast<int>(Target::kMuteAgent)}},
+          "What to inject: commands (default), setpoints, disturbances, or a mute agent")
+      .option("--vehicle", vehicle, "The mute agent's vehicle", barsim::dds::Check::range(1, 2));
   if (const auto status = command_line.parse(argc, argv)) return *status;
-  return barsim::dds::run_main("barsim-inject",
-                               [&] { inject(options, static_cast<Target>(target), at_step, signals); });
+  return barsim::dds::run_main("barsim-inject", [&] {
+    if (static_cast<Target>(target) == Target::kMuteAgent) return mute_agent(options, vehicle, signals);
+    inject(options, static_cast<Target>(target), at_step, signals);
+  });
 }

@@ -79,12 +79,23 @@ TEST(Peers, AStatusReadAfterItsProcessLeftTellsBothTheStatusAndTheLeaving) {
 
 TEST(Peers, NamesTheProcessASignalStoppedWhicheverStatusArrivedFirst) {
   PeerTable t;
+  // The supervisor's status came first (seen in CI under load): it names the
+  // process the signal reached, and so does this table.
   t.update(status(Role::kSupervisor, 0, Phase::kInterrupted, "100@host",
                   "supervisor: stopping because the agent 1 was interrupted"),
            sample());
-  EXPECT_EQ(*t.interruption(), "the supervisor was interrupted");
+  EXPECT_EQ(*t.interruption(), "the agent 1 was interrupted");
   t.update(status(Role::kAgent, 1, Phase::kInterrupted, "200@host", "agent 1: interrupted by a signal"), sample());
   EXPECT_EQ(*t.interruption(), "the agent 1 was interrupted");
+}
+
+TEST(Peers, AChainOfStopsNamesItsFirstLink) {
+  PeerTable t;
+  t.update(status(Role::kRecorder, 0, Phase::kInterrupted, "300@host",
+                  "recorder: stopping because the plant was interrupted: plant: stopping because the agent 2 was "
+                  "interrupted"),
+           sample());
+  EXPECT_EQ(*t.interruption(), "the agent 2 was interrupted");
 }
 
 TEST(Peers, AnotherProcessLeavingDoesNotMakeTheFollowedOneGone) {
