@@ -88,9 +88,10 @@ CommandLine& CommandLine::node_options(NodeOptions& o) {
          "The run to take part in (default: $BARSIM_RUN_ID; else the supervisor makes one and the others join the one "
          "run on the domain)",
          Check::custom(run_id_problem));
+  std::map<std::string, int> middlewares;
+  for (const Middleware m : kMiddlewares) middlewares.emplace(middleware_name(m), static_cast<int>(m));
   choice(
-      "--dds", [&o](int m) { o.middleware = static_cast<Middleware>(m); },
-      {{"cyclone", static_cast<int>(Middleware::kCyclone)}, {"fastdds", static_cast<int>(Middleware::kFastdds)}},
+      "--dds", [&o](int m) { o.middleware = static_cast<Middleware>(m); }, middlewares,
       "The middleware: cyclone or fastdds (default: $BARSIM_DDS, else cyclone)");
   option("--dds-config", o.middleware_config,
          "The middleware's configuration file (default: $BARSIM_DDS_CONFIG, else config/cyclonedds-loopback.xml or "

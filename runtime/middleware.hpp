@@ -110,6 +110,25 @@ class Participant {
   virtual void stop_listeners() = 0;
 };
 
+/// The endpoint factories of Participant for an implementation Impl, each
+/// forwarded to Impl's templates make_writer<T>(topic, lease) and
+/// make_reader<T>(topic, options, handler): one pair written once for every
+/// topic type.
+template <typename Impl>
+class EndpointFactories : public Participant {
+ public:
+#define BARSIM_ENDPOINT_FACTORIES(spec, type, idl, name, delivery, scope)                                    \
+  std::unique_ptr<Writer<type>> create_writer(const TopicSpec<type>& topic, double liveliness_lease) final { \
+    return static_cast<Impl&>(*this).make_writer(topic, liveliness_lease);                                   \
+  }                                                                                                          \
+  std::unique_ptr<Reader> create_reader(const TopicSpec<type>& topic, ReaderOptions options,                 \
+                                        SampleHandler<type> handler) final {                                 \
+    return static_cast<Impl&>(*this).make_reader(topic, std::move(options), std::move(handler));             \
+  }
+  BARSIM_TOPICS(BARSIM_ENDPOINT_FACTORIES)
+#undef BARSIM_ENDPOINT_FACTORIES
+};
+
 /// The middlewares barsim is built with (every program's --dds).
 enum class Middleware { kCyclone, kFastdds };
 inline constexpr std::array kMiddlewares{Middleware::kCyclone, Middleware::kFastdds};

@@ -85,12 +85,12 @@ std::string read_middleware_config(const std::filesystem::path& path, Middleware
                     "defaults; give --dds-config or BARSIM_DDS_CONFIG",
                     path.string()));
   }
-  std::stringstream text;
-  text << in.rdbuf();
+  std::stringstream read;
+  read << in.rdbuf();
+  const std::string text = read.str();
   // Each middleware's file has its own root element: <CycloneDDS>, <dds> (or <profiles>) for Fast DDS.
-  const bool cyclone = text.str().find("<CycloneDDS") != std::string::npos;
-  const bool fastdds =
-      text.str().find("<dds") != std::string::npos || text.str().find("<profiles") != std::string::npos;
+  const bool cyclone = text.find("<CycloneDDS") != std::string::npos;
+  const bool fastdds = text.find("<dds") != std::string::npos || text.find("<profiles") != std::string::npos;
   if ((middleware == Middleware::kFastdds && cyclone && !fastdds) ||
       (middleware == Middleware::kCyclone && fastdds && !cyclone)) {
     throw UsageError(
@@ -99,7 +99,7 @@ std::string read_middleware_config(const std::filesystem::path& path, Middleware
                     path.string(), cyclone ? "Cyclone DDS" : "Fast DDS",
                     middleware == Middleware::kFastdds ? "Fast DDS" : "Cyclone DDS"));
   }
-  return text.str();
+  return text;
 }
 
 Scenario load_node_scenario(const NodeOptions& options) {

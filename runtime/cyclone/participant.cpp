@@ -186,18 +186,6 @@ void CycloneParticipant::hand_over(Reader* reader) {
 
 void CycloneParticipant::wake() { wake_.trigger(); }
 
-#define BARSIM_ENDPOINT_FACTORIES(spec, type, idl, name, delivery, scope)                                        \
-  std::unique_ptr<Writer<type>> CycloneParticipant::create_writer(const TopicSpec<type>& topic,                  \
-                                                                  double liveliness_lease) {                     \
-    return make_writer(topic, liveliness_lease);                                                                 \
-  }                                                                                                              \
-  std::unique_ptr<Reader> CycloneParticipant::create_reader(const TopicSpec<type>& topic, ReaderOptions options, \
-                                                            SampleHandler<type> handler) {                       \
-    return make_reader(topic, std::move(options), std::move(handler));                                           \
-  }
-BARSIM_TOPICS(BARSIM_ENDPOINT_FACTORIES)
-#undef BARSIM_ENDPOINT_FACTORIES
-
 std::unique_ptr<Participant> open_participant(const ParticipantConfig& config) {
   return std::make_unique<CycloneParticipant>(config);
 }

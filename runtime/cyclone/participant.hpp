@@ -27,19 +27,12 @@ class ListenedReader : public Reader {
   CycloneParticipant* owner = nullptr;  ///< where it goes when on_data cannot run now
 };
 
-class CycloneParticipant final : public Participant {
+class CycloneParticipant final : public EndpointFactories<CycloneParticipant> {
  public:
   explicit CycloneParticipant(const ParticipantConfig& config);
   ~CycloneParticipant() override;
 
   void join_run(const std::string& partition) override;
-
-#define BARSIM_ENDPOINT_FACTORIES(spec, type, idl, name, delivery, scope)                                      \
-  std::unique_ptr<Writer<type>> create_writer(const TopicSpec<type>& topic, double liveliness_lease) override; \
-  std::unique_ptr<Reader> create_reader(const TopicSpec<type>& topic, ReaderOptions options,                   \
-                                        SampleHandler<type> handler) override;
-  BARSIM_TOPICS(BARSIM_ENDPOINT_FACTORIES)
-#undef BARSIM_ENDPOINT_FACTORIES
 
   std::vector<Reader*> wait(double timeout_seconds) override;
   void wake() override;
@@ -48,6 +41,7 @@ class CycloneParticipant final : public Participant {
   void hand_over(Reader* reader);
 
  private:
+  friend class EndpointFactories<CycloneParticipant>;
   template <typename T>
   std::unique_ptr<Writer<T>> make_writer(const TopicSpec<T>& topic, double liveliness_lease);
   template <typename T>

@@ -112,19 +112,12 @@ class ListenedReader : public Reader {
   virtual void stop_listening() = 0;
 };
 
-class FastddsParticipant final : public Participant {
+class FastddsParticipant final : public EndpointFactories<FastddsParticipant> {
  public:
   explicit FastddsParticipant(const ParticipantConfig& config);
   ~FastddsParticipant() override;
 
   void join_run(const std::string& partition) override;
-
-#define BARSIM_ENDPOINT_FACTORIES(spec, type, idl, name, delivery, scope)                                      \
-  std::unique_ptr<Writer<type>> create_writer(const TopicSpec<type>& topic, double liveliness_lease) override; \
-  std::unique_ptr<Reader> create_reader(const TopicSpec<type>& topic, ReaderOptions options,                   \
-                                        SampleHandler<type> handler) override;
-  BARSIM_TOPICS(BARSIM_ENDPOINT_FACTORIES)
-#undef BARSIM_ENDPOINT_FACTORIES
 
   std::vector<Reader*> wait(double timeout_seconds) override;
   void wake() override;
@@ -138,6 +131,7 @@ class FastddsParticipant final : public Participant {
   void forget(Reader* reader);
 
  private:
+  friend class EndpointFactories<FastddsParticipant>;
   template <typename T>
   std::unique_ptr<Writer<T>> make_writer(const TopicSpec<T>& topic, double liveliness_lease);
   template <typename T>
@@ -472,18 +466,6 @@ void FastddsParticipant::stop_listeners() {
   }
   for (ListenedReader* r : readers) r->stop_listening();  // each waits for its listener in flight
 }
-
-#define BARSIM_ENDPOINT_FACTORIES(spec, type, idl, name, delivery, scope)                                        \
-  std::unique_ptr<Writer<type>> FastddsParticipant::create_writer(const TopicSpec<type>& topic,                  \
-                                                                  double liveliness_lease) {                     \
-    return make_writer(topic, liveliness_lease);                                                                 \
-  }                                                                                                              \
-  std::unique_ptr<Reader> FastddsParticipant::create_reader(const TopicSpec<type>& topic, ReaderOptions options, \
-                                                            SampleHandler<type> handler) {                       \
-    return make_reader(topic, std::move(options), std::move(handler));                                           \
-  }
-BARSIM_TOPICS(BARSIM_ENDPOINT_FACTORIES)
-#undef BARSIM_ENDPOINT_FACTORIES
 
 std::unique_ptr<Participant> open_participant(const ParticipantConfig& config) {
   return std::make_unique<FastddsParticipant>(config);
