@@ -142,10 +142,24 @@ void AgentNode::start() {
   dds::check_run_info(*node_.run_info(), scenario_, options_.clock, node_.name());
   node_.wait_for_match(commands_.writer(), 1, "the plant's command reader", options_.startup_timeout);
   node_.wait_for_match(*states_, 1, "the plant's state writer", options_.startup_timeout);
+  if (node_.run_info()->recorder) deliver_description();
   node_.publish_status(dds::Phase::kReady, 0, "ready");
   wait_for_assignment();
   fmt::print(stderr, "{}: ready ({} run), vehicle {} assigned (run {})\n", node_.name(),
              dds::clock_name(options_.clock), vehicle_, node_.run_id());
+}
+
+void AgentNode::deliver_description() {
+  // The recorder summarises this vehicle's law from the description: it must
+  // hold it before the run starts. Discovery matches each pair of endpoints
+  // on its own, and a short lockstep run can end before it matches this one
+  // (seen with the agent on Fast DDS and the recorder on Cyclone, under load).
+  node_.wait_for_match(descriptions_.writer(), 1, "the recorder's vehicle description reader",
+                       options_.startup_timeout);
+  if (!node_.unlocked([&] { return descriptions_.writer().wait_for_acks(options_.startup_timeout); })) {
+    throw std::runtime_error(fmt::format("{}: the recorder did not acknowledge vehicle {}'s description within {} s",
+                                         node_.name(), vehicle_, options_.startup_timeout));
+  }
 }
 
 bool AgentNode::covered(std::int64_t k) const {

@@ -49,6 +49,8 @@ class AgentNode : private dds::Lifecycle {
   };
 
   void start();
+  /// Waits until the run's recorder has acknowledged this vehicle's description.
+  void deliver_description();
   void on_state(const dds::PlantSample& m);
   void on_assignment(const dds::Assignment& m);
   /// Answers every pending state it can (lockstep: once its setpoints are in).
