@@ -145,8 +145,9 @@ void AgentNode::start() {
   if (node_.run_info()->recorder) deliver_description();
   node_.publish_status(dds::Phase::kReady, 0, "ready");
   wait_for_assignment();
-  fmt::print(stderr, "{}: ready ({} run), vehicle {} assigned (run {})\n", node_.name(),
-             dds::clock_name(options_.clock), vehicle_, node_.run_id());
+  fmt::print(stderr, "{}: ready ({} run, {}), vehicle {} assigned (run {})\n", node_.name(),
+             dds::clock_name(options_.clock), dds::middleware_name(dds::chosen_middleware(options_)), vehicle_,
+             node_.run_id());
 }
 
 void AgentNode::deliver_description() {

@@ -1,7 +1,8 @@
 # Override for machines where the project's network is not wanted or not
 # available (this project's CI, podman without a bridge): every service on the
-# host network with the project's loopback DDS configuration (127.0.0.1 only,
-# no multicast), and the image built with host networking for apt.
+# host network with the project's loopback DDS configuration of its
+# middleware (127.0.0.1 only, no multicast), and the image built with host
+# networking for apt.
 #
 #   docker-compose -f docker/docker-compose.yml -f docker/docker-compose.host.yml up --exit-code-from supervisor
 #
@@ -11,7 +12,7 @@
 x-host: &host
   network_mode: host
   environment:
-    BARSIM_DDS_CONFIG: /opt/barsim/share/barsim/config/cyclonedds-loopback.xml
+    BARSIM_DDS_CONFIG: loopback
   build:
     context: ..
     dockerfile: docker/Dockerfile

@@ -12,7 +12,12 @@
 #   BARSIM_DOMAIN    DDS domain id (0)
 #   BARSIM_CLOCK     lockstep or realtime (lockstep)
 #   BARSIM_IMAGE     the image tag (barsim:latest)
-#   BARSIM_DDS_CONFIG  the Cyclone configuration inside the containers
+#   BARSIM_DDS         the middleware of every service, cyclone or fastdds
+#                      (cyclone); set it in one service's environment to mix
+#   BARSIM_DDS_CONFIG  the DDS configuration inside the containers: a name,
+#                      compose (config/cyclonedds-compose.xml or
+#                      config/fastdds-compose.xml, the service's middleware's)
+#                      or loopback, or a file's path in the image
 #   BARSIM_RUN_ID    the run's id (default: the supervisor makes one and the
 #                    others join the one run on the domain); give each project
 #                    its own when several share a domain (docs/runtime.md)
@@ -24,7 +29,8 @@ x-barsim: &barsim
     context: ..
     dockerfile: docker/Dockerfile
   environment:
-    BARSIM_DDS_CONFIG: ${BARSIM_DDS_CONFIG:-/opt/barsim/share/barsim/config/cyclonedds-compose.xml}
+    BARSIM_DDS: ${BARSIM_DDS:-cyclone}
+    BARSIM_DDS_CONFIG: ${BARSIM_DDS_CONFIG:-compose}
     BARSIM_RUN_ID: ${BARSIM_RUN_ID:-}
   volumes:
     - ${BARSIM_SCENARIO:-../scenarios/experiment.toml}:/etc/barsim/scenario.toml:ro

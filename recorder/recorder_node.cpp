@@ -90,7 +90,8 @@ void RecorderNode::on_start() {
   recorder_.emplace(scenario_, out_);
   node_.wait_for_match(*trajectory_, 1, "the plant's trajectory writer", options_.startup_timeout);
   node_.publish_status(dds::Phase::kReady, 0, "recording to " + out_.string());
-  fmt::print(stderr, "recorder: recording to {} (run {})\n", out_.string(), node_.run_id());
+  fmt::print(stderr, "recorder: recording to {} (run {}, {})\n", out_.string(), node_.run_id(),
+             dds::middleware_name(dds::chosen_middleware(options_)));
   started_ = std::chrono::steady_clock::now();
 }
 

@@ -94,9 +94,10 @@ CommandLine& CommandLine::node_options(NodeOptions& o) {
       "--dds", [&o](int m) { o.middleware = static_cast<Middleware>(m); }, middlewares,
       "The middleware: cyclone or fastdds (default: $BARSIM_DDS, else cyclone)");
   option("--dds-config", o.middleware_config,
-         "The middleware's configuration file (default: $BARSIM_DDS_CONFIG, else config/cyclonedds-loopback.xml or "
-         "config/fastdds-loopback.xml)",
-         Check::existing_file());
+         "The middleware's configuration: a file, or the name NAME of the project's config/cyclonedds-NAME.xml and "
+         "config/fastdds-NAME.xml, for the middleware --dds chose: loopback (the default) or compose (default: "
+         "$BARSIM_DDS_CONFIG, else loopback)",
+         Check::custom(middleware_config_problem));
   choice(
       "--clock", [&o](int clock) { o.clock = static_cast<ClockMode>(clock); },
       {{"lockstep", static_cast<int>(ClockMode::kLockstep)}, {"realtime", static_cast<int>(ClockMode::kRealtime)}},

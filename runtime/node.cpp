@@ -58,23 +58,46 @@ Middleware chosen_middleware(const NodeOptions& options) {
   throw UsageError(fmt::format("$BARSIM_DDS is \"{}\": expected cyclone or fastdds", env));
 }
 
-std::filesystem::path loopback_config(Middleware middleware) {
-  const char* file = middleware == Middleware::kFastdds ? "fastdds-loopback.xml" : "cyclonedds-loopback.xml";
+std::string given_middleware_config(const NodeOptions& options) {
+  if (!options.middleware_config.empty()) return options.middleware_config;
+  if (const char* env = std::getenv("BARSIM_DDS_CONFIG"); env != nullptr && *env != '\0') return env;
+  return "loopback";
+}
+
+bool names_a_config(const std::string& value) {
+  return !value.empty() && value.find('/') == std::string::npos && !value.ends_with(".xml");
+}
+
+std::string middleware_config_problem(const std::string& value) {
+  if (names_a_config(value)) return "";
+  std::error_code error;
+  if (std::filesystem::is_regular_file(value, error)) return "";
+  return fmt::format("{} is neither a file nor a configuration's name (loopback, compose)", value);
+}
+
+std::filesystem::path named_config(const std::string& name, Middleware middleware) {
+  const std::string file =
+      fmt::format("{}-{}.xml", middleware == Middleware::kFastdds ? "fastdds" : "cyclonedds", name);
   // An installed program (cmake --install, the container image) finds its
   // prefix's copy: <prefix>/bin/<program>, <prefix>/share/barsim/config/.
   std::error_code error;
+  std::filesystem::path dir = BARSIM_CONFIG_DIR;
   const std::filesystem::path program = std::filesystem::read_symlink("/proc/self/exe", error);
   if (!error) {
-    const std::filesystem::path installed = program.parent_path().parent_path() / "share/barsim/config" / file;
-    if (std::filesystem::exists(installed, error)) return installed;
+    const std::filesystem::path installed = program.parent_path().parent_path() / "share/barsim/config";
+    if (std::filesystem::exists(installed / file, error)) return installed / file;
+    if (std::filesystem::is_directory(installed, error)) dir = installed;
   }
-  return std::filesystem::path(BARSIM_CONFIG_DIR) / file;
+  if (std::filesystem::exists(dir / file, error)) return dir / file;
+  throw UsageError(
+      fmt::format("there is no configuration named \"{}\" for {} ({} does not exist); give a file or "
+                  "one of the names of config/ (loopback, compose)",
+                  name, middleware == Middleware::kFastdds ? "Fast DDS" : "Cyclone DDS", (dir / file).string()));
 }
 
 std::filesystem::path middleware_config_path(const NodeOptions& options) {
-  if (!options.middleware_config.empty()) return options.middleware_config;
-  if (const char* env = std::getenv("BARSIM_DDS_CONFIG"); env != nullptr && *env != '\0') return env;
-  return loopback_config(chosen_middleware(options));
+  const std::string given = given_middleware_config(options);
+  return names_a_config(given) ? named_config(given, chosen_middleware(options)) : std::filesystem::path(given);
 }
 
 std::string read_middleware_config(const std::filesystem::path& path, Middleware middleware) {

@@ -35,8 +35,9 @@ struct NodeOptions {
   /// run announced on the domain (and refuses if there are several).
   std::string run_id;
   std::optional<Middleware> middleware;  ///< --dds; empty: $BARSIM_DDS, else Cyclone DDS
-  /// --dds-config; empty: $BARSIM_DDS_CONFIG, else the middleware's loopback config.
-  std::filesystem::path middleware_config;
+  /// --dds-config: a file, or the name of a configuration of the project's
+  /// (loopback, compose); empty: $BARSIM_DDS_CONFIG, else loopback.
+  std::string middleware_config;
   ClockMode clock = ClockMode::kLockstep;
   double startup_timeout = 30.0;   ///< [s] wall clock, for other participants to appear
   double step_timeout = 10.0;      ///< [s] wall clock, for one step's answer
@@ -55,12 +56,25 @@ std::vector<std::string> node_arguments(const NodeOptions& options, const std::f
 /// Throws UsageError for a name that is not one.
 Middleware chosen_middleware(const NodeOptions& options);
 
-/// The project's loopback configuration of a middleware.
-std::filesystem::path loopback_config(Middleware middleware);
+/// The configuration the options give (--dds-config, else
+/// $BARSIM_DDS_CONFIG, else "loopback"): a file, or a configuration's name.
+std::string given_middleware_config(const NodeOptions& options);
 
-/// The middleware's configuration file to use (--dds-config, else
-/// $BARSIM_DDS_CONFIG, else its loopback config) and its text. Throws when
-/// it is missing, and UsageError when it is the other middleware's.
+/// A value without '/' that does not end in ".xml" names one of the
+/// project's configurations instead of a file.
+bool names_a_config(const std::string& value);
+
+/// "" if value is a configuration's name or an existing file, else the problem.
+std::string middleware_config_problem(const std::string& value);
+
+/// The project's configuration `name` for a middleware: <name> of
+/// config/cyclonedds-<name>.xml or config/fastdds-<name>.xml, from the
+/// installed prefix or the source tree. Throws UsageError when there is none.
+std::filesystem::path named_config(const std::string& name, Middleware middleware);
+
+/// The middleware's configuration file to use (given_middleware_config, a
+/// name resolved for the chosen middleware) and its text. Throws when it is
+/// missing, and UsageError when it is the other middleware's.
 std::filesystem::path middleware_config_path(const NodeOptions& options);
 std::string read_middleware_config(const std::filesystem::path& path, Middleware middleware);
 

@@ -5,6 +5,7 @@
 # without type objects: Cyclone 0.10 rejects discovery data that carries them.
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
+find_package(tinyxml2 REQUIRED)
 find_program(BARSIM_FASTDDSGEN fastddsgen REQUIRED)
 
 set(types_dir ${CMAKE_CURRENT_BINARY_DIR}/types)
@@ -26,7 +27,8 @@ add_library(barsim_fastdds
   convert.cpp
   entities.cpp
   participant.cpp
+  peer_names.cpp
   qos.cpp
 )
 target_include_directories(barsim_fastdds PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(barsim_fastdds PUBLIC barsim_core barsim_fastdds_types PRIVATE barsim_warnings)
+target_link_libraries(barsim_fastdds PUBLIC barsim_core barsim_fastdds_types PRIVATE barsim_warnings tinyxml2::tinyxml2)

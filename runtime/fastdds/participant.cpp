@@ -27,6 +27,7 @@
 
 #include "runtime/fastdds/convert.hpp"
 #include "runtime/fastdds/entities.hpp"
+#include "runtime/fastdds/peer_names.hpp"
 #include "runtime/fastdds/qos.hpp"
 #include "runtime/fastdds/wire.hpp"
 #include "runtime/middlewares.hpp"
@@ -51,7 +52,15 @@ void load_profiles(const std::string& config_xml) {
     }
     return;
   }
-  check(fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_string(config_xml.data(), config_xml.size()),
+  const ResolvedPeers resolved = resolve_peer_names(config_xml);
+  for (const std::string& name : resolved.skipped) {
+    fmt::print(stderr,
+               "Fast DDS: the initial peer \"{}\" does not resolve (yet); left out: a participant there that starts "
+               "later finds this one\n",
+               name);
+  }
+  check(fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_string(resolved.config_xml.data(),
+                                                                                 resolved.config_xml.size()),
         "load the Fast DDS configuration");
   loaded = config_xml;
 }

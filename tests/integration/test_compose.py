@@ -19,13 +19,14 @@ IMAGE = "barsim:compose-test"
 BUILD_STAGE_IMAGE = "barsim-build:compose-test"
 RUN_DIR = "/var/lib/barsim/run"
 EXPERIMENT = SCENARIOS / "experiment.toml"
-# One service on Fast DDS, on the host network's loopback configuration of Fast DDS.
-FASTDDS_AGENT2 = """services:
-  agent2:
-    environment:
-      BARSIM_DDS: fastdds
-      BARSIM_DDS_CONFIG: /opt/barsim/share/barsim/config/fastdds-loopback.xml
-"""
+
+
+def on_fastdds(service):
+    """An override that puts one service on Fast DDS: its BARSIM_DDS alone
+    (BARSIM_DDS_CONFIG names a configuration, which each middleware has)."""
+    return f"services:\n  {service}:\n    environment:\n      BARSIM_DDS: fastdds\n"
+
+
 READY_LINES = ["recorder: recording to", "agent 1: ready", "plant: vehicles 1 (", "supervisor: everyone is ready",
                "supervisor: the run is over (13000 steps)"]
 
@@ -82,10 +83,11 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         """With vehicle 2's agent on Fast DDS (BARSIM_DDS for its service
         alone), the others on Cyclone: the image carries both."""
         fastdds_agent = self.tmp / "fastdds-agent2.yml"
-        fastdds_agent.write_text(FASTDDS_AGENT2)
+        fastdds_agent.write_text(on_fastdds("agent2"))
         up, out = self.compose_run("barsimhost", EXPERIMENT, 140, overrides=(fastdds_agent,))
         self.check_experiment(up, out)
-        self.assertIn("agent 2: ready", up.stdout)
+        self.assertRegex(up.stdout, r"agent 2: ready \(lockstep run, fastdds\)")
+        self.assertRegex(up.stdout, r"agent 1: ready \(lockstep run, cyclone\)")
         self.assertEqual(read_json(out / "summary.json")["vehicles"]["2"]["law"], "barsim")
         sim = self.tmp / "sim"
         result = run([binary("barsim"), "sim", str(EXPERIMENT), "--out", str(sim), "--no-plots", "--quiet"])
@@ -94,9 +96,14 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
                         "the containers' trajectory differs from barsim sim's")
 
     def test_the_experiment_on_the_projects_network_discovers_by_service_name(self):
-        up, out = self.compose_run("barsimnet", EXPERIMENT, 0, host_network=False)
+        """The recorder on Fast DDS (config/fastdds-compose.xml), the others
+        on Cyclone: both find their peers by service name, in any start order."""
+        fastdds_recorder = self.tmp / "fastdds-recorder.yml"
+        fastdds_recorder.write_text(on_fastdds("recorder"))
+        up, out = self.compose_run("barsimnet", EXPERIMENT, 0, host_network=False, overrides=(fastdds_recorder,))
         self.check_experiment(up, out)
-        self.assertIn("agent 2: ready", up.stdout)
+        self.assertRegex(up.stdout, rf"recorder: recording to {RUN_DIR} \(run [^,]+, fastdds\)")
+        self.assertRegex(up.stdout, r"agent 2: ready \(lockstep run, cyclone\)")
         self.assertIn("Creating network", up.stdout + up.stderr)
         # Each container is its own host: the plant sees the vehicles' agents on two others.
         hosts = re.search(r"plant: vehicles 1 \(\d+@([^)]+)\) and 2 \(\d+@([^)]+)\) present", up.stdout)

@@ -137,6 +137,7 @@ int run(const RunOptions& options) {
   const std::optional<StabilityReport> stability = stability_gate(s, o.allow_unstable, "run");
   if (!stability) return kExitRefusedUnstable;
   dds::ShutdownSignals signals;  // before any middleware thread exists
+  const std::string given_config = dds::given_middleware_config(o.node);
   const std::filesystem::path config = std::filesystem::absolute(dds::middleware_config_path(o.node));
   dds::read_middleware_config(config, dds::chosen_middleware(o.node));  // fail early and clearly
   std::filesystem::create_directories(o.out / "logs");
@@ -157,12 +158,15 @@ int run(const RunOptions& options) {
   std::vector<ChildProcess*> children;
   for (const ChildSpec& spec : specs) {
     if (o.external_agent && spec.name == fmt::format("agent {}", *o.external_agent)) continue;
-    // A child on the launcher's middleware gets its configuration; one on the
-    // other, that middleware's loopback configuration.
+    // A configuration's name gives every child that configuration of its
+    // middleware. A file is one middleware's: a child on the other gets that
+    // middleware's loopback configuration.
     dds::NodeOptions child = o.node;
     child.middleware = middlewares.at(spec.role);
     const bool own = *child.middleware == dds::chosen_middleware(o.node);
-    const std::filesystem::path child_config = own ? config : dds::loopback_config(*child.middleware);
+    const std::filesystem::path child_config =
+        own ? config
+            : dds::named_config(dds::names_a_config(given_config) ? given_config : "loopback", *child.middleware);
     middleware_of[spec.name] = dds::middleware_name(*child.middleware);
     std::vector<std::string> argv{sibling_program(spec.program).string()};
     for (const std::string& a : dds::node_arguments(child, child_config)) argv.push_back(a);

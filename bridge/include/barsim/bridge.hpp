@@ -98,11 +98,12 @@ class Law {
 using LawFactory = std::function<std::unique_ptr<Law>(const Vehicle& vehicle)>;
 
 /// Flies one vehicle of a run with the command line of barsim-uav-agent:
-/// SCENARIO --vehicle N [--domain D] [--dds-config FILE] [--run-id ID]
-/// [--clock lockstep|realtime] [timeouts] (`--help` lists them). The law is
-/// made once the scenario is read. Returns the exit status: 0 done, 1 the run
-/// failed, 2 input that cannot be used (nothing joined), 130 interrupted;
-/// the reason is on stderr. Call it from main(), once per process.
+/// SCENARIO --vehicle N [--domain D] [--dds IMPL] [--dds-config FILE|NAME]
+/// [--run-id ID] [--clock lockstep|realtime] [timeouts] (`--help` lists
+/// them). The law is made once the scenario is read. Returns the exit
+/// status: 0 done, 1 the run failed, 2 input that cannot be used (nothing
+/// joined), 130 interrupted; the reason is on stderr. Call it from main(),
+/// once per process.
 BARSIM_BRIDGE_API int run_agent(int argc, char** argv, const std::string& program, const LawFactory& make_law);
 
 }  // namespace barsim::bridge

@@ -22,3 +22,4 @@ barsim_add_runtime_test(test_lockstep_gate)
 barsim_add_runtime_test(test_lifecycle)
 
 add_subdirectory(cyclone)
+add_subdirectory(fastdds)

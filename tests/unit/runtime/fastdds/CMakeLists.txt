@@ -1,0 +1,4 @@
+# Tests of the Fast DDS implementation of the middleware interface (the only
+# tests besides Cyclone's that name a middleware's own parts).
+barsim_add_runtime_test(test_peer_names)
+target_link_libraries(test_peer_names PRIVATE barsim_fastdds)
