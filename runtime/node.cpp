@@ -290,6 +290,10 @@ void Node::publish_status(Phase phase, std::int64_t step, const std::string& mes
   status_->write(StatusMessage{role_, id_, incarnation_, phase, step, origin_, message});
 }
 
+bool Node::deliver_status() {
+  return unlocked([&] { return status_->writer().wait_for_acks(2.0 * lease_); });
+}
+
 void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockMode clock, const std::string& who) {
   const auto mismatch = [&](const std::string& what, const std::string& theirs, const std::string& ours) {
     throw std::runtime_error(

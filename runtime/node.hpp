@@ -198,6 +198,10 @@ class Node {
 
   bool shutdown_requested() const { return shutdown_.load(); }
   void publish_status(Phase phase, std::int64_t step, const std::string& message);
+  /// From the node's thread, after its final status: waits (up to two
+  /// leases) until every peer still matched has it, so that none sees this
+  /// participant leave before its last word. False if one did not confirm.
+  bool deliver_status();
   std::uint32_t incarnation() const { return incarnation_; }
 
  private:

@@ -36,6 +36,10 @@ class NodeHost final : public LifecycleHost {
   NodeHost(Node& node, double timeout) : node_(node), timeout_(timeout) {}
   void publish_status(Phase phase, std::int64_t step, const std::string& message) override {
     node_.publish_status(phase, step, message);
+    // Without it a peer can see the participant go before the status arrives
+    // and take it for a death (seen on Fast DDS: a run interrupted by SIGINT
+    // summarised as "failed: the plant is gone").
+    if (terminal(phase)) node_.deliver_status();
   }
   void depart(Departure departure) noexcept override {
     switch (departure) {
