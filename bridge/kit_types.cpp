@@ -37,7 +37,8 @@ State state_of(const dds::PlantSample& sample) {
 }
 
 Setpoint setpoint_of(const SetpointEvent& event) {
-  return Setpoint{event.sequence, vector_of(event.setpoint.p_W), event.setpoint.yaw, event.setpoint.pitch, event.label};
+  return Setpoint{event.sequence,       vector_of(event.setpoint.p_W), event.setpoint.yaw,
+                  event.setpoint.pitch, event.setpoint.normal_force,   event.label};
 }
 
 Vehicle vehicle_of(const Scenario& scenario, int index, const std::string& scenario_path) {

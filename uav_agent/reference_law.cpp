@@ -38,7 +38,8 @@ bridge::Command ReferenceLaw::update(const bridge::State& state, const bridge::S
                                      const bridge::Vehicle& vehicle) {
   if (state.resume_from) controller_.reset(vector3_of(state.resume_from->r), state.resume_from->xi);
   if (setpoint.sequence != applied_setpoint_) {
-    controller_.set_setpoint(PoseSetpoint{vector3_of(setpoint.position), setpoint.yaw, setpoint.pitch});
+    controller_.set_setpoint(
+        PoseSetpoint{vector3_of(setpoint.position), setpoint.yaw, setpoint.pitch, setpoint.normal_force});
     applied_setpoint_ = setpoint.sequence;
   }
   const VehicleCommand c = controller_.update(mechanical_state_of(state), vehicle.control_period);

@@ -1,7 +1,9 @@
 #include "core/analysis/stability_report.hpp"
 
 #include <fmt/format.h>
+
 #include <algorithm>
+#include <stdexcept>
 
 #include "core/analysis/routh.hpp"
 #include "core/control/integral_equilibrium.hpp"
@@ -79,6 +81,27 @@ StabilityReport analyze_stability(const Model& model, const std::array<Controlle
   r.max_eigenvalue_mismatch = max_matched_difference(r.jacobian_eigenvalues, r.predicted_eigenvalues);
 
   r.max_real_part = r.jacobian_eigenvalues.back().real();  // sorted by real part
+  r.hurwitz = r.max_real_part < 0.0;
+  return r;
+}
+
+EquilibriumStability analyze_equilibrium(const Model& model,
+                                         const std::array<ControllerParameters, kVehicles>& controllers,
+                                         const PoseSetpoint& setpoint, double lambda) {
+  if (const auto problem = equilibrium_problem(model, setpoint)) throw std::invalid_argument(*problem);
+  EquilibriumStability r;
+  r.setpoint = setpoint;
+  for (int i = 0; i < kVehicles; ++i) r.tension[i] = equilibrium_cable(model, i, setpoint).tension;
+  const ClosedLoopLaw law(model, controllers, setpoint);
+  // The integrators' equilibrium does not depend on pitch or normal force:
+  // the feedforward's normal-force part is exact (companion footnote 10).
+  const SystemState z = equilibrium_state(model, setpoint, equilibrium_integrators(model, controllers));
+  r.equilibrium_residual = closed_loop_field<double>(model, law, z).x.cwiseAbs().maxCoeff();
+  const Matrix32 DZ = closed_loop_jacobian(model, law, z);
+  const Matrix32 DZ_fd = closed_loop_jacobian_fd(model, law, z);
+  r.finite_difference_check = (DZ - DZ_fd).cwiseAbs().maxCoeff() / std::max(1.0, DZ.cwiseAbs().maxCoeff());
+  r.jacobian_eigenvalues = sorted_eigenvalues(projected_jacobian(DZ, constraint_jacobian(model, z), lambda));
+  r.max_real_part = r.jacobian_eigenvalues.back().real();
   r.hurwitz = r.max_real_part < 0.0;
   return r;
 }

@@ -41,8 +41,27 @@ struct StabilityReport {
 
 /// Analyse the closed loop at the canonical equilibrium (p* = 0, n* = e1,
 /// theta* = 0, F* = 0); by the invariance of companion eq. 28 (Remark 13)
-/// the result holds for every setpoint with zero pitch.
+/// the result holds for every setpoint with zero pitch and normal force.
 StabilityReport analyze_stability(const Model& model, const std::array<ControllerParameters, kVehicles>& controllers,
                                   double lambda);
+
+/// The closed loop linearised at the equilibrium z_gamma of one setpoint
+/// (companion eq. 23), any pitch and normal force.
+struct EquilibriumStability {
+  PoseSetpoint setpoint;
+  std::array<double, kVehicles> tension{};  ///< T_i at the equilibrium [N]
+  /// max |Z^cl(z_gamma)|: 0 to round-off at a true equilibrium of the closed loop.
+  double equilibrium_residual = 0.0;
+  double finite_difference_check = 0.0;  ///< max |DZ_cs - DZ_fd| / max(1, |DZ_cs|)
+  EigenvalueList jacobian_eigenvalues;   ///< of the projected Jacobian (32)
+  bool hurwitz = false;
+  double max_real_part = 0.0;
+};
+
+/// Throws std::invalid_argument when the setpoint has no equilibrium with
+/// taut cables (equilibrium_problem).
+EquilibriumStability analyze_equilibrium(const Model& model,
+                                         const std::array<ControllerParameters, kVehicles>& controllers,
+                                         const PoseSetpoint& setpoint, double lambda);
 
 }  // namespace barsim

@@ -22,7 +22,10 @@ VehicleTarget make_vehicle_target(const Model& model, int j, const PoseSetpoint&
   t.R.col(1) = cross<double>(kE3, t.n_star) / h;  // S(e3) n* / sqrt(1 - (e3' n*)^2)
   t.R.col(2) = kE3;
   t.p_target = vehicle_target_position(model, setpoint, j);
-  t.u_feedforward = hover_input(model, j, parameters.bar_mass_estimate, parameters.vehicle_mass_estimate);
+  // Companion eq. 36: u_j,gamma of eq. 22 with the estimated masses; its
+  // normal-force part is model independent (footnote 10).
+  t.u_feedforward = hover_input(model, j, parameters.bar_mass_estimate, parameters.vehicle_mass_estimate) +
+                    normal_force_input(model, j, setpoint);
   return t;
 }
 

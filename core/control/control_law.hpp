@@ -29,8 +29,8 @@ struct ControllerParameters {
 struct VehicleTarget {
   Matrix3 R = Matrix3::Identity();          ///< R_n* of companion eq. 35a (a rotation about e3 by yaw*)
   Vector3 n_star = kE1;                     ///< n*
-  Vector3 p_target = Vector3::Zero();       ///< p_j* of companion eq. 25 [m]
-  Vector3 u_feedforward = Vector3::Zero();  ///< u_hat_j: eq. 24 with the estimated masses [N]
+  Vector3 p_target = Vector3::Zero();       ///< p_j,gamma of companion eq. 23c [m]
+  Vector3 u_feedforward = Vector3::Zero();  ///< u_hat_j,gamma: eq. 22 with the estimated masses [N]
 };
 
 /// Throws std::invalid_argument when the setpoint asks for a vertical bar

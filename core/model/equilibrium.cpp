@@ -1,6 +1,10 @@
 #include "core/model/equilibrium.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+
+#include "core/model/units.hpp"
 
 namespace barsim {
 
@@ -16,8 +20,39 @@ Vector3 hover_input(const Model& model, int i, double bar_mass, double vehicle_m
 
 Vector3 equilibrium_input(const Model& model, int i) { return hover_input(model, i, model.m(), model.m_vehicle(i)); }
 
+Vector3 normal_force_input(const Model& model, int i, const PoseSetpoint& setpoint) {
+  const double side = model.d(i) > 0.0 ? 1.0 : -1.0;
+  return side * setpoint.normal_force * bar_direction(setpoint.yaw, setpoint.pitch);
+}
+
+Vector3 equilibrium_input(const Model& model, int i, const PoseSetpoint& setpoint) {
+  return equilibrium_input(model, i) + normal_force_input(model, i, setpoint);
+}
+
+EquilibriumCable equilibrium_cable(const Model& model, int i, const PoseSetpoint& setpoint) {
+  // The vehicle holds its own weight; the rest of its input pulls on its cable.
+  const Vector3 pull = equilibrium_input(model, i, setpoint) - model.m_vehicle(i) * model.g() * kE3;
+  const double norm = pull.norm();
+  const double up = pull(2) >= 0.0 ? 1.0 : -1.0;
+  return EquilibriumCable{norm > 0.0 ? Vector3(up * pull / norm) : kE3, up * norm};
+}
+
+std::optional<std::string> equilibrium_problem(const Model& model, const PoseSetpoint& setpoint) {
+  for (int i = 0; i < kVehicles; ++i) {
+    const double tension = equilibrium_cable(model, i, setpoint).tension;
+    if (!(tension > 0.0)) {
+      return fmt::format(
+          "normal force {:.6g} N at pitch {:.6g} deg has no equilibrium with taut cables: cable {} would need a "
+          "tension of {:.6g} N (vehicle {} below the bar; companion Remark 6)",
+          setpoint.normal_force, setpoint.pitch * kDegreesPerRadian, i + 1, tension, i + 1);
+    }
+  }
+  return std::nullopt;
+}
+
 Vector3 vehicle_target_position(const Model& model, const PoseSetpoint& setpoint, int i) {
-  return setpoint.p_W + model.d(i) * bar_direction(setpoint.yaw, setpoint.pitch) + model.l(i) * kE3;
+  return setpoint.p_W + model.d(i) * bar_direction(setpoint.yaw, setpoint.pitch) +
+         model.l(i) * equilibrium_cable(model, i, setpoint).n_W;
 }
 
 SystemState equilibrium_state(const Model& model, const PoseSetpoint& setpoint,
@@ -27,7 +62,7 @@ SystemState equilibrium_state(const Model& model, const PoseSetpoint& setpoint,
   z.n() = bar_direction(setpoint.yaw, setpoint.pitch);
   for (int i = 0; i < kVehicles; ++i) {
     z.p_vehicle(i) = vehicle_target_position(model, setpoint, i);
-    z.r(i) = equilibrium_input(model, i).normalized();
+    z.r(i) = equilibrium_input(model, i, setpoint).normalized();
     z.xi(i) = xi[i];
   }
   return z;

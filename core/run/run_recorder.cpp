@@ -76,35 +76,36 @@ void write_events_csv(const std::filesystem::path& path, const Scenario& scenari
   std::vector<std::pair<double, std::string>> rows;
   for (const SetpointEvent& e : scenario.setpoints) {
     const Vector3& p = e.setpoint.p_W;
-    rows.emplace_back(e.time, fmt::format("{},setpoint,{},{},{},{},{},{},{},,,,{},supervisor", e.time, e.sequence,
-                                          quoted(e.label), p(0), p(1), p(2), e.setpoint.yaw * kDegreesPerRadian,
-                                          e.setpoint.pitch * kDegreesPerRadian, first_step_at(e.time, h)));
+    rows.emplace_back(
+        e.time, fmt::format("{},setpoint,{},{},{},{},{},{},{},,,,{},supervisor,{}", e.time, e.sequence, quoted(e.label),
+                            p(0), p(1), p(2), e.setpoint.yaw * kDegreesPerRadian, e.setpoint.pitch * kDegreesPerRadian,
+                            first_step_at(e.time, h), e.setpoint.normal_force));
   }
   const char* targets[] = {"bar", "vehicle1", "vehicle2"};
   for (const DisturbanceEvent& e : scenario.disturbances) {
-    rows.emplace_back(e.time, fmt::format("{},disturbance,{},{},{},{},{},,,{},{},{},{},supervisor", e.time, e.sequence,
+    rows.emplace_back(e.time, fmt::format("{},disturbance,{},{},{},{},{},,,{},{},{},{},supervisor,", e.time, e.sequence,
                                           quoted(e.label), e.force(0), e.force(1), e.force(2), e.duration,
                                           targets[static_cast<int>(e.target)], e.bar_offset, first_step_acting(e, h)));
   }
   for (const RunIncident& i : log.incidents) {
-    rows.emplace_back(i.t, fmt::format("{},{},,{},,,,,,,{},,{},plant", i.t, i.kind, quoted(i.message),
+    rows.emplace_back(i.t, fmt::format("{},{},,{},,,,,,,{},,{},plant,", i.t, i.kind, quoted(i.message),
                                        vehicle_target(i.vehicle), i.step));
   }
   for (const AppliedEvent& a : log.applied) {
     rows.emplace_back(
         at_step(a.step),
-        fmt::format("{},applied,{},{},,,,,,,,,{},{}", at_step(a.step), a.sequence,
+        fmt::format("{},applied,{},{},,,,,,,,,{},{},", at_step(a.step), a.sequence,
                     quoted(fmt::format("{} {} applied by {} ({})", a.kind, a.sequence, a.by, a.origin)), a.step, a.by));
   }
   for (const RejectedSample& r : log.rejected) {
     rows.emplace_back(
         at_step(r.step),
-        fmt::format("{},rejected,{},{},,,,,,,,,{},{}", at_step(r.step), r.sequence,
+        fmt::format("{},rejected,{},{},,,,,,,,,{},{},", at_step(r.step), r.sequence,
                     quoted(fmt::format("{} refused by {} ({}): {}", r.kind, r.by, r.origin, r.reason)), r.step, r.by));
   }
   std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::ofstream out(path);
-  out << "time,kind,sequence,label,x,y,z,yaw_deg,pitch_deg,duration,target,bar_offset,step,by\n";
+  out << "time,kind,sequence,label,x,y,z,yaw_deg,pitch_deg,duration,target,bar_offset,step,by,normal_force\n";
   for (const auto& row : rows) out << row.second << '\n';
   if (!out) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
 }

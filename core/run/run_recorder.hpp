@@ -58,7 +58,8 @@ struct EventLog {
 
 /// events.csv: one row per event, sorted by time. Columns: time, kind,
 /// sequence, label, x, y, z, yaw_deg, pitch_deg, duration, target,
-/// bar_offset, step, by. A setpoint's x, y, z is its position [m], a
+/// bar_offset, step, by, normal_force. A setpoint's x, y, z is its position
+/// [m] (normal_force its F* [N]), a
 /// disturbance's its force [N] (by: supervisor, step: where it takes effect);
 /// an incident's kind is its own, its label its message, its target the
 /// vehicle (by: plant); an `applied` row says who applied which event at

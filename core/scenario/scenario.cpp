@@ -197,7 +197,18 @@ void check_event(TomlTable& t, const std::optional<EventProblem>& problem) {
   if (problem) t.fail_value(problem->key, fmt::format("{} ({})", problem->expected, problem->what));
 }
 
-std::vector<SetpointEvent> read_setpoints(TomlTable& timeline, double run_end) {
+/// F* [N] from normal_force, or from normal_force_ratio r = F* / (m g / 2)
+/// (companion eq. 104); 0 when neither is given.
+double read_normal_force(TomlTable& t, const Model& model) {
+  if (t.has("normal_force") && t.has("normal_force_ratio")) {
+    t.fail("normal_force_ratio", "conflicts with normal_force: give one of the two");
+  }
+  const double ratio = t.number("normal_force_ratio", 0.0, NumberRange::any());
+  const double force = t.number("normal_force", 0.0, NumberRange::any());
+  return t.has("normal_force_ratio") ? ratio * model.m() * model.g() / 2.0 : force;
+}
+
+std::vector<SetpointEvent> read_setpoints(TomlTable& timeline, const Model& model, double run_end) {
   std::vector<SetpointEvent> out;
   for (TomlTable& t : timeline.array_of_tables("setpoint")) {
     SetpointEvent e;
@@ -205,8 +216,13 @@ std::vector<SetpointEvent> read_setpoints(TomlTable& timeline, double run_end) {
     e.setpoint.p_W = t.vector3("position", std::nullopt);
     e.setpoint.yaw = t.number("yaw_deg", 0.0, NumberRange::any()) * kRadiansPerDegree;
     e.setpoint.pitch = t.number("pitch_deg", 0.0, NumberRange::any()) * kRadiansPerDegree;
+    const bool by_ratio = t.has("normal_force_ratio");
+    e.setpoint.normal_force = read_normal_force(t, model);
     e.label = t.text("label", "", {});
     check_event(t, setpoint_problem(e, run_end));
+    if (const auto problem = equilibrium_problem(model, e.setpoint)) {
+      t.fail(by_ratio ? "normal_force_ratio" : "normal_force", *problem);
+    }
     t.reject_unknown_keys();
     out.push_back(e);
   }
@@ -252,11 +268,17 @@ Vector3 unit_vector(TomlTable& t, std::string_view key, const Vector3& fallback)
   return v.normalized();
 }
 
-InitialCondition read_initial(TomlTable& top, const SetpointEvent& first) {
+InitialCondition read_initial(TomlTable& top, const Model& model, const SetpointEvent& first) {
+  // By default the run starts at the first setpoint's equilibrium (companion
+  // eq. 23): its pose, its cables' directions and its thrust directions.
   InitialCondition c;
   c.bar_position = first.setpoint.p_W;
   c.bar_yaw = first.setpoint.yaw;
   c.bar_pitch = first.setpoint.pitch;
+  for (int i = 0; i < kVehicles; ++i) {
+    c.cable_direction[i] = equilibrium_cable(model, i, first.setpoint).n_W;
+    c.thrust_direction[i] = equilibrium_input(model, i, first.setpoint).normalized();
+  }
   std::optional<TomlTable> t = top.table("initial");
   if (!t) return c;
   c.bar_position = t->vector3("bar_position", c.bar_position);
@@ -267,12 +289,12 @@ InitialCondition read_initial(TomlTable& top, const SetpointEvent& first) {
   c.bar_angular_velocity = t->vector3("bar_angular_velocity", c.bar_angular_velocity);
   c.integrators_at_equilibrium = t->text("integrators", "zero", {"zero", "equilibrium"}) == "equilibrium";
   for_each_vehicle_entry(*t, "vehicle", false, [&](int i, TomlTable& entry) {
-    c.cable_direction[i] = unit_vector(entry, "cable_direction", kE3);
+    c.cable_direction[i] = unit_vector(entry, "cable_direction", c.cable_direction[i]);
     if (!(c.cable_direction[i](2) > 0.0)) {
       entry.fail_value("cable_direction", "a direction pointing up (z > 0): the vehicle hangs above the bar");
     }
     c.vehicle_velocity[i] = entry.optional_vector3("velocity");
-    c.thrust_direction[i] = unit_vector(entry, "thrust_direction", kE3);
+    c.thrust_direction[i] = unit_vector(entry, "thrust_direction", c.thrust_direction[i]);
     if (c.integrators_at_equilibrium && entry.has("integral")) {
       entry.fail("integral", "conflicts with [initial] integrators = \"equilibrium\"");
     }
@@ -336,13 +358,13 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
   std::vector<SetpointEvent> setpoints;
   std::vector<DisturbanceEvent> disturbances;
   if (std::optional<TomlTable> timeline = top.table("timeline")) {
-    setpoints = read_setpoints(*timeline, simulation.duration);
+    setpoints = read_setpoints(*timeline, model, simulation.duration);
     disturbances = read_disturbances(*timeline, simulation.duration);
     timeline->reject_unknown_keys();
   } else {
     setpoints.push_back(SetpointEvent{1, 0.0, PoseSetpoint{}, ""});
   }
-  InitialCondition initial = read_initial(top, setpoints.front());
+  InitialCondition initial = read_initial(top, model, setpoints.front());
   top.reject_unknown_keys();
   if (name.empty()) name = std::filesystem::path(source).stem().string();
   return Scenario{source, name, description, model, control, simulation, lambda, initial, setpoints, disturbances};

@@ -42,9 +42,9 @@ struct InitialCondition {
   double bar_pitch = 0.0;  ///< [rad]
   Vector3 bar_velocity = Vector3::Zero();
   Vector3 bar_angular_velocity = Vector3::Zero();
-  std::array<Vector3, kVehicles> cable_direction{kE3, kE3};        ///< n_i, unit
+  std::array<Vector3, kVehicles> cable_direction{kE3, kE3};  ///< n_i, unit; default: the first setpoint's (eq. 23c)
   std::array<std::optional<Vector3>, kVehicles> vehicle_velocity;  ///< default: that of the attachment point
-  std::array<Vector3, kVehicles> thrust_direction{kE3, kE3};       ///< r_i, unit
+  std::array<Vector3, kVehicles> thrust_direction{kE3, kE3};       ///< r_i, unit; default: u_i,gamma / |u_i,gamma|
   std::array<double, kVehicles> integral{0.0, 0.0};                ///< xi_i [m s]
   /// Start each integrator at its equilibrium xi_i* (a steady hover after
   /// take-off) instead of `integral`.

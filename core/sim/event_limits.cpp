@@ -26,6 +26,10 @@ std::optional<EventProblem> setpoint_problem(const SetpointEvent& e, double run_
   if (!p.allFinite() || !std::isfinite(e.setpoint.yaw) || !std::isfinite(e.setpoint.pitch) || !std::isfinite(e.time)) {
     return EventProblem{"position", "non-finite values", "finite numbers"};
   }
+  if (!std::isfinite(e.setpoint.normal_force) || std::abs(e.setpoint.normal_force) > kMaxDisturbanceForce) {
+    return EventProblem{"normal_force", fmt::format("normal force {:.4g} N", e.setpoint.normal_force),
+                        fmt::format("a finite normal force of at most {:.0e} N", kMaxDisturbanceForce)};
+  }
   if (p.stableNorm() > kMaxSetpointDistance) {
     return EventProblem{"position", fmt::format("position {:.4g} m from the origin", p.stableNorm()),
                         fmt::format("within {} m", kMaxSetpointDistance)};
@@ -65,6 +69,9 @@ std::optional<std::string> difference(const SetpointEvent& r, const SetpointEven
     return fmt::format("yaw {:.6g} deg, pitch {:.6g} deg instead of {:.6g} deg, {:.6g} deg",
                        r.setpoint.yaw * kDegreesPerRadian, r.setpoint.pitch * kDegreesPerRadian,
                        x.setpoint.yaw * kDegreesPerRadian, x.setpoint.pitch * kDegreesPerRadian);
+  }
+  if (r.setpoint.normal_force != x.setpoint.normal_force) {
+    return fmt::format("normal force {:.6g} N instead of {:.6g} N", r.setpoint.normal_force, x.setpoint.normal_force);
   }
   return std::nullopt;
 }

@@ -15,8 +15,9 @@ namespace barsim {
 inline constexpr double kMaxSetpointDistance = 1000.0;
 /// |pitch| of a setpoint at most this [deg]: the law needs a bar that is not vertical.
 inline constexpr double kMaxSetpointPitchDeg = 85.0;
-/// |force| of a disturbance at most this [N]: far beyond any load a UAV
-/// carries; the bound only refuses numbers that cannot be meant.
+/// |force| of a disturbance, and |normal force| of a setpoint, at most this
+/// [N]: far beyond any load a UAV carries; the bound only refuses numbers
+/// that cannot be meant.
 inline constexpr double kMaxDisturbanceForce = 1e5;
 /// A disturbance acts at most this far from the bar's centre [m].
 inline constexpr double kMaxBarOffset = 1000.0;
@@ -24,7 +25,7 @@ inline constexpr double kMaxBarOffset = 1000.0;
 /// What is wrong with an event: the field (as the scenario names it), what
 /// it is, and what was expected.
 struct EventProblem {
-  std::string key;       ///< "time", "position", "pitch_deg", "duration", "force", "bar_offset"
+  std::string key;       ///< "time", "position", "pitch_deg", "normal_force", "duration", "force", "bar_offset"
   std::string what;      ///< "position 1500 m from the origin"
   std::string expected;  ///< "within 1000 m"
   /// "position 1500 m from the origin (expected within 1000 m)": the words on the wire.

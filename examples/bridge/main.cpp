@@ -1,6 +1,7 @@
 // pd-bridge SCENARIO --vehicle N --domain D [--dds-config FILE]: flies one
 // vehicle of a barsim run with a law of its own, hover feedforward plus a PD
-// on the vehicle's position. The template for a hardware bridge: there,
+// on the vehicle's position, for setpoints without a normal force (with one,
+// the cables tilt: docs/bridge.md). The template for a hardware bridge: there,
 // update() would send the force (or the attitude and thrust it implies) to
 // the autopilot and return what was sent; the kit does the rest of the
 // protocol (docs/bridge.md).

@@ -130,12 +130,13 @@ CommandSample from_msg(const barsim_msg_VehicleCommand& m) {
 
 barsim_msg_Setpoint to_msg(const SetpointEvent& e) {
   return barsim_msg_Setpoint{e.sequence,     e.time,           to_msg(e.setpoint.p_W),
-                             e.setpoint.yaw, e.setpoint.pitch, c_str(e.label)};
+                             e.setpoint.yaw, e.setpoint.pitch, e.setpoint.normal_force,
+                             c_str(e.label)};
 }
 
 SetpointEvent from_msg(const barsim_msg_Setpoint& m) {
-  return SetpointEvent{m.sequence_number, m.effective_time, PoseSetpoint{from_msg(m.position), m.yaw, m.pitch},
-                       text(m.label)};
+  return SetpointEvent{m.sequence_number, m.effective_time,
+                       PoseSetpoint{from_msg(m.position), m.yaw, m.pitch, m.normal_force}, text(m.label)};
 }
 
 barsim_msg_Disturbance to_msg(const DisturbanceEvent& e) {

@@ -164,13 +164,14 @@ wire::Setpoint to_msg(const SetpointEvent& e) {
   m.position(to_msg(e.setpoint.p_W));
   m.yaw(e.setpoint.yaw);
   m.pitch(e.setpoint.pitch);
+  m.normal_force(e.setpoint.normal_force);
   m.label(e.label);
   return m;
 }
 
 SetpointEvent from_msg(const wire::Setpoint& m) {
   return SetpointEvent{m.sequence_number(), m.effective_time(),
-                       PoseSetpoint{from_msg(m.position()), m.yaw(), m.pitch()}, m.label()};
+                       PoseSetpoint{from_msg(m.position()), m.yaw(), m.pitch(), m.normal_force()}, m.label()};
 }
 
 wire::Disturbance to_msg(const DisturbanceEvent& e) {

@@ -6,6 +6,7 @@
 
 #include "core/analysis/stability_report.hpp"
 #include "core/control/integral_equilibrium.hpp"
+#include "core/model/units.hpp"
 #include "core/scenario/scenario.hpp"
 #include "tools/barsim/analysis_json.hpp"
 #include "tools/barsim/commands.hpp"
@@ -163,16 +164,79 @@ void print_comparison(const StabilityReport& r, const Swapped& swapped) {
       "  larger, more different gains per vehicle to get there and a larger base kp to keep them positive.\n\n");
 }
 
+/// The setpoint the options choose, with their overrides; UsageError when
+/// there is no such setpoint or its equilibrium cannot be held by cables.
+PoseSetpoint chosen_setpoint(const Scenario& s, const AnalyzeOptions& o) {
+  if (o.setpoint > static_cast<int>(s.setpoints.size())) {
+    throw dds::UsageError(
+        fmt::format("--setpoint {}: the timeline of {} has {} setpoint(s)", o.setpoint, s.source, s.setpoints.size()));
+  }
+  PoseSetpoint sp = s.setpoints[static_cast<size_t>(o.setpoint - 1)].setpoint;
+  if (o.pitch_deg) sp.pitch = *o.pitch_deg * kRadiansPerDegree;
+  if (o.normal_force) sp.normal_force = *o.normal_force;
+  if (const auto problem = equilibrium_problem(s.model, sp)) {
+    throw dds::UsageError(fmt::format("setpoint {}: {}", o.setpoint, *problem));
+  }
+  return sp;
+}
+
+/// Whether the theory's blocks (computed at theta* = 0, F* = 0) are this equilibrium's.
+bool at_the_papers_case(const PoseSetpoint& sp) { return sp.pitch == 0.0 && sp.normal_force == 0.0; }
+
+void print_equilibrium(const Model& model, int number_of_setpoint, const EquilibriumStability& e) {
+  const PoseSetpoint& sp = e.setpoint;
+  fmt::print("At the equilibrium of setpoint {} (companion eq. 23: pitch {} deg, normal force {} N, r = {}):\n",
+             number_of_setpoint, number(sp.pitch * kDegreesPerRadian), number(sp.normal_force),
+             number(sp.normal_force / (model.m() * model.g() / 2.0)));
+  fmt::print("  cable tensions {} N and {} N; |Z^cl(z_gamma)| = {}\n", number(e.tension[0]), number(e.tension[1]),
+             number(e.equilibrium_residual));
+  if (at_the_papers_case(sp)) {
+    fmt::print("  theta* = 0 and F* = 0: the analysis above is this equilibrium's (companion Remark 13)\n\n");
+    return;
+  }
+  fmt::print("  projected Jacobian eigenvalues: {}\n", eigenvalues_text(e.jacobian_eigenvalues));
+  fmt::print("  Hurwitz: {} (largest real part {})\n", e.hurwitz ? "yes" : "NO", number(e.max_real_part));
+  fmt::print(
+      "  predicted blocks: none compared here (the companion predicts them away from theta* = 0, F* = 0 only for\n"
+      "  symmetric, fully-actuated vehicles without integral action: Sections VI-E, VI-F)\n\n");
+}
+
+nlohmann::json equilibrium_json(const Model& model, int number_of_setpoint, const EquilibriumStability& e) {
+  nlohmann::json vehicles = nlohmann::json::array();
+  for (int i = 0; i < kVehicles; ++i) {
+    const Vector3 p = vehicle_target_position(model, e.setpoint, i);
+    vehicles.push_back({p(0), p(1), p(2)});
+  }
+  return {{"setpoint", number_of_setpoint},
+          {"pitch_deg", e.setpoint.pitch * kDegreesPerRadian},
+          {"normal_force_n", e.setpoint.normal_force},
+          {"normal_force_ratio", e.setpoint.normal_force / (model.m() * model.g() / 2.0)},
+          {"tensions_n", {e.tension[0], e.tension[1]}},
+          {"vehicle_positions_m", vehicles},
+          {"equilibrium_residual", e.equilibrium_residual},
+          {"finite_difference_check", e.finite_difference_check},
+          {"jacobian_eigenvalues", eigenvalues_json(e.jacobian_eigenvalues)},
+          {"hurwitz", e.hurwitz},
+          {"max_real_part", e.max_real_part},
+          {"predicted", at_the_papers_case(e.setpoint)
+                            ? "the blocks of the analysis at theta* = 0, F* = 0 (companion Remark 13)"
+                            : "none compared: the companion predicts blocks away from theta* = 0, F* = 0 only for "
+                              "symmetric, fully-actuated vehicles without integral action (Sections VI-E, VI-F)"}};
+}
+
 }  // namespace
 
 int analyze(const AnalyzeOptions& options) {
   const Scenario s = load_scenario(options.scenario);
+  const PoseSetpoint setpoint = chosen_setpoint(s, options);
   const StabilityReport r = analyze_stability(s.model, s.control.vehicles, s.analysis_lambda);
+  const EquilibriumStability at = analyze_equilibrium(s.model, s.control.vehicles, setpoint, s.analysis_lambda);
   const Swapped swapped = analyze_swapped(s);
   if (options.json) {
     nlohmann::json j = analysis_json(r);
     j["scenario"] = s.name;
     j["swapped"] = swapped.report ? pairing_json(*swapped.report) : nlohmann::json({{"not_analysed", swapped.why_not}});
+    j["equilibrium"] = equilibrium_json(s.model, options.setpoint, at);
     fmt::print("{}\n", j.dump(2));
     return kExitOk;
   }
@@ -185,6 +249,8 @@ int analyze(const AnalyzeOptions& options) {
   print_conditions(r);
   print_blocks(r);
   print_jacobian(r);
+  fmt::print("\n");
+  print_equilibrium(s.model, options.setpoint, at);
   return kExitOk;
 }
 

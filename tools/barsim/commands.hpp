@@ -20,6 +20,9 @@ using dds::kExitRefusedUnstable;
 struct AnalyzeOptions {
   std::filesystem::path scenario;
   bool json = false;
+  int setpoint = 1;                    ///< the timeline's setpoint whose equilibrium is analysed, 1..N
+  std::optional<double> pitch_deg;     ///< overrides that setpoint's pitch [deg]
+  std::optional<double> normal_force;  ///< overrides its normal force [N]
 };
 int analyze(const AnalyzeOptions& options);
 

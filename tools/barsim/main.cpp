@@ -15,7 +15,14 @@ int main(int argc, char** argv) {
       "analyze", "Designed gains, stability conditions and the projected Jacobian against the theory's blocks");
   analyze_cmd.option("scenario", analyze_options.scenario, "Scenario file (TOML)")
       .required()
-      .flag("--json", analyze_options.json, "Print one JSON object instead of tables");
+      .flag("--json", analyze_options.json, "Print one JSON object instead of tables")
+      .option("--setpoint", analyze_options.setpoint,
+              "Linearise at the equilibrium of this setpoint of the timeline (1, 2, ...; default 1)",
+              barsim::dds::Check::range(1, 1 << 20))
+      .option("--pitch-deg", analyze_options.pitch_deg, "That setpoint with this pitch instead [deg]",
+              barsim::dds::Check::range(-85.0, 85.0))
+      .option("--normal-force", analyze_options.normal_force, "That setpoint with this normal force instead [N]",
+              barsim::dds::Check::range(-1e5, 1e5));
 
   SimOptions sim_options;
   barsim::dds::CommandLine& sim_cmd =

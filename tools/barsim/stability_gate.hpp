@@ -1,5 +1,6 @@
 // `sim` and `run` refuse gains whose linearised closed loop is not Hurwitz,
-// unless the user explicitly allows an unstable run.
+// at the paper's equilibrium or at that of any setpoint with a pitch or a
+// normal force, unless the user explicitly allows an unstable run.
 #pragma once
 
 #include <string>

@@ -54,6 +54,7 @@ struct Setpoint {
   Vector position{};           ///< p* [m]
   double yaw = 0.0;            ///< [rad]
   double pitch = 0.0;          ///< [rad]
+  double normal_force = 0.0;   ///< F* [N]: > 0 the vehicles pull the bar's ends apart (docs/bridge.md)
   std::string label;
 };
 

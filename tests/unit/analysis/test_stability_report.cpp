@@ -107,5 +107,41 @@ TEST(StabilityReport, InputBoundConditionAppearsWithFullSaturation) {
   EXPECT_EQ(bounds, 2);
 }
 
+TEST(EquilibriumStability, AtThePapersCaseItIsTheReportsJacobian) {
+  // theta* = 0, F* = 0 anywhere (any p*, yaw): the same eigenvalues as the
+  // canonical analysis (companion Remark 13), to round-off.
+  std::mt19937 rng(151);
+  const Model model = test::random_asymmetric_model(rng);
+  const auto c = test::designed_controllers(model, test::paper_base_gains());
+  const StabilityReport r = analyze_stability(model, c, 10.0);
+  const EquilibriumStability e =
+      analyze_equilibrium(model, c, PoseSetpoint{Vector3(0.3, -2.0, 1.5), 0.8, 0.0, 0.0}, 10.0);
+  ASSERT_EQ(e.jacobian_eigenvalues.size(), r.jacobian_eigenvalues.size());
+  EXPECT_LT(max_matched_difference(e.jacobian_eigenvalues, r.jacobian_eigenvalues), 1e-9);
+  EXPECT_EQ(e.hurwitz, r.hurwitz);
+  EXPECT_NEAR(e.max_real_part, r.max_real_part, 1e-9);
+}
+
+TEST(EquilibriumStability, AnyPitchAndNormalForceIsATrueEquilibriumOfTheClosedLoop) {
+  std::mt19937 rng(152);
+  for (int trial = 0; trial < 8; ++trial) {
+    const Model model = trial == 0 ? test::experiment_model() : test::random_asymmetric_model(rng);
+    const auto c = test::designed_controllers(model, test::paper_base_gains(), 0.5 * model.m());
+    const PoseSetpoint sp = test::random_attainable_setpoint(model, rng);
+    const EquilibriumStability e = analyze_equilibrium(model, c, sp, 10.0);
+    EXPECT_LT(e.equilibrium_residual, 1e-10) << "trial " << trial;
+    EXPECT_LT(e.finite_difference_check, 1e-6) << "trial " << trial;
+    EXPECT_EQ(e.jacobian_eigenvalues.size(), 32u);
+    for (int i = 0; i < kVehicles; ++i) EXPECT_GT(e.tension[i], 0.0);
+  }
+}
+
+TEST(EquilibriumStability, RefusesASetpointTheCablesCannotHold) {
+  const Model model = test::experiment_model();
+  const auto c = test::designed_controllers(model, test::paper_base_gains());
+  const PoseSetpoint pushing{Vector3::Zero(), 0.0, 0.5, -3.0 * model.m() * model.g()};
+  EXPECT_THROW(analyze_equilibrium(model, c, pushing, 10.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace barsim

@@ -27,6 +27,24 @@ TEST(ControlLaw, GivesTheEquilibriumInputAtTheEquilibrium) {
   }
 }
 
+TEST(ControlLaw, GivesTheEquilibriumInputAtTheEquilibriumOfAnyPitchAndNormalForce) {
+  // Companion eq. 36 at z_gamma: u^cl(z_gamma) = u_gamma of eq. 22, with the
+  // integrators at xi* (the normal-force feedforward is exact, footnote 10).
+  std::mt19937 rng(82);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Model model = trial == 0 ? test::experiment_model() : test::random_asymmetric_model(rng);
+    const auto c = test::designed_controllers(model, test::paper_base_gains(), 0.0);
+    const PoseSetpoint sp = test::random_attainable_setpoint(model, rng);
+    const auto xi = equilibrium_integrators(model, c);
+    const SystemState z = equilibrium_state(model, sp, xi);
+    for (int j = 0; j < kVehicles; ++j) {
+      const VehicleTarget t = make_vehicle_target(model, j, sp, c[j]);
+      const Vector3 u = control_input<double>(model, j, c[j], t, z.mechanical(), xi[j]);
+      EXPECT_LT((u - equilibrium_input(model, j, sp)).norm(), 1e-10) << "trial " << trial;
+    }
+  }
+}
+
 /// Paper eq. 12 for n* = e1, written out, with the integral sign of errata E3
 /// and the yaw term of errata E5 (no factor l_j, sign reversed).
 Vector3 paper_eq12(const Model& model, int j, const VehicleGains& k, const Vector3& p_target, const Vector3& u_hat,

@@ -114,8 +114,8 @@ TEST(RunRecorder, EventsSayWhoAppliedAndRefusedWhatAndTheScenarioIsKept) {
   EXPECT_EQ(load_scenario(dir / "run" / "scenario.toml").model.m_vehicle(1), 2.5) << "the run's own scenario";
   const auto table = csv_rows(dir / "run" / "events.csv");
   ASSERT_EQ(table.size(), 1u + 2 + 3 + 1);  // header, 2 events, 3 applied, 1 rejected
-  EXPECT_EQ(table[0].back(), "by");
-  for (const auto& row : table) EXPECT_EQ(row.size(), 14u) << row[1];
+  EXPECT_EQ(table[0].back(), "normal_force");
+  for (const auto& row : table) EXPECT_EQ(row.size(), 15u) << row[1];
   std::vector<std::string> kinds;
   for (size_t k = 1; k < table.size(); ++k) kinds.push_back(table[k][1] + "/" + table[k][13] + "/" + table[k][12]);
   EXPECT_EQ(kinds, (std::vector<std::string>{"setpoint/supervisor/0", "applied/agent 1/0", "applied/agent 2/0",

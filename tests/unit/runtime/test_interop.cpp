@@ -108,6 +108,7 @@ TEST_P(AcrossMiddlewares, KeyedMessagesWithStringsArriveAndGoNotAliveWithTheirWr
   std::vector<std::pair<StatusMessage, SampleInfo>> statuses;
   std::vector<RunAnnouncement> runs;
   std::vector<VehicleDescription> vehicles;
+  std::vector<SetpointEvent> setpoints;
   auto status_reader =
       to->create_reader(kStatusTopic, {.wake = Wake::kBatch, .state_changes = true},
                         [&](const StatusMessage& m, const SampleInfo& info) { statuses.emplace_back(m, info); });
@@ -116,7 +117,10 @@ TEST_P(AcrossMiddlewares, KeyedMessagesWithStringsArriveAndGoNotAliveWithTheirWr
   auto vehicle_reader =
       to->create_reader(kVehicleTopic, {.wake = Wake::kBatch},
                         [&](const VehicleDescription& d, const SampleInfo&) { vehicles.push_back(d); });
+  auto setpoint_reader = to->create_reader(kSetpointTopic, {.wake = Wake::kBatch},
+                                           [&](const SetpointEvent& e, const SampleInfo&) { setpoints.push_back(e); });
   auto status_writer = from->create_writer(kStatusTopic, 1.0);
+  auto setpoint_writer = from->create_writer(kSetpointTopic, 0.0);
   auto run_writer = from->create_writer(kRunTopic, 0.0);
   auto vehicle_writer = from->create_writer(kVehicleTopic, 0.0);
   status_writer->write(StatusMessage{Role::kAgent, 2, 77, Phase::kRunning, 12, "9@host", "phase: hover"});
@@ -128,7 +132,9 @@ TEST_P(AcrossMiddlewares, KeyedMessagesWithStringsArriveAndGoNotAliveWithTheirWr
   d.hover_thrust = Vector3(0.0, 0.0, 14.7);
   d.origin = "9@host";
   vehicle_writer->write(d);
+  setpoint_writer->write(SetpointEvent{2, 40.0, PoseSetpoint{Vector3(0.5, -1.0, 2.0), 0.25, -0.3, 3.75}, "pitched"});
   take_until(*status_reader, [&] { return !statuses.empty(); });
+  take_until(*setpoint_reader, [&] { return !setpoints.empty(); });
   take_until(*run_reader, [&] { return !runs.empty(); });
   take_until(*vehicle_reader, [&] { return !vehicles.empty(); });
   ASSERT_EQ(statuses.size(), 1u);
@@ -144,12 +150,18 @@ TEST_P(AcrossMiddlewares, KeyedMessagesWithStringsArriveAndGoNotAliveWithTheirWr
   EXPECT_EQ(vehicles[0].gains.kp_psi, 1.25);
   EXPECT_EQ(vehicles[0].saturation[7], 0.5);
   EXPECT_EQ(vehicles[0].hover_thrust, d.hover_thrust);
+  ASSERT_EQ(setpoints.size(), 1u);
+  EXPECT_EQ(setpoints[0].setpoint.p_W, Vector3(0.5, -1.0, 2.0));
+  EXPECT_EQ(setpoints[0].setpoint.pitch, -0.3);
+  EXPECT_EQ(setpoints[0].setpoint.normal_force, 3.75);
+  EXPECT_EQ(setpoints[0].label, "pitched");
   // The process leaves (its participant goes): its status goes not-alive on
   // the other middleware too. (Deleting only the writer is not enough across
   // the two: Fast DDS 2.9 does not unmatch a Cyclone writer deleted alone.)
   status_writer.reset();
   run_writer.reset();
   vehicle_writer.reset();
+  setpoint_writer.reset();
   from.reset();
   take_until(*status_reader, [&] { return statuses.size() >= 2; });
   ASSERT_EQ(statuses.size(), 2u);

@@ -890,6 +890,49 @@ TEST(ParseScenario, SetpointsAreSortedAndNumbered) {
   EXPECT_DOUBLE_EQ(s.initial.bar_yaw, -std::numbers::pi / 4.0);
 }
 
+TEST(ParseScenario, ASetpointCarriesANormalForceInNewtonsOrAsARatio) {
+  // r = F* / (m g / 2), companion eq. 104; the bar's mass is 1.48 kg.
+  const Scenario s = parse(minimal() +
+                           "[[timeline.setpoint]]\ntime = 0\nposition = [0, 0, 1]\nnormal_force = 3.5\n\n"
+                           "[[timeline.setpoint]]\ntime = 1\nposition = [0, 0, 1]\nnormal_force_ratio = 0.5\n\n"
+                           "[[timeline.setpoint]]\ntime = 2\nposition = [0, 0, 1]\n");
+  EXPECT_EQ(s.setpoints[0].setpoint.normal_force, 3.5);
+  EXPECT_DOUBLE_EQ(s.setpoints[1].setpoint.normal_force, 0.5 * 1.48 * s.model.g() / 2.0);
+  EXPECT_EQ(s.setpoints[2].setpoint.normal_force, 0.0);
+}
+
+TEST(ParseScenario, ANormalForceIsGivenOnceAndMustLeaveTheCablesTaut) {
+  const std::string both = minimal() +
+                           "[[timeline.setpoint]]\ntime = 0\nposition = [0, 0, 1]\nnormal_force = 1\n"
+                           "normal_force_ratio = 0.5\n";
+  EXPECT_THAT(error_of(both), HasSubstr(at(both, "normal_force_ratio") +
+                                        "timeline.setpoint[0].normal_force_ratio: conflicts with normal_force"));
+  // Compression beyond what the lower cable carries along a pitched bar
+  // (companion Remark 6): the cable would have to push.
+  const std::string pushing =
+      minimal() + "[[timeline.setpoint]]\ntime = 0\nposition = [0, 0, 1]\npitch_deg = 30\nnormal_force = -40\n";
+  EXPECT_THAT(error_of(pushing), HasSubstr(at(pushing, "normal_force = -40") + "timeline.setpoint[0].normal_force"));
+  EXPECT_THAT(error_of(pushing), HasSubstr("would need a tension of -"));
+  const std::string infinite =
+      minimal() + "[[timeline.setpoint]]\ntime = 0\nposition = [0, 0, 1]\nnormal_force = 1e6\n";
+  EXPECT_THAT(error_of(infinite), HasSubstr("a finite normal force of at most 1e+05 N"));
+}
+
+TEST(ParseScenario, TheRunStartsAtTheFirstSetpointsEquilibriumWithItsNormalForce) {
+  // Companion eq. 23c: tilted cables, thrust along u_i,gamma.
+  const Scenario s = parse(minimal() + "[[timeline.setpoint]]\ntime = 0\nposition = [0, 0, 1]\nnormal_force = 6\n");
+  const PoseSetpoint& sp = s.setpoints[0].setpoint;
+  for (int i = 0; i < kVehicles; ++i) {
+    EXPECT_EQ(s.initial.cable_direction[i], equilibrium_cable(s.model, i, sp).n_W);
+    EXPECT_EQ(s.initial.thrust_direction[i], equilibrium_input(s.model, i, sp).normalized());
+    EXPECT_GT(std::abs(s.initial.cable_direction[i](0)), 0.05) << "tilted along the bar";
+  }
+  const InitialState start = initial_state(s);
+  for (int i = 0; i < kVehicles; ++i) {
+    EXPECT_LT((start.x.p_vehicle(i) - vehicle_target_position(s.model, sp, i)).norm(), 1e-12);
+  }
+}
+
 TEST(ParseScenario, EmptyTimelineHasTheDefaultSetpoint) {
   const Scenario s = parse(minimal() + "[timeline]\n");
   ASSERT_EQ(s.setpoints.size(), 1u);
@@ -942,9 +985,8 @@ TEST(ParseScenarioErrors, SetpointValues) {
       {"time = 0\nposition = [0, 0, 1]\nyaw_dg = 1.0\n", "yaw_dg",
        "unknown key timeline.setpoint[0].yaw_dg in [timeline.setpoint[0]]; did you mean 'yaw_deg'?"},
       {"time = 0\nposition = [0, 0, 1]\nyaw = 1.0\n", "yaw =",
-       "unknown key timeline.setpoint[0].yaw in [timeline.setpoint[0]]; valid keys here: label, pitch_deg, position, "
-       "time, "
-       "yaw_deg"},
+       "unknown key timeline.setpoint[0].yaw in [timeline.setpoint[0]]; valid keys here: label, normal_force, "
+       "normal_force_ratio, pitch_deg, position, time, yaw_deg"},
   };
   for (const Case& c : cases) {
     const std::string text = head + c.body;

@@ -59,6 +59,19 @@ inline Vector3 random_vector(std::mt19937& rng, double scale = 1.0) {
 
 inline Vector3 random_unit(std::mt19937& rng) { return random_vector(rng).normalized(); }
 
+/// A pitch and a normal force whose equilibrium the cables hold (a tension
+/// of at least a tenth of the weight each vehicle carries of the bar).
+inline PoseSetpoint random_attainable_setpoint(const Model& model, std::mt19937& rng) {
+  std::uniform_real_distribution<double> angle(-3.0, 3.0), pitch(-1.2, 1.2), ratio(-1.5, 3.0);
+  for (;;) {
+    const PoseSetpoint sp{random_vector(rng), angle(rng), pitch(rng), ratio(rng) * model.m() * model.g() / 2.0};
+    if (equilibrium_cable(model, 0, sp).tension > 0.1 * model.m() * model.g() &&
+        equilibrium_cable(model, 1, sp).tension > 0.1 * model.m() * model.g()) {
+      return sp;
+    }
+  }
+}
+
 /// A random mechanical state on the constraint manifold, cables pointing up.
 inline MechanicalState random_manifold_mechanical(const Model& model, std::mt19937& rng) {
   MechanicalState x;

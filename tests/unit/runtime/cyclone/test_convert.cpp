@@ -49,12 +49,15 @@ TEST(Convert, StateRoundTripsBitForBit) {
 }
 
 TEST(Convert, EventsRoundTrip) {
-  const SetpointEvent sp{3, 55.0, PoseSetpoint{Vector3(0.9, -0.5, 0.4), 1.5707963267948966, 0.1}, "rotate"};
+  const SetpointEvent sp{3, 55.0, PoseSetpoint{Vector3(0.9, -0.5, 0.4), 1.5707963267948966, 0.1, -2.5}, "rotate"};
   const SetpointEvent sp_back = from_msg(to_msg(sp));
   EXPECT_EQ(sp_back.sequence, 3u);
   EXPECT_EQ(sp_back.time, 55.0);
   EXPECT_EQ(sp_back.setpoint.p_W, sp.setpoint.p_W);
   EXPECT_EQ(sp_back.setpoint.yaw, sp.setpoint.yaw);
+  EXPECT_EQ(sp_back.setpoint.pitch, sp.setpoint.pitch);
+  EXPECT_EQ(sp_back.setpoint.normal_force, -2.5);
+  EXPECT_EQ(sp_back.label, "rotate");
   const DisturbanceEvent d{2, 100.0, 0.2, DisturbanceTarget::kVehicle2, Vector3(0, 15, 0), 0.0, "kick"};
   const DisturbanceEvent d_back = from_msg(to_msg(d));
   EXPECT_EQ(d_back.target, DisturbanceTarget::kVehicle2);
