@@ -65,7 +65,8 @@ add_subdirectory(tools)
 # (docker/Dockerfile) is built this way.
 install(TARGETS barsim barsim-plant barsim-uav-agent barsim-supervisor barsim-recorder
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(PROGRAMS ${PROJECT_BINARY_DIR}/bin/barsim-plot DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS ${PROJECT_BINARY_DIR}/bin/barsim-plot ${PROJECT_BINARY_DIR}/bin/barsim-map-plot
+        DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/barsim/config)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/barsim/scenarios)
 

@@ -1,6 +1,7 @@
 // Speed of the core on the experiment scenario: one plant step, one
 // controller step, one closed-loop step (plant + both controllers + the
-// timeline), one full stability analysis, and the rows of trajectory.csv.
+// timeline), one full stability analysis, the rows of trajectory.csv, and
+// the points of a stability map (barsim map).
 // Target: at least 500,000 closed-loop steps per second on one core in
 // Release, so that the in-process loop (`barsim sim`) never limits a study.
 #include <benchmark/benchmark.h>
@@ -9,6 +10,7 @@
 
 #include "core/analysis/stability_report.hpp"
 #include "core/run/closed_loop.hpp"
+#include "core/run/stability_map.hpp"
 #include "core/run/trajectory_csv.hpp"
 #include "core/scenario/scenario.hpp"
 
@@ -100,6 +102,18 @@ void BM_TrajectoryCsvRows(benchmark::State& state) {
   state.SetItemsProcessed(rows);
 }
 BENCHMARK(BM_TrajectoryCsvRows)->Unit(benchmark::kMillisecond);
+
+/// barsim map's points on the experiment's system: (k_r, kp_x) grids of
+/// 24 x 24, evaluated on every core (the map's own loop). Target: at least
+/// 3,000 points/s on this 2-core machine (items_per_second).
+void BM_StabilityMapPoints(benchmark::State& state) {
+  static const ScenarioVariation scenario(std::filesystem::path(BARSIM_SOURCE_DIR) / "scenarios" / "experiment.toml");
+  const StabilityMap map(scenario, parse_map_axis("control.k_r=1:8:24"), parse_map_axis("control.kp_x=0.2:3:24"), 1);
+  const int jobs = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(map.evaluate_all(jobs));
+  state.SetItemsProcessed(state.iterations() * 24 * 24);
+}
+BENCHMARK(BM_StabilityMapPoints)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace barsim

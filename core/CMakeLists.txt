@@ -25,10 +25,12 @@ add_library(barsim_core
   sim/projection.cpp
   sim/timeline.cpp
   scenario/scenario.cpp
+  scenario/scenario_variation.cpp
   scenario/toml_reader.cpp
   run/closed_loop.cpp
   run/run_recorder.cpp
   run/run_summary.cpp
+  run/stability_map.cpp
   run/trajectory_csv.cpp
 )
 target_include_directories(barsim_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -73,6 +73,10 @@ bool PeerTable::gone(Role role, int id) const {
   return p != nullptr && p->gone;
 }
 
+bool PeerTable::anyone_present() const {
+  return std::any_of(peers_.begin(), peers_.end(), [](const auto& entry) { return !entry.second.gone; });
+}
+
 std::optional<std::string> PeerTable::failure() const {
   for (const auto& [key, p] : peers_) {
     const std::string who = role_name(key.first, key.second);

@@ -56,6 +56,8 @@ class PeerTable {
   /// Whether the process followed for (role, id) has left: deleted its
   /// participant after finishing, or died.
   bool gone(Role role, int id) const;
+  /// Whether any process followed has not left (nor been judged gone).
+  bool anyone_present() const;
   const PeerStatus* find(Role role, int id) const;
   /// Whether (role, id) reported one of the phases.
   bool in_phase(Role role, int id, std::initializer_list<Phase> phases) const;

@@ -38,8 +38,9 @@ class NodeHost final : public LifecycleHost {
     node_.publish_status(phase, step, message);
     // Without it a peer can see the participant go before the status arrives
     // and take it for a death (seen on Fast DDS: a run interrupted by SIGINT
-    // summarised as "failed: the plant is gone").
-    if (terminal(phase)) node_.deliver_status();
+    // summarised as "failed: the plant is gone"). Not when every peer has
+    // gone: a frozen process that resumes alone would wait for the dead.
+    if (terminal(phase) && node_.peers().anyone_present()) node_.deliver_status();
   }
   void depart(Departure departure) noexcept override {
     switch (departure) {

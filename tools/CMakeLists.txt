@@ -4,6 +4,7 @@ add_executable(barsim
   barsim/analyze_command.cpp
   barsim/analysis_json.cpp
   barsim/child_process.cpp
+  barsim/map_command.cpp
   barsim/progress_line.cpp
   barsim/run_command.cpp
   barsim/sim_command.cpp
@@ -19,5 +20,10 @@ add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/bin/barsim-plot
                    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/plot/barsim_plot.py
                            ${PROJECT_BINARY_DIR}/bin/barsim-plot
                    DEPENDS plot/barsim_plot.py)
-add_custom_target(barsim_plot_script ALL DEPENDS ${PROJECT_BINARY_DIR}/bin/barsim-plot)
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/bin/barsim-map-plot
+                   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/plot/barsim_map.py
+                           ${PROJECT_BINARY_DIR}/bin/barsim-map-plot
+                   DEPENDS plot/barsim_map.py)
+add_custom_target(barsim_plot_script ALL DEPENDS ${PROJECT_BINARY_DIR}/bin/barsim-plot
+                                                 ${PROJECT_BINARY_DIR}/bin/barsim-map-plot)
 add_dependencies(barsim barsim_plot_script)

@@ -37,6 +37,14 @@ double max_relative_block_difference(const Eigen::MatrixXd& actual, const Eigen:
 
 }  // namespace
 
+std::vector<Condition> stability_conditions(const Model& model,
+                                            const std::array<ControllerParameters, kVehicles>& controllers) {
+  std::vector<Condition> out =
+      design_conditions(model, infer_base_gains(model, linearised_gains(model, controllers)).base);
+  add_input_bound_conditions(model, controllers, out);
+  return out;
+}
+
 StabilityReport analyze_stability(const Model& model, const std::array<ControllerParameters, kVehicles>& controllers,
                                   double lambda) {
   StabilityReport r;
@@ -49,8 +57,7 @@ StabilityReport analyze_stability(const Model& model, const std::array<Controlle
   const InferredBaseGains inferred = infer_base_gains(model, linearised_gains(model, controllers));
   r.base = inferred.base;
   r.design_relation_residual = inferred.relation_residual;
-  r.conditions = design_conditions(model, r.base);
-  add_input_bound_conditions(model, controllers, r.conditions);
+  r.conditions = stability_conditions(model, controllers);
 
   const PoseSetpoint canonical{};
   const ClosedLoopLaw law(model, controllers, canonical);
@@ -87,7 +94,7 @@ StabilityReport analyze_stability(const Model& model, const std::array<Controlle
 
 EquilibriumStability analyze_equilibrium(const Model& model,
                                          const std::array<ControllerParameters, kVehicles>& controllers,
-                                         const PoseSetpoint& setpoint, double lambda) {
+                                         const PoseSetpoint& setpoint, double lambda, bool check_finite_differences) {
   if (const auto problem = equilibrium_problem(model, setpoint)) throw std::invalid_argument(*problem);
   EquilibriumStability r;
   r.setpoint = setpoint;
@@ -98,8 +105,10 @@ EquilibriumStability analyze_equilibrium(const Model& model,
   const SystemState z = equilibrium_state(model, setpoint, equilibrium_integrators(model, controllers));
   r.equilibrium_residual = closed_loop_field<double>(model, law, z).x.cwiseAbs().maxCoeff();
   const Matrix32 DZ = closed_loop_jacobian(model, law, z);
-  const Matrix32 DZ_fd = closed_loop_jacobian_fd(model, law, z);
-  r.finite_difference_check = (DZ - DZ_fd).cwiseAbs().maxCoeff() / std::max(1.0, DZ.cwiseAbs().maxCoeff());
+  if (check_finite_differences) {
+    const Matrix32 DZ_fd = closed_loop_jacobian_fd(model, law, z);
+    r.finite_difference_check = (DZ - DZ_fd).cwiseAbs().maxCoeff() / std::max(1.0, DZ.cwiseAbs().maxCoeff());
+  }
   r.jacobian_eigenvalues = sorted_eigenvalues(projected_jacobian(DZ, constraint_jacobian(model, z), lambda));
   r.max_real_part = r.jacobian_eigenvalues.back().real();
   r.hurwitz = r.max_real_part < 0.0;

@@ -59,9 +59,17 @@ struct EquilibriumStability {
 };
 
 /// Throws std::invalid_argument when the setpoint has no equilibrium with
-/// taut cables (equilibrium_problem).
+/// taut cables (equilibrium_problem). Without check_finite_differences,
+/// finite_difference_check stays 0 (a stability map's points skip it).
 EquilibriumStability analyze_equilibrium(const Model& model,
                                          const std::array<ControllerParameters, kVehicles>& controllers,
-                                         const PoseSetpoint& setpoint, double lambda);
+                                         const PoseSetpoint& setpoint, double lambda,
+                                         bool check_finite_differences = true);
+
+/// The theory's conditions for these controllers (companion (88), (94),
+/// (100), the base gains' signs, Remark 24, and eq. 50 when saturated), as
+/// analyze_stability reports them.
+std::vector<Condition> stability_conditions(const Model& model,
+                                            const std::array<ControllerParameters, kVehicles>& controllers);
 
 }  // namespace barsim

@@ -1,5 +1,7 @@
 #include "core/scenario/scenario.hpp"
 
+#include "core/scenario/scenario_table.hpp"
+
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
@@ -33,17 +35,17 @@ VehicleParameters read_vehicle(TomlTable& t) {
 template <typename Read>
 void for_each_vehicle_entry(TomlTable& parent, std::string_view name, bool require_both, Read&& read) {
   std::vector<TomlTable> entries = parent.array_of_tables(name);
-  std::array<int, kVehicles> line_of_id{0, 0};
+  std::array<std::optional<int>, kVehicles> line_of_id;  ///< set once the id is read
   for (TomlTable& entry : entries) {
     const int id = static_cast<int>(entry.integer("id", std::nullopt, 1, 2));
-    if (line_of_id[id - 1] != 0) {
+    if (line_of_id[id - 1]) {
       entry.fail("id", fmt::format("duplicate vehicle id {}: already given at line {}; expected ids 1 and 2 once each",
-                                   id, line_of_id[id - 1]));
+                                   id, *line_of_id[id - 1]));
     }
     line_of_id[id - 1] = entry.line_of("id");
     read(id - 1, entry);
   }
-  if (require_both && (line_of_id[0] == 0 || line_of_id[1] == 0)) {
+  if (require_both && (!line_of_id[0] || !line_of_id[1])) {
     parent.fail(name, fmt::format("expected two [[{}]] entries, with id = 1 and id = 2", parent.key_path(name)));
   }
 }
@@ -335,15 +337,21 @@ PlantSettings SimulationSettings::plant() const {
   return p;
 }
 
-Scenario parse_scenario(std::string_view text, const std::string& source) {
-  auto file = std::make_shared<const std::string>(source);
-  toml::table root;
+toml::table parse_scenario_toml(std::string_view text, const std::string& source) {
   try {
-    root = toml::parse(text, source);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     throw ScenarioError(fmt::format("{}:{}:{}: TOML syntax error: {}", source, e.source().begin.line,
                                     e.source().begin.column, e.description()));
   }
+}
+
+Scenario parse_scenario(std::string_view text, const std::string& source) {
+  return parse_scenario_table(parse_scenario_toml(text, source), source);
+}
+
+Scenario parse_scenario_table(const toml::table& root, const std::string& source) {
+  auto file = std::make_shared<const std::string>(source);
   TomlTable top(root, "", file);
   std::string name, description;
   if (std::optional<TomlTable> meta = top.table("scenario")) {

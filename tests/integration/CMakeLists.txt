@@ -17,6 +17,7 @@ barsim_add_integration_test(test_experiment)
 barsim_add_integration_test(test_plot)
 barsim_add_integration_test(test_fastdds)
 barsim_add_integration_test(test_equilibria)
+barsim_add_integration_test(test_map)
 
 # A stray publisher for the fault tests (not installed, not part of barsim);
 # the sanitizer subset does not run them.

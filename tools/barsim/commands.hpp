@@ -49,6 +49,20 @@ struct RunOptions {
 };
 int run(const RunOptions& options);
 
+struct MapOptions {
+  std::filesystem::path scenario;
+  std::string x;  ///< KEY=LO:HI:N
+  std::string y;
+  std::filesystem::path out;
+  int setpoint = 1;  ///< the setpoint whose equilibrium is analysed
+  std::string metric = "max_real_part";
+  int jobs = 0;  ///< threads; 0: one per core
+  bool quiet = false;
+  bool no_plots = false;
+};
+/// A stability map over two of the scenario's numbers (map.csv, map.json, map.png).
+int map(const MapOptions& options);
+
 struct PlotOptions {
   std::filesystem::path directory;
   bool quiet = false;

@@ -52,6 +52,26 @@ int main(int argc, char** argv) {
               "ROLE=IMPL: this child on another middleware than --dds (roles plant, agent1, agent2, supervisor, "
               "recorder; IMPL cyclone or fastdds; repeatable)");
 
+  MapOptions map_options;
+  barsim::dds::CommandLine& map_cmd = app.subcommand(
+      "map", "A stability map: the analysis on a grid of two of the scenario's numbers (map.csv, map.png)");
+  map_cmd.option("scenario", map_options.scenario, "Scenario file (TOML)")
+      .required()
+      .option("--x", map_options.x, "KEY=LO:HI:N: the horizontal axis (docs/analysis.md lists the keys)")
+      .required()
+      .option("--y", map_options.y, "KEY=LO:HI:N: the vertical axis")
+      .required()
+      .option("--out", map_options.out, "Directory to write map.csv, map.json and map.png to (created if missing)")
+      .required()
+      .option("--setpoint", map_options.setpoint, "Analyse the equilibrium of this setpoint (default 1)",
+              Check::range(1, 1 << 20))
+      .option("--metric", map_options.metric, "What the colours show: max_real_part (the default)",
+              Check::custom(
+                  [](const std::string& m) { return m == "max_real_part" ? std::string() : "expected max_real_part"; }))
+      .option("--jobs", map_options.jobs, "Threads (default: one per core)", Check::range(0, 256))
+      .flag("--quiet", map_options.quiet, "No progress bar")
+      .flag("--no-plots", map_options.no_plots, "Write map.csv and map.json only");
+
   PlotOptions plot_options;
   barsim::dds::CommandLine& plot_cmd = app.subcommand("plot", "Draw the figures of a run directory (PNG files in it)");
   plot_cmd.option("directory", plot_options.directory, "Run directory (from barsim sim or run)")
@@ -63,6 +83,7 @@ int main(int argc, char** argv) {
                                  if (analyze_cmd.chosen()) return analyze(analyze_options);
                                  if (sim_cmd.chosen()) return sim(sim_options);
                                  if (plot_cmd.chosen()) return plot(plot_options);
+                                 if (map_cmd.chosen()) return map(map_options);
                                  return run(run_options);
                                }));
 }

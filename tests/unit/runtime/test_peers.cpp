@@ -28,6 +28,20 @@ TEST(Peers, TracksPhasesPerRoleAndId) {
   EXPECT_EQ(t.find(Role::kAgent, 1)->origin, "1@a");
 }
 
+TEST(Peers, SomeoneIsPresentUntilEveryProcessFollowedHasGone) {
+  PeerTable t;
+  EXPECT_FALSE(t.anyone_present());
+  const StatusMessage agent = status(Role::kAgent, 1, Phase::kRunning, "1@a");
+  const StatusMessage recorder = status(Role::kRecorder, 0, Phase::kDone, "2@a");
+  t.update(agent, sample());
+  t.update(recorder, sample());
+  EXPECT_TRUE(t.anyone_present());
+  t.update(agent, gone());  // died
+  EXPECT_TRUE(t.anyone_present()) << "the recorder finished but is still there";
+  t.update(recorder, gone());  // left
+  EXPECT_FALSE(t.anyone_present());
+}
+
 TEST(Peers, ASecondLiveProcessForOneRoleIsIgnoredAndItsExitChangesNothing) {
   PeerTable t;
   t.update(status(Role::kAgent, 2, Phase::kRunning, "100@host"), sample());

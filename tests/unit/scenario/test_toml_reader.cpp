@@ -10,6 +10,8 @@
 #include <memory>
 #include <string>
 
+#include "tests/unit/support/scenario_errors.hpp"
+
 namespace barsim {
 namespace {
 
@@ -19,17 +21,7 @@ using ::testing::Not;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// The message of the ScenarioError that f throws ("" if none is thrown).
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a ScenarioError";
-  return "";
-}
+using test::scenario_error_of;
 
 /// A parsed document and its root table as TomlTable, file name "t.toml".
 struct Doc {
@@ -164,40 +156,41 @@ TEST(TomlTable, MissingRequiredNumberNamesTableLineAndExpectation) {
   ASSERT_TRUE(bar.has_value());
   EXPECT_EQ(bar->line(), 3);
   EXPECT_EQ(bar->key_path("inertia"), "world.bar.inertia");
-  EXPECT_EQ(error_of([&] { bar->number("inertia", std::nullopt, NumberRange::positive()); }),
+  EXPECT_EQ(scenario_error_of([&] { bar->number("inertia", std::nullopt, NumberRange::positive()); }),
             "t.toml:3: missing required key world.bar.inertia (expected a finite number > 0)");
 }
 
 TEST(TomlTable, WrongTypeAndOutOfRangeNumbers) {
   Doc doc("s = \"heavy\"\nb = true\nneg = -1\nzero = 0\nbig = inf\nnot = nan\n");
   TomlTable t = doc.top();
-  EXPECT_EQ(error_of([&] { t.number("s", std::nullopt, NumberRange::positive()); }),
+  EXPECT_EQ(scenario_error_of([&] { t.number("s", std::nullopt, NumberRange::positive()); }),
             "t.toml:1: s = \"heavy\" is invalid: expected a finite number > 0");
   // A boolean is not a number (its value is rendered as 1 today; only the rest is checked).
-  EXPECT_THAT(error_of([&] { t.number("b", std::nullopt, NumberRange::any()); }), HasSubstr("t.toml:2: b = "));
-  EXPECT_THAT(error_of([&] { t.number("b", std::nullopt, NumberRange::any()); }),
+  EXPECT_THAT(scenario_error_of([&] { t.number("b", std::nullopt, NumberRange::any()); }), HasSubstr("t.toml:2: b = "));
+  EXPECT_THAT(scenario_error_of([&] { t.number("b", std::nullopt, NumberRange::any()); }),
               HasSubstr(" is invalid: expected a finite number"));
-  EXPECT_EQ(error_of([&] { t.number("neg", std::nullopt, NumberRange::non_negative()); }),
+  EXPECT_EQ(scenario_error_of([&] { t.number("neg", std::nullopt, NumberRange::non_negative()); }),
             "t.toml:3: neg = -1 is invalid: expected a finite number >= 0");
-  EXPECT_EQ(error_of([&] { t.number("zero", std::nullopt, NumberRange::positive()); }),
+  EXPECT_EQ(scenario_error_of([&] { t.number("zero", std::nullopt, NumberRange::positive()); }),
             "t.toml:4: zero = 0 is invalid: expected a finite number > 0");
-  EXPECT_EQ(error_of([&] { t.number("big", std::nullopt, NumberRange::any()); }),
+  EXPECT_EQ(scenario_error_of([&] { t.number("big", std::nullopt, NumberRange::any()); }),
             "t.toml:5: big = inf is invalid: expected a finite number");
-  EXPECT_EQ(error_of([&] { t.number("not", 1.0, NumberRange::any()); }),
+  EXPECT_EQ(scenario_error_of([&] { t.number("not", 1.0, NumberRange::any()); }),
             "t.toml:6: not = nan is invalid: expected a finite number");
 }
 
 TEST(TomlTable, IntegerRejectsFloatsAndOutOfRange) {
   Doc doc("f = 2.5\nlow = 0\nhigh = 3\ns = \"1\"\n");
   TomlTable t = doc.top();
-  EXPECT_EQ(error_of([&] { t.integer("f", std::nullopt, 1, 2); }),
+  EXPECT_EQ(scenario_error_of([&] { t.integer("f", std::nullopt, 1, 2); }),
             "t.toml:1: f = 2.5 is invalid: expected an integer in [1, 2]");
-  EXPECT_EQ(error_of([&] { t.integer("low", std::nullopt, 1, 2); }),
+  EXPECT_EQ(scenario_error_of([&] { t.integer("low", std::nullopt, 1, 2); }),
             "t.toml:2: low = 0 is invalid: expected an integer in [1, 2]");
-  EXPECT_EQ(error_of([&] { t.integer("high", std::nullopt, 1, 2); }),
+  EXPECT_EQ(scenario_error_of([&] { t.integer("high", std::nullopt, 1, 2); }),
             "t.toml:3: high = 3 is invalid: expected an integer in [1, 2]");
-  EXPECT_THAT(error_of([&] { t.integer("s", std::nullopt, 1, 2); }), HasSubstr("expected an integer in [1, 2]"));
-  EXPECT_EQ(error_of([&] { t.integer("missing", std::nullopt, 1, 2); }),
+  EXPECT_THAT(scenario_error_of([&] { t.integer("s", std::nullopt, 1, 2); }),
+              HasSubstr("expected an integer in [1, 2]"));
+  EXPECT_EQ(scenario_error_of([&] { t.integer("missing", std::nullopt, 1, 2); }),
             "t.toml:1: missing required key missing (expected an integer in [1, 2])");
 }
 
@@ -207,12 +200,12 @@ TEST(TomlTable, TextWithAndWithoutAllowedValues) {
   EXPECT_EQ(t.text("mode", std::nullopt, {"designed", "explicit"}), "explicit");
   EXPECT_EQ(t.text("bad", std::nullopt), "Explicit");
   EXPECT_EQ(t.text("absent", "fallback"), "fallback");
-  EXPECT_EQ(error_of([&] {
+  EXPECT_EQ(scenario_error_of([&] {
               t.text("bad", std::nullopt, {"designed", "explicit"});
             }),
             "t.toml:2: bad = \"Explicit\" is invalid: expected one of \"designed\", \"explicit\"");
-  EXPECT_EQ(error_of([&] { t.text("num", std::nullopt); }), "t.toml:3: num = 3 is invalid: expected a string");
-  EXPECT_EQ(error_of([&] {
+  EXPECT_EQ(scenario_error_of([&] { t.text("num", std::nullopt); }), "t.toml:3: num = 3 is invalid: expected a string");
+  EXPECT_EQ(scenario_error_of([&] {
               t.text("absent", std::nullopt, {"a", "b"});
             }),
             "t.toml:1: missing required key absent (expected one of \"a\", \"b\")");
@@ -227,12 +220,12 @@ TEST(TomlTable, Vector3) {
   EXPECT_EQ(t.vector3("absent", Vector3(0.0, 0.0, 1.0)), Vector3(0.0, 0.0, 1.0));
   const std::string expected = "expected an array of 3 finite numbers, e.g. [0.0, 0.0, 1.0]";
   for (const char* key : {"short", "long", "str", "inf", "scalar"}) {
-    const std::string message = error_of([&] { t.vector3(key, std::nullopt); });
+    const std::string message = scenario_error_of([&] { t.vector3(key, std::nullopt); });
     EXPECT_THAT(message, HasSubstr(std::string(key) + " = ")) << key;
     EXPECT_THAT(message, HasSubstr(expected)) << key;
   }
-  EXPECT_THAT(error_of([&] { t.vector3("short", std::nullopt); }), HasSubstr("t.toml:2: short = "));
-  EXPECT_EQ(error_of([&] { t.vector3("absent", std::nullopt); }),
+  EXPECT_THAT(scenario_error_of([&] { t.vector3("short", std::nullopt); }), HasSubstr("t.toml:2: short = "));
+  EXPECT_EQ(scenario_error_of([&] { t.vector3("absent", std::nullopt); }),
             "t.toml:1: missing required key absent (" + expected + ")");
 }
 
@@ -250,14 +243,14 @@ TEST(TomlTable, NestedTablesCarryTheirKeyPath) {
   EXPECT_EQ(saturation->line(), 4);
   EXPECT_EQ(saturation->line_of("position_x"), 5);
   EXPECT_EQ(saturation->line_of("absent"), 4);  // a missing key is located at its table
-  EXPECT_EQ(error_of([&] { saturation->number("position_x", std::nullopt, NumberRange::between(1.0, 2.0)); }),
+  EXPECT_EQ(scenario_error_of([&] { saturation->number("position_x", std::nullopt, NumberRange::between(1.0, 2.0)); }),
             "t.toml:5: control.saturation.position_x = 0.5 is invalid: expected a number in [1, 2]");
 }
 
 TEST(TomlTable, TableOfWrongType) {
   Doc doc("world = 3\n");
   TomlTable top = doc.top();
-  EXPECT_EQ(error_of([&] { top.table("world"); }), "t.toml:1: world = 3 is invalid: expected a table [world]");
+  EXPECT_EQ(scenario_error_of([&] { top.table("world"); }), "t.toml:1: world = 3 is invalid: expected a table [world]");
 }
 
 TEST(TomlTable, ArrayOfTablesIndexesEntriesFromZero) {
@@ -271,17 +264,18 @@ TEST(TomlTable, ArrayOfTablesIndexesEntriesFromZero) {
   EXPECT_EQ(entries[0].line(), 1);
   EXPECT_EQ(entries[1].line(), 4);
   EXPECT_EQ(entries[1].key_path("mass"), "vehicle[1].mass");
-  EXPECT_EQ(error_of([&] { entries[1].number("mass", std::nullopt, NumberRange::positive()); }),
+  EXPECT_EQ(scenario_error_of([&] { entries[1].number("mass", std::nullopt, NumberRange::positive()); }),
             "t.toml:6: vehicle[1].mass = -1 is invalid: expected a finite number > 0");
 }
 
 TEST(TomlTable, ArrayOfTablesOfWrongType) {
   Doc doc("scalar = 1\nnumbers = [1, 2]\n\n[single]\nid = 1\n");
   TomlTable top = doc.top();
-  EXPECT_EQ(error_of([&] { top.array_of_tables("scalar"); }),
+  EXPECT_EQ(scenario_error_of([&] { top.array_of_tables("scalar"); }),
             "t.toml:1: scalar = 1 is invalid: expected an array of tables [[scalar]]");
-  EXPECT_THAT(error_of([&] { top.array_of_tables("numbers"); }), HasSubstr("expected an array of tables [[numbers]]"));
-  EXPECT_THAT(error_of([&] { top.array_of_tables("single"); }),
+  EXPECT_THAT(scenario_error_of([&] { top.array_of_tables("numbers"); }),
+              HasSubstr("expected an array of tables [[numbers]]"));
+  EXPECT_THAT(scenario_error_of([&] { top.array_of_tables("single"); }),
               HasSubstr("single = {table} is invalid: expected an array of tables [[single]]"));
 }
 
@@ -289,10 +283,11 @@ TEST(TomlTable, FailAndFailValueFormats) {
   Doc doc("[world]\nx = 2\n");
   std::optional<TomlTable> world = doc.top().table("world");
   ASSERT_TRUE(world.has_value());
-  EXPECT_EQ(error_of([&] { world->fail("x", "something is wrong"); }), "t.toml:2: world.x: something is wrong");
-  EXPECT_EQ(error_of([&] { world->fail_value("x", "an odd number"); }),
+  EXPECT_EQ(scenario_error_of([&] { world->fail("x", "something is wrong"); }),
+            "t.toml:2: world.x: something is wrong");
+  EXPECT_EQ(scenario_error_of([&] { world->fail_value("x", "an odd number"); }),
             "t.toml:2: world.x = 2 is invalid: expected an odd number");
-  EXPECT_EQ(error_of([&] { world->fail_value("y", "a value"); }),
+  EXPECT_EQ(scenario_error_of([&] { world->fail_value("y", "a value"); }),
             "t.toml:1: world.y = (missing) is invalid: expected a value");
 }
 
@@ -305,7 +300,7 @@ TEST(TomlTable, UnknownKeyWithSuggestion) {
   v->integer("id", std::nullopt, 1, 2);
   v->number("mass", std::nullopt, NumberRange::positive());
   v->number("cable_length", 1.0, NumberRange::positive());
-  EXPECT_EQ(error_of([&] { v->reject_unknown_keys(); }),
+  EXPECT_EQ(scenario_error_of([&] { v->reject_unknown_keys(); }),
             "t.toml:4: unknown key vehicle.cable_lenght in [vehicle]; did you mean 'cable_length'?");
 }
 
@@ -316,7 +311,7 @@ TEST(TomlTable, UnknownKeyWithoutSuggestionListsValidKeys) {
   v->integer("id", std::nullopt, 1, 2);
   v->number("mass", std::nullopt, NumberRange::positive());
   v->number("cable_length", 1.0, NumberRange::positive());  // absent keys that were asked for are valid too
-  EXPECT_EQ(error_of([&] { v->reject_unknown_keys(); }),
+  EXPECT_EQ(scenario_error_of([&] { v->reject_unknown_keys(); }),
             "t.toml:5: unknown key vehicle.colour in [vehicle]; valid keys here: cable_length, id, mass");
 }
 
@@ -324,7 +319,7 @@ TEST(TomlTable, UnknownKeyAtTopLevel) {
   Doc doc("world = 1\ntitle = \"x\"\n");
   TomlTable top = doc.top();
   top.accept("world");
-  EXPECT_EQ(error_of([&] { top.reject_unknown_keys(); }),
+  EXPECT_EQ(scenario_error_of([&] { top.reject_unknown_keys(); }),
             "t.toml:2: unknown key title in [top level]; valid keys here: world");
 }
 
@@ -334,7 +329,7 @@ TEST(TomlTable, UnknownKeyInArrayEntry) {
   ASSERT_EQ(entries.size(), 1u);
   entries[0].integer("id", std::nullopt, 1, 2);
   entries[0].number("mass", 1.0, NumberRange::positive());
-  EXPECT_EQ(error_of([&] { entries[0].reject_unknown_keys(); }),
+  EXPECT_EQ(scenario_error_of([&] { entries[0].reject_unknown_keys(); }),
             "t.toml:3: unknown key vehicle[0].mas in [vehicle[0]]; did you mean 'mass'?");
 }
 
@@ -350,12 +345,13 @@ TEST(TomlTable, AcceptMarksAKeyKnownButHasDoesNot) {
     TomlTable t = doc.top();
     t.accept("a");
     EXPECT_TRUE(t.has("b"));  // has() is a query, not a read
-    EXPECT_THAT(error_of([&] { t.reject_unknown_keys(); }), HasSubstr("t.toml:2: unknown key b in [top level]"));
+    EXPECT_THAT(scenario_error_of([&] { t.reject_unknown_keys(); }),
+                HasSubstr("t.toml:2: unknown key b in [top level]"));
   }
   {
     TomlTable t = doc.top();
-    EXPECT_THAT(error_of([&] { t.reject_unknown_keys(); }), HasSubstr("unknown key a"));
-    EXPECT_THAT(error_of([&] { t.reject_unknown_keys(); }), Not(HasSubstr("did you mean")));
+    EXPECT_THAT(scenario_error_of([&] { t.reject_unknown_keys(); }), HasSubstr("unknown key a"));
+    EXPECT_THAT(scenario_error_of([&] { t.reject_unknown_keys(); }), Not(HasSubstr("did you mean")));
   }
 }
 

@@ -1,0 +1,106 @@
+#!/usr/bin/python3
+"""barsim-map-plot MAP_DIR [--quiet]: map.png from the map.csv and map.json
+that `barsim map` wrote.
+
+A heat map of the largest real part of the closed loop's eigenvalues over the
+grid (blue: stable, red: unstable, on a symmetric scale), the stability
+boundary (its zero contour) in black, the zero contours of the theory's
+stability conditions (companion (88), (94), (100) and the base gains' signs)
+dashed where they cross the map, hatched cells where the point could not be
+analysed (no equilibrium with taut cables, an invalid scenario), and the
+scenario's own point as a star. Exit status 0, or 2 with a message.
+"""
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+
+
+class MapDirError(Exception):
+    pass
+
+
+def load(directory):
+    csv_path, json_path = directory / "map.csv", directory / "map.json"
+    for p in (csv_path, json_path):
+        if not p.is_file():
+            raise MapDirError(f"{p}: missing (expected the output of barsim map)")
+    meta = json.loads(json_path.read_text())
+    with open(csv_path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    nx, ny = meta["x"]["n"], meta["y"]["n"]
+    if len(rows) != nx * ny:
+        raise MapDirError(f"{csv_path}: {len(rows)} rows, expected {nx} x {ny} = {nx * ny}")
+    return meta, rows
+
+
+def grid(rows, nx, ny, column):
+    values = [[math.nan] * nx for _ in range(ny)]
+    for k, row in enumerate(rows):
+        text = row.get(column, "")
+        values[k // nx][k % nx] = float(text) if text not in ("", None) else math.nan
+    return values
+
+
+def main(argv):
+    quiet = "--quiet" in argv
+    args = [a for a in argv if a != "--quiet"]
+    if len(args) != 1:
+        print("usage: barsim-map-plot MAP_DIR [--quiet]", file=sys.stderr)
+        return 2
+    directory = Path(args[0])
+    try:
+        meta, rows = load(directory)
+    except (MapDirError, ValueError, KeyError) as e:
+        print(f"barsim-map-plot: {e}", file=sys.stderr)
+        return 2
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    x, y = meta["x"], meta["y"]
+    xs = np.linspace(x["lo"], x["hi"], x["n"])
+    ys = np.linspace(y["lo"], y["hi"], y["n"])
+    metric = np.array(grid(rows, x["n"], y["n"], "max_real_part"))
+    fig, ax = plt.subplots(figsize=(9, 7), dpi=100)
+    finite = metric[np.isfinite(metric)]
+    scale = max(1e-9, float(np.max(np.abs(finite)))) if finite.size else 1.0
+    mesh = ax.pcolormesh(xs, ys, np.ma.masked_invalid(metric), cmap="RdBu_r", vmin=-scale, vmax=scale,
+                         shading="nearest")
+    fig.colorbar(mesh, ax=ax, label="largest real part of the closed loop's eigenvalues [1/s]")
+    failed = np.array([[0.0] * x["n"] for _ in range(y["n"])])
+    for k, row in enumerate(rows):
+        if row["status"] != "ok":
+            failed[k // x["n"]][k % x["n"]] = 1.0
+    if failed.any():
+        ax.contourf(xs, ys, failed, levels=[0.5, 1.5], colors="none", hatches=["//"])
+        ax.plot([], [], color="grey", label="not analysed (no equilibrium with taut cables, invalid scenario)")
+    if finite.size and np.nanmin(metric) < 0 < np.nanmax(metric):
+        ax.contour(xs, ys, metric, levels=[0.0], colors="black", linewidths=2.0)
+        ax.plot([], [], color="black", linewidth=2.0, label="stability boundary (largest real part 0)")
+    styles = ["--", ":", "-."]
+    for k, name in enumerate(meta["conditions"]):
+        margin = np.array(grid(rows, x["n"], y["n"], f"margin: {name}"))
+        if np.isfinite(margin).sum() < 4 or not (np.nanmin(margin) < 0 < np.nanmax(margin)):
+            continue
+        ax.contour(xs, ys, margin, levels=[0.0], colors=f"C{k % 10}", linestyles=styles[k % 3], linewidths=1.2)
+        ax.plot([], [], color=f"C{k % 10}", linestyle=styles[k % 3], label=f"boundary of {name}")
+    if x.get("scenario_value") is not None and y.get("scenario_value") is not None:
+        ax.plot([x["scenario_value"]], [y["scenario_value"]], marker="*", markersize=16, color="gold",
+                markeredgecolor="black", linestyle="none", label="the scenario")
+    ax.set_xlabel(x["key"])
+    ax.set_ylabel(y["key"])
+    ax.set_title(f"{Path(meta['scenario']).name}: stability at the equilibrium of setpoint {meta['setpoint']}")
+    ax.legend(loc="upper left", fontsize=8, framealpha=0.85)
+    fig.tight_layout()
+    out = directory / "map.png"
+    fig.savefig(out)
+    if not quiet:
+        print(f"barsim-map-plot: wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
