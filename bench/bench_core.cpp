@@ -10,9 +10,9 @@
 
 #include "core/analysis/stability_report.hpp"
 #include "core/run/closed_loop.hpp"
-#include "core/run/stability_map.hpp"
 #include "core/run/trajectory_csv.hpp"
 #include "core/scenario/scenario.hpp"
+#include "core/study/stability_map.hpp"
 
 namespace barsim {
 namespace {

@@ -1,5 +1,6 @@
 # The algorithms: no DDS, no generated IDL types. The folders depend one way:
-# model -> control -> analysis -> sim -> scenario -> run.
+# model -> control -> analysis -> sim -> scenario -> run; study (stability
+# maps) on analysis and scenario.
 add_library(barsim_core
   model/attitude_loop.cpp
   model/constraints.cpp
@@ -30,8 +31,8 @@ add_library(barsim_core
   run/closed_loop.cpp
   run/run_recorder.cpp
   run/run_summary.cpp
-  run/stability_map.cpp
   run/trajectory_csv.cpp
+  study/stability_map.cpp
 )
 target_include_directories(barsim_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(barsim_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus

@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """Fails if a core/ file includes a folder it must not (the folders depend
-one way: model -> control -> analysis -> sim -> scenario -> run) or anything
+one way: model -> control -> analysis -> sim -> scenario -> run, and study on
+analysis and scenario both) or anything
 of DDS or the generated IDL types (core/ knows no middleware). scripts/test.sh
 runs it."""
 import re
 import subprocess
 import sys
 
-ORDER = ["model", "control", "analysis", "sim", "scenario", "run"]
+ORDER = ["model", "control", "analysis", "sim", "scenario", "run", "study"]
 # What each folder may include besides itself; analysis is not below sim.
 ALLOWED = {
     "model": {"model"},
@@ -16,6 +17,8 @@ ALLOWED = {
     "sim": {"model", "control", "sim"},
     "scenario": {"model", "control", "sim", "scenario"},
     "run": {"model", "control", "sim", "scenario", "run"},
+    # Studies over many scenarios (stability maps): the analysis of each.
+    "study": {"model", "control", "analysis", "sim", "scenario", "study"},
 }
 FORBIDDEN = re.compile(r'#include\s*[<"](dds/|idl/|runtime/|fastdds/|fastrtps/)')
 INCLUDE = re.compile(r'#include\s*"core/([a-z_]+)/')

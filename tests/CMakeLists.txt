@@ -31,6 +31,7 @@ add_subdirectory(unit/control)
 add_subdirectory(unit/sim)
 add_subdirectory(unit/scenario)
 add_subdirectory(unit/run)
+add_subdirectory(unit/study)
 
 add_subdirectory(unit/runtime)
 add_subdirectory(unit/bridge)

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/run/stability_map.hpp"
+#include "core/study/stability_map.hpp"
 #include "tools/barsim/child_process.hpp"
 #include "tools/barsim/commands.hpp"
 

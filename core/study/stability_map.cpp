@@ -1,4 +1,4 @@
-#include "core/run/stability_map.hpp"
+#include "core/study/stability_map.hpp"
 
 #include <fmt/format.h>
 

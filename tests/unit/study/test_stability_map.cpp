@@ -1,7 +1,7 @@
 // barsim map's pieces: the axes it accepts, the scenario variants it reads
 // (every check of the file), its points against the analysis itself, and a
 // known unstable region (companion (88): k_r below kp_x / kd_x).
-#include "core/run/stability_map.hpp"
+#include "core/study/stability_map.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,0 +1,1 @@
+barsim_add_unit_test(test_stability_map)
