@@ -33,7 +33,7 @@ EquilibriumCable equilibrium_cable(const Model& model, int i, const PoseSetpoint
   // The vehicle holds its own weight; the rest of its input pulls on its cable.
   const Vector3 pull = equilibrium_input(model, i, setpoint) - model.m_vehicle(i) * model.g() * kE3;
   const double norm = pull.norm();
-  const double up = pull(2) >= 0.0 ? 1.0 : -1.0;
+  const double up = pull(2) > 0.0 ? 1.0 : -1.0;  // a level cable holds nothing up: not attainable
   return EquilibriumCable{norm > 0.0 ? Vector3(up * pull / norm) : kE3, up * norm};
 }
 

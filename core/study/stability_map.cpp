@@ -9,6 +9,7 @@
 
 #include "core/analysis/stability_report.hpp"
 #include "core/model/units.hpp"
+#include "core/sim/event_limits.hpp"
 
 namespace barsim {
 namespace {
@@ -68,6 +69,9 @@ bool is_setpoint_key(const std::string& key) {
 StabilityMap::StabilityMap(const ScenarioVariation& scenario, MapAxis x, MapAxis y, int setpoint)
     : scenario_(scenario), x_(std::move(x)), y_(std::move(y)), setpoint_(setpoint) {
   if (x_.key == y_.key) throw ScenarioError(fmt::format("both axes are {}: expected two different keys", x_.key));
+  if (static_cast<long>(x_.n) * y_.n > kMaxMapPoints) {
+    throw ScenarioError(fmt::format("{} x {} points: expected at most {} in one map", x_.n, y_.n, kMaxMapPoints));
+  }
   if (x_.key.find("normal_force") == 0 && y_.key.find("normal_force") == 0) {
     throw ScenarioError("normal_force and normal_force_ratio are one number: map it against something else");
   }
@@ -112,7 +116,13 @@ MapPoint StabilityMap::evaluate(double x, double y) const {
   }
   try {
     const Scenario s = scenario_.with(file_keys);
-    const PoseSetpoint sp = setpoint_at(s, setpoint_, setpoint_keys);
+    SetpointEvent event = s.setpoints.at(static_cast<std::size_t>(setpoint_ - 1));
+    event.setpoint = setpoint_at(s, setpoint_, setpoint_keys);
+    if (const auto limit = setpoint_problem(event, s.simulation.duration)) {  // the limits of a setpoint in a file
+      p.status = fmt::format("invalid: setpoint {}: {}", setpoint_, limit->message());
+      return p;
+    }
+    const PoseSetpoint& sp = event.setpoint;
     if (const auto problem = equilibrium_problem(s.model, sp)) {
       p.status = "no equilibrium: " + *problem;
       return p;

@@ -25,6 +25,9 @@ struct MapAxis {
 /// Throws ScenarioError naming what is wrong with the text.
 MapAxis parse_map_axis(const std::string& text);
 
+/// A map holds at most this many points (memory: about 200 bytes each).
+inline constexpr long kMaxMapPoints = 1'000'000;
+
 /// Keys of the setpoint analysed rather than of the file.
 bool is_setpoint_key(const std::string& key);
 

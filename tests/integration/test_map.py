@@ -52,7 +52,7 @@ class MapTest(TempDirTestCase):
         self.assertEqual(row["hurwitz"] == "1", analysis["hurwitz"])
 
     def test_points_the_cables_cannot_hold_are_marked_not_computed(self):
-        result = self.map("--x", "pitch_deg=0:60:4", "--y", "normal_force_ratio=-4:1:3", "--no-plots", out="force")
+        result = self.map("--x", "pitch_deg=0:88:5", "--y", "normal_force_ratio=-4:1:3", "--no-plots", out="force")
         self.assertEqual(result.returncode, 0, result)
         rows = rows_of(self.tmp / "force" / "map.csv")
         marked = [r for r in rows if r["status"].startswith("no equilibrium")]
@@ -61,6 +61,11 @@ class MapTest(TempDirTestCase):
             self.assertEqual((r["hurwitz"], r["max_real_part"]), ("", ""))
             self.assertIn("companion Remark 6", r["status"])
         self.assertTrue(any(r["status"] == "ok" for r in rows))
+        # A pitch beyond what a scenario may ask (85 deg) is refused as the file would refuse it.
+        steep = [r for r in rows if float(r["pitch_deg"]) > 85.0]
+        self.assertTrue(steep)
+        for r in steep:
+            self.assertIn("invalid: setpoint 1: pitch", r["status"])
         self.assertFalse((self.tmp / "force" / "map.png").exists())
 
     def test_bad_input_is_refused_with_the_reason(self):
@@ -70,6 +75,7 @@ class MapTest(TempDirTestCase):
             (["--x", "control.k_r=2:1:3", "--y", "control.kp_x=1:2:3"], "expected LO < HI"),
             (["--x", "control.k_r=1:2:3", "--y", "control.k_r=1:2:3"], "two different keys"),
             (["--x", "control.k_r=1:2:3", "--y", "pitch_deg=0:5:2", "--setpoint", "4"], "has 1 setpoint(s)"),
+            (["--x", "control.k_r=1:2:2000", "--y", "pitch_deg=0:5:1000"], "expected at most 1000000 in one map"),
         ]:
             result = self.map(*args, out="bad")
             self.assertEqual(result.returncode, 2, (args, result))

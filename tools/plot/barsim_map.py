@@ -3,7 +3,7 @@
 that `barsim map` wrote.
 
 A heat map of the largest real part of the closed loop's eigenvalues over the
-grid (blue: stable, red: unstable, on a symmetric scale), the stability
+grid (blue: stable, red: unstable, white at 0, each side on its own scale), the stability
 boundary (its zero contour) in black, the zero contours of the theory's
 stability conditions (companion (88), (94), (100) and the base gains' signs)
 dashed where they cross the map, hatched cells where the point could not be
@@ -59,6 +59,8 @@ def main(argv):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
+    from matplotlib.colors import TwoSlopeNorm
+    from matplotlib.patches import Patch
 
     x, y = meta["x"], meta["y"]
     xs = np.linspace(x["lo"], x["hi"], x["n"])
@@ -66,17 +68,22 @@ def main(argv):
     metric = np.array(grid(rows, x["n"], y["n"], "max_real_part"))
     fig, ax = plt.subplots(figsize=(9, 7), dpi=100)
     finite = metric[np.isfinite(metric)]
-    scale = max(1e-9, float(np.max(np.abs(finite)))) if finite.size else 1.0
-    mesh = ax.pcolormesh(xs, ys, np.ma.masked_invalid(metric), cmap="RdBu_r", vmin=-scale, vmax=scale,
-                         shading="nearest")
+    low = float(np.min(finite)) if finite.size else -1.0
+    high = float(np.max(finite)) if finite.size else 1.0
+    # White at 0, each side on its own scale: a stable region close to the
+    # boundary stays visibly blue beside a strongly unstable one.
+    norm = TwoSlopeNorm(vmin=min(low, -1e-9), vcenter=0.0, vmax=max(high, 1e-9))
+    mesh = ax.pcolormesh(xs, ys, np.ma.masked_invalid(metric), cmap="RdBu_r", norm=norm, shading="nearest")
     fig.colorbar(mesh, ax=ax, label="largest real part of the closed loop's eigenvalues [1/s]")
     failed = np.array([[0.0] * x["n"] for _ in range(y["n"])])
     for k, row in enumerate(rows):
         if row["status"] != "ok":
             failed[k // x["n"]][k % x["n"]] = 1.0
+    extra_handles = []
     if failed.any():
         ax.contourf(xs, ys, failed, levels=[0.5, 1.5], colors="none", hatches=["//"])
-        ax.plot([], [], color="grey", label="not analysed (no equilibrium with taut cables, invalid scenario)")
+        extra_handles.append(Patch(facecolor="none", edgecolor="black", hatch="//",
+                                   label="not analysed (see map.csv status: no equilibrium, invalid scenario)"))
     if finite.size and np.nanmin(metric) < 0 < np.nanmax(metric):
         ax.contour(xs, ys, metric, levels=[0.0], colors="black", linewidths=2.0)
         ax.plot([], [], color="black", linewidth=2.0, label="stability boundary (largest real part 0)")
@@ -93,7 +100,8 @@ def main(argv):
     ax.set_xlabel(x["key"])
     ax.set_ylabel(y["key"])
     ax.set_title(f"{Path(meta['scenario']).name}: stability at the equilibrium of setpoint {meta['setpoint']}")
-    ax.legend(loc="upper left", fontsize=8, framealpha=0.85)
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + extra_handles, loc="upper left", fontsize=8, framealpha=0.85)
     fig.tight_layout()
     out = directory / "map.png"
     fig.savefig(out)
