@@ -70,7 +70,10 @@ class IntegrityTestCase(TempDirTestCase):
 
     def wait_all(self, procs, started, expected=0, timeout=120):
         for name, p in started.items():
-            self.assertEqual(procs.wait(p, timeout), expected, f"{name}:\n{procs.output(p)}")
+            status = procs.wait(p, timeout)
+            if status != expected:  # every process's words: the one that failed may not be the one at fault
+                others = "\n".join(f"{n}:\n{procs.output(q)}" for n, q in started.items() if n != name)
+                self.fail(f"{name} exited {status}, expected {expected}:\n{procs.output(p)}\n{others}")
 
     def freeze(self, process, seconds=FREEZE):
         os.kill(process.pid, signal.SIGSTOP)
