@@ -80,8 +80,13 @@ ScenarioVariation::ScenarioVariation(const std::filesystem::path& path) : source
 
 std::optional<double> ScenarioVariation::value(const std::string& key) const {
   const std::vector<Segment> path = segments_of(key);
-  toml::table copy = root_;
-  const toml::node* node = table_of(copy, path, key, false).get(path.back().name);
+  toml::table copy = root_;  // step_into takes a mutable table; nothing is created
+  toml::table* t = &copy;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    if (!path[k].id && t->get(path[k].name) == nullptr) return std::nullopt;  // a table the file leaves out
+    t = step_into(*t, path[k], key, false);
+  }
+  const toml::node* node = t->get(path.back().name);
   if (node == nullptr) return std::nullopt;
   if (const auto v = node->value<double>()) return v;
   throw ScenarioError(fmt::format("key {}: the scenario's value is not a number", key));

@@ -26,9 +26,9 @@ class ScenarioVariation {
   /// Reads the file; throws ScenarioError.
   explicit ScenarioVariation(const std::filesystem::path& path);
 
-  /// The file's own value of a key, or nothing when the file leaves it to
-  /// its default. Throws ScenarioError when the key's path is not one of
-  /// the file's tables or entries, or its value is not a number.
+  /// The file's own value of a key, or nothing when the file leaves it (or
+  /// its table) to the default. Throws ScenarioError when the path names an
+  /// entry the file does not have, or the value is not a number.
   std::optional<double> value(const std::string& key) const;
 
   /// The scenario with each key set. Throws ScenarioError for a key the

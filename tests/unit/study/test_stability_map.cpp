@@ -63,7 +63,10 @@ TEST(ScenarioVariation, SetsANumberByKeyWithTheChecksOfTheFile) {
                 (void)v.with({{"world.vehicle[3].mass", 1.0}});
               }),
               HasSubstr("no [[vehicle]] entry with id = 3"));
-  EXPECT_THAT(scenario_error_of([&] { (void)v.value("nowhere.k_r"); }), HasSubstr("the scenario has no table nowhere"));
+  EXPECT_EQ(v.value("analysis.lambda"), std::nullopt) << "quick.toml has no [analysis]: the default";
+  EXPECT_EQ(v.with({{"analysis.lambda", 5.0}}).analysis_lambda, 5.0);
+  EXPECT_THAT(scenario_error_of([&] { (void)v.value("world.vehicle[3].mass"); }),
+              HasSubstr("no [[vehicle]] entry with id = 3"));
 }
 
 TEST(StabilityMap, AnUnknownKeyIsRefusedBeforeAnyPoint) {
