@@ -190,10 +190,12 @@ class StalledProcessTest(IntegrityTestCase):
             outputs = {name: procs.output(p) for name, p in started.items()}
         for name in ["plant", "supervisor", "recorder"]:
             self.assertEqual(statuses[name], 1, f"{name}:\n{outputs[name]}")
-        # Reported once the recorder is back (and again at the end, with what was dropped since).
-        match = re.search(r"states (\d+) to (\d+) were dropped before it confirmed them", outputs["plant"])
-        self.assertIsNotNone(match, outputs["plant"])
-        first, last = int(match.group(1)), int(match.group(2))
+        # Reported once the recorder is back, and again at the end if more was
+        # dropped while it caught up.
+        reports = re.findall(r"states (\d+) to (\d+) were dropped before it confirmed them", outputs["plant"])
+        self.assertTrue(reports, outputs["plant"])
+        first, last = int(reports[0][0]), int(reports[0][1])
+        last_dropped = max(int(b) for _, b in reports)
         self.assertGreater(last - first, 20, outputs["plant"])
         self.assertIn("plant: error: plant: the recording is not complete: the plant dropped states of steps",
                       outputs["plant"])
@@ -204,7 +206,10 @@ class StalledProcessTest(IntegrityTestCase):
         # Rows first-1 .. last need a lost state, unless the recorder had them
         # before the plant knew (its confirmations lag what it has received).
         self.assertGreaterEqual(missing[0][0], first - 1, missing)
-        self.assertEqual(missing[-1][1], last)
+        # Every state reported when it came back is missing; of those dropped
+        # while it caught up, only the ones it had not received yet.
+        self.assertGreaterEqual(missing[-1][1], last, (missing, reports))
+        self.assertLessEqual(missing[-1][1], last_dropped, (missing, reports))
         recorded = [int(r["step"]) for r in rows(out / "trajectory.csv")]
         self.assertEqual(len(recorded), summary["rows"])
         self.assertEqual(len(recorded) + sum(b - a + 1 for a, b in missing), 801)  # every row there or listed
