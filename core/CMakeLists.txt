@@ -14,9 +14,11 @@ add_library(barsim_core
   control/saturation.cpp
   control/vehicle_controller.cpp
   analysis/closed_loop_field.cpp
+  analysis/companion_sections.cpp
   analysis/decomposition.cpp
   analysis/eigenvalue_matching.cpp
   analysis/jacobian.cpp
+  analysis/loop_states.cpp
   analysis/predicted_blocks.cpp
   analysis/routh.cpp
   analysis/stability_report.cpp

@@ -26,6 +26,20 @@ Eigen::MatrixXd gamma5(double q, double f_p, double f_d, double k_p, double k_d)
   return companion_matrix(f_d * b1 + f_p * (1.0 + q) * b2);
 }
 
+Eigen::MatrixXd gamma4_tilde(double q_tilde, double q, double f_p, double k_p, double k_d) {
+  Eigen::VectorXd a(4);
+  a << f_p * (k_p + f_p * q * q_tilde), f_p * k_d, k_p + f_p * (1.0 + q), k_d;
+  return companion_matrix(a);
+}
+
+Eigen::MatrixXd gamma4(double q, double f_p, double k_p, double k_d) { return gamma4_tilde(0.0, q, f_p, k_p, k_d); }
+
+Eigen::MatrixXd pd_block(double gamma, double k_p, double k_d) {
+  Eigen::VectorXd a(2);
+  a << gamma * k_p, gamma * k_d;
+  return companion_matrix(a);
+}
+
 RouthResult routh_hurwitz(const Eigen::VectorXd& a) {
   const Eigen::Index n = a.size();
   // Polynomial coefficients from the highest power: 1, a_{n-1}, ..., a_0.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "core/analysis/loop_states.hpp"
 #include "core/analysis/routh.hpp"
 #include "core/control/integral_equilibrium.hpp"
 
@@ -31,8 +32,37 @@ void add_input_bound_conditions(const Model& model, const std::array<ControllerP
   }
 }
 
+/// Eigenvalues of the projected Jacobian over the states in the loop (all 32
+/// in the case of Theorem 29).
+EigenvalueList loop_eigenvalues(const Matrix32& A, const std::array<ControllerParameters, kVehicles>& controllers) {
+  if (all_states_in_loop(controllers)) return sorted_eigenvalues(A);
+  return sorted_eigenvalues(restrict_to(A, loop_states(controllers)));
+}
+
 double max_relative_block_difference(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected) {
   return (actual - expected).cwiseAbs().maxCoeff() / std::max(1.0, expected.cwiseAbs().maxCoeff());
+}
+
+/// The blocks of companion eqs. 87, 93, 99 against P A P^-1 (paper eq. 22).
+void compare_theorem_blocks(const Model& model, const Matrix32& A, const ConstraintJacobian& F, StabilityReport& r) {
+  r.decomposition = decompose(model, A, F, r.lambda);
+
+  r.predicted = predicted_blocks(r.constants, r.base);
+  r.predicted_hurwitz = true;
+  r.predicted_eigenvalues.assign(8, std::complex<double>(-r.lambda, 0.0));
+  for (Motion motion : kMotions) {
+    const size_t k = static_cast<size_t>(motion);
+    const Eigen::MatrixXd& block = r.predicted[motion];
+    r.block_eigenvalues[k] = sorted_eigenvalues(block);
+    r.predicted_eigenvalues.insert(r.predicted_eigenvalues.end(), r.block_eigenvalues[k].begin(),
+                                   r.block_eigenvalues[k].end());
+    r.predicted_hurwitz = r.predicted_hurwitz && routh_hurwitz(controllable_form_coefficients(block)).hurwitz;
+    r.max_block_mismatch =
+        std::max(r.max_block_mismatch, max_relative_block_difference(r.decomposition.block[k], block));
+  }
+  sort_eigenvalues(r.predicted_eigenvalues);
+  r.max_eigenvalue_mismatch = max_matched_difference(r.jacobian_eigenvalues, r.predicted_eigenvalues);
+
 }
 
 }  // namespace
@@ -68,25 +98,9 @@ StabilityReport analyze_stability(const Model& model, const std::array<Controlle
 
   const ConstraintJacobian F = constraint_jacobian(model, z_star);
   const Matrix32 A = projected_jacobian(DZ, F, lambda);
-  r.decomposition = decompose(model, A, F, lambda);
-  r.jacobian_eigenvalues = sorted_eigenvalues(A);
-
-  r.predicted = predicted_blocks(r.constants, r.base);
-  r.predicted_hurwitz = true;
-  r.predicted_eigenvalues.assign(8, std::complex<double>(-lambda, 0.0));
-  for (Motion motion : kMotions) {
-    const size_t k = static_cast<size_t>(motion);
-    const Eigen::MatrixXd& block = r.predicted[motion];
-    r.block_eigenvalues[k] = sorted_eigenvalues(block);
-    r.predicted_eigenvalues.insert(r.predicted_eigenvalues.end(), r.block_eigenvalues[k].begin(),
-                                   r.block_eigenvalues[k].end());
-    r.predicted_hurwitz = r.predicted_hurwitz && routh_hurwitz(controllable_form_coefficients(block)).hurwitz;
-    r.max_block_mismatch =
-        std::max(r.max_block_mismatch, max_relative_block_difference(r.decomposition.block[k], block));
-  }
-  sort_eigenvalues(r.predicted_eigenvalues);
-  r.max_eigenvalue_mismatch = max_matched_difference(r.jacobian_eigenvalues, r.predicted_eigenvalues);
-
+  r.jacobian_eigenvalues = loop_eigenvalues(A, controllers);
+  r.theorem_blocks = all_states_in_loop(controllers);
+  if (r.theorem_blocks) compare_theorem_blocks(model, A, F, r);
   r.max_real_part = r.jacobian_eigenvalues.back().real();  // sorted by real part
   r.hurwitz = r.max_real_part < 0.0;
   return r;
@@ -94,7 +108,7 @@ StabilityReport analyze_stability(const Model& model, const std::array<Controlle
 
 EquilibriumStability analyze_equilibrium(const Model& model,
                                          const std::array<ControllerParameters, kVehicles>& controllers,
-                                         const PoseSetpoint& setpoint, double lambda, bool check_finite_differences) {
+                                         const PoseSetpoint& setpoint, double lambda, bool full_report) {
   if (const auto problem = equilibrium_problem(model, setpoint)) throw std::invalid_argument(*problem);
   EquilibriumStability r;
   r.setpoint = setpoint;
@@ -105,13 +119,20 @@ EquilibriumStability analyze_equilibrium(const Model& model,
   const SystemState z = equilibrium_state(model, setpoint, equilibrium_integrators(model, controllers));
   r.equilibrium_residual = closed_loop_field<double>(model, law, z).x.cwiseAbs().maxCoeff();
   const Matrix32 DZ = closed_loop_jacobian(model, law, z);
-  if (check_finite_differences) {
+  if (full_report) {
     const Matrix32 DZ_fd = closed_loop_jacobian_fd(model, law, z);
     r.finite_difference_check = (DZ - DZ_fd).cwiseAbs().maxCoeff() / std::max(1.0, DZ.cwiseAbs().maxCoeff());
   }
-  r.jacobian_eigenvalues = sorted_eigenvalues(projected_jacobian(DZ, constraint_jacobian(model, z), lambda));
+  r.jacobian_eigenvalues = loop_eigenvalues(projected_jacobian(DZ, constraint_jacobian(model, z), lambda), controllers);
   r.max_real_part = r.jacobian_eigenvalues.back().real();
   r.hurwitz = r.max_real_part < 0.0;
+  if (full_report) {
+    if (auto problem = companion_section_problem(model, controllers, setpoint)) {
+      r.companion_why_not = *problem;
+    } else {
+      r.companion = compare_with_companion_section(model, controllers, setpoint, lambda);
+    }
+  }
   return r;
 }
 

@@ -6,6 +6,7 @@
 #include <array>
 #include <vector>
 
+#include "core/analysis/companion_sections.hpp"
 #include "core/analysis/decomposition.hpp"
 #include "core/analysis/eigenvalue_matching.hpp"
 #include "core/control/gain_design.hpp"
@@ -25,10 +26,14 @@ struct StabilityReport {
   std::vector<Condition> conditions;
   std::array<double, kVehicles> xi_equilibrium{};  ///< xi_j* (errata E4 / companion eq. 51)
 
+  /// Whether the blocks of Theorem 29 (companion eqs. 87, 93, 99) apply:
+  /// both vehicles under-actuated, both with integral action. Otherwise the
+  /// fields from `predicted` to `max_block_mismatch` are left empty.
+  bool theorem_blocks = false;
   PredictedBlocks predicted;
   std::array<EigenvalueList, 6> block_eigenvalues;  ///< indexed by Motion
   Decomposition decomposition;
-  EigenvalueList jacobian_eigenvalues;   ///< of the projected Jacobian (32)
+  EigenvalueList jacobian_eigenvalues;   ///< of the projected Jacobian over the loop's states (32; loop_states.hpp)
   EigenvalueList predicted_eigenvalues;  ///< {-lambda x8} united with the blocks' (32)
   double max_eigenvalue_mismatch = 0.0;  ///< relative, after an optimal pairing
   double max_block_mismatch = 0.0;       ///< max |T_block - A_block| / max(1, |A_block|)
@@ -53,18 +58,22 @@ struct EquilibriumStability {
   /// max |Z^cl(z_gamma)|: 0 to round-off at a true equilibrium of the closed loop.
   double equilibrium_residual = 0.0;
   double finite_difference_check = 0.0;  ///< max |DZ_cs - DZ_fd| / max(1, |DZ_cs|)
-  EigenvalueList jacobian_eigenvalues;   ///< of the projected Jacobian (32)
+  EigenvalueList jacobian_eigenvalues;   ///< of the projected Jacobian over the loop's states
   bool hurwitz = false;
   double max_real_part = 0.0;
+  /// The blocks of companion Section VI-E or VI-F, when one applies
+  /// (companion_sections.hpp); otherwise why not, in companion_why_not.
+  std::optional<SectionComparison> companion;
+  std::string companion_why_not;
 };
 
 /// Throws std::invalid_argument when the setpoint has no equilibrium with
-/// taut cables (equilibrium_problem). Without check_finite_differences,
-/// finite_difference_check stays 0 (a stability map's points skip it).
+/// taut cables (equilibrium_problem). Without full_report, only the
+/// eigenvalues are computed: finite_difference_check stays 0 and companion
+/// empty (a stability map's points skip them).
 EquilibriumStability analyze_equilibrium(const Model& model,
                                          const std::array<ControllerParameters, kVehicles>& controllers,
-                                         const PoseSetpoint& setpoint, double lambda,
-                                         bool check_finite_differences = true);
+                                         const PoseSetpoint& setpoint, double lambda, bool full_report = true);
 
 /// The theory's conditions for these controllers (companion (88), (94),
 /// (100), the base gains' signs, Remark 24, and eq. 50 when saturated), as

@@ -19,6 +19,7 @@ double vertical_share(const MotionConstants& c, int j) {
 }
 
 double relative_difference(double a, double b) {
+  if (a == b) return 0.0;  // also two ideal attitude gains (both infinite)
   return std::abs(a - b) / std::max(1.0, std::max(std::abs(a), std::abs(b)));
 }
 
@@ -98,10 +99,15 @@ InferredBaseGains infer_base_gains(const Model& model, const VehicleGainsPair& g
 std::vector<Condition> design_conditions(const Model& model, const BaseGains& b) {
   const MotionConstants c = motion_constants(model);
   std::vector<Condition> out;
-  out.push_back(greater_than("k_r > kp_x/kd_x", "companion (88)", "stability", b.k_r, b.kp_x / b.kd_x));
-  out.push_back(greater_than("k_r > kp_y/kd_y", "companion (94)", "stability", b.k_r, b.kp_y / b.kd_y));
-  out.push_back(less_than("ki_z < min(gamma_z, gamma_theta) kp_z kd_z", "companion (100)", "stability", b.ki_z,
-                          std::min(c.gamma_z, c.gamma_theta) * b.kp_z * b.kd_z));
+  if (!std::isinf(b.k_r)) {  // an ideal attitude loop (fully actuated) needs no bound on k_r
+    out.push_back(greater_than("k_r > kp_x/kd_x", "companion (88)", "stability", b.k_r, b.kp_x / b.kd_x));
+    out.push_back(greater_than("k_r > kp_y/kd_y", "companion (94)", "stability", b.k_r, b.kp_y / b.kd_y));
+  }
+  const bool integral = b.ki_z != 0.0;  // without integral action the vertical blocks are C2: no bound (100)
+  if (integral) {
+    out.push_back(less_than("ki_z < min(gamma_z, gamma_theta) kp_z kd_z", "companion (100)", "stability", b.ki_z,
+                            std::min(c.gamma_z, c.gamma_theta) * b.kp_z * b.kd_z));
+  }
   for (auto [name, value] : {std::pair{"kp_x", b.kp_x},
                              {"kd_x", b.kd_x},
                              {"kp_y", b.kp_y},
@@ -109,6 +115,7 @@ std::vector<Condition> design_conditions(const Model& model, const BaseGains& b)
                              {"kp_z", b.kp_z},
                              {"kd_z", b.kd_z},
                              {"ki_z", b.ki_z}}) {
+    if (std::string_view(name) == "ki_z" && !integral) continue;
     out.push_back(greater_than(std::string(name) + " > 0", "companion (57), (55)", "stability", value, 0.0));
   }
   // Remark 24: both vehicles' gains positive iff the base gain exceeds

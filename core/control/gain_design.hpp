@@ -38,7 +38,9 @@ struct Condition {
   bool greater = true;    ///< true for "lhs > rhs"
 };
 
-/// Stability conditions (88), (94), (100) and positivity of the base gains,
+/// Stability conditions (88), (94) (not when k_r is infinite: fully
+/// actuated), (100) and positivity (neither for ki_z = 0, no integral
+/// action) of the base gains,
 /// then the sign conditions of Remark 24 for each designed gain.
 std::vector<Condition> design_conditions(const Model& model, const BaseGains& base);
 

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <array>
+#include <cmath>
+#include <limits>
 #include <string_view>
 
 #include "core/model/parameters.hpp"
@@ -55,6 +57,15 @@ struct VehicleGains {
 #undef BARSIM_GAIN_MEMBER
 
 using VehicleGainsPair = std::array<VehicleGains, kVehicles>;
+
+/// The attitude gain of a fully-actuated vehicle: an ideal attitude loop
+/// (k_r -> infinity), whose applied force is the desired force u_j itself
+/// (companion Sections VI-E and VI-F assume it). Every 1/k_r term of the
+/// design relations (85a), (92a) vanishes with it.
+inline constexpr double kIdealAttitudeGain = std::numeric_limits<double>::infinity();
+
+/// Whether the vehicle is fully actuated (its k_r is kIdealAttitudeGain).
+inline bool fully_actuated(const VehicleGains& k) { return std::isinf(k.k_r); }
 
 /// One gain: its scenario key, its unit, where it is, and whether it must be > 0.
 template <typename Gains>

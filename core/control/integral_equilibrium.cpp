@@ -64,11 +64,16 @@ void compensate_integral_saturation(const Model& model, std::array<ControllerPar
 
 std::array<ControllerParameters, 2> designed_controllers(const Model& model, const BaseGains& base,
                                                          const SaturationLimits& saturation, double bar_mass_estimate,
-                                                         const std::array<double, 2>& vehicle_mass_estimates) {
+                                                         const std::array<double, 2>& vehicle_mass_estimates,
+                                                         const std::array<bool, 2>& fully_actuated) {
+  BaseGains ideal = base;
+  ideal.k_r = kIdealAttitudeGain;
   const VehicleGainsPair gains = design_gains(model, base);
+  const VehicleGainsPair ideal_gains = design_gains(model, ideal);
   std::array<ControllerParameters, 2> c;
   for (size_t j = 0; j < 2; ++j) {
-    c[j] = ControllerParameters{gains[j], saturation, bar_mass_estimate, vehicle_mass_estimates[j]};
+    const VehicleGains& g = fully_actuated[j] ? ideal_gains[j] : gains[j];
+    c[j] = ControllerParameters{g, saturation, bar_mass_estimate, vehicle_mass_estimates[j]};
   }
   compensate_integral_saturation(model, c);
   return c;

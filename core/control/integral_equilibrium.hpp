@@ -28,10 +28,14 @@ std::array<double, 2> integral_saturation_slopes(const Model& model, const std::
 
 /// Both vehicles' controller parameters from base gains: the gains of
 /// companion eqs. 85, 92a, 98, the saturation limits, the mass estimates,
-/// and ki_z compensated for the integral saturation.
+/// and ki_z compensated for the integral saturation. A fully-actuated
+/// vehicle gets k_r = kIdealAttitudeGain, and its 1/k_r terms of (85a),
+/// (92a) vanish (the design relations assume one k_r: when only one vehicle
+/// is fully actuated, the decoupling of Theorem 29 is not exact).
 std::array<ControllerParameters, 2> designed_controllers(const Model& model, const BaseGains& base,
                                                          const SaturationLimits& saturation, double bar_mass_estimate,
-                                                         const std::array<double, 2>& vehicle_mass_estimates);
+                                                         const std::array<double, 2>& vehicle_mass_estimates,
+                                                         const std::array<bool, 2>& fully_actuated = {false, false});
 
 /// Divides each ki_z^j by alpha_j so that the linearised gains ki_z^j alpha_j
 /// keep the vertical ratio of companion eq. 97 (otherwise a saturated

@@ -23,11 +23,17 @@ void VehicleController::reset(const Vector3& r, double xi) {
 VehicleCommand VehicleController::update(const MechanicalState& x, double dt) {
   VehicleCommand command;
   command.u = control_input(*model_, index_, parameters_, target_, x, xi_, &command.saturated);
-  command.thrust = thrust_from_input(command.u, r_);
+  if (fully_actuated(parameters_.gains)) {
+    // An ideal attitude loop: the force applied is u_j, along r_j = u_j/|u_j|.
+    r_ = command.u / command.u.norm();
+    command.thrust = command.u;
+  } else {
+    command.thrust = thrust_from_input(command.u, r_);
+  }
   command.r = r_;
   command.xi = xi_;
   xi_ += dt * (x.p_vehicle(index_)(2) - target_.p_target(2));
-  r_ = attitude_step(parameters_.gains.k_r, r_, command.u, dt);
+  if (!fully_actuated(parameters_.gains)) r_ = attitude_step(parameters_.gains.k_r, r_, command.u, dt);
   command.r_next = r_;
   command.xi_next = xi_;
   return command;

@@ -14,8 +14,8 @@ namespace barsim {
 /// was computed from.
 struct VehicleCommand {
   Vector3 u = Vector3::Zero();       ///< desired force u_j [N]
-  Vector3 thrust = Vector3::Zero();  ///< applied force u_bar_j = (u_j' r_j) r_j [N], held over the step
-  Vector3 r = kE3;                   ///< thrust direction r_j at the start of the step
+  Vector3 thrust = Vector3::Zero();  ///< applied force u_bar_j = (u_j' r_j) r_j [N] (u_j if fully actuated), held
+  Vector3 r = kE3;                   ///< thrust direction r_j at the start of the step (u_j/|u_j| if fully actuated)
   double xi = 0.0;                   ///< integrator xi_j at the start of the step [m s]
   unsigned saturated = 0;            ///< SaturationChannel bits
   Vector3 r_next = kE3;              ///< thrust direction after the step
@@ -34,7 +34,8 @@ class VehicleController {
 
   /// Computes the command for the state x, then advances the integrator
   /// (forward Euler of paper eq. 7) and the attitude loop (exactly, eq. 6
-  /// with u held) over dt.
+  /// with u held) over dt. A fully-actuated vehicle (k_r infinite) applies
+  /// u itself, its thrust direction that of u.
   VehicleCommand update(const MechanicalState& x, double dt);
 
   int index() const { return index_; }

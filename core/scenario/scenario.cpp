@@ -125,15 +125,39 @@ void check_input_bound(TomlTable& control, const Model& model, const std::array<
   }
 }
 
+/// Whether each vehicle is fully actuated ([[control.vehicle]] actuation = "full").
+std::array<bool, kVehicles> read_actuation(TomlTable& control) {
+  std::array<bool, kVehicles> full{false, false};
+  for (TomlTable& entry : control.array_of_tables("vehicle")) {
+    const auto id = entry.integer("id", std::nullopt, 1, 2);
+    full[static_cast<size_t>(id - 1)] = entry.text("actuation", "under", {"under", "full"}) == "full";
+  }
+  return full;
+}
+
+/// The gains of a key table, k_r refused and ideal when the vehicles the
+/// table is for are all fully actuated.
+template <typename Gains, size_t N>
+Gains read_gains_for(TomlTable& t, const std::array<GainKey<Gains>, N>& keys, bool ideal_attitude) {
+  if (!ideal_attitude) return read_gains(t, keys);
+  if (t.has("k_r")) t.fail("k_r", "is not used by a fully actuated vehicle (actuation = \"full\"): leave it out");
+  Gains g;
+  for (const GainKey<Gains>& k : keys) {
+    g.*k.member = k.key == "k_r" ? kIdealAttitudeGain : t.number(k.key, std::nullopt, NumberRange::any());
+  }
+  return g;
+}
+
 ControlSettings read_control(TomlTable& top, const Model& model) {
   std::optional<TomlTable> control = top.table("control");
   if (!control) top.fail("control", "missing required table [control] (gains)");
   ControlSettings c;
   const std::string mode = control->text("gains", "designed", {"designed", "explicit"});
   c.mode = mode == "explicit" ? GainMode::kExplicit : GainMode::kDesigned;
+  const std::array<bool, kVehicles> full = read_actuation(*control);
   VehicleGainsPair gains{};
   if (c.mode == GainMode::kDesigned) {
-    c.base = read_gains(*control, kBaseGainKeys);
+    c.base = read_gains_for(*control, kBaseGainKeys, full[0] && full[1]);
   } else {
     refuse_gain_keys(*control, kBaseGainKeys,
                      "base gains are not used with gains = \"explicit\"; give each vehicle's gains in "
@@ -144,8 +168,9 @@ ControlSettings read_control(TomlTable& top, const Model& model) {
   std::array<double, kVehicles> mass_estimate{model.m_vehicle(0), model.m_vehicle(1)};
   for_each_vehicle_entry(*control, "vehicle", c.mode == GainMode::kExplicit, [&](int i, TomlTable& entry) {
     mass_estimate[i] = entry.number("mass_estimate", model.m_vehicle(i), NumberRange::positive());
+    entry.text("actuation", "under", {"under", "full"});  // read by read_actuation
     if (c.mode == GainMode::kExplicit) {
-      gains[i] = read_gains(entry, kVehicleGainKeys);
+      gains[i] = read_gains_for(entry, kVehicleGainKeys, full[static_cast<size_t>(i)]);
     } else {
       refuse_gain_keys(entry, kVehicleGainKeys, "per-vehicle gains need [control] gains = \"explicit\"");
     }
@@ -162,7 +187,7 @@ ControlSettings read_control(TomlTable& top, const Model& model) {
     }
   }
   if (c.mode == GainMode::kDesigned) {
-    c.vehicles = designed_controllers(model, c.base, saturation, bar_mass_estimate, mass_estimate);
+    c.vehicles = designed_controllers(model, c.base, saturation, bar_mass_estimate, mass_estimate, full);
   } else {
     for (size_t i = 0; i < kVehicles; ++i) {
       c.vehicles[i] = ControllerParameters{gains[i], saturation, bar_mass_estimate, mass_estimate[i]};

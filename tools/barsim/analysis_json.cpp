@@ -53,13 +53,20 @@ nlohmann::json analysis_json(const StabilityReport& r) {
                           {"equation", c.equation},
                           {"kind", c.kind}});
   }
-  nlohmann::json blocks = nlohmann::json::object();
-  for (Motion m : kMotions) {
-    blocks[std::string(motion_name(m))] = eigenvalues_json(r.block_eigenvalues[static_cast<size_t>(m)]);
+  nlohmann::json blocks = nullptr;
+  if (r.theorem_blocks) {
+    blocks = nlohmann::json::object();
+    for (Motion m : kMotions) {
+      blocks[std::string(motion_name(m))] = eigenvalues_json(r.block_eigenvalues[static_cast<size_t>(m)]);
+    }
   }
+  nlohmann::json actuation = nlohmann::json::object();
+  for (int j = 0; j < kVehicles; ++j) actuation[std::to_string(j + 1)] = fully_actuated(r.gains[j]) ? "full" : "under";
+  const auto if_blocks = [&](nlohmann::json value) { return r.theorem_blocks ? value : nlohmann::json(nullptr); };
   const MotionConstants& c = r.constants;
   return {
       {"gains", gains},
+      {"actuation", actuation},
       {"base_gains", keyed_gains_json(r.base, kBaseGainKeys)},
       {"design_relation_residual", r.design_relation_residual},
       {"asymmetry",
@@ -84,15 +91,15 @@ nlohmann::json analysis_json(const StabilityReport& r) {
       {"xi_equilibrium", {r.xi_equilibrium[0], r.xi_equilibrium[1]}},
       {"conditions", conditions},
       {"blocks", blocks},
-      {"predicted_hurwitz", r.predicted_hurwitz},
+      {"theorem_blocks", r.theorem_blocks},
+      {"predicted_hurwitz", if_blocks(r.predicted_hurwitz)},
       {"jacobian_eigenvalues", eigenvalues_json(r.jacobian_eigenvalues)},
-      {"max_eigenvalue_mismatch", r.max_eigenvalue_mismatch},
-      {"max_block_mismatch", r.max_block_mismatch},
-      {"coupling",
-       {{"F_x", r.decomposition.F_x.norm()},
-        {"F_y", r.decomposition.F_y.norm()},
-        {"F_z", r.decomposition.F_z.norm()},
-        {"structural", r.decomposition.structural_residual}}},
+      {"max_eigenvalue_mismatch", if_blocks(r.max_eigenvalue_mismatch)},
+      {"max_block_mismatch", if_blocks(r.max_block_mismatch)},
+      {"coupling", if_blocks({{"F_x", r.decomposition.F_x.norm()},
+                              {"F_y", r.decomposition.F_y.norm()},
+                              {"F_z", r.decomposition.F_z.norm()},
+                              {"structural", r.decomposition.structural_residual}})},
       {"finite_difference_check", r.finite_difference_check},
       {"lambda", r.lambda},
       {"hurwitz", r.hurwitz},

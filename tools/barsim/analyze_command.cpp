@@ -70,7 +70,23 @@ void print_conditions(const StabilityReport& r) {
   fmt::print("{}\n", t.render());
 }
 
+/// Why the blocks of Theorem 29 do not apply to these vehicles.
+std::string theorem_blocks_why_not(const StabilityReport& r) {
+  std::vector<std::string> why;
+  for (int j = 0; j < kVehicles; ++j) {
+    if (fully_actuated(r.gains[j])) why.push_back(fmt::format("vehicle {} is fully actuated", j + 1));
+    if (r.gains[j].ki_z == 0.0) why.push_back(fmt::format("vehicle {} has no integral action", j + 1));
+  }
+  return fmt::format("{}", fmt::join(why, ", "));
+}
+
 void print_blocks(const StabilityReport& r) {
+  if (!r.theorem_blocks) {
+    fmt::print("Predicted blocks of Theorem 29 (companion eqs. 87, 93, 99): not compared: {} (they are for\n"
+               "  under-actuated vehicles with integral action)\n\n",
+               theorem_blocks_why_not(r));
+    return;
+  }
   fmt::print("Predicted blocks (companion eqs. 87, 93, 99) and their eigenvalues:\n");
   TextTable t({"motion", "block", "eigenvalues"});
   const char* formula[] = {"C3(gamma_z (ki_z, kp_z, kd_z))",          "C3(gamma_theta (ki_z, kp_z, kd_z))",
@@ -96,6 +112,11 @@ void print_jacobian(const StabilityReport& r) {
   }
   if (!line.empty()) fmt::print("  {}\n", line);
   fmt::print("\n");
+  if (!r.theorem_blocks) {
+    fmt::print("  complex step vs central differences (relative): {}\n", number(r.finite_difference_check));
+    fmt::print("Hurwitz: {} (largest real part {})\n", r.hurwitz ? "yes" : "NO", number(r.max_real_part));
+    return;
+  }
   TextTable t({"check", "value"});
   t.add_row({"max eigenvalue mismatch (relative, vs {-lambda x8} and the blocks)", number(r.max_eigenvalue_mismatch)});
   t.add_row({"max block mismatch (P A P^-1 vs predicted, relative)", number(r.max_block_mismatch)});
@@ -124,7 +145,8 @@ Swapped analyze_swapped(const Scenario& s) {
   const auto& c = s.control.vehicles;
   try {
     const auto controllers = designed_controllers(swapped, s.control.base, c[0].saturation, c[0].bar_mass_estimate,
-                                                  {c[1].vehicle_mass_estimate, c[0].vehicle_mass_estimate});
+                                                  {c[1].vehicle_mass_estimate, c[0].vehicle_mass_estimate},
+                                                  {fully_actuated(c[1].gains), fully_actuated(c[0].gains)});
     return {analyze_stability(swapped, controllers, s.analysis_lambda), ""};
   } catch (const std::invalid_argument& e) {
     return {std::nullopt, e.what()};
@@ -183,25 +205,70 @@ PoseSetpoint chosen_setpoint(const Scenario& s, const AnalyzeOptions& o) {
 /// Whether the theory's blocks (computed at theta* = 0, F* = 0) are this equilibrium's.
 bool at_the_papers_case(const PoseSetpoint& sp) { return sp.pitch == 0.0 && sp.normal_force == 0.0; }
 
-void print_equilibrium(const Model& model, int number_of_setpoint, const EquilibriumStability& e) {
+void print_companion(const EquilibriumStability& e) {
+  if (!e.companion) {
+    fmt::print(
+        "  companion Sections VI-E, VI-F: not compared: {} (they predict blocks for symmetric, fully-actuated\n"
+        "  vehicles without integral action, at a non-zero pitch or a non-zero normal force, not both)\n\n",
+        e.companion_why_not);
+    return;
+  }
+  const SectionComparison& c = *e.companion;
+  fmt::print("  companion Section {} (P A P^-1 of eq. {}, at p* = 0, yaw* = 0):\n", c.section,
+             c.section == "VI-E" ? "102" : "105");
+  TextTable t({"block", "prediction", "kind", "mismatch (relative)", "eigenvalues"});
+  for (const BlockComparison& b : c.blocks) {
+    t.add_row({b.name, b.equation, b.exact ? "exact" : "leading order in r", number(b.mismatch),
+               eigenvalues_text(sorted_eigenvalues(b.actual))});
+  }
+  fmt::print("{}", t.render());
+  fmt::print("  largest entry that must vanish between the motions: {}; constraint block vs -lambda I: {}\n\n",
+             number(c.structural_residual), number(c.constraint_block_residual));
+}
+
+void print_equilibrium(const Model& model, int number_of_setpoint, const StabilityReport& r,
+                       const EquilibriumStability& e) {
   const PoseSetpoint& sp = e.setpoint;
   fmt::print("At the equilibrium of setpoint {} (companion eq. 23: pitch {} deg, normal force {} N, r = {}):\n",
              number_of_setpoint, number(sp.pitch * kDegreesPerRadian), number(sp.normal_force),
              number(sp.normal_force / (model.m() * model.g() / 2.0)));
   fmt::print("  cable tensions {} N and {} N; |Z^cl(z_gamma)| = {}\n", number(e.tension[0]), number(e.tension[1]),
              number(e.equilibrium_residual));
-  if (at_the_papers_case(sp)) {
+  if (at_the_papers_case(sp) && r.theorem_blocks) {
     fmt::print("  theta* = 0 and F* = 0: the analysis above is this equilibrium's (companion Remark 13)\n\n");
     return;
   }
-  fmt::print("  projected Jacobian eigenvalues: {}\n", eigenvalues_text(e.jacobian_eigenvalues));
+  fmt::print("  projected Jacobian eigenvalues ({} states in the loop): {}\n", e.jacobian_eigenvalues.size(),
+             eigenvalues_text(e.jacobian_eigenvalues));
   fmt::print("  Hurwitz: {} (largest real part {})\n", e.hurwitz ? "yes" : "NO", number(e.max_real_part));
-  fmt::print(
-      "  predicted blocks: none compared here (the companion predicts them away from theta* = 0, F* = 0 only for\n"
-      "  symmetric, fully-actuated vehicles without integral action: Sections VI-E, VI-F)\n\n");
+  print_companion(e);
 }
 
-nlohmann::json equilibrium_json(const Model& model, int number_of_setpoint, const EquilibriumStability& e) {
+nlohmann::json companion_json(const StabilityReport& r, const EquilibriumStability& e) {
+  if (at_the_papers_case(e.setpoint) && r.theorem_blocks) {
+    return {{"section", "VI-D"}, {"note", "the top-level blocks are this equilibrium's (companion Remark 13)"}};
+  }
+  if (!e.companion) return {{"section", nullptr}, {"not_compared", e.companion_why_not}};
+  const SectionComparison& c = *e.companion;
+  nlohmann::json blocks = nlohmann::json::array();
+  for (const BlockComparison& b : c.blocks) {
+    blocks.push_back({{"name", b.name},
+                      {"equation", b.equation},
+                      {"exact", b.exact},
+                      {"mismatch", b.mismatch},
+                      {"eigenvalues", eigenvalues_json(sorted_eigenvalues(b.actual))},
+                      {"predicted_eigenvalues", eigenvalues_json(sorted_eigenvalues(b.predicted))}});
+  }
+  return {{"section", c.section},
+          {"blocks", blocks},
+          {"max_exact_mismatch", c.max_exact_mismatch},
+          {"max_leading_order_mismatch", c.max_leading_order_mismatch},
+          {"structural_residual", c.structural_residual},
+          {"constraint_block_residual", c.constraint_block_residual}};
+}
+
+nlohmann::json equilibrium_json(const Model& model, int number_of_setpoint, const StabilityReport& r,
+                                const EquilibriumStability& e) {
   nlohmann::json vehicles = nlohmann::json::array();
   for (int i = 0; i < kVehicles; ++i) {
     const Vector3 p = vehicle_target_position(model, e.setpoint, i);
@@ -218,10 +285,7 @@ nlohmann::json equilibrium_json(const Model& model, int number_of_setpoint, cons
           {"jacobian_eigenvalues", eigenvalues_json(e.jacobian_eigenvalues)},
           {"hurwitz", e.hurwitz},
           {"max_real_part", e.max_real_part},
-          {"predicted", at_the_papers_case(e.setpoint)
-                            ? "the blocks of the analysis at theta* = 0, F* = 0 (companion Remark 13)"
-                            : "none compared: the companion predicts blocks away from theta* = 0, F* = 0 only for "
-                              "symmetric, fully-actuated vehicles without integral action (Sections VI-E, VI-F)"}};
+          {"predicted", companion_json(r, e)}};
 }
 
 }  // namespace
@@ -236,7 +300,7 @@ int analyze(const AnalyzeOptions& options) {
     nlohmann::json j = analysis_json(r);
     j["scenario"] = s.name;
     j["swapped"] = swapped.report ? pairing_json(*swapped.report) : nlohmann::json({{"not_analysed", swapped.why_not}});
-    j["equilibrium"] = equilibrium_json(s.model, options.setpoint, at);
+    j["equilibrium"] = equilibrium_json(s.model, options.setpoint, r, at);
     fmt::print("{}\n", j.dump(2));
     return kExitOk;
   }
@@ -250,7 +314,7 @@ int analyze(const AnalyzeOptions& options) {
   print_blocks(r);
   print_jacobian(r);
   fmt::print("\n");
-  print_equilibrium(s.model, options.setpoint, at);
+  print_equilibrium(s.model, options.setpoint, r, at);
   return kExitOk;
 }
 

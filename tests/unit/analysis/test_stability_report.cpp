@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "tests/unit/support/test_models.hpp"
 
 namespace barsim {
@@ -134,6 +136,45 @@ TEST(EquilibriumStability, AnyPitchAndNormalForceIsATrueEquilibriumOfTheClosedLo
     EXPECT_EQ(e.jacobian_eigenvalues.size(), 32u);
     for (int i = 0; i < kVehicles; ++i) EXPECT_GT(e.tension[i], 0.0);
   }
+}
+
+TEST(EquilibriumStability, AFullyActuatedVehicleIsTheLimitOfAnInfiniteAttitudeGain) {
+  // k_r -> infinity: the 26 states left (no r_j) carry the eigenvalues that
+  // stay finite; the under-actuated loop's other 6 go to -k_r and -lambda.
+  const Model model = test::experiment_model();
+  const PoseSetpoint sp{Vector3::Zero(), 0.0, 20.0 * M_PI / 180.0, 4.0};
+  const auto ideal = barsim::designed_controllers(model, test::paper_base_gains(), SaturationLimits{}, 0.0,
+                                                  {model.m_vehicle(0), model.m_vehicle(1)}, {true, true});
+  const EquilibriumStability full = analyze_equilibrium(model, ideal, sp, 10.0);
+  ASSERT_EQ(full.jacobian_eigenvalues.size(), 26u);
+  EXPECT_LT(full.equilibrium_residual, 1e-10);
+  BaseGains fast = test::paper_base_gains();
+  fast.k_r = 1e6;
+  const EquilibriumStability under = analyze_equilibrium(model, test::designed_controllers(model, fast), sp, 10.0);
+  ASSERT_EQ(under.jacobian_eigenvalues.size(), 32u);
+  EigenvalueList slow;
+  int lambdas = 0;
+  for (const auto& v : under.jacobian_eigenvalues) {
+    if (v.real() < -1e5) continue;                            // the attitude loops, about -k_r
+    if (std::abs(v + 10.0) < 1e-6 && ++lambdas > 6) continue;  // r_j'r_j = 1: two of the eight -lambda
+    slow.push_back(v);
+  }
+  ASSERT_EQ(slow.size(), 26u);
+  EXPECT_LT(max_matched_difference(full.jacobian_eigenvalues, slow), 1e-4);
+  EXPECT_FALSE(analyze_stability(model, ideal, 10.0).theorem_blocks);
+}
+
+TEST(EquilibriumStability, AVehicleWithoutIntegralActionLeavesItsIntegratorOut) {
+  const Model model = test::experiment_model();
+  BaseGains b = test::paper_base_gains();
+  b.ki_z = 0.0;
+  const auto c = test::designed_controllers(model, b, model.m());  // the bar's mass known: no integral needed
+  const EquilibriumStability e = analyze_equilibrium(model, c, PoseSetpoint{}, 10.0);
+  EXPECT_EQ(e.jacobian_eigenvalues.size(), 30u);
+  EXPECT_TRUE(e.hurwitz) << "a PD loop: xi_j, read by nothing, would only add eigenvalues at 0";
+  const StabilityReport r = analyze_stability(model, c, 10.0);
+  EXPECT_FALSE(r.theorem_blocks);
+  for (const Condition& k : r.conditions) EXPECT_EQ(k.name.find("ki_z"), std::string::npos) << k.name;
 }
 
 TEST(EquilibriumStability, RefusesASetpointTheCablesCannotHold) {

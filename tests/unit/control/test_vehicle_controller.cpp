@@ -33,6 +33,23 @@ TEST(VehicleController, UpdateReturnsThrustAndAdvancesItsOnboardState) {
   EXPECT_LT((controller.r() - attitude_step(c[1].gains.k_r, r0, cmd.u, dt)).norm(), 1e-15);
 }
 
+TEST(VehicleController, AFullyActuatedVehicleAppliesItsDesiredForce) {
+  std::mt19937 rng(93);
+  const Model model = test::experiment_model();
+  const auto c = barsim::designed_controllers(model, test::paper_base_gains(), SaturationLimits{}, 0.0,
+                                              {model.m_vehicle(0), model.m_vehicle(1)}, {true, false});
+  ASSERT_TRUE(fully_actuated(c[0].gains));
+  VehicleController controller(model, 0, c[0]);
+  controller.reset(Vector3(0.3, 0.0, 1.0).normalized(), 0.1);
+  for (int k = 0; k < 3; ++k) {
+    const VehicleCommand cmd = controller.update(test::random_manifold_mechanical(model, rng), 0.01);
+    EXPECT_EQ(cmd.thrust, cmd.u);  // k_r -> infinity: no attitude lag
+    EXPECT_LT((cmd.r - cmd.u.normalized()).norm(), 1e-15);
+    EXPECT_EQ(cmd.r_next, cmd.r);
+    EXPECT_TRUE(cmd.thrust.allFinite());
+  }
+}
+
 TEST(VehicleController, IntegratorEquilibriumIsErrata4) {
   // xi_j* = -g (m - m_hat) d_i / (m_j ki_z^j (d_i - d_j)), i the other vehicle.
   std::mt19937 rng(92);

@@ -933,6 +933,42 @@ TEST(ParseScenario, TheRunStartsAtTheFirstSetpointsEquilibriumWithItsNormalForce
   }
 }
 
+TEST(ParseScenario, AFullyActuatedVehicleHasAnIdealAttitudeLoop) {
+  // actuation = "full": k_r infinite, so the 1/k_r terms of (85a), (92a) vanish for that vehicle.
+  const Scenario one =
+      parse(minimal() + "[[control.vehicle]]\nid = 2\nactuation = \"full\"\n\n[[control.vehicle]]\nid = 1\n");
+  EXPECT_FALSE(fully_actuated(one.control.vehicles[0].gains));
+  EXPECT_EQ(one.control.vehicles[0].gains.k_r, 4.0);
+  EXPECT_TRUE(fully_actuated(one.control.vehicles[1].gains));
+  const Scenario under = parse(minimal());
+  EXPECT_EQ(one.control.vehicles[0].gains.kd_x, under.control.vehicles[0].gains.kd_x);
+  BaseGains ideal = under.control.base;
+  ideal.k_r = kIdealAttitudeGain;
+  EXPECT_DOUBLE_EQ(one.control.vehicles[1].gains.kd_x, design_gains(under.model, ideal)[1].kd_x);
+  EXPECT_NE(one.control.vehicles[1].gains.kd_x, under.control.vehicles[1].gains.kd_x);
+
+  // Both fully actuated: k_r is not used, and giving it is an error.
+  const std::string both_full = "[[control.vehicle]]\nid = 1\nactuation = \"full\"\n\n"
+                                "[[control.vehicle]]\nid = 2\nactuation = \"full\"\n";
+  std::string without_k_r = kControl;
+  without_k_r.replace(without_k_r.find("k_r = 4.0\n"), 10, "");
+  const Scenario both = parse(world() + without_k_r + both_full);
+  EXPECT_TRUE(fully_actuated(both.control.vehicles[0].gains) && fully_actuated(both.control.vehicles[1].gains));
+  const std::string with_k_r = minimal() + both_full;
+  EXPECT_THAT(error_of(with_k_r), HasSubstr(at(with_k_r, "k_r = 4.0") + "control.k_r: is not used by a fully actuated"));
+  const std::string unknown = minimal() + "[[control.vehicle]]\nid = 1\nactuation = \"ideal\"\n";
+  EXPECT_THAT(error_of(unknown), HasSubstr("expected one of \"under\", \"full\""));
+}
+
+TEST(ParseScenario, AnExplicitFullyActuatedVehicleGivesNoAttitudeGain) {
+  std::string vehicles = kExplicitVehicles;
+  vehicles.replace(vehicles.find("k_r = 5.0\n"), 10, "actuation = \"full\"\n");
+  const Scenario s = parse(world() + "[control]\ngains = \"explicit\"\n\n" + vehicles);
+  EXPECT_EQ(s.control.vehicles[0].gains.k_r, 4.0);
+  EXPECT_TRUE(fully_actuated(s.control.vehicles[1].gains));
+  EXPECT_EQ(s.control.vehicles[1].gains.kd_x, 2.5);
+}
+
 TEST(ParseScenario, EmptyTimelineHasTheDefaultSetpoint) {
   const Scenario s = parse(minimal() + "[timeline]\n");
   ASSERT_EQ(s.setpoints.size(), 1u);

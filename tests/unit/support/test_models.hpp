@@ -52,6 +52,14 @@ inline std::array<ControllerParameters, kVehicles> designed_controllers(const Mo
                                       {model.m_vehicle(0), model.m_vehicle(1)});
 }
 
+/// Both vehicles fully actuated (k_r infinite) without integral action, the
+/// bar's mass known: the controllers of companion Sections VI-E and VI-F.
+inline std::array<ControllerParameters, kVehicles> ideal_pd_controllers(const Model& model, BaseGains base) {
+  base.ki_z = 0.0;
+  return barsim::designed_controllers(model, base, SaturationLimits{}, model.m(),
+                                      {model.m_vehicle(0), model.m_vehicle(1)}, {true, true});
+}
+
 inline Vector3 random_vector(std::mt19937& rng, double scale = 1.0) {
   std::normal_distribution<double> normal(0.0, scale);
   return {normal(rng), normal(rng), normal(rng)};
