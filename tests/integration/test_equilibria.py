@@ -3,15 +3,19 @@
 lockstep barsim run, byte for byte the same, settling at the equilibrium of
 companion eq. 23 that barsim analyze reports (the bar's pose, the vehicles'
 tilted positions, the cables' tensions); and the analysis refusing what
-cables cannot hold."""
+cables cannot hold. The same for fully-actuated vehicles
+(scenarios/symmetric-ideal.toml), whose analysis compares the companion's
+blocks of Sections VI-E and VI-F; and a run allowed through an unstable
+setpoint saying so in its summary."""
 import csv
 import filecmp
 import json
 import unittest
 
-from barsim_testlib import INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, TempDirTestCase, binary, read_json, run
+from barsim_testlib import INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, TempDirTestCase, binary, read_json, run
 
 PITCHED = INTEGRATION_SCENARIOS / "pitched.toml"
+IDEAL = SCENARIOS / "symmetric-ideal.toml"
 
 
 def last_row(path):
@@ -67,6 +71,73 @@ class PitchedAndTensionedTest(TempDirTestCase):
         missing = self.analyze("--setpoint", "3")
         self.assertEqual(missing.returncode, 2, missing)
         self.assertIn("has 2 setpoint(s)", missing.stderr)
+
+    def test_a_run_through_an_unstable_setpoint_is_refused_or_marked(self):
+        # Compression of r = -0.8 at 10 deg: the equilibrium of setpoint 2 is not Hurwitz.
+        unstable = self.write_scenario("compressed.toml", PITCHED.read_text().replace(
+            "normal_force_ratio = 1.0", "normal_force_ratio = -0.8"))
+        refused = run([binary("barsim"), "sim", str(unstable), "--out", str(self.tmp / "refused"), "--quiet"])
+        self.assertEqual(refused.returncode, 3, refused)
+        self.assertIn("at the equilibrium of setpoint 2", refused.stderr)
+        out = self.tmp / "allowed"
+        allowed = run([binary("barsim"), "sim", str(unstable), "--out", str(out), "--duration", "3", "--no-plots",
+                       "--quiet", "--allow-unstable"])
+        self.assertEqual(allowed.returncode, 0, allowed)
+        summary = read_json(out / "summary.json")
+        self.assertTrue(summary["unstable_allowed"], summary)
+        self.assertTrue(summary["analysis"]["hurwitz"], "the paper's equilibrium itself is stable")
+        self.assertEqual(summary["analysis"]["unstable_setpoints"], [2])
+
+
+class FullyActuatedTest(TempDirTestCase):
+    def analyze(self, setpoint):
+        analyzed = run([binary("barsim"), "analyze", str(IDEAL), "--json", "--setpoint", str(setpoint)])
+        self.assertEqual(analyzed.returncode, 0, analyzed)
+        return json.loads(analyzed.stdout)
+
+    def test_the_analysis_compares_the_blocks_of_sections_vi_e_and_vi_f(self):
+        pitched = self.analyze(2)
+        self.assertEqual(pitched["actuation"], {"1": "full", "2": "full"})
+        self.assertIsNone(pitched["gains"]["1"]["k_r"])
+        self.assertFalse(pitched["theorem_blocks"])
+        self.assertIsNone(pitched["blocks"])
+        equilibrium = pitched["equilibrium"]
+        self.assertEqual(len(equilibrium["jacobian_eigenvalues"]), 24)
+        predicted = equilibrium["predicted"]
+        self.assertEqual(predicted["section"], "VI-E")
+        self.assertEqual([b["name"] for b in predicted["blocks"]], ["z", "theta-delta", "x", "y", "psi"])
+        self.assertLess(predicted["max_exact_mismatch"], 1e-9)
+        self.assertLess(predicted["structural_residual"], 1e-9)
+        tensioned = self.analyze(3)["equilibrium"]["predicted"]
+        self.assertEqual(tensioned["section"], "VI-F")
+        self.assertEqual({b["name"]: b["exact"] for b in tensioned["blocks"]},
+                         {"z-delta": False, "p-theta": False, "y": True, "psi": True})
+        self.assertLess(tensioned["max_exact_mismatch"], 1e-9)
+        self.assertGreater(tensioned["max_leading_order_mismatch"], 1e-3)
+
+    def test_sim_and_run_agree_and_apply_the_desired_force(self):
+        equilibrium = self.analyze(3)["equilibrium"]
+        sim_out, run_out = self.tmp / "sim", self.tmp / "run"
+        simmed = run([binary("barsim"), "sim", str(IDEAL), "--out", str(sim_out), "--no-plots", "--quiet"])
+        self.assertEqual(simmed.returncode, 0, simmed)
+        ran = run([binary("barsim"), "run", str(IDEAL), "--out", str(run_out), "--domain", "162", "--dds-config",
+                   str(LOOPBACK_CONFIG), "--quiet", "--no-plots"], timeout=240)
+        self.assertEqual(ran.returncode, 0, ran)
+        self.assertTrue(filecmp.cmp(sim_out / "trajectory.csv", run_out / "trajectory.csv", shallow=False),
+                        "the lockstep run's trajectory differs from barsim sim's")
+        self.assertEqual(read_json(run_out / "summary.json")["status"], "completed")
+        with open(sim_out / "trajectory.csv") as f:
+            rows = list(csv.DictReader(f))
+        for row in rows[1::500]:
+            for i in (1, 2):
+                for axis in "xyz":
+                    self.assertEqual(row[f"thrust{i}_{axis}"], row[f"u{i}_{axis}"], "an ideal attitude loop")
+        end = rows[-1]
+        for i, expected in enumerate(equilibrium["vehicle_positions_m"], start=1):
+            for axis, value in zip("xyz", expected):
+                self.assertAlmostEqual(float(end[f"p{i}_{axis}"]), value, delta=1e-3, msg=f"p{i}_{axis}")
+        for i, expected in enumerate(equilibrium["tensions_n"], start=1):
+            self.assertAlmostEqual(float(end[f"T{i}"]), expected, delta=1e-2 * expected, msg=f"T{i}")
 
 
 if __name__ == "__main__":

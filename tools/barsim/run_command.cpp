@@ -114,11 +114,10 @@ std::string progress_text(const RunOptions& o, const Scenario& s, const RunMonit
 /// launcher then adds what only it knows (the analysis, each process's exit
 /// status and peak memory) and writes the file again, atomically, before
 /// judging the run by it (docs/runtime.md, "The run directory").
-void complete_summary(nlohmann::json& summary, const RunOptions& o, const StabilityReport& stability,
+void complete_summary(nlohmann::json& summary, const StabilityVerdict& stability,
                       const std::vector<std::unique_ptr<ChildProcess>>& children,
                       const std::map<std::string, std::string>& middleware_of) {
-  summary["unstable_allowed"] = o.allow_unstable && !stability.hurwitz;
-  summary["analysis"] = {{"hurwitz", stability.hurwitz}, {"max_real_part", stability.max_real_part}};
+  stability.add_to_summary(summary);
   nlohmann::json processes = nlohmann::json::object();
   for (const auto& c : children) {
     processes[c->name()] = {{"exit_status", c->status() ? nlohmann::json(*c->status()) : nlohmann::json(nullptr)},
@@ -134,7 +133,7 @@ int run(const RunOptions& options) {
   RunOptions o = options;
   if (o.node.run_id = dds::given_run_id(options.node); o.node.run_id.empty()) o.node.run_id = dds::new_run_id();
   Scenario s = dds::load_node_scenario(o.node);
-  const std::optional<StabilityReport> stability = stability_gate(s, o.allow_unstable, "run");
+  const std::optional<StabilityVerdict> stability = stability_gate(s, o.allow_unstable, "run");
   if (!stability) return kExitRefusedUnstable;
   dds::ShutdownSignals signals;  // before any middleware thread exists
   const std::string given_config = dds::given_middleware_config(o.node);
@@ -260,7 +259,7 @@ int run(const RunOptions& options) {
                  summary.value("run_id", "?"), o.node.run_id);
       return kExitFailure;
     }
-    complete_summary(summary, o, *stability, owned, middleware_of);
+    complete_summary(summary, *stability, owned, middleware_of);
     write_json_file(o.out / "summary.json", summary);
     // Every process may have exited 0 and the run still not be whole.
     const bool whole =

@@ -14,9 +14,8 @@ namespace barsim::cli {
 int sim(const SimOptions& options) {
   Scenario s = load_scenario(options.scenario);
   if (options.duration) override_duration(s, *options.duration);
-  const std::optional<StabilityReport> gate = stability_gate(s, options.allow_unstable, "sim");
+  const std::optional<StabilityVerdict> gate = stability_gate(s, options.allow_unstable, "sim");
   if (!gate) return kExitRefusedUnstable;
-  const StabilityReport& stability = *gate;
 
   RunRecorder recorder(s, options.out);
   ClosedLoopSimulation loop(s);
@@ -37,14 +36,13 @@ int sim(const SimOptions& options) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const double steps = static_cast<double>(std::max<std::int64_t>(last_step, 0));
+  nlohmann::json extra = {{"mode", "sim"},
+                          {"wall_time_s", wall},
+                          {"steps_per_second", wall > 0.0 ? steps / wall : 0.0},
+                          {"control_period_s", s.simulation.control_period}};
+  gate->add_to_summary(extra);
   const nlohmann::json summary =
-      recorder.finish(fault ? "stopped: " + fault->message : (interrupted ? "interrupted" : "completed"),
-                      {{"mode", "sim"},
-                       {"wall_time_s", wall},
-                       {"steps_per_second", wall > 0.0 ? steps / wall : 0.0},
-                       {"control_period_s", s.simulation.control_period},
-                       {"unstable_allowed", options.allow_unstable && !stability.hurwitz},
-                       {"analysis", {{"hurwitz", stability.hurwitz}, {"max_real_part", stability.max_real_part}}}});
+      recorder.finish(fault ? "stopped: " + fault->message : (interrupted ? "interrupted" : "completed"), extra);
   if (fault) {
     fmt::print(stderr, "barsim sim: stopped: {}; the run directory holds the steps up to then\n", fault->message);
     return kExitFailure;
