@@ -28,8 +28,12 @@ std::optional<std::string> asymmetry_problem(const Model& model, const std::arra
   if (!same(model.l(0), model.l(1))) return "the cables' lengths differ";
   if (!same(model.d(0), -model.d(1))) return "the attachments are not d1 = -d2";
   const VehicleGains &a = c[0].gains, &b = c[1].gains;
-  for (auto [x, y] : {std::pair{a.kp_x, b.kp_x}, {a.kd_x, b.kd_x}, {a.kp_y, b.kp_y}, {a.kd_y, b.kd_y},
-                      {a.kp_z, b.kp_z}, {a.kd_z, b.kd_z}}) {
+  for (auto [x, y] : {std::pair{a.kp_x, b.kp_x},
+                      {a.kd_x, b.kd_x},
+                      {a.kp_y, b.kp_y},
+                      {a.kd_y, b.kd_y},
+                      {a.kp_z, b.kp_z},
+                      {a.kd_z, b.kd_z}}) {
     if (!same(x, y)) return "the vehicles' gains differ";
   }
   if (a.kp_psi != 0.0 || a.kd_psi != 0.0 || b.kp_psi != 0.0 || b.kd_psi != 0.0) return "the yaw gains are not 0";
@@ -71,16 +75,16 @@ struct Prediction {
 
 /// Section VI-E, eq. 102 (rows) and eq. 103 (blocks), with errata E11.
 std::pair<std::vector<Seed>, std::vector<Prediction>> pitch_section(const Symmetric& s, const VehicleGains& k,
-                                                                     double theta) {
+                                                                    double theta) {
   const double q = s.half_mass_ratio();
-  const double gamma_z = 1.0 / (1.0 + q);                                                     // (103b)
+  const double gamma_z = 1.0 / (1.0 + q);                                                               // (103b)
   const double gamma_theta = 1.0 / (1.0 + s.J / (s.d * s.d * s.m) * q / std::pow(std::cos(theta), 2));  // (103f)
-  const double f_px = s.g / s.l * q;                                                          // (103f)
+  const double f_px = s.g / s.l * q;                                                                    // (103f)
   const double t = std::tan(theta);
   Eigen::MatrixXd theta_delta(4, 4);  // (103f)
-  theta_delta << 0, 1, 0, 0,                                                              //
+  theta_delta << 0, 1, 0, 0,          //
       -gamma_theta * (k.kp_z + t * t * f_px), -gamma_theta * k.kd_z, -f_px / (2.0 * s.d) * gamma_theta * t, 0,  //
-      0, 0, 0, 1,                                                                                             //
+      0, 0, 0, 1,                                                                                               //
       -2.0 * s.d * t * f_px, 0, -(k.kp_x + f_px), -k.kd_x;
   const Row24 nu = unit(state_index::kPVehicle) - unit(state_index::kPVehicle + 3);  // e7 - e10
   std::vector<Seed> seeds{{unit(2), 2}, {unit(5), 2}, {nu, 2}, {unit(0), 4}, {unit(1), 4}, {unit(4), 4}};
@@ -96,7 +100,7 @@ std::pair<std::vector<Seed>, std::vector<Prediction>> pitch_section(const Symmet
 
 /// Section VI-F, eq. 105 (rows) and eq. 106 (blocks), with errata E11.
 std::pair<std::vector<Seed>, std::vector<Prediction>> normal_force_section(const Symmetric& s, const VehicleGains& k,
-                                                                            double r) {
+                                                                           double r) {
   const double q = s.half_mass_ratio();
   const double gamma_z = 1.0 / (1.0 + q);                                // (106b)
   const double gamma_theta = 1.0 / (1.0 + s.J / (s.d * s.d * s.m) * q);  // (106c)
@@ -152,8 +156,8 @@ SectionComparison compare_with_companion_section(const Model& model,
   const ClosedLoopLaw law(model, controllers, at_origin);
   const SystemState z = equilibrium_state(model, at_origin, equilibrium_integrators(model, controllers));
   const ConstraintJacobian F = constraint_jacobian(model, z);
-  const Matrix24 A = restrict_to(projected_jacobian(closed_loop_jacobian(model, law, z), F, lambda),
-                                 loop_states(controllers));
+  const Matrix24 A =
+      restrict_to(projected_jacobian(closed_loop_jacobian(model, law, z), F, lambda), loop_states(controllers));
 
   const Symmetric s(model);
   const double r = setpoint.normal_force / (model.m() * model.g() / 2.0);  // companion eq. 104

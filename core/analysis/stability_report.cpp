@@ -62,7 +62,6 @@ void compare_theorem_blocks(const Model& model, const Matrix32& A, const Constra
   }
   sort_eigenvalues(r.predicted_eigenvalues);
   r.max_eigenvalue_mismatch = max_matched_difference(r.jacobian_eigenvalues, r.predicted_eigenvalues);
-
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 """barsim map from the outside: a (k_r, kp_x) map of the integration
 scenario with the known unstable region (companion (88): k_r below
 kp_x / kd_x) drawn unstable, its points agreeing with barsim analyze on
-the same numbers, the figure written, points the cables cannot hold marked,
+the same numbers, the figure written with the points asked for marked, points the cables
+cannot hold marked,
 and bad input refused with exit 2."""
 import csv
 import json
@@ -23,13 +24,16 @@ class MapTest(TempDirTestCase):
         return run([binary("barsim"), "map", str(QUICK), "--out", str(self.tmp / out), "--quiet", *args], timeout=300)
 
     def test_a_gain_map_draws_the_bound_of_88_and_agrees_with_analyze(self):
-        result = self.map("--x", "control.k_r=0.4:2.0:9", "--y", "control.kp_x=1.0:3.0:5")
+        result = self.map("--x", "control.k_r=0.4:2.0:9", "--y", "control.kp_x=1.0:3.0:5",
+                          "--mark", "1.0,2.0,another pairing", "--mark", "0.5,1.5")
         self.assertEqual(result.returncode, 0, result)
         rows = rows_of(self.tmp / "map" / "map.csv")
         self.assertEqual(len(rows), 45)
         meta = json.loads((self.tmp / "map" / "map.json").read_text())
         self.assertEqual((meta["points"], meta["points_not_analysed"]), (45, 0))
         self.assertEqual(meta["x"]["scenario_value"], 6.0)
+        self.assertEqual(meta["marks"], [{"x": 1.0, "y": 2.0, "label": "another pairing"},
+                                         {"x": 0.5, "y": 1.5, "label": "0.5,1.5"}])
         self.assertGreater((self.tmp / "map" / "map.png").stat().st_size, 10000)
         bound = next(c for c in meta["conditions"] if "kp_x/kd_x" in c)
         for row in rows:
@@ -76,6 +80,8 @@ class MapTest(TempDirTestCase):
             (["--x", "control.k_r=1:2:3", "--y", "control.k_r=1:2:3"], "two different keys"),
             (["--x", "control.k_r=1:2:3", "--y", "pitch_deg=0:5:2", "--setpoint", "4"], "has 1 setpoint(s)"),
             (["--x", "control.k_r=1:2:2000", "--y", "pitch_deg=0:5:1000"], "expected at most 1000000 in one map"),
+            (["--x", "control.k_r=1:2:3", "--y", "pitch_deg=0:5:2", "--mark", "1;2"], "--mark 1;2: expected X,Y"),
+            (["--x", "control.k_r=1:2:3", "--y", "pitch_deg=0:5:2", "--mark", "1,nan"], "finite numbers"),
         ]:
             result = self.map(*args, out="bad")
             self.assertEqual(result.returncode, 2, (args, result))

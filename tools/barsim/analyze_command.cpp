@@ -82,9 +82,10 @@ std::string theorem_blocks_why_not(const StabilityReport& r) {
 
 void print_blocks(const StabilityReport& r) {
   if (!r.theorem_blocks) {
-    fmt::print("Predicted blocks of Theorem 29 (companion eqs. 87, 93, 99): not compared: {} (they are for\n"
-               "  under-actuated vehicles with integral action)\n\n",
-               theorem_blocks_why_not(r));
+    fmt::print(
+        "Predicted blocks of Theorem 29 (companion eqs. 87, 93, 99): not compared: {} (they are for\n"
+        "  under-actuated vehicles with integral action)\n\n",
+        theorem_blocks_why_not(r));
     return;
   }
   fmt::print("Predicted blocks (companion eqs. 87, 93, 99) and their eigenvalues:\n");

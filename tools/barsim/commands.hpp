@@ -56,7 +56,8 @@ struct MapOptions {
   std::filesystem::path out;
   int setpoint = 1;  ///< the setpoint whose equilibrium is analysed
   std::string metric = "max_real_part";
-  int jobs = 0;  ///< threads; 0: one per core
+  std::vector<std::string> marks;  ///< X,Y[,LABEL]: points to mark on map.png besides the scenario's own
+  int jobs = 0;                    ///< threads; 0: one per core
   bool quiet = false;
   bool no_plots = false;
 };

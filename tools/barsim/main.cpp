@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
       .option("--metric", map_options.metric, "What the colours show: max_real_part (the default)",
               Check::custom(
                   [](const std::string& m) { return m == "max_real_part" ? std::string() : "expected max_real_part"; }))
+      .option("--mark", map_options.marks, "X,Y[,LABEL]: also mark this point on map.png (repeatable)")
       .option("--jobs", map_options.jobs, "Threads (default: one per core)", Check::range(0, 256))
       .flag("--quiet", map_options.quiet, "No progress bar")
       .flag("--no-plots", map_options.no_plots, "Write map.csv and map.json only");

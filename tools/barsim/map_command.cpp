@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <thread>
 
@@ -73,10 +74,31 @@ MapAxis axis_of(const std::string& text, const char* option) {
   }
 }
 
+/// {x, y, label} of each --mark X,Y[,LABEL]; UsageError for anything else.
+nlohmann::json marks_json(const std::vector<std::string>& marks) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const std::string& m : marks) {
+    const size_t first = m.find(','), second = first == std::string::npos ? first : m.find(',', first + 1);
+    double x = 0.0, y = 0.0;
+    size_t used_x = 0, used_y = 0;
+    try {
+      const std::string xs = m.substr(0, first), ys = m.substr(first + 1, second - first - 1);
+      x = std::stod(xs, &used_x);
+      y = std::stod(ys, &used_y);
+      if (used_x != xs.size() || used_y != ys.size() || !std::isfinite(x) || !std::isfinite(y)) throw std::exception();
+    } catch (const std::exception&) {
+      throw dds::UsageError(fmt::format("--mark {}: expected X,Y or X,Y,LABEL with finite numbers X and Y", m));
+    }
+    out.push_back({{"x", x}, {"y", y}, {"label", second == std::string::npos ? m : m.substr(second + 1)}});
+  }
+  return out;
+}
+
 }  // namespace
 
 int map(const MapOptions& o) {
   const MapAxis x = axis_of(o.x, "--x"), y = axis_of(o.y, "--y");
+  const nlohmann::json marks = marks_json(o.marks);
   const ScenarioVariation scenario(o.scenario);
   const StabilityMap map(scenario, x, y, o.setpoint);
   const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -96,6 +118,7 @@ int map(const MapOptions& o) {
                                {"x", axis_json(map, map.x())},
                                {"y", axis_json(map, map.y())},
                                {"conditions", map.conditions()},
+                               {"marks", marks},
                                {"points", points.size()},
                                {"hurwitz_points", stable},
                                {"points_not_analysed", failed},

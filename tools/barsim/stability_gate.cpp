@@ -10,9 +10,8 @@ namespace barsim::cli {
 
 void StabilityVerdict::add_to_summary(nlohmann::json& summary) const {
   summary["unstable_allowed"] = unstable();
-  summary["analysis"] = {{"hurwitz", report.hurwitz},
-                         {"max_real_part", report.max_real_part},
-                         {"unstable_setpoints", unstable_setpoints}};
+  summary["analysis"] = {
+      {"hurwitz", report.hurwitz}, {"max_real_part", report.max_real_part}, {"unstable_setpoints", unstable_setpoints}};
 }
 
 std::optional<StabilityVerdict> stability_gate(const Scenario& s, bool allow_unstable, const std::string& command) {

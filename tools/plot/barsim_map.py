@@ -7,8 +7,9 @@ grid (blue: stable, red: unstable, white at 0, each side on its own scale), the 
 boundary (its zero contour) in black, the zero contours of the theory's
 stability conditions (companion (88), (94), (100) and the base gains' signs)
 dashed where they cross the map, hatched cells where the point could not be
-analysed (no equilibrium with taut cables, an invalid scenario), and the
-scenario's own point as a star. Exit status 0, or 2 with a message.
+analysed (no equilibrium with taut cables, an invalid scenario), the
+scenario's own point as a star, and the points given with --mark as
+diamonds. Exit status 0, or 2 with a message.
 """
 import csv
 import json
@@ -97,6 +98,9 @@ def main(argv):
     if x.get("scenario_value") is not None and y.get("scenario_value") is not None:
         ax.plot([x["scenario_value"]], [y["scenario_value"]], marker="*", markersize=16, color="gold",
                 markeredgecolor="black", linestyle="none", label="the scenario")
+    for k, mark in enumerate(meta.get("marks", [])):
+        ax.plot([mark["x"]], [mark["y"]], marker="D", markersize=10, color=f"C{(k + 4) % 10}",
+                markeredgecolor="black", linestyle="none", label=mark["label"])
     ax.set_xlabel(x["key"])
     ax.set_ylabel(y["key"])
     ax.set_title(f"{Path(meta['scenario']).name}: stability at the equilibrium of setpoint {meta['setpoint']}")

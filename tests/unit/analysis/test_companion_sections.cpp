@@ -52,8 +52,8 @@ TEST(CompanionSections, PitchBlocksOfEq103MatchTheJacobianAtEveryPitch) {
 TEST(CompanionSections, PitchCouplesThetaAndDeltaOnlyAwayFromZero) {
   const Model model = test::symmetric_model();
   const auto coupling = [&](double degrees) {
-    const Eigen::MatrixXd& b = compare_with_companion_section(model, ideal_pd(model), pitched(degrees), kLambda)
-                                   .blocks[1].actual;  // 103f
+    const Eigen::MatrixXd& b =
+        compare_with_companion_section(model, ideal_pd(model), pitched(degrees), kLambda).blocks[1].actual;  // 103f
     return std::abs(b(1, 2)) + std::abs(b(3, 0));
   };
   EXPECT_LT(coupling(0.0), 1e-12);

@@ -155,7 +155,7 @@ TEST(EquilibriumStability, AFullyActuatedVehicleIsTheLimitOfAnInfiniteAttitudeGa
   EigenvalueList slow;
   int lambdas = 0;
   for (const auto& v : under.jacobian_eigenvalues) {
-    if (v.real() < -1e5) continue;                            // the attitude loops, about -k_r
+    if (v.real() < -1e5) continue;                             // the attitude loops, about -k_r
     if (std::abs(v + 10.0) < 1e-6 && ++lambdas > 6) continue;  // r_j'r_j = 1: two of the eight -lambda
     slow.push_back(v);
   }

@@ -948,14 +948,16 @@ TEST(ParseScenario, AFullyActuatedVehicleHasAnIdealAttitudeLoop) {
   EXPECT_NE(one.control.vehicles[1].gains.kd_x, under.control.vehicles[1].gains.kd_x);
 
   // Both fully actuated: k_r is not used, and giving it is an error.
-  const std::string both_full = "[[control.vehicle]]\nid = 1\nactuation = \"full\"\n\n"
-                                "[[control.vehicle]]\nid = 2\nactuation = \"full\"\n";
+  const std::string both_full =
+      "[[control.vehicle]]\nid = 1\nactuation = \"full\"\n\n"
+      "[[control.vehicle]]\nid = 2\nactuation = \"full\"\n";
   std::string without_k_r = kControl;
   without_k_r.replace(without_k_r.find("k_r = 4.0\n"), 10, "");
   const Scenario both = parse(world() + without_k_r + both_full);
   EXPECT_TRUE(fully_actuated(both.control.vehicles[0].gains) && fully_actuated(both.control.vehicles[1].gains));
   const std::string with_k_r = minimal() + both_full;
-  EXPECT_THAT(error_of(with_k_r), HasSubstr(at(with_k_r, "k_r = 4.0") + "control.k_r: is not used by a fully actuated"));
+  EXPECT_THAT(error_of(with_k_r),
+              HasSubstr(at(with_k_r, "k_r = 4.0") + "control.k_r: is not used by a fully actuated"));
   const std::string unknown = minimal() + "[[control.vehicle]]\nid = 1\nactuation = \"ideal\"\n";
   EXPECT_THAT(error_of(unknown), HasSubstr("expected one of \"under\", \"full\""));
 }
