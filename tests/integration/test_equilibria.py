@@ -18,6 +18,20 @@ PITCHED = INTEGRATION_SCENARIOS / "pitched.toml"
 IDEAL = SCENARIOS / "symmetric-ideal.toml"
 
 
+def sim_and_lockstep_run(test, scenario, domain):
+    """barsim sim and a lockstep barsim run of the scenario, checked byte for
+    byte the same; their run directories."""
+    sim_out, run_out = test.tmp / "sim", test.tmp / "run"
+    simmed = run([binary("barsim"), "sim", str(scenario), "--out", str(sim_out), "--no-plots", "--quiet"])
+    test.assertEqual(simmed.returncode, 0, simmed)
+    ran = run([binary("barsim"), "run", str(scenario), "--out", str(run_out), "--domain", str(domain), "--dds-config",
+               str(LOOPBACK_CONFIG), "--quiet", "--no-plots"], timeout=240)
+    test.assertEqual(ran.returncode, 0, ran)
+    test.assertTrue(filecmp.cmp(sim_out / "trajectory.csv", run_out / "trajectory.csv", shallow=False),
+                    "the lockstep run's trajectory differs from barsim sim's")
+    return sim_out, run_out
+
+
 def last_row(path):
     with open(path) as f:
         rows = list(csv.DictReader(f))
@@ -36,14 +50,7 @@ class PitchedAndTensionedTest(TempDirTestCase):
         self.assertTrue(equilibrium["hurwitz"], equilibrium)
         self.assertLess(equilibrium["equilibrium_residual"], 1e-10)
 
-        sim_out, run_out = self.tmp / "sim", self.tmp / "run"
-        simmed = run([binary("barsim"), "sim", str(PITCHED), "--out", str(sim_out), "--no-plots", "--quiet"])
-        self.assertEqual(simmed.returncode, 0, simmed)
-        ran = run([binary("barsim"), "run", str(PITCHED), "--out", str(run_out), "--domain", "160", "--dds-config",
-                   str(LOOPBACK_CONFIG), "--quiet", "--no-plots"], timeout=240)
-        self.assertEqual(ran.returncode, 0, ran)
-        self.assertTrue(filecmp.cmp(sim_out / "trajectory.csv", run_out / "trajectory.csv", shallow=False),
-                        "the lockstep run's trajectory differs from barsim sim's")
+        sim_out, _ = sim_and_lockstep_run(self, PITCHED, 160)
 
         summary = read_json(sim_out / "summary.json")
         self.assertEqual(summary["status"], "completed")
@@ -117,14 +124,7 @@ class FullyActuatedTest(TempDirTestCase):
 
     def test_sim_and_run_agree_and_apply_the_desired_force(self):
         equilibrium = self.analyze(3)["equilibrium"]
-        sim_out, run_out = self.tmp / "sim", self.tmp / "run"
-        simmed = run([binary("barsim"), "sim", str(IDEAL), "--out", str(sim_out), "--no-plots", "--quiet"])
-        self.assertEqual(simmed.returncode, 0, simmed)
-        ran = run([binary("barsim"), "run", str(IDEAL), "--out", str(run_out), "--domain", "162", "--dds-config",
-                   str(LOOPBACK_CONFIG), "--quiet", "--no-plots"], timeout=240)
-        self.assertEqual(ran.returncode, 0, ran)
-        self.assertTrue(filecmp.cmp(sim_out / "trajectory.csv", run_out / "trajectory.csv", shallow=False),
-                        "the lockstep run's trajectory differs from barsim sim's")
+        sim_out, run_out = sim_and_lockstep_run(self, IDEAL, 162)
         self.assertEqual(read_json(run_out / "summary.json")["status"], "completed")
         with open(sim_out / "trajectory.csv") as f:
             rows = list(csv.DictReader(f))
