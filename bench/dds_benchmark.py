@@ -8,7 +8,9 @@
   - barsim run lockstep steps per second on the experiment scenario (the
     plant's own measure, recorder and supervisor included), with every
     process on Cyclone, every process on Fast DDS (config/fastdds-loopback.xml),
-    and mixed: the plant and agent 1 on Fast DDS, the others on Cyclone;
+    mixed: the plant and agent 1 on Fast DDS, the others on Cyclone, and
+    secure: every process on Cyclone with DDS Security (barsim run --secure,
+    docs/security.md);
 and prints them and their ratios. Targets: Cyclone steps/s >= 0.5 x the
 ddsperf (default mode) round-trip rate; Fast DDS steps/s >= 0.8 x Cyclone's.
 
@@ -35,7 +37,8 @@ CONFIG = SOURCE / "config" / "cyclonedds-loopback.xml"
 CONFIGS = {"cyclone": CONFIG, "fastdds": SOURCE / "config" / "fastdds-loopback.xml"}
 # The middlewares of barsim run: --dds, then --dds-for ROLE=IMPL.
 SETUPS = {"cyclone": ("cyclone", []), "fastdds": ("fastdds", []),
-          "mixed": ("cyclone", ["--dds-for", "plant=fastdds", "--dds-for", "agent1=fastdds"])}
+          "mixed": ("cyclone", ["--dds-for", "plant=fastdds", "--dds-for", "agent1=fastdds"]),
+          "secure": ("cyclone", ["--secure"])}
 STATE_BYTES = 512  # sizeof(barsim_msg_SystemState)
 
 
@@ -101,12 +104,12 @@ def main():
     listener, waitset, two_pongs = [], [], []
     steps = {setup: [] for setup in SETUPS}
     for r in range(args.rounds):
-        domain = args.domain + 6 * r
+        domain = args.domain + (len(SETUPS) + 3) * r  # ddsperf, the setups, two pongs, waitset
         listener.append(ddsperf_rounds(args.seconds, domain, "listener"))
         for k, setup in enumerate(SETUPS):
             steps[setup].append(barsim_steps(Path(args.bin), args.steps, domain + 1 + k, setup))
-        two_pongs.append(ddsperf_rounds(args.seconds, domain + 4, "listener", pongs=2, size=STATE_BYTES))
-        waitset.append(ddsperf_rounds(args.seconds, domain + 5, "waitset"))
+        two_pongs.append(ddsperf_rounds(args.seconds, domain + 1 + len(SETUPS), "listener", pongs=2, size=STATE_BYTES))
+        waitset.append(ddsperf_rounds(args.seconds, domain + 2 + len(SETUPS), "waitset"))
         print(f"round {r + 1}: ddsperf listener {listener[-1]:.0f} rt/s, waitset {waitset[-1]:.0f} rt/s, "
               f"two pongs {two_pongs[-1]:.0f} rounds/s; barsim " +
               ", ".join(f"{setup} {steps[setup][-1]:.0f}" for setup in SETUPS) + " steps/s", flush=True)
@@ -123,6 +126,7 @@ def main():
     fast, mixed = statistics.median(steps["fastdds"]), statistics.median(steps["mixed"])
     print(f"Fast DDS / Cyclone: {fast / rate:.2f}, target >= 0.80: {'met' if fast >= 0.8 * rate else 'NOT met'}; "
           f"mixed (plant and agent 1 on Fast DDS) / Cyclone: {mixed / rate:.2f}")
+    print(f"secure (DDS Security) / Cyclone: {statistics.median(steps['secure']) / rate:.2f}")
 
 
 if __name__ == "__main__":

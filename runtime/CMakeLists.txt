@@ -16,6 +16,7 @@ add_library(barsim_runtime
   main_support.cpp
   messages.cpp
   middleware.cpp
+  security.cpp
   node.cpp
   peers.cpp
   run_close.cpp
@@ -29,6 +30,6 @@ add_library(barsim_runtime
 )
 target_include_directories(barsim_runtime PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(barsim_runtime PUBLIC barsim_core Threads::Threads
-                                     PRIVATE barsim_cyclone barsim_fastdds CLI11::CLI11 barsim_warnings)
+                                     PRIVATE barsim_cyclone barsim_fastdds CLI11::CLI11 OpenSSL::Crypto barsim_warnings)
 # The loopback configurations of a program run from the build tree.
 target_compile_definitions(barsim_runtime PRIVATE BARSIM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

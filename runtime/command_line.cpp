@@ -30,6 +30,9 @@ void apply(CLI::Option* option, const Check& check) {
     case Check::Kind::kExistingFile:
       option->check(CLI::ExistingFile);
       break;
+    case Check::Kind::kExistingDirectory:
+      option->check(CLI::ExistingDirectory);
+      break;
     case Check::Kind::kCustom:
       option->check(check.problem);
       break;
@@ -98,6 +101,10 @@ CommandLine& CommandLine::node_options(NodeOptions& o) {
          "config/fastdds-NAME.xml, for the middleware --dds chose: loopback (the default) or compose (default: "
          "$BARSIM_DDS_CONFIG, else loopback)",
          Check::custom(middleware_config_problem));
+  option("--security", o.security,
+         "DDS Security: a directory barsim security init made; this process uses its role's identity and "
+         "permissions (Cyclone DDS only; default: $BARSIM_SECURITY, else none; docs/security.md)",
+         Check::existing_directory());
   choice(
       "--clock", [&o](int clock) { o.clock = static_cast<ClockMode>(clock); },
       {{"lockstep", static_cast<int>(ClockMode::kLockstep)}, {"realtime", static_cast<int>(ClockMode::kRealtime)}},

@@ -22,13 +22,22 @@ struct NodeOptions;
 
 /// What a value must be (checked while parsing; a bad value exits 2 with CLI11's message).
 struct Check {
-  enum class Kind { kNone, kPositive, kNonNegative, kRange, kExistingFile, kCustom } kind = Kind::kNone;
+  enum class Kind {
+    kNone,
+    kPositive,
+    kNonNegative,
+    kRange,
+    kExistingFile,
+    kExistingDirectory,
+    kCustom
+  } kind = Kind::kNone;
   double low = 0.0, high = 0.0;
   std::function<std::string(const std::string&)> problem;  ///< kCustom: "" if the text is valid, else why not
   static Check positive() { return {Kind::kPositive, 0, 0, {}}; }
   static Check non_negative() { return {Kind::kNonNegative, 0, 0, {}}; }
   static Check range(double lo, double hi) { return {Kind::kRange, lo, hi, {}}; }
   static Check existing_file() { return {Kind::kExistingFile, 0, 0, {}}; }
+  static Check existing_directory() { return {Kind::kExistingDirectory, 0, 0, {}}; }
   static Check custom(std::function<std::string(const std::string&)> f) { return {Kind::kCustom, 0, 0, std::move(f)}; }
 };
 

@@ -1,5 +1,7 @@
 #include "runtime/middleware.hpp"
 
+#include "runtime/main_support.hpp"
+
 #include "runtime/middlewares.hpp"
 
 namespace barsim::dds {
@@ -16,10 +18,14 @@ std::optional<Middleware> middleware_named(std::string_view name) {
 }
 
 std::unique_ptr<Participant> open_participant(const ParticipantConfig& config) {
+  if (config.security) check_security_files(*config.security);
   switch (config.middleware) {
     case Middleware::kCyclone:
       return cyclone::open_participant(config);
     case Middleware::kFastdds:
+      if (config.security) {
+        throw UsageError("--security: DDS Security runs on Cyclone DDS only (docs/security.md); give --dds cyclone");
+      }
       return fastdds::open_participant(config);
   }
   throw std::logic_error("unknown middleware");

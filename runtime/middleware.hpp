@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "runtime/messages.hpp"
+#include "runtime/security.hpp"
 #include "runtime/topics.hpp"
 
 namespace barsim::dds {
@@ -143,6 +144,7 @@ struct ParticipantConfig {
   std::string config_text;     ///< the middleware's configuration (barsim never runs on a vendor's defaults)
   double lease_seconds = 0.0;  ///< > 0: the others drop this participant after this long without hearing it
   Middleware middleware = Middleware::kCyclone;
+  std::optional<SecurityFiles> security;  ///< DDS Security with this role's files (runtime/security.hpp)
 };
 
 /// A participant of the middleware the configuration names.

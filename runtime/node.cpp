@@ -37,7 +37,23 @@ std::vector<std::string> node_arguments(const NodeOptions& o, const std::filesys
     args.push_back("--run-id");
     args.push_back(run_id);
   }
+  if (const std::filesystem::path security = given_security(o); !security.empty()) {
+    args.push_back("--security");
+    args.push_back(security.string());
+  }
   return args;
+}
+
+std::filesystem::path given_security(const NodeOptions& options) {
+  if (!options.security.empty()) return options.security;
+  if (const char* env = std::getenv("BARSIM_SECURITY"); env != nullptr && *env != '\0') return env;
+  return {};
+}
+
+std::optional<SecurityFiles> node_security(const NodeOptions& options, Role role, int id) {
+  const std::filesystem::path dir = given_security(options);
+  if (dir.empty()) return std::nullopt;
+  return security_files(dir, options.security_role.empty() ? security_role(role, id) : options.security_role);
 }
 
 std::string given_run_id(const NodeOptions& options) {
@@ -170,7 +186,7 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, Role role, int 
       lock_(mutex_),
       participant_(open_participant(ParticipantConfig{
           options.domain, read_middleware_config(middleware_config_path(options), chosen_middleware(options)),
-          options.liveliness_lease, chosen_middleware(options)})),
+          options.liveliness_lease, chosen_middleware(options), node_security(options, role, id)})),
       peers_([this](PeerClock::time_point lost_at) { return review_loss(lost_at); }),
       signals_(&signals) {
   signals.attach(this, [this] {

@@ -38,6 +38,13 @@ struct NodeOptions {
   /// --dds-config: a file, or the name of a configuration of the project's
   /// (loopback, compose); empty: $BARSIM_DDS_CONFIG, else loopback.
   std::string middleware_config;
+  /// --security: a directory `barsim security init` made; the process uses
+  /// its role's identity and permissions (DDS Security, docs/security.md).
+  /// Empty: $BARSIM_SECURITY; if that is empty too, no security.
+  std::filesystem::path security;
+  /// The role whose files to use; empty: the process's own (a test tool
+  /// plays another role with it).
+  std::string security_role;
   ClockMode clock = ClockMode::kLockstep;
   double startup_timeout = 30.0;   ///< [s] wall clock, for other participants to appear
   double step_timeout = 10.0;      ///< [s] wall clock, for one step's answer
@@ -48,6 +55,12 @@ struct NodeOptions {
 /// The run id the options name (--run-id, else $BARSIM_RUN_ID), "" if none.
 /// Throws UsageError when it is not a valid run id.
 std::string given_run_id(const NodeOptions& options);
+
+/// The security directory the options give (--security, else $BARSIM_SECURITY), empty for none.
+std::filesystem::path given_security(const NodeOptions& options);
+
+/// The DDS Security files for a process of this role, if the options ask for security.
+std::optional<SecurityFiles> node_security(const NodeOptions& options, Role role, int id);
 
 /// A node's options as arguments for another barsim program (barsim run).
 std::vector<std::string> node_arguments(const NodeOptions& options, const std::filesystem::path& middleware_config);

@@ -9,10 +9,12 @@ set -euo pipefail
 
 # Both middlewares are built into every program: Cyclone DDS and Fast DDS
 # (whose types fastddsgen generates from idl/barsim.idl in the build;
-# tinyxml2 reads its configuration's initial peers, runtime/fastdds/peer_names.cpp).
+# tinyxml2 reads its configuration's initial peers, runtime/fastdds/peer_names.cpp);
+# OpenSSL checks DDS Security's files and `barsim security init` makes them
+# with the openssl command (runtime/security.cpp, docs/security.md).
 compile_packages=(cmake ninja-build g++ pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev
                   libtomlplusplus-dev libcli11-dev cyclonedds-dev cyclonedds-tools
-                  libfastrtps-dev libfastcdr-dev fastddsgen libtinyxml2-dev)
+                  libfastrtps-dev libfastcdr-dev fastddsgen libtinyxml2-dev libssl-dev openssl)
 figure_packages=(python3 python3-matplotlib)
 test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format)
 # The container test (tests/integration/test_compose.py): podman serves the
@@ -20,7 +22,7 @@ test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format)
 # service names on its networks (as Docker's DNS does), debootstrap makes the
 # base image.
 container_packages=(podman runc golang-github-containernetworking-plugin-dnsname docker-compose debootstrap)
-runtime_packages=(libddsc0debian libfastrtps2.9 libfastcdr1 libtinyxml2-9 libfmt9 libtomlplusplus3)
+runtime_packages=(libddsc0debian libfastrtps2.9 libfastcdr1 libtinyxml2-9 libfmt9 libtomlplusplus3 libssl3 openssl)
 
 case "${1:-build}" in
   compile) wanted=("${compile_packages[@]}") ;;

@@ -7,6 +7,7 @@ add_executable(barsim
   barsim/map_command.cpp
   barsim/progress_line.cpp
   barsim/run_command.cpp
+  barsim/security_command.cpp
   barsim/sim_command.cpp
   barsim/stability_gate.cpp
   barsim/text_table.cpp

@@ -96,6 +96,11 @@ Qos& Qos::partition(const std::string& name) {
   return *this;
 }
 
+Qos& Qos::property(const std::string& name, const std::string& value) {
+  dds_qset_prop(qos_, name.c_str(), value.c_str());
+  return *this;
+}
+
 Qos& Qos::liveliness_automatic(double lease_seconds) {
   dds_qset_liveliness(qos_, DDS_LIVELINESS_AUTOMATIC, duration_from_seconds(lease_seconds));
   return *this;
@@ -126,19 +131,22 @@ std::shared_ptr<Entity> open_domain(dds_domainid_t domain, const std::string& co
   return created;
 }
 
-Qos participant_qos(double lease_seconds) {
+Qos participant_qos(double lease_seconds, const std::vector<std::pair<std::string, std::string>>& properties) {
   Qos qos;
   if (lease_seconds > 0.0) qos.liveliness_automatic(lease_seconds);  // Cyclone: the participant's lease
+  for (const auto& [name, value] : properties) qos.property(name, value);
   return qos;
 }
 
 }  // namespace
 
-DomainParticipant::DomainParticipant(dds_domainid_t domain, const std::string& config_xml, double lease_seconds)
+DomainParticipant::DomainParticipant(dds_domainid_t domain, const std::string& config_xml, double lease_seconds,
+                                     const std::vector<std::pair<std::string, std::string>>& properties)
     : domain_id_(domain),
       domain_(open_domain(domain, config_xml)),
-      participant_(dds_create_participant(domain, participant_qos(lease_seconds).get(), nullptr),
-                   fmt::format("create participant in domain {}", domain)) {}
+      participant_(
+          dds_create_participant(domain, participant_qos(lease_seconds, properties).get(), nullptr),
+          fmt::format("create participant in domain {}{}", domain, properties.empty() ? "" : " with DDS Security")) {}
 
 namespace {
 

@@ -69,6 +69,8 @@ class Qos {
   Qos& liveliness_automatic(double lease_seconds);
   /// A publisher's or subscriber's one partition.
   Qos& partition(const std::string& name);
+  /// A participant's property (DDS Security's dds.sec.* settings).
+  Qos& property(const std::string& name, const std::string& value);
   const dds_qos_t* get() const { return qos_; }
 
  private:
@@ -84,7 +86,9 @@ class DomainParticipant {
   /// > 0: the participant's lease (a Cyclone extension of the liveliness
   /// QoS), after which the others drop a participant they no longer hear
   /// from, with its readers and writers; otherwise the configured default.
-  DomainParticipant(dds_domainid_t domain, const std::string& config_xml, double lease_seconds = 0.0);
+  /// properties: name and value of participant QoS properties (DDS Security).
+  DomainParticipant(dds_domainid_t domain, const std::string& config_xml, double lease_seconds = 0.0,
+                    const std::vector<std::pair<std::string, std::string>>& properties = {});
   dds_entity_t handle() const { return participant_.handle(); }
   dds_domainid_t domain_id() const { return domain_id_; }
 

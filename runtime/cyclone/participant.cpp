@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <tuple>
 
 #include "runtime/cyclone/qos.hpp"
 #include "runtime/cyclone/wire.hpp"
@@ -93,10 +95,33 @@ void on_data_available(dds_entity_t, void* arg) {
   if (!reader->on_data(*reader)) reader->owner->hand_over(reader);
 }
 
+/// The participant QoS properties that load Cyclone's three security
+/// plugins with one role's files (Cyclone's "dds.sec." properties).
+std::vector<std::pair<std::string, std::string>> security_properties(const std::optional<SecurityFiles>& files) {
+  if (!files) return {};
+  const std::string dir = BARSIM_DDS_SECURITY_PLUGIN_DIR;
+  const auto file = [](const std::filesystem::path& p) { return "file:" + std::filesystem::absolute(p).string(); };
+  std::vector<std::pair<std::string, std::string>> p;
+  for (const auto& [plugin, library, init] : {std::tuple{"auth", "dds_security_auth", "authentication"},
+                                              {"access", "dds_security_ac", "access_control"},
+                                              {"crypto", "dds_security_crypto", "crypto"}}) {
+    p.emplace_back(fmt::format("dds.sec.{}.library.path", plugin), fmt::format("{}/lib{}.so", dir, library));
+    p.emplace_back(fmt::format("dds.sec.{}.library.init", plugin), fmt::format("init_{}", init));
+    p.emplace_back(fmt::format("dds.sec.{}.library.finalize", plugin), fmt::format("finalize_{}", init));
+  }
+  p.emplace_back("dds.sec.auth.identity_ca", file(files->identity_ca));
+  p.emplace_back("dds.sec.auth.identity_certificate", file(files->certificate));
+  p.emplace_back("dds.sec.auth.private_key", file(files->private_key));
+  p.emplace_back("dds.sec.access.permissions_ca", file(files->permissions_ca));
+  p.emplace_back("dds.sec.access.governance", file(files->governance));
+  p.emplace_back("dds.sec.access.permissions", file(files->permissions));
+  return p;
+}
+
 }  // namespace
 
 CycloneParticipant::CycloneParticipant(const ParticipantConfig& config)
-    : participant_(config.domain, config.config_text, config.lease_seconds),
+    : participant_(config.domain, config.config_text, config.lease_seconds, security_properties(config.security)),
       wake_(participant_),
       waitset_(participant_),
       lobby_(participant_, kLobbyPartition) {

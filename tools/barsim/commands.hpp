@@ -46,6 +46,9 @@ struct RunOptions {
   /// --dds-for ROLE=IMPL: a child on another middleware than --dds (roles
   /// plant, agent1, agent2, supervisor, recorder).
   std::vector<std::string> middleware_for;
+  /// --secure: DDS Security, with the identities of --security if given,
+  /// else with new ones made in OUT/security for this run.
+  bool secure = false;
 };
 int run(const RunOptions& options);
 
@@ -63,6 +66,17 @@ struct MapOptions {
 };
 /// A stability map over two of the scenario's numbers (map.csv, map.json, map.png).
 int map(const MapOptions& options);
+
+struct SecurityInitOptions {
+  std::filesystem::path directory;
+  int days = 365;  ///< validity of the certificates and permissions
+  bool force = false;
+  bool quiet = false;
+};
+/// DDS Security identities, governance and permissions for every role (docs/security.md).
+int security_init(const SecurityInitOptions& options);
+/// What security_init writes, into dir (created), valid for days.
+void make_security_directory(const std::filesystem::path& dir, int days);
 
 struct PlotOptions {
   std::filesystem::path directory;

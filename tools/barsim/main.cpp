@@ -50,7 +50,21 @@ int main(int argc, char** argv) {
               "Do not start this vehicle's agent: a bridge (docs/bridge.md) takes its place", Check::range(1, 2))
       .option("--dds-for", run_options.middleware_for,
               "ROLE=IMPL: this child on another middleware than --dds (roles plant, agent1, agent2, supervisor, "
-              "recorder; IMPL cyclone or fastdds; repeatable)");
+              "recorder; IMPL cyclone or fastdds; repeatable)")
+      .flag("--secure", run_options.secure,
+            "DDS Security for every process: the identities of --security, else new ones in OUT/security");
+
+  SecurityInitOptions security_options;
+  barsim::dds::CommandLine& security_cmd =
+      app.subcommand("security", "DDS Security: identities, governance and permissions (docs/security.md)");
+  barsim::dds::CommandLine& security_init_cmd = security_cmd.subcommand(
+      "init", "Make an identity CA, a permissions CA, and for every role a key, a certificate and its permissions");
+  security_init_cmd.option("directory", security_options.directory, "Directory to write (created if missing)")
+      .required()
+      .option("--days", security_options.days, "Validity of the certificates and permissions [days]",
+              Check::range(1, 36500))
+      .flag("--force", security_options.force, "Replace identities already in the directory")
+      .flag("--quiet", security_options.quiet, "Print nothing but errors");
 
   MapOptions map_options;
   barsim::dds::CommandLine& map_cmd = app.subcommand(
@@ -85,6 +99,7 @@ int main(int argc, char** argv) {
                                  if (sim_cmd.chosen()) return sim(sim_options);
                                  if (plot_cmd.chosen()) return plot(plot_options);
                                  if (map_cmd.chosen()) return map(map_options);
+                                 if (security_cmd.chosen()) return security_init(security_options);
                                  return run(run_options);
                                }));
 }

@@ -65,7 +65,7 @@ class RunMonitor {
   RunMonitor(const dds::NodeOptions& node, const std::filesystem::path& config)
       : participant_(
             dds::open_participant({node.domain, dds::read_middleware_config(config, dds::chosen_middleware(node)), 0.0,
-                                   dds::chosen_middleware(node)})),
+                                   dds::chosen_middleware(node), dds::node_security(node, dds::Role::kLauncher, 0)})),
         statuses_(joined(*participant_, node.run_id)
                       .create_reader(dds::kStatusTopic, {.wake = dds::Wake::kBatch},
                                      [this](const dds::StatusMessage& m, const dds::SampleInfo& info) {
@@ -114,10 +114,11 @@ std::string progress_text(const RunOptions& o, const Scenario& s, const RunMonit
 /// launcher then adds what only it knows (the analysis, each process's exit
 /// status and peak memory) and writes the file again, atomically, before
 /// judging the run by it (docs/runtime.md, "The run directory").
-void complete_summary(nlohmann::json& summary, const StabilityVerdict& stability,
+void complete_summary(nlohmann::json& summary, const RunOptions& o, const StabilityVerdict& stability,
                       const std::vector<std::unique_ptr<ChildProcess>>& children,
                       const std::map<std::string, std::string>& middleware_of) {
   stability.add_to_summary(summary);
+  summary["secure"] = !dds::given_security(o.node).empty();  // DDS Security (docs/security.md)
   nlohmann::json processes = nlohmann::json::object();
   for (const auto& c : children) {
     processes[c->name()] = {{"exit_status", c->status() ? nlohmann::json(*c->status()) : nlohmann::json(nullptr)},
@@ -141,6 +142,10 @@ int run(const RunOptions& options) {
   dds::read_middleware_config(config, dds::chosen_middleware(o.node));  // fail early and clearly
   std::filesystem::create_directories(o.out / "logs");
   std::filesystem::remove(o.out / "summary.json");
+  if (o.secure && dds::given_security(o.node).empty()) {  // the run's own identities
+    o.node.security = std::filesystem::absolute(o.out / "security");
+    make_security_directory(o.node.security, 30);
+  }
   RunMonitor monitor(o.node, config);
   if (!o.quiet) fmt::print(stderr, "barsim run: run {} on domain {}\n", o.node.run_id, o.node.domain);
 
@@ -259,7 +264,7 @@ int run(const RunOptions& options) {
                  summary.value("run_id", "?"), o.node.run_id);
       return kExitFailure;
     }
-    complete_summary(summary, *stability, owned, middleware_of);
+    complete_summary(summary, o, *stability, owned, middleware_of);
     write_json_file(o.out / "summary.json", summary);
     // Every process may have exited 0 and the run still not be whole.
     const bool whole =

@@ -1,5 +1,5 @@
-// barsim-inject SCENARIO --what commands|setpoints|disturbances|mute-agent [--at-step K] [--vehicle N]
-//               [node options]
+// barsim-inject SCENARIO --what commands|setpoints|disturbances|mute-agent|race [--at-step K] [--vehicle N]
+//               [--for SECONDS] [--security-role ROLE] [node options]
 //
 // A test tool, not part of barsim: a stray publisher on a run's topics, as a
 // broken bridge or a second supervisor would be. Once the plant has published
@@ -9,9 +9,14 @@
 // one was refused, counted, and left the run unchanged. `--what mute-agent`
 // is an agent for vehicle N that says READY, matches both streams and never
 // answers a state (a bridge hung after it was given its vehicle); it leaves
-// when the plant has ended.
+// when the plant has ended. `--what race` is a stranger who knows the
+// protocol: it answers every state with commands of its own, the agents'
+// incarnations copied from barsim/assignment (what a run without DDS
+// Security cannot tell from its agents'; docs/security.md).
+// `--security-role` plays another role's identity (test_security.py).
 #include <fmt/format.h>
 
+#include <array>
 #include <cstdio>
 #include <limits>
 #include <optional>
@@ -88,7 +93,41 @@ std::vector<Injection> bad_disturbances(double t, std::uint32_t total) {
   return {{"non-finite values", disturbance(1, t, kNaN)}, {"is not in this run", disturbance(total + 1, t, 20.0)}};
 }
 
-enum class Target { kCommands, kSetpoints, kDisturbances, kMuteAgent };
+enum class Target { kCommands, kSetpoints, kDisturbances, kMuteAgent, kRace };
+
+/// A stranger racing the agents: for every state it sees, commands for both
+/// vehicles with no thrust, the incarnations copied from barsim/assignment,
+/// for `seconds` (a run without DDS Security takes them if they come first).
+void race(const dds::NodeOptions& options, double seconds, dds::ShutdownSignals& signals) {
+  dds::Node node(options, signals, dds::Role::kLauncher, 0, "inject");
+  std::optional<std::int64_t> latest;
+  std::array<std::uint32_t, kVehicles> owner{};
+  node.subscribe(dds::kStateTopic, [&](const dds::PlantSample& m, const auto&) { latest = m.step; });
+  node.subscribe(dds::kAssignmentTopic, [&](const dds::Assignment& m, const auto&) {
+    if (m.vehicle_id >= 1 && m.vehicle_id <= kVehicles) owner[static_cast<size_t>(m.vehicle_id - 1)] = m.incarnation;
+  });
+  dds::Publication<dds::CommandSample> commands(node.participant(), dds::kCommandTopic);
+  node.wait_until(
+      [&] { return latest.has_value() && owner[0] != 0; }, options.startup_timeout,
+      [&] { return fmt::format("saw no state and no assignment of the run within {} s", options.startup_timeout); });
+  fmt::print("inject: racing the agents from step {}\n", *latest);
+  std::fflush(stdout);
+  std::int64_t raced = -1, sent = 0;
+  try {
+    node.wait_until(
+        [&] {
+          if (*latest != raced) {
+            raced = *latest;
+            for (int v = 1; v <= kVehicles; ++v)
+              commands.write(command(v, raced, owner[static_cast<size_t>(v - 1)], 0.0));
+            sent += kVehicles;
+          }
+          return false;
+        },
+        seconds, [] { return std::string("raced long enough"); });
+  } catch (const dds::WatchdogExpired&) {}
+  fmt::print("inject: sent {} commands\n", sent);
+}
 
 /// An agent for the vehicle that is ready, is matched, and never answers.
 void mute_agent(const dds::NodeOptions& options, int vehicle, dds::ShutdownSignals& signals) {
@@ -124,9 +163,13 @@ void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step
   node.subscribe(dds::kAssignmentTopic, [&](const dds::Assignment& m, const auto&) {
     if (m.vehicle_id == 1 && m.incarnation != 0) owner = m.incarnation;
   });
-  dds::Publication<dds::CommandSample> commands(node.participant(), dds::kCommandTopic);
-  dds::Publication<SetpointEvent> setpoints(node.participant(), dds::kSetpointTopic);
-  dds::Publication<DisturbanceEvent> disturbances(node.participant(), dds::kDisturbanceTopic);
+  // Only the writer of what it injects (with DDS Security, a role may hold one and not another).
+  std::optional<dds::Publication<dds::CommandSample>> commands;
+  std::optional<dds::Publication<SetpointEvent>> setpoints;
+  std::optional<dds::Publication<DisturbanceEvent>> disturbances;
+  if (target == Target::kCommands) commands.emplace(node.participant(), dds::kCommandTopic);
+  if (target == Target::kSetpoints) setpoints.emplace(node.participant(), dds::kSetpointTopic);
+  if (target == Target::kDisturbances) disturbances.emplace(node.participant(), dds::kDisturbanceTopic);
   // Matched before the run starts (the caller starts the supervisor after
   // this line), so that no state before step K goes by unseen.
   node.wait_for_match(states, 1, "the plant's state writer", options.startup_timeout);
@@ -148,20 +191,19 @@ void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step
         [&](const auto& sample) {
           using T = std::decay_t<decltype(sample)>;
           if constexpr (std::is_same_v<T, dds::CommandSample>) {
-            commands.write(sample);
+            commands->write(sample);
           } else if constexpr (std::is_same_v<T, SetpointEvent>) {
-            setpoints.write(sample);
+            setpoints->write(sample);
           } else {
-            disturbances.write(sample);
+            disturbances->write(sample);
           }
         },
         i.sample);
     fmt::print("inject: sent a sample at step {} that must be refused: {}\n", *step, i.why);
   }
   node.unlocked([&] {
-    return commands.writer().wait_for_acks(options.step_timeout) &&
-           setpoints.writer().wait_for_acks(options.step_timeout) &&
-           disturbances.writer().wait_for_acks(options.step_timeout);
+    const auto acked = [&](auto& p) { return !p || p->writer().wait_for_acks(options.step_timeout); };
+    return acked(commands) && acked(setpoints) && acked(disturbances);
   });
   fmt::print("inject: {} samples acknowledged\n", injections.size());
 }
@@ -174,6 +216,7 @@ int main(int argc, char** argv) {
   std::int64_t at_step = 10;
   int target = static_cast<int>(Target::kCommands);
   int vehicle = 2;
+  double race_seconds = 30.0;
   barsim::dds::CommandLine command_line("barsim-inject: publishes samples barsim must refuse (a test tool)");
   command_line.node_options(options)
       .option("--at-step", at_step, "Inject once the plant published this step", barsim::dds::Check::non_negative())
@@ -182,12 +225,16 @@ int main(int argc, char** argv) {
           {{"commands", static_cast<int>(Target::kCommands)},
            {"setpoints", static_cast<int>(Target::kSetpoints)},
            {"disturbances", static_cast<int>(Target::kDisturbances)},
-           {"mute-agent", static_cast<int>(Target::kMuteAgent)}},
-          "What to inject: commands (default), setpoints, disturbances, or a mute agent")
-      .option("--vehicle", vehicle, "The mute agent's vehicle", barsim::dds::Check::range(1, 2));
+           {"mute-agent", static_cast<int>(Target::kMuteAgent)},
+           {"race", static_cast<int>(Target::kRace)}},
+          "What to inject: commands (default), setpoints, disturbances, a mute agent, or race the agents")
+      .option("--vehicle", vehicle, "The mute agent's vehicle", barsim::dds::Check::range(1, 2))
+      .option("--for", race_seconds, "race: for this long [s]", barsim::dds::Check::positive())
+      .option("--security-role", options.security_role, "With --security: use this role's identity");
   if (const auto status = command_line.parse(argc, argv)) return *status;
   return barsim::dds::run_main("barsim-inject", [&] {
     if (static_cast<Target>(target) == Target::kMuteAgent) return mute_agent(options, vehicle, signals);
+    if (static_cast<Target>(target) == Target::kRace) return race(options, race_seconds, signals);
     inject(options, static_cast<Target>(target), at_step, signals);
   });
 }

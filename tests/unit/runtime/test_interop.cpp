@@ -23,7 +23,7 @@ namespace barsim::dds {
 namespace {
 
 std::unique_ptr<Participant> joined(Middleware middleware, int domain) {
-  auto p = open_participant({domain, test::loopback_config_text(middleware), 1.0, middleware});
+  auto p = open_participant({domain, test::loopback_config_text(middleware), 1.0, middleware, {}});
   p->join_run(run_partition("interop"));
   return p;
 }

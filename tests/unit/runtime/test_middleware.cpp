@@ -25,7 +25,8 @@ namespace {
 /// A participant of `middleware` in the run; domains 211-216 for Cyclone, 224-229 for Fast DDS.
 std::unique_ptr<Participant> participant_in(Middleware middleware, int test, const std::string& run_id = "test") {
   const int domain = (middleware == Middleware::kFastdds ? 224 : 211) + test;
-  std::unique_ptr<Participant> p = open_participant({domain, test::loopback_config_text(middleware), 1.0, middleware});
+  std::unique_ptr<Participant> p =
+      open_participant({domain, test::loopback_config_text(middleware), 1.0, middleware, {}});
   p->join_run(run_partition(run_id));
   return p;
 }

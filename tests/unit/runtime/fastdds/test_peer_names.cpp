@@ -66,8 +66,8 @@ TEST(PeerNames, AParticipantOpensAndTalksWithANameThatDoesNotResolveAmongItsPeer
   std::string config = test::loopback_config_text(Middleware::kFastdds);
   const std::string list = "<initialPeersList>";
   config.insert(config.find(list) + list.size(), udpv4("recorder.barsim.invalid"));
-  auto from = open_participant({223, config, 1.0, Middleware::kFastdds});
-  auto to = open_participant({223, config, 1.0, Middleware::kFastdds});
+  auto from = open_participant({223, config, 1.0, Middleware::kFastdds, {}});
+  auto to = open_participant({223, config, 1.0, Middleware::kFastdds, {}});
   from->join_run(run_partition("peer-names"));
   to->join_run(run_partition("peer-names"));
   std::vector<int> described;
