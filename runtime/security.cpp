@@ -12,24 +12,16 @@
 #include <memory>
 
 #include "runtime/main_support.hpp"
+#include "runtime/peers.hpp"
 #include "runtime/topics.hpp"
 
 namespace barsim::dds {
 
 std::string security_role(Role role, int id) {
-  switch (role) {
-    case Role::kPlant:
-      return "plant";
-    case Role::kAgent:
-      return fmt::format("agent{}", id);
-    case Role::kSupervisor:
-      return "supervisor";
-    case Role::kRecorder:
-      return "recorder";
-    case Role::kLauncher:
-      return "monitor";
-  }
-  return "?";
+  if (role == Role::kLauncher) return "monitor";  // barsim run's participant
+  std::string name = role_name(role, id);         // "agent 1" -> "agent1"
+  name.erase(std::remove(name.begin(), name.end(), ' '), name.end());
+  return name;
 }
 
 SecurityFiles security_files(const std::filesystem::path& dir, std::string_view role) {

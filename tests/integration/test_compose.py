@@ -2,7 +2,8 @@
 project runs with one container per process: with the host-network override
 (the paper's experiment, byte for byte what `barsim sim` gives; a run that
 stops; vehicle 2 flown by a bridge outside the project) and on its own
-network with discovery by service name. Its exit status is the
+network with discovery by service name, also with DDS Security
+(docker-compose.secure.yml). Its exit status is the
 supervisor's; containers, networks and volumes are removed on every path."""
 import filecmp
 import os
@@ -11,8 +12,8 @@ import socket
 import tempfile
 import unittest
 
-from barsim_testlib import SCENARIOS, Processes, TempDirTestCase, binary, node_args, read_json, run
-from container_engine import ComposeProject, ContainerEngine
+from barsim_testlib import INTEGRATION_SCENARIOS, SCENARIOS, Processes, TempDirTestCase, binary, node_args, read_json, run
+from container_engine import DOCKER_DIR, ComposeProject, ContainerEngine
 from test_experiment import ExperimentChecks
 
 IMAGE = "barsim:compose-test"
@@ -53,13 +54,13 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         cls.engine.__exit__(None, None, None)
         cls.engine_dir.cleanup()
 
-    def compose_run(self, name, scenario, domain, host_network=True, up_options=(), overrides=()):
+    def compose_run(self, name, scenario, domain, host_network=True, up_options=(), overrides=(), settings=None):
         """Runs the project to its end: returns the result of `up` and the
         run directory copied out of the volume, after checking that `down`
         left no container, network or volume of the project."""
         project = ComposeProject(self.engine, f"{name}{os.getpid()}",
                                  {"BARSIM_SCENARIO": str(scenario), "BARSIM_DOMAIN": str(domain),
-                                  "BARSIM_IMAGE": IMAGE}, host_network, overrides)
+                                  "BARSIM_IMAGE": IMAGE, **(settings or {})}, host_network, overrides)
         try:
             up = project.compose("up", "--no-build", "--exit-code-from", "supervisor", *up_options, timeout=600)
             out = self.tmp / name
@@ -122,6 +123,24 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         self.check_experiment(up, out)
         self.assertNotIn("agent2_1", up.stdout)
         self.assertIn("agent 2: done at step 13000", procs.output(bridge))
+
+    def test_the_secure_project_runs_the_trajectory_of_sim(self):
+        """docker-compose.secure.yml: each service with its own identity only
+        (docs/security.md), on the project's network: byte for byte barsim sim."""
+        identities = self.tmp / "identities"
+        made = run([binary("barsim"), "security", "init", str(identities), "--quiet"], timeout=120)
+        self.assertEqual(made.returncode, 0, made)
+        scenario = INTEGRATION_SCENARIOS / "faults.toml"
+        up, out = self.compose_run("barsimsecure", scenario, 143, host_network=False,
+                                   overrides=(DOCKER_DIR / "docker-compose.secure.yml",),
+                                   settings={"BARSIM_SECURITY_DIR": str(identities)})
+        self.assertEqual(up.returncode, 0, up)
+        self.assertEqual(read_json(out / "summary.json")["status"], "completed")
+        sim = self.tmp / "sim"
+        result = run([binary("barsim"), "sim", str(scenario), "--out", str(sim), "--no-plots", "--quiet"])
+        self.assertEqual(result.returncode, 0, result)
+        self.assertTrue(filecmp.cmp(sim / "trajectory.csv", out / "trajectory.csv", shallow=False),
+                        "the secure project's trajectory differs from barsim sim's")
 
     def test_a_run_that_stops_exits_with_the_supervisors_status_and_a_complete_run_directory(self):
         scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]")
