@@ -4,6 +4,7 @@
 # identities first, then add this file:
 #
 #   barsim security init docker/security
+#   sudo chown 10001 docker/security/*/key.pem   (the image's user reads its key)
 #   docker-compose -f docker/docker-compose.yml -f docker/docker-compose.secure.yml up --build --exit-code-from supervisor
 #
 # BARSIM_SECURITY_DIR: where `barsim security init` wrote (./security, beside

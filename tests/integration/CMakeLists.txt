@@ -29,6 +29,7 @@ barsim_add_integration_test(test_faults)
 barsim_add_integration_test(test_integrity)
 barsim_add_integration_test(test_bridge_kit)
 barsim_add_integration_test(test_security)
+barsim_add_integration_test(test_hosts)
 
 # Under the sanitizers (the debug preset): a lockstep run of the five
 # processes on each middleware, byte-identical to barsim sim (scripts/test.sh

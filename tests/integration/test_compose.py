@@ -20,6 +20,7 @@ IMAGE = "barsim:compose-test"
 BUILD_STAGE_IMAGE = "barsim-build:compose-test"
 RUN_DIR = "/var/lib/barsim/run"
 EXPERIMENT = SCENARIOS / "experiment.toml"
+IMAGE_UID = 10001  # the user barsim of docker/Dockerfile
 
 
 def on_fastdds(service):
@@ -130,6 +131,8 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         identities = self.tmp / "identities"
         made = run([binary("barsim"), "security", "init", str(identities), "--quiet"], timeout=120)
         self.assertEqual(made.returncode, 0, made)
+        for key in identities.glob("*/key.pem"):  # the image's user reads its key (docs/docker.md)
+            os.chown(key, IMAGE_UID, -1)
         scenario = INTEGRATION_SCENARIOS / "faults.toml"
         up, out = self.compose_run("barsimsecure", scenario, 143, host_network=False,
                                    overrides=(DOCKER_DIR / "docker-compose.secure.yml",),

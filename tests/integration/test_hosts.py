@@ -1,0 +1,111 @@
+"""A run across hosts (docs/deployment.md): plant, both agents, supervisor
+and recorder each on a host of its own (a network namespace with its own
+address, tests/integration/network_hosts.py), each with the configuration
+`barsim dds-config` makes for its host, give the trajectory of barsim sim
+byte for byte, with and without DDS Security; and network faults: an agent's
+host or the recorder's off the network for 2 s (lockstep pauses, the same
+processes resume, no row is lost) and 5 % of packets lost on every host
+(lockstep stays byte-identical; the throughput is printed). Needs root;
+skipped with the reason otherwise."""
+import filecmp
+import re
+import time
+import unittest
+
+from barsim_testlib import INTEGRATION_SCENARIOS, Processes, TempDirTestCase, binary, read_json, run
+from network_hosts import Hosts, can_make_hosts
+
+FAULTS = INTEGRATION_SCENARIOS / "faults.toml"
+LONG = 150.0  # [s] 15000 steps: long enough to cut a link in the middle
+ROLES = {"plant": ["barsim-plant"], "agent1": ["barsim-uav-agent", "--vehicle", "1"],
+         "agent2": ["barsim-uav-agent", "--vehicle", "2"], "supervisor": ["barsim-supervisor"],
+         "recorder": ["barsim-recorder", "--out"]}
+
+
+@unittest.skipIf(can_make_hosts() is not None, can_make_hosts() or "")
+class HostsTest(TempDirTestCase):
+    def host_config(self, hosts, name):
+        path = self.tmp / f"cyclonedds-{name}.xml"
+        peers = [a for other in ROLES if other != name for a in ("--peer", hosts.address(other))]
+        made = run([binary("barsim"), "dds-config", "--interface", hosts.address(name), *peers, "--out", str(path)])
+        self.assertEqual(made.returncode, 0, made)
+        return path
+
+    def run_across_hosts(self, subnet, run_id, *extra, during=None, lossy_percent=0):
+        """The five processes on five hosts; the recorder's run directory and
+        the processes' output. during(hosts, out) runs while they do; with
+        lossy_percent, every host drops that share of its incoming packets
+        at random (the kernel's packet filter: iptables' statistic match)."""
+        out = self.tmp / f"run-{subnet}"
+        with Hosts(ROLES, subnet) as hosts, Processes(self.tmp) as procs:
+            if lossy_percent:
+                for name in ROLES:
+                    hosts.drop_incoming(name, lossy_percent / 100.0)
+            started = {}
+            for name, (program, *args) in ROLES.items():
+                if name == "recorder":
+                    args = [*args, str(out)]
+                started[name] = procs.start(f"{name}-{subnet}", [
+                    *hosts.exec_prefix(name), binary(program), str(FAULTS), *args, "--domain", "7", "--run-id", run_id,
+                    "--dds-config", str(self.host_config(hosts, name)), "--startup-timeout", "30", *extra])
+            if during:
+                during(hosts, out)
+            for name, p in started.items():
+                self.assertEqual(procs.wait(p, 180), 0, f"{name}:\n{procs.output(p)}")
+            self.assertIn(f"(run {run_id}", procs.output(started["recorder"]))
+            said = {name: procs.output(p) for name, p in started.items()}
+        return out, said
+
+    def assert_like_sim(self, out, duration=None):
+        sim = self.tmp / f"sim-{duration}"
+        if not sim.exists():
+            simmed = run([binary("barsim"), "sim", str(FAULTS), "--out", str(sim), "--no-plots", "--quiet",
+                          *(["--duration", str(duration)] if duration else [])])
+            self.assertEqual(simmed.returncode, 0, simmed)
+        self.assertEqual(read_json(out / "summary.json")["status"], "completed")
+        self.assertTrue(filecmp.cmp(sim / "trajectory.csv", out / "trajectory.csv", shallow=False),
+                        "the run across hosts differs from barsim sim")
+
+    def test_a_run_across_five_hosts_is_the_trajectory_of_sim(self):
+        out, _ = self.run_across_hosts(1, "40575a000001")
+        self.assert_like_sim(out)
+
+    def test_a_secure_run_across_five_hosts_is_the_trajectory_of_sim(self):
+        identities = self.tmp / "identities"
+        made = run([binary("barsim"), "security", "init", str(identities), "--quiet"], timeout=120)
+        self.assertEqual(made.returncode, 0, made)
+        out, _ = self.run_across_hosts(2, "40575a000002", "--security", str(identities))
+        self.assert_like_sim(out)
+
+    def cut_off(self, host, seconds, after_rows=3000):
+        """A during() that takes host's link down for seconds once the recorder has rows."""
+        def during(hosts, out):
+            csv = out / "trajectory.csv"
+            deadline = time.monotonic() + 60
+            while time.monotonic() < deadline and (not csv.exists() or csv.read_text().count("\n") < after_rows):
+                time.sleep(0.02)
+            hosts.set_link(host, False)
+            time.sleep(seconds)
+            hosts.set_link(host, True)
+        return during
+
+    def test_an_agents_host_off_the_network_for_2_s_pauses_the_run_and_it_completes_as_sim(self):
+        out, said = self.run_across_hosts(3, "40575a000003", "--duration", str(LONG), "--liveliness-lease", "4",
+                                          during=self.cut_off("agent1", 2.0))
+        self.assert_like_sim(out, LONG)
+
+    def test_the_recorders_host_off_the_network_for_2_s_loses_no_row(self):
+        out, said = self.run_across_hosts(4, "40575a000004", "--duration", str(LONG), "--liveliness-lease", "4",
+                                          during=self.cut_off("recorder", 2.0))
+        self.assert_like_sim(out, LONG)
+        self.assertEqual(read_json(out / "summary.json")["missing_rows"], [])
+
+    def test_five_percent_of_packets_lost_on_every_host_keeps_lockstep_byte_identical(self):
+        out, said = self.run_across_hosts(5, "40575a000005", "--duration", "5", lossy_percent=5)
+        self.assert_like_sim(out, 5.0)
+        rate = re.search(r"([0-9.]+) steps/s", said["plant"])
+        self.assertIsNotNone(rate, said["plant"])
+        print(f"\nlockstep with 5 % packet loss on every host: {rate.group(1)} steps/s", flush=True)
+
+if __name__ == "__main__":
+    unittest.main()
