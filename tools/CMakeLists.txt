@@ -4,7 +4,7 @@ add_executable(barsim
   barsim/analyze_command.cpp
   barsim/analysis_json.cpp
   barsim/child_process.cpp
-  barsim/dds_config_command.cpp
+  barsim/hosts_config_command.cpp
   barsim/map_command.cpp
   barsim/progress_line.cpp
   barsim/run_command.cpp

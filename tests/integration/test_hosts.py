@@ -77,26 +77,43 @@ class HostsTest(TempDirTestCase):
         out, _ = self.run_across_hosts(2, "40575a000002", "--security", str(identities))
         self.assert_like_sim(out)
 
-    def cut_off(self, host, seconds, after_rows=3000):
-        """A during() that takes host's link down for seconds once the recorder has rows."""
+    def cut_off(self, host, seconds, rows_at_cut, after_rows=3000):
+        """A during() that takes host's link down for seconds once the
+        recorder has after_rows rows; it appends the rows written when the
+        link went down to rows_at_cut."""
         def during(hosts, out):
             csv = out / "trajectory.csv"
+
+            def rows():
+                return csv.read_text().count("\n") if csv.exists() else 0
             deadline = time.monotonic() + 60
-            while time.monotonic() < deadline and (not csv.exists() or csv.read_text().count("\n") < after_rows):
+            while time.monotonic() < deadline and rows() < after_rows:
                 time.sleep(0.02)
             hosts.set_link(host, False)
+            rows_at_cut.append(rows())
             time.sleep(seconds)
             hosts.set_link(host, True)
         return during
 
+    def assert_paused(self, rows_at_cut, said, seconds):
+        """The link went down mid-run, and the run took at least that long more."""
+        self.assertTrue(rows_at_cut and 0 < rows_at_cut[0] < LONG * 100, rows_at_cut)
+        wall = re.search(r"in ([0-9.]+) s wall", said["plant"])
+        self.assertIsNotNone(wall, said["plant"])
+        self.assertGreater(float(wall.group(1)), seconds, said["plant"])
+
     def test_an_agents_host_off_the_network_for_2_s_pauses_the_run_and_it_completes_as_sim(self):
+        rows_at_cut = []
         out, said = self.run_across_hosts(3, "40575a000003", "--duration", str(LONG), "--liveliness-lease", "4",
-                                          during=self.cut_off("agent1", 2.0))
+                                          during=self.cut_off("agent1", 2.0, rows_at_cut))
+        self.assert_paused(rows_at_cut, said, 2.0)
         self.assert_like_sim(out, LONG)
 
     def test_the_recorders_host_off_the_network_for_2_s_loses_no_row(self):
+        rows_at_cut = []
         out, said = self.run_across_hosts(4, "40575a000004", "--duration", str(LONG), "--liveliness-lease", "4",
-                                          during=self.cut_off("recorder", 2.0))
+                                          during=self.cut_off("recorder", 2.0, rows_at_cut))
+        self.assertTrue(rows_at_cut and 0 < rows_at_cut[0] < LONG * 100, rows_at_cut)
         self.assert_like_sim(out, LONG)
         self.assertEqual(read_json(out / "summary.json")["missing_rows"], [])
 
@@ -106,6 +123,7 @@ class HostsTest(TempDirTestCase):
         rate = re.search(r"([0-9.]+) steps/s", said["plant"])
         self.assertIsNotNone(rate, said["plant"])
         print(f"\nlockstep with 5 % packet loss on every host: {rate.group(1)} steps/s", flush=True)
+
 
 if __name__ == "__main__":
     unittest.main()

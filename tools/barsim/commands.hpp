@@ -78,15 +78,15 @@ int security_init(const SecurityInitOptions& options);
 /// What security_init writes, into dir (created), valid for days.
 void make_security_directory(const std::filesystem::path& dir, int days);
 
-struct DdsConfigOptions {
+struct HostsConfigOptions {
   std::string interface;           ///< this host's IPv4 address
   std::vector<std::string> peers;  ///< the other hosts' addresses
   int max_participant_index = 20;  ///< participants per host
   std::filesystem::path out;       ///< empty: standard output
 };
 /// The Cyclone DDS configuration of one host of a run across hosts (docs/deployment.md).
-std::string cyclone_hosts_config(const DdsConfigOptions& options);
-int dds_config(const DdsConfigOptions& options);
+std::string cyclone_hosts_config(const HostsConfigOptions& options);
+int hosts_config(const HostsConfigOptions& options);
 
 struct PlotOptions {
   std::filesystem::path directory;

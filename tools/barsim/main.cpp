@@ -87,15 +87,15 @@ int main(int argc, char** argv) {
       .flag("--quiet", map_options.quiet, "No progress bar")
       .flag("--no-plots", map_options.no_plots, "Write map.csv and map.json only");
 
-  DdsConfigOptions dds_config_options;
-  barsim::dds::CommandLine& dds_config_cmd = app.subcommand(
+  HostsConfigOptions hosts_config_options;
+  barsim::dds::CommandLine& hosts_config_cmd = app.subcommand(
       "dds-config", "The Cyclone DDS configuration of one host of a run across hosts (docs/deployment.md)");
-  dds_config_cmd.option("--interface", dds_config_options.interface, "This host's IPv4 address")
+  hosts_config_cmd.option("--interface", hosts_config_options.interface, "This host's IPv4 address")
       .required()
-      .option("--peer", dds_config_options.peers, "Another host's IPv4 address (repeatable)")
-      .option("--max-participants", dds_config_options.max_participant_index,
+      .option("--peer", hosts_config_options.peers, "Another host's IPv4 address (repeatable)")
+      .option("--max-participants", hosts_config_options.max_participant_index,
               "Participants on this host at most (participant indices 0 to N)", Check::range(1, 120))
-      .option("--out", dds_config_options.out, "File to write (default: standard output)");
+      .option("--out", hosts_config_options.out, "File to write (default: standard output)");
 
   PlotOptions plot_options;
   barsim::dds::CommandLine& plot_cmd = app.subcommand("plot", "Draw the figures of a run directory (PNG files in it)");
@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
                                  if (plot_cmd.chosen()) return plot(plot_options);
                                  if (map_cmd.chosen()) return map(map_options);
                                  if (security_cmd.chosen()) return security_init(security_options);
-                                 if (dds_config_cmd.chosen()) return dds_config(dds_config_options);
+                                 if (hosts_config_cmd.chosen()) return hosts_config(hosts_config_options);
                                  return run(run_options);
                                }));
 }

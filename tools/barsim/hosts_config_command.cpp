@@ -25,7 +25,7 @@ std::string ipv4(const std::string& text, const char* option) {
 
 }  // namespace
 
-std::string cyclone_hosts_config(const DdsConfigOptions& o) {
+std::string cyclone_hosts_config(const HostsConfigOptions& o) {
   std::string peers;
   for (const std::string& p : o.peers) peers += fmt::format("        <Peer address=\"{}\"/>\n", ipv4(p, "--peer"));
   return fmt::format(R"(<?xml version="1.0" encoding="UTF-8"?>
@@ -56,7 +56,7 @@ std::string cyclone_hosts_config(const DdsConfigOptions& o) {
                      ipv4(o.interface, "--interface"), o.max_participant_index, peers);
 }
 
-int dds_config(const DdsConfigOptions& o) {
+int hosts_config(const HostsConfigOptions& o) {
   const std::string text = cyclone_hosts_config(o);
   if (o.out.empty()) {
     fmt::print("{}", text);
