@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/analysis/loop_states.hpp"
+#include "core/analysis/predicted_blocks.hpp"
 #include "core/analysis/routh.hpp"
 #include "core/control/integral_equilibrium.hpp"
 #include "core/model/constraints.hpp"
@@ -122,10 +123,6 @@ std::pair<std::vector<Seed>, std::vector<Prediction>> normal_force_section(const
   return {seeds, blocks};
 }
 
-double relative_difference(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected) {
-  return (actual - expected).cwiseAbs().maxCoeff() / std::max(1.0, expected.cwiseAbs().maxCoeff());
-}
-
 }  // namespace
 
 std::optional<std::string> companion_section_problem(const Model& model,
@@ -184,9 +181,9 @@ SectionComparison compare_with_companion_section(const Model& model,
     const Prediction& p = predictions[b];
     const auto n = static_cast<int>(p.block.rows());
     BlockComparison c{p.name, p.equation, p.exact, T.block(offset, offset, n, n), p.block, 0.0};
-    c.mismatch = relative_difference(c.actual, c.predicted);
-    (c.exact ? out.max_exact_mismatch : out.max_leading_order_mismatch) =
-        std::max(c.exact ? out.max_exact_mismatch : out.max_leading_order_mismatch, c.mismatch);
+    c.mismatch = block_mismatch(c.actual, c.predicted);
+    double& worst = c.exact ? out.max_exact_mismatch : out.max_leading_order_mismatch;
+    worst = std::max(worst, c.mismatch);
     for (int i = 0; i < n; ++i) group[static_cast<size_t>(offset + i)] = static_cast<int>(b);
     out.blocks.push_back(std::move(c));
     offset += n;

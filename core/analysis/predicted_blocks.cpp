@@ -1,5 +1,7 @@
 #include "core/analysis/predicted_blocks.hpp"
 
+#include <algorithm>
+
 #include "core/analysis/routh.hpp"
 
 namespace barsim {
@@ -47,6 +49,10 @@ PredictedBlocks predicted_blocks(const MotionConstants& c, const BaseGains& k) {
   b.block[static_cast<size_t>(Motion::kY)] = gamma5(c.q_y, c.f_p_y, k.k_r, k.kp_y, k.kd_y);
   b.block[static_cast<size_t>(Motion::kPsi)] = gamma5(c.q_psi, c.f_p_psi, k.k_r, k.kp_y, k.kd_y);
   return b;
+}
+
+double block_mismatch(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& predicted) {
+  return (actual - predicted).cwiseAbs().maxCoeff() / std::max(1.0, predicted.cwiseAbs().maxCoeff());
 }
 
 }  // namespace barsim

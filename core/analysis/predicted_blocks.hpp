@@ -30,4 +30,7 @@ struct PredictedBlocks {
 /// A_y = Gamma5(q_y, (f_p,y, k_r), (kp_y, kd_y)), A_psi = Gamma5(q_psi, (f_p,psi, k_r), (kp_y, kd_y)) (93).
 PredictedBlocks predicted_blocks(const MotionConstants& c, const BaseGains& k);
 
+/// How far an actual block is from its prediction: max |actual - predicted| / max(1, max |predicted|).
+double block_mismatch(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& predicted);
+
 }  // namespace barsim

@@ -35,12 +35,9 @@ void add_input_bound_conditions(const Model& model, const std::array<ControllerP
 /// Eigenvalues of the projected Jacobian over the states in the loop (all 32
 /// in the case of Theorem 29).
 EigenvalueList loop_eigenvalues(const Matrix32& A, const std::array<ControllerParameters, kVehicles>& controllers) {
-  if (all_states_in_loop(controllers)) return sorted_eigenvalues(A);
-  return sorted_eigenvalues(restrict_to(A, loop_states(controllers)));
-}
-
-double max_relative_block_difference(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected) {
-  return (actual - expected).cwiseAbs().maxCoeff() / std::max(1.0, expected.cwiseAbs().maxCoeff());
+  const std::vector<int> states = loop_states(controllers);
+  if (states.size() == static_cast<size_t>(state_index::kFull)) return sorted_eigenvalues(A);
+  return sorted_eigenvalues(restrict_to(A, states));
 }
 
 /// The blocks of companion eqs. 87, 93, 99 against P A P^-1 (paper eq. 22).
@@ -57,8 +54,7 @@ void compare_theorem_blocks(const Model& model, const Matrix32& A, const Constra
     r.predicted_eigenvalues.insert(r.predicted_eigenvalues.end(), r.block_eigenvalues[k].begin(),
                                    r.block_eigenvalues[k].end());
     r.predicted_hurwitz = r.predicted_hurwitz && routh_hurwitz(controllable_form_coefficients(block)).hurwitz;
-    r.max_block_mismatch =
-        std::max(r.max_block_mismatch, max_relative_block_difference(r.decomposition.block[k], block));
+    r.max_block_mismatch = std::max(r.max_block_mismatch, block_mismatch(r.decomposition.block[k], block));
   }
   sort_eigenvalues(r.predicted_eigenvalues);
   r.max_eigenvalue_mismatch = max_matched_difference(r.jacobian_eigenvalues, r.predicted_eigenvalues);

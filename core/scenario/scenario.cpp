@@ -125,16 +125,6 @@ void check_input_bound(TomlTable& control, const Model& model, const std::array<
   }
 }
 
-/// Whether each vehicle is fully actuated ([[control.vehicle]] actuation = "full").
-std::array<bool, kVehicles> read_actuation(TomlTable& control) {
-  std::array<bool, kVehicles> full{false, false};
-  for (TomlTable& entry : control.array_of_tables("vehicle")) {
-    const auto id = entry.integer("id", std::nullopt, 1, 2);
-    full[static_cast<size_t>(id - 1)] = entry.text("actuation", "under", {"under", "full"}) == "full";
-  }
-  return full;
-}
-
 /// The gains of a key table, k_r refused and ideal when the vehicles the
 /// table is for are all fully actuated.
 template <typename Gains, size_t N>
@@ -154,11 +144,7 @@ ControlSettings read_control(TomlTable& top, const Model& model) {
   ControlSettings c;
   const std::string mode = control->text("gains", "designed", {"designed", "explicit"});
   c.mode = mode == "explicit" ? GainMode::kExplicit : GainMode::kDesigned;
-  const std::array<bool, kVehicles> full = read_actuation(*control);
-  VehicleGainsPair gains{};
-  if (c.mode == GainMode::kDesigned) {
-    c.base = read_gains_for(*control, kBaseGainKeys, full[0] && full[1]);
-  } else {
+  if (c.mode == GainMode::kExplicit) {
     refuse_gain_keys(*control, kBaseGainKeys,
                      "base gains are not used with gains = \"explicit\"; give each vehicle's gains in "
                      "[[control.vehicle]] instead");
@@ -166,9 +152,11 @@ ControlSettings read_control(TomlTable& top, const Model& model) {
   const double bar_mass_estimate = control->number("bar_mass_estimate", 0.0, NumberRange::non_negative());
   const SaturationLimits saturation = read_saturation(*control);
   std::array<double, kVehicles> mass_estimate{model.m_vehicle(0), model.m_vehicle(1)};
+  std::array<bool, kVehicles> full{false, false};  ///< actuation = "full"
+  VehicleGainsPair gains{};
   for_each_vehicle_entry(*control, "vehicle", c.mode == GainMode::kExplicit, [&](int i, TomlTable& entry) {
     mass_estimate[i] = entry.number("mass_estimate", model.m_vehicle(i), NumberRange::positive());
-    entry.text("actuation", "under", {"under", "full"});  // read by read_actuation
+    full[static_cast<size_t>(i)] = entry.text("actuation", "under", {"under", "full"}) == "full";
     if (c.mode == GainMode::kExplicit) {
       gains[i] = read_gains_for(entry, kVehicleGainKeys, full[static_cast<size_t>(i)]);
     } else {
@@ -176,6 +164,7 @@ ControlSettings read_control(TomlTable& top, const Model& model) {
     }
     entry.reject_unknown_keys();
   });
+  if (c.mode == GainMode::kDesigned) c.base = read_gains_for(*control, kBaseGainKeys, full[0] && full[1]);
   for (int i = 0; i < kVehicles; ++i) {
     const double needed =
         std::abs(hover_input(model, i, bar_mass_estimate, mass_estimate[i])(2) - equilibrium_input(model, i)(2)) /

@@ -40,7 +40,8 @@ fs::path openssl_program() {
 
 /// Runs openssl with args, its output into log; throws with the log's text on failure.
 void openssl(const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<std::string> argv{openssl_program().string()};
+  static const fs::path program = openssl_program();  // looked up once per process
+  std::vector<std::string> argv{program.string()};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> raw;
   for (std::string& a : argv) raw.push_back(a.data());
