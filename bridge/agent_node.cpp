@@ -29,7 +29,7 @@ AgentNode::AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& sign
       law_(made(make_law, vehicle_description_)),
       described_(described_parameters(law_->parameters())),
       node_(options, signals, dds::Role::kAgent, vehicle, fmt::format("agent {}", vehicle)),
-      commands_(node_.participant(), dds::kCommandTopic),
+      commands_(node_.participant(), dds::command_topic(vehicle)),
       descriptions_(node_.participant(), dds::kVehicleTopic),
       reports_(node_.participant(), dds::Role::kAgent, vehicle, node_.origin()),
       setpoint_intake_("setpoint", scenario_.setpoints, scenario_.simulation.duration) {

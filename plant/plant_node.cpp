@@ -41,8 +41,11 @@ PlantNode::PlantNode(const dds::NodeOptions& options, const PlantOptions& plant_
       disturbance_intake_("disturbance", scenario_.disturbances, scenario_.simulation.duration),
       gate_(disturbance_intake_.ledger(), static_cast<std::int64_t>(trajectory_.buffer().capacity() / 2)) {
   using Wake = dds::Node::Wake;
-  commands_ = &node_.subscribe(dds::kCommandTopic, [this](const auto& m, const auto& info) { on_command(m, info); },
-                               {.wake = Wake::kListener});
+  for (int id = 1; id <= kVehicles; ++id) {
+    commands_[static_cast<size_t>(id - 1)] = &node_.subscribe(
+        dds::command_topic(id), [this, id](const auto& m, const auto& info) { on_command(m, info, id); },
+        {.wake = Wake::kListener});
+  }
   node_.subscribe(dds::kGrantTopic, [this](const auto& m, const auto&) { gate_.set_grant(m); },
                   {.wake = Wake::kListener});
   node_.subscribe(dds::kDisturbanceTopic, [this](const auto& m, const auto&) { on_disturbance(m); },
@@ -69,7 +72,7 @@ void PlantNode::reject(const std::string& reason, std::int64_t step) {
   reports_.rejected(dds::ReportKind::kCommand, 0, step, reason);
 }
 
-void PlantNode::on_command(const dds::CommandSample& c, const dds::SampleInfo& info) {
+void PlantNode::on_command(const dds::CommandSample& c, const dds::SampleInfo& info, int topic_vehicle) {
   // The policy (docs/reliability.md): a rejected command is dropped and
   // counted; the plant keeps waiting for a valid one (lockstep, up to the
   // step timeout) or holds the previous one (realtime).
@@ -78,7 +81,8 @@ void PlantNode::on_command(const dds::CommandSample& c, const dds::SampleInfo& i
     const Vehicle& held = vehicles_[static_cast<size_t>(c.vehicle_id - 1)];
     if (held.valid) newest = held.command.step;
   }
-  if (const auto reason = admission_.reason_to_reject(c, roster_, k_, newest)) return reject(*reason, k_);
+  if (const auto reason = admission_.reason_to_reject(c, topic_vehicle, roster_, k_, newest))
+    return reject(*reason, k_);
   Vehicle& v = vehicles_[static_cast<size_t>(c.vehicle_id - 1)];
   v.command = c;
   v.received = info.source_time_ns;
@@ -215,7 +219,11 @@ void PlantNode::start() {
   recording_ = run_->recorder;
   gate_.set_recording(recording_);
   node_.wait_for_match(states_.writer(), 2, "the agents' state readers", options_.startup_timeout);
-  node_.wait_for_match(*commands_, 2, "the agents' command writers", options_.startup_timeout);
+  for (int id = 1; id <= kVehicles; ++id) {
+    node_.wait_for_match(*commands_[static_cast<size_t>(id - 1)], 1,
+                         fmt::format("agent {}'s command writer ({})", id, dds::command_topic(id).name),
+                         options_.startup_timeout);
+  }
   if (recording_) {
     node_.wait_for_match(trajectory_.writer(), 1, "the recorder's trajectory reader", options_.startup_timeout);
   }
@@ -238,7 +246,10 @@ dds::LockstepGate::Answers PlantNode::answers() const {
 
 bool PlantNode::answered(std::int64_t k) const { return dds::LockstepGate::answered(k, answers()); }
 
-bool PlantNode::streams_matched() const { return states_.writer().matched() >= 2 && commands_->matched() >= 2; }
+bool PlantNode::streams_matched() const {
+  return states_.writer().matched() >= 2 &&
+         std::all_of(commands_.begin(), commands_.end(), [](const dds::Reader* r) { return r->matched() >= 1; });
+}
 
 void PlantNode::wait_for_grant(std::int64_t k, double timeout) {
   node_.wait_until(

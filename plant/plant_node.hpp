@@ -79,7 +79,7 @@ class PlantNode : private dds::Lifecycle {
     std::optional<std::chrono::steady_clock::time_point> held_since;
   };
 
-  void on_command(const dds::CommandSample& c, const dds::SampleInfo& info);
+  void on_command(const dds::CommandSample& c, const dds::SampleInfo& info, int topic_vehicle);
   void reject(const std::string& reason, std::int64_t step);
   void on_disturbance(const DisturbanceEvent& e);
   void on_recorded(const dds::Recorded& m);
@@ -147,9 +147,9 @@ class PlantNode : private dds::Lifecycle {
   std::int64_t last_step_;
   bool lockstep_;
   dds::Node node_;
-  const dds::Reader* commands_ = nullptr;
-  dds::Publication<dds::PlantSample> states_;  ///< per step, for the agents
-  dds::TrajectoryBatcher trajectory_;          ///< the same samples in batches, kept for the recorder
+  std::array<const dds::Reader*, kVehicles> commands_{};  ///< one per vehicle, on its own topic
+  dds::Publication<dds::PlantSample> states_;             ///< per step, for the agents
+  dds::TrajectoryBatcher trajectory_;                     ///< the same samples in batches, kept for the recorder
   dds::Publication<dds::Progress> progress_;
   dds::Publication<dds::Assignment> assignments_;
   dds::Publication<dds::Incident> incidents_;

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "runtime/topics.hpp"
+
 namespace barsim::dds {
 namespace {
 
@@ -23,11 +25,15 @@ CommandAdmission::CommandAdmission(const Model& model, ClockMode clock, double m
   }
 }
 
-std::optional<std::string> CommandAdmission::reason_to_reject(const CommandSample& c, const VehicleRoster& roster,
-                                                              std::int64_t k,
+std::optional<std::string> CommandAdmission::reason_to_reject(const CommandSample& c, int topic_vehicle,
+                                                              const VehicleRoster& roster, std::int64_t k,
                                                               std::optional<std::int64_t> newest) const {
   const int id = c.vehicle_id;
   if (id < 1 || id > kVehicles) return fmt::format("unknown vehicle id: {} (expected 1 or {})", id, kVehicles);
+  if (id != topic_vehicle) {
+    return fmt::format("on another vehicle's topic: vehicle {}'s command on {} (expected vehicle {}'s)", id,
+                       command_topic(topic_vehicle).name, topic_vehicle);
+  }
   if (!roster.owns(id, c.incarnation)) {
     return fmt::format("not from the assigned agent: vehicle {}'s command from incarnation {} ({})", id, c.incarnation,
                        roster.owner(id) ? "vehicle assigned to another agent" : "vehicle unassigned");

@@ -84,6 +84,13 @@ CommandLine& CommandLine::required() {
   return *this;
 }
 
+CommandLine& CommandLine::middleware(std::function<void(Middleware)> set, const std::string& help) {
+  std::map<std::string, int> names;
+  for (const Middleware m : kMiddlewares) names.emplace(middleware_name(m), static_cast<int>(m));
+  return choice(
+      "--dds", [set = std::move(set)](int m) { set(static_cast<Middleware>(m)); }, names, help);
+}
+
 CommandLine& CommandLine::node_options(NodeOptions& o) {
   option("scenario", o.scenario, "Scenario file (TOML)", Check::existing_file()).required();
   option("--domain", o.domain, "DDS domain id", Check::range(0, 230));
@@ -91,11 +98,8 @@ CommandLine& CommandLine::node_options(NodeOptions& o) {
          "The run to take part in (default: $BARSIM_RUN_ID; else the supervisor makes one and the others join the one "
          "run on the domain)",
          Check::custom(run_id_problem));
-  std::map<std::string, int> middlewares;
-  for (const Middleware m : kMiddlewares) middlewares.emplace(middleware_name(m), static_cast<int>(m));
-  choice(
-      "--dds", [&o](int m) { o.middleware = static_cast<Middleware>(m); }, middlewares,
-      "The middleware: cyclone or fastdds (default: $BARSIM_DDS, else cyclone)");
+  middleware([&o](Middleware m) { o.middleware = m; },
+             "The middleware: cyclone or fastdds (default: $BARSIM_DDS, else cyclone)");
   option("--dds-config", o.middleware_config,
          "The middleware's configuration: a file, or the name NAME of the project's config/cyclonedds-NAME.xml and "
          "config/fastdds-NAME.xml, for the middleware --dds chose: loopback (the default) or compose (default: "

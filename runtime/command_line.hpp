@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "runtime/middleware.hpp"
+
 namespace CLI {
 class App;
 }
@@ -63,6 +65,8 @@ class CommandLine {
   CommandLine& choice(const std::string& name, std::function<void(int)> set, const std::map<std::string, int>& names,
                       const std::string& help);
   CommandLine& flag(const std::string& name, bool& value, const std::string& help);
+  /// --dds: one of kMiddlewares by name.
+  CommandLine& middleware(std::function<void(Middleware)> set, const std::string& help);
   /// The last option or positional added must be given.
   CommandLine& required();
   /// --domain, --run-id, --dds-config, --clock, --startup-timeout,

@@ -101,7 +101,7 @@ struct StateBatch {
   std::vector<PlantSample> states;              ///< at most kCapacity, in step order
 };
 
-/// A vehicle command as it travels: who sent it and for which step (barsim/command).
+/// A vehicle command as it travels: who sent it and for which step (barsim/command/N, N its vehicle).
 struct CommandSample {
   int vehicle_id = 0;
   std::int64_t step = 0;

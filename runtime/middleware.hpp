@@ -94,11 +94,11 @@ class Participant {
   /// The endpoint factories, one pair per topic type. liveliness_lease > 0:
   /// the writer's liveliness is automatic with that lease, so readers see
   /// its instances go not-alive within about the lease when the process dies.
-#define BARSIM_ENDPOINT_FACTORIES(spec, type, idl, name, delivery, scope)                                         \
+#define BARSIM_ENDPOINT_FACTORIES(type, idl)                                                                      \
   virtual std::unique_ptr<Writer<type>> create_writer(const TopicSpec<type>& topic, double liveliness_lease) = 0; \
   virtual std::unique_ptr<Reader> create_reader(const TopicSpec<type>& topic, ReaderOptions options,              \
                                                 SampleHandler<type> handler) = 0;
-  BARSIM_TOPICS(BARSIM_ENDPOINT_FACTORIES)
+  BARSIM_MESSAGE_TYPES(BARSIM_ENDPOINT_FACTORIES)
 #undef BARSIM_ENDPOINT_FACTORIES
 
   /// Blocks until a Wake::kOnData reader has data, wake() was called or the
@@ -118,7 +118,7 @@ class Participant {
 template <typename Impl>
 class EndpointFactories : public Participant {
  public:
-#define BARSIM_ENDPOINT_FACTORIES(spec, type, idl, name, delivery, scope)                                    \
+#define BARSIM_ENDPOINT_FACTORIES(type, idl)                                                                 \
   std::unique_ptr<Writer<type>> create_writer(const TopicSpec<type>& topic, double liveliness_lease) final { \
     return static_cast<Impl&>(*this).make_writer(topic, liveliness_lease);                                   \
   }                                                                                                          \
@@ -126,7 +126,7 @@ class EndpointFactories : public Participant {
                                         SampleHandler<type> handler) final {                                 \
     return static_cast<Impl&>(*this).make_reader(topic, std::move(options), std::move(handler));             \
   }
-  BARSIM_TOPICS(BARSIM_ENDPOINT_FACTORIES)
+  BARSIM_MESSAGE_TYPES(BARSIM_ENDPOINT_FACTORIES)
 #undef BARSIM_ENDPOINT_FACTORIES
 };
 

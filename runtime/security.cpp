@@ -51,11 +51,10 @@ const std::vector<RoleTopics>& role_topics() {
         {"plant",
          {kStateTopic.name, kTrajectoryTopic.name, kProgressTopic.name, kAssignmentTopic.name, kIncidentTopic.name,
           kReportTopic.name, status},
-         {kCommandTopic.name, kGrantTopic.name, kDisturbanceTopic.name, kRecordedTopic.name, run, status}},
-        {"agent1",
-         {kCommandTopic.name, kVehicleTopic.name, kReportTopic.name, status},
-         {kStateTopic.name, kSetpointTopic.name, kGrantTopic.name, kAssignmentTopic.name, run, status}},
-        {"agent2", {}, {}},
+         {kCommand1Topic.name, kCommand2Topic.name, kGrantTopic.name, kDisturbanceTopic.name, kRecordedTopic.name, run,
+          status}},
+        {"agent1", {kCommand1Topic.name}, {}},  // each agent its own vehicle's commands only
+        {"agent2", {kCommand2Topic.name}, {}},
         {"supervisor",
          {kRunTopic.name, kSetpointTopic.name, kDisturbanceTopic.name, kGrantTopic.name, status},
          {kProgressTopic.name, run, status}},
@@ -64,8 +63,10 @@ const std::vector<RoleTopics>& role_topics() {
          {kTrajectoryTopic.name, kIncidentTopic.name, kReportTopic.name, kVehicleTopic.name, run, status}},
         {"monitor", {}, {kStatusTopic.name, kProgressTopic.name, run}},
     };
-    t[2].publish = t[1].publish;
-    t[2].subscribe = t[1].subscribe;
+    for (RoleTopics* agent : {&t[1], &t[2]}) {
+      agent->publish.insert(agent->publish.end(), {kVehicleTopic.name, kReportTopic.name, status});
+      agent->subscribe = {kStateTopic.name, kSetpointTopic.name, kGrantTopic.name, kAssignmentTopic.name, run, status};
+    }
     return t;
   }();
   return table;

@@ -46,8 +46,8 @@ struct RoleTopics {
 };
 
 /// Every role's topics, in the order of kSecurityRoles. Agent N publishes
-/// commands for vehicle N only in the sense that its identity is its own:
-/// DDS permissions cannot tell the keys of one topic apart (docs/security.md).
+/// vehicle N's command topic only (command_topic(N)): DDS permissions name
+/// topics, not the keys of one, so each vehicle's commands have their own.
 const std::vector<RoleTopics>& role_topics();
 
 /// Checks what the middleware would check later, with messages that name

@@ -48,30 +48,54 @@ struct TopicSpec {
   Scope scope = Scope::kRun;
 };
 
-/// Every topic of barsim, once, as X(spec, type, idl, name, delivery, scope):
-/// type is barsim's message type, idl the struct of idl/barsim.idl it
-/// travels as. The TopicSpec constants the nodes use, the middleware
-/// interface's endpoint factories, each middleware's wire types and kTopics
-/// (which the tests check against docs/topics.md) are all made from this list.
+/// Every message type of barsim, once, as X(type, idl): type is barsim's
+/// message type, idl the struct of idl/barsim.idl it travels as. The
+/// middleware interface's endpoint factories and each middleware's wire types
+/// are made from this list.
 // clang-format off
-#define BARSIM_TOPICS(X)                                                                               \
-  X(kStateTopic,       PlantSample,        SystemState,        "barsim/state",       kStream,    kRun)   \
-  X(kTrajectoryTopic,  StateBatch,         StateBatch,         "barsim/trajectory",  kRecording, kRun)   \
-  X(kCommandTopic,     CommandSample,      VehicleCommand,     "barsim/command",     kStream,    kRun)   \
-  X(kSetpointTopic,    SetpointEvent,      Setpoint,           "barsim/setpoint",    kEvents,    kRun)   \
-  X(kDisturbanceTopic, DisturbanceEvent,   Disturbance,        "barsim/disturbance", kEvents,    kRun)   \
-  X(kGrantTopic,       TimeGrant,          TimeGrant,          "barsim/time_grant",  kLatest,    kRun)   \
-  X(kProgressTopic,    Progress,           Progress,           "barsim/progress",    kLatest,    kRun)   \
-  X(kAssignmentTopic,  Assignment,         Assignment,         "barsim/assignment",  kLatest,    kRun)   \
-  X(kIncidentTopic,    Incident,           Incident,           "barsim/incident",    kEvents,    kRun)   \
-  X(kStatusTopic,      StatusMessage,      Status,             "barsim/status",      kLatest,    kRun)   \
-  X(kVehicleTopic,     VehicleDescription, VehicleDescription, "barsim/vehicle",     kLatest,    kRun)   \
-  X(kRecordedTopic,    Recorded,           Recorded,           "barsim/recorded",    kLatest,    kRun)   \
-  X(kReportTopic,      EventReport,        EventReport,        "barsim/report",      kEvents,    kRun)   \
-  X(kRunTopic,         RunAnnouncement,    RunInfo,            "barsim/run",         kLatest,    kLobby)
+#define BARSIM_MESSAGE_TYPES(X)                  \
+  X(PlantSample,        SystemState)            \
+  X(StateBatch,         StateBatch)             \
+  X(CommandSample,      VehicleCommand)         \
+  X(SetpointEvent,      Setpoint)               \
+  X(DisturbanceEvent,   Disturbance)            \
+  X(TimeGrant,          TimeGrant)              \
+  X(Progress,           Progress)               \
+  X(Assignment,         Assignment)             \
+  X(Incident,           Incident)               \
+  X(StatusMessage,      Status)                 \
+  X(VehicleDescription, VehicleDescription)     \
+  X(Recorded,           Recorded)               \
+  X(EventReport,        EventReport)            \
+  X(RunAnnouncement,    RunInfo)
 // clang-format on
 
-#define BARSIM_TOPIC_SPEC(spec, type, idl, name, delivery, scope) \
+/// Every topic of barsim, once, as X(spec, type, name, delivery, scope). The
+/// TopicSpec constants the nodes use and kTopics (which the tests check
+/// against docs/topics.md) are made from this list. Each vehicle's commands
+/// have a topic of their own, so that DDS Security's permissions, which name
+/// topics, can let agent N publish vehicle N's commands and no other
+/// (docs/security.md).
+// clang-format off
+#define BARSIM_TOPICS(X)                                                                    \
+  X(kStateTopic,       PlantSample,        "barsim/state",       kStream,    kRun)          \
+  X(kTrajectoryTopic,  StateBatch,         "barsim/trajectory",  kRecording, kRun)          \
+  X(kCommand1Topic,    CommandSample,      "barsim/command/1",   kStream,    kRun)          \
+  X(kCommand2Topic,    CommandSample,      "barsim/command/2",   kStream,    kRun)          \
+  X(kSetpointTopic,    SetpointEvent,      "barsim/setpoint",    kEvents,    kRun)          \
+  X(kDisturbanceTopic, DisturbanceEvent,   "barsim/disturbance", kEvents,    kRun)          \
+  X(kGrantTopic,       TimeGrant,          "barsim/time_grant",  kLatest,    kRun)          \
+  X(kProgressTopic,    Progress,           "barsim/progress",    kLatest,    kRun)          \
+  X(kAssignmentTopic,  Assignment,         "barsim/assignment",  kLatest,    kRun)          \
+  X(kIncidentTopic,    Incident,           "barsim/incident",    kEvents,    kRun)          \
+  X(kStatusTopic,      StatusMessage,      "barsim/status",      kLatest,    kRun)          \
+  X(kVehicleTopic,     VehicleDescription, "barsim/vehicle",     kLatest,    kRun)          \
+  X(kRecordedTopic,    Recorded,           "barsim/recorded",    kLatest,    kRun)          \
+  X(kReportTopic,      EventReport,        "barsim/report",      kEvents,    kRun)          \
+  X(kRunTopic,         RunAnnouncement,    "barsim/run",         kLatest,    kLobby)
+// clang-format on
+
+#define BARSIM_TOPIC_SPEC(spec, type, name, delivery, scope) \
   inline constexpr TopicSpec<type> spec{name, Delivery::delivery, Scope::scope};
 BARSIM_TOPICS(BARSIM_TOPIC_SPEC)
 #undef BARSIM_TOPIC_SPEC
@@ -82,9 +106,13 @@ struct TopicInfo {
   Delivery delivery;
   Scope scope;
 };
-#define BARSIM_TOPIC_INFO(spec, type, idl, name, delivery, scope) TopicInfo{name, Delivery::delivery, Scope::scope},
+#define BARSIM_TOPIC_INFO(spec, type, name, delivery, scope) TopicInfo{name, Delivery::delivery, Scope::scope},
 /// Every topic.
 inline constexpr std::array kTopics{BARSIM_TOPICS(BARSIM_TOPIC_INFO)};
 #undef BARSIM_TOPIC_INFO
+
+/// The topic of vehicle vehicle_id's commands (1 or 2; anything else throws
+/// std::out_of_range).
+const TopicSpec<CommandSample>& command_topic(int vehicle_id);
 
 }  // namespace barsim::dds

@@ -12,11 +12,11 @@
 
 namespace barsim::dds::cyclone {
 
-/// The generated C type of a message type (the idl column of BARSIM_TOPICS).
+/// The generated C type of a message type (the idl column of BARSIM_MESSAGE_TYPES).
 template <typename T>
 struct Wire;
 
-#define BARSIM_WIRE_TRAITS(spec, type, idl, name, delivery, scope)                         \
+#define BARSIM_WIRE_TRAITS(type, idl)                         \
   template <>                                                                              \
   struct Wire<type> {                                                                      \
     using Type = barsim_msg_##idl;                                                         \
@@ -25,7 +25,7 @@ struct Wire;
   struct TopicTraits<barsim_msg_##idl> {                                                   \
     static const dds_topic_descriptor_t* descriptor() { return &barsim_msg_##idl##_desc; } \
   };
-BARSIM_TOPICS(BARSIM_WIRE_TRAITS)
+BARSIM_MESSAGE_TYPES(BARSIM_WIRE_TRAITS)
 #undef BARSIM_WIRE_TRAITS
 
 /// Copies a message type to its wire type and back. An encoded message may

@@ -1,5 +1,5 @@
 // barsim's message types on Fast DDS's wire: the class fastddsgen generates
-// for each (the idl column of BARSIM_TOPICS) and its TopicDataType.
+// for each (the idl column of BARSIM_MESSAGE_TYPES) and its TopicDataType.
 #pragma once
 
 #include "barsimPubSubTypes.h"
@@ -10,13 +10,13 @@ namespace barsim::dds::fastdds {
 template <typename T>
 struct Wire;
 
-#define BARSIM_WIRE_TRAITS(spec, type, idl, name, delivery, scope) \
+#define BARSIM_WIRE_TRAITS(type, idl) \
   template <>                                                      \
   struct Wire<type> {                                              \
     using Type = ::barsim::msg::idl;                               \
     using PubSubType = ::barsim::msg::idl##PubSubType;             \
   };
-BARSIM_TOPICS(BARSIM_WIRE_TRAITS)
+BARSIM_MESSAGE_TYPES(BARSIM_WIRE_TRAITS)
 #undef BARSIM_WIRE_TRAITS
 
 }  // namespace barsim::dds::fastdds

@@ -84,6 +84,17 @@ class Hosts:
         """Takes host name's link to the switch down or up."""
         ip("link", "set", self._links(name)[1], "up" if up else "down", namespace=self.switch)
 
+    def udp_sockets(self, name):
+        """Host name's UDP sockets as (local address, local port, process) from `ss -ulpn`."""
+        listed = subprocess.run([*self.exec_prefix(name), "ss", "-H", "-u", "-a", "-n", "-p"], check=True,
+                                capture_output=True, text=True, timeout=30).stdout
+        sockets = []
+        for line in listed.splitlines():
+            fields = line.split()  # State Recv-Q Send-Q Local:Port Peer:Port Process
+            address, _, port = fields[3].rpartition(":")
+            sockets.append((address, int(port), " ".join(fields[5:])))
+        return sockets
+
     def drop_incoming(self, name, probability):
         """Host name drops that share of the packets it receives, at random."""
         subprocess.run([*self.exec_prefix(name), "iptables", "-A", "INPUT", "-m", "statistic", "--mode", "random",

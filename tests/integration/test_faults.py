@@ -97,19 +97,21 @@ class WireInputTest(FaultTestCase):
         outputs, summary = self._run_with_injection(120, "commands")
         plant = outputs["plant"]
         for reason in ["unknown vehicle id: 7 (expected 1 or 2)",
+                       "on another vehicle's topic: vehicle 2's command on barsim/command/1 (expected vehicle 1's)",
                        "not from the assigned agent: vehicle 1's command from incarnation",
                        "non-finite values: vehicle 1's command for step",
                        "implausibly large thrust: vehicle 1's |thrust| = 1e+06 N",
                        "wrong step: vehicle 1's command for step"]:
             self.assertIn(f"rejected a command", plant)
             self.assertIn(reason, plant)
-        self.assertIn("5 commands and 0 disturbances rejected", plant)
-        self.assertEqual(summary["rejected_commands"], 5)
+        self.assertIn("6 commands and 0 disturbances rejected", plant)
+        self.assertEqual(summary["rejected_commands"], 6)
         # The run directory alone says what was refused, by whom and why.
         rejected = summary["rejected"]
-        self.assertEqual(len(rejected), 5, rejected)
+        self.assertEqual(len(rejected), 6, rejected)
         self.assertEqual({(r["by"], r["kind"]) for r in rejected}, {("plant", "command")})
-        for reason in ["unknown vehicle id: 7", "not from the assigned agent", "non-finite values",
+        for reason in ["unknown vehicle id: 7", "on another vehicle's topic", "not from the assigned agent",
+                       "non-finite values",
                        "implausibly large thrust", "wrong step"]:
             self.assertTrue(any(r["reason"].startswith(reason) for r in rejected), reason)
         self.assertTrue(summary["timeline_applied"])

@@ -5,8 +5,9 @@ address, tests/integration/network_hosts.py), each with the configuration
 byte for byte, with and without DDS Security; and network faults: an agent's
 host or the recorder's off the network for 2 s (lockstep pauses, the same
 processes resume, no row is lost) and 5 % of packets lost on every host
-(lockstep stays byte-identical; the throughput is printed). Needs root;
-skipped with the reason otherwise."""
+(lockstep stays byte-identical, the throughput is printed; realtime counts
+its deadline misses). On Fast DDS, every socket is bound to its host's
+address (`ss`). Needs root; skipped with the reason otherwise."""
 import filecmp
 import re
 import time
@@ -22,16 +23,29 @@ ROLES = {"plant": ["barsim-plant"], "agent1": ["barsim-uav-agent", "--vehicle", 
          "recorder": ["barsim-recorder", "--out"]}
 
 
+def rows_of(out):
+    csv = out / "trajectory.csv"
+    return csv.read_text().count("\n") if csv.exists() else 0
+
+
+def wait_for_rows(out, rows, timeout=60):
+    """Until the recorder has written that many rows of trajectory.csv (at most timeout s)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and rows_of(out) < rows:
+        time.sleep(0.02)
+
+
 @unittest.skipIf(can_make_hosts() is not None, can_make_hosts() or "")
 class HostsTest(TempDirTestCase):
-    def host_config(self, hosts, name):
-        path = self.tmp / f"cyclonedds-{name}.xml"
+    def host_config(self, hosts, name, dds):
+        path = self.tmp / f"{dds}-{name}.xml"
         peers = [a for other in ROLES if other != name for a in ("--peer", hosts.address(other))]
-        made = run([binary("barsim"), "dds-config", "--interface", hosts.address(name), *peers, "--out", str(path)])
+        made = run([binary("barsim"), "dds-config", "--dds", dds, "--interface", hosts.address(name), *peers, "--out",
+                    str(path)])
         self.assertEqual(made.returncode, 0, made)
         return path
 
-    def run_across_hosts(self, subnet, run_id, *extra, during=None, lossy_percent=0):
+    def run_across_hosts(self, subnet, run_id, *extra, during=None, lossy_percent=0, dds="cyclone"):
         """The five processes on five hosts; the recorder's run directory and
         the processes' output. during(hosts, out) runs while they do; with
         lossy_percent, every host drops that share of its incoming packets
@@ -47,7 +61,8 @@ class HostsTest(TempDirTestCase):
                     args = [*args, str(out)]
                 started[name] = procs.start(f"{name}-{subnet}", [
                     *hosts.exec_prefix(name), binary(program), str(FAULTS), *args, "--domain", "7", "--run-id", run_id,
-                    "--dds-config", str(self.host_config(hosts, name)), "--startup-timeout", "30", *extra])
+                    "--dds", dds, "--dds-config", str(self.host_config(hosts, name, dds)), "--startup-timeout", "30",
+                    *extra])
             if during:
                 during(hosts, out)
             for name, p in started.items():
@@ -77,20 +92,32 @@ class HostsTest(TempDirTestCase):
         out, _ = self.run_across_hosts(2, "40575a000002", "--security", str(identities))
         self.assert_like_sim(out)
 
+    def test_on_fast_dds_every_socket_is_bound_to_its_hosts_address(self):
+        # Fast DDS binds every socket to the interfaces of its whitelist
+        # (barsim dds-config --dds fastdds); Cyclone binds its receive sockets
+        # to 0.0.0.0 whatever it is told (docs/deployment.md).
+        seen = {}
+
+        def during(hosts, out):
+            wait_for_rows(out, 500)
+            seen.update({name: hosts.udp_sockets(name) for name in ROLES})
+            seen["addresses"] = {name: hosts.address(name) for name in ROLES}
+        out, _ = self.run_across_hosts(6, "40575a000006", "--duration", "20", during=during, dds="fastdds")
+        self.assert_like_sim(out, 20.0)
+        for name in ROLES:
+            barsim = [s for s in seen[name] if "barsim" in s[2]]
+            self.assertGreaterEqual(len(barsim), 2, seen[name])  # at least one to receive, one to send
+            for address, port, process in barsim:
+                self.assertEqual(address, seen["addresses"][name], f"{name}: {process} bound to {address}:{port}")
+
     def cut_off(self, host, seconds, rows_at_cut, after_rows=3000):
         """A during() that takes host's link down for seconds once the
         recorder has after_rows rows; it appends the rows written when the
         link went down to rows_at_cut."""
         def during(hosts, out):
-            csv = out / "trajectory.csv"
-
-            def rows():
-                return csv.read_text().count("\n") if csv.exists() else 0
-            deadline = time.monotonic() + 60
-            while time.monotonic() < deadline and rows() < after_rows:
-                time.sleep(0.02)
+            wait_for_rows(out, after_rows)
             hosts.set_link(host, False)
-            rows_at_cut.append(rows())
+            rows_at_cut.append(rows_of(out))
             time.sleep(seconds)
             hosts.set_link(host, True)
         return during
@@ -123,6 +150,21 @@ class HostsTest(TempDirTestCase):
         rate = re.search(r"([0-9.]+) steps/s", said["plant"])
         self.assertIsNotNone(rate, said["plant"])
         print(f"\nlockstep with 5 % packet loss on every host: {rate.group(1)} steps/s", flush=True)
+
+    def test_five_percent_of_packets_lost_in_realtime_shows_as_deadline_misses(self):
+        # Realtime never waits: a state or command lost on the way makes the
+        # plant hold the vehicle's previous command for that step, and counts
+        # a deadline miss. The recording is still whole.
+        out, _ = self.run_across_hosts(8, "40575a000008", "--clock", "realtime", "--duration", "10", lossy_percent=5)
+        summary = read_json(out / "summary.json")
+        self.assertEqual((summary["status"], summary["clock"]), ("completed", "realtime"))
+        self.assertEqual(summary["missing_rows"], [])
+        for vehicle, c in summary["commands"].items():
+            self.assertGreater(c["deadline_misses"], 0, (vehicle, c))
+            self.assertLess(c["deadline_misses"], 500, (vehicle, c))  # of 1000 steps
+            print(f"\nrealtime, 5 % packet loss on every host, vehicle {vehicle}: {c['deadline_misses']} deadline "
+                  f"misses in {c['steps']} steps, command age p99 {c['age_p99_ms']:.1f} ms, max {c['age_max_ms']:.1f} ms",
+                  flush=True)
 
 
 if __name__ == "__main__":

@@ -56,7 +56,8 @@ class SecurityTest(TempDirTestCase):
                 self.assertTrue((self.identities / role / name).is_file(), (role, name))
         agent = (self.identities / "agent1" / "permissions.xml").read_text()
         publish = agent[agent.index("<publish>"):agent.index("</publish>")]
-        self.assertIn("<topic>barsim/command</topic>", publish)
+        self.assertIn("<topic>barsim/command/1</topic>", publish)
+        self.assertNotIn("barsim/command/2", publish)
         self.assertNotIn("barsim/setpoint", publish)
         self.assertNotIn("barsim/disturbance", publish)
         self.assertNotIn("<publish>", (self.identities / "monitor" / "permissions.xml").read_text())
@@ -100,14 +101,28 @@ class SecurityTest(TempDirTestCase):
         self.assertIn("saw no state and no assignment of the run", said)
         self.assertTrue(self.same_as_sim(secure), "the stranger changed the secure run")
 
-    def test_agent_1s_identity_cannot_publish_setpoints_or_disturbances(self):
+    def inject_as_agent_1(self, what):
+        return run([binary("barsim-inject"), str(FAULTS), "--domain", "174", "--dds-config", str(LOOPBACK_CONFIG),
+                    "--run-id", "5747a1e00003", "--what", what, "--startup-timeout", "2", "--security",
+                    str(self.identities), "--security-role", "agent1"], timeout=60)
+
+    def test_agent_1s_identity_cannot_publish_setpoints_disturbances_or_vehicle_2s_commands(self):
         for what in ["setpoints", "disturbances"]:
-            result = run([binary("barsim-inject"), str(FAULTS), "--domain", "174", "--dds-config",
-                          str(LOOPBACK_CONFIG), "--run-id", "5747a1e00003", "--what", what, "--startup-timeout", "2",
-                          "--security", str(self.identities), "--security-role", "agent1"], timeout=60)
+            result = self.inject_as_agent_1(what)
             self.assertNotEqual(result.returncode, 0, result)
             self.assertIn("not allowed by security", result.stderr.lower(), what)
             self.assertNotIn("matched the plant", result.stdout)
+        # race writes vehicle 1's commands on barsim/command/1 and vehicle 2's on
+        # barsim/command/2: the first topic and writer are made, the second refused.
+        result = self.inject_as_agent_1("race")
+        self.assertNotEqual(result.returncode, 0, result)
+        self.assertIn("barsim/command/2: not allowed by security", result.stderr.lower())
+        self.assertNotIn("barsim/command/1", result.stderr)
+        # With vehicle 1's topic only, agent 1's identity gets as far as waiting for a run (there is none).
+        result = self.inject_as_agent_1("commands")
+        self.assertNotEqual(result.returncode, 0, result)
+        self.assertNotIn("not allowed by security", result.stderr.lower())
+        self.assertIn("the plant's state writer: 0 of 1 matched within 2 s", result.stderr)
 
     def test_identities_that_do_not_hold_are_refused_with_the_reason(self):
         expired = self.tmp / "expired"

@@ -79,13 +79,14 @@ int security_init(const SecurityInitOptions& options);
 void make_security_directory(const std::filesystem::path& dir, int days);
 
 struct HostsConfigOptions {
+  dds::Middleware middleware = dds::Middleware::kCyclone;
   std::string interface;           ///< this host's IPv4 address
   std::vector<std::string> peers;  ///< the other hosts' addresses
   int max_participant_index = 20;  ///< participants per host
   std::filesystem::path out;       ///< empty: standard output
 };
-/// The Cyclone DDS configuration of one host of a run across hosts (docs/deployment.md).
-std::string cyclone_hosts_config(const HostsConfigOptions& options);
+/// The middleware's configuration of one host of a run across hosts (docs/deployment.md).
+std::string hosts_config_text(const HostsConfigOptions& options);
 int hosts_config(const HostsConfigOptions& options);
 
 struct PlotOptions {

@@ -49,10 +49,12 @@ dds::CommandSample command(int vehicle, std::int64_t step, std::uint32_t incarna
   return c;
 }
 
-/// Five commands the plant must reject: an unknown vehicle, an agent it did
-/// not assign, non-finite values, an implausible thrust, a step it is not at.
+/// Six commands the plant must reject, all on vehicle 1's topic: an unknown
+/// vehicle, vehicle 2's, an agent it did not assign, non-finite values, an
+/// implausible thrust, a step it is not at.
 std::vector<Injection> bad_commands(std::int64_t k, std::uint32_t owner) {
   return {{"unknown vehicle id", command(7, k, owner, 30.0)},
+          {"on another vehicle's topic", command(2, k, owner, 30.0)},
           {"not from the assigned agent", command(1, k, owner + 1, 30.0)},
           {"non-finite values", command(1, k, owner, kNaN)},
           {"implausibly large thrust", command(1, k, owner, 1e6)},
@@ -96,8 +98,9 @@ std::vector<Injection> bad_disturbances(double t, std::uint32_t total) {
 enum class Target { kCommands, kSetpoints, kDisturbances, kMuteAgent, kRace };
 
 /// A stranger racing the agents: for every state it sees, commands for both
-/// vehicles with no thrust, the incarnations copied from barsim/assignment,
-/// for `seconds` (a run without DDS Security takes them if they come first).
+/// vehicles (each on its topic) with no thrust, the incarnations copied from
+/// barsim/assignment, for `seconds` (a run without DDS Security takes them if
+/// they come first).
 void race(const dds::NodeOptions& options, double seconds, dds::ShutdownSignals& signals) {
   dds::Node node(options, signals, dds::Role::kLauncher, 0, "inject");
   std::optional<std::int64_t> latest;
@@ -106,7 +109,9 @@ void race(const dds::NodeOptions& options, double seconds, dds::ShutdownSignals&
   node.subscribe(dds::kAssignmentTopic, [&](const dds::Assignment& m, const auto&) {
     if (m.vehicle_id >= 1 && m.vehicle_id <= kVehicles) owner[static_cast<size_t>(m.vehicle_id - 1)] = m.incarnation;
   });
-  dds::Publication<dds::CommandSample> commands(node.participant(), dds::kCommandTopic);
+  dds::Publication<dds::CommandSample> commands[] = {{node.participant(), dds::command_topic(1)},
+                                                     {node.participant(), dds::command_topic(2)}};
+  static_assert(std::size(commands) == kVehicles);
   node.wait_until(
       [&] { return latest.has_value() && owner[0] != 0; }, options.startup_timeout,
       [&] { return fmt::format("saw no state and no assignment of the run within {} s", options.startup_timeout); });
@@ -118,8 +123,10 @@ void race(const dds::NodeOptions& options, double seconds, dds::ShutdownSignals&
         [&] {
           if (*latest != raced) {
             raced = *latest;
-            for (int v = 1; v <= kVehicles; ++v)
-              commands.write(command(v, raced, owner[static_cast<size_t>(v - 1)], 0.0));
+            for (int v = 1; v <= kVehicles; ++v) {
+              const auto i = static_cast<size_t>(v - 1);
+              commands[i].write(command(v, raced, owner[i], 0.0));
+            }
             sent += kVehicles;
           }
           return false;
@@ -133,7 +140,7 @@ void race(const dds::NodeOptions& options, double seconds, dds::ShutdownSignals&
 void mute_agent(const dds::NodeOptions& options, int vehicle, dds::ShutdownSignals& signals) {
   const Scenario scenario = dds::load_node_scenario(options);
   dds::Node node(options, signals, dds::Role::kAgent, vehicle, fmt::format("mute agent {}", vehicle));
-  dds::Publication<dds::CommandSample> commands(node.participant(), dds::kCommandTopic);
+  dds::Publication<dds::CommandSample> commands(node.participant(), dds::command_topic(vehicle));
   dds::Publication<dds::VehicleDescription> descriptions(node.participant(), dds::kVehicleTopic);
   const auto& states = node.subscribe(dds::kStateTopic, [](const dds::PlantSample&, const auto&) {});
   const int index = Model::index_of_id(vehicle);
@@ -167,7 +174,7 @@ void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step
   std::optional<dds::Publication<dds::CommandSample>> commands;
   std::optional<dds::Publication<SetpointEvent>> setpoints;
   std::optional<dds::Publication<DisturbanceEvent>> disturbances;
-  if (target == Target::kCommands) commands.emplace(node.participant(), dds::kCommandTopic);
+  if (target == Target::kCommands) commands.emplace(node.participant(), dds::command_topic(1));
   if (target == Target::kSetpoints) setpoints.emplace(node.participant(), dds::kSetpointTopic);
   if (target == Target::kDisturbances) disturbances.emplace(node.participant(), dds::kDisturbanceTopic);
   // Matched before the run starts (the caller starts the supervisor after

@@ -28,7 +28,7 @@ class CommandAdmissionTest : public ::testing::Test {
     return c;
   }
   std::optional<std::string> lockstep(const CommandSample& c, std::int64_t k) const {
-    return CommandAdmission(model_, ClockMode::kLockstep, 10.0).reason_to_reject(c, roster_, k, std::nullopt);
+    return CommandAdmission(model_, ClockMode::kLockstep, 10.0).reason_to_reject(c, 1, roster_, k, std::nullopt);
   }
 
   Model model_ = test::experiment_model();
@@ -45,6 +45,13 @@ TEST_F(CommandAdmissionTest, RejectsAnUnknownVehicle) {
   EXPECT_EQ(lockstep(c, 5), "unknown vehicle id: 7 (expected 1 or 2)");
   c.vehicle_id = 0;
   EXPECT_NE(lockstep(c, 5), std::nullopt);
+}
+
+TEST_F(CommandAdmissionTest, RejectsACommandOnAnotherVehiclesTopic) {
+  CommandSample c = good(5);
+  c.vehicle_id = 2;  // on vehicle 1's topic: DDS Security lets agent 1 write only there
+  EXPECT_EQ(CommandAdmission(model_, ClockMode::kLockstep, 10.0).reason_to_reject(c, 1, roster_, 5, std::nullopt),
+            "on another vehicle's topic: vehicle 2's command on barsim/command/1 (expected vehicle 1's)");
 }
 
 TEST_F(CommandAdmissionTest, RejectsAStrangerAndAnyoneForAnUnassignedVehicle) {
@@ -92,9 +99,10 @@ TEST_F(CommandAdmissionTest, RejectsAThrustAboveTheFactorTimesTheWeightsOnly) {
   EXPECT_DOUBLE_EQ(admission.thrust_limit(0), limit);
   CommandSample c = good(5);
   c.command.thrust = Vector3(0.0, 0.0, limit);
-  EXPECT_EQ(admission.reason_to_reject(c, roster_, 5, std::nullopt), std::nullopt) << "the limit itself is plausible";
+  EXPECT_EQ(admission.reason_to_reject(c, 1, roster_, 5, std::nullopt), std::nullopt)
+      << "the limit itself is plausible";
   c.command.thrust = Vector3(0.0, 0.0, std::nextafter(limit, 2 * limit));
-  const auto reason = admission.reason_to_reject(c, roster_, 5, std::nullopt);
+  const auto reason = admission.reason_to_reject(c, 1, roster_, 5, std::nullopt);
   ASSERT_TRUE(reason.has_value());
   EXPECT_EQ(reason->rfind("implausibly large thrust: vehicle 1's |thrust| = ", 0), 0u) << *reason;
 }
@@ -106,11 +114,11 @@ TEST_F(CommandAdmissionTest, LockstepTakesOnlyTheAnswerToTheCurrentState) {
 
 TEST_F(CommandAdmissionTest, RealtimeTakesANewerCommandButNoneFromTheFuture) {
   const CommandAdmission realtime(model_, ClockMode::kRealtime, 10.0);
-  EXPECT_EQ(realtime.reason_to_reject(good(3), roster_, 5, std::nullopt), std::nullopt) << "late but the newest";
-  EXPECT_EQ(realtime.reason_to_reject(good(4), roster_, 5, 3), std::nullopt);
-  EXPECT_NE(realtime.reason_to_reject(good(3), roster_, 5, 3), std::nullopt) << "not newer than the one held";
-  EXPECT_NE(realtime.reason_to_reject(good(2), roster_, 5, 3), std::nullopt);
-  EXPECT_EQ(realtime.reason_to_reject(good(6), roster_, 5, std::nullopt),
+  EXPECT_EQ(realtime.reason_to_reject(good(3), 1, roster_, 5, std::nullopt), std::nullopt) << "late but the newest";
+  EXPECT_EQ(realtime.reason_to_reject(good(4), 1, roster_, 5, 3), std::nullopt);
+  EXPECT_NE(realtime.reason_to_reject(good(3), 1, roster_, 5, 3), std::nullopt) << "not newer than the one held";
+  EXPECT_NE(realtime.reason_to_reject(good(2), 1, roster_, 5, 3), std::nullopt);
+  EXPECT_EQ(realtime.reason_to_reject(good(6), 1, roster_, 5, std::nullopt),
             "wrong step: vehicle 1's command for step 6 while the plant is at step 5");
 }
 

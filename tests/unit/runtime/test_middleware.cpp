@@ -125,13 +125,18 @@ TEST_P(OnEachMiddleware, AListenerTakesSamplesAsTheyArriveUntilStopped) {
   std::atomic<int> delivered{0};
   ReaderOptions options{.wake = Wake::kListener};
   options.on_data = [&](Reader& r) { return r.take() >= 0; };
-  auto reader = p->create_reader(kCommandTopic, std::move(options), [&](const CommandSample& c, const SampleInfo&) {
+  auto reader = p->create_reader(kCommand2Topic, std::move(options), [&](const CommandSample& c, const SampleInfo&) {
     EXPECT_EQ(c.vehicle_id, 2);
     ++delivered;
   });
-  auto writer = other->create_writer(kCommandTopic, 0.0);
+  // Vehicle 1's commands are another topic of the same type: its reader matches no writer of vehicle 2's.
+  int on_vehicle_1 = 0;
+  auto reader_1 = p->create_reader(kCommand1Topic, {.wake = Wake::kBatch},
+                                   [&](const CommandSample&, const SampleInfo&) { ++on_vehicle_1; });
+  auto writer = other->create_writer(kCommand2Topic, 0.0);
   Watchdog match(10.0);
   while (writer->matched() < 1 && !match.expired()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(writer->matched(), 1);
   writer->write(CommandSample{2, 5, 1, {}});
   Watchdog watchdog(10.0);
   while (delivered.load() == 0 && !watchdog.expired()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -142,6 +147,9 @@ TEST_P(OnEachMiddleware, AListenerTakesSamplesAsTheyArriveUntilStopped) {
   EXPECT_EQ(delivered.load(), 1);  // no listener any more: the sample waits in the reader
   EXPECT_EQ(reader->take(), 1);
   EXPECT_EQ(delivered.load(), 2);
+  EXPECT_EQ(reader_1->take(), 0);
+  EXPECT_EQ(on_vehicle_1, 0);
+  EXPECT_EQ(reader_1->matched(), 0);
 }
 
 TEST_P(OnEachMiddleware, AWritersInstancesGoNotAliveWhenItLeaves) {

@@ -44,8 +44,10 @@ TEST(Security, OnlyTheSupervisorStartsThingsAndTheMonitorOnlyReads) {
   for (std::string_view topic : {kSetpointTopic.name, kDisturbanceTopic.name, kGrantTopic.name, kRunTopic.name}) {
     for (const RoleTopics& r : role_topics()) EXPECT_EQ(lists(r.publish, topic), r.role == "supervisor") << topic;
   }
-  for (const RoleTopics& r : role_topics())
-    EXPECT_EQ(lists(r.publish, kCommandTopic.name), r.role.starts_with("agent"));
+  for (const RoleTopics& r : role_topics()) {
+    EXPECT_EQ(lists(r.publish, kCommand1Topic.name), r.role == "agent1") << r.role;  // vehicle N's: agent N only
+    EXPECT_EQ(lists(r.publish, kCommand2Topic.name), r.role == "agent2") << r.role;
+  }
   EXPECT_TRUE(of("monitor").publish.empty());
   EXPECT_EQ(of("recorder").publish, (std::vector<std::string_view>{kRecordedTopic.name, kStatusTopic.name}));
   for (const RoleTopics& r : role_topics()) {

@@ -33,7 +33,7 @@ TEST(Topics, DocsListEveryTopicAndNoOther) {
   std::ifstream in(BARSIM_SOURCE_DIR "/docs/topics.md");
   ASSERT_TRUE(in);
   std::set<std::string> documented;
-  const std::regex row(R"(^\| `(barsim/[a-z_]+)` \|)");
+  const std::regex row(R"(^\| `(barsim/[a-z_0-9/]+)` \|)");
   for (std::string line; std::getline(in, line);) {
     std::smatch m;
     if (std::regex_search(line, m, row)) documented.insert(m[1]);
