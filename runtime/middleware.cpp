@@ -31,4 +31,8 @@ std::unique_ptr<Participant> open_participant(const ParticipantConfig& config) {
   throw std::logic_error("unknown middleware");
 }
 
+std::string host_config(Middleware middleware, const HostConfig& host) {
+  return middleware == Middleware::kFastdds ? fastdds::host_config(host) : cyclone::host_config(host);
+}
+
 }  // namespace barsim::dds

@@ -138,6 +138,16 @@ const char* middleware_name(Middleware middleware);
 /// The middleware of that name, if there is one.
 std::optional<Middleware> middleware_named(std::string_view name);
 
+/// One host of a run across hosts (barsim dds-config, docs/deployment.md).
+struct HostConfig {
+  std::string interface;           ///< this host's IPv4 address
+  std::vector<std::string> peers;  ///< the other hosts' addresses
+  int max_participant_index = 20;  ///< participants per host
+};
+/// The middleware's configuration file for that host: it uses the interface
+/// only, multicast off, discovery by unicast to the peers (and itself).
+std::string host_config(Middleware middleware, const HostConfig& host);
+
 /// How to open a participant.
 struct ParticipantConfig {
   int domain = 0;

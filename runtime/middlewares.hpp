@@ -11,11 +11,13 @@ namespace barsim::dds {
 namespace cyclone {
 /// Eclipse Cyclone DDS (runtime/cyclone/).
 std::unique_ptr<Participant> open_participant(const ParticipantConfig& config);
+std::string host_config(const HostConfig& host);
 }  // namespace cyclone
 
 namespace fastdds {
 /// eProsima Fast DDS (runtime/fastdds/).
 std::unique_ptr<Participant> open_participant(const ParticipantConfig& config);
+std::string host_config(const HostConfig& host);
 }  // namespace fastdds
 
 }  // namespace barsim::dds

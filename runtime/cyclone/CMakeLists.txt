@@ -3,6 +3,7 @@
 add_library(barsim_cyclone
   convert.cpp
   entities.cpp
+  host_config.cpp
   participant.cpp
   qos.cpp
   wire.cpp

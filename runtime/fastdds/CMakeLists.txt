@@ -26,6 +26,7 @@ set_target_properties(barsim_fastdds_types PROPERTIES UNITY_BUILD OFF)
 add_library(barsim_fastdds
   convert.cpp
   entities.cpp
+  host_config.cpp
   participant.cpp
   peer_names.cpp
   qos.cpp

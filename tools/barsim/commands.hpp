@@ -80,13 +80,10 @@ void make_security_directory(const std::filesystem::path& dir, int days);
 
 struct HostsConfigOptions {
   dds::Middleware middleware = dds::Middleware::kCyclone;
-  std::string interface;           ///< this host's IPv4 address
-  std::vector<std::string> peers;  ///< the other hosts' addresses
-  int max_participant_index = 20;  ///< participants per host
-  std::filesystem::path out;       ///< empty: standard output
+  dds::HostConfig host;
+  std::filesystem::path out;  ///< empty: standard output
 };
-/// The middleware's configuration of one host of a run across hosts (docs/deployment.md).
-std::string hosts_config_text(const HostsConfigOptions& options);
+/// barsim dds-config: the middleware configuration of one host of a run across hosts (docs/deployment.md).
 int hosts_config(const HostsConfigOptions& options);
 
 struct PlotOptions {

@@ -90,12 +90,12 @@ int main(int argc, char** argv) {
   HostsConfigOptions hosts_config_options;
   barsim::dds::CommandLine& hosts_config_cmd = app.subcommand(
       "dds-config", "The middleware configuration of one host of a run across hosts (docs/deployment.md)");
-  hosts_config_cmd.option("--interface", hosts_config_options.interface, "This host's IPv4 address")
+  hosts_config_cmd.option("--interface", hosts_config_options.host.interface, "This host's IPv4 address")
       .required()
       .middleware([&](barsim::dds::Middleware m) { hosts_config_options.middleware = m; },
                   "The middleware whose configuration to make: cyclone (default) or fastdds")
-      .option("--peer", hosts_config_options.peers, "Another host's IPv4 address (repeatable)")
-      .option("--max-participants", hosts_config_options.max_participant_index,
+      .option("--peer", hosts_config_options.host.peers, "Another host's IPv4 address (repeatable)")
+      .option("--max-participants", hosts_config_options.host.max_participant_index,
               "Participants on this host at most (participant indices 0 to N)", Check::range(1, 120))
       .option("--out", hosts_config_options.out, "File to write (default: standard output)");
 
