@@ -146,7 +146,11 @@ DomainParticipant::DomainParticipant(dds_domainid_t domain, const std::string& c
       domain_(open_domain(domain, config_xml)),
       participant_(
           dds_create_participant(domain, participant_qos(lease_seconds, properties).get(), nullptr),
-          fmt::format("create participant in domain {}{}", domain, properties.empty() ? "" : " with DDS Security")) {}
+          fmt::format("create participant in domain {}{}", domain,
+                      properties.empty() ? ""
+                                         : " with DDS Security (refused by the security plugins: their reason is "
+                                           "on the line before; identities made with barsim security init "
+                                           "--domain N allow domain N only)")) {}
 
 namespace {
 

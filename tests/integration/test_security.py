@@ -124,6 +124,20 @@ class SecurityTest(TempDirTestCase):
         self.assertNotIn("not allowed by security", result.stderr.lower())
         self.assertIn("the plant's state writer: 0 of 1 matched within 2 s", result.stderr)
 
+    def test_identities_for_one_domain_are_refused_on_another(self):
+        one = security_init(self.tmp / "domain-178", "--domain", "178")
+        self.assertIn("<domains><id>178</id></domains>", (one / "governance.xml").read_text())
+        self.assertIn("<domains><id>178</id></domains>", (one / "plant" / "permissions.xml").read_text())
+        result = plant_with(one, 179)
+        self.assertNotEqual(result.returncode, 0, result)
+        self.assertIn("Could not find domain 179 in governance", result.stderr)
+        self.assertIn("create participant in domain 179 with DDS Security (refused by the security plugins",
+                      result.stderr)
+        out = self.tmp / "on-178"
+        ran = barsim_run(out, 178, "--security", str(one))
+        self.assertEqual(ran.returncode, 0, ran)
+        self.assertTrue(self.same_as_sim(out))
+
     def test_identities_that_do_not_hold_are_refused_with_the_reason(self):
         expired = self.tmp / "expired"
         shutil.copytree(self.identities, expired)

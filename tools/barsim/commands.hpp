@@ -69,14 +69,15 @@ int map(const MapOptions& options);
 
 struct SecurityInitOptions {
   std::filesystem::path directory;
-  int days = 365;  ///< validity of the certificates and permissions
+  int days = 365;             ///< validity of the certificates and permissions
+  std::optional<int> domain;  ///< the one domain they allow; empty: 0 to 230
   bool force = false;
   bool quiet = false;
 };
 /// DDS Security identities, governance and permissions for every role (docs/security.md).
 int security_init(const SecurityInitOptions& options);
-/// What security_init writes, into dir (created), valid for days.
-void make_security_directory(const std::filesystem::path& dir, int days);
+/// What security_init writes, into dir (created), valid for days, for the domain (empty: 0 to 230).
+void make_security_directory(const std::filesystem::path& dir, int days, std::optional<int> domain);
 
 struct HostsConfigOptions {
   dds::Middleware middleware = dds::Middleware::kCyclone;

@@ -63,6 +63,8 @@ int main(int argc, char** argv) {
       .required()
       .option("--days", security_options.days, "Validity of the certificates and permissions [days]",
               Check::range(1, 36500))
+      .option("--domain", security_options.domain, "The one DDS domain the identities may join (default: 0 to 230)",
+              Check::range(0, 230))
       .flag("--force", security_options.force, "Replace identities already in the directory")
       .flag("--quiet", security_options.quiet, "Print nothing but errors");
 

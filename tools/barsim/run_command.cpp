@@ -144,7 +144,7 @@ int run(const RunOptions& options) {
   std::filesystem::remove(o.out / "summary.json");
   if (o.secure && dds::given_security(o.node).empty()) {  // the run's own identities
     o.node.security = std::filesystem::absolute(o.out / "security");
-    make_security_directory(o.node.security, 30);
+    make_security_directory(o.node.security, 30, o.node.domain);
   }
   RunMonitor monitor(o.node, config);
   if (!o.quiet) fmt::print(stderr, "barsim run: run {} on domain {}\n", o.node.run_id, o.node.domain);

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "runtime/main_support.hpp"
@@ -84,15 +85,22 @@ std::string utc_time(int days_from_now) {
 
 std::string subject_of(std::string_view role) { return fmt::format("/O=barsim/CN={}", role); }
 
-/// The DDS Security governance document: every domain barsim may use, no
-/// unauthenticated participant, discovery, liveliness and every topic
-/// authenticated and encrypted.
-std::string governance_xml() {
-  return R"(<?xml version="1.0" encoding="utf-8"?>
+/// The domains element of the governance and the permissions: the one
+/// domain, or every domain barsim may use.
+std::string domains_xml(std::optional<int> domain) {
+  return domain ? fmt::format("<domains><id>{}</id></domains>", *domain)
+                : std::string("<domains><id_range><min>0</min><max>230</max></id_range></domains>");
+}
+
+/// The DDS Security governance document: the domains, no unauthenticated
+/// participant, discovery, liveliness and every topic authenticated and
+/// encrypted.
+std::string governance_xml(std::optional<int> domain) {
+  return fmt::format(R"(<?xml version="1.0" encoding="utf-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="https://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
     <domain_rule>
-      <domains><id_range><min>0</min><max>230</max></id_range></domains>
+      {}
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
@@ -112,7 +120,8 @@ std::string governance_xml() {
     </domain_rule>
   </domain_access_rules>
 </dds>
-)";
+)",
+                     domains_xml(domain));
 }
 
 std::string topics_xml(const char* element, const std::vector<std::string_view>& topics) {
@@ -127,7 +136,7 @@ std::string topics_xml(const char* element, const std::vector<std::string_view>&
 }
 
 /// One role's permissions: what role_topics() lets it publish and subscribe.
-std::string permissions_xml(const dds::RoleTopics& r, int days) {
+std::string permissions_xml(const dds::RoleTopics& r, int days, std::optional<int> domain) {
   return fmt::format(R"(<?xml version="1.0" encoding="utf-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="https://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>
@@ -135,7 +144,7 @@ std::string permissions_xml(const dds::RoleTopics& r, int days) {
       <subject_name>CN={0},O=barsim</subject_name>
       <validity><not_before>{1}</not_before><not_after>{2}</not_after></validity>
       <allow_rule>
-        <domains><id_range><min>0</min><max>230</max></id_range></domains>
+        {5}
 {3}{4}      </allow_rule>
       <default>DENY</default>
     </grant>
@@ -143,7 +152,7 @@ std::string permissions_xml(const dds::RoleTopics& r, int days) {
 </dds>
 )",
                      r.role, utc_time(0), utc_time(days), topics_xml("publish", r.publish),
-                     topics_xml("subscribe", r.subscribe));
+                     topics_xml("subscribe", r.subscribe), domains_xml(domain));
 }
 
 void make_ca(const fs::path& dir, const std::string& name, int days, const fs::path& log) {
@@ -162,13 +171,13 @@ void sign(const fs::path& dir, const fs::path& xml, const fs::path& p7s, const f
 
 }  // namespace
 
-void make_security_directory(const fs::path& dir, int days) {
+void make_security_directory(const fs::path& dir, int days, std::optional<int> domain) {
   fs::create_directories(dir / "ca");
   fs::permissions(dir / "ca", fs::perms::owner_all, fs::perm_options::replace);
   const fs::path log = dir / "ca" / "openssl.log";
   make_ca(dir, "identity_ca", days, log);
   make_ca(dir, "permissions_ca", days, log);
-  write_file(dir / "governance.xml", governance_xml());
+  write_file(dir / "governance.xml", governance_xml(domain));
   sign(dir, dir / "governance.xml", dir / "governance.p7s", log);
   for (const dds::RoleTopics& r : dds::role_topics()) {
     const fs::path own = dir / std::string(r.role);
@@ -182,7 +191,7 @@ void make_security_directory(const fs::path& dir, int days) {
          (dir / "ca" / "identity_ca.srl").string(), "-days", std::to_string(days), "-out", (own / "cert.pem").string()},
         log);
     fs::remove(request);
-    write_file(own / "permissions.xml", permissions_xml(r, days));
+    write_file(own / "permissions.xml", permissions_xml(r, days, domain));
     sign(dir, own / "permissions.xml", own / "permissions.p7s", log);
   }
 }
@@ -193,11 +202,13 @@ int security_init(const SecurityInitOptions& o) {
         "{} already holds identities; give --force to replace them (every process of a run must use the same)",
         o.directory.string()));
   }
-  make_security_directory(o.directory, o.days);
+  make_security_directory(o.directory, o.days, o.domain);
   for (std::string_view role : dds::kSecurityRoles) dds::check_security_files(dds::security_files(o.directory, role));
   if (!o.quiet) {
-    fmt::print("barsim security init: identities for {} in {} (valid {} days; the CAs' keys are in {})\n",
-               fmt::join(dds::kSecurityRoles, ", "), o.directory.string(), o.days, (o.directory / "ca").string());
+    fmt::print("barsim security init: identities for {} in {} (valid {} days, {}; the CAs' keys are in {})\n",
+               fmt::join(dds::kSecurityRoles, ", "), o.directory.string(), o.days,
+               o.domain ? fmt::format("domain {} only", *o.domain) : std::string("domains 0 to 230"),
+               (o.directory / "ca").string());
   }
   return kExitOk;
 }
