@@ -45,11 +45,13 @@ class HostsTest(TempDirTestCase):
         self.assertEqual(made.returncode, 0, made)
         return path
 
-    def run_across_hosts(self, subnet, run_id, *extra, during=None, lossy_percent=0, dds="cyclone"):
+    def run_across_hosts(self, subnet, run_id, *extra, during=None, lossy_percent=0, dds="cyclone", plant_extra=(),
+                         succeed=True):
         """The five processes on five hosts; the recorder's run directory and
         the processes' output. during(hosts, out) runs while they do; with
         lossy_percent, every host drops that share of its incoming packets
-        at random (the kernel's packet filter: iptables' statistic match)."""
+        at random (the kernel's packet filter: iptables' statistic match).
+        Every process must exit 0, or with succeed=False, every one not 0."""
         out = self.tmp / f"run-{subnet}"
         with Hosts(ROLES, subnet) as hosts, Processes(self.tmp) as procs:
             if lossy_percent:
@@ -59,6 +61,8 @@ class HostsTest(TempDirTestCase):
             for name, (program, *args) in ROLES.items():
                 if name == "recorder":
                     args = [*args, str(out)]
+                if name == "plant":
+                    args = [*args, *plant_extra]
                 started[name] = procs.start(f"{name}-{subnet}", [
                     *hosts.exec_prefix(name), binary(program), str(FAULTS), *args, "--domain", "7", "--run-id", run_id,
                     "--dds", dds, "--dds-config", str(self.host_config(hosts, name, dds)), "--startup-timeout", "30",
@@ -66,7 +70,8 @@ class HostsTest(TempDirTestCase):
             if during:
                 during(hosts, out)
             for name, p in started.items():
-                self.assertEqual(procs.wait(p, 180), 0, f"{name}:\n{procs.output(p)}")
+                status = procs.wait(p, 180)
+                self.assertEqual(status == 0, succeed, f"{name} exited with {status}:\n{procs.output(p)}")
             self.assertIn(f"(run {run_id}", procs.output(started["recorder"]))
             said = {name: procs.output(p) for name, p in started.items()}
         return out, said
@@ -135,6 +140,20 @@ class HostsTest(TempDirTestCase):
                                           during=self.cut_off("agent1", 2.0, rows_at_cut))
         self.assert_paused(rows_at_cut, said, 2.0)
         self.assert_like_sim(out, LONG)
+
+    def test_an_agents_host_off_the_network_for_longer_than_the_lease_fails_the_run_with_the_reason(self):
+        # With the default lease (1 s), 2 s of silence is a death: the plant
+        # takes agent 1 for lost and pauses for a new one, while agent 1 takes
+        # the plant for gone and stops. Nobody rejoins, so the run fails; no
+        # process reports success.
+        rows_at_cut = []
+        out, said = self.run_across_hosts(9, "40575a000009", "--duration", "60", plant_extra=("--rejoin-timeout", "5"),
+                                          during=self.cut_off("agent1", 2.0, rows_at_cut), succeed=False)
+        self.assertRegex(said["plant"], r"vehicle 1 lost at step \d+: agent \S+'s liveliness lapsed")
+        self.assertIn("no agent rejoined within 5 s (--rejoin-timeout)", said["plant"])
+        self.assertRegex(said["agent1"], r"the plant \(\S+\) is gone: its liveliness lapsed")
+        summary = read_json(out / "summary.json")
+        self.assertRegex(summary["status"], r"^failed: plant: vehicle 1 was lost at step \d+ and no agent rejoined")
 
     def test_the_recorders_host_off_the_network_for_2_s_loses_no_row(self):
         rows_at_cut = []
