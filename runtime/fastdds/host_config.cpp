@@ -8,15 +8,15 @@ namespace barsim::dds::fastdds {
 namespace {
 
 /// The locator of address in a Fast DDS profile, indented by `indent`.
-std::string fastdds_locator(const std::string& address, int indent) {
+std::string locator(const std::string& address, int indent) {
   return fmt::format("{0:{1}}<locator><udpv4><address>{2}</address></udpv4></locator>\n", "", indent, address);
 }
 
 }  // namespace
 
 std::string host_config(const HostConfig& o) {
-  std::string peers = fastdds_locator(o.interface, 12);
-  for (const std::string& p : o.peers) peers += fastdds_locator(p, 12);
+  std::string peers = locator(o.interface, 12);
+  for (const std::string& p : o.peers) peers += locator(p, 12);
   return fmt::format(R"(<?xml version="1.0" encoding="UTF-8"?>
 <!-- barsim's Fast DDS configuration for the host {0} of a run across
      hosts (made by barsim dds-config --dds fastdds; docs/deployment.md):
@@ -55,8 +55,8 @@ std::string host_config(const HostConfig& o) {
   </profiles>
 </dds>
 )",
-                     o.interface, o.max_participant_index, o.max_participant_index + 1,
-                     fastdds_locator(o.interface, 10), fastdds_locator(o.interface, 12), peers);
+                     o.interface, o.max_participant_index, o.max_participant_index + 1, locator(o.interface, 10),
+                     locator(o.interface, 12), peers);
 }
 
 }  // namespace barsim::dds::fastdds
