@@ -16,7 +16,7 @@ namespace barsim::dds::cyclone {
 template <typename T>
 struct Wire;
 
-#define BARSIM_WIRE_TRAITS(type, idl)                         \
+#define BARSIM_WIRE_TRAITS(type, idl)                                                      \
   template <>                                                                              \
   struct Wire<type> {                                                                      \
     using Type = barsim_msg_##idl;                                                         \

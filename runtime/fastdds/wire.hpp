@@ -10,11 +10,11 @@ namespace barsim::dds::fastdds {
 template <typename T>
 struct Wire;
 
-#define BARSIM_WIRE_TRAITS(type, idl) \
-  template <>                                                      \
-  struct Wire<type> {                                              \
-    using Type = ::barsim::msg::idl;                               \
-    using PubSubType = ::barsim::msg::idl##PubSubType;             \
+#define BARSIM_WIRE_TRAITS(type, idl)                  \
+  template <>                                          \
+  struct Wire<type> {                                  \
+    using Type = ::barsim::msg::idl;                   \
+    using PubSubType = ::barsim::msg::idl##PubSubType; \
   };
 BARSIM_MESSAGE_TYPES(BARSIM_WIRE_TRAITS)
 #undef BARSIM_WIRE_TRAITS
