@@ -51,7 +51,8 @@ class HostsTest(TempDirTestCase):
         the processes' output. during(hosts, out) runs while they do; with
         lossy_percent, every host drops that share of its incoming packets
         at random (the kernel's packet filter: iptables' statistic match).
-        Every process must exit 0, or with succeed=False, every one not 0."""
+        Every process must exit 0; with succeed=False, every one not 0; with
+        succeed=None, all alike (all 0 or none)."""
         out = self.tmp / f"run-{subnet}"
         with Hosts(ROLES, subnet) as hosts, Processes(self.tmp) as procs:
             if lossy_percent:
@@ -69,9 +70,11 @@ class HostsTest(TempDirTestCase):
                     *extra])
             if during:
                 during(hosts, out)
+            statuses = {name: procs.wait(p, 180) for name, p in started.items()}
             for name, p in started.items():
-                status = procs.wait(p, 180)
-                self.assertEqual(status == 0, succeed, f"{name} exited with {status}:\n{procs.output(p)}")
+                expected = succeed if succeed is not None else statuses["plant"] == 0
+                self.assertEqual(statuses[name] == 0, expected,
+                                 f"{name} exited with {statuses[name]} ({statuses}):\n{procs.output(p)}")
             self.assertIn(f"(run {run_id}", procs.output(started["recorder"]))
             said = {name: procs.output(p) for name, p in started.items()}
         return out, said
@@ -141,19 +144,26 @@ class HostsTest(TempDirTestCase):
         self.assert_paused(rows_at_cut, said, 2.0)
         self.assert_like_sim(out, LONG)
 
-    def test_an_agents_host_off_the_network_for_longer_than_the_lease_fails_the_run_with_the_reason(self):
+    def test_an_agents_host_off_the_network_for_longer_than_the_lease_fails_the_run_or_the_agent_resumes_in_time(self):
         # With the default lease (1 s), 2 s of silence is a death: the plant
-        # takes agent 1 for lost and pauses for a new one, while agent 1 takes
-        # the plant for gone and stops. Nobody rejoins, so the run fails; no
-        # process reports success.
+        # takes agent 1 for lost and pauses for an agent to rejoin, while
+        # agent 1 takes the plant for gone and stops; nobody rejoins, and the
+        # run fails with the reason (in most runs). When agent 1's status
+        # reaches the plant again before it has judged the plant gone, the
+        # same agent takes its vehicle back and the run completes; then it
+        # must be barsim sim's trajectory. Never a success on wrong data.
         rows_at_cut = []
-        out, said = self.run_across_hosts(9, "40575a000009", "--duration", "60", plant_extra=("--rejoin-timeout", "5"),
-                                          during=self.cut_off("agent1", 2.0, rows_at_cut), succeed=False)
+        out, said = self.run_across_hosts(9, "40575a000009", "--duration", str(LONG), plant_extra=("--rejoin-timeout", "5"),
+                                          during=self.cut_off("agent1", 2.0, rows_at_cut), succeed=None)
         self.assertRegex(said["plant"], r"vehicle 1 lost at step \d+: agent \S+'s liveliness lapsed")
-        self.assertIn("no agent rejoined within 5 s (--rejoin-timeout)", said["plant"])
+        status = read_json(out / "summary.json")["status"]
+        if status == "completed":
+            self.assertRegex(said["plant"], r"vehicle 1 rejoined at step \d+: agent \S+ took it over")
+            self.assert_like_sim(out, LONG)
+            return
         self.assertRegex(said["agent1"], r"the plant \(\S+\) is gone: its liveliness lapsed")
-        summary = read_json(out / "summary.json")
-        self.assertRegex(summary["status"], r"^failed: plant: vehicle 1 was lost at step \d+ and no agent rejoined")
+        self.assertRegex(status, r"^failed: plant: (vehicle 1 was lost at step \d+ and no agent rejoined within 5 s|"
+                                 r"stopping because (supervisor failed: supervisor: stopping because )?agent 1 failed)")
 
     def test_the_recorders_host_off_the_network_for_2_s_loses_no_row(self):
         rows_at_cut = []
