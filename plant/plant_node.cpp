@@ -17,6 +17,10 @@ constexpr std::int64_t kProgressEvery = 50;       // steps between progress repo
 constexpr double kResendPeriod = 0.5;             // [s] a rejoining agent gets the current state again this often
 constexpr std::uint32_t kRejectionsPrinted = 10;  // then every 100th
 constexpr auto kRecorderLagBeforePause = std::chrono::seconds(1);
+// Realtime: the node's waits end this long before a deadline at most (or at
+// half a period); the pacer sleeps and spins the rest, since a wait on the
+// middleware may overshoot its timeout by a scheduling latency.
+constexpr std::int64_t kPumpMargin_ns = 500'000;
 
 double seconds_between(std::int64_t from, std::int64_t to) { return static_cast<double>(to - from) * 1e-9; }
 
@@ -454,15 +458,19 @@ void PlantNode::run_realtime() {
 }
 
 void PlantNode::wait_for_deadline(std::int64_t k) {
-  // Realtime: step k is integrated at wall time start + (k+1) h with whatever
-  // commands arrived by then (zero-order hold).
+  // Realtime: step k is integrated at start + (k+1) h with whatever commands
+  // arrived by then (zero-order hold). The deadlines are absolute, on
+  // CLOCK_MONOTONIC: a late step never shifts the ones after it.
+  const auto h_ns = static_cast<std::int64_t>(std::llround(h_ * 1e9));
   if (k == 0) {
     wait_for_commands(0);
-    wall_start_ = dds::wall_clock_ns();
+    start_ns_ = dds::Pacer::now_ns();
   }
-  const std::int64_t deadline =
-      wall_start_ + static_cast<std::int64_t>(std::llround(static_cast<double>(k + 1) * h_ * 1e9));
-  while (dds::wall_clock_ns() < deadline) {
+  const std::int64_t deadline = start_ns_ + (k + 1) * h_ns;
+  // The node's own work (peers, failures, the recorder) until shortly before
+  // the deadline, at least once a step; then the pacer's sleep and spin.
+  const std::int64_t stop_pumping = deadline - std::min<std::int64_t>(kPumpMargin_ns, h_ns / 2);
+  do {
     fail_if_peer_failed();
     if (const auto gone = node_.peers().lost({dds::Role::kSupervisor})) {  // no more events: the run cannot go on
       throw std::runtime_error(fmt::format("plant: {}: stopped at step {}", *gone, k));
@@ -470,8 +478,12 @@ void PlantNode::wait_for_deadline(std::int64_t k) {
     if (node_.shutdown_requested()) throw dds::Interrupted("plant: interrupted");
     fail_if_a_needed_disturbance_was_refused();
     watch_recorder();
-    node_.pump(static_cast<double>(deadline - dds::wall_clock_ns()) * 1e-9);
-  }
+    if (const std::int64_t left = stop_pumping - dds::Pacer::now_ns(); left > 0) {
+      node_.pump(static_cast<double>(left) * 1e-9);
+    }
+  } while (dds::Pacer::now_ns() < stop_pumping);
+  lateness_ = static_cast<double>(pacer_.wait_until(deadline)) * 1e-9;
+  step_lateness_.add(lateness_);
   for (int id = 1; id <= kVehicles; ++id) {
     const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
     if (v.command.step < k) ++deadline_misses_;
@@ -493,6 +505,7 @@ dds::PlantSample PlantNode::sample(std::int64_t k, const std::array<dds::HeldCom
   s.x = plant_.state();
   s.tension = plant_.tensions();
   s.residual = plant_.residual();
+  s.lateness = lateness_;
   s.held = held;
   s.rejected_commands = rejected_commands_;
   s.flags = flags;
@@ -659,9 +672,12 @@ std::string PlantNode::on_done() {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   const std::string report = fmt::format(
       "done at step {} (t = {} s) in {:.3f} s wall: {:.0f} steps/s; {} commands and {} "
-      "disturbances rejected; {} deadline misses",
+      "disturbances rejected; {} deadline misses{}",
       last_step_, plant_.time(), wall, static_cast<double>(last_step_) / wall, rejected_commands_,
-      rejected_disturbances_, deadline_misses_);
+      rejected_disturbances_, deadline_misses_,
+      lockstep_ ? ""
+                : fmt::format("; step lateness p99 {:.3f} ms, max {:.3f} ms", 1e3 * step_lateness_.quantile(0.99),
+                              1e3 * step_lateness_.max()));
   fmt::print(stderr, "plant: {}\n", report);
   if (const auto incomplete = close_the_recording(dds::Phase::kDone)) throw std::runtime_error("plant: " + *incomplete);
   // The agents' acknowledgements matter only when the run completes (the

@@ -19,6 +19,7 @@
 #include "runtime/command_admission.hpp"
 #include "runtime/event_ledger.hpp"
 #include "runtime/event_reports.hpp"
+#include "runtime/latency_histogram.hpp"
 #include "runtime/lifecycle.hpp"
 #include "runtime/lockstep_gate.hpp"
 #include "runtime/messages.hpp"
@@ -184,7 +185,10 @@ class PlantNode : private dds::Lifecycle {
   std::uint32_t rejected_commands_ = 0;
   std::map<std::string, std::uint32_t> rejection_reasons_;
   std::uint64_t deadline_misses_ = 0;
-  std::int64_t wall_start_ = 0;  ///< realtime: when step 0 was integrated [ns since the epoch]
+  dds::Pacer pacer_;
+  std::int64_t start_ns_ = 0;            ///< realtime: when step 0 was integrated [ns, CLOCK_MONOTONIC]
+  double lateness_ = 0.0;                ///< realtime: how late the last step began after its deadline [s]
+  dds::LatencyHistogram step_lateness_;  ///< realtime: every step's lateness
 };
 
 }  // namespace barsim::plant

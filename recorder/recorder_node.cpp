@@ -187,17 +187,19 @@ void RecorderNode::finish(const std::string& status) {
   for (const dds::StepRange& m : missing_) missing_rows.push_back({m.first, m.last});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   const double steps = static_cast<double>(std::max<std::int64_t>(0, next_ - 1));
-  recorder_->finish(status,
-                    {{"mode", "run"},
-                     {"run_id", node_.run_id()},
-                     {"clock", dds::clock_name(options_.clock)},
-                     {"wall_time_s", wall},
-                     {"steps_per_second", wall > 0.0 ? steps / wall : 0.0},
-                     {"real_time_factor", wall > 0.0 ? steps * scenario_.simulation.control_period / wall : 0.0},
-                     {"control_period_s", scenario_.simulation.control_period},
-                     {"rejected_commands", rejected_commands_},
-                     {"missing_rows", missing_rows},
-                     {"commands", statistics_.to_json()}});
+  recorder_->finish(
+      status, {{"mode", "run"},
+               {"run_id", node_.run_id()},
+               {"clock", dds::clock_name(options_.clock)},
+               {"wall_time_s", wall},
+               {"steps_per_second", wall > 0.0 ? steps / wall : 0.0},
+               {"real_time_factor", wall > 0.0 ? steps * scenario_.simulation.control_period / wall : 0.0},
+               {"control_period_s", scenario_.simulation.control_period},
+               {"rejected_commands", rejected_commands_},
+               {"missing_rows", missing_rows},
+               {"commands", statistics_.to_json()},
+               {"step_lateness",
+                options_.clock == dds::ClockMode::kRealtime ? statistics_.lateness_json() : nlohmann::json(nullptr)}});
 }
 
 void RecorderNode::on_follow() {

@@ -19,6 +19,7 @@ add_library(barsim_runtime
   security.cpp
   node.cpp
   peers.cpp
+  realtime.cpp
   run_close.cpp
   run_identity.cpp
   signals.cpp

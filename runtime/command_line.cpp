@@ -119,6 +119,11 @@ CommandLine& CommandLine::node_options(NodeOptions& o) {
   option("--liveliness-lease", o.liveliness_lease,
          "Liveliness lease of this process's status [s]: the others notice its death within about this",
          Check::range(0.05, 60.0));
+  option("--rt-priority", o.rt_priority,
+         "Hard real time: SCHED_FIFO at this priority (1-99) for the threads that carry the step, memory locked "
+         "(for the plant and the agents; barsim run passes it to them only). Without the privilege "
+         "(CAP_SYS_NICE) it says so once and runs as without it",
+         Check::range(1, 99));
   return *this;
 }
 

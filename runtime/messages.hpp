@@ -86,6 +86,7 @@ struct PlantSample {
   MechanicalState x;
   std::array<double, kVehicles> tension{};
   double residual = 0.0;
+  double lateness = 0.0;                    ///< realtime: how late the plant began step k-1 after its deadline [s]
   std::array<HeldCommand, kVehicles> held;  ///< over step k-1; for the epilogue, the answers to step k
   std::uint32_t rejected_commands = 0;
   std::uint32_t flags = 0;

@@ -41,6 +41,10 @@ std::vector<std::string> node_arguments(const NodeOptions& o, const std::filesys
     args.push_back("--security");
     args.push_back(security.string());
   }
+  if (o.rt_priority > 0) {
+    args.push_back("--rt-priority");
+    args.push_back(std::to_string(o.rt_priority));
+  }
   return args;
 }
 
@@ -184,6 +188,7 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, Role role, int 
       lease_(options.liveliness_lease),
       domain_(options.domain),
       lock_(mutex_),
+      realtime_(options.rt_priority, name_),
       participant_(open_participant(ParticipantConfig{
           options.domain, read_middleware_config(middleware_config_path(options), chosen_middleware(options)),
           options.liveliness_lease, chosen_middleware(options), node_security(options, role, id)})),
@@ -275,6 +280,7 @@ void Node::stop_listening() {
 }
 
 bool Node::on_data_available(Reader& reader) {
+  realtime_.apply_to_this_thread();
   std::unique_lock lock(mutex_, std::try_to_lock);
   if (!lock) return false;
   if (listener_failure_) return true;

@@ -21,6 +21,7 @@
 #include "runtime/freeze_watch.hpp"
 #include "runtime/middleware.hpp"
 #include "runtime/peers.hpp"
+#include "runtime/realtime.hpp"
 #include "runtime/signals.hpp"
 #include "runtime/topics.hpp"
 #include "runtime/watchdog.hpp"
@@ -50,6 +51,10 @@ struct NodeOptions {
   double step_timeout = 10.0;      ///< [s] wall clock, for one step's answer
   std::optional<double> duration;  ///< overrides [simulation] duration [s]
   double liveliness_lease = 1.0;   ///< [s] a dead process is noticed within about this
+  /// --rt-priority (the plant, the agents): SCHED_FIFO at this priority for
+  /// the threads that carry the step, memory locked (runtime/realtime.hpp);
+  /// 0: the normal scheduler.
+  int rt_priority = 0;
 };
 
 /// The run id the options name (--run-id, else $BARSIM_RUN_ID), "" if none.
@@ -238,6 +243,7 @@ class Node {
   int domain_;
   std::mutex mutex_;
   std::unique_lock<std::mutex> lock_;  ///< held by the node's thread between waits
+  RealtimeScheduling realtime_;        ///< before the participant: its threads inherit the policy
   std::unique_ptr<Participant> participant_;
   std::atomic<bool> shutdown_{false};  ///< set by the signal thread
   FreezeWatch freeze_;

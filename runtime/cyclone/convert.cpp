@@ -95,6 +95,7 @@ barsim_msg_SystemState to_msg(const PlantSample& s) {
     m.held[i] = to_msg(s.held[i]);
   }
   m.residual = s.residual;
+  m.lateness = s.lateness;
   m.rejected_commands = s.rejected_commands;
   m.flags = s.flags;
   return m;
@@ -115,6 +116,7 @@ PlantSample from_msg(const barsim_msg_SystemState& m) {
     s.held[i] = from_msg(m.held[i]);
   }
   s.residual = m.residual;
+  s.lateness = m.lateness;
   s.rejected_commands = m.rejected_commands;
   s.flags = m.flags;
   return s;

@@ -103,6 +103,7 @@ wire::SystemState to_msg(const PlantSample& s) {
     m.held()[j] = to_msg(s.held[j]);
   }
   m.residual(s.residual);
+  m.lateness(s.lateness);
   m.rejected_commands(s.rejected_commands);
   m.flags(s.flags);
   return m;
@@ -124,6 +125,7 @@ PlantSample from_msg(const wire::SystemState& m) {
     s.held[j] = from_msg(m.held()[j]);
   }
   s.residual = m.residual();
+  s.lateness = m.lateness();
   s.rejected_commands = m.rejected_commands();
   s.flags = m.flags();
   return s;

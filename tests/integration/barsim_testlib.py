@@ -3,6 +3,7 @@ run directories, and the paths ctest passes in."""
 import json
 import os
 import signal
+import struct
 import subprocess
 import tempfile
 import threading
@@ -46,6 +47,13 @@ def run(args, timeout=120, env=None):
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
     return Completed(process.returncode, stdout, stderr)
+
+
+def png_size(path):
+    """A PNG's (width, height) and its length in bytes."""
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", f"{path} is not a PNG"
+    return struct.unpack(">II", data[16:24]), len(data)
 
 
 def read_json(path):

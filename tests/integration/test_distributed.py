@@ -3,11 +3,13 @@ test has its own DDS domain id, bounds every wait and kills what it started."""
 import csv
 import filecmp
 import json
+import os
 import time
 import unittest
+from pathlib import Path
 
-from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, Processes,
-                            TempDirTestCase, binary, exit_times, node_args, read_json, run, start_nodes)
+from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, Processes, TempDirTestCase, binary,
+                            exit_times, node_args, png_size, read_json, run, start_nodes)
 
 QUICK = INTEGRATION_SCENARIOS / "quick.toml"
 
@@ -35,6 +37,7 @@ class LockstepTest(TempDirTestCase):
         self.assertEqual(summary["rows"], 1201)
         for vehicle in summary["commands"].values():
             self.assertEqual(vehicle["deadline_misses"], 0)
+        self.assertIsNone(summary["step_lateness"])  # realtime only
         for name in ["plant", "agent-1", "agent-2", "supervisor", "recorder"]:
             self.assertTrue((run_dir / "logs" / f"{name}.log").exists(), name)
 
@@ -205,6 +208,76 @@ class RealtimeTest(TempDirTestCase):
             self.assertGreater(vehicle["age_mean_ms"], 5.0)
             self.assertLess(vehicle["age_mean_ms"], 15.0)
             self.assertLess(vehicle["deadline_misses"], 80)  # < 10% of 800 steps
+        lateness = summary["step_lateness"]
+        self.assertEqual(lateness["steps"], summary["commands"]["1"]["steps"])
+        self.assertLessEqual(lateness["p50_ms"], lateness["p99_ms"])
+        self.assertLessEqual(lateness["p99_ms"], lateness["max_ms"])
+        self.assertGreater(sum(lateness["histogram"]["count"]), 0)
+
+    def test_with_rt_the_step_threads_run_fifo_and_the_timing_is_plotted(self):
+        out = self.tmp / "rt"
+        with Processes(self.tmp) as procs:
+            launcher = procs.start("run-rt", [binary("barsim"), "run", str(QUICK), "--out", str(out), "--clock",
+                                              "realtime", "--rt", "--domain", "111", "--dds-config",
+                                              str(LOOPBACK_CONFIG), "--quiet"])
+            threads = step_threads(launcher.pid, 30)
+            self.assertEqual(procs.wait(launcher, 120), 0, procs.output(launcher))
+        logs = {name: (out / "logs" / f"{name}.log").read_text() for name in ["plant", "agent-1", "agent-2"]}
+        if os.geteuid() == 0:  # as CI runs: the privilege is there
+            self.assertEqual(set(threads), {"barsim-plant", "barsim-uav-agen"}, threads)
+            for program, named in threads.items():
+                for name, policy in named:  # the main thread, and Cyclone's receive and delivery threads
+                    if name in ("main", "dq.user") or name.startswith("recv"):
+                        self.assertEqual(policy, SCHED_FIFO, (program, name, named))
+                self.assertIn(("recvUC", SCHED_FIFO), named)
+            for name, log in logs.items():
+                self.assertNotIn("refused", log, name)
+        else:
+            self.assertIn("--rt-priority 80: ", logs["plant"])
+            self.assertIn("refused", logs["plant"])
+        supervisor = (out / "logs" / "supervisor.log").read_text()
+        self.assertNotIn("--rt-priority", supervisor)
+        summary = read_json(out / "summary.json")
+        self.assertEqual(summary["status"], "completed")
+        self.assertIn("step_lateness", summary)
+        self.assertEqual(png_size(out / "timing.png")[0], (1200, 650))
+
+
+SCHED_FIFO = 1
+
+
+def step_threads(launcher_pid, timeout):
+    """barsim run's plant and agents' threads once they are all up, as
+    {program: [(thread name, scheduling policy)]} (from /proc; the main
+    thread is named "main")."""
+    deadline = time.monotonic() + timeout
+    found = {}
+    while time.monotonic() < deadline:
+        found = {}
+        for stat in Path("/proc").glob("[0-9]*/stat"):
+            try:
+                text = stat.read_text()
+            except OSError:
+                continue
+            name, rest = text[text.index("(") + 1:text.rindex(")")], text[text.rindex(")") + 2:].split()
+            if int(rest[1]) == launcher_pid and name in ("barsim-plant", "barsim-uav-agen"):
+                found.setdefault(name, []).append(stat.parent)
+        if len(found.get("barsim-uav-agen", [])) == 2 and found.get("barsim-plant"):
+            time.sleep(1.0)  # their participants and threads made
+            break
+        time.sleep(0.05)
+    threads = {}
+    for program, processes in found.items():
+        for process in processes:
+            for task in (process / "task").iterdir():
+                try:
+                    stat = (task / "stat").read_text()
+                    comm = (task / "comm").read_text().strip()
+                except OSError:
+                    continue
+                name = "main" if task.name == process.name else comm
+                threads.setdefault(program, []).append((name, int(stat[stat.rindex(")") + 2:].split()[38])))
+    return threads
 
 
 if __name__ == "__main__":

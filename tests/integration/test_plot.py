@@ -1,18 +1,11 @@
 """barsim plot and the figures drawn at the end of sim and run."""
-import struct
 import unittest
 
-from barsim_testlib import INTEGRATION_SCENARIOS, TempDirTestCase, binary, run
+from barsim_testlib import INTEGRATION_SCENARIOS, TempDirTestCase, binary, png_size, run
 
 FIGURES = {"bar_position.png": (1200, 650), "bar_attitude.png": (1200, 650), "vehicle_positions.png": (1200, 650),
            "inputs.png": (1200, 650), "integrators.png": (1200, 650), "tensions.png": (1200, 650),
            "overview.png": (1600, 1500)}
-
-
-def png_size(path):
-    data = path.read_bytes()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n", f"{path} is not a PNG"
-    return struct.unpack(">II", data[16:24]), len(data)
 
 
 class PlotTest(TempDirTestCase):

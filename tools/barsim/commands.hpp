@@ -49,7 +49,10 @@ struct RunOptions {
   /// --secure: DDS Security, with the identities of --security if given,
   /// else with new ones made in OUT/security for this run.
   bool secure = false;
+  /// --rt: the plant and the agents at SCHED_FIFO kRtPriority (unless --rt-priority gives another).
+  bool rt = false;
 };
+inline constexpr int kRtPriority = 80;
 int run(const RunOptions& options);
 
 struct MapOptions {

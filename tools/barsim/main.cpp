@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
       .option("--dds-for", run_options.middleware_for,
               "ROLE=IMPL: this child on another middleware than --dds (roles plant, agent1, agent2, supervisor, "
               "recorder; IMPL cyclone or fastdds; repeatable)")
+      .flag("--rt", run_options.rt,
+            "Hard real time for the plant and the agents: the same as --rt-priority 80 (docs/runtime.md)")
       .flag("--secure", run_options.secure,
             "DDS Security for every process: the identities of --security, else new ones in OUT/security");
 

@@ -146,7 +146,10 @@ int run(const RunOptions& options) {
     o.node.security = std::filesystem::absolute(o.out / "security");
     make_security_directory(o.node.security, 30, o.node.domain);
   }
-  RunMonitor monitor(o.node, config);
+  if (o.rt && o.node.rt_priority == 0) o.node.rt_priority = kRtPriority;
+  dds::NodeOptions monitor_options = o.node;
+  monitor_options.rt_priority = 0;  // barsim run's own participant carries no step
+  RunMonitor monitor(monitor_options, config);
   if (!o.quiet) fmt::print(stderr, "barsim run: run {} on domain {}\n", o.node.run_id, o.node.domain);
 
   const std::vector<ChildSpec> specs{
@@ -167,6 +170,7 @@ int run(const RunOptions& options) {
     // middleware's loopback configuration.
     dds::NodeOptions child = o.node;
     child.middleware = middlewares.at(spec.role);
+    if (spec.role != "plant" && !spec.role.starts_with("agent")) child.rt_priority = 0;  // the step's processes only
     const bool own = *child.middleware == dds::chosen_middleware(o.node);
     const std::filesystem::path child_config =
         own ? config

@@ -11,6 +11,9 @@ writes, each 1200 x 650 px:
   tensions.png          the cable tensions
 and overview.png (1600 x 1500 px), all of them on one page in the manner of
 the paper's Fig. 4. Setpoint changes are dashed grey lines, impulses red bands.
+For a realtime run (summary.json with step_lateness), also
+  timing.png            histograms of the plant's step lateness and of each
+                        vehicle's command age, with the control period
 Exit status 0, or 2 with a message naming what is missing or malformed.
 """
 import csv
@@ -169,6 +172,39 @@ def plot_tensions(ax, d):
     ax.set(title="Cable tensions", xlabel="time [s]", ylabel="tension [N]")
 
 
+def plot_histogram(ax, histogram, color, label):
+    """A summary.json histogram ({"upper_ms": [...], "count": [...]}) as steps over log-log axes."""
+    upper, count = histogram.get("upper_ms", []), histogram.get("count", [])
+    if upper:
+        ax.step(upper, count, where="pre", color=color, label=label)
+
+
+def plot_timing(plt, summary, title):
+    """The realtime run's timing: step lateness and command ages (timing.png)."""
+    fig, (late, age) = plt.subplots(1, 2, figsize=FIGSIZE, dpi=DPI)
+    lateness = summary["step_lateness"]
+    plot_histogram(late, lateness.get("histogram", {}), "C2",
+                   f"p99 {lateness.get('p99_ms', 0):.3f} ms, max {lateness.get('max_ms', 0):.2f} ms")
+    late.set(title="Plant: how late each step began after its deadline", xlabel="lateness [ms]", ylabel="steps")
+    period_ms = 1e3 * summary.get("control_period_s", 0.0)
+    for j, color in [(1, "C0"), (2, "C1")]:
+        c = summary.get("commands", {}).get(str(j), {})
+        plot_histogram(age, c.get("age_histogram", {}), color,
+                       f"{VEHICLES[j]}: p99 {c.get('age_p99_ms', 0):.2f} ms, "
+                       f"{c.get('deadline_misses', 0)} deadline misses in {c.get('steps', 0)} steps")
+    if period_ms > 0:
+        age.axvline(period_ms, color="k", linestyle=":", label=f"control period {period_ms:g} ms")
+    age.set(title="Command age when applied", xlabel="age [ms]", ylabel="steps")
+    for ax in (late, age):
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+    fig.suptitle(title, fontsize=10, color="0.3")
+    fig.tight_layout()
+    return fig
+
+
 def finish(ax, events, labels=True):
     mark_events(ax, events, labels)
     ax.grid(True, alpha=0.3)
@@ -238,8 +274,14 @@ def main(argv):
     fig.tight_layout()
     fig.savefig(run / "overview.png")
     plt.close(fig)
+    written = len(panels) + 1
+    if summary.get("step_lateness"):  # a realtime run
+        fig = plot_timing(plt, summary, title)
+        fig.savefig(run / "timing.png")
+        plt.close(fig)
+        written += 1
     if not quiet:
-        print(f"barsim-plot: wrote {len(panels) + 1} figures to {run}")
+        print(f"barsim-plot: wrote {written} figures to {run}")
     return 0
 
 

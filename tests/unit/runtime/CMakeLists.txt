@@ -21,6 +21,7 @@ barsim_add_runtime_test(test_command_admission)
 barsim_add_runtime_test(test_lockstep_gate)
 barsim_add_runtime_test(test_lifecycle)
 barsim_add_runtime_test(test_security)
+barsim_add_runtime_test(test_realtime)
 
 add_subdirectory(cyclone)
 add_subdirectory(fastdds)

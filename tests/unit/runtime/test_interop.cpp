@@ -38,6 +38,7 @@ PlantSample random_state(std::mt19937_64& rng, std::int64_t step) {
   for (Eigen::Index k = 0; k < s.x.x.size(); ++k) s.x.x(k) = random_double(rng);
   s.tension = {random_double(rng), random_double(rng)};
   s.residual = random_double(rng);
+  s.lateness = random_double(rng);
   for (HeldCommand& h : s.held) {
     h.step = step - 1;
     h.age = random_double(rng);
@@ -54,8 +55,8 @@ PlantSample random_state(std::mt19937_64& rng, std::int64_t step) {
 bool same_bits(const PlantSample& a, const PlantSample& b) {
   return a.step == b.step && std::memcmp(&a.t, &b.t, sizeof a.t) == 0 &&
          std::memcmp(a.x.x.data(), b.x.x.data(), sizeof(double) * static_cast<std::size_t>(a.x.x.size())) == 0 &&
-         a.tension == b.tension && a.residual == b.residual && a.held[1].command.u == b.held[1].command.u &&
-         a.held[0].command.saturated == b.held[0].command.saturated &&
+         a.tension == b.tension && a.residual == b.residual && a.lateness == b.lateness &&
+         a.held[1].command.u == b.held[1].command.u && a.held[0].command.saturated == b.held[0].command.saturated &&
          a.held[1].command.xi_next == b.held[1].command.xi_next && a.flags == b.flags &&
          a.rejected_commands == b.rejected_commands;
 }

@@ -67,5 +67,20 @@ TEST(CommandStatistics, CountsDeadlineMissesAndAgesPerVehicle) {
   EXPECT_TRUE(j["1"].contains("age_histogram"));
 }
 
+TEST(CommandStatistics, SummarisesTheStepLatenessTheStatesCarry) {
+  CommandStatistics s;
+  for (std::int64_t k = 0; k < 100; ++k) {
+    PlantSample next;
+    next.lateness = k == 50 ? 3e-3 : 20e-6;  // one step 3 ms late, the others 20 us
+    s.add(k, next);
+  }
+  const nlohmann::json j = s.lateness_json();
+  EXPECT_EQ(j["steps"], 100);
+  EXPECT_NEAR(j["max_ms"].get<double>(), 3.0, 1e-12);
+  EXPECT_NEAR(j["p50_ms"].get<double>(), 0.02, 0.02 / 128.0);
+  EXPECT_NEAR(j["mean_ms"].get<double>(), (99 * 0.02 + 3.0) / 100.0, 1e-12);
+  EXPECT_EQ(j["histogram"]["count"].size(), 2u);
+}
+
 }  // namespace
 }  // namespace barsim::dds

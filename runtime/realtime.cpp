@@ -1,0 +1,77 @@
+#include "runtime/realtime.hpp"
+
+#include <fmt/format.h>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+
+namespace barsim::dds {
+namespace {
+
+constexpr std::int64_t kNanosecondsPerSecond = 1'000'000'000;
+
+timespec timespec_of(std::int64_t ns) {
+  return {static_cast<time_t>(ns / kNanosecondsPerSecond), static_cast<long>(ns % kNanosecondsPerSecond)};
+}
+
+/// Touches a stack reserve, so that the pages a step may use are mapped (and
+/// locked) before the run instead of faulting in during it.
+void touch_stack() {
+  constexpr std::size_t kReserve = 256 * 1024;
+  unsigned char reserve[kReserve];
+  std::memset(reserve, 0, sizeof reserve);
+  asm volatile("" : : "r"(reserve) : "memory");  // the writes are kept: the pages are touched
+}
+
+thread_local bool this_thread_done = false;
+
+}  // namespace
+
+RealtimeScheduling::RealtimeScheduling(int priority, std::string who) : priority_(priority), who_(std::move(who)) {
+  if (priority_ <= 0) return;
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) refused("mlockall", errno);
+  touch_stack();
+  apply_to_this_thread();
+}
+
+void RealtimeScheduling::refused(const std::string& what, int error) {
+  granted_.store(false);
+  if (said_.exchange(true)) return;
+  fmt::print(stderr,
+             "{}: --rt-priority {}: {} refused ({}): running without it (docs/runtime.md, \"Hard real time\")\n", who_,
+             priority_, what, std::strerror(error));
+}
+
+void RealtimeScheduling::apply_to_this_thread() {
+  if (priority_ <= 0 || this_thread_done) return;
+  this_thread_done = true;
+  sched_param param{};
+  param.sched_priority = priority_;
+  if (const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); error != 0) {
+    refused(fmt::format("SCHED_FIFO at {}", priority_), error);
+  }
+}
+
+std::int64_t Pacer::now_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * kNanosecondsPerSecond + t.tv_nsec;
+}
+
+void Pacer::sleep_until(std::int64_t until_ns) {
+  const timespec until = timespec_of(until_ns);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &until, nullptr) == EINTR) {}
+}
+
+std::int64_t Pacer::wait_until(std::int64_t deadline_ns) const {
+  if (now_ns() < deadline_ns - spin_ns_) sleep_until(deadline_ns - spin_ns_);
+  std::int64_t now = now_ns();
+  while (now < deadline_ns) now = now_ns();
+  return now - deadline_ns;
+}
+
+}  // namespace barsim::dds

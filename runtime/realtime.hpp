@@ -1,0 +1,63 @@
+// What a process needs to keep a hard period (docs/runtime.md, "Hard real
+// time"): SCHED_FIFO for the threads that carry the step, memory locked and
+// touched before the run, and a pacer that waits for absolute deadlines on
+// CLOCK_MONOTONIC (sleeping until a little before, spinning the rest), so
+// that a late step never shifts the deadlines after it. No middleware here.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+namespace barsim::dds {
+
+/// Real-time scheduling of a process: priority 0 is the normal scheduler.
+/// Made with a priority N > 0, it locks the process's memory (now and
+/// later), touches a stack reserve and gives the calling thread SCHED_FIFO
+/// at N; the threads that thread creates afterwards (the middleware's)
+/// inherit it. Where the privilege is missing, it says so once on stderr and
+/// the process runs as it would without it.
+class RealtimeScheduling {
+ public:
+  /// who names the process in that message.
+  RealtimeScheduling(int priority, std::string who);
+  RealtimeScheduling(const RealtimeScheduling&) = delete;
+  RealtimeScheduling& operator=(const RealtimeScheduling&) = delete;
+
+  int priority() const { return priority_; }
+  /// Gives the calling thread SCHED_FIFO at the priority, once per thread:
+  /// a delivery thread the middleware made before, or with a policy of its
+  /// own, calls it from its first callback. Any thread may call it.
+  void apply_to_this_thread();
+  /// Whether every thread that asked got its priority.
+  bool granted() const { return granted_.load(); }
+
+ private:
+  void refused(const std::string& what, int error);
+
+  int priority_;
+  std::string who_;
+  std::atomic<bool> granted_{true};
+  std::atomic<bool> said_{false};
+};
+
+/// Absolute deadlines on CLOCK_MONOTONIC.
+class Pacer {
+ public:
+  /// spin_ns: the stretch before each deadline spent spinning, not sleeping.
+  explicit Pacer(std::int64_t spin_ns = 100'000) : spin_ns_(spin_ns) {}
+
+  /// CLOCK_MONOTONIC now [ns].
+  static std::int64_t now_ns();
+  /// Sleeps until spin_ns before the deadline (clock_nanosleep, TIMER_ABSTIME),
+  /// then spins to it. Returns how late it returned [ns] (>= 0).
+  std::int64_t wait_until(std::int64_t deadline_ns) const;
+  /// Sleeps (absolute, TIMER_ABSTIME) until `until_ns`, without spinning.
+  static void sleep_until(std::int64_t until_ns);
+  std::int64_t spin_ns() const { return spin_ns_; }
+
+ private:
+  std::int64_t spin_ns_;
+};
+
+}  // namespace barsim::dds

@@ -1,0 +1,69 @@
+// runtime/realtime: the pacer's absolute deadlines, and real-time scheduling
+// given to a thread (or refused with one message when the privilege is missing).
+#include "runtime/realtime.hpp"
+
+#include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <thread>
+
+namespace barsim::dds {
+namespace {
+
+TEST(Pacer, NeverReturnsBeforeTheDeadlineAndSaysHowLate) {
+  const Pacer pacer(50'000);
+  for (const std::int64_t ahead : {-1'000'000, 0, 20'000, 300'000, 2'000'000}) {  // [ns]: past, now, near, far
+    const std::int64_t deadline = Pacer::now_ns() + ahead;
+    const std::int64_t late = pacer.wait_until(deadline);
+    const std::int64_t after = Pacer::now_ns();
+    EXPECT_GE(late, 0) << ahead;
+    EXPECT_GE(after, deadline) << ahead;
+    EXPECT_LE(deadline + late, after) << "the lateness is measured when it returned";
+  }
+}
+
+TEST(Pacer, DeadlinesAreAbsoluteSoALateOneDoesNotShiftTheNext) {
+  const Pacer pacer;
+  const std::int64_t start = Pacer::now_ns(), period = 1'000'000;
+  pacer.wait_until(start + period);
+  Pacer::sleep_until(start + 3 * period + period / 2);  // a step overran past the next two deadlines
+  EXPECT_GT(pacer.wait_until(start + 2 * period), 0);   // late: returns at once
+  pacer.wait_until(start + 4 * period);
+  const std::int64_t at = Pacer::now_ns();
+  EXPECT_GE(at, start + 4 * period);  // the deadline after is where it always was
+}
+
+TEST(RealtimeScheduling, PriorityZeroLeavesTheThreadAlone) {
+  std::thread([] {
+    const RealtimeScheduling normal(0, "test");
+    EXPECT_EQ(sched_getscheduler(0), SCHED_OTHER);
+    EXPECT_TRUE(normal.granted());
+  }).join();
+}
+
+TEST(RealtimeScheduling, AThreadGetsFifoAtThePriorityOrItIsRefusedOnce) {
+  std::thread([] {
+    testing::internal::CaptureStderr();
+    RealtimeScheduling rt(10, "test");
+    std::thread([&] { rt.apply_to_this_thread(); }).join();  // a delivery thread's first callback
+    const std::string said = testing::internal::GetCapturedStderr();
+    if (rt.granted()) {
+      sched_param param{};
+      int policy = 0;
+      ASSERT_EQ(pthread_getschedparam(pthread_self(), &policy, &param), 0);
+      EXPECT_EQ(policy, SCHED_FIFO);
+      EXPECT_EQ(param.sched_priority, 10);
+      EXPECT_EQ(said, "");
+    } else {  // without CAP_SYS_NICE (not as CI runs): said once, for all the threads
+      EXPECT_EQ(sched_getscheduler(0), SCHED_OTHER);
+      EXPECT_NE(said.find("test: --rt-priority 10:"), std::string::npos) << said;
+      EXPECT_EQ(said.find("--rt-priority", said.find("--rt-priority") + 1), std::string::npos) << said;
+    }
+    munlockall();
+  }).join();
+}
+
+}  // namespace
+}  // namespace barsim::dds
