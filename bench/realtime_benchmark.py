@@ -6,8 +6,9 @@
     of steps integrated without that step's command, both vehicles), command
     age p99 and max, and the plant's step lateness p99 and max; with the
     machine idle and with both cores busy (two CPU-bound loops at normal
-    priority), each without and with barsim run --rt (SCHED_FIFO 80 for the
-    plant and the agents, memory locked);
+    priority), each on the normal scheduler, with --rt-priority 80
+    (SCHED_FIFO for the plant and the agents, memory locked), with
+    --poll-idle (the CPUs kept from halting) and with --rt (both);
   - lockstep steps per second of barsim run against ddsperf's one ping and
     two pongs with 512-byte samples (the four datagrams of a step), in the
     same run (bench/dds_benchmark.py's measures);
@@ -56,12 +57,16 @@ def busy_cores(count):
             loop.wait()
 
 
-def realtime_figures(binaries, scenario, seconds, domain, rt):
+SETTINGS = {"normal scheduler": [], "--rt-priority 80": ["--rt-priority", "80"], "--poll-idle": ["--poll-idle"],
+            "--rt": ["--rt"]}
+
+
+def realtime_figures(binaries, scenario, seconds, domain, setting):
     """One realtime run: misses [%], command age p99 and max [ms] (worst vehicle), lateness p99 and max [ms]."""
     with tempfile.TemporaryDirectory(prefix="barsim-rt-") as out:
         result = subprocess.run([str(binaries / "barsim"), "run", str(scenario), "--out", out, "--domain", str(domain),
                                  "--dds-config", str(CONFIG), "--clock", "realtime", "--duration", str(seconds),
-                                 "--quiet", "--no-plots", *(["--rt"] if rt else [])],
+                                 "--quiet", "--no-plots", *SETTINGS[setting]],
                                 capture_output=True, text=True, timeout=seconds + 120, start_new_session=True)
         if result.returncode != 0:
             raise SystemExit(f"barsim run --clock realtime failed:\n{result.stdout}\n{result.stderr}")
@@ -105,30 +110,31 @@ def main():
     parser.add_argument("--steps", type=int, default=20000, help="barsim lockstep steps per round")
     parser.add_argument("--ddsperf-seconds", type=int, default=6)
     parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--domain", type=int, default=190)
+    parser.add_argument("--domain", type=int, default=190, help="the first of 12 domains per round")
     parser.add_argument("--no-rt", action="store_true", help="the normal scheduler only (binaries without --rt)")
     args = parser.parse_args()
     binaries = Path(args.bin)
-    cases = [(load, rt) for load in ("idle", "loaded") for rt in ((False,) if args.no_rt else (False, True))]
+    settings = ["normal scheduler"] if args.no_rt else list(SETTINGS)
+    cases = [(load, setting) for load in ("idle", "loaded") for setting in settings]
     runs = {case: [] for case in cases}
     lockstep, exchange, one_step = [], [], []
     with tempfile.TemporaryDirectory(prefix="barsim-rt-scenario-") as directory:
         scenario = scenario_at_1_khz(directory)
         for r in range(args.rounds):
-            domain = args.domain + 8 * r
-            for k, (load, rt) in enumerate(cases):
+            domain = args.domain + 12 * r
+            for k, (load, setting) in enumerate(cases):
                 with busy_cores(2 if load == "loaded" else 0):
-                    runs[(load, rt)].append(realtime_figures(binaries, scenario, args.seconds, domain + k, rt))
-            lockstep.append(barsim_steps(binaries, args.steps, domain + 4))
-            exchange.append(ddsperf_rounds(args.ddsperf_seconds, domain + 5, "listener", pongs=2, size=STATE_BYTES))
-            one_step.append(one_step_wall(binaries, domain + 6))
+                    runs[(load, setting)].append(realtime_figures(binaries, scenario, args.seconds, domain + k, setting))
+            lockstep.append(barsim_steps(binaries, args.steps, domain + 8))
+            exchange.append(ddsperf_rounds(args.ddsperf_seconds, domain + 9, "listener", pongs=2, size=STATE_BYTES))
+            one_step.append(one_step_wall(binaries, domain + 10))
             print(f"round {r + 1}: " + "; ".join(
-                f"{load}{' --rt' if rt else ''} {runs[(load, rt)][-1]['misses']:.2f} % misses" for load, rt in cases) +
+                f"{load} {setting} {runs[(load, setting)][-1]['misses']:.2f} %" for load, setting in cases) +
                 f"; lockstep {lockstep[-1]:.0f} steps/s, ddsperf {exchange[-1]:.0f} rounds/s; one step "
                 f"{one_step[-1]:.2f} s", flush=True)
     print(f"medians of {args.rounds} rounds (realtime at {1 / PERIOD:.0f} Hz, {args.seconds:g} s each):")
-    for load, rt in cases:
-        print(line(f"{load}, {'--rt' if rt else 'normal scheduler'}", runs[(load, rt)]))
+    for load, setting in cases:
+        print(line(f"{load}, {setting}", runs[(load, setting)]))
     ratio = statistics.median(lockstep) / statistics.median(exchange)
     print(f"  lockstep {statistics.median(lockstep):.0f} steps/s / ddsperf one ping two pongs {STATE_BYTES} B "
           f"{statistics.median(exchange):.0f} rounds/s = {ratio:.2f} (target >= 0.90)")

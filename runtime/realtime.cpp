@@ -5,6 +5,7 @@
 #include <sched.h>
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -54,6 +55,31 @@ void RealtimeScheduling::apply_to_this_thread() {
   if (const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); error != 0) {
     refused(fmt::format("SCHED_FIFO at {}", priority_), error);
   }
+}
+
+IdlePoller::IdlePoller(bool enabled) {
+  if (!enabled) return;
+  const unsigned cpus = std::max(1u, std::thread::hardware_concurrency());
+  for (unsigned cpu = 0; cpu < cpus; ++cpu) {
+    threads_.emplace_back([this, cpu] {
+      cpu_set_t one;
+      CPU_ZERO(&one);
+      CPU_SET(cpu, &one);
+      pthread_setaffinity_np(pthread_self(), sizeof one, &one);  // one poller per CPU (best effort)
+      sched_param param{};
+      pthread_setschedparam(pthread_self(), SCHED_IDLE, &param);  // below every other thread
+      while (!stop_.load(std::memory_order_relaxed)) {
+#if defined(__x86_64__)
+        __builtin_ia32_pause();  // a spin-wait hint to the CPU
+#endif
+      }
+    });
+  }
+}
+
+IdlePoller::~IdlePoller() {
+  stop_.store(true);
+  for (std::thread& t : threads_) t.join();
 }
 
 std::int64_t Pacer::now_ns() {

@@ -8,6 +8,8 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace barsim::dds {
 
@@ -39,6 +41,26 @@ class RealtimeScheduling {
   std::string who_;
   std::atomic<bool> granted_{true};
   std::atomic<bool> said_{false};
+};
+
+/// Keeps every CPU busy at the lowest priority (SCHED_IDLE) while it lives,
+/// as `idle=poll` would: any other thread that wakes preempts a poller at
+/// once, but the CPU never halts, and waking a halted virtual CPU is what
+/// makes wake-ups late on a VM (docs/performance.md, "Hard real time"). It
+/// costs every idle cycle of every CPU.
+class IdlePoller {
+ public:
+  /// enabled false: no thread.
+  explicit IdlePoller(bool enabled);
+  ~IdlePoller();
+  IdlePoller(const IdlePoller&) = delete;
+  IdlePoller& operator=(const IdlePoller&) = delete;
+
+  std::size_t threads() const { return threads_.size(); }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::vector<std::thread> threads_;
 };
 
 /// Absolute deadlines on CLOCK_MONOTONIC.

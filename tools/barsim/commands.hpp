@@ -49,8 +49,11 @@ struct RunOptions {
   /// --secure: DDS Security, with the identities of --security if given,
   /// else with new ones made in OUT/security for this run.
   bool secure = false;
-  /// --rt: the plant and the agents at SCHED_FIFO kRtPriority (unless --rt-priority gives another).
+  /// --rt: the plant and the agents at SCHED_FIFO kRtPriority (unless
+  /// --rt-priority gives another), and the CPUs polled while idle.
   bool rt = false;
+  /// --poll-idle: every CPU kept busy at SCHED_IDLE while the run lasts (dds::IdlePoller).
+  bool poll_idle = false;
 };
 inline constexpr int kRtPriority = 80;
 int run(const RunOptions& options);

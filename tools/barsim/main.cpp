@@ -52,7 +52,11 @@ int main(int argc, char** argv) {
               "ROLE=IMPL: this child on another middleware than --dds (roles plant, agent1, agent2, supervisor, "
               "recorder; IMPL cyclone or fastdds; repeatable)")
       .flag("--rt", run_options.rt,
-            "Hard real time for the plant and the agents: the same as --rt-priority 80 (docs/runtime.md)")
+            "Hard real time: the plant and the agents at --rt-priority 80 (unless given), and --poll-idle "
+            "(docs/runtime.md)")
+      .flag("--poll-idle", run_options.poll_idle,
+            "Keep every CPU busy at the lowest priority while the run lasts, so that no CPU halts and wakes late "
+            "(costs all idle CPU time; docs/runtime.md)")
       .flag("--secure", run_options.secure,
             "DDS Security for every process: the identities of --security, else new ones in OUT/security");
 

@@ -18,6 +18,7 @@
 #include "runtime/main_support.hpp"
 #include "runtime/node.hpp"
 #include "runtime/peers.hpp"
+#include "runtime/realtime.hpp"
 #include "runtime/run_identity.hpp"
 #include "tools/barsim/child_process.hpp"
 #include "tools/barsim/commands.hpp"
@@ -147,6 +148,7 @@ int run(const RunOptions& options) {
     make_security_directory(o.node.security, 30, o.node.domain);
   }
   if (o.rt && o.node.rt_priority == 0) o.node.rt_priority = kRtPriority;
+  const dds::IdlePoller idle_poller(o.rt || o.poll_idle);
   dds::NodeOptions monitor_options = o.node;
   monitor_options.rt_priority = 0;  // barsim run's own participant carries no step
   RunMonitor monitor(monitor_options, config);

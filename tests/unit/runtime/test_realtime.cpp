@@ -7,7 +7,14 @@
 #include <sched.h>
 #include <sys/mman.h>
 
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 namespace barsim::dds {
 namespace {
@@ -63,6 +70,41 @@ TEST(RealtimeScheduling, AThreadGetsFifoAtThePriorityOrItIsRefusedOnce) {
     }
     munlockall();
   }).join();
+}
+
+/// The scheduling policies of this process's threads (field 41 of /proc/self/task/TID/stat).
+std::vector<int> thread_policies() {
+  std::vector<int> policies;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream in(task.path() / "stat");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::istringstream fields(text.str().substr(text.str().rfind(')') + 2));
+    std::string field;
+    for (int k = 3; k <= 41 && fields >> field; ++k) {}
+    policies.push_back(std::stoi(field));
+  }
+  return policies;
+}
+
+TEST(IdlePoller, PollsEveryCpuAtTheLowestPriorityUntilItIsDestroyed) {
+  const auto idle_threads = [] {
+    const std::vector<int> p = thread_policies();
+    return std::count(p.begin(), p.end(), SCHED_IDLE);
+  };
+  {
+    const IdlePoller off(false);
+    EXPECT_EQ(off.threads(), 0u);
+  }
+  {
+    const IdlePoller poller(true);
+    EXPECT_EQ(poller.threads(), std::max(1u, std::thread::hardware_concurrency()));
+    for (int k = 0; k < 200 && idle_threads() < static_cast<long>(poller.threads()); ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));  // until each poller has set its policy
+    }
+    EXPECT_EQ(idle_threads(), static_cast<long>(poller.threads()));
+  }
+  EXPECT_EQ(idle_threads(), 0);  // joined
 }
 
 }  // namespace
