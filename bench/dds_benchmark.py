@@ -2,7 +2,7 @@
 """Measures, in one run and on the project's loopback Cyclone config:
   - ddsperf ping-pong round trips per second: one ping, one pong, in listener
     mode (ddsperf's default; the reference of the target below) and in waitset mode;
-  - ddsperf with one ping and two pongs, 512-byte samples (a SystemState):
+  - ddsperf with one ping and two pongs, samples of a SystemState's size (520 bytes):
     the DDS exchange of one lockstep step (the plant's state to both agents,
     both answers back) with nothing else, the ceiling for barsim;
   - barsim run lockstep steps per second on the experiment scenario (the
@@ -39,7 +39,7 @@ CONFIGS = {"cyclone": CONFIG, "fastdds": SOURCE / "config" / "fastdds-loopback.x
 SETUPS = {"cyclone": ("cyclone", []), "fastdds": ("fastdds", []),
           "mixed": ("cyclone", ["--dds-for", "plant=fastdds", "--dds-for", "agent1=fastdds"]),
           "secure": ("cyclone", ["--secure"])}
-STATE_BYTES = 512  # sizeof(barsim_msg_SystemState)
+STATE_BYTES = 520  # sizeof(barsim_msg_SystemState)
 
 
 def ddsperf_rounds(seconds, domain, mode, pongs=1, size=None):

@@ -10,7 +10,7 @@
     (SCHED_FIFO for the plant and the agents, memory locked), with
     --poll-idle (the CPUs kept from halting) and with --rt (both);
   - lockstep steps per second of barsim run against ddsperf's one ping and
-    two pongs with 512-byte samples (the four datagrams of a step), in the
+    two pongs with samples of a SystemState's size (the four datagrams of a step), in the
     same run (bench/dds_benchmark.py's measures);
   - the wall time of a barsim run of one step (discovery, matching and the
     exit protocol).
