@@ -31,6 +31,7 @@ PlantNode::PlantNode(const dds::NodeOptions& options, const PlantOptions& plant_
       plant_options_(plant_options),
       scenario_(dds::load_node_scenario(options)),
       h_(scenario_.simulation.control_period),
+      h_ns_(std::llround(h_ * 1e9)),
       last_step_(scenario_.simulation.steps()),
       lockstep_(options.clock == dds::ClockMode::kLockstep),
       node_(options, signals, dds::Role::kPlant, 0, "plant"),
@@ -461,15 +462,14 @@ void PlantNode::wait_for_deadline(std::int64_t k) {
   // Realtime: step k is integrated at start + (k+1) h with whatever commands
   // arrived by then (zero-order hold). The deadlines are absolute, on
   // CLOCK_MONOTONIC: a late step never shifts the ones after it.
-  const auto h_ns = static_cast<std::int64_t>(std::llround(h_ * 1e9));
   if (k == 0) {
     wait_for_commands(0);
     start_ns_ = dds::Pacer::now_ns();
   }
-  const std::int64_t deadline = start_ns_ + (k + 1) * h_ns;
+  const std::int64_t deadline = start_ns_ + (k + 1) * h_ns_;
   // The node's own work (peers, failures, the recorder) until shortly before
   // the deadline, at least once a step; then the pacer's sleep and spin.
-  const std::int64_t stop_pumping = deadline - std::min<std::int64_t>(kPumpMargin_ns, h_ns / 2);
+  const std::int64_t stop_pumping = deadline - std::min<std::int64_t>(kPumpMargin_ns, h_ns_ / 2);
   do {
     fail_if_peer_failed();
     if (const auto gone = node_.peers().lost({dds::Role::kSupervisor})) {  // no more events: the run cannot go on

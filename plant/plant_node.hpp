@@ -145,6 +145,7 @@ class PlantNode : private dds::Lifecycle {
   PlantOptions plant_options_;
   Scenario scenario_;
   double h_;
+  std::int64_t h_ns_;  ///< h in nanoseconds, for the realtime deadlines
   std::int64_t last_step_;
   bool lockstep_;
   dds::Node node_;
