@@ -61,13 +61,12 @@ add_subdirectory(recorder)
 add_subdirectory(tools)
 
 # cmake --install: the programs in bin/ (barsim run starts its children from
-# there), the bridge kit (lib/, include/barsim/, lib/cmake/barsim/), the DDS
-# configurations and shipped scenarios in share/barsim/. The container image
+# there; tools/CMakeLists.txt installs the scripts beside them), the bridge
+# kit (lib/, include/barsim/, lib/cmake/barsim/), the DDS configurations and
+# shipped scenarios in share/barsim/. The container image
 # (docker/Dockerfile) is built this way.
 install(TARGETS barsim barsim-plant barsim-uav-agent barsim-supervisor barsim-recorder
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(PROGRAMS ${PROJECT_BINARY_DIR}/bin/barsim-plot ${PROJECT_BINARY_DIR}/bin/barsim-map-plot
-        DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/barsim/config)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/barsim/scenarios)
 

@@ -2,8 +2,8 @@
 # Installs the Debian packages barsim needs, only those missing. Idempotent.
 # Usage: scripts/install-deps.sh [compile|build|test|runtime]
 #   compile  the toolchain and libraries that build the programs (docker/Dockerfile's build stage)
-#   build    compile + Python and matplotlib for the figures (scripts/main.sh)
-#   test     build + GoogleTest, Google Benchmark, clang-format and the container tools (scripts/test.sh)
+#   build    compile + Python, matplotlib, ffmpeg and Tk for the figures and the animation (scripts/main.sh)
+#   test     build + GoogleTest, Google Benchmark, clang-format, Xvfb and the container tools (scripts/test.sh)
 #   runtime  the shared libraries the programs load (docker/Dockerfile's runtime stage)
 set -euo pipefail
 
@@ -15,8 +15,10 @@ set -euo pipefail
 compile_packages=(cmake ninja-build g++ pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev
                   libtomlplusplus-dev libcli11-dev cyclonedds-dev cyclonedds-tools
                   libfastrtps-dev libfastcdr-dev fastddsgen libtinyxml2-dev libssl-dev openssl)
-figure_packages=(python3 python3-matplotlib)
-test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format)
+# barsim plot draws with matplotlib; barsim animate encodes with ffmpeg;
+# barsim watch opens a Tk window (its test runs it under Xvfb).
+figure_packages=(python3 python3-matplotlib ffmpeg python3-tk)
+test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format xvfb)
 # The container test (tests/integration/test_compose.py): podman serves the
 # Docker API that the docker CLI and docker-compose talk to, dnsname resolves
 # service names on its networks (as Docker's DNS does), debootstrap makes the

@@ -9,6 +9,7 @@ add_executable(barsim
   barsim/progress_line.cpp
   barsim/run_command.cpp
   barsim/security_command.cpp
+  barsim/scene_commands.cpp
   barsim/sim_command.cpp
   barsim/stability_gate.cpp
   barsim/text_table.cpp
@@ -17,15 +18,21 @@ target_link_libraries(barsim PRIVATE barsim_runtime barsim_warnings)
 # barsim run starts these from its own directory.
 add_dependencies(barsim barsim-plant barsim-uav-agent barsim-supervisor barsim-recorder)
 
-# barsim plot runs tools/plot/barsim_plot.py, installed next to the programs.
-add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/bin/barsim-plot
-                   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/plot/barsim_plot.py
-                           ${PROJECT_BINARY_DIR}/bin/barsim-plot
-                   DEPENDS plot/barsim_plot.py)
-add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/bin/barsim-map-plot
-                   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/plot/barsim_map.py
-                           ${PROJECT_BINARY_DIR}/bin/barsim-map-plot
-                   DEPENDS plot/barsim_map.py)
-add_custom_target(barsim_plot_script ALL DEPENDS ${PROJECT_BINARY_DIR}/bin/barsim-plot
-                                                 ${PROJECT_BINARY_DIR}/bin/barsim-map-plot)
+# barsim plot, animate, watch and map run the scripts of tools/plot, installed
+# next to the programs (the modules they share beside them).
+set(barsim_scripts barsim-plot:barsim_plot.py barsim-map-plot:barsim_map.py barsim-animate:barsim_animate.py
+    barsim-watch:barsim_watch.py barsim_rundir.py:barsim_rundir.py barsim_scene.py:barsim_scene.py)
+set(barsim_script_outputs)
+foreach(pair IN LISTS barsim_scripts)
+  string(REPLACE ":" ";" pair "${pair}")
+  list(GET pair 0 installed)
+  list(GET pair 1 source)
+  add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/bin/${installed}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/plot/${source}
+                             ${PROJECT_BINARY_DIR}/bin/${installed}
+                     DEPENDS plot/${source})
+  list(APPEND barsim_script_outputs ${PROJECT_BINARY_DIR}/bin/${installed})
+endforeach()
+add_custom_target(barsim_plot_script ALL DEPENDS ${barsim_script_outputs})
+install(PROGRAMS ${barsim_script_outputs} DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_dependencies(barsim barsim_plot_script)

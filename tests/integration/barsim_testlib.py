@@ -2,6 +2,7 @@
 run directories, and the paths ctest passes in."""
 import json
 import os
+import re
 import signal
 import struct
 import subprocess
@@ -231,3 +232,35 @@ def wait_until_recorded(procs, recorder, out, count, timeout=60):
                                  f"{procs.output(recorder)}")
         time.sleep(0.02)
     raise AssertionError(f"{path} did not reach {count} rows within {timeout} s:\n{procs.output(recorder)}")
+
+
+class Xvfb:
+    """A virtual X display for the test (its number chosen by Xvfb itself), stopped by PID."""
+
+    def __init__(self, procs, width=1400, height=900):
+        self.width, self.height = width, height
+        self.process = procs.start("xvfb", ["Xvfb", "-displayfd", "1", "-screen", "0", f"{width}x{height}x24",
+                                            "-nolisten", "tcp"])
+        deadline = time.monotonic() + 20
+        while time.monotonic() < deadline:
+            number = procs.output(self.process).strip()
+            if re.fullmatch(r"\d+", number):
+                self.display = f":{number}"
+                return
+            if self.process.poll() is not None:
+                break
+            time.sleep(0.05)
+        raise AssertionError(f"Xvfb did not start:\n{procs.output(self.process)}")
+
+    def screenshot(self):
+        """The whole screen as rgb24 bytes (ffmpeg's x11grab)."""
+        result = subprocess.run(["ffmpeg", "-v", "error", "-f", "x11grab", "-video_size",
+                                 f"{self.width}x{self.height}", "-i", self.display, "-frames:v", "1", "-f", "rawvideo",
+                                 "-pix_fmt", "rgb24", "-"], capture_output=True, timeout=30)
+        assert len(result.stdout) == self.width * self.height * 3, result.stderr
+        return result.stdout
+
+    def stop(self):
+        if self.process.poll() is None:
+            self.process.send_signal(signal.SIGTERM)  # so that it removes its lock file
+            self.process.wait(timeout=10)

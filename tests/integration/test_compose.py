@@ -3,7 +3,8 @@ project runs with one container per process: with the host-network override
 (the paper's experiment, byte for byte what `barsim sim` gives; a run that
 stops; vehicle 2 flown by a bridge outside the project) and on its own
 network with discovery by service name, also with DDS Security
-(docker-compose.secure.yml). Its exit status is the
+(docker-compose.secure.yml), and with the run directory on a bind mount
+(docker-compose.watch.yml) followed by barsim watch. Its exit status is the
 supervisor's; containers, networks and volumes are removed on every path."""
 import filecmp
 import os
@@ -12,7 +13,8 @@ import socket
 import tempfile
 import unittest
 
-from barsim_testlib import INTEGRATION_SCENARIOS, SCENARIOS, Processes, TempDirTestCase, binary, node_args, read_json, run
+from barsim_testlib import (INTEGRATION_SCENARIOS, SCENARIOS, Processes, TempDirTestCase, Xvfb, binary, node_args,
+                            read_json, run)
 from container_engine import DOCKER_DIR, ComposeProject, ContainerEngine
 from test_experiment import ExperimentChecks
 
@@ -144,6 +146,26 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         self.assertEqual(result.returncode, 0, result)
         self.assertTrue(filecmp.cmp(sim / "trajectory.csv", out / "trajectory.csv", shallow=False),
                         "the secure project's trajectory differs from barsim sim's")
+
+    def test_barsim_watch_follows_a_realtime_run_whose_directory_is_a_bind_mount(self):
+        """docker-compose.watch.yml: the recorder writes to a directory of the host, where barsim watch (under
+        Xvfb, started before the project) follows the run and ends with it."""
+        bound = self.tmp / "bound"
+        bound.mkdir()
+        bound.chmod(0o777)  # the image's user writes it
+        with Processes(self.tmp) as procs:
+            xvfb = Xvfb(procs)
+            self.addCleanup(xvfb.stop)
+            watch = procs.start("watch", [binary("barsim"), "watch", str(bound), "--wait", "300"],
+                                env=dict(os.environ, DISPLAY=xvfb.display))
+            up, _ = self.compose_run("barsimwatch", INTEGRATION_SCENARIOS / "quick.toml", 113,
+                                     overrides=(DOCKER_DIR / "docker-compose.watch.yml",),
+                                     settings={"BARSIM_RUN_DIR": str(bound), "BARSIM_CLOCK": "realtime"})
+            self.assertEqual(up.returncode, 0, up)
+            self.assertEqual(procs.wait(watch, 60), 0, procs.output(watch))
+            rows = read_json(bound / "summary.json")["rows"]
+            self.assertIn(f"the run ended (completed): {rows} rows to t = 8 s", procs.output(watch))
+        self.assertEqual(read_json(bound / "summary.json")["clock"], "realtime")
 
     def test_a_run_that_stops_exits_with_the_supervisors_status_and_a_complete_run_directory(self):
         scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]")

@@ -102,4 +102,29 @@ int plot(const PlotOptions& options);
 /// After a successful run: the figures, or kExitFailure saying that plotting failed.
 int plot_after_run(const std::filesystem::path& directory, const std::string& command, bool quiet);
 
+struct AnimateOptions {
+  std::filesystem::path directory;
+  std::string view = "iso";    ///< iso, top or side
+  bool gif = false;            ///< also animation.gif
+  double speed = 1.0;          ///< seconds of the run per second of video
+  std::optional<double> from;  ///< [s]; empty: the first row
+  std::optional<double> to;    ///< [s]; empty: the last row
+  int fps = 30;
+  std::string size = "1280x720";
+  bool quiet = false;
+};
+/// A video of a run directory, DIR/animation.mp4 (tools/plot/barsim_animate.py, run as barsim-animate).
+int animate(const AnimateOptions& options);
+
+struct WatchOptions {
+  std::filesystem::path directory;
+  std::string view = "iso";
+  int fps = 25;         ///< redraws per second at most
+  double wait = 60.0;   ///< [s] for the run to start
+  double stall = 30.0;  ///< [s] without a new row: the run stopped
+  bool hold = false;    ///< keep the window after the run ended
+};
+/// A live window following a run directory being written (tools/plot/barsim_watch.py, run as barsim-watch).
+int watch(const WatchOptions& options);
+
 }  // namespace barsim::cli

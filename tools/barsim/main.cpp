@@ -1,4 +1,4 @@
-// barsim: the umbrella command line (analyze, sim, run, plot).
+// barsim: the umbrella command line (analyze, sim, run, plot, animate, watch, map, security, dds-config).
 #include <functional>
 
 #include "runtime/command_line.hpp"
@@ -113,11 +113,43 @@ int main(int argc, char** argv) {
       .required()
       .flag("--quiet", plot_options.quiet, "Print nothing but errors");
 
+  const Check view = Check::custom([](const std::string& v) {
+    return v == "iso" || v == "top" || v == "side" ? std::string() : "expected iso, top or side";
+  });
+  AnimateOptions animate_options;
+  barsim::dds::CommandLine& animate_cmd =
+      app.subcommand("animate", "A 3D video of a run directory: DIR/animation.mp4 (H.264, through ffmpeg)");
+  animate_cmd.option("directory", animate_options.directory, "Run directory (from barsim sim or run)")
+      .required()
+      .option("--view", animate_options.view, "Camera: iso (default), top or side", view)
+      .flag("--gif", animate_options.gif, "Also write DIR/animation.gif (at most 640 px wide and 10 frames/s)")
+      .option("--speed", animate_options.speed, "Seconds of the run per second of video (default 1: real time)",
+              Check::range(0.01, 100.0))
+      .option("--from", animate_options.from, "First instant [s] (default: the first row)", Check::range(0.0, 1e7))
+      .option("--to", animate_options.to, "Last instant [s] (default: the last row)", Check::range(0.0, 1e7))
+      .option("--fps", animate_options.fps, "Video frames per second (default 30)", Check::range(1, 120))
+      .option("--size", animate_options.size, "WIDTHxHEIGHT in pixels, even (default 1280x720)")
+      .flag("--quiet", animate_options.quiet, "Print nothing but errors and warnings");
+
+  WatchOptions watch_options;
+  barsim::dds::CommandLine& watch_cmd = app.subcommand(
+      "watch", "A live window following a run directory while it is written (the 3D scene, the position error)");
+  watch_cmd.option("directory", watch_options.directory, "Run directory being written (barsim run --out DIR, ...)")
+      .required()
+      .option("--view", watch_options.view, "Camera: iso (default), top or side", view)
+      .option("--fps", watch_options.fps, "Redraws per second at most (default 25)", Check::range(1, 60))
+      .option("--wait", watch_options.wait, "Seconds to wait for the run to start (default 60)", Check::positive())
+      .option("--stall", watch_options.stall,
+              "Seconds without a new row after which the run counts as stopped (default 30)", Check::positive())
+      .flag("--hold", watch_options.hold, "Keep the window open after the run ended, until it is closed");
+
   if (const auto status = app.parse(argc, argv)) return *status;
   return barsim::dds::run_main("barsim", std::function<int()>([&] {
                                  if (analyze_cmd.chosen()) return analyze(analyze_options);
                                  if (sim_cmd.chosen()) return sim(sim_options);
                                  if (plot_cmd.chosen()) return plot(plot_options);
+                                 if (animate_cmd.chosen()) return animate(animate_options);
+                                 if (watch_cmd.chosen()) return watch(watch_options);
                                  if (map_cmd.chosen()) return map(map_options);
                                  if (security_cmd.chosen()) return security_init(security_options);
                                  if (hosts_config_cmd.chosen()) return hosts_config(hosts_config_options);

@@ -16,67 +16,15 @@ For a realtime run (summary.json with step_lateness), also
                         vehicle's command age, with the control period
 Exit status 0, or 2 with a message naming what is missing or malformed.
 """
-import csv
-import json
 import math
 import sys
 from pathlib import Path
 
+from barsim_rundir import RunDirError, load_events, load_summary, load_trajectory, run_directory
+
 FIGSIZE, DPI = (12, 6.5), 100
 OVERVIEW_FIGSIZE = (16, 15)
-REQUIRED = ["t", "p_x", "p_y", "p_z", "n_x", "n_y", "n_z", "p1_x", "p1_y", "p1_z", "p2_x", "p2_y", "p2_z",
-            "xi1", "xi2", "T1", "T2", "u1_x", "u1_y", "u1_z", "u2_x", "u2_y", "u2_z",
-            "thrust1_x", "thrust1_y", "thrust1_z", "thrust2_x", "thrust2_y", "thrust2_z"]
 VEHICLES = {1: "vehicle 1", 2: "vehicle 2"}
-
-
-class RunDirError(Exception):
-    pass
-
-
-def load_trajectory(path):
-    if not path.is_file():
-        raise RunDirError(f"{path}: missing (expected the trajectory.csv of a barsim run)")
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
-        missing = [c for c in REQUIRED if c not in (reader.fieldnames or [])]
-        if missing:
-            raise RunDirError(f"{path}: not a barsim trajectory: missing columns {', '.join(missing)}")
-        columns = {c: [] for c in REQUIRED}
-        for line, row in enumerate(reader, start=2):
-            try:
-                for c in REQUIRED:
-                    columns[c].append(float(row[c]))
-            except (TypeError, ValueError):
-                raise RunDirError(f"{path}:{line}: malformed row (expected numbers in every column)")
-    if len(columns["t"]) < 2:
-        raise RunDirError(f"{path}: fewer than two rows, nothing to plot")
-    return columns
-
-
-def load_events(path):
-    if not path.is_file():
-        return []
-    with open(path, newline="") as f:
-        events = []
-        for line, row in enumerate(csv.DictReader(f), start=2):
-            try:
-                row["time"] = float(row["time"])
-                for key in ["x", "y", "z", "yaw_deg", "pitch_deg", "duration"]:
-                    row[key] = float(row[key]) if row.get(key) not in (None, "") else None
-            except (KeyError, ValueError):
-                raise RunDirError(f"{path}:{line}: malformed event row")
-            events.append(row)
-        return events
-
-
-def load_summary(path):
-    if not path.is_file():
-        return {}
-    try:
-        return json.loads(path.read_text())
-    except json.JSONDecodeError as e:
-        raise RunDirError(f"{path}: malformed JSON ({e})")
 
 
 def setpoint_series(events, t, key):
@@ -226,9 +174,7 @@ def main(argv):
         print("barsim-plot: matplotlib is not installed (Debian: apt install python3-matplotlib)", file=sys.stderr)
         return 2
     try:
-        if not run.is_dir():
-            raise RunDirError(f"{run}: not a directory (expected a barsim run directory)")
-        d = load_trajectory(run / "trajectory.csv")
+        d = load_trajectory(run_directory(run) / "trajectory.csv")
         events = load_events(run / "events.csv")
         summary = load_summary(run / "summary.json")
     except RunDirError as e:

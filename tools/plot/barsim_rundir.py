@@ -1,0 +1,113 @@
+"""The files of a barsim run directory, as barsim-plot, barsim-animate and barsim-watch read them.
+
+  trajectory.csv  one row per recorded step (docs/runtime.md); grows while a run is written
+  events.csv      the timeline and what happened (written when the run ends)
+  summary.json    the run's outcome (written when the run ends)
+  scenario.toml   the scenario the run was started with (written when it starts)
+
+Every error is a RunDirError whose message names the file (and line) and what was expected.
+"""
+import csv
+import json
+import tomllib
+
+REQUIRED = ["t", "p_x", "p_y", "p_z", "n_x", "n_y", "n_z", "p1_x", "p1_y", "p1_z", "p2_x", "p2_y", "p2_z",
+            "xi1", "xi2", "T1", "T2", "u1_x", "u1_y", "u1_z", "u2_x", "u2_y", "u2_z",
+            "thrust1_x", "thrust1_y", "thrust1_z", "thrust2_x", "thrust2_y", "thrust2_z"]
+
+
+class RunDirError(Exception):
+    pass
+
+
+def run_directory(path):
+    if not path.is_dir():
+        raise RunDirError(f"{path}: not a directory (expected a barsim run directory)")
+    return path
+
+
+class TrajectoryRows:
+    """trajectory.csv parsed into columns (lists of floats), fed whole lines: so it reads a finished
+    file as well as a file being written (barsim watch feeds each new line as it arrives)."""
+
+    def __init__(self, path):
+        self.path = path
+        self.columns = {c: [] for c in REQUIRED}
+        self.lines = 0
+        self._index = None
+
+    def __len__(self):
+        return len(self.columns["t"])
+
+    def feed(self, line):
+        self.lines += 1
+        fields = line.rstrip("\r").split(",")  # no field of a trajectory is quoted
+        if self._index is None:
+            missing = [c for c in REQUIRED if c not in fields]
+            if missing:
+                raise RunDirError(f"{self.path}: not a barsim trajectory: missing columns {', '.join(missing)}")
+            self._index = [(self.columns[c], fields.index(c)) for c in REQUIRED]
+            return
+        try:
+            values = [float(fields[k]) for _, k in self._index]
+        except (IndexError, ValueError):
+            raise RunDirError(f"{self.path}:{self.lines}: malformed row (expected numbers in every column)")
+        for (column, _), value in zip(self._index, values):
+            column.append(value)
+
+
+def load_trajectory(path, cut_last_row_allowed=False):
+    """The columns of a trajectory.csv. With cut_last_row_allowed, a last line without its newline that
+    does not parse (a file still being written, or a recorder killed mid-row) is left out and its
+    line number returned as the second value (else None)."""
+    if not path.is_file():
+        raise RunDirError(f"{path}: missing (expected the trajectory.csv of a barsim run)")
+    text = path.read_text()
+    lines = text.splitlines()
+    rows, cut = TrajectoryRows(path), None
+    for number, line in enumerate(lines, start=1):
+        try:
+            rows.feed(line)
+        except RunDirError:
+            if not (cut_last_row_allowed and number == len(lines) and not text.endswith("\n")):
+                raise
+            cut = number
+    if len(rows) < 2:
+        raise RunDirError(f"{path}: fewer than two rows, nothing to draw")
+    return (rows.columns, cut) if cut_last_row_allowed else rows.columns
+
+
+def load_events(path):
+    if not path.is_file():
+        return []
+    with open(path, newline="") as f:
+        events = []
+        for line, row in enumerate(csv.DictReader(f), start=2):
+            try:
+                row["time"] = float(row["time"])
+                for key in ["x", "y", "z", "yaw_deg", "pitch_deg", "duration"]:
+                    row[key] = float(row[key]) if row.get(key) not in (None, "") else None
+            except (KeyError, ValueError):
+                raise RunDirError(f"{path}:{line}: malformed event row")
+            events.append(row)
+        return events
+
+
+def load_summary(path):
+    if not path.is_file():
+        return {}
+    try:
+        return json.loads(path.read_text())
+    except json.JSONDecodeError as e:
+        raise RunDirError(f"{path}: malformed JSON ({e})")
+
+
+def load_scenario(path):
+    """scenario.toml as a dictionary."""
+    if not path.is_file():
+        raise RunDirError(f"{path}: missing (expected the scenario.toml that barsim sim and run copy into the "
+                          "run directory: the cable lengths and attachments come from it)")
+    try:
+        return tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as e:
+        raise RunDirError(f"{path}: malformed TOML ({e})")
