@@ -6,6 +6,7 @@
 
 #include <dds/dds.h>
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -175,18 +176,27 @@ class WireReader {
   WireReader(const Partition& partition, const WireTopic<T>& topic, const Qos& qos)
       : topic_(topic.name()),
         entity_(dds_create_reader(partition.subscriber(), topic.handle(), qos.get(), nullptr),
-                "create reader on " + topic.name()) {}
+                "create reader on " + topic.name()),
+        fixed_size_((TopicTraits<T>::descriptor()->m_flagset & DDS_TOPIC_FIXED_SIZE) != 0) {}
 
   /// Takes every available sample and calls f(const T&, const dds_sample_info_t&)
   /// for those carrying data; with state_changes also for instance state
   /// changes (info.valid_data false; only the key fields of the sample are
-  /// set). Returns the number of samples handled.
+  /// set). Returns the number of samples handled. A type of fixed size (no
+  /// string, no sequence: the state, the commands) is copied into a buffer
+  /// on this stack; the others are read from a loan. The buffer costs half
+  /// as much as the loan, whose return clears and frees every sample
+  /// (docs/performance.md, "Where a step's time goes").
   template <typename F>
   int take_each(F&& f, bool state_changes = false) {
     constexpr int kBatch = 32;
+    std::array<T, kBatch> buffer;  // C structs (at most 32 x 520 B): not initialised
     int handled = 0;
     for (;;) {
       void* samples[kBatch] = {nullptr};
+      if (fixed_size_) {
+        for (int k = 0; k < kBatch; ++k) samples[k] = &buffer[k];
+      }
       dds_sample_info_t infos[kBatch];
       const dds_return_t n = check(dds_take(entity_.handle(), samples, infos, kBatch, kBatch), "take", topic_);
       for (int k = 0; k < n; ++k) {
@@ -194,7 +204,7 @@ class WireReader {
         ++handled;
         f(*static_cast<const T*>(samples[k]), infos[k]);
       }
-      if (n > 0) check(dds_return_loan(entity_.handle(), samples, n), "return loan", topic_);
+      if (!fixed_size_ && n > 0) check(dds_return_loan(entity_.handle(), samples, n), "return loan", topic_);
       if (n < kBatch) return handled;
     }
   }
@@ -211,6 +221,7 @@ class WireReader {
  private:
   std::string topic_;
   Entity entity_;
+  bool fixed_size_;  ///< samples of fixed size are copied into the caller's buffer, not loaned
 };
 
 /// Triggers when its reader has samples in any state.

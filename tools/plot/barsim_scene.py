@@ -120,10 +120,9 @@ class Camera:
 def thrust_scale(trajectory):
     """m/N: a round factor (1 m = 1, 2, 5, 10, 20, ... N) that draws the largest thrust of the first row
     at most 0.6 m long."""
-    largest = max(float(np.linalg.norm(trajectory.thrust[i][0])) for i in (1, 2)) or 1.0
-    newtons_per_metre = 1.0
-    while newtons_per_metre * 0.6 < largest:
-        newtons_per_metre *= 2.5 if str(newtons_per_metre).startswith("2") else 2.0
+    largest = max(float(np.linalg.norm(trajectory.thrust[i][0])) for i in (1, 2))
+    decade = 10.0 ** math.floor(math.log10(max(largest / 0.6, 1.0)))
+    newtons_per_metre = next(m * decade for m in (1, 2, 5, 10) if m * decade * 0.6 >= largest)
     return 1.0 / newtons_per_metre
 
 
