@@ -3,10 +3,7 @@
 namespace barsim::dds {
 namespace {
 
-// A freeze is reported within a tick of its end, well inside the grace that
-// a loss waits for (node.cpp, kLossGrace: 100 ms); every process ticks, so
-// a shorter tick costs all of them (docs/performance.md).
-constexpr auto kTick = std::chrono::milliseconds(25);
+constexpr auto kTick = std::chrono::milliseconds(10);
 
 }  // namespace
 

@@ -53,8 +53,8 @@ print(json.dumps({
     "bar": [list(map(float, xs)) for xs in scene.bar.get_data()],
     "cable1": [list(map(float, xs)) for xs in scene.cables[1].get_data()],
     "cable2": [list(map(float, xs)) for xs in scene.cables[2].get_data()],
-    "thrust1": [list(map(float, scene.thrusts[1].xyann)), list(map(float, scene.thrusts[1].xy))],
-    "pushes": [[p.get_visible(), list(map(float, p.xy))] for p in scene.pushes],
+    "thrust1": [list(map(float, end)) for end in scene.thrusts[1].ends],
+    "pushes": [[p.get_visible(), list(map(float, p.ends[1]))] for p in scene.pushes],
     "overlay": scene.overlay.get_text(),
     "pixels": {name: to_pixels(scene.camera.project(p)) for name, p in world.items()},
 }))
@@ -318,6 +318,29 @@ class WatchTest(TempDirTestCase):
                 writer.join()
             self.assertIn("trajectory.csv has not grown for 2 s and the run wrote no summary.json: it stopped "
                           "early, at t = 0.99 s (100 rows", procs.output(watch))
+
+    def test_watch_refuses_a_trajectory_written_anew_under_it(self):
+        source = self.tmp / "source"
+        result = run([binary("barsim"), "sim", str(INTEGRATION_SCENARIOS / "quick.toml"), "--out", str(source),
+                      "--quiet", "--no-plots"])
+        self.assertEqual(result.returncode, 0, result)
+        out = self.tmp / "reused"
+        out.mkdir()
+        (out / "scenario.toml").write_text((source / "scenario.toml").read_text())
+        lines = (source / "trajectory.csv").read_text().splitlines(keepends=True)
+        (out / "trajectory.csv").write_text("".join(lines[:400]))
+        with Processes(self.tmp) as procs:
+            xvfb = Xvfb(procs)
+            self.addCleanup(xvfb.stop)
+            watch = self.watch(procs, xvfb.display, out)
+            deadline = time.monotonic() + 30  # until its window shows the 399 rows
+            while time.monotonic() < deadline and content(xvfb.screenshot(), xvfb.width, 0, 0, 1280, 700)[1] < 30:
+                time.sleep(0.2)
+            self.assertIsNone(watch.poll(), procs.output(watch))
+            (out / "trajectory.csv").write_text("".join(lines[:10]))  # another run starts in the directory
+            self.assertEqual(procs.wait(watch, 30), 2, procs.output(watch))
+            self.assertIn("trajectory.csv: shorter than the", procs.output(watch))
+            self.assertIn("written anew (another run in this directory?)", procs.output(watch))
 
     def test_watch_without_a_display_or_a_run_fails_clearly(self):
         env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}

@@ -138,7 +138,7 @@ class Animation:
         run = run_directory(args.directory)
         columns, cut = load_trajectory(run / "trajectory.csv", cut_last_row_allowed=True)
         geometry = Geometry(load_scenario(run / "scenario.toml"), run / "scenario.toml")
-        trajectory = Trajectory(columns)
+        trajectory = Trajectory.of_columns(columns)
         self.t_from, self.t_to = interval(args, trajectory)
         self.warnings = [f"{run / 'trajectory.csv'}:{cut}: the last row is cut short: left out"] if cut else []
         early = stopped_early(load_summary(run / "summary.json"), trajectory, geometry)

@@ -26,55 +26,55 @@ def run_directory(path):
     return path
 
 
-class TrajectoryRows:
-    """trajectory.csv parsed into columns (lists of floats), fed whole lines: so it reads a finished
-    file as well as a file being written (barsim watch feeds each new line as it arrives)."""
+class TrajectoryLines:
+    """Parses the lines of a trajectory.csv one by one: the header, then each row into the values of
+    REQUIRED, in that order. So it reads a finished file as well as one being written (barsim watch
+    parses each new line as it arrives)."""
 
     def __init__(self, path):
         self.path = path
-        self.columns = {c: [] for c in REQUIRED}
         self.lines = 0
         self._index = None
 
-    def __len__(self):
-        return len(self.columns["t"])
-
-    def feed(self, line):
+    def parse(self, line):
+        """The row's values (floats, in REQUIRED's order), or None for the header."""
         self.lines += 1
         fields = line.rstrip("\r").split(",")  # no field of a trajectory is quoted
         if self._index is None:
             missing = [c for c in REQUIRED if c not in fields]
             if missing:
                 raise RunDirError(f"{self.path}: not a barsim trajectory: missing columns {', '.join(missing)}")
-            self._index = [(self.columns[c], fields.index(c)) for c in REQUIRED]
-            return
+            self._index = [fields.index(c) for c in REQUIRED]
+            return None
         try:
-            values = [float(fields[k]) for _, k in self._index]
+            return [float(fields[k]) for k in self._index]
         except (IndexError, ValueError):
             raise RunDirError(f"{self.path}:{self.lines}: malformed row (expected numbers in every column)")
-        for (column, _), value in zip(self._index, values):
-            column.append(value)
 
 
 def load_trajectory(path, cut_last_row_allowed=False):
-    """The columns of a trajectory.csv. With cut_last_row_allowed, a last line without its newline that
-    does not parse (a file still being written, or a recorder killed mid-row) is left out and its
-    line number returned as the second value (else None)."""
+    """The columns of a trajectory.csv (lists of floats by name). With cut_last_row_allowed, a last line
+    without its newline that does not parse (a file still being written, or a recorder killed mid-row)
+    is left out and its line number returned as the second value (else None)."""
     if not path.is_file():
         raise RunDirError(f"{path}: missing (expected the trajectory.csv of a barsim run)")
     text = path.read_text()
     lines = text.splitlines()
-    rows, cut = TrajectoryRows(path), None
+    parser, rows, cut = TrajectoryLines(path), [], None
     for number, line in enumerate(lines, start=1):
         try:
-            rows.feed(line)
+            values = parser.parse(line)
         except RunDirError:
             if not (cut_last_row_allowed and number == len(lines) and not text.endswith("\n")):
                 raise
             cut = number
+            continue
+        if values is not None:
+            rows.append(values)
     if len(rows) < 2:
         raise RunDirError(f"{path}: fewer than two rows, nothing to draw")
-    return (rows.columns, cut) if cut_last_row_allowed else rows.columns
+    columns = {c: [row[j] for row in rows] for j, c in enumerate(REQUIRED)}
+    return (columns, cut) if cut_last_row_allowed else columns
 
 
 def load_events(path):

@@ -16,8 +16,9 @@ The geometry (d_i, l_i, the timeline) comes from the run directory's scenario.to
 import math
 
 import numpy as np
+from matplotlib.patches import FancyArrowPatch
 
-from barsim_rundir import RunDirError
+from barsim_rundir import REQUIRED, RunDirError
 
 # Camera directions: azimuth and elevation [deg] of the eye, as matplotlib's 3D axes name them.
 VIEWS = {"iso": (-60.0, 28.0), "top": (-90.0, 90.0), "side": (-90.0, 0.0)}
@@ -72,29 +73,42 @@ class Geometry:
             k += 1
         return k + 1, self.setpoints[k]
 
+    def targets(self, t):
+        """p* of the setpoint in force at each of the times t (an array), as (N x 3)."""
+        starts = np.array([s[0] for s in self.setpoints])
+        index = np.maximum(np.searchsorted(starts, np.asarray(t) + 1e-9, side="right") - 1, 0)
+        return np.array([s[1] for s in self.setpoints])[index]
+
     def acting(self, t):
         return [d for d in self.disturbances if d[0] <= t + 1e-9 < d[0] + d[1]]
 
 
 class Trajectory:
-    """The rows of trajectory.csv as arrays: t (N), p, n, p1, p2, thrust1, thrust2 (N x 3), T1, T2 (N)."""
+    """The rows of trajectory.csv as arrays: t (N), p, n, p1, p2, thrust1, thrust2 (N x 3), T1, T2 (N),
+    views of one table of N rows by REQUIRED's columns (so a growing table costs no copy)."""
 
-    def __init__(self, columns):
-        def vector(prefix):
-            return np.column_stack([columns[f"{prefix}_{axis}"] for axis in "xyz"])
+    def __init__(self, table):
+        def columns(name, count=1):
+            j = REQUIRED.index(name)
+            return table[:, j] if count == 1 else table[:, j:j + count]  # x, y, z are adjacent in REQUIRED
 
-        self.t = np.asarray(columns["t"], dtype=float)
-        self.p, self.n = vector("p"), vector("n")
-        self.vehicle = {1: vector("p1"), 2: vector("p2")}
-        self.thrust = {1: vector("thrust1"), 2: vector("thrust2")}
-        self.tension = {1: np.asarray(columns["T1"], dtype=float), 2: np.asarray(columns["T2"], dtype=float)}
+        self.t = columns("t")
+        self.p, self.n = columns("p_x", 3), columns("n_x", 3)
+        self.vehicle = {1: columns("p1_x", 3), 2: columns("p2_x", 3)}
+        self.thrust = {1: columns("thrust1_x", 3), 2: columns("thrust2_x", 3)}
+        self.tension = {1: columns("T1"), 2: columns("T2")}
+
+    @classmethod
+    def of_columns(cls, columns):
+        """From load_trajectory's columns."""
+        return cls(np.column_stack([np.asarray(columns[c], dtype=float) for c in REQUIRED]))
 
     def __len__(self):
         return len(self.t)
 
-    def attachment(self, geometry, i):
-        """a_i = p + d_i n, every row."""
-        return self.p + geometry.attachment[i] * self.n
+    def attachment(self, geometry, i, rows=slice(None)):
+        """a_i = p + d_i n at the given rows."""
+        return self.p[rows] + geometry.attachment[i] * self.n[rows]
 
     def row_at(self, t):
         """The last row at or before time t."""
@@ -124,6 +138,13 @@ def thrust_scale(trajectory):
     decade = 10.0 ** math.floor(math.log10(max(largest / 0.6, 1.0)))
     newtons_per_metre = next(m * decade for m in (1, 2, 5, 10) if m * decade * 0.6 >= largest)
     return 1.0 / newtons_per_metre
+
+
+def thinned(points, most=2000):
+    """At most about `most` of the points, evenly spaced, and the last one: a curve to draw (a 1 kHz run
+    has 130,000 rows, more than any window has pixels)."""
+    stride = -(-len(points) // most)
+    return points if stride <= 1 else np.vstack([points[::stride], points[-1:]])
 
 
 def vehicle_arms(p_W, thrust_W):
@@ -180,15 +201,17 @@ class Scene:
     def set_trajectory(self, trajectory):
         """The rows to draw from (barsim watch gives a longer trajectory as the run goes on)."""
         self.trajectory = trajectory
-        self.trace_uv = self.camera.project(trajectory.p)
 
     def _label(self, text, color, offset_points, ha):
         return self.ax.annotate(text, xy=(0, 0), xytext=offset_points, textcoords="offset points", color=color,
                                 fontsize=9, zorder=9, ha=ha, va="bottom")
 
     def _arrow(self, color, zorder):
-        return self.ax.annotate("", xy=(0, 0), xytext=(0, 0), zorder=zorder,
-                                arrowprops=dict(arrowstyle="-|>", color=color, linewidth=2, mutation_scale=14))
+        """An arrow patch (not an annotation: one without text costs a text layout per frame)."""
+        arrow = FancyArrowPatch((0, 0), (0, 0), arrowstyle="-|>", color=color, linewidth=2, mutation_scale=14,
+                                shrinkA=0, shrinkB=0, zorder=zorder)
+        self.ax.add_patch(arrow)
+        return arrow
 
     def frame(self, bounds_W):
         """Fits the view to the projection of the world box bounds_W = (low, high), one metre the same
@@ -232,7 +255,7 @@ class Scene:
         ends = {i: p + g.attachment[i] * n for i in (1, 2)}
         self.bar.set_data(*cam.project([ends[1], ends[2]]).T)
         self.centre.set_data(*cam.project([p]).T)
-        self.trace.set_data(self.trace_uv[first:k + 1, 0], self.trace_uv[first:k + 1, 1])
+        self.trace.set_data(*cam.project(thinned(tr.p[first:k + 1])).T)
         for i in (1, 2):
             vehicle, thrust = tr.vehicle[i][k], tr.thrust[i][k]
             self.ends[i].set_data(*cam.project([ends[i]]).T)
@@ -266,16 +289,16 @@ class Scene:
 
     @staticmethod
     def _aim(arrow, tail_uv, tip_uv):
-        """An annotation's arrow from tail to tip (screen coordinates)."""
-        arrow.xy = tuple(tip_uv)
-        arrow.set_position(tuple(tail_uv))
+        """An arrow from tail to tip (screen coordinates), which it keeps as ends (tail, tip)."""
+        arrow.ends = (tuple(tail_uv), tuple(tip_uv))
+        arrow.set_positions(*arrow.ends)
 
 
 def bounds(geometry, trajectory, rows, margin=0.3):
     """The world box [low, high] holding, over the given rows, the bar, the vehicles, their thrust arrows,
     the ghosts of the setpoints in force and the floor under them."""
     scale = thrust_scale(trajectory)
-    points = [trajectory.p[rows], *(trajectory.attachment(geometry, i)[rows] for i in (1, 2))]
+    points = [trajectory.p[rows], *(trajectory.attachment(geometry, i, rows) for i in (1, 2))]
     for i in (1, 2):
         points += [trajectory.vehicle[i][rows], trajectory.vehicle[i][rows] + scale * trajectory.thrust[i][rows]]
     t = trajectory.t[rows]

@@ -8,7 +8,8 @@ started by hand, a compose run whose run directory is a bind mount. It waits up 
 for scenario.toml and the first rows, and ends with the run: when summary.json is written for the
 rows it has read (exit status 0 if the run completed, 1 if not), or when the file has not grown for
 --stall seconds without a summary (exit status 1). Closing the window ends it too (exit status 0).
-Exit status 2 with a message: no display, a directory that never becomes a run, a malformed row.
+Exit status 2 with a message: no display, a directory that never becomes a run, a malformed row,
+a trajectory.csv written anew (shorter than what was read).
 """
 import argparse
 import os
@@ -16,12 +17,12 @@ import sys
 import time
 from pathlib import Path
 
-from barsim_rundir import RunDirError, TrajectoryRows, load_scenario, load_summary, run_directory
+from barsim_rundir import REQUIRED, RunDirError, TrajectoryLines, load_scenario, load_summary, run_directory
 
 try:
     import numpy as np
 
-    from barsim_scene import VIEWS, Camera, Geometry, Scene, Trajectory, bounds
+    from barsim_scene import VIEWS, Camera, Geometry, Scene, Trajectory, bounds, thinned
 except ImportError as missing:
     print(f"barsim-watch: {missing.name} is not installed (Debian: apt install python3-matplotlib)", file=sys.stderr)
     sys.exit(2)
@@ -42,18 +43,48 @@ def parse_arguments(argv):
     return parser.parse_args(argv)
 
 
+class GrowingTable:
+    """Rows appended to a numpy table whose capacity doubles, so that each poll costs its new rows only
+    (a 1 kHz run of 130 s has 130,000 rows)."""
+
+    def __init__(self, width):
+        self._data, self.count = np.empty((1024, width)), 0
+
+    def append(self, rows):
+        needed = self.count + len(rows)
+        if needed > len(self._data):
+            grown = np.empty((max(2 * len(self._data), needed), self._data.shape[1]))
+            grown[:self.count] = self._data[:self.count]
+            self._data = grown
+        self._data[self.count:needed] = rows
+        self.count = needed
+
+    def rows(self):
+        """A view of the rows so far."""
+        return self._data[:self.count]
+
+
 class Follower:
     """The rows of a trajectory.csv being written: poll() reads what was appended since the last call,
     whole lines only (the recorder's last line may be half-written)."""
 
     def __init__(self, path):
-        self.path, self.rows, self.offset, self.partial = path, TrajectoryRows(path), 0, b""
-        self.last_growth = time.monotonic()
+        self.path, self.lines, self.table = path, TrajectoryLines(path), GrowingTable(len(REQUIRED))
+        self.offset, self.partial, self.last_growth = 0, b"", time.monotonic()
+
+    def __len__(self):
+        return self.table.count
+
+    def trajectory(self):
+        return Trajectory(self.table.rows())
 
     def poll(self):
         """True if new rows arrived."""
         try:
             with open(self.path, "rb") as f:
+                if os.fstat(f.fileno()).st_size < self.offset:
+                    raise RunDirError(f"{self.path}: shorter than the {self.offset} bytes already read: written "
+                                      "anew (another run in this directory?)")
                 f.seek(self.offset)
                 chunk = f.read()
         except FileNotFoundError:
@@ -64,10 +95,10 @@ class Follower:
         self.last_growth = time.monotonic()
         lines = (self.partial + chunk).split(b"\n")
         self.partial = lines.pop()
-        before = len(self.rows)
-        for line in lines:
-            self.rows.feed(line.decode())
-        return len(self.rows) > before
+        rows = [v for v in (self.lines.parse(line.decode()) for line in lines) if v is not None]
+        if rows:
+            self.table.append(np.array(rows))
+        return bool(rows)
 
 
 def ended(run, rows):
@@ -88,7 +119,7 @@ def wait_for_start(run, wait):
     while True:
         if run.exists() and (run_directory(run) / "scenario.toml").is_file():
             follower.poll()
-            if len(follower.rows) >= 1:
+            if len(follower) >= 1:
                 return Geometry(load_scenario(run / "scenario.toml"), run / "scenario.toml"), follower
         if time.monotonic() > deadline:
             raise RunDirError(f"{run}: no scenario.toml and trajectory.csv rows appeared within {wait:g} s "
@@ -122,7 +153,7 @@ class Window:
         self.error_ax.set(xlabel="time [s]", ylabel="|p - p*| [m]", xlim=(0, max(geometry.duration, 1.0)),
                           ylim=(0, 0.1))
         self.error_ax.grid(True, alpha=0.3)
-        self.errors, self.closed, self.background, self.frames = [], False, None, 0
+        self.errors, self.closed, self.background, self.frames = GrowingTable(1), False, None, 0
         for artist in [*self.scene.moving_artists(), self.error_line]:
             artist.set_animated(True)
         self.figure.canvas.mpl_connect("close_event", lambda _: setattr(self, "closed", True))
@@ -132,18 +163,18 @@ class Window:
     def update(self, trajectory):
         """Moves the scene to the newest row and extends the error curve."""
         self.scene.set_trajectory(trajectory)
-        for k in range(len(self.errors), len(trajectory)):
-            _, (_, p_star, _, _) = self.geometry.setpoint_at(trajectory.t[k])
-            self.errors.append(float(np.linalg.norm(trajectory.p[k] - p_star)))
-        self.error_line.set_data(trajectory.t, self.errors)
+        new = slice(self.errors.count, len(trajectory))
+        self.errors.append(np.linalg.norm(trajectory.p[new] - self.geometry.targets(trajectory.t[new]), axis=1)[:, None])
+        self.error_line.set_data(*thinned(np.column_stack([trajectory.t, self.errors.rows()[:, 0]])).T)
         self.scene.show(len(trajectory) - 1)
         self._fit(trajectory)
 
     def _fit(self, trajectory):
         """Widens the error axes or the scene's box when a value leaves them (a full redraw then)."""
         top, right = self.error_ax.get_ylim()[1], self.error_ax.get_xlim()[1]
-        if self.errors[-1] > top or trajectory.t[-1] > right:
-            self.error_ax.set_ylim(0, max(top, 2 * self.errors[-1]))
+        error = self.errors.rows()[-1, 0]
+        if error > top or trajectory.t[-1] > right:
+            self.error_ax.set_ylim(0, max(top, 2 * error))
             self.error_ax.set_xlim(0, max(right, 1.5 * trajectory.t[-1]))
             self.background = None
         last = slice(len(trajectory) - 1, len(trajectory))
@@ -170,26 +201,26 @@ class Window:
 def watch(args, plt):
     run = args.directory
     geometry, follower = wait_for_start(run, args.wait)
-    window = Window(plt, run, geometry, Trajectory(follower.rows.columns), args.view)
+    window = Window(plt, run, geometry, follower.trajectory(), args.view)
     period, start, changed = 1.0 / args.fps, time.monotonic(), True
     while not window.closed:
         tick = time.monotonic()
         changed = follower.poll() or changed
         if changed:
-            window.update(Trajectory(follower.rows.columns))
+            window.update(follower.trajectory())
             window.draw()
             changed = False
-        summary = ended(run, len(follower.rows))
+        summary = ended(run, len(follower))
         if summary is not None or tick - follower.last_growth > args.stall:
             return finish(args, window, follower, summary, time.monotonic() - start)
         window.figure.canvas.flush_events()
         time.sleep(max(0.0, period - (time.monotonic() - tick)))
-    print(f"barsim-watch: window closed at t = {follower.rows.columns['t'][-1]:g} s")
+    print(f"barsim-watch: window closed at t = {follower.trajectory().t[-1]:g} s")
     return 0
 
 
 def finish(args, window, follower, summary, seconds):
-    rows, t = len(follower.rows), follower.rows.columns["t"][-1]
+    rows, t = len(follower), follower.trajectory().t[-1]
     rate = window.frames / max(seconds, 1e-9)
     if summary is None:
         print(f"barsim-watch: {follower.path} has not grown for {args.stall:g} s and the run wrote no summary.json: "
