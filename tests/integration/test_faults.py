@@ -73,24 +73,24 @@ class FaultTestCase(TempDirTestCase):
 class WireInputTest(FaultTestCase):
     """A stray publisher (barsim-inject) sends what a broken bridge would."""
 
-    def _run_with_injection(self, domain, what):
+    def _run_with_injection(self, domain, what, scenario=FAULTS):
         out = self.tmp / "out"
         # A run id for everyone: the processes join the run before its
         # supervisor announces it.
         run_id = ["--run-id", f"inject-{domain}"]
         with Processes(self.tmp) as procs:
-            inject = procs.start("inject", node_args("barsim-inject", FAULTS, domain, "--what", what, *run_id))
+            inject = procs.start("inject", node_args("barsim-inject", scenario, domain, "--what", what, *run_id))
             # The supervisor's grant starts the run: only once the injector
             # sees the plant's states, so that it injects at the step it means.
-            started = start_nodes(procs, FAULTS, domain, out, order=("plant", "agent1", "agent2", "recorder"),
+            started = start_nodes(procs, scenario, domain, out, order=("plant", "agent1", "agent2", "recorder"),
                                   common=run_id)
             wait_for_text(procs, inject, "inject: matched the plant's state writer", 60)
-            started.update(start_nodes(procs, FAULTS, domain, out, order=("supervisor",), common=run_id))
+            started.update(start_nodes(procs, scenario, domain, out, order=("supervisor",), common=run_id))
             self.assertEqual(procs.wait(inject, 60), 0, procs.output(inject))
             self.wait_all(procs, started)
             outputs = {name: procs.output(p) for name, p in started.items()}
         summary = self.assert_complete(out, "completed")
-        self.assert_same_as_sim(FAULTS, out)  # refused samples change nothing
+        self.assert_same_as_sim(scenario, out)  # refused samples change nothing
         return outputs, summary
 
     def test_the_plant_rejects_bad_commands_counts_them_and_carries_on(self):
@@ -117,7 +117,10 @@ class WireInputTest(FaultTestCase):
         self.assertTrue(summary["timeline_applied"])
 
     def test_agents_reject_bad_setpoints_and_report_them(self):
-        outputs, _ = self._run_with_injection(121, "setpoints")
+        # The run must outlast the samples' way to the agents: the 2000 steps of
+        # faults.toml can end in lockstep before the last of the five is taken
+        # (seen once in CI: 2 of 5 reported, the run complete and correct).
+        outputs, _ = self._run_with_injection(121, "setpoints", self.long_scenario())
         for agent in ["agent1", "agent2"]:
             output = outputs[agent]
             self.assertEqual(output.count("rejected setpoint"), 5, output)
@@ -144,7 +147,7 @@ class WireInputTest(FaultTestCase):
                          {("1", "agent 1"), ("1", "agent 2"), ("2", "agent 1"), ("2", "agent 2"), ("1", "plant")})
 
     def test_the_plant_rejects_bad_disturbances(self):
-        outputs, _ = self._run_with_injection(122, "disturbances")
+        outputs, _ = self._run_with_injection(122, "disturbances", self.long_scenario())
         plant = outputs["plant"]
         self.assertIn("rejected disturbance 1 (t = 0.11 s): non-finite values", plant)
         self.assertIn("disturbance number 2 is not in this run (expected 1 to 1)", plant)
