@@ -60,7 +60,8 @@ def parse_arguments(argv):
     parser.add_argument("--gif", action="store_true", help="also write animation.gif")
     parser.add_argument("--speed", type=bounded(0.01, 100.0), default=1.0,
                         help="seconds of the run per second of video (default 1: real time)")
-    parser.add_argument("--from", dest="t_from", type=bounded(0.0, 1e7), help="first instant [s] (default: the first row)")
+    parser.add_argument("--from", dest="t_from", type=bounded(0.0, 1e7),
+                        help="first instant [s] (default: the first row)")
     parser.add_argument("--to", dest="t_to", type=bounded(0.0, 1e7), help="last instant [s] (default: the last row)")
     parser.add_argument("--fps", type=bounded(1, 120, int), default=30, help="video frames per second (default 30)")
     parser.add_argument("--size", type=size, default=(1280, 720), help="WIDTHxHEIGHT in pixels (default 1280x720)")

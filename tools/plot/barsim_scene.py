@@ -14,6 +14,7 @@ What is drawn, for a trajectory row (docs/runtime.md lists the columns):
 The geometry (d_i, l_i, the timeline) comes from the run directory's scenario.toml.
 """
 import math
+from collections import namedtuple
 
 import numpy as np
 from matplotlib.patches import FancyArrowPatch
@@ -27,6 +28,12 @@ COLORS = {"bar": "#202020", "ghost": "#8c8c8c", "trace": "#2ca02c", "floor": "#d
 VEHICLE_NAMES = {1: "vehicle 1", 2: "vehicle 2"}
 ARM = 0.22  # m: the drawn half-span of a vehicle
 DISTURBANCE_ARROW = 0.6  # m: the drawn length of a disturbance arrow, whatever its force
+
+# A setpoint of the timeline: from time [s], p* [m], n* (unit), its label.
+Setpoint = namedtuple("Setpoint", "time position direction label")
+# A disturbance pulse: over [time, time + duration) [s], on target ("bar", "vehicle1", "vehicle2"), force [N]
+# (world frame) at bar_offset [m] along n when on the bar, its label.
+Pulse = namedtuple("Pulse", "time duration target force bar_offset label")
 
 
 def unit_direction(yaw, pitch):
@@ -50,9 +57,9 @@ class Geometry:
         timeline = scenario.get("timeline", {})
         try:
             self.setpoints = self._setpoints(timeline.get("setpoint", []))
-            self.disturbances = [(float(e["time"]), float(e["duration"]), e["target"],
-                                  np.array(e["force"], dtype=float), float(e.get("bar_offset", 0.0)),
-                                  e.get("label", "")) for e in timeline.get("disturbance", [])]
+            self.disturbances = [Pulse(float(e["time"]), float(e["duration"]), e["target"],
+                                       np.array(e["force"], dtype=float), float(e.get("bar_offset", 0.0)),
+                                       e.get("label", "")) for e in timeline.get("disturbance", [])]
         except (KeyError, TypeError, ValueError) as e:
             raise RunDirError(f"{path}: timeline: expected setpoints with time and position, disturbances with time, "
                               f"duration, target and force ({e!r} is missing or wrong)")
@@ -62,25 +69,25 @@ class Geometry:
         """(time, p*, n*, label), sorted by time (stable: equal times keep their file order); without any,
         the scenario's default: the origin, yaw and pitch 0 (docs/scenario.md)."""
         ordered = sorted(entries, key=lambda e: float(e["time"]))
-        return [(float(e["time"]), np.array(e["position"], dtype=float),
-                 unit_direction(math.radians(e.get("yaw_deg", 0.0)), math.radians(e.get("pitch_deg", 0.0))),
-                 e.get("label", "")) for e in ordered] or [(0.0, np.zeros(3), unit_direction(0.0, 0.0), "")]
+        return [Setpoint(float(e["time"]), np.array(e["position"], dtype=float),
+                         unit_direction(math.radians(e.get("yaw_deg", 0.0)), math.radians(e.get("pitch_deg", 0.0))),
+                         e.get("label", "")) for e in ordered] or [Setpoint(0.0, np.zeros(3), unit_direction(0, 0), "")]
 
     def setpoint_at(self, t):
         """The setpoint in force at time t, and its number (1, 2, ...)."""
         k = 0
-        while k + 1 < len(self.setpoints) and self.setpoints[k + 1][0] <= t + 1e-9:
+        while k + 1 < len(self.setpoints) and self.setpoints[k + 1].time <= t + 1e-9:
             k += 1
         return k + 1, self.setpoints[k]
 
     def targets(self, t):
         """p* of the setpoint in force at each of the times t (an array), as (N x 3)."""
-        starts = np.array([s[0] for s in self.setpoints])
+        starts = np.array([s.time for s in self.setpoints])
         index = np.maximum(np.searchsorted(starts, np.asarray(t) + 1e-9, side="right") - 1, 0)
-        return np.array([s[1] for s in self.setpoints])[index]
+        return np.array([s.position for s in self.setpoints])[index]
 
     def acting(self, t):
-        return [d for d in self.disturbances if d[0] <= t + 1e-9 < d[0] + d[1]]
+        return [d for d in self.disturbances if d.time <= t + 1e-9 < d.time + d.duration]
 
 
 class Trajectory:
@@ -266,26 +273,30 @@ class Scene:
             self.thrust_labels[i].xy = tuple(cam.project(tip))
             self.thrust_labels[i].set_text(f"{np.linalg.norm(thrust):.1f} N")
             self.names[i].xy = tuple(cam.project(vehicle))
-        number, (_, p_star, n_star, label) = g.setpoint_at(t)
-        self.ghost.set_data(*cam.project([p_star + g.attachment[1] * n_star, p_star, p_star + g.attachment[2] * n_star]).T)
+        number, target = g.setpoint_at(t)
+        p_star, n_star = target.position, target.direction
+        ghost = [p_star + g.attachment[1] * n_star, p_star, p_star + g.attachment[2] * n_star]
+        self.ghost.set_data(*cam.project(ghost).T)
         self._show_pushes(t, p, n, k)
-        acting = "".join(f"\n{d[5] or 'disturbance'}: {np.linalg.norm(d[3]):g} N for {d[1]:g} s" for d in g.acting(t))
-        self.overlay.set_text(f"t = {t:7.2f} s   phase {number}{': ' + label if label else ''}\n"
+        acting = "".join(f"\n{d.label or 'disturbance'}: {np.linalg.norm(d.force):g} N for {d.duration:g} s"
+                         for d in g.acting(t))
+        label = f": {target.label}" if target.label else ""
+        self.overlay.set_text(f"t = {t:7.2f} s   phase {number}{label}\n"
                               f"T1 = {tr.tension[1][k]:6.2f} N   T2 = {tr.tension[2][k]:6.2f} N{acting}{self.note}")
 
     def _show_pushes(self, t, p, n, k):
-        for arrow, text, (start, duration, target, force, offset, label) in zip(self.pushes, self.push_labels,
-                                                                               self.geometry.disturbances):
-            on = bool(start <= t + 1e-9 < start + duration)
+        for arrow, text, pulse in zip(self.pushes, self.push_labels, self.geometry.disturbances):
+            on = bool(pulse.time <= t + 1e-9 < pulse.time + pulse.duration)
             arrow.set_visible(on)
             text.set_visible(on)
             if not on:
                 continue
-            body = self.trajectory.vehicle[int(target[-1])][k] if target.startswith("vehicle") else p + offset * n
-            tail = body - DISTURBANCE_ARROW * force / (np.linalg.norm(force) or 1.0)
+            on_vehicle = pulse.target.startswith("vehicle")
+            body = self.trajectory.vehicle[int(pulse.target[-1])][k] if on_vehicle else p + pulse.bar_offset * n
+            tail = body - DISTURBANCE_ARROW * pulse.force / (np.linalg.norm(pulse.force) or 1.0)
             self._aim(arrow, self.camera.project(tail), self.camera.project(body))
             text.xy = tuple(self.camera.project(tail))
-            text.set_text(f"{np.linalg.norm(force):g} N")
+            text.set_text(f"{np.linalg.norm(pulse.force):g} N")
 
     @staticmethod
     def _aim(arrow, tail_uv, tip_uv):
@@ -302,10 +313,10 @@ def bounds(geometry, trajectory, rows, margin=0.3):
     for i in (1, 2):
         points += [trajectory.vehicle[i][rows], trajectory.vehicle[i][rows] + scale * trajectory.thrust[i][rows]]
     t = trajectory.t[rows]
-    ends = [s[0] for s in geometry.setpoints[1:]] + [math.inf]
-    for (start, p_star, n_star, _), end in zip(geometry.setpoints, ends):
-        if start <= t[-1] + 1e-9 and end > t[0] + 1e-9:  # in force at some row
-            points.append(np.array([p_star + geometry.attachment[i] * n_star for i in (1, 2)]))
+    ends = [s.time for s in geometry.setpoints[1:]] + [math.inf]
+    for s, end in zip(geometry.setpoints, ends):
+        if s.time <= t[-1] + 1e-9 and end > t[0] + 1e-9:  # in force at some row
+            points.append(np.array([s.position + geometry.attachment[i] * s.direction for i in (1, 2)]))
     stacked = np.vstack(points)
     low, high = stacked.min(axis=0) - margin, stacked.max(axis=0) + margin
     low[2] = min(low[2], 0.0)

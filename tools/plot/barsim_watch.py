@@ -130,9 +130,10 @@ def wait_for_start(run, wait):
 def scenario_bounds(geometry, trajectory):
     """The box of the setpoints' ghosts, the vehicles above them and the first row, with a margin."""
     low, high = bounds(geometry, trajectory, slice(0, 1), SCENE_MARGIN)
-    for _, p_star, n_star, _ in geometry.setpoints:
+    for s in geometry.setpoints:
         for i in (1, 2):
-            above = p_star + geometry.attachment[i] * n_star + [0.0, 0.0, geometry.cable_length[i] + SCENE_MARGIN]
+            height = geometry.cable_length[i] + SCENE_MARGIN
+            above = s.position + geometry.attachment[i] * s.direction + [0.0, 0.0, height]
             low, high = np.minimum(low, above - SCENE_MARGIN), np.maximum(high, above)
     return low, high
 
@@ -164,7 +165,8 @@ class Window:
         """Moves the scene to the newest row and extends the error curve."""
         self.scene.set_trajectory(trajectory)
         new = slice(self.errors.count, len(trajectory))
-        self.errors.append(np.linalg.norm(trajectory.p[new] - self.geometry.targets(trajectory.t[new]), axis=1)[:, None])
+        errors = np.linalg.norm(trajectory.p[new] - self.geometry.targets(trajectory.t[new]), axis=1)
+        self.errors.append(errors[:, None])
         self.error_line.set_data(*thinned(np.column_stack([trajectory.t, self.errors.rows()[:, 0]])).T)
         self.scene.show(len(trajectory) - 1)
         self._fit(trajectory)
