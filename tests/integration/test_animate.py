@@ -286,15 +286,20 @@ class WatchTest(TempDirTestCase):
             _, colours_after = content(xvfb.screenshot(), xvfb.width, 0, 0, 1280, 700)
             self.assertLessEqual(colours_after, 2, "the window is still there after the run ended")
 
-    def test_watch_reads_half_written_rows_and_reports_a_run_that_stopped(self):
+    def run_to_write(self, name):
+        """A run directory holding only the scenario, and the lines of the trajectory.csv a simulation of
+        it wrote, for the test to write into the directory as a run would."""
         source = self.tmp / "source"
         result = run([binary("barsim"), "sim", str(INTEGRATION_SCENARIOS / "quick.toml"), "--out", str(source),
                       "--quiet", "--no-plots"])
         self.assertEqual(result.returncode, 0, result)
-        out = self.tmp / "growing"
+        out = self.tmp / name
         out.mkdir()
         (out / "scenario.toml").write_text((source / "scenario.toml").read_text())
-        lines = (source / "trajectory.csv").read_text().splitlines(keepends=True)
+        return out, (source / "trajectory.csv").read_text().splitlines(keepends=True)
+
+    def test_watch_reads_half_written_rows_and_reports_a_run_that_stopped(self):
+        out, lines = self.run_to_write("growing")
         stop = threading.Event()
 
         def grow():  # a writer that stops for good at t = 1 s, its last row half written
@@ -320,14 +325,7 @@ class WatchTest(TempDirTestCase):
                           "early, at t = 0.99 s (100 rows", procs.output(watch))
 
     def test_watch_refuses_a_trajectory_written_anew_under_it(self):
-        source = self.tmp / "source"
-        result = run([binary("barsim"), "sim", str(INTEGRATION_SCENARIOS / "quick.toml"), "--out", str(source),
-                      "--quiet", "--no-plots"])
-        self.assertEqual(result.returncode, 0, result)
-        out = self.tmp / "reused"
-        out.mkdir()
-        (out / "scenario.toml").write_text((source / "scenario.toml").read_text())
-        lines = (source / "trajectory.csv").read_text().splitlines(keepends=True)
+        out, lines = self.run_to_write("reused")
         (out / "trajectory.csv").write_text("".join(lines[:400]))
         with Processes(self.tmp) as procs:
             xvfb = Xvfb(procs)
