@@ -362,6 +362,23 @@ void PlantNode::watch_recorder() {
              fmt::format("the recorder {} is back at step {}: sending it the rows from {} again", r->origin, k_,
                          trajectory_.buffer().acknowledged()));
   }
+  if (!recorder_.away) resend_unconfirmed_rows();
+}
+
+void PlantNode::resend_unconfirmed_rows() {
+  // A lapse the plant saw is handled above; one it did not see (the
+  // recorder's reader dropped and matched again between two looks at its
+  // status) shows only as confirmations that stop. Twice the lease: a lapse
+  // that does show has been seen by then.
+  auto& buffer = trajectory_.buffer();
+  const auto silence = std::chrono::duration_cast<dds::TrajectoryBatcher::Buffer::Clock::duration>(
+      std::chrono::duration<double>(2.0 * options_.liveliness_lease));
+  const auto silent = buffer.resend_if_unconfirmed(std::chrono::steady_clock::now(), silence);
+  if (!silent) return;
+  fmt::print(stderr,
+             "plant: the recorder confirmed no row after {} for {:.1f} s, at step {}: sending it the rows "
+             "from {} again\n",
+             buffer.acknowledged() - 1, std::chrono::duration<double>(*silent).count(), k_, buffer.acknowledged());
 }
 
 void PlantNode::note_recorder_lag() {

@@ -104,6 +104,8 @@ class PlantNode : private dds::Lifecycle {
   void watch_lost_vehicles(dds::Watchdog& rejoin);
   /// Notices the recorder going away and coming back (then sends it the kept states again).
   void watch_recorder();
+  /// Sends the kept states again when the present recorder's confirmations stop (recording_buffer.hpp).
+  void resend_unconfirmed_rows();
   /// Lockstep: notes whether the run is held at the recording window.
   void note_recorder_lag();
   /// Held at the recording window for more than a second: a pause, bounded by --rejoin-timeout.

@@ -9,6 +9,12 @@
 // states are kept; beyond that the oldest batch is dropped, and the rows it
 // held are lost (lost() says which): the run can then no longer succeed.
 // A lost state s also takes row s-1 with it (row k needs states k and k+1).
+//
+// The middleware resends what a matched reader missed, not what was written
+// while the reader was not matched. A recorder dropped for a lapsed lease and
+// matched again before the plant saw its status lapse (seen with a freeze as
+// long as the lease) misses those rows, and nobody would send them again:
+// resend_if_unconfirmed() is the plant's own retransmission timer for that.
 // State is any type with an integer member `step`.
 #pragma once
 
@@ -66,6 +72,7 @@ class RecordingBuffer {
   std::vector<SharedBatch> take_unsent() {
     std::vector<SharedBatch> out(kept_.begin() + static_cast<std::ptrdiff_t>(unsent_), kept_.end());
     unsent_ = kept_.size();
+    if (!out.empty()) sent_up_to_ = std::max(sent_up_to_, out.back()->back().step);
     return out;
   }
 
@@ -79,6 +86,26 @@ class RecordingBuffer {
 
   /// Hands every kept batch out again (the recorder came back).
   void resend() { unsent_ = 0; }
+
+  /// The retransmission timer: when the recorder, sent the states up to s,
+  /// has confirmed no row for `silence` although it could confirm every row
+  /// before s, hands every kept batch out again and returns how long it had
+  /// been silent. The next wait is twice as long (at most 8 x silence), until
+  /// a confirmation comes. Call it only while the recorder is present.
+  std::optional<Clock::duration> resend_if_unconfirmed(Clock::time_point now, Clock::duration silence) {
+    if (acknowledged_ >= sent_up_to_ || acknowledged_ != acknowledged_seen_ || !silent_since_) {
+      acknowledged_seen_ = acknowledged_;
+      silent_since_ = now;
+      retries_ = 0;
+      return std::nullopt;
+    }
+    const Clock::duration silent = now - *silent_since_;
+    if (silent < silence * (1 << std::min(retries_, 3))) return std::nullopt;
+    resend();
+    silent_since_ = now;
+    ++retries_;
+    return silent;
+  }
 
   /// The steps dropped before the recorder confirmed them, oldest first.
   const std::vector<StepRange>& lost() const { return lost_; }
@@ -117,6 +144,10 @@ class RecordingBuffer {
   std::size_t unsent_ = 0;  ///< kept_[0 .. unsent_) have been handed out
   std::int64_t acknowledged_ = 0;
   std::vector<StepRange> lost_;
+  std::int64_t sent_up_to_ = 0;         ///< the last step handed out: the recorder can confirm every row before it
+  std::int64_t acknowledged_seen_ = 0;  ///< by the retransmission timer
+  std::optional<Clock::time_point> silent_since_;  ///< since when no row was confirmed
+  int retries_ = 0;                                ///< resends since the last confirmation
 };
 
 }  // namespace barsim::dds

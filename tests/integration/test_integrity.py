@@ -165,6 +165,28 @@ class StalledProcessTest(IntegrityTestCase):
         kinds = [(i["kind"], i["vehicle"]) for i in summary["incidents"]]
         self.assertEqual(kinds, [("lost", 0), ("rejoined", 0)])
 
+    def test_recorder_freezes_as_long_as_the_lease_lose_no_row(self):
+        # A freeze as long as the lease may lapse or not, and the lapse may
+        # come and go between two looks of the plant at the recorder's status.
+        # Seen in CI and here (2 runs in 38 with one such freeze): the plant's
+        # trajectory writer lost the recorder's reader and matched it again,
+        # the recorder's status never lapsed for the plant, the rows written
+        # in between never came, and the run failed after --rejoin-timeout.
+        # Four such freezes in one run, the last near its end (where the plant
+        # may be handing the recording over): every row arrives, and the
+        # trajectory equals barsim sim's.
+        scenario, out = self.long_scenario(), self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, scenario, 156, out)
+            for rows_before in (200, 9000, 18000, 29000):
+                wait_until_recorded(procs, started["recorder"], out, rows_before)
+                self.freeze(started["recorder"], LEASE)
+            self.wait_all(procs, started)
+        summary = self.assert_complete(out)
+        self.assertEqual(summary["rows"], 30001)
+        self.assertEqual(summary["missing_rows"], [])
+        self.assert_same_as_sim(scenario, out)
+
     def test_a_recorder_stalled_in_a_realtime_run_loses_no_row(self):
         out = self.tmp / "out"
         with Processes(self.tmp) as procs:

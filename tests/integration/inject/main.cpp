@@ -187,6 +187,16 @@ void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step
                     return fmt::format("no state {} and vehicle 1 assignment within {} s", at_step,
                                        options.startup_timeout);
                   });
+  // Every reader that must refuse them matched first: the samples are
+  // transient-local, but only while this writer lives, and it leaves once the
+  // readers it has matched acknowledge (seen in CI: agent 2 matched after the
+  // injector had left, and refused nothing).
+  const auto must_refuse = [&](const auto& p, std::int32_t readers, const char* what) {
+    if (p) node.wait_for_match(p->writer(), readers, what, options.startup_timeout);
+  };
+  must_refuse(commands, 1, "the plant's command reader");
+  must_refuse(setpoints, kVehicles, "both agents' setpoint readers");
+  must_refuse(disturbances, 1, "the plant's disturbance reader");
   const double t = static_cast<double>(*step + 1) * scenario.simulation.control_period;
   const auto n_setpoints = static_cast<std::uint32_t>(scenario.setpoints.size());
   const auto n_disturbances = static_cast<std::uint32_t>(scenario.disturbances.size());

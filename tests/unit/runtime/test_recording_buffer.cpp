@@ -1,5 +1,6 @@
 // The plant keeps the recording's batches until the recorder confirms them,
-// sends them again when it comes back, and says which rows it could not keep.
+// sends them again when it comes back or when its confirmations stop, and
+// says which rows it could not keep.
 #include "runtime/recording_buffer.hpp"
 
 #include <gtest/gtest.h>
@@ -54,6 +55,45 @@ TEST(RecordingBuffer, KeepsWhatTheRecorderHasNotConfirmedAndSendsItAgain) {
   b.acknowledge(12);
   EXPECT_EQ(b.kept_states(), 0u);
   EXPECT_TRUE(b.lost().empty());
+}
+
+TEST(RecordingBuffer, SendsEverythingAgainWhenTheRecorderConfirmsNothingWhileItCould) {
+  // Seen in CI: the recorder's reader dropped and matched again while its
+  // status never lapsed for the plant; the rows written in between never came.
+  Buffer b(4, 1s, 1000);
+  add_steps(b, 0, 11);
+  b.take_unsent();
+  b.acknowledge(5);
+  EXPECT_FALSE(b.resend_if_unconfirmed(kT0, 2s)) << "the timer starts";
+  EXPECT_FALSE(b.resend_if_unconfirmed(kT0 + 1900ms, 2s));
+  const auto silent = b.resend_if_unconfirmed(kT0 + 2s, 2s);
+  ASSERT_TRUE(silent.has_value()) << "rows 5 to 10 could have been confirmed for 2 s";
+  EXPECT_EQ(*silent, 2s);
+  EXPECT_EQ(steps(b.take_unsent()), (std::vector<std::int64_t>{4, 5, 6, 7, 8, 9, 10, 11}));
+  EXPECT_FALSE(b.resend_if_unconfirmed(kT0 + 5900ms, 2s)) << "the next wait is twice as long";
+  EXPECT_TRUE(b.resend_if_unconfirmed(kT0 + 6s, 2s));
+  b.take_unsent();
+  EXPECT_FALSE(b.resend_if_unconfirmed(kT0 + 13900ms, 2s)) << "then four times";
+  EXPECT_TRUE(b.resend_if_unconfirmed(kT0 + 14s, 2s));
+  b.take_unsent();
+  b.acknowledge(8);  // a confirmation: the timer starts over, at 2 s
+  EXPECT_FALSE(b.resend_if_unconfirmed(kT0 + 15s, 2s));
+  EXPECT_FALSE(b.resend_if_unconfirmed(kT0 + 16900ms, 2s));
+  EXPECT_TRUE(b.resend_if_unconfirmed(kT0 + 17s, 2s));
+}
+
+TEST(RecordingBuffer, DoesNotResendWhatTheRecorderCannotConfirmYet) {
+  // Row k needs state k+1: sent the states up to 11, the recorder can confirm
+  // rows 0 to 10 and no more, however long the run pauses (a lost vehicle).
+  Buffer b(4, 1s, 1000);
+  add_steps(b, 0, 11);
+  b.take_unsent();
+  b.acknowledge(11);
+  EXPECT_FALSE(b.resend_if_unconfirmed(kT0, 2s));
+  EXPECT_FALSE(b.resend_if_unconfirmed(kT0 + 60s, 2s));
+  add_steps(b, 12, 13);  // in the open batch, not sent: nothing to wait for either
+  EXPECT_FALSE(b.resend_if_unconfirmed(kT0 + 120s, 2s));
+  EXPECT_FALSE(b.has_unsent());
 }
 
 TEST(RecordingBuffer, SaysWhichStatesItCouldNotKeep) {
