@@ -29,5 +29,13 @@
         <Peer address="recorder"/>
       </Peers>
     </Discovery>
+    <Internal>
+      <!-- Writers that await acknowledgements ask for them every 20 ms instead
+           of 100: a status, a grant or a recording batch written alone is
+           confirmed about 100 ms sooner (a one-step run: 0.41 s -> 0.28 s),
+           and a lockstep run, whose writes carry their own, does not change
+           (docs/performance.md, "Start-up and shut-down"). -->
+      <HeartbeatInterval>20 ms</HeartbeatInterval>
+    </Internal>
   </Domain>
 </CycloneDDS>

@@ -68,13 +68,23 @@ bool PeerTable::finished(Role role, int id) const {
   return p != nullptr && terminal(p->phase);
 }
 
+bool PeerTable::stands(const PeerStatus& p) const { return clock_() >= review(p).stands_from; }
+
+LossReview PeerTable::review(const PeerStatus& p) const { return rule_ ? rule_(p.lost_at) : LossReview{p.lost_at, ""}; }
+
+bool PeerTable::left(const PeerStatus& p) const {
+  // A process that finished and then went has left; one whose lease lapsed
+  // may be alive (this process was frozen) until the rule lets its loss stand.
+  return p.gone && (terminal(p.phase) || stands(p));
+}
+
 bool PeerTable::gone(Role role, int id) const {
   const PeerStatus* p = find(role, id);
-  return p != nullptr && p->gone;
+  return p != nullptr && left(*p);
 }
 
 bool PeerTable::anyone_present() const {
-  return std::any_of(peers_.begin(), peers_.end(), [](const auto& entry) { return !entry.second.gone; });
+  return std::any_of(peers_.begin(), peers_.end(), [&](const auto& entry) { return !left(entry.second); });
 }
 
 std::optional<std::string> PeerTable::failure() const {
@@ -111,10 +121,9 @@ void PeerTable::throw_if_ended(const std::string& who) const {
 std::optional<std::string> PeerTable::lost(std::initializer_list<Role> roles) const {
   for (const auto& [key, p] : peers_) {
     if (p.phase != Phase::kLost || std::find(roles.begin(), roles.end(), key.first) == roles.end()) continue;
-    const LossReview review = rule_ ? rule_(p.lost_at) : LossReview{p.lost_at, ""};
-    if (clock_() < review.stands_from) continue;  // it may still come back
+    if (!stands(p)) continue;  // it may still come back
     return fmt::format("the {} ({}) is gone: its liveliness lapsed{}", role_name(key.first, key.second), p.origin,
-                       review.note);
+                       review(p).note);
   }
   return std::nullopt;
 }

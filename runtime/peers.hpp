@@ -54,9 +54,10 @@ class PeerTable {
   /// Whether (role, id) finished (done, failed, stopped, interrupted).
   bool finished(Role role, int id) const;
   /// Whether the process followed for (role, id) has left: deleted its
-  /// participant after finishing, or died.
+  /// participant after finishing, or died (its lease lapsed and the loss
+  /// stands: a lapse seen after this process was frozen may be undone).
   bool gone(Role role, int id) const;
-  /// Whether any process followed has not left (nor been judged gone).
+  /// Whether any process followed has not left (in gone()'s sense).
   bool anyone_present() const;
   const PeerStatus* find(Role role, int id) const;
   /// Whether (role, id) reported one of the phases.
@@ -79,6 +80,12 @@ class PeerTable {
   bool lapsed(Role role, int id) const;
 
  private:
+  LossReview review(const PeerStatus& p) const;
+  /// Whether p's loss stands by now (the rule's time has come).
+  bool stands(const PeerStatus& p) const;
+  /// Whether p has left: gone after finishing, or gone and its loss stands.
+  bool left(const PeerStatus& p) const;
+
   std::map<std::pair<Role, int>, PeerStatus> peers_;
   LossRule rule_;
   std::function<PeerClock::time_point()> clock_;

@@ -32,6 +32,10 @@ std::string host_config(const HostConfig& o) {
         <Peer address="{0}"/>
 {2}      </Peers>
     </Discovery>
+    <Internal>
+      <!-- acknowledgements asked for every 20 ms (docs/performance.md) -->
+      <HeartbeatInterval>20 ms</HeartbeatInterval>
+    </Internal>
   </Domain>
 </CycloneDDS>
 )",

@@ -172,8 +172,10 @@ class StalledProcessTest(IntegrityTestCase):
         # trajectory writer lost the recorder's reader and matched it again,
         # the recorder's status never lapsed for the plant, the rows written
         # in between never came, and the run failed after --rejoin-timeout.
-        # Four such freezes in one run, the last near its end (where the plant
-        # may be handing the recording over): every row arrives, and the
+        # Four such freezes in one run, the last near its end, where the plant
+        # hands the recording over (seen: the recorder resumed, took the
+        # supervisor's lapse for its leaving and left before the plant had its
+        # last confirmation; 3 runs in 6). Every row arrives, and the
         # trajectory equals barsim sim's.
         scenario, out = self.long_scenario(), self.tmp / "out"
         with Processes(self.tmp) as procs:

@@ -167,5 +167,44 @@ TEST(Peers, ALossStandsOnlyWhenTheRuleSaysSo) {
             "the plant (1@a) is gone: its liveliness lapsed after this process was frozen");
 }
 
+TEST(Peers, APeerThatLapsedHasLeftOnlyOnceItsLossStands) {
+  // Seen: the recorder, frozen for about its lease at the end of a run,
+  // resumed with every peer's lease lapsed in its own view, took the
+  // supervisor for gone and left at once, before the plant had its last
+  // confirmation: the run failed after --rejoin-timeout. A lapse is a
+  // departure only once the rule lets the loss stand; a process that
+  // finished and then left has left at once.
+  PeerClock::time_point now{};
+  PeerClock::time_point held_until{};
+  PeerTable t(
+      [&](PeerClock::time_point lost_at) {
+        return LossReview{std::max(lost_at, held_until), ""};
+      },
+      [&] { return now; });
+  const StatusMessage supervisor = status(Role::kSupervisor, 0, Phase::kRunning, "1@a");
+  t.update(supervisor, sample());
+  held_until = now + std::chrono::seconds(2);
+  t.update(supervisor, gone());
+  EXPECT_FALSE(t.gone(Role::kSupervisor, 0)) << "it may come back: this process was frozen";
+  EXPECT_TRUE(t.anyone_present());
+  now += std::chrono::seconds(1);
+  t.update(supervisor, sample());  // discovered again
+  EXPECT_FALSE(t.gone(Role::kSupervisor, 0));
+  t.update(status(Role::kSupervisor, 0, Phase::kDone, "1@a"), sample());
+  held_until = now + std::chrono::seconds(2);
+  t.update(supervisor, gone());
+  EXPECT_TRUE(t.gone(Role::kSupervisor, 0)) << "it finished, then left";
+  EXPECT_FALSE(t.anyone_present());
+  const StatusMessage agent = status(Role::kAgent, 1, Phase::kRunning, "2@a");
+  t.update(agent, sample());
+  held_until = now + std::chrono::seconds(2);
+  t.update(agent, gone());
+  now += std::chrono::milliseconds(1999);
+  EXPECT_FALSE(t.gone(Role::kAgent, 1));
+  now += std::chrono::milliseconds(1);
+  EXPECT_TRUE(t.gone(Role::kAgent, 1)) << "it did not come back: its loss stands, and it has left";
+  EXPECT_FALSE(t.anyone_present());
+}
+
 }  // namespace
 }  // namespace barsim::dds
