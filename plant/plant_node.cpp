@@ -32,6 +32,8 @@ PlantNode::PlantNode(const dds::NodeOptions& options, const PlantOptions& plant_
       scenario_(dds::load_node_scenario(options)),
       h_(scenario_.simulation.control_period),
       h_ns_(std::llround(h_ * 1e9)),
+      recorder_silence_(std::chrono::duration_cast<dds::TrajectoryBatcher::Buffer::Clock::duration>(
+          std::chrono::duration<double>(2.0 * options.liveliness_lease))),
       last_step_(scenario_.simulation.steps()),
       lockstep_(options.clock == dds::ClockMode::kLockstep),
       node_(options, signals, dds::Role::kPlant, 0, "plant"),
@@ -371,9 +373,7 @@ void PlantNode::resend_unconfirmed_rows() {
   // status) shows only as confirmations that stop. Twice the lease: a lapse
   // that does show has been seen by then.
   auto& buffer = trajectory_.buffer();
-  const auto silence = std::chrono::duration_cast<dds::TrajectoryBatcher::Buffer::Clock::duration>(
-      std::chrono::duration<double>(2.0 * options_.liveliness_lease));
-  const auto silent = buffer.resend_if_unconfirmed(std::chrono::steady_clock::now(), silence);
+  const auto silent = buffer.resend_if_unconfirmed(std::chrono::steady_clock::now(), recorder_silence_);
   if (!silent) return;
   fmt::print(stderr,
              "plant: the recorder confirmed no row after {} for {:.1f} s, at step {}: sending it the rows "

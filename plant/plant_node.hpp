@@ -148,6 +148,8 @@ class PlantNode : private dds::Lifecycle {
   Scenario scenario_;
   double h_;
   std::int64_t h_ns_;  ///< h in nanoseconds, for the realtime deadlines
+  /// How long the present recorder may confirm nothing before it gets the kept states again: twice the lease.
+  dds::TrajectoryBatcher::Buffer::Clock::duration recorder_silence_;
   std::int64_t last_step_;
   bool lockstep_;
   dds::Node node_;

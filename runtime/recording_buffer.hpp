@@ -79,6 +79,7 @@ class RecordingBuffer {
   /// The recorder holds every row before `rows`: drops the batches it no
   /// longer needs (row k needs states k and k+1).
   void acknowledge(std::int64_t rows) {
+    if (rows > acknowledged_) silent_since_.reset();  // a confirmation: the retransmission timer starts over
     acknowledged_ = std::max(acknowledged_, rows);
     while (!kept_.empty() && kept_.front()->back().step < acknowledged_) pop_front();
   }
@@ -93,8 +94,7 @@ class RecordingBuffer {
   /// been silent. The next wait is twice as long (at most 8 x silence), until
   /// a confirmation comes. Call it only while the recorder is present.
   std::optional<Clock::duration> resend_if_unconfirmed(Clock::time_point now, Clock::duration silence) {
-    if (acknowledged_ >= sent_up_to_ || acknowledged_ != acknowledged_seen_ || !silent_since_) {
-      acknowledged_seen_ = acknowledged_;
+    if (acknowledged_ >= sent_up_to_ || !silent_since_) {
       silent_since_ = now;
       retries_ = 0;
       return std::nullopt;
@@ -144,8 +144,7 @@ class RecordingBuffer {
   std::size_t unsent_ = 0;  ///< kept_[0 .. unsent_) have been handed out
   std::int64_t acknowledged_ = 0;
   std::vector<StepRange> lost_;
-  std::int64_t sent_up_to_ = 0;         ///< the last step handed out: the recorder can confirm every row before it
-  std::int64_t acknowledged_seen_ = 0;  ///< by the retransmission timer
+  std::int64_t sent_up_to_ = 0;  ///< the last step handed out: the recorder can confirm every row before it
   std::optional<Clock::time_point> silent_since_;  ///< since when no row was confirmed
   int retries_ = 0;                                ///< resends since the last confirmation
 };
