@@ -13,7 +13,12 @@
     two pongs with samples of a SystemState's size (the four datagrams of a step), in the
     same run (bench/dds_benchmark.py's measures);
   - the wall time of a barsim run of one step (discovery, matching and the
-    exit protocol).
+    exit protocol);
+  - the machine's floor: the same realtime exchange without DDS and without
+    the model (bench_realtime_floor: a plant process and two agent
+    processes over loopback UDP, barsim's pacer, misses counted as the plant
+    counts them), idle and loaded, on the normal scheduler and with --rt's
+    SCHED_FIFO and idle pollers. What misses there, no middleware can deliver.
 Targets (issue 18): realtime idle < 0.1 % misses and p99 age < 1.05 ms; loaded
 < 1 % misses; lockstep >= 0.9 of ddsperf; one step < 0.5 s.
 
@@ -80,6 +85,18 @@ def realtime_figures(binaries, scenario, seconds, domain, setting):
             "late_max": lateness.get("max_ms", float("nan")), "refused": refused}
 
 
+FLOOR_SETTINGS = {"normal scheduler": [], "--rt": ["--rt-priority", "80", "--poll-idle"]}
+
+
+def floor_figures(binaries, seconds, setting):
+    """One run of bench_realtime_floor: misses [%], round trip p99 [ms], lateness p99 [ms]."""
+    result = subprocess.run([str(binaries / "bench_realtime_floor"), "--seconds", str(seconds),
+                             *FLOOR_SETTINGS[setting]], capture_output=True, text=True, timeout=seconds + 60)
+    if result.returncode != 0:
+        raise SystemExit(f"bench_realtime_floor failed:\n{result.stdout}\n{result.stderr}")
+    return json.loads(result.stdout)
+
+
 def one_step_wall(binaries, domain):
     """Wall time [s] of barsim run of one lockstep step, start to exit."""
     with tempfile.TemporaryDirectory(prefix="barsim-1step-") as out:
@@ -117,6 +134,8 @@ def main():
     settings = ["normal scheduler"] if args.no_rt else list(SETTINGS)
     cases = [(load, setting) for load in ("idle", "loaded") for setting in settings]
     runs = {case: [] for case in cases}
+    floor_cases = [(load, setting) for load in ("idle", "loaded") for setting in FLOOR_SETTINGS]
+    floors = {case: [] for case in floor_cases}
     lockstep, exchange, one_step = [], [], []
     with tempfile.TemporaryDirectory(prefix="barsim-rt-scenario-") as directory:
         scenario = scenario_at_1_khz(directory)
@@ -125,16 +144,28 @@ def main():
             for k, (load, setting) in enumerate(cases):
                 with busy_cores(2 if load == "loaded" else 0):
                     runs[(load, setting)].append(realtime_figures(binaries, scenario, args.seconds, domain + k, setting))
+            for load, setting in floor_cases:
+                with busy_cores(2 if load == "loaded" else 0):
+                    floors[(load, setting)].append(floor_figures(binaries, args.seconds, setting))
             lockstep.append(barsim_steps(binaries, args.steps, domain + 8))
             exchange.append(ddsperf_rounds(args.ddsperf_seconds, domain + 9, "listener", pongs=2, size=STATE_BYTES))
             one_step.append(one_step_wall(binaries, domain + 10))
             print(f"round {r + 1}: " + "; ".join(
-                f"{load} {setting} {runs[(load, setting)][-1]['misses']:.2f} %" for load, setting in cases) +
+                f"{load} {setting} {runs[(load, setting)][-1]['misses']:.2f} %" for load, setting in cases) + "; floor " +
+                ", ".join(f"{load} {setting} {floors[(load, setting)][-1]['misses']:.3f} %"
+                          for load, setting in floor_cases) +
                 f"; lockstep {lockstep[-1]:.0f} steps/s, ddsperf {exchange[-1]:.0f} rounds/s; one step "
                 f"{one_step[-1]:.2f} s", flush=True)
     print(f"medians of {args.rounds} rounds (realtime at {1 / PERIOD:.0f} Hz, {args.seconds:g} s each):")
     for load, setting in cases:
         print(line(f"{load}, {setting}", runs[(load, setting)]))
+    for load, setting in floor_cases:
+        figures = floors[(load, setting)]
+        name = f"floor (no DDS), {load}, {setting}"
+        print(f"  {name:42} misses "
+              f"{statistics.median(f['misses'] for f in figures):6.3f} %   round trip p99 "
+              f"{statistics.median(f['round_trip_p99_ms'] for f in figures):6.3f} ms   lateness p99 "
+              f"{statistics.median(f['lateness_p99_ms'] for f in figures):6.3f} ms")
     ratio = statistics.median(lockstep) / statistics.median(exchange)
     print(f"  lockstep {statistics.median(lockstep):.0f} steps/s / ddsperf one ping two pongs {STATE_BYTES} B "
           f"{statistics.median(exchange):.0f} rounds/s = {ratio:.2f} (target >= 0.90)")

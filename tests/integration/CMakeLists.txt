@@ -31,6 +31,9 @@ barsim_add_integration_test(test_integrity)
 barsim_add_integration_test(test_bridge_kit)
 barsim_add_integration_test(test_security)
 barsim_add_integration_test(test_hosts)
+if(BARSIM_BUILD_BENCHMARKS)
+  barsim_add_integration_test(test_benchmark_tools)
+endif()
 
 # Under the sanitizers (the debug preset): a lockstep run of the five
 # processes on each middleware, byte-identical to barsim sim (scripts/test.sh

@@ -253,12 +253,20 @@ class Xvfb:
         raise AssertionError(f"Xvfb did not start:\n{procs.output(self.process)}")
 
     def screenshot(self):
-        """The whole screen as rgb24 bytes (ffmpeg's x11grab)."""
-        result = subprocess.run(["ffmpeg", "-v", "error", "-f", "x11grab", "-video_size",
-                                 f"{self.width}x{self.height}", "-i", self.display, "-frames:v", "1", "-f", "rawvideo",
-                                 "-pix_fmt", "rgb24", "-"], capture_output=True, timeout=30)
-        assert len(result.stdout) == self.width * self.height * 3, result.stderr
-        return result.stdout
+        """The whole screen as rgb24 bytes (ffmpeg's x11grab).
+
+        Tried up to three times: in one of twelve runs of test_animate, ffmpeg could not open the
+        display Xvfb had announced ("Cannot open display :0, error 1"); the cause was not found, and
+        a failure names Xvfb's state."""
+        for _ in range(3):
+            result = subprocess.run(["ffmpeg", "-v", "error", "-f", "x11grab", "-video_size",
+                                     f"{self.width}x{self.height}", "-i", self.display, "-frames:v", "1", "-f",
+                                     "rawvideo", "-pix_fmt", "rgb24", "-"], capture_output=True, timeout=30)
+            if len(result.stdout) == self.width * self.height * 3:
+                return result.stdout
+            time.sleep(0.5)
+        state = "running" if self.process.poll() is None else f"exited with {self.process.returncode}"
+        raise AssertionError(f"no screenshot of {self.display} (Xvfb {state}): {result.stderr!r}")
 
     def stop(self):
         if self.process.poll() is None:

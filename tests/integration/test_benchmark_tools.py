@@ -1,0 +1,34 @@
+"""The benchmarks' own programs report what they measured (their figures are
+not checked here: benchmarks measure, tests do not time)."""
+import json
+import unittest
+
+from barsim_testlib import binary, run
+
+
+class RealtimeFloorTest(unittest.TestCase):
+    def floor(self, *options):
+        result = run([binary("bench_realtime_floor"), "--seconds", "0.3", *options], timeout=60)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        return json.loads(result.stdout)
+
+    def test_every_step_is_exchanged_and_counted(self):
+        for options in ([], ["--rt-priority", "80", "--poll-idle"], ["--period", "0.002"]):
+            with self.subTest(options=options):
+                figures = self.floor(*options)
+                period = 0.002 if "--period" in options else 0.001
+                self.assertEqual(figures["steps"], round(0.3 / period))
+                self.assertGreaterEqual(figures["misses"], 0.0)
+                self.assertLess(figures["misses"], 100.0)  # some answers arrived: the agents took part
+                self.assertGreater(figures["round_trip_p99_ms"], 0.0)
+                self.assertGreaterEqual(figures["round_trip_max_ms"], figures["round_trip_p99_ms"])
+                self.assertGreaterEqual(figures["lateness_max_ms"], figures["lateness_p99_ms"])
+
+    def test_a_bad_option_is_refused(self):
+        result = run([binary("bench_realtime_floor"), "--period", "5"], timeout=30)
+        self.assertNotEqual(result.returncode, 0)
+        self.assertIn("--period", result.stderr + result.stdout)
+
+
+if __name__ == "__main__":
+    unittest.main()
