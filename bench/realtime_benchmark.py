@@ -18,7 +18,9 @@
     the model (bench_realtime_floor: a plant process and two agent
     processes over loopback UDP, barsim's pacer, misses counted as the plant
     counts them), idle and loaded, on the normal scheduler and with --rt's
-    SCHED_FIFO and idle pollers. What misses there, no middleware can deliver.
+    SCHED_FIFO and idle pollers, with the share of its misses that fall in one
+    5 ms phase of a 100 ms cycle (this VM's host stops a busy virtual CPU at
+    10 Hz). What misses there, no middleware can deliver.
 Targets (issue 18): realtime idle < 0.1 % misses and p99 age < 1.05 ms; loaded
 < 1 % misses; lockstep >= 0.9 of ddsperf; one step < 0.5 s.
 
@@ -165,7 +167,8 @@ def main():
         print(f"  {name:42} misses "
               f"{statistics.median(f['misses'] for f in figures):6.3f} %   round trip p99 "
               f"{statistics.median(f['round_trip_p99_ms'] for f in figures):6.3f} ms   lateness p99 "
-              f"{statistics.median(f['lateness_p99_ms'] for f in figures):6.3f} ms")
+              f"{statistics.median(f['lateness_p99_ms'] for f in figures):6.3f} ms   misses in the busiest 5 ms "
+              f"of 100 ms {statistics.median(f['misses_at_one_phase'] for f in figures):5.1f} %")
     ratio = statistics.median(lockstep) / statistics.median(exchange)
     print(f"  lockstep {statistics.median(lockstep):.0f} steps/s / ddsperf one ping two pongs {STATE_BYTES} B "
           f"{statistics.median(exchange):.0f} rounds/s = {ratio:.2f} (target >= 0.90)")

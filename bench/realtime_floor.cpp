@@ -10,7 +10,10 @@
 //
 // Usage: bench_realtime_floor [--seconds 20] [--period 0.001] [--rt-priority N] [--poll-idle]
 // Prints one JSON object: steps, misses [%], the answers' round trip p99 and
-// max [ms] and the plant's lateness p99 and max [ms].
+// max [ms], the plant's lateness p99 and max [ms], and the share of the
+// misses [%] whose deadline falls in the busiest 5 ms of CLOCK_MONOTONIC's
+// 100 ms cycle (about 5 % if they come at random; this VM's host stops a busy
+// virtual CPU for about 1 ms at 10 Hz, docs/performance.md).
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -108,9 +111,14 @@ double percentile(std::vector<double> values, double q) {
   return values[static_cast<std::size_t>(at)];
 }
 
+constexpr std::int64_t kCycle_ns = 100'000'000;  // the 100 ms cycle of the phase figure
+constexpr std::int64_t kPhaseBin_ns = 5'000'000;
+constexpr std::size_t kPhaseBins = kCycle_ns / kPhaseBin_ns;
+
 struct Figures {
   std::int64_t steps = 0;
-  std::int64_t misses = 0;  // summed over the agents
+  std::int64_t misses = 0;                          // summed over the agents
+  std::array<std::int64_t, kPhaseBins> by_phase{};  // misses by their deadline's phase in the cycle
   std::vector<double> round_trip_ms;
   std::vector<double> lateness_ms;
 };
@@ -161,7 +169,9 @@ Figures run_plant(const LoopbackSocket& socket, const std::array<sockaddr_in, kA
     }
     f.lateness_ms.push_back(static_cast<double>(pacer.wait_until(deadline)) * 1e-6);
     while (take(0)) {}  // what came during the pacer's sleep and spin
-    f.misses += std::count(answered.begin(), answered.begin() + kAgents, false);
+    const auto missed = std::count(answered.begin(), answered.begin() + kAgents, false);
+    f.misses += missed;
+    f.by_phase[static_cast<std::size_t>(deadline % kCycle_ns / kPhaseBin_ns)] += missed;
   }
   return f;
 }
@@ -210,10 +220,13 @@ int main(int argc, char** argv) {
     }
     fmt::print(
         "{{\"steps\": {}, \"misses\": {:.4f}, \"round_trip_p99_ms\": {:.4f}, \"round_trip_max_ms\": {:.4f}, "
-        "\"lateness_p99_ms\": {:.4f}, \"lateness_max_ms\": {:.4f}}}\n",
+        "\"lateness_p99_ms\": {:.4f}, \"lateness_max_ms\": {:.4f}, \"misses_at_one_phase\": {:.1f}}}\n",
         f.steps, 100.0 * static_cast<double>(f.misses) / static_cast<double>(f.steps * kAgents),
         percentile(f.round_trip_ms, 0.99), maximum(f.round_trip_ms), percentile(f.lateness_ms, 0.99),
-        maximum(f.lateness_ms));
+        maximum(f.lateness_ms),
+        f.misses == 0 ? 0.0
+                      : 100.0 * static_cast<double>(*std::max_element(f.by_phase.begin(), f.by_phase.end())) /
+                            static_cast<double>(f.misses));
     return 0;
   } catch (const std::exception& e) {
     fmt::print(stderr, "bench_realtime_floor: {}\n", e.what());

@@ -23,6 +23,10 @@ class RealtimeFloorTest(unittest.TestCase):
                 self.assertGreater(figures["round_trip_p99_ms"], 0.0)
                 self.assertGreaterEqual(figures["round_trip_max_ms"], figures["round_trip_p99_ms"])
                 self.assertGreaterEqual(figures["lateness_max_ms"], figures["lateness_p99_ms"])
+                self.assertGreaterEqual(figures["misses_at_one_phase"], 0.0)
+                self.assertLessEqual(figures["misses_at_one_phase"], 100.0)
+                if figures["misses"] > 0:  # at least one miss is in the busiest phase
+                    self.assertGreater(figures["misses_at_one_phase"], 0.0)
 
     def test_a_bad_option_is_refused(self):
         result = run([binary("bench_realtime_floor"), "--period", "5"], timeout=30)
