@@ -29,6 +29,7 @@
 #include <csignal>
 #include <cstdint>
 #include <cstring>
+#include <ctime>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -77,10 +78,12 @@ class LoopbackSocket {
     std::memcpy(buffer.data(), &step, sizeof step);
     if (sendto(fd_, buffer.data(), bytes, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) < 0) fail("sendto");
   }
-  /// The step of a datagram waiting within timeout_ms (-1: forever), or nothing.
-  bool receive(int timeout_ms, std::int64_t& step, sockaddr_in* from = nullptr) const {
+  /// The step of a datagram waiting within timeout_ns (negative: forever), or nothing.
+  bool receive(std::int64_t timeout_ns, std::int64_t& step, sockaddr_in* from = nullptr) const {
     pollfd p{fd_, POLLIN, 0};
-    if (poll(&p, 1, timeout_ms) <= 0) return false;
+    const timespec timeout{static_cast<time_t>(timeout_ns / 1'000'000'000),
+                           static_cast<long>(timeout_ns % 1'000'000'000)};
+    if (ppoll(&p, 1, timeout_ns < 0 ? nullptr : &timeout, nullptr) <= 0) return false;
     std::array<unsigned char, kStateBytes> buffer{};
     socklen_t length = sizeof(sockaddr_in);
     if (recvfrom(fd_, buffer.data(), buffer.size(), 0, reinterpret_cast<sockaddr*>(from), from ? &length : nullptr) <
@@ -101,7 +104,7 @@ void run_agent(const LoopbackSocket& socket, int rt_priority) {
   barsim::dds::RealtimeScheduling scheduling(rt_priority, "agent");
   std::int64_t step = 0;
   sockaddr_in plant{};
-  while (socket.receive(5000, step, &plant) && step != kStop) socket.send(plant, step, kCommandBytes);
+  while (socket.receive(5'000'000'000, step, &plant) && step != kStop) socket.send(plant, step, kCommandBytes);
 }
 
 double percentile(std::vector<double> values, double q) {
@@ -153,8 +156,8 @@ Figures run_plant(const LoopbackSocket& socket, const std::array<sockaddr_in, kA
     std::array<bool, kAgents + 1> answered{};  // the last one: a datagram from elsewhere
     std::int64_t step = 0;
     sockaddr_in from{};
-    auto take = [&](int timeout_ms) {
-      if (!socket.receive(timeout_ms, step, &from)) return false;
+    auto take = [&](std::int64_t timeout_ns) {
+      if (!socket.receive(timeout_ns, step, &from)) return false;
       const std::size_t i = agent_of(from, agents);
       if (step == k && !answered[i]) {
         answered[i] = true;
@@ -165,7 +168,7 @@ Figures run_plant(const LoopbackSocket& socket, const std::array<sockaddr_in, kA
     // Until shortly before the deadline, as the plant node's waits; then the pacer.
     for (std::int64_t left = deadline - margin - Pacer::now_ns(); left > 0 && !(answered[0] && answered[1]);
          left = deadline - margin - Pacer::now_ns()) {
-      take(static_cast<int>((left + 999'999) / 1'000'000));
+      take(left);
     }
     f.lateness_ms.push_back(static_cast<double>(pacer.wait_until(deadline)) * 1e-6);
     while (take(0)) {}  // what came during the pacer's sleep and spin
