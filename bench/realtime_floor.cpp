@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <cstring>
@@ -144,7 +145,7 @@ Figures run_plant(const LoopbackSocket& socket, const std::array<sockaddr_in, kA
   const auto h_ns = static_cast<std::int64_t>(o.period * 1e9);
   const std::int64_t margin = std::min(kPumpMargin_ns, h_ns / 2);
   Figures f;
-  f.steps = static_cast<std::int64_t>(o.seconds / o.period);
+  f.steps = std::llround(o.seconds / o.period);
   f.round_trip_ms.reserve(static_cast<std::size_t>(f.steps * kAgents));
   f.lateness_ms.reserve(static_cast<std::size_t>(f.steps));
   const Pacer pacer;
