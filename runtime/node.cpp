@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "runtime/main_support.hpp"
@@ -162,6 +163,9 @@ namespace {
 /// Every loss waits this long before it stands, so that a freeze the watch
 /// has not reported yet is not taken for the peer's death.
 constexpr auto kLossGrace = std::chrono::milliseconds(100);
+/// A process started without --run-id chooses its run once the runs it has
+/// heard have matched its announcement writers for this long.
+constexpr auto kRunChoiceSettle = std::chrono::milliseconds(500);
 /// After a freeze, a lapsed peer that is alive is discovered again within
 /// about half a second on the loopback config; it has the lease and this
 /// much more to come back.
@@ -235,14 +239,28 @@ std::optional<RunAnnouncement> Node::run_info() const {
 std::string Node::join_the_run_on_the_domain(const NodeOptions& options, const Reader& runs) {
   // Every supervisor has one announcement writer: once as many runs are known
   // as writers are matched, every supervisor discovered so far has been heard.
-  wait_until([&] { return !runs_.empty() && runs.matched() <= static_cast<std::int32_t>(runs_.size()); },
-             options.startup_timeout,
-             [&] {
-               return fmt::format(
-                   "no run announced on domain {} within {} s: start barsim-supervisor, or pass "
-                   "--run-id",
-                   domain_, options.startup_timeout);
-             });
+  // Discovery is not instantaneous: a second supervisor found a little later
+  // than the first would be missed (seen in CI: a plant joined one of two runs
+  // instead of refusing), so that must hold for kRunChoiceSettle first. Only a
+  // process started without --run-id waits; barsim run gives its children theirs.
+  std::optional<std::chrono::steady_clock::time_point> heard_all_since;
+  wait_until(
+      [&] {
+        if (runs_.empty() || runs.matched() > static_cast<std::int32_t>(runs_.size())) {
+          heard_all_since.reset();
+          return false;
+        }
+        const auto now = std::chrono::steady_clock::now();
+        if (!heard_all_since) heard_all_since = now;
+        return now - *heard_all_since >= kRunChoiceSettle;
+      },
+      options.startup_timeout,
+      [&] {
+        return fmt::format(
+            "no run announced on domain {} within {} s: start barsim-supervisor, or pass "
+            "--run-id",
+            domain_, options.startup_timeout);
+      });
   if (runs_.size() == 1) return runs_.begin()->first;
   std::vector<std::string> seen;
   for (const auto& [run_id, run] : runs_) seen.push_back(fmt::format("{} (supervisor {})", run_id, run.supervisor));

@@ -202,7 +202,10 @@ class FastddsWriter final : public Writer<T> {
   }
   bool wait_for_acks(double seconds) override {
     const ReturnCode rc = writer_->wait_for_acknowledgments(duration_from_seconds(seconds));
-    if (rc == ReturnCode::RETCODE_TIMEOUT) return false;
+    // Fast DDS 2.9 answers a wait that ran out with RETCODE_ERROR, not TIMEOUT (DataWriter.hpp:
+    // "RETCODE_ERROR otherwise"): seen in CI as a bridge's final status "failing" after a
+    // completed run, where Cyclone returns false.
+    if (rc == ReturnCode::RETCODE_TIMEOUT || rc == ReturnCode::RETCODE_ERROR) return false;
     check(rc, "wait for acknowledgements on " + topic_);
     return true;
   }
