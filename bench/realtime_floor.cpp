@@ -34,8 +34,8 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
-#include <vector>
 
+#include "runtime/latency_histogram.hpp"
 #include "runtime/realtime.hpp"
 
 namespace {
@@ -44,7 +44,6 @@ using barsim::dds::Pacer;
 
 constexpr std::size_t kStateBytes = 520;   // a SystemState sample's size on the wire
 constexpr std::size_t kCommandBytes = 64;  // about a VehicleCommand's
-constexpr std::int64_t kPumpMargin_ns = 500'000;
 constexpr int kAgents = 2;
 constexpr std::int64_t kStop = -1;  // the step number that ends an agent
 
@@ -108,13 +107,6 @@ void run_agent(const LoopbackSocket& socket, int rt_priority) {
   while (socket.receive(5'000'000'000, step, &plant) && step != kStop) socket.send(plant, step, kCommandBytes);
 }
 
-double percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  const auto at = static_cast<std::ptrdiff_t>(q * static_cast<double>(values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + at, values.end());
-  return values[static_cast<std::size_t>(at)];
-}
-
 constexpr std::int64_t kCycle_ns = 100'000'000;  // the 100 ms cycle of the phase figure
 constexpr std::int64_t kPhaseBin_ns = 5'000'000;
 constexpr std::size_t kPhaseBins = kCycle_ns / kPhaseBin_ns;
@@ -123,8 +115,8 @@ struct Figures {
   std::int64_t steps = 0;
   std::int64_t misses = 0;                          // summed over the agents
   std::array<std::int64_t, kPhaseBins> by_phase{};  // misses by their deadline's phase in the cycle
-  std::vector<double> round_trip_ms;
-  std::vector<double> lateness_ms;
+  barsim::dds::LatencyHistogram round_trip;         // [s], as the plant node's statistics
+  barsim::dds::LatencyHistogram lateness;
 };
 
 /// Which agent a datagram came from (kAgents: none of them).
@@ -134,20 +126,13 @@ std::size_t agent_of(const sockaddr_in& from, const std::array<sockaddr_in, kAge
   return i;
 }
 
-double maximum(const std::vector<double>& values) {
-  return values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
-}
-
 /// The plant: a state to each agent at every deadline, misses counted at the next.
 Figures run_plant(const LoopbackSocket& socket, const std::array<sockaddr_in, kAgents>& agents, const Options& o) {
   barsim::dds::RealtimeScheduling scheduling(o.rt_priority, "plant");
   const barsim::dds::IdlePoller poller(o.poll_idle);
   const auto h_ns = static_cast<std::int64_t>(o.period * 1e9);
-  const std::int64_t margin = std::min(kPumpMargin_ns, h_ns / 2);
   Figures f;
   f.steps = std::llround(o.seconds / o.period);
-  f.round_trip_ms.reserve(static_cast<std::size_t>(f.steps * kAgents));
-  f.lateness_ms.reserve(static_cast<std::size_t>(f.steps));
   const Pacer pacer;
   const std::int64_t start = Pacer::now_ns() + h_ns;
   for (std::int64_t k = 0; k < f.steps; ++k) {
@@ -162,16 +147,17 @@ Figures run_plant(const LoopbackSocket& socket, const std::array<sockaddr_in, kA
       const std::size_t i = agent_of(from, agents);
       if (step == k && !answered[i]) {
         answered[i] = true;
-        f.round_trip_ms.push_back(static_cast<double>(Pacer::now_ns() - sent) * 1e-6);
+        f.round_trip.add(static_cast<double>(Pacer::now_ns() - sent) * 1e-9);
       }
       return true;
     };
     // Until shortly before the deadline, as the plant node's waits; then the pacer.
-    for (std::int64_t left = deadline - margin - Pacer::now_ns(); left > 0 && !(answered[0] && answered[1]);
-         left = deadline - margin - Pacer::now_ns()) {
+    const std::int64_t end_of_waits = Pacer::end_of_waits(deadline, h_ns);
+    for (std::int64_t left = end_of_waits - Pacer::now_ns(); left > 0 && !(answered[0] && answered[1]);
+         left = end_of_waits - Pacer::now_ns()) {
       take(left);
     }
-    f.lateness_ms.push_back(static_cast<double>(pacer.wait_until(deadline)) * 1e-6);
+    f.lateness.add(static_cast<double>(pacer.wait_until(deadline)) * 1e-9);
     while (take(0)) {}  // what came during the pacer's sleep and spin
     const auto missed = std::count(answered.begin(), answered.begin() + kAgents, false);
     f.misses += missed;
@@ -226,8 +212,8 @@ int main(int argc, char** argv) {
         "{{\"steps\": {}, \"misses\": {:.4f}, \"round_trip_p99_ms\": {:.4f}, \"round_trip_max_ms\": {:.4f}, "
         "\"lateness_p99_ms\": {:.4f}, \"lateness_max_ms\": {:.4f}, \"misses_at_one_phase\": {:.1f}}}\n",
         f.steps, 100.0 * static_cast<double>(f.misses) / static_cast<double>(f.steps * kAgents),
-        percentile(f.round_trip_ms, 0.99), maximum(f.round_trip_ms), percentile(f.lateness_ms, 0.99),
-        maximum(f.lateness_ms),
+        1e3 * f.round_trip.quantile(0.99), 1e3 * f.round_trip.max(), 1e3 * f.lateness.quantile(0.99),
+        1e3 * f.lateness.max(),
         f.misses == 0 ? 0.0
                       : 100.0 * static_cast<double>(*std::max_element(f.by_phase.begin(), f.by_phase.end())) /
                             static_cast<double>(f.misses));

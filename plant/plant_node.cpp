@@ -17,10 +17,6 @@ constexpr std::int64_t kProgressEvery = 50;       // steps between progress repo
 constexpr double kResendPeriod = 0.5;             // [s] a rejoining agent gets the current state again this often
 constexpr std::uint32_t kRejectionsPrinted = 10;  // then every 100th
 constexpr auto kRecorderLagBeforePause = std::chrono::seconds(1);
-// Realtime: the node's waits end this long before a deadline at most (or at
-// half a period); the pacer sleeps and spins the rest, since a wait on the
-// middleware may overshoot its timeout by a scheduling latency.
-constexpr std::int64_t kPumpMargin_ns = 500'000;
 
 double seconds_between(std::int64_t from, std::int64_t to) { return static_cast<double>(to - from) * 1e-9; }
 
@@ -486,7 +482,7 @@ void PlantNode::wait_for_deadline(std::int64_t k) {
   const std::int64_t deadline = start_ns_ + (k + 1) * h_ns_;
   // The node's own work (peers, failures, the recorder) until shortly before
   // the deadline, at least once a step; then the pacer's sleep and spin.
-  const std::int64_t stop_pumping = deadline - std::min<std::int64_t>(kPumpMargin_ns, h_ns_ / 2);
+  const std::int64_t stop_pumping = dds::Pacer::end_of_waits(deadline, h_ns_);
   do {
     fail_if_peer_failed();
     if (const auto gone = node_.peers().lost({dds::Role::kSupervisor})) {  // no more events: the run cannot go on

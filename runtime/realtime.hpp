@@ -5,6 +5,7 @@
 // that a late step never shifts the deadlines after it. No middleware here.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -77,8 +78,15 @@ class Pacer {
   /// Sleeps (absolute, TIMER_ABSTIME) until `until_ns`, without spinning.
   static void sleep_until(std::int64_t until_ns);
   std::int64_t spin_ns() const { return spin_ns_; }
+  /// When a realtime step's waits on the middleware end: 0.5 ms before its
+  /// deadline, or half a period for a shorter one. Such a wait may overshoot
+  /// its timeout by a scheduling latency; wait_until() sleeps and spins the rest.
+  static std::int64_t end_of_waits(std::int64_t deadline_ns, std::int64_t period_ns) {
+    return deadline_ns - std::min<std::int64_t>(kWaitMargin_ns, period_ns / 2);
+  }
 
  private:
+  static constexpr std::int64_t kWaitMargin_ns = 500'000;
   std::int64_t spin_ns_;
 };
 
