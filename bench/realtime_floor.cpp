@@ -4,9 +4,9 @@
 // processes at every deadline over loopback UDP; each agent answers at once
 // with a command-sized one. At deadline k the plant counts, per agent, a miss
 // if the answer to step k has not arrived, as the plant node does; it paces
-// with barsim's Pacer and waits for answers until 0.5 ms before the deadline,
-// and --rt-priority and --poll-idle are barsim's own RealtimeScheduling and
-// IdlePoller. What misses here, no middleware can deliver on this machine.
+// with barsim's Pacer, waits for answers until 0.5 ms before the deadline and
+// takes what came during the pacer's sleep and spin at it, and --rt-priority and --poll-idle are barsim's own
+// RealtimeScheduling and IdlePoller. What misses here, no middleware can deliver on this machine.
 //
 // Usage: bench_realtime_floor [--seconds 20] [--period 0.001] [--rt-priority N] [--poll-idle]
 // Prints one JSON object: steps, misses [%], the answers' round trip p99 and

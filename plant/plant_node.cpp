@@ -497,6 +497,10 @@ void PlantNode::wait_for_deadline(std::int64_t k) {
   } while (dds::Pacer::now_ns() < stop_pumping);
   lateness_ = static_cast<double>(pacer_.wait_until(deadline)) * 1e-9;
   step_lateness_.add(lateness_);
+  // Commands that came during the pacer's sleep and spin: their listener
+  // could not take them while this thread held the node's lock, and they
+  // arrived by the deadline, so they count for this step.
+  for (const dds::Reader* commands : commands_) node_.take_now(*commands);
   for (int id = 1; id <= kVehicles; ++id) {
     const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
     if (v.command.step < k) ++deadline_misses_;

@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "runtime/main_support.hpp"
 #include "runtime/run_identity.hpp"
@@ -313,6 +315,12 @@ bool Node::on_data_available(Reader& reader) {
 }
 
 void Node::notify() { participant_->wake(); }
+
+void Node::take_now(const Reader& reader) {
+  const auto owned = std::find_if(readers_.begin(), readers_.end(), [&](const auto& r) { return r.get() == &reader; });
+  if (owned == readers_.end()) throw std::logic_error(name_ + ": take_now: not a reader of this node");
+  (*owned)->take();
+}
 
 void Node::pump(double timeout) {
   const std::vector<Reader*> ready = unlocked([&] { return participant_->wait(timeout); });

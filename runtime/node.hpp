@@ -182,6 +182,11 @@ class Node {
   /// Wakes the node's thread from its waitset (from a reaction).
   void notify();
 
+  /// Takes a listener's reader now, on the node's thread: the samples that
+  /// arrived while this thread held the lock, which the listener handed over
+  /// to the next pump (a realtime step takes its commands at its deadline).
+  void take_now(const Reader& reader);
+
   /// Waits once (at most timeout seconds) with the lock released, then runs
   /// the handlers of whatever triggered and those of every batched
   /// subscription. Rethrows what a listener handler threw.

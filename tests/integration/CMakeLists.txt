@@ -20,11 +20,14 @@ barsim_add_integration_test(test_fastdds)
 barsim_add_integration_test(test_equilibria)
 barsim_add_integration_test(test_map)
 
-# A stray publisher for the fault tests (not installed, not part of barsim);
-# the sanitizer subset does not run them.
+# Test tools (not installed, not part of barsim): a stray publisher for the
+# fault tests and a late agent; the sanitizer subset does not run them.
 if(NOT (BARSIM_SANITIZE AND BARSIM_SANITIZER_SUBSET))
   add_executable(barsim-inject inject/main.cpp)
   target_link_libraries(barsim-inject PRIVATE barsim_runtime barsim_warnings)
+  # The reference agent answering late (test_distributed's realtime deadline).
+  add_executable(barsim-late-agent late_agent/main.cpp)
+  target_link_libraries(barsim-late-agent PRIVATE barsim_reference_law barsim_warnings)
 endif()
 barsim_add_integration_test(test_faults)
 barsim_add_integration_test(test_integrity)

@@ -214,6 +214,39 @@ class RealtimeTest(TempDirTestCase):
         self.assertLessEqual(lateness["p99_ms"], lateness["max_ms"])
         self.assertGreater(sum(lateness["histogram"]["count"]), 0)
 
+    def test_a_command_that_arrives_just_before_the_deadline_is_applied_at_it(self):
+        """Vehicle 2's bridge answers each state 9.6 ms after it came, about
+        0.25 ms before the plant's next deadline (10 ms period): inside the
+        plant's last stretch before a deadline, when it sleeps and spins with
+        the node's lock held. Step k is integrated with whatever arrived by
+        its deadline, so those commands are on time, not one period late."""
+        out = self.tmp / "late"
+        # SCHED_FIFO where the privilege is there (CI has it), so that the
+        # late agent keeps its timing when the tests beside it load the CPUs.
+        options = ["--duration", "3", "--rt-priority", "80"]
+        with Processes(self.tmp) as procs:
+            launcher = procs.start("launcher", [binary("barsim"), "run", str(QUICK), "--out", str(out),
+                                                "--external-agent", "2", "--domain", "157", "--clock", "realtime",
+                                                "--dds-config", str(LOOPBACK_CONFIG), "--quiet", "--no-plots",
+                                                *options])
+            time.sleep(1.0)
+            bridge = procs.start("late-agent", node_args("barsim-late-agent", QUICK, 157, "--vehicle", 2,
+                                                         "--answer-after", 9.6, *options, clock="realtime"))
+            self.assertEqual(procs.wait(launcher, 120), 0, procs.output(launcher))
+            self.assertEqual(procs.wait(bridge, 30), 0, procs.output(bridge))
+        summary = read_json(out / "summary.json")
+        late, prompt = summary["commands"]["2"], summary["commands"]["1"]
+        context = f"{summary['commands']}\n{procs.output(launcher)}"
+        self.assertEqual(summary["status"], "completed", context)
+        self.assertEqual(late["steps"], prompt["steps"], context)
+        self.assertGreater(late["steps"], 290, context)
+        # Arrived by the deadline: applied there, 0.3-0.5 ms after it was
+        # sent (the prompt agent's about 10 ms). Held to the next deadline,
+        # each would be a miss and about 10.4 ms old.
+        self.assertLess(late["deadline_misses"], 60, context)  # < 20 % of 301 steps
+        self.assertLess(late["age_p50_ms"], 2.0, context)
+        self.assertGreater(prompt["age_p50_ms"], 8.0, context)
+
     def test_with_rt_the_step_threads_run_fifo_and_the_timing_is_plotted(self):
         out = self.tmp / "rt"
         with Processes(self.tmp) as procs:
