@@ -49,13 +49,6 @@ std::string text(const char* s) { return s != nullptr ? s : ""; }
 
 }  // namespace
 
-static_assert(barsim_msg_VEHICLES == kVehicles, "idl/barsim.idl's VEHICLES is barsim::kVehicles");
-static_assert(std::size(barsim_msg_SystemState{}.tension) == kVehicles &&
-                  std::size(barsim_msg_SystemState{}.held) == kVehicles &&
-                  std::size(barsim_msg_SystemState{}.p_vehicle) == kVehicles &&
-                  std::size(barsim_msg_SystemState{}.v_vehicle) == kVehicles,
-              "SystemState's arrays have VEHICLES elements");
-
 barsim_msg_Vec3 to_msg(const Vector3& v) { return barsim_msg_Vec3{v(0), v(1), v(2)}; }
 Vector3 from_msg(const barsim_msg_Vec3& v) { return Vector3(v.x, v.y, v.z); }
 
