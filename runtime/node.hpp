@@ -185,6 +185,7 @@ class Node {
   /// Takes a listener's reader now, on the node's thread: the samples that
   /// arrived while this thread held the lock, which the listener handed over
   /// to the next pump (a realtime step takes its commands at its deadline).
+  /// Runs their handler, not the reaction.
   void take_now(const Reader& reader);
 
   /// Waits once (at most timeout seconds) with the lock released, then runs

@@ -242,8 +242,10 @@ class RealtimeTest(TempDirTestCase):
         self.assertGreater(late["steps"], 290, context)
         # Arrived by the deadline: applied there, 0.3-0.5 ms after it was
         # sent (the prompt agent's about 10 ms). Held to the next deadline,
-        # each would be a miss and about 10.4 ms old.
-        self.assertLess(late["deadline_misses"], 60, context)  # < 20 % of 301 steps
+        # each would be a miss and about 10.4 ms old: 292-300 misses of 301
+        # before the plant took them at the deadline; since, 0-10 (up to 86
+        # without SCHED_FIFO beside two busy loops).
+        self.assertLess(late["deadline_misses"], late["steps"] / 2, context)
         self.assertLess(late["age_p50_ms"], 2.0, context)
         self.assertGreater(prompt["age_p50_ms"], 8.0, context)
 
