@@ -131,6 +131,11 @@ class Processes:
             process.log_file.flush()
         return Path(process.log_path).read_text()
 
+    def every_output(self):
+        """What every process started so far printed, each under its name (for a failure's message)."""
+        return "\n".join(f"--- {p.name} (pid {p.pid}, {'running' if p.poll() is None else f'exit {p.returncode}'}):\n"
+                         f"{self.output(p)}" for p in self.started)
+
     def kill_all(self):
         for p in self.started:
             if p.poll() is None:
@@ -229,9 +234,9 @@ def wait_until_recorded(procs, recorder, out, count, timeout=60):
                     return
         if recorder.poll() is not None:
             raise AssertionError(f"{recorder.name} exited ({recorder.returncode}) before recording {count} rows:\n"
-                                 f"{procs.output(recorder)}")
+                                 f"{procs.every_output()}")
         time.sleep(0.02)
-    raise AssertionError(f"{path} did not reach {count} rows within {timeout} s:\n{procs.output(recorder)}")
+    raise AssertionError(f"{path} did not reach {count} rows within {timeout} s:\n{procs.every_output()}")
 
 
 class Xvfb:
