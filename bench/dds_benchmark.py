@@ -42,16 +42,17 @@ SETUPS = {"cyclone": ("cyclone", []), "fastdds": ("fastdds", []),
 STATE_BYTES = 520  # sizeof(barsim_msg_SystemState)
 
 
-def ddsperf_rounds(seconds, domain, mode, pongs=1, size=None):
+def ddsperf_rounds(seconds, domain, mode, pongs=1, size=None, prefix=()):
     """Rounds per second of ddsperf ping against `pongs` ddsperf pongs: the
-    ping sends the next sample once every pong has answered the last one."""
+    ping sends the next sample once every pong has answered the last one.
+    prefix: a command each ddsperf runs under (e.g. chrt -b 0)."""
     env = dict(os.environ, CYCLONEDDS_URI=CONFIG.as_uri())
-    started = [subprocess.Popen(["ddsperf", "-D", str(seconds + 4), "-i", str(domain), "pong", mode],
+    started = [subprocess.Popen([*prefix, "ddsperf", "-D", str(seconds + 4), "-i", str(domain), "pong", mode],
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env,
                                 start_new_session=True) for _ in range(pongs)]
     try:
         time.sleep(0.5)
-        ping = ["ddsperf", "-D", str(seconds), "-i", str(domain), "ping"] + (["size", str(size)] if size else []) + [mode]
+        ping = [*prefix, "ddsperf", "-D", str(seconds), "-i", str(domain), "ping"] + (["size", str(size)] if size else []) + [mode]
         result = subprocess.run(ping, capture_output=True, text=True, env=env, timeout=seconds + 30)
     finally:
         for pong in started:

@@ -11,7 +11,11 @@
     --poll-idle (the CPUs kept from halting) and with --rt (both);
   - lockstep steps per second of barsim run against ddsperf's one ping and
     two pongs with samples of a SystemState's size (the four datagrams of a step), in the
-    same run (bench/dds_benchmark.py's measures);
+    same run (bench/dds_benchmark.py's measures), --lockstep-pairs times a round,
+    alternated; barsim's runs are --steps long (100,000: about 5 s, the
+    length of ddsperf's measured window, which leaves out its first second),
+    and ddsperf once more a round under SCHED_BATCH (chrt -b 0), the policy
+    of barsim's lockstep plant and agents, for reference;
   - the wall time of a barsim run of one step (discovery, matching and the
     exit protocol);
   - the machine's floor: the same realtime exchange without DDS and without
@@ -126,7 +130,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--bin", default=str(SOURCE / "build" / "release" / "bin"))
     parser.add_argument("--seconds", type=float, default=20.0, help="each realtime run's length [s]")
-    parser.add_argument("--steps", type=int, default=20000, help="barsim lockstep steps per round")
+    parser.add_argument("--steps", type=int, default=100000, help="barsim lockstep steps per run")
+    parser.add_argument("--lockstep-pairs", type=int, default=3, help="barsim and ddsperf lockstep runs per round")
     parser.add_argument("--ddsperf-seconds", type=int, default=6)
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--domain", type=int, default=190, help="the first of 12 domains per round")
@@ -138,7 +143,7 @@ def main():
     runs = {case: [] for case in cases}
     floor_cases = [(load, setting) for load in ("idle", "loaded") for setting in FLOOR_SETTINGS]
     floors = {case: [] for case in floor_cases}
-    lockstep, exchange, one_step = [], [], []
+    lockstep, exchange, exchange_batch, one_step = [], [], [], []
     with tempfile.TemporaryDirectory(prefix="barsim-rt-scenario-") as directory:
         scenario = scenario_at_1_khz(directory)
         for r in range(args.rounds):
@@ -149,14 +154,19 @@ def main():
             for load, setting in floor_cases:
                 with busy_cores(2 if load == "loaded" else 0):
                     floors[(load, setting)].append(floor_figures(binaries, args.seconds, setting))
-            lockstep.append(barsim_steps(binaries, args.steps, domain + 8))
-            exchange.append(ddsperf_rounds(args.ddsperf_seconds, domain + 9, "listener", pongs=2, size=STATE_BYTES))
+            for _ in range(args.lockstep_pairs):
+                lockstep.append(barsim_steps(binaries, args.steps, domain + 8))
+                exchange.append(ddsperf_rounds(args.ddsperf_seconds, domain + 9, "listener", pongs=2, size=STATE_BYTES))
+            exchange_batch.append(ddsperf_rounds(args.ddsperf_seconds, domain + 9, "listener", pongs=2,
+                                                 size=STATE_BYTES, prefix=("chrt", "-b", "0")))
             one_step.append(one_step_wall(binaries, domain + 10))
             print(f"round {r + 1}: " + "; ".join(
                 f"{load} {setting} {runs[(load, setting)][-1]['misses']:.2f} %" for load, setting in cases) + "; floor " +
                 ", ".join(f"{load} {setting} {floors[(load, setting)][-1]['misses']:.3f} %"
                           for load, setting in floor_cases) +
-                f"; lockstep {lockstep[-1]:.0f} steps/s, ddsperf {exchange[-1]:.0f} rounds/s; one step "
+                f"; lockstep {' '.join(f'{x:.0f}' for x in lockstep[-args.lockstep_pairs:])} steps/s, ddsperf "
+                f"{' '.join(f'{x:.0f}' for x in exchange[-args.lockstep_pairs:])} rounds/s "
+                f"(SCHED_BATCH {exchange_batch[-1]:.0f}); one step "
                 f"{one_step[-1]:.2f} s", flush=True)
     print(f"medians of {args.rounds} rounds (realtime at {1 / PERIOD:.0f} Hz, {args.seconds:g} s each):")
     for load, setting in cases:
@@ -170,8 +180,11 @@ def main():
               f"{statistics.median(f['lateness_p99_ms'] for f in figures):6.3f} ms   misses in the busiest 5 ms "
               f"of 100 ms {statistics.median(f['misses_at_one_phase'] for f in figures):5.1f} %")
     ratio = statistics.median(lockstep) / statistics.median(exchange)
+    pairs = " ".join(f"{a / b:.2f}" for a, b in zip(lockstep, exchange))
     print(f"  lockstep {statistics.median(lockstep):.0f} steps/s / ddsperf one ping two pongs {STATE_BYTES} B "
-          f"{statistics.median(exchange):.0f} rounds/s = {ratio:.2f} (target >= 0.90)")
+          f"{statistics.median(exchange):.0f} rounds/s = {ratio:.2f} (target >= 0.90; pairs {pairs})")
+    print(f"  ddsperf the same under SCHED_BATCH: {statistics.median(exchange_batch):.0f} rounds/s; lockstep / it = "
+          f"{statistics.median(lockstep) / statistics.median(exchange_batch):.2f}")
     print(f"  barsim run of one step: {statistics.median(one_step):.2f} s wall (target < 0.5 s)")
 
 

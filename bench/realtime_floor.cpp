@@ -6,7 +6,7 @@
 // if the answer to step k has not arrived, as the plant node does; it paces
 // with barsim's Pacer, waits for answers until 0.5 ms before the deadline and
 // takes what came during the pacer's sleep and spin at it, and --rt-priority and --poll-idle are barsim's own
-// RealtimeScheduling and IdlePoller. What misses here, no middleware can deliver on this machine.
+// StepScheduling and IdlePoller. What misses here, no middleware can deliver on this machine.
 //
 // Usage: bench_realtime_floor [--seconds 20] [--period 0.001] [--rt-priority N] [--poll-idle]
 // Prints one JSON object: steps, misses [%], the answers' round trip p99 and
@@ -101,7 +101,7 @@ class LoopbackSocket {
 
 /// An agent: answers every state with a command for the same step.
 void run_agent(const LoopbackSocket& socket, int rt_priority) {
-  barsim::dds::RealtimeScheduling scheduling(rt_priority, "agent");
+  barsim::dds::StepScheduling scheduling(rt_priority, false, "agent");
   std::int64_t step = 0;
   sockaddr_in plant{};
   while (socket.receive(5'000'000'000, step, &plant) && step != kStop) socket.send(plant, step, kCommandBytes);
@@ -128,7 +128,7 @@ std::size_t agent_of(const sockaddr_in& from, const std::array<sockaddr_in, kAge
 
 /// The plant: a state to each agent at every deadline, misses counted at the next.
 Figures run_plant(const LoopbackSocket& socket, const std::array<sockaddr_in, kAgents>& agents, const Options& o) {
-  barsim::dds::RealtimeScheduling scheduling(o.rt_priority, "plant");
+  barsim::dds::StepScheduling scheduling(o.rt_priority, false, "plant");
   const barsim::dds::IdlePoller poller(o.poll_idle);
   const auto h_ns = static_cast<std::int64_t>(o.period * 1e9);
   Figures f;

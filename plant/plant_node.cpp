@@ -13,7 +13,13 @@ namespace {
 
 using Roster = dds::VehicleRoster;
 
-constexpr std::int64_t kProgressEvery = 50;       // steps between progress reports
+// Steps between progress reports. The supervisor grants on them, half a
+// horizon ahead (500 steps by default at 100 Hz), and barsim run prints
+// them. A lockstep run reaches 20,000 steps/s, where a report every 50 steps
+// would be 400 reports a second, each woken for and acknowledged by the loop's
+// threads (docs/performance.md, "Lockstep at the exchange's limit").
+constexpr std::int64_t kProgressEveryLockstep = 250;
+constexpr std::int64_t kProgressEveryRealtime = 50;
 constexpr double kResendPeriod = 0.5;             // [s] a rejoining agent gets the current state again this often
 constexpr std::uint32_t kRejectionsPrinted = 10;  // then every 100th
 constexpr auto kRecorderLagBeforePause = std::chrono::seconds(1);
@@ -531,7 +537,8 @@ dds::PlantSample PlantNode::sample(std::int64_t k, const std::array<dds::HeldCom
 
 void PlantNode::publish_state(std::int64_t k) {
   publish(sample(k, applied_, k == last_step_ ? dds::kStateFinal : 0u));
-  if (k % kProgressEvery == 0 || k == last_step_) publish_progress(k);
+  const std::int64_t every = lockstep_ ? kProgressEveryLockstep : kProgressEveryRealtime;
+  if (k % every == 0 || k == last_step_) publish_progress(k);
 }
 
 void PlantNode::publish_progress(std::int64_t k) {

@@ -178,6 +178,9 @@ std::string count_word(size_t n) {
   return n < 10 ? words[n] : std::to_string(n);
 }
 
+/// The plant and the agents carry the step; the others follow it.
+bool carries_the_step(Role role) { return role == Role::kPlant || role == Role::kAgent; }
+
 PeerClock::duration to_duration(double seconds) {
   return std::chrono::duration_cast<PeerClock::duration>(std::chrono::duration<double>(seconds));
 }
@@ -194,7 +197,7 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, Role role, int 
       lease_(options.liveliness_lease),
       domain_(options.domain),
       lock_(mutex_),
-      realtime_(options.rt_priority, name_),
+      scheduling_(options.rt_priority, options.clock == ClockMode::kLockstep && carries_the_step(role), name_),
       participant_(open_participant(ParticipantConfig{
           options.domain, read_middleware_config(middleware_config_path(options), chosen_middleware(options)),
           options.liveliness_lease, chosen_middleware(options), node_security(options, role, id)})),
@@ -300,7 +303,7 @@ void Node::stop_listening() {
 }
 
 bool Node::on_data_available(Reader& reader) {
-  realtime_.apply_to_this_thread();
+  scheduling_.apply_to_this_thread();
   std::unique_lock lock(mutex_, std::try_to_lock);
   if (!lock) return false;
   if (listener_failure_) return true;

@@ -249,7 +249,7 @@ class Node {
   int domain_;
   std::mutex mutex_;
   std::unique_lock<std::mutex> lock_;  ///< held by the node's thread between waits
-  RealtimeScheduling realtime_;        ///< before the participant: its threads inherit the policy
+  StepScheduling scheduling_;          ///< before the participant: its threads inherit the policy
   std::unique_ptr<Participant> participant_;
   std::atomic<bool> shutdown_{false};  ///< set by the signal thread
   FreezeWatch freeze_;

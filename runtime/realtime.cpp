@@ -32,28 +32,40 @@ thread_local bool this_thread_done = false;
 
 }  // namespace
 
-RealtimeScheduling::RealtimeScheduling(int priority, std::string who) : priority_(priority), who_(std::move(who)) {
-  if (priority_ <= 0) return;
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) refused("mlockall", errno);
-  touch_stack();
+StepScheduling::StepScheduling(int priority, bool lockstep_step, std::string who)
+    : priority_(std::max(priority, 0)),
+      policy_(priority_ > 0   ? Policy::kFifo
+              : lockstep_step ? Policy::kBatch
+                              : Policy::kNormal),
+      who_(std::move(who)) {
+  if (policy_ == Policy::kFifo) {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) refused("mlockall", errno);
+    touch_stack();
+  }
   apply_to_this_thread();
 }
 
-void RealtimeScheduling::refused(const std::string& what, int error) {
+void StepScheduling::refused(const std::string& what, int error) {
   granted_.store(false);
   if (said_.exchange(true)) return;
-  fmt::print(stderr,
-             "{}: --rt-priority {}: {} refused ({}): running without it (docs/runtime.md, \"Hard real time\")\n", who_,
-             priority_, what, std::strerror(error));
+  if (policy_ == Policy::kFifo) {
+    fmt::print(stderr,
+               "{}: --rt-priority {}: {} refused ({}): running without it (docs/runtime.md, \"Hard real time\")\n",
+               who_, priority_, what, std::strerror(error));
+  } else {
+    fmt::print(stderr, "{}: {} refused ({}): running on the normal scheduler (docs/runtime.md, \"Time\")\n", who_, what,
+               std::strerror(error));
+  }
 }
 
-void RealtimeScheduling::apply_to_this_thread() {
-  if (priority_ <= 0 || this_thread_done) return;
+void StepScheduling::apply_to_this_thread() {
+  if (policy_ == Policy::kNormal || this_thread_done) return;
   this_thread_done = true;
+  const bool fifo = policy_ == Policy::kFifo;
   sched_param param{};
-  param.sched_priority = priority_;
-  if (const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); error != 0) {
-    refused(fmt::format("SCHED_FIFO at {}", priority_), error);
+  param.sched_priority = fifo ? priority_ : 0;
+  if (const int error = pthread_setschedparam(pthread_self(), fifo ? SCHED_FIFO : SCHED_BATCH, &param); error != 0) {
+    refused(fifo ? fmt::format("SCHED_FIFO at {}", priority_) : std::string("SCHED_BATCH"), error);
   }
 }
 

@@ -1,6 +1,7 @@
 // What a process needs to keep a hard period (docs/runtime.md, "Hard real
-// time"): SCHED_FIFO for the threads that carry the step, memory locked and
-// touched before the run, and a pacer that waits for absolute deadlines on
+// time"): SCHED_FIFO for the threads that carry the step (SCHED_BATCH for a
+// lockstep step, which wants throughput instead), memory locked and touched
+// before the run, and a pacer that waits for absolute deadlines on
 // CLOCK_MONOTONIC (sleeping until a little before, spinning the rest), so
 // that a late step never shifts the deadlines after it. No middleware here.
 #pragma once
@@ -14,31 +15,43 @@
 
 namespace barsim::dds {
 
-/// Real-time scheduling of a process: priority 0 is the normal scheduler.
-/// Made with a priority N > 0, it locks the process's memory (now and
-/// later), touches a stack reserve and gives the calling thread SCHED_FIFO
-/// at N; the threads that thread creates afterwards (the middleware's)
-/// inherit it. Where the privilege is missing, it says so once on stderr and
-/// the process runs as it would without it.
-class RealtimeScheduling {
+/// How a process schedules the threads that carry the step: the calling
+/// thread takes the policy, and the threads it creates afterwards (the
+/// middleware's) inherit it (docs/runtime.md, "Time" and "Hard real time").
+/// - priority N > 0 (hard real time): the process's memory is locked (now and
+///   later), a stack reserve touched, and the thread gets SCHED_FIFO at N.
+/// - priority 0 and a lockstep step: SCHED_BATCH, the normal scheduler without
+///   wake-up preemption. A thread that wakes another (the plant writing the
+///   state to each agent) runs on until it blocks instead of yielding its CPU
+///   to the thread it woke, so the plant sends both states before an agent
+///   takes its CPU (docs/performance.md, "Lockstep at the exchange's limit").
+/// - otherwise the normal scheduler, untouched.
+/// Where the policy is refused, it says so once on stderr and the process
+/// runs as it would without it.
+class StepScheduling {
  public:
-  /// who names the process in that message.
-  RealtimeScheduling(int priority, std::string who);
-  RealtimeScheduling(const RealtimeScheduling&) = delete;
-  RealtimeScheduling& operator=(const RealtimeScheduling&) = delete;
+  enum class Policy { kNormal, kBatch, kFifo };
 
+  /// lockstep_step: the process carries a lockstep step (the plant, an agent).
+  /// who names the process in the message of a refusal.
+  StepScheduling(int priority, bool lockstep_step, std::string who);
+  StepScheduling(const StepScheduling&) = delete;
+  StepScheduling& operator=(const StepScheduling&) = delete;
+
+  Policy policy() const { return policy_; }
   int priority() const { return priority_; }
-  /// Gives the calling thread SCHED_FIFO at the priority, once per thread:
-  /// a delivery thread the middleware made before, or with a policy of its
-  /// own, calls it from its first callback. Any thread may call it.
+  /// Gives the calling thread the policy, once per thread: a delivery thread
+  /// the middleware made before, or with a policy of its own, calls it from
+  /// its first callback. Any thread may call it.
   void apply_to_this_thread();
-  /// Whether every thread that asked got its priority.
+  /// Whether every thread that asked got the policy.
   bool granted() const { return granted_.load(); }
 
  private:
   void refused(const std::string& what, int error);
 
   int priority_;
+  Policy policy_;
   std::string who_;
   std::atomic<bool> granted_{true};
   std::atomic<bool> said_{false};

@@ -12,8 +12,8 @@
 namespace barsim::supervisor {
 
 struct SupervisorOptions {
-  double horizon = 2.0;  ///< sim time granted ahead of the plant [s]
-  bool recorder = true;  ///< a recorder takes part; wait for it and announce it
+  double horizon = 10.0;  ///< sim time granted ahead of the plant [s] (docs/runtime.md, "Time")
+  bool recorder = true;   ///< a recorder takes part; wait for it and announce it
 };
 
 class SupervisorNode : private dds::Lifecycle {

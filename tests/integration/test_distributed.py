@@ -41,6 +41,30 @@ class LockstepTest(TempDirTestCase):
         for name in ["plant", "agent-1", "agent-2", "supervisor", "recorder"]:
             self.assertTrue((run_dir / "logs" / f"{name}.log").exists(), name)
 
+    def test_the_plant_and_the_agents_run_sched_batch_the_others_the_normal_scheduler(self):
+        """A lockstep step's processes run SCHED_BATCH (no privilege needed):
+        a thread that wakes another runs on until it blocks, so the plant
+        sends both states before an agent it woke takes its CPU
+        (docs/performance.md, "Lockstep at the exchange's limit")."""
+        out = self.tmp / "batch"
+        programs = dict(STEP_PROGRAMS, **{"barsim-supervis": 1, "barsim-recorder": 1})
+        with Processes(self.tmp) as procs:
+            launcher = procs.start("run", [binary("barsim"), "run", str(QUICK), "--out", str(out), "--duration", "400",
+                                           "--domain", "106", "--dds-config", str(LOOPBACK_CONFIG), "--quiet",
+                                           "--no-plots"])
+            threads = step_threads(launcher.pid, 30, programs)
+            self.assertEqual(procs.wait(launcher, 180), 0, procs.output(launcher))
+        self.assertEqual(set(threads), set(programs), threads)
+        for program, named in threads.items():
+            policy = SCHED_BATCH if program in STEP_PROGRAMS else SCHED_OTHER
+            for name, actual in named:  # the main thread, and the middleware's receive and delivery threads
+                if name in ("main", "dq.user") or name.startswith("recv"):
+                    self.assertEqual(actual, policy, (program, name, named))
+            self.assertIn(("recvUC", policy), named)
+        for name in ["plant", "agent-1", "agent-2"]:
+            self.assertNotIn("refused", (out / "logs" / f"{name}.log").read_text(), name)
+        self.assertEqual(read_json(out / "summary.json")["status"], "completed")
+
     def _start_all(self, procs, domain, order, delays=None):
         out = self.tmp / "out"
         return start_nodes(procs, QUICK, domain, out, order, delays), out
@@ -278,11 +302,15 @@ class RealtimeTest(TempDirTestCase):
         self.assertEqual(png_size(out / "timing.png")[0], (1200, 650))
 
 
-SCHED_FIFO = 1
+SCHED_OTHER, SCHED_FIFO, SCHED_BATCH = 0, 1, 3
 
 
-def step_threads(launcher_pid, timeout):
-    """barsim run's plant and agents' threads once they are all up, as
+STEP_PROGRAMS = {"barsim-plant": 1, "barsim-uav-agen": 2}  # /proc's names, truncated: how many of each
+
+
+def step_threads(launcher_pid, timeout, programs=STEP_PROGRAMS):
+    """The threads of barsim run's children named in programs ({name: how
+    many}; default the plant and the agents) once they are all up, as
     {program: [(thread name, scheduling policy)]} (from /proc; the main
     thread is named "main")."""
     deadline = time.monotonic() + timeout
@@ -295,9 +323,9 @@ def step_threads(launcher_pid, timeout):
             except OSError:
                 continue
             name, rest = text[text.index("(") + 1:text.rindex(")")], text[text.rindex(")") + 2:].split()
-            if int(rest[1]) == launcher_pid and name in ("barsim-plant", "barsim-uav-agen"):
+            if int(rest[1]) == launcher_pid and name in programs:
                 found.setdefault(name, []).append(stat.parent)
-        if len(found.get("barsim-uav-agen", [])) == 2 and found.get("barsim-plant"):
+        if all(len(found.get(name, [])) == n for name, n in programs.items()):
             time.sleep(1.0)  # their participants and threads made
             break
         time.sleep(0.05)

@@ -1,5 +1,6 @@
-// runtime/realtime: the pacer's absolute deadlines, and real-time scheduling
-// given to a thread (or refused with one message when the privilege is missing).
+// runtime/realtime: the pacer's absolute deadlines, and the step's scheduling
+// given to a thread: SCHED_FIFO for hard real time (or refused with one message
+// when the privilege is missing), SCHED_BATCH for a lockstep step.
 #include "runtime/realtime.hpp"
 
 #include <gtest/gtest.h>
@@ -42,18 +43,58 @@ TEST(Pacer, DeadlinesAreAbsoluteSoALateOneDoesNotShiftTheNext) {
   EXPECT_GE(at, start + 4 * period);  // the deadline after is where it always was
 }
 
-TEST(RealtimeScheduling, PriorityZeroLeavesTheThreadAlone) {
+TEST(StepScheduling, PriorityZeroOutsideALockstepStepLeavesTheThreadAlone) {
   std::thread([] {
-    const RealtimeScheduling normal(0, "test");
+    const StepScheduling normal(0, false, "test");
+    EXPECT_EQ(normal.policy(), StepScheduling::Policy::kNormal);
     EXPECT_EQ(sched_getscheduler(0), SCHED_OTHER);
     EXPECT_TRUE(normal.granted());
   }).join();
 }
 
-TEST(RealtimeScheduling, AThreadGetsFifoAtThePriorityOrItIsRefusedOnce) {
+TEST(StepScheduling, ALockstepStepRunsBatchAndTheThreadsItMakesInheritIt) {
   std::thread([] {
     testing::internal::CaptureStderr();
-    RealtimeScheduling rt(10, "test");
+    StepScheduling batch(0, true, "test");  // no privilege needed
+    EXPECT_EQ(batch.policy(), StepScheduling::Policy::kBatch);
+    EXPECT_EQ(sched_getscheduler(0), SCHED_BATCH);
+    int inherited = -1;
+    std::thread([&] { inherited = sched_getscheduler(0); }).join();  // as the middleware's threads are made
+    EXPECT_EQ(inherited, SCHED_BATCH);
+    EXPECT_TRUE(batch.granted());
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  }).join();
+}
+
+TEST(StepScheduling, AThreadMadeBeforeTakesBatchInItsFirstCallback) {
+  std::thread([] {
+    StepScheduling batch(0, true, "test");
+    int policy = -1;
+    std::thread([&] {
+      sched_param param{};
+      ASSERT_EQ(pthread_setschedparam(pthread_self(), SCHED_OTHER, &param), 0);  // a policy of its own
+      batch.apply_to_this_thread();
+      policy = sched_getscheduler(0);
+    }).join();
+    EXPECT_EQ(policy, SCHED_BATCH);
+  }).join();
+}
+
+TEST(StepScheduling, APriorityWinsOverBatch) {
+  std::thread([] {
+    testing::internal::CaptureStderr();
+    const StepScheduling rt(10, true, "test");
+    testing::internal::GetCapturedStderr();
+    EXPECT_EQ(rt.policy(), StepScheduling::Policy::kFifo);
+    EXPECT_EQ(sched_getscheduler(0), rt.granted() ? SCHED_FIFO : SCHED_OTHER);
+    munlockall();
+  }).join();
+}
+
+TEST(StepScheduling, AThreadGetsFifoAtThePriorityOrItIsRefusedOnce) {
+  std::thread([] {
+    testing::internal::CaptureStderr();
+    StepScheduling rt(10, false, "test");
     std::thread([&] { rt.apply_to_this_thread(); }).join();  // a delivery thread's first callback
     const std::string said = testing::internal::GetCapturedStderr();
     if (rt.granted()) {
