@@ -330,6 +330,8 @@ class OneValidationTest(IntegrityTestCase):
         # The supervisor's copy of the scenario moves setpoint 2; the agents'
         # copies do not: they refuse the supervisor's setpoint 2, and the run
         # ends with that reason as soon as it needs it, not a step timeout later.
+        # A 2 s horizon, so that the grant that counts setpoint 2 (at 10 s)
+        # comes in the middle of the run (the default 10 s counts it in the first).
         agents = FAULTS
         supervisor = self.write_scenario("faults.toml", FAULTS.read_text().replace("position = [0.3, 0.0, 0.6]",
                                                                                     "position = [0.4, 0.0, 0.6]"))
@@ -337,7 +339,8 @@ class OneValidationTest(IntegrityTestCase):
         with Processes(self.tmp) as procs:
             started = start_nodes(procs, agents, 151, out, order=("plant", "agent1", "agent2", "recorder"),
                                   step_timeout=20)
-            started.update(start_nodes(procs, supervisor, 151, out, order=("supervisor",), step_timeout=20))
+            started.update(start_nodes(procs, supervisor, 151, out, order=("supervisor",),
+                                       extra={"supervisor": ["--horizon", "2"]}, step_timeout=20))
             wait_for_text(procs, started["agent1"], "rejected setpoint 2", 60)
             begin = time.monotonic()
             statuses = {name: procs.wait(p, 60) for name, p in started.items()}
@@ -353,8 +356,10 @@ class OneValidationTest(IntegrityTestCase):
         self.assertLess(elapsed, 10.0)  # at once: the run does not wait out the 20 s step timeout
         summary = read_json(out / "summary.json")
         self.assertIn("setpoint 2 was refused", summary["status"])
-        self.assertEqual(summary["steps"], waiting - 1)  # every row before the state that waited for it
         self.assertLess(waiting, 1000)  # the grant that counts setpoint 2 comes before its step
+        self.assertGreater(waiting, 0)
+        self.assertEqual(summary["rows"], waiting)  # every row before the state that waited for it
+        self.assertEqual(summary["steps"], waiting - 1)
         rejected = summary["rejected"]
         self.assertEqual({(r["by"], r["kind"], r["sequence"]) for r in rejected},
                          {("agent 1", "setpoint", 2), ("agent 2", "setpoint", 2)})
