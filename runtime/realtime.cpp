@@ -63,7 +63,7 @@ void StepScheduling::apply_to_this_thread() {
   this_thread_done = true;
   const bool fifo = policy_ == Policy::kFifo;
   sched_param param{};
-  param.sched_priority = fifo ? priority_ : 0;
+  param.sched_priority = priority_;  // 0 for SCHED_BATCH
   if (const int error = pthread_setschedparam(pthread_self(), fifo ? SCHED_FIFO : SCHED_BATCH, &param); error != 0) {
     refused(fifo ? fmt::format("SCHED_FIFO at {}", priority_) : std::string("SCHED_BATCH"), error);
   }
