@@ -18,7 +18,9 @@ compile_packages=(cmake ninja-build g++ pkg-config libeigen3-dev libfmt-dev nloh
 # barsim plot draws with matplotlib; barsim animate encodes with ffmpeg;
 # barsim watch opens a Tk window (its test runs it under Xvfb).
 figure_packages=(python3 python3-matplotlib ffmpeg python3-tk)
-test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format xvfb)
+# ip and iptables: the tests' own network namespace (scripts/private-network.sh)
+# and test_hosts' hosts with their packet loss.
+test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format xvfb iproute2 iptables)
 # The container test (tests/integration/test_compose.py): podman serves the
 # Docker API that the docker CLI and docker-compose talk to, dnsname resolves
 # service names on its networks (as Docker's DNS does), debootstrap makes the

@@ -223,6 +223,12 @@ def wait_for_text(procs, process, text, timeout):
     raise AssertionError(f"{process.name} did not print {text!r} within {timeout} s:\n{procs.output(process)}")
 
 
+def supervisor_run_id(procs, supervisor, timeout=30):
+    """The run id a supervisor made (it prints "supervisor: run ID on domain N")."""
+    wait_for_text(procs, supervisor, "supervisor: run ", timeout)
+    return re.search(r"supervisor: run (\S+) on domain", procs.output(supervisor)).group(1)
+
+
 def wait_until_recorded(procs, recorder, out, count, timeout=60):
     """Waits until out/trajectory.csv holds more than count rows (the run is
     under way); recorder is the process writing it (or the launcher)."""

@@ -88,7 +88,7 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         alone), the others on Cyclone: the image carries both."""
         fastdds_agent = self.tmp / "fastdds-agent2.yml"
         fastdds_agent.write_text(on_fastdds("agent2"))
-        up, out = self.compose_run("barsimhost", EXPERIMENT, 140, overrides=(fastdds_agent,))
+        up, out = self.compose_run("barsimhost", EXPERIMENT, 201, overrides=(fastdds_agent,))
         self.check_experiment(up, out)
         self.assertRegex(up.stdout, r"agent 2: ready \(lockstep run, fastdds\)")
         self.assertRegex(up.stdout, r"agent 1: ready \(lockstep run, cyclone\)")
@@ -119,9 +119,9 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         """Vehicle 2's service left out (--scale agent2=0) and a bridge on the
         host in its place, here the reference agent: nothing else changes."""
         with Processes(self.tmp) as procs:
-            bridge = procs.start("bridge", node_args("barsim-uav-agent", EXPERIMENT, 142, "--vehicle", 2,
+            bridge = procs.start("bridge", node_args("barsim-uav-agent", EXPERIMENT, 202, "--vehicle", 2,
                                                      startup_timeout=120))
-            up, out = self.compose_run("barsimbridge", EXPERIMENT, 142, up_options=("--scale", "agent2=0"))
+            up, out = self.compose_run("barsimbridge", EXPERIMENT, 202, up_options=("--scale", "agent2=0"))
             self.assertEqual(procs.wait(bridge, 60), 0, procs.output(bridge))
         self.check_experiment(up, out)
         self.assertNotIn("agent2_1", up.stdout)
@@ -136,7 +136,7 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         for key in identities.glob("*/key.pem"):  # the image's user reads its key (docs/docker.md)
             os.chown(key, IMAGE_UID, -1)
         scenario = INTEGRATION_SCENARIOS / "faults.toml"
-        up, out = self.compose_run("barsimsecure", scenario, 143, host_network=False,
+        up, out = self.compose_run("barsimsecure", scenario, 203, host_network=False,
                                    overrides=(DOCKER_DIR / "docker-compose.secure.yml",),
                                    settings={"BARSIM_SECURITY_DIR": str(identities)})
         self.assertEqual(up.returncode, 0, up)
@@ -169,7 +169,7 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
 
     def test_a_run_that_stops_exits_with_the_supervisors_status_and_a_complete_run_directory(self):
         scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]")
-        up, out = self.compose_run("barsimstop", scenario, 141)
+        up, out = self.compose_run("barsimstop", scenario, 204)
         self.assertEqual(up.returncode, 1, up)
         self.assertIn("cable 1 went slack in the step to t = 1.010 s", up.stdout, up)
         summary = read_json(out / "summary.json")

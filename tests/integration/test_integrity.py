@@ -16,7 +16,8 @@ import time
 import unittest
 
 from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, Processes, TempDirTestCase, binary,
-                            node_args, read_json, run, start_nodes, wait_for_text, wait_until_recorded)
+                            node_args, read_json, run, start_nodes, supervisor_run_id, wait_for_text,
+                            wait_until_recorded)
 
 FAULTS = INTEGRATION_SCENARIOS / "faults.toml"
 QUICK = INTEGRATION_SCENARIOS / "quick.toml"
@@ -27,12 +28,6 @@ FREEZE = 3.0   # how long a process is stopped: well past the lease
 def rows(path):
     with open(path) as f:
         return list(csv.DictReader(f))
-
-
-def supervisor_run_id(procs, supervisor, timeout=30):
-    """The run id a supervisor made (it prints "supervisor: run ID on domain N")."""
-    wait_for_text(procs, supervisor, "supervisor: run ", timeout)
-    return re.search(r"supervisor: run (\S+) on domain", procs.output(supervisor)).group(1)
 
 
 def rss_mib(pid):

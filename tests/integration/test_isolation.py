@@ -1,0 +1,56 @@
+"""The suite's network of its own (scripts/private-network.sh, which
+scripts/test.sh runs the tests in): two runs on a test's DDS domain outside
+the suite, as another copy of the suite or someone's barsim run would be,
+are not seen by the suite's processes. Outside, where they live, a process
+without a run id sees both and refuses (what failed a CI run: a recorder saw
+a stranger's run, "supervisor 815@vm", beside its own); inside, a run on the
+same domain without run ids completes. Needs the namespace the suite was
+started from (BARSIM_OUTER_NETNS, set by scripts/private-network.sh) and
+root to enter it; skipped with the reason otherwise."""
+import os
+import unittest
+
+from barsim_testlib import (INTEGRATION_SCENARIOS, NODES, Processes, TempDirTestCase, node_args, read_json,
+                            start_nodes, supervisor_run_id)
+
+QUICK = INTEGRATION_SCENARIOS / "quick.toml"
+OUTER = os.environ.get("BARSIM_OUTER_NETNS")
+
+
+def outside(args):
+    """args run in the network namespace the suite was started from."""
+    return ["nsenter", f"--net={OUTER}", "--", *args]
+
+
+@unittest.skipIf(OUTER is None, "not started by scripts/private-network.sh (BARSIM_OUTER_NETNS is unset)")
+class PrivateNetworkTest(TempDirTestCase):
+    def check_strangers_are_not_seen(self, domain, dds):
+        self.assertNotEqual(os.readlink("/proc/self/ns/net"), os.readlink(OUTER), "the suite shares the network")
+        out = self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            strangers = [procs.start(f"stranger{k}", outside(node_args("barsim-supervisor", QUICK, domain,
+                                                                       "--no-recorder", dds=dds, startup_timeout=120)))
+                         for k in (1, 2)]
+            ids = [supervisor_run_id(procs, s) for s in strangers]
+            seen = procs.start("seen", outside(node_args("barsim-plant", QUICK, domain, dds=dds)))
+            self.assertEqual(procs.wait(seen, 30), 2, procs.output(seen))
+            self.assertRegex(procs.output(seen), rf"plant: two runs on domain {domain}: .*; pass --run-id")
+            started = start_nodes(procs, QUICK, domain, out, dds=dict.fromkeys(NODES, dds))
+            for name, p in started.items():
+                self.assertEqual(procs.wait(p, 120), 0, f"{name}:\n{procs.every_output()}")
+            for s in strangers:
+                self.assertIsNone(s.poll(), f"a stranger ended during the run:\n{procs.output(s)}")
+        summary = read_json(out / "summary.json")
+        self.assertEqual(summary["status"], "completed")
+        self.assertNotIn(summary["run_id"], ids)
+        self.assertGreater(summary["rows"], 0)
+
+    def test_two_runs_outside_on_the_domain_are_not_seen_on_cyclone(self):
+        self.check_strangers_are_not_seen(205, "cyclone")
+
+    def test_two_runs_outside_on_the_domain_are_not_seen_on_fastdds(self):
+        self.check_strangers_are_not_seen(206, "fastdds")
+
+
+if __name__ == "__main__":
+    unittest.main()
