@@ -1,14 +1,21 @@
 # Integration tests start the real programs (Python unittest, standard library only).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
+# Each test file but the container test runs in a network namespace of its
+# own (scripts/private-network.sh, as root): no other file's test, copy of
+# the suite or DDS program on the machine shares its domains.
+set(BARSIM_PRIVATE_NETWORK bash ${PROJECT_SOURCE_DIR}/scripts/private-network.sh)
+set(BARSIM_TEST_ENVIRONMENT
+    "BARSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};BARSIM_BIN_DIR=${PROJECT_BINARY_DIR}/bin;PYTHONDONTWRITEBYTECODE=1")
+
 function(barsim_add_integration_test name)
   add_test(NAME ${name}
-           COMMAND ${Python3_EXECUTABLE} -m unittest -v ${name}
+           COMMAND ${BARSIM_PRIVATE_NETWORK} ${Python3_EXECUTABLE} -m unittest -v ${name}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES
     LABELS integration
     TIMEOUT 900
-    ENVIRONMENT "BARSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};BARSIM_BIN_DIR=${PROJECT_BINARY_DIR}/bin;PYTHONDONTWRITEBYTECODE=1")
+    ENVIRONMENT "${BARSIM_TEST_ENVIRONMENT}")
 endfunction()
 
 barsim_add_integration_test(test_cli)
@@ -44,12 +51,12 @@ endif()
 # runs them).
 if(BARSIM_SANITIZE)
   function(barsim_add_sanitized_run name case)
-    add_test(NAME sanitized_${name} COMMAND ${Python3_EXECUTABLE} -m unittest -v ${case}
+    add_test(NAME sanitized_${name} COMMAND ${BARSIM_PRIVATE_NETWORK} ${Python3_EXECUTABLE} -m unittest -v ${case}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     set_tests_properties(sanitized_${name} PROPERTIES
       LABELS sanitizer
       TIMEOUT 900
-      ENVIRONMENT "BARSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};BARSIM_BIN_DIR=${PROJECT_BINARY_DIR}/bin;PYTHONDONTWRITEBYTECODE=1")
+      ENVIRONMENT "${BARSIM_TEST_ENVIRONMENT}")
   endfunction()
   barsim_add_sanitized_run(lockstep_run test_distributed.LockstepTest.test_run_is_byte_identical_to_sim)
   barsim_add_sanitized_run(fastdds_run
@@ -57,6 +64,10 @@ if(BARSIM_SANITIZE)
 endif()
 
 # docker/ for real (podman serving the Docker API, the docker CLI and
-# docker-compose): builds the image, so it runs alone.
-barsim_add_integration_test(test_compose)
-set_tests_properties(test_compose PROPERTIES LABELS "integration;container" RUN_SERIAL TRUE TIMEOUT 3000)
+# docker-compose): builds the image, so it runs alone, and on the machine's
+# network, since the build fetches Debian's packages (its runs on the host
+# network have run ids of their own).
+add_test(NAME test_compose COMMAND ${Python3_EXECUTABLE} -m unittest -v test_compose
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(test_compose PROPERTIES LABELS "integration;container" RUN_SERIAL TRUE TIMEOUT 3000
+  ENVIRONMENT "${BARSIM_TEST_ENVIRONMENT}")

@@ -57,13 +57,22 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         cls.engine.__exit__(None, None, None)
         cls.engine_dir.cleanup()
 
+    @staticmethod
+    def run_id(name):
+        return f"{name}{os.getpid()}"
+
     def compose_run(self, name, scenario, domain, host_network=True, up_options=(), overrides=(), settings=None):
         """Runs the project to its end: returns the result of `up` and the
         run directory copied out of the volume, after checking that `down`
-        left no container, network or volume of the project."""
+        left no container, network or volume of the project. On the host's
+        network, which this test does not have to itself (scripts/test.sh
+        runs it outside the tests' namespace), the run has an id of its own,
+        run_id(name); on the project's network, the processes join the one
+        run there."""
+        own_id = {"BARSIM_RUN_ID": self.run_id(name)} if host_network else {}
         project = ComposeProject(self.engine, f"{name}{os.getpid()}",
                                  {"BARSIM_SCENARIO": str(scenario), "BARSIM_DOMAIN": str(domain),
-                                  "BARSIM_IMAGE": IMAGE, **(settings or {})}, host_network, overrides)
+                                  "BARSIM_IMAGE": IMAGE, **own_id, **(settings or {})}, host_network, overrides)
         try:
             up = project.compose("up", "--no-build", "--exit-code-from", "supervisor", *up_options, timeout=600)
             out = self.tmp / name
@@ -120,7 +129,7 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         host in its place, here the reference agent: nothing else changes."""
         with Processes(self.tmp) as procs:
             bridge = procs.start("bridge", node_args("barsim-uav-agent", EXPERIMENT, 202, "--vehicle", 2,
-                                                     startup_timeout=120))
+                                                     "--run-id", self.run_id("barsimbridge"), startup_timeout=120))
             up, out = self.compose_run("barsimbridge", EXPERIMENT, 202, up_options=("--scale", "agent2=0"))
             self.assertEqual(procs.wait(bridge, 60), 0, procs.output(bridge))
         self.check_experiment(up, out)

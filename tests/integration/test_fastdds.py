@@ -32,11 +32,16 @@ def barsim_run(scenario, out, domain, *extra, dds="fastdds"):
 
 
 def tx_packets():
-    """Datagrams sent so far on every interface but loopback."""
+    """Datagrams sent so far on every interface but loopback of this
+    process's network namespace (/proc/net/dev; /sys/class/net shows the
+    namespace sysfs was mounted in). In the tests' own namespace
+    (scripts/private-network.sh) there is none, so the bound addresses
+    (udp_addresses) are what catch a process off the loopback there."""
     total = 0
-    for iface in Path("/sys/class/net").iterdir():
-        if iface.name != "lo":
-            total += int((iface / "statistics" / "tx_packets").read_text())
+    for line in Path("/proc/net/dev").read_text().splitlines()[2:]:
+        iface, _, counters = line.partition(":")
+        if iface.strip() != "lo":
+            total += int(counters.split()[9])  # 8 receive counters, then bytes and packets sent
     return total
 
 

@@ -1,12 +1,12 @@
-"""The suite's network of its own (scripts/private-network.sh, which
-scripts/test.sh runs the tests in): two runs on a test's DDS domain outside
-the suite, as another copy of the suite or someone's barsim run would be,
-are not seen by the suite's processes. Outside, where they live, a process
-without a run id sees both and refuses (what failed a CI run: a recorder saw
-a stranger's run, "supervisor 815@vm", beside its own); inside, a run on the
-same domain without run ids completes. Needs the namespace the suite was
-started from (BARSIM_OUTER_NETNS, set by scripts/private-network.sh) and
-root to enter it; skipped with the reason otherwise."""
+"""A test file's network of its own (scripts/private-network.sh, which ctest
+runs each integration test file in): two runs on a test's DDS domain outside
+it, as another file's test, another copy of the suite or someone's barsim
+run would be, are not seen by its processes. Outside, where they live, a
+process without a run id sees both and refuses (what failed two CI runs: a
+process saw a stranger's run, "supervisor 815@vm", beside its own); inside,
+a run on the same domain without run ids completes. Needs the namespace the
+file was started from (BARSIM_OUTER_NETNS, set by scripts/private-network.sh)
+and root to enter it; skipped with the reason otherwise."""
 import os
 import unittest
 
