@@ -34,7 +34,10 @@ class PrivateNetworkTest(TempDirTestCase):
             ids = [supervisor_run_id(procs, s) for s in strangers]
             seen = procs.start("seen", outside(node_args("barsim-plant", QUICK, domain, dds=dds)))
             self.assertEqual(procs.wait(seen, 30), 2, procs.output(seen))
-            self.assertRegex(procs.output(seen), rf"plant: two runs on domain {domain}: .*; pass --run-id")
+            refusal = procs.output(seen)  # "two runs on domain N: ...", or more where others run there too
+            self.assertRegex(refusal, rf"plant: \w+ runs on domain {domain}: .*; pass --run-id")
+            for run_id, s in zip(ids, strangers):
+                self.assertIn(f"{run_id} (supervisor {s.pid}@", refusal)
             started = start_nodes(procs, QUICK, domain, out, dds=dict.fromkeys(NODES, dds))
             for name, p in started.items():
                 self.assertEqual(procs.wait(p, 120), 0, f"{name}:\n{procs.every_output()}")
