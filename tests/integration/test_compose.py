@@ -65,10 +65,11 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         """Runs the project to its end: returns the result of `up` and the
         run directory copied out of the volume, after checking that `down`
         left no container, network or volume of the project. On the host's
-        network, which this test does not have to itself (scripts/test.sh
-        runs it outside the tests' namespace), the run has an id of its own,
-        run_id(name); on the project's network, the processes join the one
-        run there."""
+        network, which this test does not have to itself (it runs on the
+        machine's network, not in a namespace of its own as the other test
+        files do: tests/integration/CMakeLists.txt), the run has an id of its
+        own, run_id(name); on the project's network, the processes join the
+        one run there."""
         own_id = {"BARSIM_RUN_ID": self.run_id(name)} if host_network else {}
         project = ComposeProject(self.engine, f"{name}{os.getpid()}",
                                  {"BARSIM_SCENARIO": str(scenario), "BARSIM_DOMAIN": str(domain),
