@@ -622,8 +622,11 @@ std::optional<std::string> PlantNode::hand_over_the_recording(bool run_done) {
   // The recorder confirms what it holds (barsim/recorded); while it is away
   // (frozen, cut off) the plant waits for it to come back, then sends the
   // kept states again; not when the run failed anyway.
+  // A recorder that failed (it saw the run end badly, perhaps while this
+  // process was stopped) confirms nothing more: not waited for either.
   const auto& buffer = trajectory_.buffer();
   const auto confirmed = [&] { return buffer.acknowledged() >= rows_closed_; };
+  const auto failed = [&] { return node_.peers().in_phase(dds::Role::kRecorder, 0, {dds::Phase::kFailed}); };
   dds::Watchdog stalled(options_.step_timeout);
   dds::Watchdog away(run_done ? plant_options_.rejoin_timeout : 0.0);
   std::int64_t seen = buffer.acknowledged();
@@ -637,7 +640,7 @@ std::optional<std::string> PlantNode::hand_over_the_recording(bool run_done) {
         stalled.restart();
       }
       if (!recorder_.away) away.restart();
-      if (stalled.expired() || (recorder_.away && away.expired())) break;
+      if (stalled.expired() || failed() || (recorder_.away && away.expired())) break;
       node_.pump(dds::Node::kPollPeriod);
     }
   } catch (const std::exception& e) {
@@ -651,10 +654,11 @@ std::optional<std::string> PlantNode::hand_over_the_recording(bool run_done) {
         buffer.lost().front().first, buffer.lost().back().last, buffer.capacity());
   }
   if (confirmed()) return std::nullopt;
-  return fmt::format("the recorder confirmed rows 0 to {} of {}{}", buffer.acknowledged() - 1, rows_closed_,
-                     recorder_.away ? fmt::format(" and did not come back within {} s (--rejoin-timeout)",
-                                                  plant_options_.rejoin_timeout)
-                                    : fmt::format(" and no more within {} s", options_.step_timeout));
+  const std::string why = recorder_.away ? fmt::format(" and did not come back within {} s (--rejoin-timeout)",
+                                                       plant_options_.rejoin_timeout)
+                          : failed()     ? std::string(" and failed")
+                                         : fmt::format(" and no more within {} s", options_.step_timeout);
+  return fmt::format("the recorder confirmed rows 0 to {} of {}{}", buffer.acknowledged() - 1, rows_closed_, why);
 }
 
 std::optional<std::string> PlantNode::close_the_recording(dds::Phase phase) {

@@ -1,8 +1,10 @@
 #include "core/run/run_recorder.hpp"
 
 #include <fmt/format.h>
+
 #include <algorithm>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 #include "core/model/units.hpp"
@@ -59,14 +61,22 @@ void RunRecorder::add_rejected(const RejectedSample& r) {
 }
 
 nlohmann::json RunRecorder::finish(const std::string& status, const nlohmann::json& extra) {
-  csv_.flush();
+  // Rows that could not reach trajectory.csv fail the run; the rest of the
+  // directory is still written, saying so.
+  std::optional<std::runtime_error> lost_rows;
+  try {
+    csv_.flush();
+  } catch (const std::runtime_error& e) {
+    lost_rows = e;
+  }
   write_events_csv(directory_ / "events.csv", *scenario_, EventLog{incidents_, applied_, rejected_});
   RunSummary s = summary_.finish();
-  s.status = status;
+  s.status = lost_rows && !status.starts_with("failed: ") ? fmt::format("failed: {}", lost_rows->what()) : status;
   nlohmann::json document = to_json(s);
   document["rows"] = csv_.rows();
   document.update(extra);
   write_json_file(directory_ / "summary.json", document);
+  if (lost_rows && status == "completed") throw *lost_rows;  // not a success
   return document;
 }
 

@@ -36,6 +36,9 @@ class RunRecorder {
 
   /// Flushes the CSV, writes events.csv and summary.json (the summary with
   /// the given status, merged with extra keys). Returns the summary written.
+  /// Rows the CSV could not write make the status "failed: cannot write
+  /// ..." unless it already says failed; a "completed" run then throws that
+  /// error once the directory is written.
   nlohmann::json finish(const std::string& status, const nlohmann::json& extra);
 
  private:

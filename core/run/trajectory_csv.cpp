@@ -79,7 +79,13 @@ void TrajectoryCsvWriter::write(const StepRecord& record) {
   ++rows_;
 }
 
-void TrajectoryCsvWriter::flush() { std::fflush(file_); }
+void TrajectoryCsvWriter::flush() {
+  // A failed write (a full disk) sets the stream's error flag whenever it
+  // happened: in this flush or in a write that filled the buffer.
+  if (std::fflush(file_) != 0 || std::ferror(file_) != 0) {
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
+  }
+}
 
 bool is_recorded_step(std::int64_t k, std::int64_t last, int record_every) {
   return k % record_every == 0 || k == last;

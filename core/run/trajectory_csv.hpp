@@ -27,7 +27,8 @@ class TrajectoryCsvWriter {
   void write(const StepRecord& record);
   /// Pushes buffered rows to the file. Rows are buffered up to 1 MiB (about
   /// 1,100 rows) and also reach the file when the buffer fills or the writer
-  /// closes; a process killed outright loses at most that much.
+  /// closes; a process killed outright loses at most that much. Throws
+  /// std::runtime_error naming the file if rows could not be written.
   void flush();
   std::int64_t rows() const { return rows_; }
 

@@ -289,6 +289,30 @@ class StalledProcessTest(IntegrityTestCase):
         summary = read_json(out / "summary.json")
         self.assertTrue(summary["status"].startswith("failed: the plant"), summary["status"])
 
+    def test_a_recorder_whose_disk_is_full_fails_and_the_plant_ends_the_run_at_once(self):
+        """trajectory.csv on a full disk (a link to /dev/full, where every
+        write fails with ENOSPC): the recorder fails at its first flush,
+        before confirming a row it could not keep, and the plant ends the run
+        without waiting --step-timeout (20 s here) for confirmations that
+        cannot come (a CI run of the frozen-plant test above waited its 5 s
+        so, after its recorder failed while the plant was stopped)."""
+        scenario, out = self.long_scenario(), self.tmp / "out"
+        out.mkdir()
+        (out / "trajectory.csv").symlink_to("/dev/full")
+        with Processes(self.tmp) as procs:
+            started = start_nodes(procs, scenario, 158, out, step_timeout=20)
+            recorder, plant = started["recorder"], started["plant"]
+            self.assertEqual(procs.wait(recorder, 60), 1, procs.output(recorder))
+            failed_at = time.monotonic()
+            self.assertIn(f"cannot write {out / 'trajectory.csv'}: No space left on device", procs.output(recorder))
+            self.assertEqual(procs.wait(plant, 60), 1, procs.output(plant))
+            took, said = time.monotonic() - failed_at, procs.output(plant)
+            for name in ("agent1", "agent2", "supervisor"):
+                self.assertEqual(procs.wait(started[name], 30), 1, f"{name}:\n{procs.output(started[name])}")
+        self.assertLess(took, 2 * LEASE + 3.0, f"{took:.1f} s:\n{said}")
+        self.assertRegex(said, r"plant: the recorder confirmed rows 0 to -1 of \d+ and failed")
+        self.assertIn("stopping because recorder failed: ", said)
+
     def test_a_replacement_agent_started_at_once_takes_over(self):
         # A service manager restarting a dead agent immediately: the new one
         # waits for the dead one's lease instead of being refused.

@@ -99,6 +99,31 @@ TEST(RunRecorder, WritesTheRunDirectory) {
   std::filesystem::remove_all(dir);
 }
 
+// trajectory.csv on a full disk (a link to /dev/full): the rows are lost, so
+// the run is not a success, and the summary still says why.
+TEST(RunRecorder, RowsThatCannotBeWrittenFailTheRunAndTheSummarySaysSo) {
+  const Scenario s = parse_scenario(kScenario, "r.toml");
+  const auto dir = std::filesystem::temp_directory_path() / "barsim_test_run_recorder_full";
+  for (const std::string status : {"completed", "failed: the plant is gone"}) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    std::filesystem::create_symlink("/dev/full", dir / "trajectory.csv");
+    RunRecorder recorder(s, dir);
+    ClosedLoopSimulation(s).run([&](const StepRecord& r) { recorder.add(r); });
+    if (status == "completed") {
+      EXPECT_THROW(recorder.finish(status, nlohmann::json::object()), std::runtime_error);
+    } else {
+      recorder.finish(status, nlohmann::json::object());
+    }
+    std::ifstream in(dir / "summary.json");
+    const nlohmann::json read = nlohmann::json::parse(in);
+    EXPECT_EQ(read["status"], status == "completed" ? "failed: cannot write " + (dir / "trajectory.csv").string() +
+                                                          ": No space left on device"
+                                                    : status);
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(RunRecorder, EventsSayWhoAppliedAndRefusedWhatAndTheScenarioIsKept) {
   const auto dir = std::filesystem::temp_directory_path() / "barsim_test_run_recorder_events";
   std::filesystem::remove_all(dir);

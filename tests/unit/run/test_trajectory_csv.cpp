@@ -143,6 +143,21 @@ TEST(TrajectoryCsv, BuffersAboutAMebibyteOfRowsBeforeWriting) {
   std::filesystem::remove(path);
 }
 
+// A full disk (/dev/full: every write fails with ENOSPC) is an error the
+// moment rows fail to reach the file, naming the file and the reason: the
+// recorder must not confirm rows it could not keep.
+TEST(TrajectoryCsv, AFlushThatCannotWriteThrowsNamingTheFile) {
+  std::mt19937 rng(174);
+  TrajectoryCsvWriter w("/dev/full");
+  w.write(random_record(rng));
+  try {
+    w.flush();
+    FAIL() << "a flush to /dev/full did not throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("cannot write /dev/full: No space left on device"));
+  }
+}
+
 TEST(TrajectoryCsv, RecordsEveryNthAndTheLastStep) {
   EXPECT_TRUE(is_recorded_step(0, 100, 7));
   EXPECT_TRUE(is_recorded_step(14, 100, 7));
