@@ -20,18 +20,24 @@ FreezeWatch::~FreezeWatch() {
 
 std::optional<FreezeWatch::Freeze> FreezeWatch::last() const {
   std::lock_guard lock(mutex_);
+  const Clock::time_point now = Clock::now();
+  if (now - previous_ > threshold_) return Freeze{now, now - previous_};
   return last_;
+}
+
+bool FreezeWatch::explains(const Freeze& freeze, Clock::time_point noticed, Clock::duration within) {
+  return noticed >= freeze.ended - freeze.length && noticed <= freeze.ended + within;
 }
 
 void FreezeWatch::run() {
   std::unique_lock lock(mutex_);
-  Clock::time_point previous = Clock::now();
+  previous_ = Clock::now();
   while (!stop_.wait_for(lock, kTick, [this] { return stopping_; })) {
     // CLOCK_MONOTONIC keeps counting while the process is stopped, so the
     // time between two wake-ups includes the freeze.
     const Clock::time_point now = Clock::now();
-    if (now - previous > threshold_) last_ = Freeze{now, now - previous};
-    previous = now;
+    if (now - previous_ > threshold_) last_ = Freeze{now, now - previous_};
+    previous_ = now;
   }
 }
 

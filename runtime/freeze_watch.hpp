@@ -29,8 +29,12 @@ class FreezeWatch {
   FreezeWatch(const FreezeWatch&) = delete;
   FreezeWatch& operator=(const FreezeWatch&) = delete;
 
-  /// The latest freeze, if there was one.
+  /// The latest freeze, if there was one; also one the watch's thread has
+  /// not woken from yet (a caller that runs first after a freeze sees it).
   std::optional<Freeze> last() const;
+  /// Whether a loss noticed at `noticed` is freeze's doing: from the watch's
+  /// last wake-up before it to `within` after the first one after it.
+  static bool explains(const Freeze& freeze, Clock::time_point noticed, Clock::duration within);
 
  private:
   void run();
@@ -40,6 +44,7 @@ class FreezeWatch {
   std::condition_variable stop_;
   bool stopping_ = false;
   std::optional<Freeze> last_;
+  Clock::time_point previous_ = Clock::now();  ///< the thread's latest wake-up
   std::thread thread_;
 };
 

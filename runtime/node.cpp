@@ -277,9 +277,7 @@ std::string Node::join_the_run_on_the_domain(const NodeOptions& options, const R
 
 LossReview Node::review_loss(PeerClock::time_point lost_at) const {
   const std::optional<FreezeWatch::Freeze> freeze = freeze_.last();
-  const bool after_a_freeze =
-      freeze && lost_at >= freeze->ended - kLossGrace && lost_at <= freeze->ended + to_duration(lease_);
-  if (!after_a_freeze) return {lost_at + kLossGrace, ""};
+  if (!freeze || !FreezeWatch::explains(*freeze, lost_at, to_duration(lease_))) return {lost_at + kLossGrace, ""};
   const auto wait = to_duration(lease_) + kRediscovery;
   return {
       freeze->ended + wait,

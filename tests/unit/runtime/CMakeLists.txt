@@ -22,6 +22,7 @@ barsim_add_runtime_test(test_lockstep_gate)
 barsim_add_runtime_test(test_lifecycle)
 barsim_add_runtime_test(test_security)
 barsim_add_runtime_test(test_realtime)
+barsim_add_runtime_test(test_freeze_watch)
 
 add_subdirectory(cyclone)
 add_subdirectory(fastdds)
