@@ -59,6 +59,7 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
 
     @staticmethod
     def run_id(name):
+        """The compose project's name, and its run's id on the host network."""
         return f"{name}{os.getpid()}"
 
     def compose_run(self, name, scenario, domain, host_network=True, up_options=(), overrides=(), settings=None):
@@ -71,7 +72,7 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         own, run_id(name); on the project's network, the processes join the
         one run there."""
         own_id = {"BARSIM_RUN_ID": self.run_id(name)} if host_network else {}
-        project = ComposeProject(self.engine, f"{name}{os.getpid()}",
+        project = ComposeProject(self.engine, self.run_id(name),
                                  {"BARSIM_SCENARIO": str(scenario), "BARSIM_DOMAIN": str(domain),
                                   "BARSIM_IMAGE": IMAGE, **own_id, **(settings or {})}, host_network, overrides)
         try:
