@@ -31,7 +31,7 @@ AgentNode::AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& sign
       node_(options, signals, dds::Role::kAgent, vehicle, fmt::format("agent {}", vehicle)),
       commands_(node_.participant(), dds::command_topic(vehicle)),
       descriptions_(node_.participant(), dds::kVehicleTopic),
-      reports_(node_.participant(), dds::Role::kAgent, vehicle, node_.origin()),
+      reports_(node_),
       setpoint_intake_("setpoint", scenario_.setpoints, scenario_.simulation.duration) {
   using Wake = dds::Node::Wake;
   states_ = &node_.subscribe(dds::kStateTopic, [this](const auto& m, const auto&) { on_state(m); },
@@ -266,12 +266,17 @@ void AgentNode::follow_the_plant() {
 }
 
 std::string AgentNode::on_done() {
+  // The plant holds every answer, and the recorder every report, before DONE:
+  // the plant ends the run, and the recorder writes it, on that word.
   node_.unlocked([&] { return commands_.writer().wait_for_acks(options_.step_timeout); });
+  reports_.deliver(options_.step_timeout);
   const std::string report = fmt::format("done at step {}; {} states skipped; {} setpoints rejected", answered_,
                                          skipped_states_, setpoints_rejected_);
   fmt::print(stderr, "{}: {}\n", node_.name(), report);
   return report;
 }
+
+void AgentNode::on_end(dds::Phase, const std::exception&) { reports_.deliver(options_.step_timeout); }
 
 void AgentNode::run() {
   // A refused agent does not fly the vehicle: its status is the flying agent's.

@@ -38,7 +38,7 @@ class AgentNode : private dds::Lifecycle {
   void on_start() override { start(); }
   void on_follow() override { follow_the_plant(); }
   std::string on_done() override;
-  void on_end(dds::Phase, const std::exception&) override {}
+  void on_end(dds::Phase, const std::exception&) override;
   std::int64_t step() const override { return answered_; }
 
   /// The plant's latest word on who flies this vehicle.

@@ -28,6 +28,7 @@ add_library(barsim_core
   sim/projection.cpp
   sim/timeline.cpp
   scenario/scenario.cpp
+  scenario/scenario_digest.cpp
   scenario/scenario_variation.cpp
   scenario/toml_reader.cpp
   run/closed_loop.cpp

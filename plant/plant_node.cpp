@@ -44,7 +44,7 @@ PlantNode::PlantNode(const dds::NodeOptions& options, const PlantOptions& plant_
       progress_(node_.participant(), dds::kProgressTopic),
       assignments_(node_.participant(), dds::kAssignmentTopic),
       incidents_(node_.participant(), dds::kIncidentTopic),
-      reports_(node_.participant(), dds::Role::kPlant, 0, node_.origin()),
+      reports_(node_),
       admission_(scenario_.model, options.clock, plant_options.max_thrust_factor),
       plant_(scenario_.model, scenario_.simulation.plant(), initial_state(scenario_).x),
       disturbance_intake_("disturbance", scenario_.disturbances, scenario_.simulation.duration),
@@ -122,17 +122,19 @@ void PlantNode::vehicle_lost(int id, const Roster::Agent& agent) {
   Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
   v.rejoining = false;
   v.lost_at_step = k_;
+  v.last_agent = agent.origin;
   const double latency = v.valid ? seconds_between(v.received, dds::wall_clock_ns()) : 0.0;
-  const std::string what = lockstep_ ? fmt::format("paused at step {}, waiting up to {} s for an agent to rejoin", k_,
-                                                   plant_options_.rejoin_timeout)
-                                     : (plant_options_.on_vehicle_loss == PlantOptions::LossPolicy::kHold
-                                            ? "holding its last command"
-                                            : "aborting the run (--on-vehicle-loss abort)");
+  const bool hold = plant_options_.on_vehicle_loss == PlantOptions::LossPolicy::kHold;
+  const std::string what = finished_   ? "after the last step, before it reported the end of its part"
+                           : lockstep_ ? fmt::format("paused at step {}, waiting up to {} s for an agent to rejoin", k_,
+                                                     plant_options_.rejoin_timeout)
+                           : hold      ? "holding its last command"
+                                       : "aborting the run (--on-vehicle-loss abort)";
   incident(dds::IncidentKind::kLost, id, latency,
            fmt::format("vehicle {} lost at step {}: agent {}'s liveliness lapsed, detected {:.3f} s after its last "
                        "command; {}",
                        id, k_, agent.origin, latency, what));
-  if (!lockstep_ && plant_options_.on_vehicle_loss == PlantOptions::LossPolicy::kAbort) {
+  if (!lockstep_ && !hold && !finished_) {
     throw std::runtime_error(
         fmt::format("plant: vehicle {}'s agent {} was lost at step {} (detected {:.3f} s after "
                     "its last command)",
@@ -169,6 +171,7 @@ void PlantNode::apply(const std::vector<Roster::Event>& events) {
 
 void PlantNode::on_status(const dds::StatusMessage& m, const dds::SampleInfo& info) {
   if (m.role != dds::Role::kAgent || m.id < 1 || m.id > kVehicles) return;
+  if (info.valid_data && dds::terminal(m.phase)) agents_ended_.insert(m.incarnation);
   if (!info.alive) {
     // A process's status instance went not-alive (its own sample, or on a
     // status still unread): it left; lost if it flew its vehicle unfinished.
@@ -176,7 +179,8 @@ void PlantNode::on_status(const dds::StatusMessage& m, const dds::SampleInfo& in
     const bool finished = peer != nullptr && peer->incarnation == m.incarnation && dds::terminal(peer->phase);
     return apply(roster_.left(m.id, m.incarnation, finished));
   }
-  if (m.phase == dds::Phase::kReady || m.phase == dds::Phase::kRunning) {
+  // After the last step there is nothing left to fly: no vehicle changes hands.
+  if (!finished_ && (m.phase == dds::Phase::kReady || m.phase == dds::Phase::kRunning)) {
     apply(roster_.ready(m.id, Roster::Agent{m.incarnation, m.origin}));
   }
 }
@@ -352,13 +356,20 @@ void PlantNode::watch_recorder() {
     return fmt::format("keeping the rows from {} for it (at most {} states)", trajectory_.buffer().acknowledged(),
                        trajectory_.buffer().capacity());
   };
-  if (r->phase == dds::Phase::kLost && !recorder_.away) {
+  // Away once its status lapses; back once its status is, or once it
+  // confirms rows again (its status may come back later).
+  const bool lapsed = r->phase == dds::Phase::kLost;
+  const bool new_lapse = lapsed && !recorder_.lapsed;
+  recorder_.lapsed = lapsed;
+  const bool heard = !lapsed || trajectory_.buffer().acknowledged() > recorder_.confirmed_when_lost;
+  if (new_lapse && !recorder_.away) {
     recorder_.away = true;
     recorder_.away_at_step = k_;
+    recorder_.confirmed_when_lost = trajectory_.buffer().acknowledged();
     incident(dds::IncidentKind::kLost, 0, 0.0,
              fmt::format("the recorder {} was lost at step {}: its liveliness lapsed; {}{}", r->origin, k_, kept(),
                          lockstep_ ? fmt::format(", paused for up to {} s", plant_options_.rejoin_timeout) : ""));
-  } else if (r->phase != dds::Phase::kLost && recorder_.away && trajectory_.writer().matched() >= 1) {
+  } else if (heard && recorder_.away && trajectory_.writer().matched() >= 1) {
     recorder_.away = false;
     report_lost_rows();
     trajectory_.buffer().resend();
@@ -416,6 +427,16 @@ std::string PlantNode::paused_for() const {
   return fmt::format("{}", fmt::join(waiting, ", "));
 }
 
+bool PlantNode::say_whether_paused(std::string& said) {
+  const std::string waiting = paused_for();
+  if (waiting == said) return false;
+  node_.publish_status(!waiting.empty() ? dds::Phase::kPaused : dds::Phase::kRunning, k_,
+                       !waiting.empty() ? fmt::format("paused at step {}: waiting for {}", k_, waiting)
+                                        : fmt::format("resumed at step {}", k_));
+  said = waiting;
+  return true;
+}
+
 void PlantNode::follow_lockstep() {
   // Publishing state k needs a grant covering k; integrating step k needs one
   // covering k+1, so that every disturbance overlapping [t_k, t_k+1] has been
@@ -445,13 +466,7 @@ void PlantNode::follow_lockstep() {
                         held_by_grant ? "the last step it granted" : "paused waiting for " + waiting));
       }
       p.watch_lost_vehicles(rejoin);
-      if (waiting != paused) {
-        p.node_.publish_status(!waiting.empty() ? dds::Phase::kPaused : dds::Phase::kRunning, p.k_,
-                               !waiting.empty() ? fmt::format("paused at step {}: waiting for {}", p.k_, waiting)
-                                                : fmt::format("resumed at step {}", p.k_));
-        paused = waiting;
-        p.advance();  // a recorder that came back may let the run go on
-      }
+      if (p.say_whether_paused(paused)) p.advance();  // a recorder that came back may let the run go on
     }
     std::int64_t progress() const { return p.k_; }
     bool held() const { return !paused.empty(); }
@@ -474,6 +489,7 @@ void PlantNode::run_realtime() {
   if (fault_) return;
   wait_for_deadline(last_step_);
   publish_epilogue();
+  finished_ = true;
   write_trajectory();
 }
 
@@ -630,10 +646,13 @@ std::optional<std::string> PlantNode::hand_over_the_recording(bool run_done) {
   dds::Watchdog stalled(options_.step_timeout);
   dds::Watchdog away(run_done ? plant_options_.rejoin_timeout : 0.0);
   std::int64_t seen = buffer.acknowledged();
+  std::string paused;  ///< as said: PAUSED while the recorder is away, so that the others wait, not time out
   try {
     report_lost_rows();
-    while (!confirmed() && !node_.shutdown_requested()) {
-      watch_recorder();
+    for (;;) {
+      watch_recorder();  // first: a recorder that came back is noted (an incident) before it confirms the last row
+      if (confirmed() || node_.shutdown_requested()) break;
+      if (run_done) say_whether_paused(paused);
       write_trajectory();
       if (buffer.acknowledged() != seen || recorder_.away) {
         seen = buffer.acknowledged();
@@ -708,15 +727,51 @@ std::string PlantNode::on_done() {
                               1e3 * step_lateness_.max()));
   fmt::print(stderr, "plant: {}\n", report);
   if (const auto incomplete = close_the_recording(dds::Phase::kDone)) throw std::runtime_error("plant: " + *incomplete);
+  wait_for_the_agents();
   // The agents' acknowledgements matter only when the run completes (the
   // final state), and a dead agent would never give them.
   wait_for_acknowledgements(true);
+  deliver_events();
   return report;
+}
+
+void PlantNode::wait_for_the_agents() {
+  const auto lost_after_the_end = [&](int id) {
+    const bool hold = !lockstep_ && plant_options_.on_vehicle_loss == PlantOptions::LossPolicy::kHold;
+    if (!roster_.lost(id) || hold) return;  // realtime, holding: as a loss before the end
+    const Vehicle& v = vehicles_[static_cast<size_t>(id - 1)];
+    throw std::runtime_error(
+        fmt::format("plant: vehicle {}'s agent {} was lost after the last step, before it reported the end of its part "
+                    "(every row is recorded)",
+                    id, v.last_agent));
+  };
+  const auto ended = [&](int id) {
+    const auto& owner = roster_.owner(id);
+    return !owner || agents_ended_.contains(owner->incarnation);
+  };
+  node_.wait_until(
+      [&] {
+        fail_if_peer_failed();
+        for (int id = 1; id <= kVehicles; ++id) lost_after_the_end(id);
+        return ended(1) && ended(2);
+      },
+      options_.step_timeout,
+      [&] {
+        const int id = ended(1) ? 2 : 1;
+        return fmt::format("vehicle {}'s agent {} did not report the end of its part within {} s", id,
+                           roster_.owner(id)->origin, options_.step_timeout);
+      });
+}
+
+void PlantNode::deliver_events() {
+  reports_.deliver(options_.step_timeout);
+  node_.unlocked([&] { return incidents_.writer().wait_for_acks(options_.step_timeout); });
 }
 
 void PlantNode::on_end(dds::Phase phase, const std::exception&) {
   close_the_recording(phase);
   wait_for_acknowledgements(false);
+  deliver_events();
 }
 
 void PlantNode::run() {

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "core/model/parameters.hpp"
 #include "core/sim/physics_check.hpp"
@@ -70,12 +71,15 @@ class PlantNode : private dds::Lifecycle {
     bool valid = false;          ///< a command was received from the current agent
     bool rejoining = false;      ///< a new agent took over; state k is re-sent until it answers
     std::int64_t lost_at_step = 0;
+    std::string last_agent;  ///< the lost agent's pid@host
   };
   /// What the plant knows of the recorder.
   struct Recorder {
     std::optional<std::uint32_t> incarnation;  ///< the one that takes part
     bool away = false;                         ///< its liveliness lapsed; the rows from `acknowledged` are kept
     std::int64_t away_at_step = 0;
+    bool lapsed = false;                   ///< its status is lost (noted once per lapse)
+    std::int64_t confirmed_when_lost = 0;  ///< rows it had confirmed when it went away
     /// Lockstep: since when the run has been held at the recording window (the recorder is alive but behind).
     std::optional<std::chrono::steady_clock::time_point> held_since;
   };
@@ -101,6 +105,17 @@ class PlantNode : private dds::Lifecycle {
   void follow_lockstep();
   /// What the lockstep run waits for while paused ("vehicle 2 (no agent), the recorder"); empty when not paused.
   std::string paused_for() const;
+  /// Publishes PAUSED (what the run waits for) or RUNNING when that changed
+  /// from `said`, which it updates; true if it did.
+  bool say_whether_paused(std::string& said);
+  /// After the last step: until every vehicle's agent reported the end of
+  /// its part (bounded by --step-timeout). One lost meanwhile fails a
+  /// lockstep run (and a realtime one with --on-vehicle-loss abort).
+  void wait_for_the_agents();
+  /// Waits (bounded, lock released) until the recorder holds every incident
+  /// and report this plant wrote: before its final status, which the
+  /// recorder writes the summary on.
+  void deliver_events();
   void watch_lost_vehicles(dds::Watchdog& rejoin);
   /// Notices the recorder going away and coming back (then sends it the kept states again).
   void watch_recorder();
@@ -169,6 +184,7 @@ class PlantNode : private dds::Lifecycle {
   dds::LockstepGate gate_;             ///< lockstep: when state k+1 may come, and why not
   std::optional<dds::RunAnnouncement> run_;
   dds::VehicleRoster roster_;
+  std::set<std::uint32_t> agents_ended_;  ///< the agents (incarnations) that reported a final status
   std::array<Vehicle, kVehicles> vehicles_;
   Recorder recorder_;
   bool recording_ = false;  ///< a recorder takes part (the run info says so)

@@ -206,7 +206,9 @@ void RecorderNode::on_follow() {
   struct Turn {
     RecorderNode& r;
     std::int64_t flushed;
-    bool done() const { return r.finished(); }
+    // The plant's DONE ends the recording: it comes once this recorder
+    // confirmed every row, and after every incident and report of the run.
+    bool done() const { return r.node_.peers().in_phase(dds::Role::kPlant, 0, {dds::Phase::kDone}); }
     void before_pump() {
       const auto ended = r.why_the_run_ended();
       if (!ended) return;
@@ -236,6 +238,15 @@ void RecorderNode::on_follow() {
 }
 
 std::string RecorderNode::on_done() {
+  node_.pump(0.0);  // what is still in the readers
+  emit_ready_rows();
+  if (!finished()) {
+    const std::string status =
+        fmt::format("failed: the plant reported the run done, but this recorder holds the rows up to {} of {}",
+                    next_ - 1, last_step_);
+    finish(status);
+    throw std::runtime_error("recorder: " + status.substr(8));
+  }
   if (!missing_.empty()) {  // the plant dropped states this recorder had not confirmed: never a success
     const std::string status = fmt::format(
         "failed: the recording misses the rows of steps {} to {} ({} rows): the plant dropped states before this "

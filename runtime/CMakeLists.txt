@@ -22,6 +22,7 @@ add_library(barsim_runtime
   realtime.cpp
   run_close.cpp
   run_identity.cpp
+  run_lobby.cpp
   signals.cpp
   topics.cpp
   trajectory_batcher.cpp

@@ -31,6 +31,8 @@ void drive(LifecycleHost& host, Lifecycle& lifecycle, const Departures& departur
     end(host, lifecycle, Phase::kFailed, e, e.what(), departures.after_failure);
     throw;
   }
+  // Outside the handlers: this process said DONE, and says nothing more.
+  host.confirm_the_run_completed();
 }
 
 }  // namespace barsim::dds

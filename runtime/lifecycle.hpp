@@ -73,6 +73,14 @@ class Withdrawn : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A process that finds its place in the run taken (another run holds its
+/// run id, or a live process its role): it leaves without a status, and
+/// exits as for arguments it cannot use (run_main: 2).
+class PlaceTaken : public Withdrawn {
+ public:
+  using Withdrawn::Withdrawn;
+};
+
 /// The run stopped on a physical fault: the final status is STOPPED with
 /// `reason` (what() says it for the process's own log).
 class Stopped : public std::runtime_error {
@@ -117,6 +125,13 @@ class Lifecycle {
   virtual std::int64_t step() const = 0;
 };
 
+/// The run did not complete although this process did its part (DONE): its
+/// exit status says so, as summary.json does (docs/runtime.md, "How a run ends").
+class RunIncomplete : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// What drive() needs of the node.
 class LifecycleHost {
  public:
@@ -124,10 +139,14 @@ class LifecycleHost {
   virtual void publish_status(Phase phase, std::int64_t step, const std::string& message) = 0;
   /// Waits (bounded) as the departure says; never throws.
   virtual void depart(Departure departure) noexcept = 0;
+  /// After DONE and the departure: throws RunIncomplete unless the run
+  /// completed (the process that judges it, the recorder, said so).
+  virtual void confirm_the_run_completed() = 0;
 };
 
-/// Runs a node's lifecycle to its end: DONE and the departure after success;
-/// on Interrupted, INTERRUPTED; on Stopped, STOPPED and the departure after a
+/// Runs a node's lifecycle to its end: DONE, the departure after success,
+/// and the run's own outcome (RunIncomplete when it did not complete); on
+/// Interrupted, INTERRUPTED; on Stopped, STOPPED and the departure after a
 /// failure; on Withdrawn, no status; on anything else, FAILED with what() and
 /// the departure after a failure. on_end runs before every status but DONE.
 /// Rethrows what ended the run (main turns it into the exit status).

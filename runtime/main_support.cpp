@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "core/scenario/toml_reader.hpp"
+#include "runtime/lifecycle.hpp"
 #include "runtime/watchdog.hpp"
 
 namespace barsim::dds {
@@ -24,6 +25,9 @@ int run_main(const std::string& program, const std::function<int()>& body) {
     fmt::print(stderr, "{}: invalid scenario: {}\n", program, e.what());
     return kExitInvalidInput;
   } catch (const UsageError& e) {
+    fmt::print(stderr, "{}: {}\n", program, e.what());
+    return kExitInvalidInput;
+  } catch (const PlaceTaken& e) {
     fmt::print(stderr, "{}: {}\n", program, e.what());
     return kExitInvalidInput;
   } catch (const Interrupted& e) {

@@ -15,6 +15,30 @@ bool terminal(Phase phase) {
   return phase == Phase::kDone || phase == Phase::kFailed || phase == Phase::kStopped || phase == Phase::kInterrupted;
 }
 
+const char* phase_name(Phase phase) {
+  switch (phase) {
+    case Phase::kLost:
+      return "lost";
+    case Phase::kStarting:
+      return "starting";
+    case Phase::kReady:
+      return "ready";
+    case Phase::kRunning:
+      return "running";
+    case Phase::kFailed:
+      return "failed";
+    case Phase::kDone:
+      return "done";
+    case Phase::kStopped:
+      return "stopped";
+    case Phase::kInterrupted:
+      return "interrupted";
+    case Phase::kPaused:
+      return "paused";
+  }
+  return "in an unknown phase";
+}
+
 const char* clock_name(ClockMode clock) { return clock == ClockMode::kLockstep ? "lockstep" : "realtime"; }
 
 StepRecord step_record(const PlantSample& state, const PlantSample& next) {

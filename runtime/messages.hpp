@@ -39,6 +39,8 @@ enum class Phase : std::int32_t {
 
 /// Done, failed, stopped or interrupted: the process has finished.
 bool terminal(Phase phase);
+/// "starting", "ready", "running", "failed", "done", "stopped", "interrupted", "paused", "lost".
+const char* phase_name(Phase phase);
 
 /// A process's health and phase (barsim/status; one instance per process,
 /// keyed by role, id and incarnation).
@@ -190,7 +192,10 @@ struct EventReport {
 /// What the supervisor announced about the run (barsim/run).
 struct RunAnnouncement {
   std::string run_id;
-  std::string supervisor;  ///< the supervisor's pid@host
+  std::uint32_t incarnation = 0;  ///< the announcing supervisor's
+  std::int64_t announced_ns = 0;  ///< when it first announced [ns since the epoch]
+  std::string scenario_digest;    ///< of its scenario file (core/scenario/scenario_digest.hpp)
+  std::string supervisor;         ///< the supervisor's pid@host
   std::string scenario;
   ClockMode clock = ClockMode::kLockstep;
   double control_period = 0.0;

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "runtime/lifecycle.hpp"
 #include "runtime/main_support.hpp"
 #include "runtime/run_identity.hpp"
 
@@ -165,9 +166,6 @@ namespace {
 /// Every loss waits this long before it stands, so that a freeze the watch
 /// has not reported yet is not taken for the peer's death.
 constexpr auto kLossGrace = std::chrono::milliseconds(100);
-/// A process started without --run-id chooses its run once the runs it has
-/// heard have matched its announcement writers for this long.
-constexpr auto kRunChoiceSettle = std::chrono::milliseconds(500);
 /// After a freeze, a lapsed peer that is alive is discovered again within
 /// about half a second on the loopback config; it has the lease and this
 /// much more to come back.
@@ -202,6 +200,7 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, Role role, int 
           options.domain, read_middleware_config(middleware_config_path(options), chosen_middleware(options)),
           options.liveliness_lease, chosen_middleware(options), node_security(options, role, id)})),
       peers_([this](PeerClock::time_point lost_at) { return review_loss(lost_at); }),
+      digest_(role == Role::kLauncher ? "" : load_node_scenario(options).digest),
       signals_(&signals) {
   signals.attach(this, [this] {
     shutdown_.store(true);
@@ -211,16 +210,16 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, Role role, int 
     const auto& runs = subscribe(kRunTopic, [this](const auto& m, const auto& info) { on_run_info(m, info); },
                                  {.state_changes = true});
     run_id_ = given_run_id(options);
-    if (run_id_.empty()) {
-      run_id_ = role == Role::kSupervisor ? new_run_id() : join_the_run_on_the_domain(options, runs);
-    }
+    const bool fresh = run_id_.empty() && role == Role::kSupervisor;  // nobody can hold a new random id
+    if (run_id_.empty()) run_id_ = fresh ? new_run_id() : join_the_run_on_the_domain(options, runs);
+    run_ = lobby_.holder(run_id_);
     participant_->join_run(run_partition(run_id_));
-    subscribe(kStatusTopic,
-              [this](const StatusMessage& status, const SampleInfo& info) {
-                peers_.update(status, info);
-                if (status_hook_) status_hook_(status, info);
-              },
-              {.state_changes = true});
+    const auto& statuses = subscribe(
+        kStatusTopic, [this](const StatusMessage& status, const SampleInfo& info) { on_status_sample(status, info); },
+        {.state_changes = true});
+    // Before this process says anything in the run (its own status writer
+    // is made after this): a newcomer refused leaves no trace in it.
+    if (role != Role::kLauncher && !fresh) claim_the_place(options, runs, statuses);
     status_.emplace(*participant_, kStatusTopic, options.liveliness_lease);
   } catch (...) {
     signals.detach(this);  // the destructor does not run
@@ -229,50 +228,89 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, Role role, int 
 }
 
 void Node::on_run_info(const RunAnnouncement& run, const SampleInfo& info) {
-  if (info.valid_data && info.alive) {
-    runs_.insert_or_assign(run.run_id, run);
-  } else if (!info.alive) {
-    runs_.erase(run.run_id);  // its supervisor left or died
-  }
+  lobby_.update(run, info);
+  if (run_id_.empty() || run.run_id != run_id_) return;
+  if (auto holder = lobby_.holder(run_id_)) run_ = std::move(holder);  // else the last known: its supervisor left
 }
 
-std::optional<RunAnnouncement> Node::run_info() const {
-  const auto it = runs_.find(run_id_);
-  return it == runs_.end() ? std::nullopt : std::optional(it->second);
+void Node::on_status_sample(const StatusMessage& status, const SampleInfo& info) {
+  const auto instance = std::make_tuple(status.role, status.id, status.incarnation);
+  if (info.alive) {
+    statuses_heard_.insert(instance);
+  } else {
+    statuses_heard_.erase(instance);
+  }
+  peers_.update(status, info);
+  if (status_hook_) status_hook_(status, info);
+}
+
+void Node::wait_for_discovery(const std::function<std::pair<std::int32_t, std::int32_t>()>& counts,
+                              const std::function<bool()>& ready, double timeout,
+                              const std::function<std::string()>& what) {
+  DiscoveryWait discovery;
+  wait_until(
+      [&] {
+        const auto [matched, heard] = counts();
+        return discovery.settled(matched, heard) && ready();
+      },
+      timeout, what);
+}
+
+void Node::claim_the_place(const NodeOptions& options, const Reader& runs, const Reader& statuses) {
+  // Every process has one status writer, every supervisor one announcement
+  // writer: once as many of each are heard as are matched, for a while.
+  wait_for_discovery(
+      [&] {
+        return std::make_pair(statuses.matched() + runs.matched(),
+                              static_cast<std::int32_t>(statuses_heard_.size() + lobby_.announcements()));
+      },
+      [] { return true; }, options.startup_timeout,
+      [&] {
+        return fmt::format("the processes of run {} were not all heard within {} s", run_id_, options.startup_timeout);
+      });
+  const auto taken = [&](const std::string& why, const std::string& advice) {
+    return PlaceTaken(fmt::format("{}: run {} on domain {} is taken: {}; this process takes no part ({})", name_,
+                                  run_id_, domain_, why, advice));
+  };
+  // An agent that flies the vehicle may have died an instant ago: its lease
+  // lapses and the loss stands within this (a service manager's restart).
+  const double bound = 2.0 * lease_ + 1.0;
+  std::optional<Watchdog> waited;
+  wait_until(
+      [&] {
+        const Claim c = claim(Newcomer{role_, id_, incarnation_, digest_}, lobby_.holder(run_id_), peers_);
+        if (c.outcome == Claim::Outcome::kFree) return true;
+        if (c.outcome == Claim::Outcome::kTaken) throw taken(c.why, c.advice);
+        if (c.outcome == Claim::Outcome::kMismatch) throw PlaceTaken(fmt::format("{}: {}: {}", name_, c.why, c.advice));
+        if (!waited) waited.emplace(bound);
+        if (waited->expired()) throw taken(fmt::format("{} (still live after {} s)", c.why, bound), c.advice);
+        return false;
+      },
+      options.startup_timeout, [&] { return fmt::format("could not take its place in run {}", run_id_); });
 }
 
 std::string Node::join_the_run_on_the_domain(const NodeOptions& options, const Reader& runs) {
   // Every supervisor has one announcement writer: once as many runs are known
-  // as writers are matched, every supervisor discovered so far has been heard.
-  // Discovery is not instantaneous: a second supervisor found a little later
-  // than the first would be missed (seen in CI: a plant joined one of two runs
-  // instead of refusing), so that must hold for kRunChoiceSettle first. Only a
-  // process started without --run-id waits; barsim run gives its children theirs.
-  std::optional<std::chrono::steady_clock::time_point> heard_all_since;
-  wait_until(
-      [&] {
-        if (runs_.empty() || runs.matched() > static_cast<std::int32_t>(runs_.size())) {
-          heard_all_since.reset();
-          return false;
-        }
-        const auto now = std::chrono::steady_clock::now();
-        if (!heard_all_since) heard_all_since = now;
-        return now - *heard_all_since >= kRunChoiceSettle;
-      },
-      options.startup_timeout,
-      [&] {
-        return fmt::format(
-            "no run announced on domain {} within {} s: start barsim-supervisor, or pass "
-            "--run-id",
-            domain_, options.startup_timeout);
-      });
-  if (runs_.size() == 1) return runs_.begin()->first;
+  // as writers are matched, every supervisor discovered so far has been heard
+  // (DiscoveryWait). Only a process started without --run-id waits; barsim
+  // run gives its children theirs.
+  wait_for_discovery([&] { return std::make_pair(runs.matched(), static_cast<std::int32_t>(lobby_.announcements())); },
+                     [&] { return lobby_.announcements() > 0; }, options.startup_timeout,
+                     [&] {
+                       return fmt::format(
+                           "no run announced on domain {} within {} s: start barsim-supervisor, or pass "
+                           "--run-id",
+                           domain_, options.startup_timeout);
+                     });
+  const std::vector<RunAnnouncement> runs_heard = lobby_.holders();
+  if (runs_heard.size() == 1) return runs_heard.front().run_id;
   std::vector<std::string> seen;
-  for (const auto& [run_id, run] : runs_) seen.push_back(fmt::format("{} (supervisor {})", run_id, run.supervisor));
+  for (const RunAnnouncement& run : runs_heard)
+    seen.push_back(fmt::format("{} (supervisor {})", run.run_id, run.supervisor));
   const std::string last = seen.back();
   seen.pop_back();
-  throw UsageError(fmt::format("{}: {} runs on domain {}: {} and {}; pass --run-id", name_, count_word(runs_.size()),
-                               domain_, fmt::join(seen, ", "), last));
+  throw UsageError(fmt::format("{}: {} runs on domain {}: {} and {}; pass --run-id", name_,
+                               count_word(runs_heard.size()), domain_, fmt::join(seen, ", "), last));
 }
 
 LossReview Node::review_loss(PeerClock::time_point lost_at) const {
@@ -333,6 +371,7 @@ void Node::pump(double timeout) {
   }
   for (Reader* reader : batched_) reader->take();
   if (listened && reaction_) reaction_();
+  for (const auto& hook : after_pump_) hook();
 }
 
 void Node::publish_status(Phase phase, std::int64_t step, const std::string& message) {
@@ -345,12 +384,13 @@ bool Node::deliver_status() {
 
 void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockMode clock, const std::string& who) {
   const auto mismatch = [&](const std::string& what, const std::string& theirs, const std::string& ours) {
-    throw std::runtime_error(
+    throw UsageError(
         fmt::format("{}: the supervisor of run {} ({}) runs {} = {}, but this process has {} = "
                     "{}: start every process with the same scenario and options",
                     who, run.run_id, run.supervisor, what, theirs, what, ours));
   };
   if (scenario.name != run.scenario) mismatch("scenario", run.scenario, scenario.name);
+  if (scenario.digest != run.scenario_digest) mismatch("scenario digest", run.scenario_digest, scenario.digest);
   if (run.clock != clock) mismatch("clock", clock_name(run.clock), clock_name(clock));
   if (run.control_period != scenario.simulation.control_period) {
     mismatch("control_period", fmt::format("{}", run.control_period),

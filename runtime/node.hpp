@@ -14,7 +14,9 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/scenario/scenario.hpp"
@@ -22,6 +24,7 @@
 #include "runtime/middleware.hpp"
 #include "runtime/peers.hpp"
 #include "runtime/realtime.hpp"
+#include "runtime/run_lobby.hpp"
 #include "runtime/signals.hpp"
 #include "runtime/topics.hpp"
 #include "runtime/watchdog.hpp"
@@ -124,8 +127,17 @@ class Node {
   const std::string& name() const { return name_; }
   const std::string& origin() const { return origin_; }
   const std::string& run_id() const { return run_id_; }
-  /// The supervisor's announcement of this process's run, once it arrived.
-  std::optional<RunAnnouncement> run_info() const;
+  Role role() const { return role_; }
+  int id() const { return id_; }
+  double liveliness_lease() const { return lease_; }
+  /// The supervisor's announcement of this process's run, once it arrived
+  /// (kept after the supervisor left).
+  const std::optional<RunAnnouncement>& run_info() const { return run_; }
+  /// The live announcement that holds this process's run id (run_lobby.hpp).
+  std::optional<RunAnnouncement> holder_of_the_run() const { return lobby_.holder(run_id_); }
+  /// The digest of this process's scenario file (core/scenario/scenario_digest.hpp).
+  const std::string& scenario_digest() const { return digest_; }
+  int domain() const { return domain_; }
   /// What this process knows of the others (from barsim/status).
   const PeerTable& peers() const { return peers_; }
   /// Called for every status sample (and instance change), after the peer table took it.
@@ -181,6 +193,10 @@ class Node {
   void set_reaction(std::function<void()> react) { reaction_ = std::move(react); }
   /// Wakes the node's thread from its waitset (from a reaction).
   void notify();
+  /// Runs after every pump, on the node's thread with the lock held: where
+  /// what listeners queued is written (a write that may wait for
+  /// acknowledgements never runs on the middleware's delivery thread).
+  void after_pump(std::function<void()> hook) { after_pump_.push_back(std::move(hook)); }
 
   /// Takes a listener's reader now, on the node's thread: the samples that
   /// arrived while this thread held the lock, which the listener handed over
@@ -234,8 +250,16 @@ class Node {
   /// it, and takes the reader at its next pump).
   bool on_data_available(Reader& reader);
   void on_run_info(const RunAnnouncement& run, const SampleInfo& info);
+  void on_status_sample(const StatusMessage& status, const SampleInfo& info);
+  /// Waits until what discovery found may be believed (DiscoveryWait over
+  /// the writers matched and heard from that counts() gives) and ready().
+  void wait_for_discovery(const std::function<std::pair<std::int32_t, std::int32_t>()>& counts,
+                          const std::function<bool()>& ready, double timeout, const std::function<std::string()>& what);
   /// The run id of the one run announced on the domain (waits for it).
   std::string join_the_run_on_the_domain(const NodeOptions& options, const Reader& runs);
+  /// Takes this process's place in its run, or throws UsageError naming who
+  /// holds it (run_lobby.hpp); an agent waits for one that may be dead.
+  void claim_the_place(const NodeOptions& options, const Reader& runs, const Reader& statuses);
   /// When a peer's loss noticed at lost_at stands: a loss noticed just after
   /// this process was frozen stands only if the peer does not come back.
   LossReview review_loss(PeerClock::time_point lost_at) const;
@@ -255,11 +279,15 @@ class Node {
   FreezeWatch freeze_;
   PeerTable peers_;
   std::string run_id_;
-  std::map<std::string, RunAnnouncement> runs_;   ///< the live runs announced in the lobby, by run id
-  std::vector<std::unique_ptr<Reader>> readers_;  ///< deleted after the listeners are stopped
+  RunLobby lobby_;                                                 ///< the runs announced on the domain
+  std::optional<RunAnnouncement> run_;                             ///< this process's run, as its holder announced it
+  std::set<std::tuple<Role, int, std::uint32_t>> statuses_heard_;  ///< the live status instances
+  std::string digest_;                                             ///< of this process's scenario (none for kLauncher)
+  std::vector<std::unique_ptr<Reader>> readers_;                   ///< deleted after the listeners are stopped
   std::vector<Reader*> batched_;
   std::vector<const Reader*> listened_;  ///< kListener readers: the reaction runs after them
   std::function<void()> reaction_;
+  std::vector<std::function<void()>> after_pump_;
   std::function<void(const StatusMessage&, const SampleInfo&)> status_hook_;
   std::exception_ptr listener_failure_;
   ShutdownSignals* signals_;

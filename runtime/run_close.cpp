@@ -31,6 +31,39 @@ void stay_until_ended(Node& node, const PeerTable& peers, Role role, EndOf end, 
 
 namespace {
 
+/// Why the judge's word is not that the run completed.
+std::string not_completed(const PeerTable& peers, Role judge, double waited) {
+  const std::string who = role_name(judge, 0);
+  const PeerStatus* p = peers.find(judge, 0);
+  if (const auto failure = peers.failure()) return *failure;
+  if (const auto interruption = peers.interruption()) return *interruption;
+  if (p == nullptr) return fmt::format("this process never heard from the {}", who);
+  if (peers.gone(judge, 0)) {
+    return fmt::format("the {} ({}) left without saying how the run ended{}", who, p->origin,
+                       p->phase == Phase::kLost ? ": its liveliness lapsed" : "");
+  }
+  return fmt::format("the {} ({}) had not said how the run ended within {} s", who, p->origin, waited);
+}
+
+}  // namespace
+
+void confirm_the_run_completed(Node& node) {
+  const Role judge = node.run_info() && node.run_info()->recorder ? Role::kRecorder : Role::kPlant;
+  if (node.role() == judge) return;  // its own status is the run's outcome
+  const PeerTable& peers = node.peers();
+  const double bound = 2.0 * node.liveliness_lease() + 1.0;
+  // A judge whose lease lapsed may be back in a moment (it was frozen, and
+  // its last word comes when it is rediscovered): only its word ends the wait.
+  try {
+    node.wait_until([&] { return peers.finished(judge, 0) || peers.find(judge, 0) == nullptr; }, bound,
+                    [&] { return std::string("no word from the judge"); });
+  } catch (const WatchdogExpired&) {}
+  if (peers.in_phase(judge, 0, {Phase::kDone})) return;
+  throw RunIncomplete(fmt::format("{}: the run did not complete: {}", node.name(), not_completed(peers, judge, bound)));
+}
+
+namespace {
+
 class NodeHost final : public LifecycleHost {
  public:
   NodeHost(Node& node, double timeout) : node_(node), timeout_(timeout) {}
@@ -52,6 +85,7 @@ class NodeHost final : public LifecycleHost {
         return stay_until_ended(node_, node_.peers(), Role::kRecorder, EndOf::kStatus, timeout_);
     }
   }
+  void confirm_the_run_completed() override { dds::confirm_the_run_completed(node_); }
 
  private:
   Node& node_;

@@ -32,8 +32,17 @@ inline void leave_after_the_supervisor(Node& node, const PeerTable& peers, doubl
   stay_until_ended(node, peers, Role::kSupervisor, EndOf::kProcess, timeout);
 }
 
-/// drive() for a node: the node publishes the statuses, and each departure
-/// waits at most `timeout` seconds (the node's --startup-timeout).
+/// Returns if the run completed, else throws RunIncomplete saying why: a
+/// run with a recorder completed when the recorder, which writes its
+/// summary, ended DONE; one without, when the plant did. Waits up to two
+/// leases and a second for that word (it follows the plant's last word by
+/// a moment, or comes when a judge that was frozen is rediscovered); the
+/// judge itself returns at once.
+void confirm_the_run_completed(Node& node);
+
+/// drive() for a node: the node publishes the statuses, each departure
+/// waits at most `timeout` seconds (the node's --startup-timeout), and a
+/// process that was DONE exits as the run ended (confirm_the_run_completed).
 void drive(Node& node, Lifecycle& lifecycle, const Departures& departures, double timeout);
 
 }  // namespace barsim::dds

@@ -8,6 +8,11 @@
 #include "runtime/run_close.hpp"
 
 namespace barsim::supervisor {
+namespace {
+
+constexpr double kFollowPoll = 0.25;  // [s]
+
+}  // namespace
 
 SupervisorNode::SupervisorNode(const dds::NodeOptions& options, const SupervisorOptions& supervisor,
                                dds::ShutdownSignals& signals)
@@ -59,6 +64,9 @@ std::string SupervisorNode::phase_at(std::int64_t step) const {
 
 void SupervisorNode::wait_for_participants() {
   const dds::RunAnnouncement run{node_.run_id(),
+                                 node_.incarnation(),
+                                 dds::wall_clock_ns(),
+                                 scenario_.digest,
                                  node_.origin(),
                                  scenario_.name,
                                  options_.clock,
@@ -85,6 +93,7 @@ void SupervisorNode::wait_for_participants() {
   node_.wait_until(
       [&] {
         fail_if_peer_failed();
+        yield_to_an_earlier_announcement();
         return missing().empty();
       },
       // The plant itself waits up to the startup timeout for the agents.
@@ -94,6 +103,18 @@ void SupervisorNode::wait_for_participants() {
                            2.0 * options_.startup_timeout);
       });
   fmt::print(stderr, "supervisor: everyone is ready; granting {} s ahead\n", static_cast<double>(horizon_steps_) * h_);
+}
+
+void SupervisorNode::yield_to_an_earlier_announcement() const {
+  // Two supervisors given one run id at the same moment both find it free
+  // (run_lobby.hpp): the one that announced later leaves before issuing
+  // anything, as a newcomer would have.
+  const std::optional<dds::RunAnnouncement> holder = node_.holder_of_the_run();
+  if (!holder || holder->incarnation == node_.incarnation()) return;
+  throw dds::PlaceTaken(
+      fmt::format("supervisor: run {} on domain {} is taken: its supervisor is {} (scenario \"{}\"), "
+                  "which announced it first; this process takes no part (give it another --run-id)",
+                  node_.run_id(), options_.domain, holder->supervisor, holder->scenario));
 }
 
 void SupervisorNode::grant(std::int64_t horizon) {
@@ -135,8 +156,10 @@ void SupervisorNode::follow_the_plant() {
     }
     void after_pump() {}
   } turn{*this, ""};
+  // Pumps at least every kFollowPoll: a loss stands a while after it is
+  // noticed (peers.hpp), and nothing wakes the waitset when it does.
   const double bound = 3.0 * options_.step_timeout + options_.startup_timeout;
-  dds::follow(node_, {bound, bound, bound}, turn);
+  dds::follow(node_, {bound, bound, kFollowPoll}, turn);
 }
 
 void SupervisorNode::wait_for_recorder() {

@@ -30,6 +30,8 @@ class SupervisorNode : private dds::Lifecycle {
   std::int64_t step() const override { return plant_step(); }
 
   void wait_for_participants();
+  /// Throws dds::PlaceTaken if another supervisor announced this run id first.
+  void yield_to_an_earlier_announcement() const;
   /// Issues every event effective at or before step horizon, then the grant.
   void grant(std::int64_t horizon);
   void follow_the_plant();

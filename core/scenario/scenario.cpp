@@ -10,6 +10,7 @@
 
 #include "core/control/integral_equilibrium.hpp"
 #include "core/model/units.hpp"
+#include "core/scenario/scenario_digest.hpp"
 #include "core/sim/event_limits.hpp"
 #include "core/sim/projection.hpp"
 
@@ -224,9 +225,19 @@ double read_normal_force(TomlTable& t, const Model& model) {
   return t.has("normal_force_ratio") ? ratio * model.m() * model.g() / 2.0 : force;
 }
 
+/// The [[timeline.<kind>]] tables; more than a run may have are refused.
+std::vector<TomlTable> events_of(TomlTable& timeline, std::string_view kind) {
+  std::vector<TomlTable> tables = timeline.array_of_tables(kind);
+  if (tables.size() > kMaxEventsOfAKind) {
+    timeline.fail(kind, fmt::format("{} {}s: expected at most {} (a run's limit on each kind of event)", tables.size(),
+                                    kind, kMaxEventsOfAKind));
+  }
+  return tables;
+}
+
 std::vector<SetpointEvent> read_setpoints(TomlTable& timeline, const Model& model, double run_end) {
   std::vector<SetpointEvent> out;
-  for (TomlTable& t : timeline.array_of_tables("setpoint")) {
+  for (TomlTable& t : events_of(timeline, "setpoint")) {
     SetpointEvent e;
     e.time = t.number("time", std::nullopt, NumberRange::non_negative());
     e.setpoint.p_W = t.vector3("position", std::nullopt);
@@ -254,7 +265,7 @@ std::vector<SetpointEvent> read_setpoints(TomlTable& timeline, const Model& mode
 
 std::vector<DisturbanceEvent> read_disturbances(TomlTable& timeline, double run_end) {
   std::vector<DisturbanceEvent> out;
-  for (TomlTable& t : timeline.array_of_tables("disturbance")) {
+  for (TomlTable& t : events_of(timeline, "disturbance")) {
     DisturbanceEvent e;
     e.time = t.number("time", std::nullopt, NumberRange::non_negative());
     e.duration = t.number("duration", std::nullopt, NumberRange::positive());
@@ -389,7 +400,8 @@ Scenario parse_scenario_table(const toml::table& root, const std::string& source
   InitialCondition initial = read_initial(top, model, setpoints.front());
   top.reject_unknown_keys();
   if (name.empty()) name = std::filesystem::path(source).stem().string();
-  return Scenario{source, name, description, model, control, simulation, lambda, initial, setpoints, disturbances};
+  return Scenario{source,    name,         description,          model, control, simulation, lambda, initial,
+                  setpoints, disturbances, scenario_digest(root)};
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {

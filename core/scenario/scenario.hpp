@@ -62,6 +62,7 @@ struct Scenario {
   InitialCondition initial;
   std::vector<SetpointEvent> setpoints;  ///< sorted by time; the first at t = 0
   std::vector<DisturbanceEvent> disturbances;
+  std::string digest;  ///< of the file's values (scenario_digest.hpp): two processes of a run compare theirs
 };
 
 /// [analysis] lambda within these [1/s].

@@ -4,6 +4,7 @@
 // that parses is one whose events every process accepts.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 
@@ -21,6 +22,10 @@ inline constexpr double kMaxSetpointPitchDeg = 85.0;
 inline constexpr double kMaxDisturbanceForce = 1e5;
 /// A disturbance acts at most this far from the bar's centre [m].
 inline constexpr double kMaxBarOffset = 1000.0;
+/// A run has at most this many setpoints, and this many disturbances, at
+/// any instants (all at one, if it likes): every process holds them all,
+/// and every one applied is reported to the recorder.
+inline constexpr std::size_t kMaxEventsOfAKind = 10000;
 
 /// What is wrong with an event: the field (as the scenario names it), what
 /// it is, and what was expected.

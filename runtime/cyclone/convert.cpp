@@ -177,17 +177,26 @@ barsim_msg_TimeGrant to_msg(const TimeGrant& g) {
 }
 
 RunAnnouncement from_msg(const barsim_msg_RunInfo& m) {
-  return RunAnnouncement{
-      text(m.run_id),    text(m.supervisor),
-      text(m.scenario),  m.clock == barsim_msg_RUN_CLOCK_REALTIME ? ClockMode::kRealtime : ClockMode::kLockstep,
-      m.control_period,  m.last_step,
-      m.setpoints_total, m.disturbances_total,
-      m.recorder};
+  return RunAnnouncement{text(m.run_id),
+                         m.incarnation,
+                         m.announced_ns,
+                         text(m.scenario_digest),
+                         text(m.supervisor),
+                         text(m.scenario),
+                         m.clock == barsim_msg_RUN_CLOCK_REALTIME ? ClockMode::kRealtime : ClockMode::kLockstep,
+                         m.control_period,
+                         m.last_step,
+                         m.setpoints_total,
+                         m.disturbances_total,
+                         m.recorder};
 }
 
 barsim_msg_RunInfo to_msg(const RunAnnouncement& a) {
   barsim_msg_RunInfo m{};
   m.run_id = c_str(a.run_id);
+  m.incarnation = a.incarnation;
+  m.announced_ns = a.announced_ns;
+  m.scenario_digest = c_str(a.scenario_digest);
   m.supervisor = c_str(a.supervisor);
   m.scenario = c_str(a.scenario);
   m.clock = a.clock == ClockMode::kRealtime ? barsim_msg_RUN_CLOCK_REALTIME : barsim_msg_RUN_CLOCK_LOCKSTEP;

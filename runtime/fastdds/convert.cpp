@@ -232,6 +232,9 @@ TimeGrant from_msg(const wire::TimeGrant& m) {
 wire::RunInfo to_msg(const RunAnnouncement& a) {
   wire::RunInfo m;
   m.run_id(a.run_id);
+  m.incarnation(a.incarnation);
+  m.announced_ns(a.announced_ns);
+  m.scenario_digest(a.scenario_digest);
   m.supervisor(a.supervisor);
   m.scenario(a.scenario);
   m.clock(a.clock == ClockMode::kRealtime ? wire::RUN_CLOCK_REALTIME : wire::RUN_CLOCK_LOCKSTEP);
@@ -244,12 +247,18 @@ wire::RunInfo to_msg(const RunAnnouncement& a) {
 }
 
 RunAnnouncement from_msg(const wire::RunInfo& m) {
-  return RunAnnouncement{
-      m.run_id(),          m.supervisor(),
-      m.scenario(),        m.clock() == wire::RUN_CLOCK_REALTIME ? ClockMode::kRealtime : ClockMode::kLockstep,
-      m.control_period(),  m.last_step(),
-      m.setpoints_total(), m.disturbances_total(),
-      m.recorder()};
+  return RunAnnouncement{m.run_id(),
+                         m.incarnation(),
+                         m.announced_ns(),
+                         m.scenario_digest(),
+                         m.supervisor(),
+                         m.scenario(),
+                         m.clock() == wire::RUN_CLOCK_REALTIME ? ClockMode::kRealtime : ClockMode::kLockstep,
+                         m.control_period(),
+                         m.last_step(),
+                         m.setpoints_total(),
+                         m.disturbances_total(),
+                         m.recorder()};
 }
 
 wire::Progress to_msg(const Progress& p) {

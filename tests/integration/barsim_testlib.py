@@ -89,6 +89,41 @@ force = {force}
 """)
 
 
+class ProcessTestCase(TempDirTestCase):
+    """A test of barsim's processes. dds is the middleware of every process
+    it starts, domain(n) its DDS domain ids (on_each_middleware sets both for
+    each class it makes)."""
+    dds = "cyclone"
+
+    def domain(self, n):
+        return n
+
+    def nodes(self, procs, scenario, domain, out, **kw):
+        """start_nodes with every process on self.dds."""
+        return start_nodes(procs, scenario, domain, out, dds=dict.fromkeys(NODES, self.dds), **kw)
+
+    def node_args(self, program, scenario, domain, *args, **kw):
+        return node_args(program, scenario, domain, *args, dds=self.dds, **kw)
+
+    def barsim_run(self, scenario, out, domain, *extra):
+        """barsim run's arguments, on self.dds and its loopback config."""
+        return [binary("barsim"), "run", str(scenario), "--out", str(out), "--domain", str(domain), "--dds", self.dds,
+                "--dds-config", str(LOOPBACK_CONFIGS[self.dds]), *map(str, extra)]
+
+
+def on_each_middleware(cases, base, **domain_offsets):
+    """One TestCase class per middleware, each running the tests of the mixin
+    `cases` with every process on it: `cases` names its middleware self.dds
+    and its DDS domain ids self.domain(n), n plus the middleware's offset in
+    domain_offsets (cyclone=0, fastdds=60), so that every test keeps a domain
+    of its own. The classes are named after the mixin: "LostProcessCases"
+    gives LostProcessOnCyclone and LostProcessOnFastdds."""
+    name = cases.__name__.removesuffix("Cases")
+    return [type(f"{name}On{dds.capitalize()}", (cases, base),
+                 {"dds": dds, "domain": lambda self, n, offset=offset: n + offset, "__module__": cases.__module__})
+            for dds, offset in domain_offsets.items()]
+
+
 LOOPBACK_CONFIG = SOURCE_DIR / "config" / "cyclonedds-loopback.xml"
 FASTDDS_LOOPBACK_CONFIG = SOURCE_DIR / "config" / "fastdds-loopback.xml"
 LOOPBACK_CONFIGS = {"cyclone": LOOPBACK_CONFIG, "fastdds": FASTDDS_LOOPBACK_CONFIG}
@@ -221,6 +256,18 @@ def wait_for_text(procs, process, text, timeout):
                                  f"{procs.output(process)}")
         time.sleep(0.02)
     raise AssertionError(f"{process.name} did not print {text!r} within {timeout} s:\n{procs.output(process)}")
+
+
+def child_pid(launcher, program, *args):
+    """The PID of barsim run's child running program with args (in /proc)."""
+    for pid in Path(f"/proc/{launcher.pid}/task/{launcher.pid}/children").read_text().split():
+        try:
+            argv = Path(f"/proc/{pid}/cmdline").read_text().split("\0")
+        except FileNotFoundError:
+            continue
+        if argv[0].endswith(program) and all(a in argv for a in args):
+            return int(pid)
+    raise AssertionError(f"barsim run {launcher.pid} has no child {program} {' '.join(args)}")
 
 
 def supervisor_run_id(procs, supervisor, timeout=30):

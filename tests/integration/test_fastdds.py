@@ -1,21 +1,19 @@
 """Fast DDS as barsim's second middleware, with real processes on the
 loopback configs: every process on Fast DDS, and runs that mix the two
 middlewares (started by hand and through barsim run --dds-for), give the
-trajectory of barsim sim byte for byte; a killed agent, a killed plant and
-SIGINT behave on Fast DDS as on Cyclone; a realtime run reports its command
-ages; and no datagram leaves the loopback interface. Each test has its own
-DDS domain id (190-199), bounds every wait and kills what it started."""
+trajectory of barsim sim byte for byte; a realtime run reports its command
+ages; and no datagram leaves the loopback interface. (The fault tests of
+test_faults, test_integrity and test_run_end run on both middlewares.) Each
+test has its own DDS domain id (190-199), bounds every wait and kills what it
+started."""
 import filecmp
 import os
-import re
-import signal
-import time
 import unittest
 from pathlib import Path
 
 from barsim_testlib import (FASTDDS_LOOPBACK_CONFIG, INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, Processes,
-                            binary, node_args, read_json, run, start_nodes, wait_for_text, wait_until_recorded)
-from test_faults import DETECTION_BOUND, LONG_STEPS, FaultTestCase
+                            binary, read_json, run, start_nodes, wait_until_recorded)
+from test_faults import FaultTestCase
 
 QUICK = INTEGRATION_SCENARIOS / "quick.toml"
 EXPERIMENT = SCENARIOS / "experiment.toml"
@@ -121,48 +119,7 @@ class SameTrajectoryTest(FaultTestCase):
         self.assertIn("--dds-for pilot=fastdds: expected ROLE=IMPL", result.stderr)
 
 
-class FastddsFaultTest(FaultTestCase):
-    def test_a_killed_agent_is_named_in_time_and_a_restarted_one_resumes_exactly(self):
-        scenario, out = self.long_scenario(), self.tmp / "out"
-        on_fastdds = dict.fromkeys(ROLES, "fastdds")
-        with Processes(self.tmp) as procs:
-            started = start_nodes(procs, scenario, 196, out, dds=on_fastdds)
-            plant, killed = started["plant"], started["agent2"]
-            wait_until_recorded(procs, started["recorder"], out, 200)
-            os.kill(killed.pid, signal.SIGKILL)
-            killed_at = time.monotonic()
-            del started["agent2"]
-            seen = wait_for_text(procs, plant, "vehicle 2 lost at step", 10)
-            self.assertLess(seen - killed_at, DETECTION_BOUND)
-            match = re.search(rf"vehicle 2 lost at step (\d+): agent {killed.pid}@\S+'s liveliness lapsed",
-                              procs.output(plant))
-            self.assertIsNotNone(match, procs.output(plant))
-            step = int(match.group(1))
-            restarted = procs.start("agent2b", node_args("barsim-uav-agent", scenario, 196, "--vehicle", 2,
-                                                         dds="fastdds"))
-            started["agent2b"] = restarted
-            self.wait_all(procs, started)
-            self.assertIn(f"vehicle 2 rejoined at step {step}: agent {restarted.pid}@", procs.output(plant))
-        summary = self.assert_complete(out, "completed")
-        self.assertEqual(summary["rows"], LONG_STEPS + 1)
-        self.assertEqual([i["kind"] for i in summary["incidents"]], ["lost", "rejoined"])
-        self.assert_same_as_sim(scenario, out)
-
-    def test_a_killed_plant_makes_everyone_exit_with_a_clear_message(self):
-        self.check_a_killed_plant(197, dds="fastdds")
-
-    def test_sigint_to_barsim_run_leaves_a_complete_run_marked_interrupted(self):
-        scenario, out = self.long_scenario(), self.tmp / "run"
-        with Processes(self.tmp) as procs:
-            launcher = procs.start("launcher", [binary("barsim"), "run", str(scenario), "--out", str(out),
-                                                "--domain", "198", "--dds", "fastdds",
-                                                "--dds-config", str(FASTDDS_LOOPBACK_CONFIG), "--no-plots"])
-            wait_until_recorded(procs, launcher, out, 200)
-            os.kill(launcher.pid, signal.SIGINT)
-            self.assertEqual(procs.wait(launcher, 60), 130, procs.output(launcher))
-        summary = self.assert_complete(out, "interrupted")
-        self.assertLess(summary["steps"], LONG_STEPS)
-
+class LoopbackTest(FaultTestCase):
     def test_a_realtime_run_reports_its_command_ages_and_stays_on_loopback(self):
         out = self.tmp / "run"
         sent_before = tx_packets()

@@ -15,9 +15,8 @@ import subprocess
 import time
 import unittest
 
-from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, Processes, TempDirTestCase, binary,
-                            node_args, read_json, run, start_nodes, supervisor_run_id, wait_for_text,
-                            wait_until_recorded)
+from barsim_testlib import (INTEGRATION_SCENARIOS, ProcessTestCase, Processes, binary, on_each_middleware,
+                            read_json, run, supervisor_run_id, wait_for_text, wait_until_recorded)
 
 FAULTS = INTEGRATION_SCENARIOS / "faults.toml"
 QUICK = INTEGRATION_SCENARIOS / "quick.toml"
@@ -42,7 +41,7 @@ def rss_mib(pid):
     return 0.0
 
 
-class IntegrityTestCase(TempDirTestCase):
+class IntegrityTestCase(ProcessTestCase):
     def long_scenario(self, steps=30000):
         return self.write_scenario("long.toml", FAULTS.read_text().replace("duration = 20.0",
                                                                             f"duration = {steps / 100}"))
@@ -78,19 +77,19 @@ class IntegrityTestCase(TempDirTestCase):
             os.kill(process.pid, signal.SIGCONT)
 
 
-class TwoRunsOnOneDomainTest(IntegrityTestCase):
+class TwoRunsOnOneDomainCases:
     def test_two_barsim_runs_on_one_domain_stay_apart(self):
         # Same scenario, same domain, at the same time: each run records its
         # own plant only, adopts only its own agents, and equals barsim sim.
         scenario = self.write_scenario("two.toml", QUICK.read_text().replace("duration = 8.0", "duration = 60.0"))
         outs = [self.tmp / "a", self.tmp / "b"]
         with Processes(self.tmp) as procs:
-            launchers = [procs.start(out.name, [binary("barsim"), "run", str(scenario), "--out", str(out),
-                                                "--domain", "140", "--dds-config", str(LOOPBACK_CONFIG),
-                                                "--no-plots"]) for out in outs]
+            launchers = [procs.start(out.name, self.barsim_run(scenario, out, self.domain(140), "--no-plots"))
+                         for out in outs]
             for launcher in launchers:
                 self.assertEqual(procs.wait(launcher, 180), 0, procs.output(launcher))
-            printed = [re.search(r"barsim run: run (\S+) on domain 140", procs.output(p)).group(1) for p in launchers]
+            printed = [re.search(rf"barsim run: run (\S+) on domain {self.domain(140)}", procs.output(p)).group(1)
+                       for p in launchers]
         self.assertNotEqual(printed[0], printed[1])
         for out, run_id in zip(outs, printed):
             summary = self.assert_complete(out)
@@ -104,23 +103,23 @@ class TwoRunsOnOneDomainTest(IntegrityTestCase):
 
     def test_a_process_without_a_run_id_refuses_when_it_sees_two_runs(self):
         with Processes(self.tmp) as procs:
-            supervisors = [procs.start(f"supervisor{k}", node_args("barsim-supervisor", QUICK, 141, "--no-recorder"))
-                           for k in (1, 2)]
+            supervisors = [procs.start(f"supervisor{k}", self.node_args("barsim-supervisor", QUICK, self.domain(141),
+                                                                        "--no-recorder")) for k in (1, 2)]
             ids = [supervisor_run_id(procs, s) for s in supervisors]
-            plant = procs.start("plant", node_args("barsim-plant", QUICK, 141))
+            plant = procs.start("plant", self.node_args("barsim-plant", QUICK, self.domain(141)))
             self.assertEqual(procs.wait(plant, 30), 2, procs.output(plant))
             message = procs.output(plant)
         pids = {run_id: s.pid for run_id, s in zip(ids, supervisors)}
         first, second = sorted(ids)
-        self.assertRegex(message, rf"plant: two runs on domain 141: {first} \(supervisor {pids[first]}@\S+\) and "
-                                  rf"{second} \(supervisor {pids[second]}@\S+\); pass --run-id")
+        self.assertRegex(message, rf"plant: two runs on domain {self.domain(141)}: {first} \(supervisor "
+                                  rf"{pids[first]}@\S+\) and {second} \(supervisor {pids[second]}@\S+\); pass --run-id")
 
     def test_two_runs_started_by_hand_with_their_run_ids_complete_side_by_side(self):
         outs = {"r1": self.tmp / "r1", "r2": self.tmp / "r2"}
         with Processes(self.tmp) as procs:
             started = {}
             for run_id, out in outs.items():
-                nodes = start_nodes(procs, QUICK, 142, out, common=["--run-id", run_id])
+                nodes = self.nodes(procs, QUICK, self.domain(142), out, common=["--run-id", run_id])
                 started.update({f"{run_id}-{name}": p for name, p in nodes.items()})
             self.wait_all(procs, started)
         for run_id, out in outs.items():
@@ -129,11 +128,77 @@ class TwoRunsOnOneDomainTest(IntegrityTestCase):
             self.assertEqual(summary["incidents"], [])
             self.assert_same_as_sim(QUICK, out)
 
+    def _first_run(self, procs, domain, out, run_id):
+        """A lockstep run by hand with run_id, slowed by agent 2 (5 ms an
+        answer, the trajectory unchanged) so that it lasts about 10 s;
+        returns its processes once it is under way."""
+        started = self.nodes(procs, FAULTS, domain, out, order=("plant", "agent1", "supervisor", "recorder"),
+                             common=["--run-id", run_id])
+        started["agent2"] = procs.start("agent2", self.node_args("barsim-late-agent", FAULTS, domain, "--vehicle", 2,
+                                                                 "--answer-after", 5, "--run-id", run_id))
+        wait_until_recorded(procs, started["recorder"], out, 50)
+        return started
+
+    def assert_untouched(self, out, run_id):
+        """The run is as if alone: its own trajectory, nothing foreign in its summary."""
+        summary = self.assert_complete(out)
+        self.assertEqual(summary["run_id"], run_id)
+        self.assertEqual(summary["incidents"], [])
+        self.assertEqual(summary["rejected"], [])
+        self.assertEqual(summary["rejected_commands"], 0)
+        self.assert_same_as_sim(FAULTS, out)
+
+    def test_a_barsim_run_with_a_run_id_in_use_is_refused_and_the_first_run_is_untouched(self):
+        domain, first, second = self.domain(159), self.tmp / "first", self.tmp / "second"
+        with Processes(self.tmp) as procs:
+            started = self._first_run(procs, domain, first, "taken")
+            holder = started["supervisor"].pid
+            result = run(self.barsim_run(FAULTS, second, domain, "--run-id", "taken", "--no-plots"), timeout=60)
+            self.assertEqual(result.returncode, 2, result)
+            self.assertRegex(result.stderr, rf"barsim run: run taken on domain {domain} is taken: its supervisor is "
+                                            rf"{holder}@\S+")
+            self.assertFalse((second / "summary.json").exists(), "nothing may start")
+            self.wait_all(procs, started)
+        self.assert_untouched(first, "taken")
+
+    def test_processes_started_by_hand_with_a_run_id_in_use_are_refused_and_the_first_run_is_untouched(self):
+        # A second run's five processes, and a plant with another scenario,
+        # all with the first run's id: each finds the id taken within its
+        # announcement window (the agents after waiting two leases for the
+        # agents flying their vehicles, which might be dead) and exits 2
+        # naming the run, the domain and who holds it.
+        domain, first, second = self.domain(160), self.tmp / "first", self.tmp / "second"
+        other = self.write_scenario("other.toml", FAULTS.read_text().replace("kp_x = 2.0", "kp_x = 2.1"))
+        with Processes(self.tmp) as procs:
+            started = self._first_run(procs, domain, first, "taken")
+            holders = {name: started[name].pid for name in ("plant", "agent1", "agent2", "supervisor", "recorder")}
+            newcomers = self.nodes(procs, FAULTS, domain, second, common=["--run-id", "taken"])
+            newcomers["plant with another scenario"] = procs.start(
+                "other-plant", self.node_args("barsim-plant", other, domain, "--run-id", "taken"))
+            begin = time.monotonic()
+            for name, p in newcomers.items():
+                self.assertEqual(procs.wait(p, 30), 2, f"{name}:\n{procs.output(p)}")
+            self.assertLess(time.monotonic() - begin, 2 * LEASE + 1.0 + 5.0, procs.every_output())
+            said = {name: procs.output(p) for name, p in newcomers.items()}
+            self.wait_all(procs, started)
+        taken = rf"run taken on domain {domain} is taken"
+        self.assertRegex(said["supervisor"], rf"{taken}: its supervisor is {holders['supervisor']}@\S+")
+        self.assertRegex(said["plant"], rf"{taken}: its plant is {holders['plant']}@\S+")
+        self.assertRegex(said["recorder"], rf"{taken}: its recorder is {holders['recorder']}@\S+")
+        for vehicle in (1, 2):
+            self.assertRegex(said[f"agent{vehicle}"], rf"{taken}: its vehicle {vehicle} is flown by agent "
+                                                      rf"{holders[f'agent{vehicle}']}@\S+ \(still live after 3 s\)")
+        self.assertRegex(said["plant with another scenario"],
+                         rf"plant: the supervisor of run taken \({holders['supervisor']}@\S+\) runs scenario digest = "
+                         r"[0-9a-f]{16}, but this process has scenario digest = [0-9a-f]{16}")
+        self.assertFalse((second / "summary.json").exists())
+        self.assert_untouched(first, "taken")
+
     def test_processes_without_a_run_id_join_the_one_run_on_the_domain(self):
         out = self.tmp / "out"
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, QUICK, 143, out, order=("agent1", "recorder", "plant", "agent2",
-                                                                  "supervisor"))
+            started = self.nodes(procs, QUICK, self.domain(143), out,
+                                 order=("agent1", "recorder", "plant", "agent2", "supervisor"))
             run_id = supervisor_run_id(procs, started["supervisor"])
             self.wait_all(procs, started)
             for name in ["plant", "agent1", "agent2", "recorder"]:
@@ -141,11 +206,11 @@ class TwoRunsOnOneDomainTest(IntegrityTestCase):
         self.assertEqual(self.assert_complete(out)["run_id"], run_id)
 
 
-class StalledProcessTest(IntegrityTestCase):
+class StalledProcessCases:
     def test_a_stalled_recorder_loses_no_row_and_the_run_pauses_for_it(self):
         scenario, out = self.long_scenario(), self.tmp / "out"
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, scenario, 144, out)
+            started = self.nodes(procs, scenario, self.domain(144), out)
             wait_until_recorded(procs, started["recorder"], out, 200)
             self.freeze(started["recorder"])
             self.wait_all(procs, started)
@@ -174,7 +239,7 @@ class StalledProcessTest(IntegrityTestCase):
         # trajectory equals barsim sim's.
         scenario, out = self.long_scenario(), self.tmp / "out"
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, scenario, 156, out)
+            started = self.nodes(procs, scenario, self.domain(156), out)
             for rows_before in (200, 9000, 18000, 29000):
                 wait_until_recorded(procs, started["recorder"], out, rows_before)
                 self.freeze(started["recorder"], LEASE)
@@ -187,7 +252,7 @@ class StalledProcessTest(IntegrityTestCase):
     def test_a_recorder_stalled_in_a_realtime_run_loses_no_row(self):
         out = self.tmp / "out"
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, FAULTS, 145, out, clock="realtime", common=["--duration", 6])
+            started = self.nodes(procs, FAULTS, self.domain(145), out, clock="realtime", common=["--duration", 6])
             wait_until_recorded(procs, started["recorder"], out, 100)
             self.freeze(started["recorder"], 2.0)
             self.wait_all(procs, started)
@@ -201,7 +266,7 @@ class StalledProcessTest(IntegrityTestCase):
         # recorder (its socket holds them); 5 s leaves about 400 that cannot.
         out = self.tmp / "out"
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, FAULTS, 146, out, clock="realtime", common=["--duration", 8],
+            started = self.nodes(procs, FAULTS, self.domain(146), out, clock="realtime", common=["--duration", 8],
                                   extra={"plant": ["--recording-buffer", 256]})
             wait_until_recorded(procs, started["recorder"], out, 100)
             self.freeze(started["recorder"], 5.0)
@@ -219,8 +284,9 @@ class StalledProcessTest(IntegrityTestCase):
         self.assertIn("plant: error: plant: the recording is not complete: the plant dropped states of steps",
                       outputs["plant"])
         summary = read_json(out / "summary.json")
-        self.assertTrue(summary["status"].startswith("failed: the recording misses the rows of steps"),
-                        summary["status"])
+        # The recorder writes the run on the plant's last word, which says why.
+        self.assertTrue(summary["status"].startswith("failed: plant: the recording is not complete: the plant "
+                                                     "dropped states of steps"), summary["status"])
         missing = summary["missing_rows"]
         # Rows first-1 .. last need a lost state, unless the recorder had them
         # before the plant knew (its confirmations lag what it has received).
@@ -239,7 +305,7 @@ class StalledProcessTest(IntegrityTestCase):
         # rows are in its own directory): the run fails after the timeout.
         scenario, out = self.long_scenario(), self.tmp / "out"
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, scenario, 155, out, extra={"plant": ["--rejoin-timeout", 2]})
+            started = self.nodes(procs, scenario, self.domain(155), out, extra={"plant": ["--rejoin-timeout", 2]})
             wait_until_recorded(procs, started["recorder"], out, 200)
             os.kill(started.pop("recorder").pid, signal.SIGKILL)
             killed = time.monotonic()
@@ -256,7 +322,7 @@ class StalledProcessTest(IntegrityTestCase):
     def test_a_frozen_agent_rejoins_and_the_run_stays_exact(self):
         scenario, out = self.long_scenario(), self.tmp / "out"
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, scenario, 147, out)
+            started = self.nodes(procs, scenario, self.domain(147), out)
             wait_until_recorded(procs, started["recorder"], out, 200)
             self.freeze(started["agent2"])
             self.wait_all(procs, started)
@@ -272,7 +338,7 @@ class StalledProcessTest(IntegrityTestCase):
     def test_a_frozen_plant_that_resumes_after_the_others_left_ends_at_once(self):
         scenario, out = self.long_scenario(), self.tmp / "out"
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, scenario, 148, out)
+            started = self.nodes(procs, scenario, self.domain(148), out)
             plant = started.pop("plant")
             wait_until_recorded(procs, started["recorder"], out, 200)
             os.kill(plant.pid, signal.SIGSTOP)
@@ -300,7 +366,7 @@ class StalledProcessTest(IntegrityTestCase):
         out.mkdir()
         (out / "trajectory.csv").symlink_to("/dev/full")
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, scenario, 158, out, step_timeout=20)
+            started = self.nodes(procs, scenario, self.domain(158), out, step_timeout=20)
             recorder, plant = started["recorder"], started["plant"]
             self.assertEqual(procs.wait(recorder, 60), 1, procs.output(recorder))
             failed_at = time.monotonic()
@@ -318,11 +384,12 @@ class StalledProcessTest(IntegrityTestCase):
         # waits for the dead one's lease instead of being refused.
         scenario, out = self.long_scenario(), self.tmp / "out"
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, scenario, 149, out)
+            started = self.nodes(procs, scenario, self.domain(149), out)
             wait_until_recorded(procs, started["recorder"], out, 200)
             killed = started.pop("agent2")
             os.kill(killed.pid, signal.SIGKILL)
-            started["agent2b"] = procs.start("agent2b", node_args("barsim-uav-agent", scenario, 149, "--vehicle", 2))
+            started["agent2b"] = procs.start("agent2b", self.node_args("barsim-uav-agent", scenario, self.domain(149),
+                                                                        "--vehicle", 2))
             self.wait_all(procs, started)
             replacement = procs.output(started["agent2b"])
         self.assertNotIn("refused", replacement)
@@ -332,56 +399,46 @@ class StalledProcessTest(IntegrityTestCase):
         self.assertIn(f"agent {started['agent2b'].pid}@", summary["incidents"][1]["message"])
 
 
-class OneValidationTest(IntegrityTestCase):
+class OneValidationCases:
     def test_a_setpoint_the_agents_would_refuse_is_refused_at_parse_time(self):
         scenario = self.write_scenario("far.toml", FAULTS.read_text().replace("position = [0.3, 0.0, 0.6]",
                                                                               "position = [1500.0, 0.0, 0.6]"))
         self.assertIn("1500.0", scenario.read_text())
-        for command in (["sim"], ["run", "--domain", "150", "--dds-config", str(LOOPBACK_CONFIG)]):
-            out = self.tmp / command[0]
-            result = run([binary("barsim"), *command, str(scenario), "--out", str(out), "--no-plots"])
+        sim, out = self.tmp / "sim", self.tmp / "run"
+        for out, command in ((sim, [binary("barsim"), "sim", str(scenario), "--out", str(sim), "--no-plots"]),
+                             (out, self.barsim_run(scenario, out, self.domain(150), "--no-plots"))):
+            result = run(command)
             self.assertEqual(result.returncode, 2, result)
             self.assertRegex(result.stderr, r"far\.toml:\d+: timeline\.setpoint\[1\]\.position = \[1500\.0, 0\.0, "
                                             r"0\.6\] is invalid: expected within 1000 m")
             self.assertFalse(out.exists(), "nothing may start")
 
-    def test_an_agent_that_refuses_a_setpoint_the_run_needs_ends_the_run_at_once(self):
-        # The supervisor's copy of the scenario moves setpoint 2; the agents'
-        # copies do not: they refuse the supervisor's setpoint 2, and the run
-        # ends with that reason as soon as it needs it, not a step timeout later.
-        # A 2 s horizon, so that the grant that counts setpoint 2 (at 10 s)
-        # comes in the middle of the run (the default 10 s counts it in the first).
-        agents = FAULTS
+    def test_a_supervisor_with_another_scenario_file_is_refused_before_the_run_starts(self):
+        # The supervisor's copy of the scenario moves setpoint 2; the others'
+        # copies do not. Each process compares the scenario digest the
+        # supervisor announces with its own file's: they refuse the run before
+        # its first step (before: the agents refused setpoint 2 when the run
+        # needed it, mid-run), naming both digests, and no row is written.
+        # Which of them says it first is a race; every one ends non-zero.
         supervisor = self.write_scenario("faults.toml", FAULTS.read_text().replace("position = [0.3, 0.0, 0.6]",
                                                                                     "position = [0.4, 0.0, 0.6]"))
+        # They leave no word in the run (it might be another's that took the
+        # id): the supervisor fails once it has waited for them (twice its
+        # --startup-timeout).
         out = self.tmp / "out"
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, agents, 151, out, order=("plant", "agent1", "agent2", "recorder"),
-                                  step_timeout=20)
-            started.update(start_nodes(procs, supervisor, 151, out, order=("supervisor",),
-                                       extra={"supervisor": ["--horizon", "2"]}, step_timeout=20))
-            wait_for_text(procs, started["agent1"], "rejected setpoint 2", 60)
-            begin = time.monotonic()
+            started = self.nodes(procs, FAULTS, self.domain(151), out, order=("plant", "agent1", "agent2", "recorder"))
+            started.update(self.nodes(procs, supervisor, self.domain(151), out, order=("supervisor",),
+                                      startup_timeout=5))
             statuses = {name: procs.wait(p, 60) for name, p in started.items()}
-            elapsed = time.monotonic() - begin
             outputs = {name: procs.output(p) for name, p in started.items()}
-        self.assertEqual(set(statuses.values()), {1}, outputs)
-        refusal = r"setpoint 2 was refused: it differs from this process's scenario: position \(0\.4, 0, 0\.6\) " \
-                  r"instead of \(0\.3, 0, 0\.6\); the run cannot go on without it \(state (\d+) waits for it\): " \
-                  r"stopping the run"
-        found = [re.search(refusal, outputs[a]) for a in ("agent1", "agent2")]
-        self.assertTrue(any(found), outputs)
-        waiting = int(next(m for m in found if m).group(1))
-        self.assertLess(elapsed, 10.0)  # at once: the run does not wait out the 20 s step timeout
-        summary = read_json(out / "summary.json")
-        self.assertIn("setpoint 2 was refused", summary["status"])
-        self.assertLess(waiting, 1000)  # the grant that counts setpoint 2 comes before its step
-        self.assertGreater(waiting, 0)
-        self.assertEqual(summary["rows"], waiting)  # every row before the state that waited for it
-        self.assertEqual(summary["steps"], waiting - 1)
-        rejected = summary["rejected"]
-        self.assertEqual({(r["by"], r["kind"], r["sequence"]) for r in rejected},
-                         {("agent 1", "setpoint", 2), ("agent 2", "setpoint", 2)})
+        mismatch = (r": the supervisor of run \S+ \(\d+@\S+\) runs scenario digest = [0-9a-f]{16}, but this process "
+                    r"has scenario digest = [0-9a-f]{16}: start every process with the same scenario and options")
+        for name in ("plant", "agent1", "agent2", "recorder"):
+            self.assertEqual(statuses[name], 2, outputs[name])
+            self.assertRegex(outputs[name], mismatch)
+        self.assertEqual(statuses["supervisor"], 1, outputs["supervisor"])
+        self.assertFalse((out / "summary.json").exists(), "no step may run")
 
 
 class BoundedMemoryTest(IntegrityTestCase):
@@ -415,13 +472,16 @@ class BoundedMemoryTest(IntegrityTestCase):
         self.assertEqual(summary["status"], "interrupted")
         self.assertGreater(summary["steps"], 1_000_000)
 
+
+
+class RunMemoryCases:
     def _recorder_peak(self, steps, domain):
         """The recorder's peak memory [MiB] over a lockstep run of steps, watched from /proc."""
         scenario = self.write_scenario(f"run{steps}.toml", QUICK.read_text().replace("duration = 8.0",
                                                                                     f"duration = {steps / 100}"))
         out = self.tmp / f"out{steps}"
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, scenario, domain, out)
+            started = self.nodes(procs, scenario, domain, out)
             recorder, peak = started["recorder"], 0.0
             deadline = time.monotonic() + 300
             while recorder.poll() is None and time.monotonic() < deadline:
@@ -436,13 +496,12 @@ class BoundedMemoryTest(IntegrityTestCase):
         # window of states (the plant runs at most 8192 states ahead of it);
         # 120,000 more rows at the 117 B a row that a per-row summary costs
         # would be 13 MiB more.
-        short, long = self._recorder_peak(40000, 152), self._recorder_peak(160000, 153)
+        short, long = self._recorder_peak(40000, self.domain(152)), self._recorder_peak(160000, self.domain(153))
         self.assertLess(long - short, 2.0, f"{short:.1f} MiB for 40,000 steps, {long:.1f} MiB for 160,000")
 
     def test_barsim_run_reports_each_processes_peak_memory(self):
         out = self.tmp / "out"
-        result = run([binary("barsim"), "run", str(QUICK), "--out", str(out), "--domain", "154", "--dds-config",
-                      str(LOOPBACK_CONFIG), "--quiet", "--no-plots"])
+        result = run(self.barsim_run(QUICK, out, self.domain(154), "--quiet", "--no-plots"))
         self.assertEqual(result.returncode, 0, result)
         processes = read_json(out / "summary.json")["processes"]
         self.assertEqual(set(processes), {"plant", "agent 1", "agent 2", "supervisor", "recorder"})
@@ -451,6 +510,14 @@ class BoundedMemoryTest(IntegrityTestCase):
             self.assertGreater(p["max_rss_mib"], 1.0, name)
             self.assertLess(p["max_rss_mib"], 64.0, name)
 
+
+TwoRunsOnOneDomainOnCyclone, TwoRunsOnOneDomainOnFastdds = on_each_middleware(
+    TwoRunsOnOneDomainCases, IntegrityTestCase, cyclone=0, fastdds=60)
+StalledProcessOnCyclone, StalledProcessOnFastdds = on_each_middleware(StalledProcessCases, IntegrityTestCase,
+                                                                      cyclone=0, fastdds=60)
+OneValidationOnCyclone, OneValidationOnFastdds = on_each_middleware(OneValidationCases, IntegrityTestCase,
+                                                                    cyclone=0, fastdds=60)
+RunMemoryOnCyclone, RunMemoryOnFastdds = on_each_middleware(RunMemoryCases, IntegrityTestCase, cyclone=0, fastdds=60)
 
 if __name__ == "__main__":
     unittest.main()

@@ -100,10 +100,7 @@ std::optional<int> ChildProcess::poll_exit() {
   if (status_) return status_;
   int raw = 0;
   rusage usage{};
-  if (wait4(pid_, &raw, WNOHANG, &usage) == pid_) {
-    status_ = exit_status(raw);
-    max_rss_kib_ = usage.ru_maxrss;
-  }
+  if (wait4(pid_, &raw, WNOHANG, &usage) == pid_) ended(raw, usage);
   return status_;
 }
 
@@ -112,10 +109,15 @@ int ChildProcess::wait() {
     int raw = 0;
     rusage usage{};
     while (wait4(pid_, &raw, 0, &usage) < 0 && errno == EINTR) {}
-    status_ = exit_status(raw);
-    max_rss_kib_ = usage.ru_maxrss;
+    ended(raw, usage);
   }
   return *status_;
+}
+
+void ChildProcess::ended(int raw, const ::rusage& usage) {
+  status_ = exit_status(raw);
+  if (WIFSIGNALED(raw)) killed_by_ = WTERMSIG(raw);
+  max_rss_kib_ = usage.ru_maxrss;
 }
 
 void ChildProcess::signal(int signo) {

@@ -4,6 +4,7 @@
 // stopped by PID.
 #pragma once
 
+#include <sys/resource.h>
 #include <sys/types.h>
 
 #include <deque>
@@ -32,6 +33,8 @@ class ChildProcess {
   void drain(const std::function<void(const std::string&, const std::string&)>& sink);
   /// The exit status once the child ended (128 + signal when killed by one).
   std::optional<int> poll_exit();
+  /// The signal that ended the child, if one did (it did not exit by itself).
+  std::optional<int> killed_by() const { return killed_by_; }
   bool running() const { return !status_.has_value(); }
   std::optional<int> status() const { return status_; }
   /// Its peak resident memory [KiB], once it ended.
@@ -44,6 +47,9 @@ class ChildProcess {
   int wait();
 
  private:
+  /// Records how it ended, from wait4's status and usage.
+  void ended(int raw, const ::rusage& usage);
+
   std::string name_;
   pid_t pid_ = -1;
   int fd_ = -1;
@@ -51,6 +57,7 @@ class ChildProcess {
   std::string partial_;
   std::deque<std::string> tail_;
   std::optional<int> status_;
+  std::optional<int> killed_by_;
   long max_rss_kib_ = 0;
 };
 

@@ -9,17 +9,23 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
+#include <set>
+#include <thread>
 
 #include "core/run/run_recorder.hpp"
 #include "core/run/run_summary.hpp"
+#include "runtime/lifecycle.hpp"
 #include "runtime/main_support.hpp"
 #include "runtime/node.hpp"
 #include "runtime/peers.hpp"
 #include "runtime/realtime.hpp"
 #include "runtime/run_identity.hpp"
+#include "runtime/run_lobby.hpp"
 #include "tools/barsim/child_process.hpp"
 #include "tools/barsim/commands.hpp"
 #include "tools/barsim/progress_line.hpp"
@@ -60,17 +66,23 @@ std::map<std::string, dds::Middleware> middlewares_for(const RunOptions& o, cons
   return chosen;
 }
 
-/// What the launcher sees of its run on the status topic.
+/// What the launcher sees of its run on the status topic, and of the runs
+/// announced on its domain.
 class RunMonitor {
  public:
   RunMonitor(const dds::NodeOptions& node, const std::filesystem::path& config)
       : participant_(
             dds::open_participant({node.domain, dds::read_middleware_config(config, dds::chosen_middleware(node)), 0.0,
                                    dds::chosen_middleware(node), dds::node_security(node, dds::Role::kLauncher, 0)})),
+        runs_(participant_->create_reader(
+            dds::kRunTopic, {.wake = dds::Wake::kBatch, .state_changes = true},
+            [this](const dds::RunAnnouncement& m, const dds::SampleInfo& info) { lobby_.update(m, info); })),
         statuses_(joined(*participant_, node.run_id)
-                      .create_reader(dds::kStatusTopic, {.wake = dds::Wake::kBatch},
+                      .create_reader(dds::kStatusTopic, {.wake = dds::Wake::kBatch, .state_changes = true},
                                      [this](const dds::StatusMessage& m, const dds::SampleInfo& info) {
                                        peers_.update(m, info);
+                                       if (info.alive) heard_.insert(m.incarnation);
+                                       if (!info.alive) heard_.erase(m.incarnation);
                                        if (m.role == dds::Role::kSupervisor && m.message.starts_with("phase: ")) {
                                          phase_ = m.message.substr(7);
                                        }
@@ -79,8 +91,33 @@ class RunMonitor {
             participant_->create_reader(dds::kProgressTopic, {.wake = dds::Wake::kBatch},
                                         [this](const dds::Progress& m, const dds::SampleInfo&) { step_ = m.step; })) {}
   void poll() {
+    runs_->take();
     statuses_->take();
     progress_->take();
+  }
+  /// Throws PlaceTaken if a run with this id is under way on the domain (its
+  /// supervisor announced it, or its processes are there), once discovery
+  /// has heard every writer it matched for a while (runtime/node.cpp).
+  void refuse_a_run_id_in_use(const dds::NodeOptions& node, const dds::ShutdownSignals& signals) {
+    dds::DiscoveryWait discovery;
+    const dds::Watchdog bound(node.startup_timeout);
+    for (;;) {
+      poll();
+      const std::int32_t heard = static_cast<std::int32_t>(lobby_.announcements() + heard_.size());
+      if (discovery.settled(runs_->matched() + statuses_->matched(), heard)) break;
+      if (bound.expired() || signals.received() != 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    const auto taken = [&](const std::string& why) {
+      return dds::PlaceTaken(
+          fmt::format("barsim run: run {} on domain {} is taken: {}; give another --run-id, or none "
+                      "for a new run",
+                      node.run_id, node.domain, why));
+    };
+    if (const auto holder = lobby_.holder(node.run_id)) {
+      throw taken(fmt::format("its supervisor is {} (scenario \"{}\")", holder->supervisor, holder->scenario));
+    }
+    if (peers_.anyone_present()) throw taken("its processes are on the domain, without a supervisor");
   }
   std::int64_t plant_step() const { return step_; }
   bool plant_running() const {
@@ -94,7 +131,10 @@ class RunMonitor {
     return participant;
   }
   std::unique_ptr<dds::Participant> participant_;
-  dds::PeerTable peers_;  ///< before the readers: their handlers use it
+  dds::RunLobby lobby_;  ///< before the readers: their handlers use them
+  dds::PeerTable peers_;
+  std::set<std::uint32_t> heard_;      ///< the live status instances, by incarnation
+  std::unique_ptr<dds::Reader> runs_;  ///< the lobby
   std::unique_ptr<dds::Reader> statuses_;
   std::unique_ptr<dds::Reader> progress_;
   std::int64_t step_ = -1;
@@ -129,11 +169,61 @@ void complete_summary(nlohmann::json& summary, const RunOptions& o, const Stabil
   summary["processes"] = processes;
 }
 
+/// A child that died by a signal barsim run did not send, as the run's
+/// failure: "agent 2 (4312@host) died at step 2250: killed by signal 9 (SIGKILL)".
+std::string died(const ChildProcess& child, std::int64_t step) {
+  const std::string origin = dds::process_origin();
+  const int signo = *child.killed_by();
+  const char* abbreviation = sigabbrev_np(signo);
+  return fmt::format("{} ({}@{}) died{}: killed by signal {} (SIG{})", child.name(), child.pid(),
+                     origin.substr(origin.find('@') + 1), step >= 0 ? fmt::format(" at step {}", step) : "", signo,
+                     abbreviation != nullptr ? abbreviation : "?");
+}
+
+/// Stops the run's processes: SIGTERM to all but the recorder, then the
+/// recorder once it had a moment to collect every state the plant sent.
+void stop_the_run(std::vector<ChildProcess*>& children,
+                  const std::function<void(const std::string&, const std::string&)>& sink) {
+  std::vector<ChildProcess*> recorder, others;
+  for (ChildProcess* c : children) (c->name() == kRecorder ? recorder : others).push_back(c);
+  stop_children(others, 10.0);
+  for (ChildProcess* c : others) c->drain(sink);
+  if (!wait_for_children(recorder, 5.0)) stop_children(recorder, 10.0);
+  for (ChildProcess* c : recorder) c->drain(sink);
+}
+
+/// A run that failed is never "completed" or "interrupted" in its summary:
+/// barsim run's own reason (a child that died, no progress) replaces the
+/// recorder's word, and a death is listed with the incidents.
+void fail_the_summary(nlohmann::json& summary, const std::optional<std::string>& failure, const ChildProcess* failed,
+                      std::int64_t step, const Scenario& s) {
+  const std::string said = summary["status"].get<std::string>();
+  if (!failure && failed != nullptr && said != "completed") return;  // the run failed as its processes said
+  const std::string why =
+      failure
+          ? *failure
+          : fmt::format("{} exited with status {}{}", failed != nullptr ? failed->name() : "a process",
+                        failed != nullptr ? *failed->status() : 1,
+                        failed != nullptr && !failed->last_lines().empty() ? ": " + failed->last_lines().back() : "");
+  summary["status"] = "failed: " + why;
+  if (failed != nullptr && failed->killed_by()) {
+    const int vehicle = failed->name().starts_with("agent ") ? std::stoi(failed->name().substr(6)) : 0;
+    summary["incidents"].push_back(
+        {{"kind", "died"},
+         {"step", std::max<std::int64_t>(step, 0)},
+         {"t", static_cast<double>(std::max<std::int64_t>(step, 0)) * s.simulation.control_period},
+         {"vehicle", vehicle},
+         {"latency_s", 0.0},
+         {"message", why}});
+  }
+}
+
 }  // namespace
 
 int run(const RunOptions& options) {
   RunOptions o = options;
-  if (o.node.run_id = dds::given_run_id(options.node); o.node.run_id.empty()) o.node.run_id = dds::new_run_id();
+  const bool run_id_given = !(o.node.run_id = dds::given_run_id(options.node)).empty();
+  if (!run_id_given) o.node.run_id = dds::new_run_id();
   Scenario s = dds::load_node_scenario(o.node);
   const std::optional<StabilityVerdict> stability = stability_gate(s, o.allow_unstable, "run");
   if (!stability) return kExitRefusedUnstable;
@@ -141,9 +231,7 @@ int run(const RunOptions& options) {
   const std::string given_config = dds::given_middleware_config(o.node);
   const std::filesystem::path config = std::filesystem::absolute(dds::middleware_config_path(o.node));
   dds::read_middleware_config(config, dds::chosen_middleware(o.node));  // fail early and clearly
-  std::filesystem::create_directories(o.out / "logs");
-  std::filesystem::remove(o.out / "summary.json");
-  if (o.secure && dds::given_security(o.node).empty()) {  // the run's own identities
+  if (o.secure && dds::given_security(o.node).empty()) {                // the run's own identities
     o.node.security = std::filesystem::absolute(o.out / "security");
     make_security_directory(o.node.security, 30, o.node.domain);
   }
@@ -152,6 +240,10 @@ int run(const RunOptions& options) {
   dds::NodeOptions monitor_options = o.node;
   monitor_options.rt_priority = 0;  // barsim run's own participant carries no step
   RunMonitor monitor(monitor_options, config);
+  // Before the run directory is touched: it may be the run's that holds the id.
+  if (run_id_given) monitor.refuse_a_run_id_in_use(o.node, signals);  // a new random one is nobody's
+  std::filesystem::create_directories(o.out / "logs");
+  std::filesystem::remove(o.out / "summary.json");
   if (!o.quiet) fmt::print(stderr, "barsim run: run {} on domain {}\n", o.node.run_id, o.node.domain);
 
   const std::vector<ChildSpec> specs{
@@ -199,6 +291,7 @@ int run(const RunOptions& options) {
   auto last_progress = started;
   std::int64_t last_step = -2;
   ChildProcess* failed = nullptr;
+  std::optional<std::string> failure;  ///< why barsim run itself ended the run (a death, a stall)
   int status = kExitOk;
 
   for (;;) {
@@ -224,19 +317,24 @@ int run(const RunOptions& options) {
         all_done = false;
       } else if (*exit != 0 && failed == nullptr) {
         failed = c;
+        if (c->killed_by()) failure = died(*c, monitor.plant_step());
       }
     }
     if (signals.received() != 0) {
       progress.finish();
       fmt::print(stderr, "barsim run: stopping on signal {}\n", signals.received());
-      // The recorder last, so that it collects every state the plant sent.
-      std::vector<ChildProcess*> recorder, others;
-      for (ChildProcess* c : children) (c->name() == kRecorder ? recorder : others).push_back(c);
-      stop_children(others, 10.0);
-      for (ChildProcess* c : others) c->drain(sink);
-      if (!wait_for_children(recorder, 5.0)) stop_children(recorder, 10.0);
-      for (ChildProcess* c : recorder) c->drain(sink);
+      stop_the_run(children, sink);
       status = kExitInterrupted;
+      break;
+    }
+    if (failure) {
+      // A child that died cannot end its part: nobody restarts it here
+      // (docs/runtime.md, "barsim run"), so the run ends now, not after the
+      // plant's --rejoin-timeout.
+      progress.finish();
+      fmt::print(stderr, "barsim run: {}; stopping the others\n", *failure);
+      stop_the_run(children, sink);
+      status = kExitFailure;
       break;
     }
     if (failed != nullptr) {
@@ -255,7 +353,8 @@ int run(const RunOptions& options) {
     if (all_done) break;
     if (std::chrono::duration<double>(now - last_progress).count() > stall_bound) {
       progress.finish();
-      fmt::print(stderr, "barsim run: no progress for {} s; stopping every process\n", stall_bound);
+      failure = fmt::format("barsim run: no progress for {} s; stopped every process", stall_bound);
+      fmt::print(stderr, "{}\n", *failure);
       stop_children(children, 5.0);
       status = kExitFailure;
       break;
@@ -271,7 +370,6 @@ int run(const RunOptions& options) {
       return kExitFailure;
     }
     complete_summary(summary, o, *stability, owned, middleware_of);
-    write_json_file(o.out / "summary.json", summary);
     // Every process may have exited 0 and the run still not be whole.
     const bool whole =
         summary["status"] == "completed" && summary["steps"] == s.simulation.steps() && summary["missing_rows"].empty();
@@ -279,6 +377,9 @@ int run(const RunOptions& options) {
       fmt::print(stderr, "barsim run: every process exited 0, but the run directory does not hold the whole run\n");
       status = kExitFailure;
     }
+    // The verdict printed, summary.json's status and the exit status agree.
+    if (status == kExitFailure) fail_the_summary(summary, failure, failed, monitor.plant_step(), s);
+    write_json_file(o.out / "summary.json", summary);
     if (!o.quiet || status != kExitOk) {
       fmt::print("barsim run: run {} {} ({} steps, {:.0f} steps/s, {:.3f} s wall); wrote {}\n", o.node.run_id,
                  summary["status"].get<std::string>(), summary["steps"].get<std::int64_t>(),

@@ -1,4 +1,4 @@
-// barsim-inject SCENARIO --what commands|setpoints|disturbances|mute-agent|race [--at-step K] [--vehicle N]
+// barsim-inject SCENARIO --what commands|setpoints|disturbances|mute-agent|dying-agent|race [--at-step K] [--vehicle N]
 //               [--for SECONDS] [--security-role ROLE] [node options]
 //
 // A test tool, not part of barsim: a stray publisher on a run's topics, as a
@@ -9,7 +9,11 @@
 // one was refused, counted, and left the run unchanged. `--what mute-agent`
 // is an agent for vehicle N that says READY, matches both streams and never
 // answers a state (a bridge hung after it was given its vehicle); it leaves
-// when the plant has ended. `--what race` is a stranger who knows the
+// when the plant has ended. `--what dying-agent` is an agent for vehicle N
+// that answers every state with the vehicle's hover thrust u_j* and, once
+// its answer to the final state is acknowledged, dies (SIGKILL) without
+// reporting the end of its part (a bridge that crashes on its way out).
+// `--what race` is a stranger who knows the
 // protocol: it answers every state with commands of its own, the agents'
 // incarnations copied from barsim/assignment (what a run without DDS
 // Security cannot tell from its agents'; docs/security.md).
@@ -17,6 +21,7 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <csignal>
 #include <cstdio>
 #include <limits>
 #include <optional>
@@ -95,7 +100,7 @@ std::vector<Injection> bad_disturbances(double t, std::uint32_t total) {
   return {{"non-finite values", disturbance(1, t, kNaN)}, {"is not in this run", disturbance(total + 1, t, 20.0)}};
 }
 
-enum class Target { kCommands, kSetpoints, kDisturbances, kMuteAgent, kRace };
+enum class Target { kCommands, kSetpoints, kDisturbances, kMuteAgent, kRace, kDyingAgent };
 
 /// A stranger racing the agents: for every state it sees, commands for both
 /// vehicles (each on its topic) with no thrust, the incarnations copied from
@@ -136,27 +141,89 @@ void race(const dds::NodeOptions& options, double seconds, dds::ShutdownSignals&
   fmt::print("inject: sent {} commands\n", sent);
 }
 
+/// An agent of the run for the vehicle, ready and matched, that answers
+/// nothing by itself.
+class StandInAgent {
+ public:
+  StandInAgent(const dds::NodeOptions& options, int vehicle, dds::ShutdownSignals& signals, const char* what)
+      : scenario_(dds::load_node_scenario(options)),
+        vehicle_(vehicle),
+        node_(options, signals, dds::Role::kAgent, vehicle, fmt::format("{} agent {}", what, vehicle)),
+        commands_(node_.participant(), dds::command_topic(vehicle)),
+        descriptions_(node_.participant(), dds::kVehicleTopic) {
+    const int index = Model::index_of_id(vehicle);
+    description_ = dds::vehicle_description(scenario_.model, index,
+                                            scenario_.control.vehicles[static_cast<size_t>(index)], node_.origin());
+    states_ = &node_.subscribe(dds::kStateTopic, [this](const dds::PlantSample& m, const auto&) { newest_ = m; });
+    node_.subscribe(dds::kAssignmentTopic, [this](const dds::Assignment& m, const auto&) {
+      if (m.vehicle_id == vehicle_) assigned_ = m.incarnation == node_.incarnation();
+    });
+    descriptions_.write(description_);
+    node_.wait_for_match(commands_.writer(), 1, "the plant's command reader", options.startup_timeout);
+    node_.wait_for_match(*states_, 1, "the plant's state writer", options.startup_timeout);
+    node_.publish_status(dds::Phase::kReady, 0, fmt::format("ready ({})", what));
+    fmt::print("inject: a {} agent for vehicle {} is ready\n", what, vehicle);
+    std::fflush(stdout);
+  }
+  dds::Node& node() { return node_; }
+  const dds::PeerTable& peers() const { return node_.peers(); }
+  /// Answers the newest state with the hover thrust u_j* if it has not yet;
+  /// returns the state answered.
+  std::optional<dds::PlantSample> answer() {
+    if (!assigned_ || !newest_ || (newest_->flags & dds::kStateEpilogue) != 0 || newest_->step == answered_) {
+      return std::nullopt;
+    }
+    dds::CommandSample c = command(vehicle_, newest_->step, node_.incarnation(), 0.0);
+    c.command.thrust = c.command.u = description_.hover_thrust;
+    commands_.write(c);
+    answered_ = newest_->step;
+    return newest_;
+  }
+  bool acknowledged(double timeout) {
+    return node_.unlocked([&] { return commands_.writer().wait_for_acks(timeout); });
+  }
+
+ private:
+  Scenario scenario_;
+  int vehicle_;
+  dds::Node node_;
+  dds::Publication<dds::CommandSample> commands_;
+  dds::Publication<dds::VehicleDescription> descriptions_;
+  dds::VehicleDescription description_;
+  const dds::Reader* states_ = nullptr;
+  std::optional<dds::PlantSample> newest_;
+  bool assigned_ = false;
+  std::int64_t answered_ = -1;
+};
+
 /// An agent for the vehicle that is ready, is matched, and never answers.
 void mute_agent(const dds::NodeOptions& options, int vehicle, dds::ShutdownSignals& signals) {
-  const Scenario scenario = dds::load_node_scenario(options);
-  dds::Node node(options, signals, dds::Role::kAgent, vehicle, fmt::format("mute agent {}", vehicle));
-  dds::Publication<dds::CommandSample> commands(node.participant(), dds::command_topic(vehicle));
-  dds::Publication<dds::VehicleDescription> descriptions(node.participant(), dds::kVehicleTopic);
-  const auto& states = node.subscribe(dds::kStateTopic, [](const dds::PlantSample&, const auto&) {});
-  const int index = Model::index_of_id(vehicle);
-  descriptions.write(dds::vehicle_description(scenario.model, index,
-                                              scenario.control.vehicles[static_cast<size_t>(index)], node.origin()));
-  node.wait_for_match(commands.writer(), 1, "the plant's command reader", options.startup_timeout);
-  node.wait_for_match(states, 1, "the plant's state writer", options.startup_timeout);
-  node.publish_status(dds::Phase::kReady, 0, "ready, and never answering");
-  fmt::print("inject: a mute agent for vehicle {} is ready\n", vehicle);
-  std::fflush(stdout);
-  node.wait_until(
+  StandInAgent agent(options, vehicle, signals, "mute");
+  const dds::PeerTable& peers = agent.peers();
+  agent.node().wait_until(
       [&] {
-        const dds::PeerStatus* plant = node.peers().find(dds::Role::kPlant, 0);
+        const dds::PeerStatus* plant = peers.find(dds::Role::kPlant, 0);
         return plant != nullptr && (dds::terminal(plant->phase) || plant->phase == dds::Phase::kLost);
       },
       options.startup_timeout + 120.0, [] { return std::string("the plant did not end"); });
+}
+
+/// An agent for the vehicle that answers every state with the hover thrust
+/// and dies once its answer to the final state is acknowledged.
+void dying_agent(const dds::NodeOptions& options, int vehicle, dds::ShutdownSignals& signals) {
+  StandInAgent agent(options, vehicle, signals, "dying");
+  bool final_answered = false;
+  agent.node().wait_until(
+      [&] {
+        const std::optional<dds::PlantSample> answered = agent.answer();
+        final_answered = answered && (answered->flags & dds::kStateFinal) != 0;
+        return final_answered;
+      },
+      options.startup_timeout + 120.0, [] { return std::string("no final state"); });
+  if (!agent.acknowledged(options.step_timeout)) throw std::runtime_error("the final answer was not acknowledged");
+  fmt::print("inject: answered the final state; dying\n");
+  std::fflush(stdout);
+  raise(SIGKILL);
 }
 
 void inject(const dds::NodeOptions& options, Target target, std::int64_t at_step, dds::ShutdownSignals& signals) {
@@ -243,14 +310,17 @@ int main(int argc, char** argv) {
            {"setpoints", static_cast<int>(Target::kSetpoints)},
            {"disturbances", static_cast<int>(Target::kDisturbances)},
            {"mute-agent", static_cast<int>(Target::kMuteAgent)},
-           {"race", static_cast<int>(Target::kRace)}},
-          "What to inject: commands (default), setpoints, disturbances, a mute agent, or race the agents")
-      .option("--vehicle", vehicle, "The mute agent's vehicle", barsim::dds::Check::range(1, 2))
+           {"race", static_cast<int>(Target::kRace)},
+           {"dying-agent", static_cast<int>(Target::kDyingAgent)}},
+          "What to inject: commands (default), setpoints, disturbances, a mute agent, race the agents, or an "
+          "agent that dies after its last answer")
+      .option("--vehicle", vehicle, "The mute or dying agent's vehicle", barsim::dds::Check::range(1, 2))
       .option("--for", race_seconds, "race: for this long [s]", barsim::dds::Check::positive())
       .option("--security-role", options.security_role, "With --security: use this role's identity");
   if (const auto status = command_line.parse(argc, argv)) return *status;
   return barsim::dds::run_main("barsim-inject", [&] {
     if (static_cast<Target>(target) == Target::kMuteAgent) return mute_agent(options, vehicle, signals);
+    if (static_cast<Target>(target) == Target::kDyingAgent) return dying_agent(options, vehicle, signals);
     if (static_cast<Target>(target) == Target::kRace) return race(options, race_seconds, signals);
     inject(options, static_cast<Target>(target), at_step, signals);
   });

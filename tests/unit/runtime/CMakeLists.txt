@@ -23,6 +23,7 @@ barsim_add_runtime_test(test_lifecycle)
 barsim_add_runtime_test(test_security)
 barsim_add_runtime_test(test_realtime)
 barsim_add_runtime_test(test_freeze_watch)
+barsim_add_runtime_test(test_run_lobby)
 
 add_subdirectory(cyclone)
 add_subdirectory(fastdds)

@@ -125,7 +125,8 @@ TEST_P(AcrossMiddlewares, KeyedMessagesWithStringsArriveAndGoNotAliveWithTheirWr
   auto run_writer = from->create_writer(kRunTopic, 0.0);
   auto vehicle_writer = from->create_writer(kVehicleTopic, 0.0);
   status_writer->write(StatusMessage{Role::kAgent, 2, 77, Phase::kRunning, 12, "9@host", "phase: hover"});
-  run_writer->write(RunAnnouncement{"a1b2c3", "1@host", "paper", ClockMode::kRealtime, 0.01, 13000, 4, 2, true});
+  run_writer->write(RunAnnouncement{"a1b2c3", 41, 1766592000123456789, "0123456789abcdef", "1@host", "paper",
+                                    ClockMode::kRealtime, 0.01, 13000, 4, 2, true});
   VehicleDescription d;
   d.vehicle_id = 2;
   d.gains.kp_psi = 1.25;
@@ -145,6 +146,9 @@ TEST_P(AcrossMiddlewares, KeyedMessagesWithStringsArriveAndGoNotAliveWithTheirWr
   EXPECT_TRUE(statuses[0].second.alive);
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_EQ(runs[0].run_id, "a1b2c3");
+  EXPECT_EQ(runs[0].incarnation, 41u);
+  EXPECT_EQ(runs[0].announced_ns, 1766592000123456789);
+  EXPECT_EQ(runs[0].scenario_digest, "0123456789abcdef");
   EXPECT_EQ(runs[0].clock, ClockMode::kRealtime);
   EXPECT_TRUE(runs[0].recorder);
   ASSERT_EQ(vehicles.size(), 1u);

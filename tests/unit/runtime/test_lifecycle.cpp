@@ -28,6 +28,11 @@ class FakeHost final : public LifecycleHost {
     log.push_back("depart");
     departures.push_back(departure);
   }
+  void confirm_the_run_completed() override {
+    log.push_back("confirm");
+    if (!run_completed) throw RunIncomplete("agent 1: the run did not complete: the recorder failed: disk full");
+  }
+  bool run_completed = true;
   std::vector<std::string> log;
   std::vector<Published> statuses;
   std::vector<Departure> departures;
@@ -71,6 +76,18 @@ TEST(Lifecycle, ASuccessSaysDoneThenLeavesAsAfterSuccess) {
   EXPECT_EQ(host.statuses[0].step, 9);
   EXPECT_EQ(host.statuses[0].message, "done at step 9");
   EXPECT_EQ(host.departures, (std::vector<Departure>{Departure::kAtOnce}));
+  EXPECT_EQ(host.log, (std::vector<std::string>{"status", "depart", "confirm"}));
+  EXPECT_FALSE(node.ended);
+}
+
+TEST(Lifecycle, ARunThatDidNotCompleteAfterThisProcessWasDoneThrowsWithNoOtherStatus) {
+  FakeHost host;
+  host.run_completed = false;
+  FakeNode node;
+  EXPECT_THROW(drive(host, node, kAgent), RunIncomplete);
+  ASSERT_EQ(host.statuses.size(), 1u);
+  EXPECT_EQ(host.statuses[0].phase, Phase::kDone);  // its own part was done; its exit status says the rest
+  EXPECT_EQ(host.log, (std::vector<std::string>{"status", "depart", "confirm"}));
   EXPECT_FALSE(node.ended);
 }
 

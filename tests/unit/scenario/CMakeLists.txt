@@ -1,2 +1,3 @@
 barsim_add_unit_test(test_scenario)
 barsim_add_unit_test(test_toml_reader)
+barsim_add_unit_test(test_scenario_digest)

@@ -2,6 +2,7 @@
 // and initial_state(), against the format documented in docs/scenario.md.
 #include "core/scenario/scenario.hpp"
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -22,6 +23,7 @@
 #include "core/control/saturation.hpp"
 #include "core/model/constraints.hpp"
 #include "core/model/equilibrium.hpp"
+#include "core/sim/event_limits.hpp"
 
 namespace barsim {
 namespace {
@@ -1060,6 +1062,29 @@ TEST(ParseScenario, Disturbances) {
   // The setpoint default is unaffected.
   ASSERT_EQ(s.setpoints.size(), 1u);
   EXPECT_EQ(s.setpoints[0].setpoint.p_W, Vector3::Zero());
+}
+
+TEST(ParseScenarioErrors, EachKindOfEventHasALimitAtAnyInstants) {
+  const auto with = [](std::size_t setpoints, std::size_t disturbances) {
+    std::string text = minimal();
+    for (std::size_t k = 0; k < setpoints; ++k) {
+      text += fmt::format("[[timeline.setpoint]]\ntime = {}\nposition = [0, 0, 0.5]\n", k == 0 ? 0.0 : 1.0);
+    }
+    for (std::size_t k = 0; k < disturbances; ++k) {
+      text += "[[timeline.disturbance]]\ntime = 1.0\nduration = 0.1\ntarget = \"bar\"\nforce = [0, 0.001, 0]\n";
+    }
+    return text;
+  };
+  // The first setpoint at t = 0, every other event at t = 1 s.
+  const Scenario at_the_limit = parse_scenario(with(kMaxEventsOfAKind, kMaxEventsOfAKind), "limit.toml");
+  EXPECT_EQ(at_the_limit.setpoints.size(), kMaxEventsOfAKind);
+  EXPECT_EQ(at_the_limit.disturbances.size(), kMaxEventsOfAKind);
+  EXPECT_EQ(at_the_limit.disturbances.back().sequence, kMaxEventsOfAKind);
+  EXPECT_THAT(error_of(with(1, kMaxEventsOfAKind + 1)),
+              HasSubstr("timeline.disturbance: 10001 disturbances: expected at most 10000 (a run's limit on each kind "
+                        "of event)"));
+  EXPECT_THAT(error_of(with(kMaxEventsOfAKind + 1, 0)),
+              HasSubstr("timeline.setpoint: 10001 setpoints: expected at most 10000"));
 }
 
 TEST(ParseScenarioErrors, DisturbanceValues) {

@@ -85,9 +85,14 @@ TEST(Convert, StatusAndRunAnnouncementRoundTrip) {
   EXPECT_EQ(st_back.step, 123);
   EXPECT_EQ(st_back.origin, "9@host");
   EXPECT_EQ(st_back.message, "waiting");
-  const RunAnnouncement run{"abc", "1@h", "paper", ClockMode::kRealtime, 0.01, 13000, 4, 2, true};
+  const RunAnnouncement run{
+      "abc", 41,  1766592000123456789, "0123456789abcdef", "1@h", "paper", ClockMode::kRealtime, 0.01, 13000, 4,
+      2,     true};
   const RunAnnouncement run_back = from_msg(to_msg(run));
   EXPECT_EQ(run_back.run_id, "abc");
+  EXPECT_EQ(run_back.incarnation, 41u);
+  EXPECT_EQ(run_back.announced_ns, 1766592000123456789);
+  EXPECT_EQ(run_back.scenario_digest, "0123456789abcdef");
   EXPECT_EQ(run_back.clock, ClockMode::kRealtime);
   EXPECT_EQ(to_msg(run).clock, barsim_msg_RUN_CLOCK_REALTIME);
   EXPECT_EQ(run_back.last_step, 13000);
