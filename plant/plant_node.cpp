@@ -96,7 +96,13 @@ void PlantNode::on_command(const dds::CommandSample& c, const dds::SampleInfo& i
   v.command = c;
   v.received = info.source_time_ns;
   v.valid = true;
-  v.rejoining = false;  // the new agent answered
+  // The agent given the vehicle back answered a state sent since. Not its
+  // answer to state k itself: an agent that was frozen may answer the state
+  // it held before it hears that it lost the vehicle and got it back (its
+  // status, heard again when it was discovered again, gave it back), and
+  // the plant's state writer may not have matched its reader again yet
+  // (seen on Fast DDS: state k+1 never reached it and the run stalled).
+  if (c.step > v.rejoined_at_step) v.rejoining = false;
 }
 
 void PlantNode::on_disturbance(const DisturbanceEvent& e) {
@@ -152,6 +158,7 @@ void PlantNode::apply(const std::vector<Roster::Event>& events) {
         if (e.change == Roster::Change::kRejoined) {
           v.valid = false;  // the agent answers state k again, from the onboard state the plant holds
           v.rejoining = true;
+          v.rejoined_at_step = k_;
           incident(dds::IncidentKind::kRejoined, e.vehicle, 0.0,
                    fmt::format("vehicle {} rejoined at step {}: agent {} took it over", e.vehicle, k_, e.agent.origin));
         }

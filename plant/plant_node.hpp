@@ -66,10 +66,11 @@ class PlantNode : private dds::Lifecycle {
 
   /// The commands the plant has of one vehicle (who flies it is in roster_).
   struct Vehicle {
-    dds::CommandSample command;  ///< the newest valid command
-    std::int64_t received = 0;   ///< its source timestamp [ns since the epoch]
-    bool valid = false;          ///< a command was received from the current agent
-    bool rejoining = false;      ///< a new agent took over; state k is re-sent until it answers
+    dds::CommandSample command;         ///< the newest valid command
+    std::int64_t received = 0;          ///< its source timestamp [ns since the epoch]
+    bool valid = false;                 ///< a command was received from the current agent
+    bool rejoining = false;             ///< a new agent took over; state k is re-sent until it answers
+    std::int64_t rejoined_at_step = 0;  ///< ... the k: it has rejoined once it answers a later state
     std::int64_t lost_at_step = 0;
     std::string last_agent;  ///< the lost agent's pid@host
   };

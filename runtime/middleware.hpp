@@ -109,6 +109,11 @@ class Participant {
   /// Stops every listener and returns once none is running. Call it with no
   /// lock held that a listener takes.
   virtual void stop_listeners() = 0;
+  /// This process has just run again after a freeze (runtime/freeze_watch.hpp),
+  /// long enough for its peers to have dropped it: whatever the middleware
+  /// needs for them to discover every endpoint of it again. Nothing by
+  /// default (Cyclone DDS).
+  virtual void resumed() {}
 };
 
 /// The endpoint factories of Participant for an implementation Impl, each

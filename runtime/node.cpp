@@ -361,8 +361,22 @@ void Node::take_now(const Reader& reader) {
   (*owned)->take();
 }
 
+bool Node::just_resumed() {
+  // Peers drop a process after a lease without a word from it.
+  const std::optional<FreezeWatch::Freeze> freeze = freeze_.last();
+  if (!freeze || freeze->length < to_duration(lease_) / 2) return false;
+  const FreezeWatch::Clock::time_point began = freeze->ended - freeze->length;  // the same while the watch sleeps
+  if (began == resumed_from_) return false;
+  resumed_from_ = began;
+  return true;
+}
+
 void Node::pump(double timeout) {
-  const std::vector<Reader*> ready = unlocked([&] { return participant_->wait(timeout); });
+  const bool resumed = just_resumed();
+  const std::vector<Reader*> ready = unlocked([&] {
+    if (resumed) participant_->resumed();
+    return participant_->wait(timeout);
+  });
   if (listener_failure_) std::rethrow_exception(listener_failure_);
   bool listened = false;  // a listener's reader handed over: the reaction runs after it, as in the listener
   for (Reader* reader : ready) {

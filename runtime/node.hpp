@@ -263,6 +263,9 @@ class Node {
   /// When a peer's loss noticed at lost_at stands: a loss noticed just after
   /// this process was frozen stands only if the peer does not come back.
   LossReview review_loss(PeerClock::time_point lost_at) const;
+  /// Whether this process was frozen for long enough that its peers may
+  /// have dropped it, and has not told its participant yet (once a freeze).
+  bool just_resumed();
 
   std::string name_;
   std::string origin_;
@@ -277,6 +280,7 @@ class Node {
   std::unique_ptr<Participant> participant_;
   std::atomic<bool> shutdown_{false};  ///< set by the signal thread
   FreezeWatch freeze_;
+  FreezeWatch::Clock::time_point resumed_from_{};  ///< the start of the latest freeze the participant was told of
   PeerTable peers_;
   std::string run_id_;
   RunLobby lobby_;                                                 ///< the runs announced on the domain

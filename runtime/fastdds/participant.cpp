@@ -66,22 +66,26 @@ void load_profiles(const std::string& config_xml) {
 }
 
 /// A reader's Fast DDS listener: forwards data-available to the reader's
-/// owner, and a writer that went away (unmatched, or its liveliness lost),
-/// once started and not after stop(), which waits for a forward in flight
-/// (Fast DDS's removing a listener does not).
+/// owner, and a writer that went away (unmatched, or its liveliness lost) or
+/// came back (matched again, or alive again), once started and not after
+/// stop(), which waits for a forward in flight (Fast DDS's removing a
+/// listener does not).
 class Forwarder final : public fdds::DataReaderListener {
  public:
-  Forwarder(std::function<void()> data, std::function<void(const fdds::InstanceHandle_t&)> writer_gone)
-      : data_(std::move(data)), writer_gone_(std::move(writer_gone)) {}
+  /// writer_changed(writer, back): back false when it went away, true when it came (back).
+  Forwarder(std::function<void()> data, std::function<void(const fdds::InstanceHandle_t&, bool)> writer_changed)
+      : data_(std::move(data)), writer_changed_(std::move(writer_changed)) {}
   void on_data_available(fdds::DataReader*) override {
     std::lock_guard lock(mutex_);
     if (active_) data_();
   }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
-    if (status.current_count_change < 0) gone(status.last_publication_handle);
+    if (status.current_count_change < 0) changed(status.last_publication_handle, false);
+    if (status.current_count_change > 0) changed(status.last_publication_handle, true);
   }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
-    if (status.not_alive_count_change > 0) gone(status.last_publication_handle);
+    if (status.not_alive_count_change > 0) changed(status.last_publication_handle, false);
+    if (status.alive_count_change > 0) changed(status.last_publication_handle, true);
   }
   void start() {
     std::lock_guard lock(mutex_);
@@ -93,14 +97,14 @@ class Forwarder final : public fdds::DataReaderListener {
   }
 
  private:
-  void gone(const fdds::InstanceHandle_t& writer) {
+  void changed(const fdds::InstanceHandle_t& writer, bool back) {
     std::lock_guard lock(mutex_);
-    if (active_) writer_gone_(writer);
+    if (active_) writer_changed_(writer, back);
   }
   std::mutex mutex_;
   bool active_ = false;
   std::function<void()> data_;
-  std::function<void(const fdds::InstanceHandle_t&)> writer_gone_;
+  std::function<void(const fdds::InstanceHandle_t&, bool)> writer_changed_;
 };
 
 using HandleKey = std::array<std::uint8_t, 16>;
@@ -131,6 +135,7 @@ class FastddsParticipant final : public EndpointFactories<FastddsParticipant> {
   std::vector<Reader*> wait(double timeout_seconds) override;
   void wake() override;
   void stop_listeners() override;
+  void resumed() override;
 
   /// A Wake::kOnData reader has data (from Fast DDS's thread).
   void ready(Reader* reader);
@@ -222,6 +227,20 @@ class FastddsWriter final : public Writer<T> {
 /// for state changes keeps each instance's last sample and writer, and when
 /// that writer is unmatched or loses its liveliness, hands over the
 /// instance's change itself (valid_data false, not alive).
+///
+/// Nor does it hand over that sample again when the same writer comes back:
+/// a writer whose participant's lease lapsed (its process was frozen for
+/// longer than the lease) and that is discovered again. Cyclone delivers a
+/// transient-local writer's sample to the reader again and the instance is
+/// alive; Fast DDS 2.9 keeps, for a writer removed by a lease
+/// (RTPSReader::may_remove_history_record), the last sequence number it
+/// delivered and starts the writer's new proxy there
+/// (StatefulReader::matched_writer_add), so the sample never comes again
+/// and the instance stays not alive until the writer writes a new one (a
+/// process that was frozen mid-run, its status unchanged, looked lost for
+/// ever). So when a writer whose instances went not-alive is matched again,
+/// or alive again, the reader hands their last samples over again itself
+/// (valid, alive), as Cyclone does; unless a newer sample came first.
 template <typename T>
 class FastddsReader final : public ListenedReader {
  public:
@@ -233,7 +252,8 @@ class FastddsReader final : public ListenedReader {
         handler_(std::move(handler)),
         state_changes_(options.state_changes),
         notify_(forward(options)),
-        forwarder_([this] { notify_(); }, [this](const fdds::InstanceHandle_t& writer) { writer_gone(writer); }),
+        forwarder_([this] { notify_(); },
+                   [this](const fdds::InstanceHandle_t& writer, bool back) { writer_changed(writer, back); }),
         reader_(
             made(subscriber->create_datareader(topic, qos, &forwarder_, mask(options)), "create reader on " + topic_)) {
     if (options.wake == Wake::kListener) owner_.listening(this);
@@ -259,16 +279,19 @@ class FastddsReader final : public ListenedReader {
       ++handled;
       const T sample = from_msg(wire_);
       const bool alive = info.instance_state == fdds::ALIVE_INSTANCE_STATE;
+      const SampleInfo given{info.valid_data, alive, info.source_timestamp.to_ns()};
       if (state_changes_) {
+        const HandleKey instance = key_of(info.instance_handle);
         if (info.valid_data && alive) {
-          instances_.insert_or_assign(key_of(info.instance_handle), Written{key_of(info.publication_handle), sample});
+          instances_.insert_or_assign(instance, Written{key_of(info.publication_handle), sample, given});
         } else {
-          instances_.erase(key_of(info.instance_handle));
+          instances_.erase(instance);
         }
+        lapsed_.erase(instance);  // newer than what went not-alive with its writer
       }
-      handler_(sample, SampleInfo{info.valid_data, alive, info.source_timestamp.to_ns()});
+      handler_(sample, given);
     }
-    return handled + hand_over_lost_instances();
+    return handled + hand_over_writer_changes();
   }
   std::int32_t matched() const override {
     fdds::SubscriptionMatchedStatus status;
@@ -281,6 +304,7 @@ class FastddsReader final : public ListenedReader {
   struct Written {
     HandleKey writer;
     T last;
+    SampleInfo info;  ///< as last handed over with it
   };
 
   static fdds::StatusMask mask(const ReaderOptions& options) {
@@ -304,31 +328,38 @@ class FastddsReader final : public ListenedReader {
   }
 
   /// From Fast DDS's thread: the writer's instances change at the next take().
-  void writer_gone(const fdds::InstanceHandle_t& writer) {
+  void writer_changed(const fdds::InstanceHandle_t& writer, bool back) {
     if (!state_changes_) return;
     {
-      std::lock_guard lock(gone_mutex_);
-      gone_.push_back(key_of(writer));
+      std::lock_guard lock(changes_mutex_);
+      changes_.push_back({key_of(writer), back});
     }
     notify_();
   }
 
-  int hand_over_lost_instances() {
-    std::vector<HandleKey> gone;
+  /// The writers that went away or came back since the last take(), in
+  /// order: a writer gone takes its live instances to lapsed_ (handed over
+  /// not alive), one back brings its lapsed instances back (their last
+  /// samples handed over again, alive).
+  int hand_over_writer_changes() {
+    std::vector<std::pair<HandleKey, bool>> changes;
     {
-      std::lock_guard lock(gone_mutex_);
-      gone.swap(gone_);
+      std::lock_guard lock(changes_mutex_);
+      changes.swap(changes_);
     }
     int handled = 0;
-    for (const HandleKey& writer : gone) {
-      for (auto it = instances_.begin(); it != instances_.end();) {
+    for (const auto& [writer, back] : changes) {
+      auto& from = back ? lapsed_ : instances_;
+      auto& to = back ? instances_ : lapsed_;
+      for (auto it = from.begin(); it != from.end();) {
         if (it->second.writer != writer) {
           ++it;
           continue;
         }
         ++handled;
-        handler_(it->second.last, SampleInfo{false, false, 0});
-        it = instances_.erase(it);
+        handler_(it->second.last, back ? it->second.info : SampleInfo{false, false, 0});
+        to.insert_or_assign(it->first, std::move(it->second));
+        it = from.erase(it);
       }
     }
     return handled;
@@ -344,8 +375,10 @@ class FastddsReader final : public ListenedReader {
   fdds::DataReader* reader_;
   typename Wire<T>::Type wire_;
   std::map<HandleKey, Written> instances_;  ///< state changes: each live instance's writer and last sample
-  std::mutex gone_mutex_;
-  std::vector<HandleKey> gone_;  ///< writers that went away, from Fast DDS's thread
+  std::map<HandleKey, Written> lapsed_;     ///< ... and each instance whose writer went away, until it is back
+  std::mutex changes_mutex_;
+  std::vector<std::pair<HandleKey, bool>>
+      changes_;  ///< writers that went away (false) or came back, from Fast DDS's thread
 };
 
 fdds::DomainParticipantQos participant_qos(const ParticipantConfig& config) {
@@ -477,6 +510,39 @@ void FastddsParticipant::stop_listeners() {
     readers = listening_;
   }
   for (ListenedReader* r : readers) r->stop_listening();  // each waits for its listener in flight
+}
+
+void FastddsParticipant::resumed() {
+  // A peer that dropped this participant while it was frozen (its lease
+  // lapsed there) discovers it again, but this participant, which may have
+  // heard the peer's announcements queued in its socket before its own
+  // lease check ran, kept the peer and the state of its discovery writers
+  // towards the peer's discovery readers. An announcement the peer had
+  // acknowledged before the freeze is then never sent again when the peer's
+  // new reader proxy asks for it (Fast DDS 2.9 ReaderProxy::requested_changes_set
+  // sends neither the sample nor a gap for a sequence number at or below
+  // what was acknowledged; the reset for a peer that lost us runs only on
+  // its preemptive ACKNACK, which a heartbeat of ours can overtake), and the
+  // peer's discovery reader, which delivers in order, waits for it for ever:
+  // the peer never matches this process's readers (seen: the plant matched
+  // a frozen agent's writers again but never its readers, asked for
+  // announcement 1 every second, and the agent never heard of its vehicle
+  // again; 4 freezes of an agent in 30). Announcing every endpoint again replaces each
+  // announcement by a new one: the peer's reader skips the old sequence
+  // numbers, which have left the history, and matches every endpoint again.
+  // Peers that never lost this participant only see their QoS "changed".
+  for (fdds::Subscriber* subscriber : {lobby_subscriber_, run_subscriber_}) {
+    if (subscriber == nullptr) continue;
+    std::vector<fdds::DataReader*> readers;
+    if (subscriber->get_datareaders(readers) != ReturnCode::RETCODE_OK) continue;
+    for (fdds::DataReader* reader : readers) (void)reader->set_qos(reader->get_qos());
+  }
+  for (fdds::Publisher* publisher : {lobby_publisher_, run_publisher_}) {
+    if (publisher == nullptr) continue;
+    std::vector<fdds::DataWriter*> writers;
+    if (!publisher->get_datawriters(writers)) continue;
+    for (fdds::DataWriter* writer : writers) (void)writer->set_qos(writer->get_qos());
+  }
 }
 
 std::unique_ptr<Participant> open_participant(const ParticipantConfig& config) {
