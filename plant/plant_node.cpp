@@ -771,6 +771,7 @@ void PlantNode::wait_for_the_agents() {
 }
 
 void PlantNode::deliver_events() {
+  if (recorder_.away) return;  // a recorder away acknowledges nothing: the run has failed for it anyway
   reports_.deliver(options_.step_timeout);
   node_.unlocked([&] { return incidents_.writer().wait_for_acks(options_.step_timeout); });
 }

@@ -45,6 +45,7 @@ RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals
 }
 
 void RecorderNode::on_states(const dds::StateBatch& batch) {
+  if (!first_state_at_) first_state_at_ = std::chrono::steady_clock::now();
   for (const dds::PlantSample& state : batch.states) {
     if ((state.flags & dds::kStateEpilogue) != 0) {
       epilogue_ = state;
@@ -185,7 +186,11 @@ void RecorderNode::finish(const std::string& status) {
   for (size_t j = 0; j < kVehicles; ++j) recorder_->set_law(j, laws_[j]);
   nlohmann::json missing_rows = nlohmann::json::array();
   for (const dds::StepRange& m : missing_) missing_rows.push_back({m.first, m.last});
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  // From the first state to the last row: the run's own pace, not its
+  // start-up or how it ended.
+  const auto now = std::chrono::steady_clock::now();
+  const double wall =
+      std::chrono::duration<double>(last_row_at_.value_or(now) - first_state_at_.value_or(started_)).count();
   const double steps = static_cast<double>(std::max<std::int64_t>(0, next_ - 1));
   recorder_->finish(
       status, {{"mode", "run"},
@@ -226,6 +231,7 @@ void RecorderNode::on_follow() {
     }
     void after_pump() {
       r.emit_ready_rows();
+      if (r.finished() && !r.last_row_at_) r.last_row_at_ = std::chrono::steady_clock::now();
       // Rows reach the file once per batch period: a live run can be followed
       // in trajectory.csv, and a killed recorder loses at most one period's rows.
       if (r.next_ != flushed) r.recorder_->flush();

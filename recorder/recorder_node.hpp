@@ -64,6 +64,8 @@ class RecorderNode : private dds::Lifecycle {
   std::optional<RunRecorder> recorder_;
   bool written_ = false;  ///< finish() wrote the run directory
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();  ///< reset once ready
+  std::optional<std::chrono::steady_clock::time_point> first_state_at_;               ///< when the first states came
+  std::optional<std::chrono::steady_clock::time_point> last_row_at_;                  ///< when the last row was in
   std::map<std::int64_t, dds::PlantSample> pending_states_;
   std::optional<dds::PlantSample> epilogue_;
   std::vector<RunIncident> incidents_;

@@ -167,6 +167,10 @@ void SupervisorNode::wait_for_recorder() {
   node_.wait_until(
       [&] {
         fail_if_peer_failed();
+        // Gone without its word: this process did not run when it was said (it was stopped).
+        if (const auto gone = node_.peers().lost({dds::Role::kRecorder})) {
+          throw std::runtime_error(fmt::format("supervisor: {} before it said how the run ended", *gone));
+        }
         return node_.peers().in_phase(dds::Role::kRecorder, 0, {dds::Phase::kDone});
       },
       options_.startup_timeout,

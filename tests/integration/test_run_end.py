@@ -6,14 +6,14 @@ on Cyclone DDS and on Fast DDS (every process on that middleware), with real
 processes on the loopback configs; each test has its own DDS domain id,
 bounds every wait and kills what it started (barsim_testlib.py)."""
 import os
-import re
 import signal
+import subprocess
 import time
 import unittest
 
-from barsim_testlib import (INTEGRATION_SCENARIOS, NODES, Processes, binary, exit_times, node_args, on_each_middleware,
+from barsim_testlib import (INTEGRATION_SCENARIOS, NODES, Processes, exit_times, node_args, on_each_middleware,
                             read_json, start_nodes, wait_for_text, wait_until_recorded)
-from test_faults import FaultTestCase, rows
+from test_faults import FaultTestCase
 
 FAULTS = INTEGRATION_SCENARIOS / "faults.toml"
 LEASE = 1.0                     # the default --liveliness-lease [s]
@@ -167,9 +167,11 @@ class RunEndCases:
                 self.assert_exit_within(procs, started, stopped, LEASE + END_BOUND + SLACK, 0)
             finally:
                 os.kill(supervisor.pid, signal.SIGCONT)
-            resumed = time.monotonic()
-            exit_times({"supervisor": supervisor}, LEASE + END_BOUND + SLACK)
-            self.assertLess(time.monotonic() - resumed, LEASE + END_BOUND + SLACK, procs.output(supervisor))
+            try:
+                supervisor.wait(timeout=LEASE + END_BOUND + SLACK)
+            except subprocess.TimeoutExpired:
+                self.fail(f"the supervisor runs {LEASE + END_BOUND + SLACK} s after it resumed:\n"
+                          f"{procs.output(supervisor)}")
             said = procs.output(supervisor)
         if supervisor.returncode != 0:
             self.assertEqual(supervisor.returncode, 1, said)
