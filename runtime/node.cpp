@@ -282,6 +282,10 @@ void Node::claim_the_place(const NodeOptions& options, const Reader& runs, const
         if (c.outcome == Claim::Outcome::kFree) return true;
         if (c.outcome == Claim::Outcome::kTaken) throw taken(c.why, c.advice);
         if (c.outcome == Claim::Outcome::kMismatch) throw PlaceTaken(fmt::format("{}: {}: {}", name_, c.why, c.advice));
+        if (c.outcome == Claim::Outcome::kEnded) {
+          throw PlaceTaken(fmt::format("{}: run {} on domain {} has ended: {}; this process takes no part ({})", name_,
+                                       run_id_, domain_, c.why, c.advice));
+        }
         if (!waited) waited.emplace(bound);
         if (waited->expired()) throw taken(fmt::format("{} (still live after {} s)", c.why, bound), c.advice);
         return false;

@@ -77,6 +77,11 @@ Claim claim(const Newcomer& n, const std::optional<RunAnnouncement>& holder, con
                         holder->run_id, holder->supervisor, holder->scenario_digest, n.scenario_digest),
             "start every process with the same scenario and options"};
   }
+  if (const PeerStatus* plant = peers.find(Role::kPlant, 0);
+      plant != nullptr && plant->incarnation != n.incarnation && terminal(plant->phase)) {
+    return {Outcome::kEnded, fmt::format("its plant {} at step {}", phase_name(plant->phase), plant->step),
+            "nothing is left to do in it"};
+  }
   const PeerStatus* p = live_holder(peers, n.role, n.id, n.incarnation);
   if (p == nullptr) return {};
   if (n.role == Role::kAgent) {

@@ -73,6 +73,7 @@ struct Claim {
     kWait,      ///< an agent flies its vehicle, perhaps dead: wait for its lease
     kTaken,     ///< refuse: why says who holds it
     kMismatch,  ///< refuse: the run's supervisor runs another scenario, as why says
+    kEnded,     ///< refuse: the run is over (its plant said its last word), as why says
   } outcome = Outcome::kFree;
   std::string why;     ///< "its plant is 4312@host (running at step 812)"
   std::string advice;  ///< what to do instead ("a run has one plant: give this one another --run-id")

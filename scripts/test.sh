@@ -12,7 +12,11 @@ bash scripts/check-format.sh
 python3 scripts/check-layers.py
 cmake --preset ci > /dev/null
 cmake --build --preset ci
-ctest --preset ci -j "$(nproc)"
+# One job more than there are cores: the integration tests spend most of
+# their time waiting on leases, timeouts and stopped processes (at -j2 on two
+# cores they kept 0.8 of them busy), each test file in its own network
+# namespace, each test on its own DDS domain.
+ctest --preset ci -j "$(($(nproc) + 1))"
 # The sanitizer build: no benchmarks, no container test (ctest -L).
 cmake --preset debug > /dev/null
 cmake --build --preset debug

@@ -167,9 +167,14 @@ void SupervisorNode::wait_for_recorder() {
   node_.wait_until(
       [&] {
         fail_if_peer_failed();
-        // Gone without its word: this process did not run when it was said (it was stopped).
-        if (const auto gone = node_.peers().lost({dds::Role::kRecorder})) {
-          throw std::runtime_error(fmt::format("supervisor: {} before it said how the run ended", *gone));
+        // A recorder whose lease lapsed may be stopped and come back: the
+        // plant waits for it. Once the plant has left too, it said its last
+        // word while this process did not run (it was stopped), or never will.
+        const auto recorder_gone = node_.peers().lost({dds::Role::kRecorder});
+        if (recorder_gone && node_.peers().gone(dds::Role::kPlant, 0)) {
+          throw std::runtime_error(
+              fmt::format("supervisor: {}, and the plant has left: the run ended without this process hearing how",
+                          *recorder_gone));
         }
         return node_.peers().in_phase(dds::Role::kRecorder, 0, {dds::Phase::kDone});
       },

@@ -129,13 +129,13 @@ class TwoRunsOnOneDomainCases:
             self.assert_same_as_sim(QUICK, out)
 
     def _first_run(self, procs, domain, out, run_id):
-        """A lockstep run by hand with run_id, slowed by agent 2 (5 ms an
-        answer, the trajectory unchanged) so that it lasts about 10 s;
+        """A lockstep run by hand with run_id, slowed by agent 2 (3 ms an
+        answer, the trajectory unchanged) so that it lasts about 6 s;
         returns its processes once it is under way."""
         started = self.nodes(procs, FAULTS, domain, out, order=("plant", "agent1", "supervisor", "recorder"),
                              common=["--run-id", run_id])
         started["agent2"] = procs.start("agent2", self.node_args("barsim-late-agent", FAULTS, domain, "--vehicle", 2,
-                                                                 "--answer-after", 5, "--run-id", run_id))
+                                                                 "--answer-after", 3, "--run-id", run_id))
         wait_until_recorded(procs, started["recorder"], out, 50)
         return started
 
@@ -429,7 +429,7 @@ class OneValidationCases:
         with Processes(self.tmp) as procs:
             started = self.nodes(procs, FAULTS, self.domain(151), out, order=("plant", "agent1", "agent2", "recorder"))
             started.update(self.nodes(procs, supervisor, self.domain(151), out, order=("supervisor",),
-                                      startup_timeout=5))
+                                      startup_timeout=2))
             statuses = {name: procs.wait(p, 60) for name, p in started.items()}
             outputs = {name: procs.output(p) for name, p in started.items()}
         mismatch = (r": the supervisor of run \S+ \(\d+@\S+\) runs scenario digest = [0-9a-f]{16}, but this process "
@@ -494,10 +494,10 @@ class RunMemoryCases:
     def test_the_recorders_memory_does_not_grow_with_the_run(self):
         # Both runs are long enough for the recorder to hold a full recording
         # window of states (the plant runs at most 8192 states ahead of it);
-        # 120,000 more rows at the 117 B a row that a per-row summary costs
-        # would be 13 MiB more.
-        short, long = self._recorder_peak(40000, self.domain(152)), self._recorder_peak(160000, self.domain(153))
-        self.assertLess(long - short, 2.0, f"{short:.1f} MiB for 40,000 steps, {long:.1f} MiB for 160,000")
+        # 60,000 more rows at the 117 B a row that a per-row summary costs
+        # would be 6.7 MiB more.
+        short, long = self._recorder_peak(20000, self.domain(152)), self._recorder_peak(80000, self.domain(153))
+        self.assertLess(long - short, 2.0, f"{short:.1f} MiB for 20,000 steps, {long:.1f} MiB for 80,000")
 
     def test_barsim_run_reports_each_processes_peak_memory(self):
         out = self.tmp / "out"

@@ -23,14 +23,20 @@ LAST_STEP = 2000                # faults.toml: 20 s at 100 Hz
 
 
 class RunEndCases:
-    """The cases, run on each middleware (on_each_middleware: self.dds, self.domain(k))."""
+    """The cases, run on each middleware (on_each_middleware: self.dds, self.domain(n))."""
+
+    def setUp(self):
+        super().setUp()
+        # Each test its own domain: 10, 11, ... in the order of the tests' names.
+        tests = sorted(name for name in dir(type(self)) if name.startswith("test_"))
+        self.run_domain = self.domain(10 + tests.index(self._testMethodName))
 
     def start(self, procs, out, order=tuple(NODES), extra=None, scenario=FAULTS, **kw):
-        return start_nodes(procs, scenario, self.domain(10), out, order=order, extra=extra,
+        return start_nodes(procs, scenario, self.run_domain, out, order=order, extra=extra,
                            dds=dict.fromkeys(NODES, self.dds), **kw)
 
-    def node(self, procs, name, program, *args):
-        return procs.start(name, node_args(program, FAULTS, self.domain(10), *args, dds=self.dds))
+    def node(self, procs, name, program, *args, **kw):
+        return procs.start(name, node_args(program, FAULTS, self.run_domain, *args, dds=self.dds, **kw))
 
     def assert_exit_within(self, procs, started, since, bound, expected):
         times = exit_times(started, bound + 60)
@@ -49,9 +55,11 @@ class RunEndCases:
             dying = self.node(procs, "dying", "barsim-inject", "--what", "dying-agent", "--vehicle", 2)
             self.assertEqual(procs.wait(dying, 60), -signal.SIGKILL, procs.output(dying))
             died = time.monotonic()
-            replacement = self.node(procs, "agent2b", "barsim-uav-agent", "--vehicle", 2)
+            # A replacement finds the run failing or ended (within its --startup-timeout
+            # at most, if the run's processes left before it heard them).
+            replacement = self.node(procs, "agent2b", "barsim-uav-agent", "--vehicle", 2, startup_timeout=3)
             self.assert_exit_within(procs, started, died, LEASE + END_BOUND + SLACK, 1)
-            self.assertNotEqual(procs.wait(replacement, END_BOUND + 30), 0, procs.output(replacement))
+            self.assertNotEqual(procs.wait(replacement, 30), 0, procs.output(replacement))
             plant = procs.output(started["plant"])
         self.assertRegex(plant, rf"vehicle 2's agent {dying.pid}@\S+ was lost after the last step")
         summary = self.assert_complete(out, summary_status(out))

@@ -135,5 +135,13 @@ TEST(Claim, AnAgentWaitsForTheAgentFlyingItsVehicleWhichMayBeDead) {
   EXPECT_EQ(claim(Newcomer{Role::kAgent, 2, 5, ""}, std::nullopt, peers).outcome, Outcome::kFree);
 }
 
+TEST(Claim, ARunWhosePlantSaidItsLastWordHasEnded) {
+  PeerTable peers;
+  peers.update(status(Role::kPlant, 0, 3, Phase::kFailed, "3@h"), sample());
+  const Claim c = claim(Newcomer{Role::kAgent, 2, 5, "00000000000000aa"}, announcement("x", 9, 1, "1@h"), peers);
+  EXPECT_EQ(c.outcome, Outcome::kEnded);
+  EXPECT_EQ(c.why, "its plant failed at step 812");
+}
+
 }  // namespace
 }  // namespace barsim::dds
