@@ -8,8 +8,9 @@ import time
 import unittest
 from pathlib import Path
 
-from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, Processes, TempDirTestCase, binary,
-                            exit_times, node_args, png_size, read_json, run, start_nodes)
+from barsim_testlib import (INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, Processes, ProcessTestCase,
+                            TempDirTestCase, binary, exit_times, node_args, on_each_middleware, png_size, read_json, run,
+                            start_nodes)
 
 QUICK = INTEGRATION_SCENARIOS / "quick.toml"
 
@@ -96,12 +97,18 @@ class LockstepTest(TempDirTestCase):
             self.assertIn("waiting for vehicle 2", plant_output())
             self.assertEqual(summary["rows"], 801)
 
+
+class StartUpCases:
+    """On each middleware (on_each_middleware)."""
+
     def test_a_missing_agent_is_named_within_the_watchdog_bound(self):
+        domain = self.domain(105)
         with Processes(self.tmp) as procs:
             begin = time.monotonic()
-            plant = procs.start("plant", node_args("barsim-plant", QUICK, 105, startup_timeout=3))
-            procs.start("agent1", node_args("barsim-uav-agent", QUICK, 105, "--vehicle", 1, startup_timeout=3))
-            procs.start("supervisor", node_args("barsim-supervisor", QUICK, 105, "--no-recorder", startup_timeout=3))
+            plant = procs.start("plant", self.node_args("barsim-plant", QUICK, domain, startup_timeout=3))
+            procs.start("agent1", self.node_args("barsim-uav-agent", QUICK, domain, "--vehicle", 1, startup_timeout=3))
+            procs.start("supervisor", self.node_args("barsim-supervisor", QUICK, domain, "--no-recorder",
+                                                     startup_timeout=3))
             status = procs.wait(plant, 30)
             elapsed = time.monotonic() - begin
             self.assertNotEqual(status, 0)
@@ -109,7 +116,7 @@ class LockstepTest(TempDirTestCase):
             self.assertLess(elapsed, 3 + 5)
 
 
-class ExitOrderTest(TempDirTestCase):
+class ExitOrderCases:
     """The others leave a run only after the supervisor's participant has
     gone, so after its exit status is decided (in a completed run: its last
     line printed), and it decides only after the recorder has written the
@@ -120,7 +127,7 @@ class ExitOrderTest(TempDirTestCase):
     def _run_by_hand(self, scenario, domain, supervisor_last_line=""):
         out, early = self.tmp / "out", []
         with Processes(self.tmp) as procs:
-            started = start_nodes(procs, scenario, domain, out)
+            started = self.nodes(procs, scenario, domain, out)
 
             def check(name):
                 if name != "supervisor" and supervisor_last_line not in procs.output(started["supervisor"]):
@@ -136,13 +143,13 @@ class ExitOrderTest(TempDirTestCase):
         return statuses, read_json(out / "summary.json")
 
     def test_a_completed_run(self):
-        statuses, summary = self._run_by_hand(QUICK, 114, "supervisor: the run is over")
+        statuses, summary = self._run_by_hand(QUICK, self.domain(114), "supervisor: the run is over")
         self.assertEqual(statuses, dict.fromkeys(statuses, 0))
         self.assertEqual(summary["status"], "completed")
 
     def test_a_run_stopped_by_a_slack_cable(self):
         scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]")
-        statuses, summary = self._run_by_hand(scenario, 115)  # its error is printed as its participant goes
+        statuses, summary = self._run_by_hand(scenario, self.domain(115))  # its error is printed as its participant goes
         self.assertEqual(statuses["supervisor"], 1)
         self.assertTrue(summary["status"].startswith("stopped: cable 1 went slack"), summary["status"])
 
@@ -342,6 +349,9 @@ def step_threads(launcher_pid, timeout, programs=STEP_PROGRAMS):
                 threads.setdefault(program, []).append((name, int(stat[stat.rindex(")") + 2:].split()[38])))
     return threads
 
+
+StartUpOnCyclone, StartUpOnFastdds = on_each_middleware(StartUpCases, ProcessTestCase, cyclone=0, fastdds=60)
+ExitOrderOnCyclone, ExitOrderOnFastdds = on_each_middleware(ExitOrderCases, ProcessTestCase, cyclone=0, fastdds=60)
 
 if __name__ == "__main__":
     unittest.main()
