@@ -80,6 +80,11 @@ nlohmann::json RunRecorder::finish(const std::string& status, const nlohmann::js
   return document;
 }
 
+std::string incident_row(const RunIncident& i, const std::string& by) {
+  return fmt::format("{},{},,{},,,,,,,{},,{},{},", i.t, i.kind, quoted(i.message), vehicle_target(i.vehicle), i.step,
+                     by);
+}
+
 void write_events_csv(const std::filesystem::path& path, const Scenario& scenario, const EventLog& log) {
   const double h = scenario.simulation.control_period;
   const auto at_step = [h](std::int64_t step) { return static_cast<double>(step) * h; };
@@ -97,10 +102,7 @@ void write_events_csv(const std::filesystem::path& path, const Scenario& scenari
                                           quoted(e.label), e.force(0), e.force(1), e.force(2), e.duration,
                                           targets[static_cast<int>(e.target)], e.bar_offset, first_step_acting(e, h)));
   }
-  for (const RunIncident& i : log.incidents) {
-    rows.emplace_back(i.t, fmt::format("{},{},,{},,,,,,,{},,{},plant,", i.t, i.kind, quoted(i.message),
-                                       vehicle_target(i.vehicle), i.step));
-  }
+  for (const RunIncident& i : log.incidents) rows.emplace_back(i.t, incident_row(i, "plant"));
   for (const AppliedEvent& a : log.applied) {
     rows.emplace_back(
         at_step(a.step),

@@ -68,6 +68,8 @@ struct EventLog {
 /// vehicle (by: plant); an `applied` row says who applied which event at
 /// which step, a `rejected` row who refused what, and why (label).
 void write_events_csv(const std::filesystem::path& path, const Scenario& scenario, const EventLog& log);
+/// An incident as a row of events.csv, reported by `by` ("plant").
+std::string incident_row(const RunIncident& incident, const std::string& by);
 
 /// Writes a JSON document, replacing the file atomically (write then rename).
 void write_json_file(const std::filesystem::path& path, const nlohmann::json& document);

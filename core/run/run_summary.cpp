@@ -9,6 +9,11 @@
 #include "core/model/units.hpp"
 
 namespace barsim {
+
+nlohmann::json incident_json(const RunIncident& i) {
+  return {{"step", i.step},      {"t", i.t}, {"kind", i.kind}, {"vehicle", i.vehicle}, {"latency_s", i.latency},
+          {"message", i.message}};
+}
 namespace {
 
 template <typename T>
@@ -264,14 +269,7 @@ nlohmann::json to_json(const RunSummary& s) {
                       {"saturation_time_s", p.saturation_time}});
   }
   nlohmann::json incidents = nlohmann::json::array();
-  for (const RunIncident& i : s.incidents) {
-    incidents.push_back({{"step", i.step},
-                         {"t", i.t},
-                         {"kind", i.kind},
-                         {"vehicle", i.vehicle},
-                         {"latency_s", i.latency},
-                         {"message", i.message}});
-  }
+  for (const RunIncident& i : s.incidents) incidents.push_back(incident_json(i));
   nlohmann::json timeline = nlohmann::json::array();
   for (const TimelineEntry& e : s.timeline) {
     nlohmann::json applied = nlohmann::json::array();

@@ -42,11 +42,13 @@ double angle_difference(double a, double b);
 struct RunIncident {
   std::int64_t step = 0;
   double t = 0.0;        ///< sim time [s]
-  std::string kind;      ///< "fault", "lost", "rejoined", "refused"
+  std::string kind;      ///< "fault", "lost", "rejoined", "refused", "rows lost"; "died" (barsim run)
   int vehicle = 0;       ///< 1 or 2, 0 when not about a vehicle
   double latency = 0.0;  ///< detection latency [s] (lost), else 0
   std::string message;
 };
+/// An incident as summary.json lists it.
+nlohmann::json incident_json(const RunIncident& incident);
 
 /// One event of the scenario's timeline and who applied it, when.
 struct TimelineEntry {

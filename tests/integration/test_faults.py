@@ -298,6 +298,9 @@ class LostProcessCases:
         self.assertEqual(summary["incidents"][-1]["kind"], "died")
         self.assertEqual(summary["incidents"][-1]["vehicle"], 2)
         self.assertEqual(summary["processes"]["agent 2"]["exit_status"], 128 + signal.SIGKILL)
+        died_rows = [r for r in (out / "events.csv").read_text().splitlines() if ",died," in r]
+        self.assertEqual(len(died_rows), 1, died_rows)
+        self.assertTrue(died_rows[0].endswith(",barsim run,"), died_rows)
 
     def test_a_lost_vehicle_fails_the_run_after_the_rejoin_timeout(self):
         scenario, out = self.long_scenario(), self.tmp / "out"

@@ -193,29 +193,32 @@ void stop_the_run(std::vector<ChildProcess*>& children,
 }
 
 /// A run that failed is never "completed" or "interrupted" in its summary:
-/// barsim run's own reason (a child that died, no progress) replaces the
-/// recorder's word, and a death is listed with the incidents.
-void fail_the_summary(nlohmann::json& summary, const std::optional<std::string>& failure, const ChildProcess* failed,
-                      std::int64_t step, const Scenario& s) {
+/// barsim run's own reason (a child that died, no progress, a child that
+/// failed under a summary that says completed) replaces the recorder's word,
+/// and a death is an incident (summary.json, events.csv).
+void fail_the_summary(nlohmann::json& summary, const std::filesystem::path& events_csv,
+                      const std::optional<std::string>& failure, const ChildProcess* failed, std::int64_t step,
+                      const Scenario& s) {
   const std::string said = summary["status"].get<std::string>();
-  if (!failure && failed != nullptr && said != "completed") return;  // the run failed as its processes said
-  const std::string why =
-      failure
-          ? *failure
-          : fmt::format("{} exited with status {}{}", failed != nullptr ? failed->name() : "a process",
-                        failed != nullptr ? *failed->status() : 1,
-                        failed != nullptr && !failed->last_lines().empty() ? ": " + failed->last_lines().back() : "");
-  summary["status"] = "failed: " + why;
-  if (failed != nullptr && failed->killed_by()) {
-    const int vehicle = failed->name().starts_with("agent ") ? std::stoi(failed->name().substr(6)) : 0;
-    summary["incidents"].push_back(
-        {{"kind", "died"},
-         {"step", std::max<std::int64_t>(step, 0)},
-         {"t", static_cast<double>(std::max<std::int64_t>(step, 0)) * s.simulation.control_period},
-         {"vehicle", vehicle},
-         {"latency_s", 0.0},
-         {"message", why}});
+  std::string why;
+  if (failure) {
+    why = *failure;
+  } else if (said != "completed") {
+    return;  // the run failed, stopped or was interrupted as its processes said
+  } else if (failed != nullptr) {
+    why = fmt::format("{} exited with status {}{}", failed->name(), *failed->status(),
+                      failed->last_lines().empty() ? "" : ": " + failed->last_lines().back());
+  } else {
+    why = fmt::format("the run directory holds {} of the run's {} steps, with {} ranges of rows missing",
+                      summary["steps"].get<std::int64_t>(), s.simulation.steps(), summary["missing_rows"].size());
   }
+  summary["status"] = "failed: " + why;
+  if (failed == nullptr || !failed->killed_by()) return;
+  const std::int64_t at = std::max<std::int64_t>(step, 0);
+  const int vehicle = failed->name().starts_with("agent ") ? std::stoi(failed->name().substr(6)) : 0;
+  const RunIncident died{at, static_cast<double>(at) * s.simulation.control_period, "died", vehicle, 0.0, why};
+  summary["incidents"].push_back(incident_json(died));
+  std::ofstream(events_csv, std::ios::app) << incident_row(died, "barsim run") << '\n';
 }
 
 }  // namespace
@@ -378,7 +381,8 @@ int run(const RunOptions& options) {
       status = kExitFailure;
     }
     // The verdict printed, summary.json's status and the exit status agree.
-    if (status == kExitFailure) fail_the_summary(summary, failure, failed, monitor.plant_step(), s);
+    if (status == kExitFailure)
+      fail_the_summary(summary, o.out / "events.csv", failure, failed, monitor.plant_step(), s);
     write_json_file(o.out / "summary.json", summary);
     if (!o.quiet || status != kExitOk) {
       fmt::print("barsim run: run {} {} ({} steps, {:.0f} steps/s, {:.3f} s wall); wrote {}\n", o.node.run_id,
