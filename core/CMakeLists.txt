@@ -14,6 +14,7 @@ add_library(barsim_core
   control/saturation.cpp
   control/vehicle_controller.cpp
   analysis/closed_loop_field.cpp
+  analysis/closed_loop_modes.cpp
   analysis/companion_sections.cpp
   analysis/decomposition.cpp
   analysis/eigenvalue_matching.cpp
@@ -35,7 +36,9 @@ add_library(barsim_core
   run/run_recorder.cpp
   run/run_summary.cpp
   run/trajectory_csv.cpp
+  study/condition_advice.cpp
   study/stability_map.cpp
+  study/timeline_stability.cpp
 )
 target_include_directories(barsim_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(barsim_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus

@@ -28,7 +28,7 @@ void add_input_bound_conditions(const Model& model, const std::array<ControllerP
     const double bound = input_bound(model.m_vehicle(j), model.d(j), c[j].gains, c[j].saturation);
     const double feedforward = hover_input(model, j, c[j].bar_mass_estimate, c[j].vehicle_mass_estimate).norm();
     out.push_back(Condition{fmt::format("u_bar_{} < |u_hat_{}| (input bounded away from 0)", j + 1, j + 1),
-                            "companion (49)-(50)", "bound", bound, feedforward, bound < feedforward, false});
+                            "companion (49)-(50)", "bound", bound, feedforward, bound < feedforward, false, ""});
   }
 }
 
@@ -118,10 +118,13 @@ EquilibriumStability analyze_equilibrium(const Model& model,
     const Matrix32 DZ_fd = closed_loop_jacobian_fd(model, law, z);
     r.finite_difference_check = (DZ - DZ_fd).cwiseAbs().maxCoeff() / std::max(1.0, DZ.cwiseAbs().maxCoeff());
   }
-  r.jacobian_eigenvalues = loop_eigenvalues(projected_jacobian(DZ, constraint_jacobian(model, z), lambda), controllers);
+  const Matrix32 A = projected_jacobian(DZ, constraint_jacobian(model, z), lambda);
+  r.jacobian_eigenvalues = loop_eigenvalues(A, controllers);
   r.max_real_part = r.jacobian_eigenvalues.back().real();
   r.hurwitz = r.max_real_part < 0.0;
   if (full_report) {
+    const std::vector<int> states = loop_states(controllers);
+    r.modes = closed_loop_modes(model, setpoint, restrict_to(A, states), states);
     if (auto problem = companion_section_problem(model, controllers, setpoint)) {
       r.companion_why_not = *problem;
     } else {

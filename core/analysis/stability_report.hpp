@@ -6,6 +6,7 @@
 #include <array>
 #include <vector>
 
+#include "core/analysis/closed_loop_modes.hpp"
 #include "core/analysis/companion_sections.hpp"
 #include "core/analysis/decomposition.hpp"
 #include "core/analysis/eigenvalue_matching.hpp"
@@ -61,6 +62,7 @@ struct EquilibriumStability {
   EigenvalueList jacobian_eigenvalues;   ///< of the projected Jacobian over the loop's states
   bool hurwitz = false;
   double max_real_part = 0.0;
+  std::vector<ClosedLoopMode> modes;  ///< the eigenvalues as modes (closed_loop_modes.hpp), slowest last
   /// The blocks of companion Section VI-E or VI-F, when one applies
   /// (companion_sections.hpp); otherwise why not, in companion_why_not.
   std::optional<SectionComparison> companion;
@@ -69,8 +71,8 @@ struct EquilibriumStability {
 
 /// Throws std::invalid_argument when the setpoint has no equilibrium with
 /// taut cables (equilibrium_problem). Without full_report, only the
-/// eigenvalues are computed: finite_difference_check stays 0 and companion
-/// empty (a stability map's points skip them).
+/// eigenvalues are computed: finite_difference_check stays 0, modes and
+/// companion empty (a stability map's points skip them).
 EquilibriumStability analyze_equilibrium(const Model& model,
                                          const std::array<ControllerParameters, kVehicles>& controllers,
                                          const PoseSetpoint& setpoint, double lambda, bool full_report = true);

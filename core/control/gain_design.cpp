@@ -23,12 +23,13 @@ double relative_difference(double a, double b) {
   return std::abs(a - b) / std::max(1.0, std::max(std::abs(a), std::abs(b)));
 }
 
-Condition greater_than(std::string name, std::string equation, std::string kind, double lhs, double rhs) {
-  return Condition{std::move(name), std::move(equation), std::move(kind), lhs, rhs, lhs > rhs, true};
+Condition greater_than(std::string key, std::string name, std::string equation, std::string kind, double lhs,
+                       double rhs) {
+  return Condition{std::move(name), std::move(equation), std::move(kind), lhs, rhs, lhs > rhs, true, std::move(key)};
 }
 
-Condition less_than(std::string name, std::string equation, std::string kind, double lhs, double rhs) {
-  return Condition{std::move(name), std::move(equation), std::move(kind), lhs, rhs, lhs < rhs, false};
+Condition less_than(std::string key, std::string name, std::string equation, std::string kind, double lhs, double rhs) {
+  return Condition{std::move(name), std::move(equation), std::move(kind), lhs, rhs, lhs < rhs, false, std::move(key)};
 }
 
 }  // namespace
@@ -100,13 +101,13 @@ std::vector<Condition> design_conditions(const Model& model, const BaseGains& b)
   const MotionConstants c = motion_constants(model);
   std::vector<Condition> out;
   if (!std::isinf(b.k_r)) {  // an ideal attitude loop (fully actuated) needs no bound on k_r
-    out.push_back(greater_than("k_r > kp_x/kd_x", "companion (88)", "stability", b.k_r, b.kp_x / b.kd_x));
-    out.push_back(greater_than("k_r > kp_y/kd_y", "companion (94)", "stability", b.k_r, b.kp_y / b.kd_y));
+    out.push_back(greater_than("k_r", "k_r > kp_x/kd_x", "companion (88)", "stability", b.k_r, b.kp_x / b.kd_x));
+    out.push_back(greater_than("k_r", "k_r > kp_y/kd_y", "companion (94)", "stability", b.k_r, b.kp_y / b.kd_y));
   }
   const bool integral = b.ki_z != 0.0;  // without integral action the vertical blocks are C2: no bound (100)
   if (integral) {
-    out.push_back(less_than("ki_z < min(gamma_z, gamma_theta) kp_z kd_z", "companion (100)", "stability", b.ki_z,
-                            std::min(c.gamma_z, c.gamma_theta) * b.kp_z * b.kd_z));
+    out.push_back(less_than("ki_z", "ki_z < min(gamma_z, gamma_theta) kp_z kd_z", "companion (100)", "stability",
+                            b.ki_z, std::min(c.gamma_z, c.gamma_theta) * b.kp_z * b.kd_z));
   }
   for (auto [name, value] : {std::pair{"kp_x", b.kp_x},
                              {"kd_x", b.kd_x},
@@ -116,20 +117,20 @@ std::vector<Condition> design_conditions(const Model& model, const BaseGains& b)
                              {"kd_z", b.kd_z},
                              {"ki_z", b.ki_z}}) {
     if (std::string_view(name) == "ki_z" && !integral) continue;
-    out.push_back(greater_than(std::string(name) + " > 0", "companion (57), (55)", "stability", value, 0.0));
+    out.push_back(greater_than(name, std::string(name) + " > 0", "companion (57), (55)", "stability", value, 0.0));
   }
   // Remark 24: both vehicles' gains positive iff the base gain exceeds
   // -f_p min_j(d_j l_j Delta / (d1 l1 - d2 l2)).
   const double low_x = std::min(lever(model, 0) * c.delta_x, lever(model, 1) * c.delta_x);
   const double low_y = std::min(lever(model, 0) * c.delta_y, lever(model, 1) * c.delta_y);
-  out.push_back(greater_than("kp_x > -f_p,x min_j(w_j Delta_x) (both kp_x^j > 0)", "companion Remark 24", "sign",
-                             b.kp_x, -c.f_p_x * low_x));
-  out.push_back(greater_than("kd_x > -f_p,x/k_r min_j(w_j Delta_x) (both kd_x^j > 0)", "companion Remark 24", "sign",
-                             b.kd_x, -c.f_p_x / b.k_r * low_x));
-  out.push_back(greater_than("kp_y > -f_p,y min_j(w_j Delta_y) (both kp_y^j > 0)", "companion Remark 24", "sign",
-                             b.kp_y, -c.f_p_y * low_y));
-  out.push_back(greater_than("kd_y > -f_p,y/k_r min_j(w_j Delta_y) (both kd_y^j > 0)", "companion Remark 24", "sign",
-                             b.kd_y, -c.f_p_y / b.k_r * low_y));
+  out.push_back(greater_than("kp_x", "kp_x > -f_p,x min_j(w_j Delta_x) (both kp_x^j > 0)", "companion Remark 24",
+                             "sign", b.kp_x, -c.f_p_x * low_x));
+  out.push_back(greater_than("kd_x", "kd_x > -f_p,x/k_r min_j(w_j Delta_x) (both kd_x^j > 0)", "companion Remark 24",
+                             "sign", b.kd_x, -c.f_p_x / b.k_r * low_x));
+  out.push_back(greater_than("kp_y", "kp_y > -f_p,y min_j(w_j Delta_y) (both kp_y^j > 0)", "companion Remark 24",
+                             "sign", b.kp_y, -c.f_p_y * low_y));
+  out.push_back(greater_than("kd_y", "kd_y > -f_p,y/k_r min_j(w_j Delta_y) (both kd_y^j > 0)", "companion Remark 24",
+                             "sign", b.kd_y, -c.f_p_y / b.k_r * low_y));
   return out;
 }
 

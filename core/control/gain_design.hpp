@@ -36,6 +36,7 @@ struct Condition {
   bool holds = false;
   double margin() const;  ///< lhs - rhs for ">", rhs - lhs for "<" (positive when it holds)
   bool greater = true;    ///< true for "lhs > rhs"
+  std::string key;        ///< the base gain on the left ("k_r", "ki_z", "kp_x", ...); empty for the input bound
 };
 
 /// Stability conditions (88), (94) (not when k_r is infinite: fully

@@ -64,7 +64,11 @@ class AnalyzeTest(TempDirTestCase):
         self.assertEqual(result.returncode, 0, result)
         self.assertIn("Conditions:", result.stdout)
         self.assertIn("k_r > kp_x/kd_x", result.stdout)
-        self.assertIn("Hurwitz: yes", result.stdout)
+        self.assertIn("Hurwitz at the paper's equilibrium (theta* = 0, F* = 0): yes", result.stdout)
+        self.assertTrue(result.stdout.endswith("Verdict: stable at its setpoint, but poorly damped (see the warnings)\n"),
+                        result.stdout[-300:])
+        self.assertIn("warning: setpoint 1: a poorly damped mode, cables swinging in yaw with bar yaw: damping ratio",
+                      result.stdout)
 
     def test_invalid_scenario_exits_non_zero_with_the_reason(self):
         path = self.write_scenario("bad.toml", MINIMAL.format(k_r=4.0).replace("mass = 3.53", "mass = -3.53"))

@@ -85,14 +85,16 @@ class PitchedAndTensionedTest(TempDirTestCase):
             "normal_force_ratio = 1.0", "normal_force_ratio = -0.8"))
         refused = run([binary("barsim"), "sim", str(unstable), "--out", str(self.tmp / "refused"), "--quiet"])
         self.assertEqual(refused.returncode, 3, refused)
-        self.assertIn("at the equilibrium of setpoint 2", refused.stderr)
+        self.assertRegex(refused.stderr, r'not Hurwitz: unstable at setpoint 2 \("pitched, in tension"\): eigenvalue \+')
         out = self.tmp / "allowed"
         allowed = run([binary("barsim"), "sim", str(unstable), "--out", str(out), "--duration", "3", "--no-plots",
                        "--quiet", "--allow-unstable"])
         self.assertEqual(allowed.returncode, 0, allowed)
         summary = read_json(out / "summary.json")
         self.assertTrue(summary["unstable_allowed"], summary)
-        self.assertTrue(summary["analysis"]["hurwitz"], "the paper's equilibrium itself is stable")
+        self.assertEqual([s["verdict"] != "unstable" for s in summary["analysis"]["setpoints"]], [True, False],
+                         "the paper's equilibrium itself (setpoint 1) is stable")
+        self.assertFalse(summary["analysis"]["stable"])
         self.assertEqual(summary["analysis"]["unstable_setpoints"], [2])
 
 

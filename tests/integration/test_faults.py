@@ -291,12 +291,14 @@ class LostProcessCases:
             took, said = time.monotonic() - killed, procs.output(launcher)
         self.assertLess(took, 5.0, said)
         summary = read_json(out / "summary.json")
-        died = rf"agent 2 \({victim}@\S+\) died at step \d+: killed by signal 9 \(SIGKILL\)"
+        # "at step N" unless barsim run had not yet heard the plant's progress (a loaded machine, Fast DDS).
+        died = rf"agent 2 \({victim}@\S+\) died( at step \d+)?: killed by signal 9 \(SIGKILL\)"
         self.assertRegex(summary["status"], "^failed: " + died)
         self.assertRegex(said, rf"barsim run: run \S+ failed: {died}")
         self.assert_complete(out, summary["status"])
         self.assertEqual(summary["incidents"][-1]["kind"], "died")
         self.assertEqual(summary["incidents"][-1]["vehicle"], 2)
+        self.assertGreater(summary["incidents"][-1]["step"], 0)
         self.assertEqual(summary["processes"]["agent 2"]["exit_status"], 128 + signal.SIGKILL)
         died_rows = [r for r in (out / "events.csv").read_text().splitlines() if ",died," in r]
         self.assertEqual(len(died_rows), 1, died_rows)
@@ -530,7 +532,8 @@ class ScenarioRefusalTest(FaultTestCase):
         self.assertEqual(result.returncode, 0, result)
         summary = read_json(out / "summary.json")
         self.assertTrue(summary["unstable_allowed"])
-        self.assertFalse(summary["analysis"]["hurwitz"])
+        self.assertFalse(summary["analysis"]["stable"])
+        self.assertEqual(summary["analysis"]["unstable_setpoints"], [1, 2])
 
 
 WireInputOnCyclone, WireInputOnFastdds = on_each_middleware(WireInputCases, FaultTestCase, cyclone=0, fastdds=60)

@@ -1,5 +1,7 @@
 #include "tools/barsim/analysis_json.hpp"
 
+#include "core/model/units.hpp"
+
 namespace barsim::cli {
 
 nlohmann::json eigenvalues_json(const EigenvalueList& values) {
@@ -39,20 +41,70 @@ nlohmann::json pairing_json(const StabilityReport& r) {
           {"max_real_part", r.max_real_part}};
 }
 
+nlohmann::json conditions_json(const std::vector<ConditionCheck>& conditions) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const ConditionCheck& check : conditions) {
+    const Condition& c = check.condition;
+    out.push_back({{"name", c.name},
+                   {"lhs", c.lhs},
+                   {"rhs", c.rhs},
+                   {"holds", c.holds},
+                   {"margin", c.margin()},
+                   {"equation", c.equation},
+                   {"kind", c.kind},
+                   {"keys", check.keys},
+                   {"advice", check.advice.empty() ? nlohmann::json(nullptr) : nlohmann::json(check.advice)}});
+  }
+  return out;
+}
+
+namespace {
+
+nlohmann::json mode_json(const ClosedLoopMode& m) {
+  return {{"eigenvalue", {m.eigenvalue.real(), m.eigenvalue.imag()}},
+          {"damping_ratio", m.damping_ratio},
+          {"period_s", m.period ? nlohmann::json(*m.period) : nlohmann::json(nullptr)},
+          {"motion", m.motion}};
+}
+
+nlohmann::json setpoint_json(const SetpointStability& s) {
+  const EquilibriumStability& e = s.equilibrium;
+  nlohmann::json poorly_damped = nlohmann::json::array();
+  for (const ClosedLoopMode& m : e.modes) {
+    if (m.poorly_damped()) poorly_damped.push_back(mode_json(m));
+  }
+  return {{"setpoint", s.sequence},
+          {"time_s", s.time},
+          {"label", s.label},
+          {"pitch_deg", e.setpoint.pitch * kDegreesPerRadian},
+          {"normal_force_n", e.setpoint.normal_force},
+          {"tensions_n", {e.tension[0], e.tension[1]}},
+          {"slowest_mode", mode_json(s.slowest())},
+          {"lowest_damping_ratio", s.lowest_damping_ratio()},
+          {"hurwitz", e.hurwitz},
+          {"max_real_part", e.max_real_part},
+          {"poorly_damped_modes", poorly_damped},
+          {"verdict", s.verdict()}};
+}
+
+}  // namespace
+
+nlohmann::json timeline_json(const TimelineStability& t) {
+  nlohmann::json setpoints = nlohmann::json::array();
+  for (const SetpointStability& s : t.setpoints) setpoints.push_back(setpoint_json(s));
+  return {{"stable", t.stable()},
+          {"verdict", t.verdict()},
+          {"unstable_setpoints", t.unstable_setpoints()},
+          {"max_real_part", t.max_real_part()},
+          {"poor_damping_ratio", kPoorDampingRatio},
+          {"warnings", t.warnings()},
+          {"setpoints", setpoints}};
+}
+
 nlohmann::json analysis_json(const StabilityReport& r) {
   nlohmann::json gains = nlohmann::json::object();
   for (int j = 0; j < kVehicles; ++j) gains[std::to_string(j + 1)] = gains_json(r.gains[j]);
 
-  nlohmann::json conditions = nlohmann::json::array();
-  for (const Condition& c : r.conditions) {
-    conditions.push_back({{"name", c.name},
-                          {"lhs", c.lhs},
-                          {"rhs", c.rhs},
-                          {"holds", c.holds},
-                          {"margin", c.margin()},
-                          {"equation", c.equation},
-                          {"kind", c.kind}});
-  }
   nlohmann::json blocks = nullptr;
   if (r.theorem_blocks) {
     blocks = nlohmann::json::object();
@@ -89,7 +141,6 @@ nlohmann::json analysis_json(const StabilityReport& r) {
         {"delta_z1", c.delta_z1},
         {"delta_z2", c.delta_z2}}},
       {"xi_equilibrium", {r.xi_equilibrium[0], r.xi_equilibrium[1]}},
-      {"conditions", conditions},
       {"blocks", blocks},
       {"theorem_blocks", r.theorem_blocks},
       {"predicted_hurwitz", if_blocks(r.predicted_hurwitz)},

@@ -2,12 +2,14 @@
 // against the projected Jacobian of the actual closed loop.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "core/analysis/stability_report.hpp"
 #include "core/control/integral_equilibrium.hpp"
 #include "core/model/units.hpp"
 #include "core/scenario/scenario.hpp"
+#include "core/study/timeline_stability.hpp"
 #include "tools/barsim/analysis_json.hpp"
 #include "tools/barsim/commands.hpp"
 #include "tools/barsim/text_table.hpp"
@@ -61,13 +63,19 @@ void print_asymmetry(const StabilityReport& r) {
              a.heavier_on_shorter ? "shorter" : "longer (or an equal)");
 }
 
-void print_conditions(const StabilityReport& r) {
+void print_conditions(const std::vector<ConditionCheck>& checks) {
   fmt::print("Conditions:\n");
-  TextTable t({"condition", "lhs", "rhs", "margin", "holds", "kind", "source"});
-  for (const Condition& c : r.conditions) {
-    t.add_row({c.name, number(c.lhs), number(c.rhs), number(c.margin()), c.holds ? "yes" : "NO", c.kind, c.equation});
+  TextTable t({"condition", "lhs", "rhs", "margin", "holds", "kind", "source", "keys"});
+  for (const ConditionCheck& check : checks) {
+    const Condition& c = check.condition;
+    t.add_row({c.name, number(c.lhs), number(c.rhs), number(c.margin()), c.holds ? "yes" : "NO", c.kind, c.equation,
+               check.keys});
   }
-  fmt::print("{}\n", t.render());
+  fmt::print("{}", t.render());
+  for (const ConditionCheck& check : checks) {
+    if (!check.advice.empty()) fmt::print("  to change: {}\n", check.advice);
+  }
+  fmt::print("\n");
 }
 
 /// Why the blocks of Theorem 29 do not apply to these vehicles.
@@ -115,7 +123,8 @@ void print_jacobian(const StabilityReport& r) {
   fmt::print("\n");
   if (!r.theorem_blocks) {
     fmt::print("  complex step vs central differences (relative): {}\n", number(r.finite_difference_check));
-    fmt::print("Hurwitz: {} (largest real part {})\n", r.hurwitz ? "yes" : "NO", number(r.max_real_part));
+    fmt::print("Hurwitz at the paper's equilibrium (theta* = 0, F* = 0): {} (largest real part {})\n",
+               r.hurwitz ? "yes" : "NO", number(r.max_real_part));
     return;
   }
   TextTable t({"check", "value"});
@@ -127,8 +136,10 @@ void print_jacobian(const StabilityReport& r) {
   t.add_row({"largest entry that must vanish structurally", number(r.decomposition.structural_residual)});
   t.add_row({"complex step vs central differences (relative)", number(r.finite_difference_check)});
   fmt::print("{}\n", t.render());
-  fmt::print("Hurwitz: {} (largest real part {}); predicted blocks Hurwitz: {}\n", r.hurwitz ? "yes" : "NO",
-             number(r.max_real_part), r.predicted_hurwitz ? "yes" : "NO");
+  fmt::print(
+      "Hurwitz at the paper's equilibrium (theta* = 0, F* = 0): {} (largest real part {}); predicted blocks "
+      "Hurwitz: {}\n",
+      r.hurwitz ? "yes" : "NO", number(r.max_real_part), r.predicted_hurwitz ? "yes" : "NO");
 }
 
 /// The same vehicles and base gains with each vehicle on the other's cable
@@ -187,20 +198,49 @@ void print_comparison(const StabilityReport& r, const Swapped& swapped) {
       "  larger, more different gains per vehicle to get there and a larger base kp to keep them positive.\n\n");
 }
 
-/// The setpoint the options choose, with their overrides; UsageError when
-/// there is no such setpoint or its equilibrium cannot be held by cables.
-PoseSetpoint chosen_setpoint(const Scenario& s, const AnalyzeOptions& o) {
-  if (o.setpoint > static_cast<int>(s.setpoints.size())) {
+/// The scenario with the options' overrides of setpoint --setpoint (default
+/// 1); UsageError when there is no such setpoint or its equilibrium cannot be
+/// held by cables.
+Scenario with_overrides(Scenario s, const AnalyzeOptions& o) {
+  const int k = o.setpoint.value_or(1);
+  if (k > static_cast<int>(s.setpoints.size())) {
     throw dds::UsageError(
-        fmt::format("--setpoint {}: the timeline of {} has {} setpoint(s)", o.setpoint, s.source, s.setpoints.size()));
+        fmt::format("--setpoint {}: the timeline of {} has {} setpoint(s)", k, s.source, s.setpoints.size()));
   }
-  PoseSetpoint sp = s.setpoints[static_cast<size_t>(o.setpoint - 1)].setpoint;
+  PoseSetpoint& sp = s.setpoints[static_cast<size_t>(k - 1)].setpoint;
   if (o.pitch_deg) sp.pitch = *o.pitch_deg * kRadiansPerDegree;
   if (o.normal_force) sp.normal_force = *o.normal_force;
   if (const auto problem = equilibrium_problem(s.model, sp)) {
-    throw dds::UsageError(fmt::format("setpoint {}: {}", o.setpoint, *problem));
+    throw dds::UsageError(fmt::format("setpoint {}: {}", k, *problem));
   }
-  return sp;
+  return s;
+}
+
+/// --setpoint, --pitch-deg and --normal-force narrow the verdict to one setpoint.
+std::optional<std::uint32_t> narrowed_to(const AnalyzeOptions& o) {
+  if (!o.setpoint && !o.pitch_deg && !o.normal_force) return std::nullopt;
+  return static_cast<std::uint32_t>(o.setpoint.value_or(1));
+}
+
+void print_timeline(const TimelineStability& timeline) {
+  fmt::print("At each setpoint of the timeline (each linearised at its own equilibrium, companion eq. 23):\n");
+  TextTable t({"setpoint", "time [s]", "label", "pitch [deg]", "F* [N]", "min T* [N]", "slowest eigenvalue [1/s]",
+               "lowest damping", "verdict"});
+  for (const SetpointStability& s : timeline.setpoints) {
+    const EquilibriumStability& e = s.equilibrium;
+    t.add_row({std::to_string(s.sequence), number(s.time), s.label, number(e.setpoint.pitch * kDegreesPerRadian),
+               number(e.setpoint.normal_force), number(std::min(e.tension[0], e.tension[1])),
+               complex_text(s.slowest().eigenvalue), number(s.lowest_damping_ratio()), s.verdict()});
+  }
+  fmt::print("{}", t.render());
+  for (const std::string& w : timeline.warnings()) fmt::print("  warning: {}\n", w);
+  fmt::print("\n");
+}
+
+/// The last line of analyze: the verdict sim and run act on.
+std::string verdict_line(const TimelineStability& timeline) {
+  if (timeline.stable()) return timeline.verdict();
+  return timeline.verdict() + "; sim and run refuse this file (--allow-unstable flies it)";
 }
 
 /// Whether the theory's blocks (computed at theta* = 0, F* = 0) are this equilibrium's.
@@ -292,16 +332,22 @@ nlohmann::json equilibrium_json(const Model& model, int number_of_setpoint, cons
 }  // namespace
 
 int analyze(const AnalyzeOptions& options) {
-  const Scenario s = load_scenario(options.scenario);
-  const PoseSetpoint setpoint = chosen_setpoint(s, options);
-  const StabilityReport r = analyze_stability(s.model, s.control.vehicles, s.analysis_lambda);
-  const EquilibriumStability at = analyze_equilibrium(s.model, s.control.vehicles, setpoint, s.analysis_lambda);
+  const Scenario s = with_overrides(load_scenario(options.scenario), options);
+  const TimelineStability timeline = analyze_timeline(s, narrowed_to(options));
+  const StabilityReport& r = timeline.report;
+  const int k = options.setpoint.value_or(1);
+  const auto row = std::find_if(timeline.setpoints.begin(), timeline.setpoints.end(), [&](const SetpointStability& e) {
+    return e.sequence == static_cast<std::uint32_t>(k);
+  });
+  const EquilibriumStability& at = row->equilibrium;
   const Swapped swapped = analyze_swapped(s);
   if (options.json) {
     nlohmann::json j = analysis_json(r);
     j["scenario"] = s.name;
+    j["conditions"] = conditions_json(timeline.conditions);
     j["swapped"] = swapped.report ? pairing_json(*swapped.report) : nlohmann::json({{"not_analysed", swapped.why_not}});
-    j["equilibrium"] = equilibrium_json(s.model, options.setpoint, r, at);
+    j["equilibrium"] = equilibrium_json(s.model, k, r, at);
+    j["timeline"] = timeline_json(timeline);
     fmt::print("{}\n", j.dump(2));
     return kExitOk;
   }
@@ -311,11 +357,13 @@ int analyze(const AnalyzeOptions& options) {
   print_gains(s, r);
   print_asymmetry(r);
   print_comparison(r, swapped);
-  print_conditions(r);
+  print_conditions(timeline.conditions);
   print_blocks(r);
   print_jacobian(r);
   fmt::print("\n");
-  print_equilibrium(s.model, options.setpoint, r, at);
+  print_equilibrium(s.model, k, r, at);
+  print_timeline(timeline);
+  fmt::print("Verdict: {}\n", verdict_line(timeline));
   return kExitOk;
 }
 

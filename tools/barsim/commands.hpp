@@ -20,7 +20,7 @@ using dds::kExitRefusedUnstable;
 struct AnalyzeOptions {
   std::filesystem::path scenario;
   bool json = false;
-  int setpoint = 1;                    ///< the timeline's setpoint whose equilibrium is analysed, 1..N
+  std::optional<int> setpoint;         ///< narrows the verdict to this setpoint of the timeline, 1..N
   std::optional<double> pitch_deg;     ///< overrides that setpoint's pitch [deg]
   std::optional<double> normal_force;  ///< overrides its normal force [N]
 };

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
       .required()
       .flag("--json", analyze_options.json, "Print one JSON object instead of tables")
       .option("--setpoint", analyze_options.setpoint,
-              "Linearise at the equilibrium of this setpoint of the timeline (1, 2, ...; default 1)",
+              "Only this setpoint of the timeline (1, 2, ...; default: every setpoint, the details of the first)",
               barsim::dds::Check::range(1, 1 << 20))
       .option("--pitch-deg", analyze_options.pitch_deg, "That setpoint with this pitch instead [deg]",
               barsim::dds::Check::range(-85.0, 85.0))

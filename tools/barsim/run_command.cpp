@@ -214,7 +214,8 @@ void fail_the_summary(nlohmann::json& summary, const std::filesystem::path& even
   }
   summary["status"] = "failed: " + why;
   if (failed == nullptr || !failed->killed_by()) return;
-  const std::int64_t at = std::max<std::int64_t>(step, 0);
+  // Before barsim run heard the plant's progress, the run's last row says when.
+  const std::int64_t at = step >= 0 ? step : std::max<std::int64_t>(summary["steps"].get<std::int64_t>(), 0);
   const int vehicle = failed->name().starts_with("agent ") ? std::stoi(failed->name().substr(6)) : 0;
   const RunIncident died{at, static_cast<double>(at) * s.simulation.control_period, "died", vehicle, 0.0, why};
   summary["incidents"].push_back(incident_json(died));

@@ -1,26 +1,24 @@
-// `sim` and `run` refuse gains whose linearised closed loop is not Hurwitz,
-// at the paper's equilibrium or at that of any setpoint with a pitch or a
-// normal force, unless the user explicitly allows an unstable run.
+// `sim` and `run` refuse gains whose linearised closed loop is not Hurwitz at
+// the equilibrium of some setpoint of the timeline, unless the user
+// explicitly allows an unstable run: the verdict `barsim analyze` prints,
+// reached through the same analyze_timeline.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
-#include <cstdint>
 #include <optional>
 #include <string>
-#include <vector>
 
-#include "core/analysis/stability_report.hpp"
 #include "core/scenario/scenario.hpp"
+#include "core/study/timeline_stability.hpp"
 
 namespace barsim::cli {
 
 /// What the gate found.
 struct StabilityVerdict {
-  StabilityReport report;                         ///< at the paper's equilibrium (theta* = 0, F* = 0)
-  std::vector<std::uint32_t> unstable_setpoints;  ///< setpoints whose own equilibrium is not Hurwitz
+  TimelineStability timeline;
   /// Some equilibrium the run visits is not Hurwitz (so the run was allowed to be unstable).
-  bool unstable() const { return !report.hurwitz || !unstable_setpoints.empty(); }
+  bool unstable() const { return !timeline.stable(); }
   /// The summary's `unstable_allowed` and `analysis` keys.
   void add_to_summary(nlohmann::json& summary) const;
 };

@@ -1,1 +1,2 @@
 barsim_add_unit_test(test_stability_map)
+barsim_add_unit_test(test_timeline_stability)
