@@ -56,18 +56,27 @@ def main(argv):
     except (MapDirError, ValueError, KeyError) as e:
         print(f"barsim-map-plot: {e}", file=sys.stderr)
         return 2
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    fig = map_figure(meta, rows)
+    out = directory / "map.png"
+    fig.savefig(out)
+    if not quiet:
+        print(f"barsim-map-plot: wrote {out}")
+    return 0
+
+
+def map_figure(meta, rows):
+    """map.png's figure, not saved, from map.json's meta and map.csv's rows."""
     import numpy as np
     from matplotlib.colors import TwoSlopeNorm
+    from matplotlib.figure import Figure
     from matplotlib.patches import Patch
 
     x, y = meta["x"], meta["y"]
     xs = np.linspace(x["lo"], x["hi"], x["n"])
     ys = np.linspace(y["lo"], y["hi"], y["n"])
     metric = np.array(grid(rows, x["n"], y["n"], "max_real_part"))
-    fig, ax = plt.subplots(figsize=(9, 7), dpi=100)
+    fig = Figure(figsize=(9, 7), dpi=100)
+    ax = fig.subplots()
     finite = metric[np.isfinite(metric)]
     low = float(np.min(finite)) if finite.size else -1.0
     high = float(np.max(finite)) if finite.size else 1.0
@@ -107,11 +116,7 @@ def main(argv):
     handles, _ = ax.get_legend_handles_labels()
     ax.legend(handles=handles + extra_handles, loc="upper left", fontsize=8, framealpha=0.85)
     fig.tight_layout()
-    out = directory / "map.png"
-    fig.savefig(out)
-    if not quiet:
-        print(f"barsim-map-plot: wrote {out}")
-    return 0
+    return fig
 
 
 if __name__ == "__main__":

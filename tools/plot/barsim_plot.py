@@ -127,9 +127,11 @@ def plot_histogram(ax, histogram, color, label):
         ax.step(upper, count, where="pre", color=color, label=label)
 
 
-def plot_timing(plt, summary, title):
+def plot_timing(summary, title):
     """The realtime run's timing: step lateness and command ages (timing.png)."""
-    fig, (late, age) = plt.subplots(1, 2, figsize=FIGSIZE, dpi=DPI)
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=FIGSIZE, dpi=DPI)
+    late, age = fig.subplots(1, 2)
     lateness = summary["step_lateness"]
     plot_histogram(late, lateness.get("histogram", {}), "C2",
                    f"p99 {lateness.get('p99_ms', 0):.3f} ms, max {lateness.get('max_ms', 0):.2f} ms")
@@ -159,28 +161,13 @@ def finish(ax, events, labels=True):
     ax.legend(loc="best", fontsize=8, ncol=2)
 
 
-def main(argv):
-    args = [a for a in argv[1:] if a != "--quiet"]
-    quiet = len(args) != len(argv) - 1
-    if len(args) != 1 or args[0] in ("-h", "--help"):
-        print(__doc__.strip())
-        return 0 if args and args[0] in ("-h", "--help") else 2
-    run = Path(args[0])
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("barsim-plot: matplotlib is not installed (Debian: apt install python3-matplotlib)", file=sys.stderr)
-        return 2
-    try:
-        d = load_trajectory(run_directory(run) / "trajectory.csv")
-        events = load_events(run / "events.csv")
-        summary = load_summary(run / "summary.json")
-    except RunDirError as e:
-        print(f"barsim-plot: {e}", file=sys.stderr)
-        return 2
-
+def run_figures(run):
+    """The figures of a run directory, {file name: Figure}, not saved; RunDirError when a file is missing
+    or malformed."""
+    from matplotlib.figure import Figure
+    d = load_trajectory(run_directory(run) / "trajectory.csv")
+    events = load_events(run / "events.csv")
+    summary = load_summary(run / "summary.json")
     panels = [
         ("bar_position.png", lambda ax: plot_bar_position(ax, d, events)),
         ("bar_attitude.png", lambda ax: plot_bar_attitude(ax, d, events)),
@@ -192,22 +179,24 @@ def main(argv):
     pairs = {"vehicle_positions.png": lambda ax, j: plot_vehicle(ax, d, j),
              "inputs.png": lambda ax, j: plot_inputs(ax, d, j)}
     title = summary.get("scenario", run.name)
+    figures = {}
     for name, draw in panels:
+        fig = Figure(figsize=FIGSIZE, dpi=DPI)
         if draw is not None:
-            fig, ax = plt.subplots(figsize=FIGSIZE, dpi=DPI)
+            ax = fig.subplots()
             draw(ax)
             finish(ax, events)
         else:
-            fig, axes = plt.subplots(1, 2, figsize=FIGSIZE, dpi=DPI, sharey=True)
+            axes = fig.subplots(1, 2, sharey=True)
             for j, ax in zip((1, 2), axes):
                 pairs[name](ax, j)
                 finish(ax, events, labels=False)
         fig.suptitle(title, fontsize=10, color="0.3")
         fig.tight_layout()
-        fig.savefig(run / name)
-        plt.close(fig)
+        figures[name] = fig
 
-    fig, axes = plt.subplots(4, 2, figsize=OVERVIEW_FIGSIZE, dpi=DPI)
+    fig = Figure(figsize=OVERVIEW_FIGSIZE, dpi=DPI)
+    axes = fig.subplots(4, 2)
     layout = [(axes[0][0], lambda ax: plot_bar_position(ax, d, events)),
               (axes[0][1], lambda ax: plot_bar_attitude(ax, d, events)),
               (axes[1][0], lambda ax: plot_vehicle(ax, d, 1)), (axes[1][1], lambda ax: plot_vehicle(ax, d, 2)),
@@ -218,16 +207,33 @@ def main(argv):
         finish(ax, events, labels=ax in (axes[0][0], axes[0][1]))
     fig.suptitle(f"{title}: bar carried by two different UAVs", fontsize=13)
     fig.tight_layout()
-    fig.savefig(run / "overview.png")
-    plt.close(fig)
-    written = len(panels) + 1
+    figures["overview.png"] = fig
     if summary.get("step_lateness"):  # a realtime run
-        fig = plot_timing(plt, summary, title)
-        fig.savefig(run / "timing.png")
-        plt.close(fig)
-        written += 1
+        figures["timing.png"] = plot_timing(summary, title)
+    return figures
+
+
+def main(argv):
+    args = [a for a in argv[1:] if a != "--quiet"]
+    quiet = len(args) != len(argv) - 1
+    if len(args) != 1 or args[0] in ("-h", "--help"):
+        print(__doc__.strip())
+        return 0 if args and args[0] in ("-h", "--help") else 2
+    run = Path(args[0])
+    try:
+        import matplotlib  # noqa: F401 (only to say so when it is missing)
+    except ImportError:
+        print("barsim-plot: matplotlib is not installed (Debian: apt install python3-matplotlib)", file=sys.stderr)
+        return 2
+    try:
+        figures = run_figures(run)
+    except RunDirError as e:
+        print(f"barsim-plot: {e}", file=sys.stderr)
+        return 2
+    for name, fig in figures.items():
+        fig.savefig(run / name)
     if not quiet:
-        print(f"barsim-plot: wrote {written} figures to {run}")
+        print(f"barsim-plot: wrote {len(figures)} figures to {run}")
     return 0
 
 

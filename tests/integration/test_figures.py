@@ -1,0 +1,103 @@
+"""Every figure barsim draws is readable at its saved size: no two texts overlap, none is cut off or tiny,
+every axis and colour bar has a unit, no legend covers data (figure_check.py, on the Figure objects the
+scripts build from real run and map directories)."""
+import json
+import subprocess
+import unittest
+
+from barsim_testlib import (BIN_DIR, INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, TempDirTestCase, binary,
+                            run)
+from test_animate import PUSHED, script_python
+
+CHECK = __file__.replace("test_figures.py", "figure_check.py")
+RUN_FIGURES = {"bar_position.png", "bar_attitude.png", "vehicle_positions.png", "inputs.png", "integrators.png",
+               "tensions.png", "overview.png"}
+TIMING_DOMAIN = 143
+
+# Events crowded together: a disturbance at the time of a setpoint, a long label near the end.
+CROWDED = PUSHED + """
+[[timeline.setpoint]]
+time = 2.0
+position = [0.0, 0.0, 0.6]
+label = "climb 10 cm"
+
+[[timeline.setpoint]]
+time = 7.5
+position = [0.1, 0.0, 0.6]
+yaw_deg = 20.0
+label = "a setpoint with a long label just before the end"
+"""
+
+
+def check(*args):
+    """figure_check.py's problems, {figure: [problem, ...]}."""
+    result = subprocess.run([script_python(), CHECK, str(BIN_DIR), *args], capture_output=True, text=True,
+                            timeout=300)
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout)
+
+
+class FiguresTest(TempDirTestCase):
+    maxDiff = None
+
+    def simulate(self, scenario, name):
+        out = self.tmp / name
+        result = run([binary("barsim"), "sim", str(scenario), "--out", str(out), "--quiet", "--no-plots"])
+        self.assertEqual(result.returncode, 0, result)
+        return out
+
+    def assertReadable(self, problems, figures):
+        self.assertEqual(set(problems), set(figures))
+        self.assertEqual({name: found for name, found in problems.items() if found}, {})
+
+    def test_the_check_finds_each_fault(self):
+        problems = check("selftest")
+        self.assertEqual(problems["overlapping texts"],
+                         ["text 'first label' overlaps text 'second label' by 59 x 12 px"])
+        self.assertEqual(problems["a label without a unit"],
+                         ["axes 'an axes': x label 'time': expected a unit in brackets"])
+        self.assertEqual(problems["a legend over the line"],
+                         ["legend ('rising', ...) covers line 'rising' of axes ''"])
+        self.assertEqual(problems["a colour bar without a unit"],
+                         ["colour bar 'largest real part': expected a label with a unit in brackets"])
+        self.assertEqual(problems["a text off the figure"],
+                         ["text 'far right' is cut off at the figure's edge",
+                          "text 'far right' is 5 pt, below 7 pt"])
+
+    def test_the_figures_of_a_run_are_readable(self):
+        for scenario, name in [(SCENARIOS / "experiment.toml", "experiment"),
+                               (INTEGRATION_SCENARIOS / "quick.toml", "quick"),
+                               (self.write_scenario("crowded.toml", CROWDED), "crowded")]:
+            with self.subTest(name):
+                self.assertReadable(check("plot", str(self.simulate(scenario, name))), RUN_FIGURES)
+
+    def test_the_timing_figure_of_a_realtime_run_is_readable(self):
+        out = self.tmp / "realtime"
+        result = run([binary("barsim"), "run", str(INTEGRATION_SCENARIOS / "quick.toml"), "--out", str(out),
+                      "--clock", "realtime", "--duration", "1", "--domain", str(TIMING_DOMAIN), "--dds-config",
+                      str(LOOPBACK_CONFIG), "--quiet", "--no-plots"], timeout=120)
+        self.assertEqual(result.returncode, 0, result)
+        self.assertReadable(check("plot", str(out)), RUN_FIGURES | {"timing.png"})
+
+    def test_the_maps_are_readable(self):
+        quick = str(INTEGRATION_SCENARIOS / "quick.toml")
+        for name, axes in [("gains", ["--x", "control.k_r=0.4:2.0:9", "--y", "control.kp_x=1.0:3.0:5",
+                                      "--mark", "1.0,2.0,another pairing"]),
+                           ("force", ["--x", "pitch_deg=0:88:5", "--y", "normal_force_ratio=-4:1:3"]),
+                           ("cables", ["--x", "world.vehicle[1].cable_length=0.5:2.5:6",
+                                       "--y", "world.vehicle[2].cable_length=0.5:2.5:6"])]:
+            with self.subTest(name):
+                out = self.tmp / name
+                result = run([binary("barsim"), "map", quick, *axes, "--out", str(out), "--quiet", "--no-plots"],
+                             timeout=300)
+                self.assertEqual(result.returncode, 0, result)
+                self.assertReadable(check("map", str(out)), {"map.png"})
+
+    def test_the_frames_of_an_animation_are_readable(self):
+        out = self.simulate(self.write_scenario("pushed.toml", CROWDED), "pushed")
+        times = ["0", "2.1", "8"]
+        self.assertReadable(check("animate", str(out), *times), {f"animation at t = {t} s" for t in times})
+
+
+if __name__ == "__main__":
+    unittest.main()
