@@ -1,12 +1,15 @@
 """Every figure barsim draws is readable at its saved size: no two texts overlap, none is cut off or tiny,
 every axis and colour bar has a unit, no legend covers data (figure_check.py, on the Figure objects the
 scripts build from real run and map directories)."""
+import importlib.machinery
+import importlib.util
 import json
+import re
 import subprocess
 import unittest
 
-from barsim_testlib import (BIN_DIR, INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, TempDirTestCase, binary,
-                            run)
+from barsim_testlib import (BIN_DIR, INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, SOURCE_DIR, TempDirTestCase,
+                            binary, run)
 from test_animate import PUSHED, script_python
 
 CHECK = __file__.replace("test_figures.py", "figure_check.py")
@@ -97,6 +100,22 @@ class FiguresTest(TempDirTestCase):
         out = self.simulate(self.write_scenario("pushed.toml", CROWDED), "pushed")
         times = ["0", "2.1", "8"]
         self.assertReadable(check("animate", str(out), *times), {f"animation at t = {t} s" for t in times})
+
+    def test_the_units_of_the_map_axes_are_the_scenario_docs(self):
+        """barsim-map-plot's units, against docs/scenario.md's tables ("-" there is "1" on a map)."""
+        loader = importlib.machinery.SourceFileLoader("barsim_map", str(BIN_DIR / "barsim-map-plot"))
+        barsim_map = importlib.util.module_from_spec(importlib.util.spec_from_loader("barsim_map", loader))
+        loader.exec_module(barsim_map)
+        documented, table = {}, ""
+        for line in (SOURCE_DIR / "docs" / "scenario.md").read_text().splitlines():
+            heading = re.match(r"### `\[+([a-z.]+)\]+`", line)
+            table = heading.group(1) if heading else table
+            row = re.match(r"\| (`[a-z_]+`(?:, `[a-z_]+`)*) \| ([^|]+) \|", line)
+            for name in re.findall(r"`([a-z_]+)`", row.group(1)) if row else []:
+                key = name if table == "timeline.setpoint" else f"{table}.{name}"
+                documented[key] = row.group(2).strip().replace("–", "1")
+        self.assertEqual({key: documented.get(key) for key in barsim_map.UNITS}, barsim_map.UNITS)
+        self.assertEqual(barsim_map.axis_label("world.vehicle[2].cable_length"), "world.vehicle[2].cable_length [m]")
 
 
 if __name__ == "__main__":

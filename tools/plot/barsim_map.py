@@ -14,12 +14,36 @@ diamonds. Exit status 0, or 2 with a message.
 import csv
 import json
 import math
+import re
 import sys
 from pathlib import Path
 
 
 class MapDirError(Exception):
     pass
+
+
+# The unit of each key a map can vary, as docs/scenario.md gives it ("1": a number without one), by its
+# table and name without the vehicle's index: world.vehicle[1].cable_length is world.vehicle.cable_length.
+UNITS = {"world.g": "m/s²", "world.bar.mass": "kg", "world.bar.inertia": "kg m²", "world.vehicle.mass": "kg",
+         "world.vehicle.cable_length": "m", "world.vehicle.attachment": "m", "control.bar_mass_estimate": "kg",
+         "control.saturation.position_x": "m", "control.saturation.position_y": "m",
+         "control.saturation.position_z": "m", "control.saturation.velocity_x": "m/s",
+         "control.saturation.velocity_y": "m/s", "control.saturation.velocity_z": "m/s",
+         "control.saturation.yaw_rate": "rad/s", "control.saturation.integral": "m/s²",
+         "control.vehicle.mass_estimate": "kg", "simulation.control_period": "s", "simulation.substeps": "1",
+         "simulation.duration": "s", "simulation.record_every": "1", "analysis.lambda": "1/s",
+         "pitch_deg": "deg", "normal_force": "N", "normal_force_ratio": "1"}
+for table in ("control", "control.vehicle"):
+    UNITS.update({f"{table}.kp_{a}": "1/s²" for a in "xyz"} | {f"{table}.kd_{a}": "1/s" for a in "xyz"}
+                 | {f"{table}.ki_z": "1/s³", f"{table}.k_r": "1/s"})
+UNITS.update({"control.vehicle.kp_psi": "1/s²", "control.vehicle.kd_psi": "1/s"})
+
+
+def axis_label(key):
+    """The key with its unit, "world.vehicle[1].cable_length [m]"; the key alone when it has none here."""
+    unit = UNITS.get(re.sub(r"\[\d+\]", "", key))
+    return f"{key} [{unit}]" if unit else key
 
 
 def load(directory):
@@ -67,6 +91,7 @@ def main(argv):
 def map_figure(meta, rows):
     """map.png's figure, not saved, from map.json's meta and map.csv's rows."""
     import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.colors import TwoSlopeNorm
     from matplotlib.figure import Figure
     from matplotlib.patches import Patch
@@ -75,8 +100,9 @@ def map_figure(meta, rows):
     xs = np.linspace(x["lo"], x["hi"], x["n"])
     ys = np.linspace(y["lo"], y["hi"], y["n"])
     metric = np.array(grid(rows, x["n"], y["n"], "max_real_part"))
-    fig = Figure(figsize=(9, 7), dpi=100)
-    ax = fig.subplots()
+    fig = Figure(figsize=(9, 7), dpi=100, layout="constrained")
+    FigureCanvasAgg(fig)
+    ax, key = fig.subplots(2, 1, gridspec_kw={"height_ratios": [5, 1]})
     finite = metric[np.isfinite(metric)]
     low = float(np.min(finite)) if finite.size else -1.0
     high = float(np.max(finite)) if finite.size else 1.0
@@ -110,12 +136,12 @@ def map_figure(meta, rows):
     for k, mark in enumerate(meta.get("marks", [])):
         ax.plot([mark["x"]], [mark["y"]], marker="D", markersize=10, color=f"C{(k + 4) % 10}",
                 markeredgecolor="black", linestyle="none", label=mark["label"])
-    ax.set_xlabel(x["key"])
-    ax.set_ylabel(y["key"])
+    ax.set_xlabel(axis_label(x["key"]))
+    ax.set_ylabel(axis_label(y["key"]))
     ax.set_title(f"{Path(meta['scenario']).name}: stability at the equilibrium of setpoint {meta['setpoint']}")
     handles, _ = ax.get_legend_handles_labels()
-    ax.legend(handles=handles + extra_handles, loc="upper left", fontsize=8, framealpha=0.85)
-    fig.tight_layout()
+    key.axis("off")  # the legend's strip under the map, off the data
+    key.legend(handles=handles + extra_handles, loc="upper center", ncol=2, fontsize=8, frameon=False)
     return fig
 
 

@@ -24,6 +24,7 @@ from barsim_rundir import RunDirError, load_events, load_summary, load_trajector
 
 FIGSIZE, DPI = (12, 6.5), 100
 OVERVIEW_FIGSIZE = (16, 15)
+LABEL_PT, LABEL_GAP_PT, LABEL_ROW_PT = 8, 2, 11  # the event labels above the axes: size, gap, row height
 VEHICLES = {1: "vehicle 1", 2: "vehicle 2"}
 
 
@@ -41,14 +42,52 @@ def setpoint_series(events, t, key):
 
 
 def mark_events(ax, events, labels=False):
+    """Setpoint changes as dashed lines, impulses as red bands; with labels, their names in a strip above the
+    axes (placed by stack_labels), not over the curves. Returns the labels."""
+    texts = []
     for e in events:
         if e["kind"] == "setpoint" and e["time"] > 0:
             ax.axvline(e["time"], color="0.5", linestyle="--", linewidth=0.8)
         elif e["kind"] == "disturbance":
             ax.axvspan(e["time"], e["time"] + max(e["duration"] or 0.0, 0.3), color="red", alpha=0.25, linewidth=0)
+        else:
+            continue  # "applied" rows and the like: acknowledgements of the setpoints and pulses above
         if labels and e.get("label") and (e["kind"] == "disturbance" or e["time"] > 0):
-            ax.annotate(e["label"], (e["time"], 1.0), xycoords=("data", "axes fraction"), rotation=90,
-                        fontsize=7, va="top", ha="right", color="0.3")
+            texts.append(ax.annotate(e["label"], (e["time"], 1.0), xycoords=("data", "axes fraction"),
+                                     xytext=(LABEL_GAP_PT, LABEL_GAP_PT), textcoords="offset points",
+                                     fontsize=LABEL_PT, va="bottom", ha="left", color="0.3"))
+    return texts
+
+
+def stack_labels(fig, labelled):
+    """Puts each axes' event labels (labelled: {axes: [annotation]}) in rows above it: a label goes to the
+    lowest row where it clears the labels already there, to the left of its time when it would run past
+    the axes' right end; the title rises above the rows. Needs the figure laid out once (a draw)."""
+    renderer = fig.canvas.get_renderer()
+    fig.canvas.draw()
+    gap_px = LABEL_GAP_PT * fig.dpi / 72
+    for ax, texts in labelled.items():
+        rows = []
+        for text in sorted(texts, key=lambda a: a.xy[0]):
+            box = text.get_window_extent(renderer)
+            x = ax.transData.transform((text.xy[0], 0))[0]
+            span = (x + gap_px, x + gap_px + box.width)
+            if span[1] > ax.bbox.x1:
+                text.set_ha("right")
+                text.set_x(-LABEL_GAP_PT)
+                span = (x - gap_px - box.width, x - gap_px)
+            row = next((k for k, taken in enumerate(rows)
+                        if all(span[0] > b + gap_px or span[1] < a - gap_px for a, b in taken)), len(rows))
+            if row == len(rows):
+                rows.append([])
+            rows[row].append(span)
+            text.set_y(LABEL_GAP_PT + row * LABEL_ROW_PT)
+        ax.set_title(ax.get_title(), pad=6 + len(rows) * LABEL_ROW_PT)
+
+
+def legend_outside(ax):
+    """The legend to the right of the axes, off the data."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0, fontsize=8)
 
 
 def degrees(values):
@@ -128,14 +167,15 @@ def plot_histogram(ax, histogram, color, label):
 
 
 def plot_timing(summary, title):
-    """The realtime run's timing: step lateness and command ages (timing.png)."""
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=FIGSIZE, dpi=DPI)
-    late, age = fig.subplots(1, 2)
+    """The realtime run's timing: step lateness and command ages (timing.png), each legend in a strip
+    under its histogram."""
+    fig = new_figure(FIGSIZE)
+    (late, age), keys = fig.subplots(2, 2, gridspec_kw={"height_ratios": [6, 1]})
     lateness = summary["step_lateness"]
     plot_histogram(late, lateness.get("histogram", {}), "C2",
                    f"p99 {lateness.get('p99_ms', 0):.3f} ms, max {lateness.get('max_ms', 0):.2f} ms")
-    late.set(title="Plant: how late each step began after its deadline", xlabel="lateness [ms]", ylabel="steps")
+    late.set(title="Plant: how late each step began after its deadline", xlabel="lateness [ms]",
+             ylabel="steps [count]")
     period_ms = 1e3 * summary.get("control_period_s", 0.0)
     for j, color in [(1, "C0"), (2, "C1")]:
         c = summary.get("commands", {}).get(str(j), {})
@@ -144,27 +184,36 @@ def plot_timing(summary, title):
                        f"{c.get('deadline_misses', 0)} deadline misses in {c.get('steps', 0)} steps")
     if period_ms > 0:
         age.axvline(period_ms, color="k", linestyle=":", label=f"control period {period_ms:g} ms")
-    age.set(title="Command age when applied", xlabel="age [ms]", ylabel="steps")
-    for ax in (late, age):
+    age.set(title="Command age when applied", xlabel="age [ms]", ylabel="steps [count]")
+    for ax, key in zip((late, age), keys):
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="best", fontsize=8)
+        key.axis("off")
+        key.legend(*ax.get_legend_handles_labels(), loc="upper center", fontsize=8, frameon=False)
     fig.suptitle(title, fontsize=10, color="0.3")
-    fig.tight_layout()
     return fig
 
 
 def finish(ax, events, labels=True):
-    mark_events(ax, events, labels)
+    """Events, grid and legend of a panel; returns its event labels."""
+    texts = mark_events(ax, events, labels)
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize=8, ncol=2)
+    legend_outside(ax)
+    return texts
+
+
+def new_figure(figsize):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=figsize, dpi=DPI, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
 
 
 def run_figures(run):
     """The figures of a run directory, {file name: Figure}, not saved; RunDirError when a file is missing
     or malformed."""
-    from matplotlib.figure import Figure
     d = load_trajectory(run_directory(run) / "trajectory.csv")
     events = load_events(run / "events.csv")
     summary = load_summary(run / "summary.json")
@@ -181,32 +230,32 @@ def run_figures(run):
     title = summary.get("scenario", run.name)
     figures = {}
     for name, draw in panels:
-        fig = Figure(figsize=FIGSIZE, dpi=DPI)
+        fig = new_figure(FIGSIZE)
         if draw is not None:
             ax = fig.subplots()
             draw(ax)
-            finish(ax, events)
+            stack_labels(fig, {ax: finish(ax, events)})
         else:
             axes = fig.subplots(1, 2, sharey=True)
             for j, ax in zip((1, 2), axes):
                 pairs[name](ax, j)
                 finish(ax, events, labels=False)
         fig.suptitle(title, fontsize=10, color="0.3")
-        fig.tight_layout()
         figures[name] = fig
 
-    fig = Figure(figsize=OVERVIEW_FIGSIZE, dpi=DPI)
+    fig = new_figure(OVERVIEW_FIGSIZE)
     axes = fig.subplots(4, 2)
     layout = [(axes[0][0], lambda ax: plot_bar_position(ax, d, events)),
               (axes[0][1], lambda ax: plot_bar_attitude(ax, d, events)),
               (axes[1][0], lambda ax: plot_vehicle(ax, d, 1)), (axes[1][1], lambda ax: plot_vehicle(ax, d, 2)),
               (axes[2][0], lambda ax: plot_inputs(ax, d, 1)), (axes[2][1], lambda ax: plot_inputs(ax, d, 2)),
               (axes[3][0], lambda ax: plot_integrators(ax, d, summary)), (axes[3][1], lambda ax: plot_tensions(ax, d))]
+    labelled = {}
     for ax, draw in layout:
         draw(ax)
-        finish(ax, events, labels=ax in (axes[0][0], axes[0][1]))
+        labelled[ax] = finish(ax, events, labels=ax in (axes[0][0], axes[0][1]))
     fig.suptitle(f"{title}: bar carried by two different UAVs", fontsize=13)
-    fig.tight_layout()
+    stack_labels(fig, labelled)
     figures["overview.png"] = fig
     if summary.get("step_lateness"):  # a realtime run
         figures["timing.png"] = plot_timing(summary, title)
