@@ -110,7 +110,11 @@ def map_figure(meta, rows):
     # boundary stays visibly blue beside a strongly unstable one.
     norm = TwoSlopeNorm(vmin=min(low, -1e-9), vcenter=0.0, vmax=max(high, 1e-9))
     mesh = ax.pcolormesh(xs, ys, np.ma.masked_invalid(metric), cmap="RdBu_r", norm=norm, shading="nearest")
-    fig.colorbar(mesh, ax=ax, label="largest real part of the closed loop's eigenvalues [1/s]")
+    bar = fig.colorbar(mesh, ax=ax, label="largest real part of the closed loop's eigenvalues [1/s]")
+    # Each side of 0 fills half the bar, whatever its range: ticks on both halves (the default may give
+    # the shorter range none).
+    bar.set_ticks(np.concatenate([np.linspace(low, 0.0, 5) if low < 0 else [0.0],
+                                  np.linspace(0.0, high, 5)[1:] if high > 0 else []]))
     failed = np.array([[0.0] * x["n"] for _ in range(y["n"])])
     for k, row in enumerate(rows):
         if row["status"] != "ok":

@@ -10,10 +10,13 @@ writes, each 1200 x 650 px:
   integrators.png       the integral terms with their equilibrium values xi*
   tensions.png          the cable tensions
 and overview.png (1600 x 1500 px), all of them on one page in the manner of
-the paper's Fig. 4. Setpoint changes are dashed grey lines, impulses red bands.
+the paper's Fig. 4. Setpoint changes are dashed grey lines, impulses red bands,
+their labels in rows above the axes (not over the curves); every axis has its
+unit, every legend sits beside its axes.
 For a realtime run (summary.json with step_lateness), also
   timing.png            histograms of the plant's step lateness and of each
                         vehicle's command age, with the control period
+                        (the legends in a strip under the histograms)
 Exit status 0, or 2 with a message naming what is missing or malformed.
 """
 import math
