@@ -27,9 +27,11 @@ add_library(barsim_core
   sim/plant.cpp
   sim/projection.cpp
   sim/timeline.cpp
+  scenario/bar_reader.cpp
   scenario/scenario.cpp
   scenario/scenario_digest.cpp
   scenario/scenario_variation.cpp
+  scenario/setpoint_pose.cpp
   scenario/toml_reader.cpp
   run/closed_loop.cpp
   run/run_recorder.cpp

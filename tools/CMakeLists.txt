@@ -6,6 +6,7 @@ add_executable(barsim
   barsim/child_process.cpp
   barsim/hosts_config_command.cpp
   barsim/map_command.cpp
+  barsim/new_command.cpp
   barsim/progress_line.cpp
   barsim/run_command.cpp
   barsim/security_command.cpp
@@ -15,6 +16,8 @@ add_executable(barsim
   barsim/text_table.cpp
 )
 target_link_libraries(barsim PRIVATE barsim_runtime barsim_warnings)
+# barsim new copies these when run from the build tree (installed: share/barsim/scenarios).
+target_compile_definitions(barsim PRIVATE BARSIM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 # barsim run starts these from its own directory.
 add_dependencies(barsim barsim-plant barsim-uav-agent barsim-supervisor barsim-recorder)
 

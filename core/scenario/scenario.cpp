@@ -10,7 +10,9 @@
 
 #include "core/control/integral_equilibrium.hpp"
 #include "core/model/units.hpp"
+#include "core/scenario/bar_reader.hpp"
 #include "core/scenario/scenario_digest.hpp"
+#include "core/scenario/setpoint_pose.hpp"
 #include "core/sim/event_limits.hpp"
 #include "core/sim/projection.hpp"
 
@@ -22,12 +24,12 @@ namespace {
 constexpr double kMinControlPeriod = 1e-5;
 constexpr double kMaxSteps = 2e9;
 
-VehicleParameters read_vehicle(TomlTable& t) {
+VehicleParameters read_vehicle(TomlTable& t, const BarShape& bar) {
   VehicleParameters v;
   v.id = static_cast<int>(t.integer("id", std::nullopt, 1, 2));
   v.mass = t.number("mass", std::nullopt, NumberRange::positive());
   v.cable_length = t.number("cable_length", std::nullopt, NumberRange::positive());
-  v.attachment = t.number("attachment", std::nullopt, NumberRange::any());
+  v.attachment = read_attachment(t, bar, v.id - 1);
   t.reject_unknown_keys();
   return v;
 }
@@ -58,12 +60,11 @@ Model read_world(TomlTable& top) {
   p.g = world->number("g", 9.81, NumberRange::positive());
   std::optional<TomlTable> bar = world->table("bar");
   if (!bar) world->fail("bar", "missing required table [world.bar] (mass, inertia)");
-  p.bar.mass = bar->number("mass", std::nullopt, NumberRange::positive());
-  p.bar.inertia = bar->number("inertia", std::nullopt, NumberRange::positive());
-  bar->reject_unknown_keys();
+  const BarShape shape = read_bar(*bar);
+  p.bar = shape.parameters;
   std::array<int, kVehicles> attachment_line{0, 0};
   for_each_vehicle_entry(*world, "vehicle", true, [&](int i, TomlTable& entry) {
-    p.vehicle[i] = read_vehicle(entry);
+    p.vehicle[i] = read_vehicle(entry, shape);
     attachment_line[i] = entry.line_of("attachment");
   });
   if (!(p.vehicle[0].attachment * p.vehicle[1].attachment < 0.0)) {
@@ -235,25 +236,45 @@ std::vector<TomlTable> events_of(TomlTable& timeline, std::string_view kind) {
   return tables;
 }
 
+/// The entries in time order: stable, so that entries with equal times keep their file order.
+std::vector<size_t> time_order(const std::vector<SetpointEvent>& events) {
+  std::vector<size_t> order(events.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return events[a].time < events[b].time; });
+  return order;
+}
+
 std::vector<SetpointEvent> read_setpoints(TomlTable& timeline, const Model& model, double run_end) {
-  std::vector<SetpointEvent> out;
-  for (TomlTable& t : events_of(timeline, "setpoint")) {
-    SetpointEvent e;
-    e.time = t.number("time", std::nullopt, NumberRange::non_negative());
-    e.setpoint.p_W = t.vector3("position", std::nullopt);
-    e.setpoint.yaw = t.number("yaw_deg", 0.0, NumberRange::any()) * kRadiansPerDegree;
-    e.setpoint.pitch = t.number("pitch_deg", 0.0, NumberRange::any()) * kRadiansPerDegree;
+  std::vector<TomlTable> tables = events_of(timeline, "setpoint");
+  std::vector<SetpointEvent> events(tables.size());
+  std::vector<PoseEntry> poses;
+  for (size_t k = 0; k < tables.size(); ++k) {
+    events[k].time = tables[k].number("time", std::nullopt, NumberRange::non_negative());
+    poses.push_back(read_pose(tables[k]));
+  }
+  // A relative pose is relative to the setpoint before it in time.
+  const std::vector<size_t> order = time_order(events);
+  for (size_t k = 0; k < order.size(); ++k) {
+    const PoseSetpoint* before = k == 0 ? nullptr : &events[order[k - 1]].setpoint;
+    events[order[k]].setpoint = resolve_pose(tables[order[k]], poses[order[k]], before);
+  }
+  for (size_t k = 0; k < tables.size(); ++k) {
+    TomlTable& t = tables[k];
+    SetpointEvent& e = events[k];
     const bool by_ratio = t.has("normal_force_ratio");
     e.setpoint.normal_force = read_normal_force(t, model);
     e.label = t.text("label", "", {});
-    check_event(t, setpoint_problem(e, run_end));
+    if (std::optional<EventProblem> problem = setpoint_problem(e, run_end)) {
+      problem->key = given_key(poses[k], problem->key);
+      check_event(t, problem);
+    }
     if (const auto problem = equilibrium_problem(model, e.setpoint)) {
       t.fail(by_ratio ? "normal_force_ratio" : "normal_force", *problem);
     }
     t.reject_unknown_keys();
-    out.push_back(e);
   }
-  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.time < b.time; });
+  std::vector<SetpointEvent> out;
+  for (size_t k : order) out.push_back(events[k]);
   if (out.empty()) out.push_back(SetpointEvent{});
   if (out.front().time != 0.0) {
     timeline.fail("setpoint",

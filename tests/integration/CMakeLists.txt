@@ -19,6 +19,7 @@ function(barsim_add_integration_test name)
 endfunction()
 
 barsim_add_integration_test(test_cli)
+barsim_add_integration_test(test_new)
 barsim_add_integration_test(test_distributed)
 barsim_add_integration_test(test_experiment)
 barsim_add_integration_test(test_plot)

@@ -26,6 +26,16 @@ struct AnalyzeOptions {
 };
 int analyze(const AnalyzeOptions& options);
 
+struct NewOptions {
+  std::filesystem::path file;  ///< the scenario file to write
+  std::string from = "new";    ///< the shipped scenario to copy (scenarios/NAME.toml)
+  bool force = false;          ///< replace an existing file
+  bool list = false;           ///< print the shipped names instead
+  bool quiet = false;
+};
+/// barsim new: a scenario to start from, a copy of a shipped one (docs/scenario.md, "Starting a scenario").
+int new_scenario(const NewOptions& options);
+
 struct SimOptions {
   std::filesystem::path scenario;
   std::filesystem::path out;

@@ -1,4 +1,4 @@
-// barsim: the umbrella command line (analyze, sim, run, plot, animate, watch, map, security, dds-config).
+// barsim: the umbrella command line (new, analyze, sim, run, plot, animate, watch, map, security, dds-config).
 #include <functional>
 
 #include "runtime/command_line.hpp"
@@ -23,6 +23,16 @@ int main(int argc, char** argv) {
               barsim::dds::Check::range(-85.0, 85.0))
       .option("--normal-force", analyze_options.normal_force, "That setpoint with this normal force instead [N]",
               barsim::dds::Check::range(-1e5, 1e5));
+
+  NewOptions new_options;
+  barsim::dds::CommandLine& new_cmd = app.subcommand(
+      "new", "Write a scenario file to start from: a commented template that passes analyze, or a shipped scenario");
+  new_cmd.option("file", new_options.file, "The scenario file to write (TOML); refused if it exists, unless --force")
+      .option("--from", new_options.from,
+              "Copy this shipped scenario instead of the template (the names --list prints, e.g. experiment)")
+      .flag("--force", new_options.force, "Replace FILE if it exists")
+      .flag("--list", new_options.list, "Print the shipped scenarios' names and descriptions, and write nothing")
+      .flag("--quiet", new_options.quiet, "Print nothing but errors");
 
   SimOptions sim_options;
   barsim::dds::CommandLine& sim_cmd =
@@ -146,6 +156,7 @@ int main(int argc, char** argv) {
   if (const auto status = app.parse(argc, argv)) return *status;
   return barsim::dds::run_main("barsim", std::function<int()>([&] {
                                  if (analyze_cmd.chosen()) return analyze(analyze_options);
+                                 if (new_cmd.chosen()) return new_scenario(new_options);
                                  if (sim_cmd.chosen()) return sim(sim_options);
                                  if (plot_cmd.chosen()) return plot(plot_options);
                                  if (animate_cmd.chosen()) return animate(animate_options);

@@ -47,10 +47,11 @@ class Geometry:
     def __init__(self, scenario, path="scenario.toml"):
         try:
             vehicles = {int(v["id"]): v for v in scenario["world"]["vehicle"]}
-            self.attachment = {i: float(vehicles[i]["attachment"]) for i in (1, 2)}
+            self.attachment = self._attachments(scenario["world"].get("bar", {}), vehicles)
             self.cable_length = {i: float(vehicles[i]["cable_length"]) for i in (1, 2)}
         except (KeyError, TypeError, ValueError) as e:
-            raise RunDirError(f"{path}: world.vehicle: expected vehicles 1 and 2 with attachment and cable_length "
+            raise RunDirError(f"{path}: world.vehicle: expected vehicles 1 and 2 with cable_length, and attachment "
+                              f"or [world.bar] length "
                               f"({e!r} is missing or wrong)")
         self.name = scenario.get("scenario", {}).get("name", "")
         self.duration = float(scenario.get("simulation", {}).get("duration", 0.0))
@@ -65,13 +66,27 @@ class Geometry:
                               f"duration, target and force ({e!r} is missing or wrong)")
 
     @staticmethod
+    def _attachments(bar, vehicles):
+        """d_i [m]: as given, else at the tips of a bar of length L, d_1 = +L/2 and d_2 = -L/2 (docs/scenario.md)."""
+        tips = {1: float(bar["length"]) / 2, 2: -float(bar["length"]) / 2} if "length" in bar else {}
+        return {i: float(vehicles[i]["attachment"]) if "attachment" in vehicles[i] else tips[i] for i in (1, 2)}
+
+    @staticmethod
     def _setpoints(entries):
         """(time, p*, n*, label), sorted by time (stable: equal times keep their file order); without any,
-        the scenario's default: the origin, yaw and pitch 0 (docs/scenario.md)."""
-        ordered = sorted(entries, key=lambda e: float(e["time"]))
-        return [Setpoint(float(e["time"]), np.array(e["position"], dtype=float),
-                         unit_direction(math.radians(e.get("yaw_deg", 0.0)), math.radians(e.get("pitch_deg", 0.0))),
-                         e.get("label", "")) for e in ordered] or [Setpoint(0.0, np.zeros(3), unit_direction(0, 0), "")]
+        the scenario's default: the origin, yaw and pitch 0 (docs/scenario.md). An entry with offset,
+        yaw_offset_deg or pitch_offset_deg is relative to the setpoint before it and keeps what it does not give."""
+        out = []
+        position, yaw, pitch = np.zeros(3), 0.0, 0.0  # [m], [deg]: the setpoint before
+        for e in sorted(entries, key=lambda e: float(e["time"])):
+            relative = any(key in e for key in ("offset", "yaw_offset_deg", "pitch_offset_deg"))
+            position = (position + np.array(e.get("offset", [0, 0, 0]), dtype=float) if "position" not in e and relative
+                        else np.array(e["position"], dtype=float))
+            yaw = e["yaw_deg"] if "yaw_deg" in e else yaw + e.get("yaw_offset_deg", 0.0) if relative else 0.0
+            pitch = e["pitch_deg"] if "pitch_deg" in e else pitch + e.get("pitch_offset_deg", 0.0) if relative else 0.0
+            out.append(Setpoint(float(e["time"]), position, unit_direction(math.radians(yaw), math.radians(pitch)),
+                                e.get("label", "")))
+        return out or [Setpoint(0.0, np.zeros(3), unit_direction(0, 0), "")]
 
     def setpoint_at(self, t):
         """The setpoint in force at time t, and its number (1, 2, ...)."""

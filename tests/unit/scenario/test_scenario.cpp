@@ -724,6 +724,58 @@ TEST(ParseScenarioErrors, AttachmentsOfTheSameSign) {
   EXPECT_THAT(error_of(world("1.0", "0") + kControl), HasSubstr("and d2 = 0 (line"));
 }
 
+/// world() with [world.bar] length = L instead of the inertia and without the attachments.
+std::string rod_world(const std::string& length) {
+  std::string text = replace(world(), "inertia = 1.2933\n", "length = " + length + "\n");
+  text = replace(text, "attachment = 1.0\n", "");
+  return replace(text, "attachment = -1.0\n", "");
+}
+
+TEST(ParseScenario, ABarsLengthPutsTheCablesAtItsTipsAndGivesARodsInertia) {
+  const Scenario s = parse(rod_world("1.6") + kControl);
+  EXPECT_EQ(s.model.d(0), 0.8);
+  EXPECT_EQ(s.model.d(1), -0.8);
+  EXPECT_DOUBLE_EQ(s.model.J(), 1.48 * 1.6 * 1.6 / 12.0);  // a uniform rod about its centre
+  // The same system as the one with the values given explicitly.
+  const Scenario explicit_values =
+      parse(replace(world("0.8", "-0.8"), "1.2933", fmt::format("{}", 1.48 * 1.6 * 1.6 / 12.0)) + kControl);
+  EXPECT_EQ(s.model.J(), explicit_values.model.J());
+  EXPECT_EQ(s.model.d(0), explicit_values.model.d(0));
+}
+
+TEST(ParseScenario, ExplicitAttachmentsAndInertiaWinOverTheLength) {
+  // The experiment's bar: 2 m, plates at the tips (not a uniform rod), one cable 0.3 m inside a tip.
+  std::string text = replace(world("0.7", "-1.0"), "inertia = 1.2933\n", "length = 2.0\ninertia = 1.2933\n");
+  const Scenario s = parse(text + kControl);
+  EXPECT_EQ(s.model.d(0), 0.7);
+  EXPECT_EQ(s.model.d(1), -1.0);
+  EXPECT_EQ(s.model.J(), 1.2933);
+  // Only one given: the other is at its tip.
+  text = replace(rod_world("2.0"), "cable_length = 1.2\n", "cable_length = 1.2\nattachment = -0.5\n");
+  const Scenario one = parse(text + kControl);
+  EXPECT_EQ(one.model.d(0), 1.0);
+  EXPECT_EQ(one.model.d(1), -0.5);
+}
+
+TEST(ParseScenarioErrors, ABarsLengthBoundsItsAttachmentsAndInertia) {
+  const std::string beyond = replace(world("1.2", "-1.0"), "inertia = 1.2933\n", "length = 2.0\n") + kControl;
+  EXPECT_THAT(error_of(beyond), HasSubstr(at(beyond, "attachment = 1.2") +
+                                          "world.vehicle[0].attachment = 1.2 is invalid: expected |attachment| <= "
+                                          "length / 2 = 1 m: the cable is attached on the bar, whose tips are at -1 m "
+                                          "and +1 m"));
+  // J <= m L^2 / 4: all the mass at the tips is the most a bar of that length can have.
+  const std::string heavy = replace(rod_world("1.0"), "length = 1.0\n", "length = 1.0\ninertia = 0.5\n") + kControl;
+  EXPECT_THAT(error_of(heavy), HasSubstr(at(heavy, "inertia = 0.5") +
+                                         "world.bar.inertia = 0.5 is invalid: expected at most mass * length^2 / 4 = "
+                                         "0.37 kg m^2, the inertia of a 1 m bar with all its mass at the tips"));
+  const std::string zero = rod_world("0") + kControl;
+  EXPECT_THAT(error_of(zero),
+              HasSubstr(at(zero, "length = 0") + "world.bar.length = 0 is invalid: expected a finite number > 0"));
+  // Without a length, the inertia and the attachments are required as before.
+  const std::string neither = replace(world(), "inertia = 1.2933\n", "") + kControl;
+  EXPECT_THAT(error_of(neither), HasSubstr("missing required key world.bar.inertia (expected a finite number > 0)"));
+}
+
 TEST(ParseScenarioErrors, DuplicateVehicleIdNamesBothLines) {
   const std::string text = replace(minimal(), "id = 2", "id = 1");
   const std::string message = error_of(text);
@@ -1026,12 +1078,82 @@ TEST(ParseScenarioErrors, SetpointValues) {
        "unknown key timeline.setpoint[0].yaw_dg in [timeline.setpoint[0]]; did you mean 'yaw_deg'?"},
       {"time = 0\nposition = [0, 0, 1]\nyaw = 1.0\n", "yaw =",
        "unknown key timeline.setpoint[0].yaw in [timeline.setpoint[0]]; valid keys here: label, normal_force, "
-       "normal_force_ratio, pitch_deg, position, time, yaw_deg"},
+       "normal_force_ratio, offset, pitch_deg, pitch_offset_deg, position, time, yaw_deg, yaw_offset_deg"},
   };
   for (const Case& c : cases) {
     const std::string text = head + c.body;
     EXPECT_THAT(error_of(text), HasSubstr(at(text, c.at_line) + c.message)) << c.body;
   }
+}
+
+TEST(ParseScenario, RelativeSetpointsAccumulateInTimeOrder) {
+  // In file order 15 s, 0 s, 5 s, 10 s: each offset is added to the setpoint before it in time.
+  const Scenario s = parse(minimal() +
+                           "[[timeline.setpoint]]\ntime = 15\nyaw_offset_deg = -90\npitch_offset_deg = 5\n\n"
+                           "[[timeline.setpoint]]\ntime = 0\nposition = [1, 2, 3]\nyaw_deg = 90\npitch_deg = 10\n\n"
+                           "[[timeline.setpoint]]\ntime = 5\noffset = [0.5, 0, -1]\nlabel = \"move\"\n\n"
+                           "[[timeline.setpoint]]\ntime = 10\noffset = [0, 1, 0]\nyaw_deg = 0\n");
+  ASSERT_EQ(s.setpoints.size(), 4u);
+  const PoseSetpoint& p0 = s.setpoints[0].setpoint;
+  const PoseSetpoint& p1 = s.setpoints[1].setpoint;
+  const PoseSetpoint& p2 = s.setpoints[2].setpoint;
+  const PoseSetpoint& p3 = s.setpoints[3].setpoint;
+  EXPECT_EQ(p0.p_W, Vector3(1, 2, 3));
+  EXPECT_EQ(p1.p_W, Vector3(1.5, 2, 2));
+  EXPECT_EQ(s.setpoints[1].label, "move");
+  EXPECT_EQ(p1.yaw, p0.yaw);  // a relative setpoint keeps what it does not give
+  EXPECT_EQ(p1.pitch, p0.pitch);
+  EXPECT_EQ(p2.p_W, Vector3(1.5, 3, 2));
+  EXPECT_EQ(p2.yaw, 0.0);  // an absolute key in a relative setpoint
+  EXPECT_EQ(p2.pitch, p0.pitch);
+  EXPECT_EQ(p3.p_W, p2.p_W);
+  EXPECT_DOUBLE_EQ(p3.yaw, -90 * kDeg);
+  EXPECT_DOUBLE_EQ(p3.pitch, 15 * kDeg);
+  // Equal times: relative to the entry before it in the file.
+  const Scenario tied = parse(minimal() +
+                              "[[timeline.setpoint]]\ntime = 0\nposition = [0, 0, 1]\n\n"
+                              "[[timeline.setpoint]]\ntime = 5\nposition = [2, 0, 1]\n\n"
+                              "[[timeline.setpoint]]\ntime = 5\noffset = [0, 0, 1]\n");
+  EXPECT_EQ(tied.setpoints[2].setpoint.p_W, Vector3(2, 0, 2));
+}
+
+TEST(ParseScenarioErrors, RelativeSetpoints) {
+  const std::string head =
+      minimal() + "[[timeline.setpoint]]\ntime = 0\nposition = [0, 0, 1]\n\n[[timeline.setpoint]]\n";
+  struct Case {
+    std::string body, at_line, message;
+  };
+  const Case cases[] = {
+      {"time = 1\nposition = [0, 0, 1]\noffset = [1, 0, 0]\n", "offset",
+       "timeline.setpoint[1].offset: conflicts with position: give position (absolute) or offset (relative to the "
+       "setpoint before), not both"},
+      {"time = 1\nyaw_deg = 0\nyaw_offset_deg = 10\n", "yaw_offset_deg",
+       "timeline.setpoint[1].yaw_offset_deg: conflicts with yaw_deg: give yaw_deg (absolute) or yaw_offset_deg "
+       "(relative to the setpoint before), not both"},
+      {"time = 1\npitch_deg = 0\npitch_offset_deg = 10\n", "pitch_offset_deg",
+       "timeline.setpoint[1].pitch_offset_deg: conflicts with pitch_deg"},
+      // The limits apply to the resulting setpoint, at the key that gave it.
+      {"time = 1\noffset = [1500, 0, 0]\n", "offset",
+       "timeline.setpoint[1].offset = [1500, 0, 0] is invalid: expected within 1000 m (position 1500 m from the "
+       "origin)"},
+      {"time = 1\npitch_offset_deg = 90\n", "pitch_offset_deg",
+       "timeline.setpoint[1].pitch_offset_deg = 90 is invalid: expected |pitch| <= 1.484 rad, 85 deg"},
+      {"time = 1\noffset = [0, 1]\n", "offset",
+       "timeline.setpoint[1].offset = [0, 1] is invalid: expected an array of 3 finite numbers"},
+      {"time = 1\noffset = [0, 0, 1]\nyaw_ofset_deg = 1\n", "yaw_ofset_deg",
+       "unknown key timeline.setpoint[1].yaw_ofset_deg in [timeline.setpoint[1]]; did you mean 'yaw_offset_deg'?"},
+  };
+  for (const Case& c : cases) {
+    const std::string text = head + c.body;
+    EXPECT_THAT(error_of(text), HasSubstr(at(text, c.at_line) + c.message)) << c.body;
+  }
+  // The earliest setpoint has none before it: [initial] defaults to it, so it is absolute.
+  const std::string first = minimal() +
+                            "[[timeline.setpoint]]\ntime = 4\nposition = [0, 0, 1]\n\n"
+                            "[[timeline.setpoint]]\ntime = 0\nyaw_offset_deg = 30\n";
+  EXPECT_THAT(error_of(first), HasSubstr(at(first, "yaw_offset_deg") +
+                                         "timeline.setpoint[1].yaw_offset_deg: the earliest setpoint has no setpoint "
+                                         "before it to be relative to: give yaw_deg"));
 }
 
 // ---------------------------------------------------------------- timeline: disturbances
