@@ -31,10 +31,12 @@ add_library(barsim_core
   scenario/scenario_digest.cpp
   scenario/scenario_variation.cpp
   scenario/toml_reader.cpp
+  scenario/verdict_settings.cpp
   run/closed_loop.cpp
   run/run_recorder.cpp
   run/run_summary.cpp
   run/trajectory_csv.cpp
+  run/verdict.cpp
   study/stability_map.cpp
 )
 target_include_directories(barsim_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -21,11 +21,17 @@ nlohmann::json optional_json(const std::optional<T>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
-}  // namespace
+/// summary.json's "convergence": the verdict on the run's last window, why, and its worst deviation.
+nlohmann::json convergence_json(const RunSummary& s) {
+  return {{"converged", s.converged},
+          {"judged", s.convergence_judged},
+          {"reason", s.convergence_reason},
+          {"window_s", {s.window_start, s.window_end}},
+          {"worst", s.window_worst ? deviation_json(*s.window_worst) : nlohmann::json(nullptr)},
+          {"outside", s.window_worst ? bands_left(*s.window_worst, s.bands) : std::vector<std::string>{}}};
+}
 
-double yaw_of(const Vector3& n) { return std::atan2(n(1), n(0)); }
-double pitch_of(const Vector3& n) { return std::asin(std::clamp(n(2) / n.norm(), -1.0, 1.0)); }
-double angle_difference(double a, double b) { return std::remainder(a - b, 2.0 * std::numbers::pi); }
+}  // namespace
 
 RunSummaryBuilder::RunSummaryBuilder(const Scenario& scenario) : scenario_(&scenario) {
   // Phases: cut at every setpoint (after the first) and every pulse start.
@@ -53,23 +59,23 @@ const PoseSetpoint& RunSummaryBuilder::setpoint_at(double t) const {
   return *current;
 }
 
-void RunSummaryBuilder::accumulate(Accumulator& a, const Cut& cut, double t, double e_pos, double e_yaw, double e_angle,
+void RunSummaryBuilder::accumulate(Accumulator& a, const Cut& cut, double t, const BarDeviation& d,
                                    const StepRecord& r) const {
   const PoseSetpoint& target = cut.target;
   a.reached = true;
-  a.max_position_error = std::max(a.max_position_error, e_pos);
-  a.max_angle_error_deg = std::max(a.max_angle_error_deg, e_angle);
+  a.max_position_error = std::max(a.max_position_error, d.position);
+  a.max_angle_error_deg = std::max(a.max_angle_error_deg, d.angle() * kDegreesPerRadian);
   if (cut.previous) {
     const Vector3 move = target.p_W - cut.previous->p_W;
     if (move.norm() > 1e-9)
       a.overshoot = std::max(a.overshoot.value_or(0.0), (r.x.p() - target.p_W).dot(move.normalized()));
     const double yaw_step = angle_difference(target.yaw, cut.previous->yaw);
     if (std::abs(yaw_step) > 1e-9) {
-      a.overshoot_deg = std::max(a.overshoot_deg.value_or(0.0), std::copysign(1.0, yaw_step) * e_yaw);
+      a.overshoot_deg =
+          std::max(a.overshoot_deg.value_or(0.0), std::copysign(1.0, yaw_step) * d.yaw * kDegreesPerRadian);
     }
   }
-  const bool within = e_pos < kPositionTolerance && e_angle < kAngleToleranceDeg;
-  if (!within) {
+  if (!inside(d, scenario_->verdict)) {
     a.entered.reset();
   } else if (!a.entered) {
     a.entered = t;
@@ -81,11 +87,11 @@ void RunSummaryBuilder::accumulate(Accumulator& a, const Cut& cut, double t, dou
   }
 }
 
-void RunSummaryBuilder::close_window(Accumulator& a, const std::deque<WindowSample>& window, double end) {
-  for (const WindowSample& w : window) {
-    if (w.t < end - kSteadyStateWindow - 1e-12) continue;
-    a.steady_position += w.position_error;
-    a.steady_angle += w.angle_error_deg;
+void RunSummaryBuilder::close_window(Accumulator& a, size_t k, double end) const {
+  for (const WindowSample& w : window_) {
+    if (w.phase != k || w.t < end - scenario_->verdict.window - 1e-9) continue;
+    a.steady_position += w.deviation.position;
+    a.steady_angle += w.deviation.angle();
     ++a.steady_count;
   }
 }
@@ -94,19 +100,15 @@ void RunSummaryBuilder::add(const StepRecord& r) {
   // The sample belongs to the latest phase that has started by its time.
   const size_t before = current_;
   while (current_ + 1 < cuts_.size() && cuts_[current_ + 1].time - 1e-12 <= r.t) ++current_;
-  if (current_ != before) {  // the phases skipped in between had no samples
-    close_window(accumulators_[before], window_, cuts_[before + 1].time);
-    window_.clear();
-  }
+  // The window still ends where the phase before did: its steady state is in it.
+  if (current_ != before) close_window(accumulators_[before], before, cuts_[before + 1].time);
   const Cut& cut = cuts_[current_];
-  const double e_pos = (r.x.p() - cut.target.p_W).norm();
-  const double e_yaw = angle_difference(yaw_of(r.x.n()), cut.target.yaw) * kDegreesPerRadian;
-  const double e_pitch = angle_difference(pitch_of(r.x.n()), cut.target.pitch) * kDegreesPerRadian;
-  const double e_angle = std::max(std::abs(e_yaw), std::abs(e_pitch));
-  accumulate(accumulators_[current_], cut, r.t, e_pos, e_yaw, e_angle, r);
-  // Only the last kSteadyStateWindow seconds can count for the steady state.
-  window_.push_back({r.t, e_pos, e_angle});
-  while (window_.front().t < r.t - kSteadyStateWindow - 1e-12) window_.pop_front();
+  const BarDeviation d = deviation_of(r.x, cut.target);
+  accumulate(accumulators_[current_], cut, r.t, d, r);
+  // The window is [t + h - window, t + h): each sample stands for its control period.
+  window_.push_back({r.t, current_, d});
+  const double start = r.t + scenario_->simulation.control_period - scenario_->verdict.window;
+  while (window_.front().t < start - 1e-9) window_.pop_front();
   for (size_t j = 0; j < kVehicles; ++j) {
     VehicleRunSummary& v = vehicles_[j];
     v.min_tension = std::min(v.min_tension, r.tension[j]);
@@ -141,12 +143,17 @@ std::vector<TimelineEntry> RunSummaryBuilder::timeline(std::int64_t last_step) c
   return out;
 }
 
-PhaseSummary RunSummaryBuilder::summary_of(size_t k, const Accumulator& a) const {
+double RunSummaryBuilder::phase_end(size_t k, double end) const {
+  return k + 1 < cuts_.size() ? std::min(cuts_[k + 1].time, end) : end;
+}
+
+PhaseSummary RunSummaryBuilder::summary_of(size_t k, const Accumulator& a, double end) const {
   const Cut& cut = cuts_[k];
   PhaseSummary s;
   s.kind = cut.kind;
   s.label = cut.label;
   s.start = cut.time;
+  s.end = phase_end(k, end);
   s.target = cut.target;
   s.max_position_error = a.max_position_error;
   s.max_angle_error_deg = a.max_angle_error_deg;
@@ -156,18 +163,45 @@ PhaseSummary RunSummaryBuilder::summary_of(size_t k, const Accumulator& a) const
   s.peak_input = a.peak_input;
   s.saturation_time = a.saturation_time;
   if (s.overshoot) s.overshoot_percent = 100.0 * *s.overshoot / (cut.target.p_W - cut.previous->p_W).norm();
-  s.settled = a.entered.has_value();
   if (a.entered) s.settling_time = *a.entered - cut.time;
+  s.judged = s.end - s.start >= scenario_->verdict.window - 1e-9;
+  if (!s.judged) {
+    s.not_judged = not_judged_reason(s.end - s.start, scenario_->verdict);
+    return s;
+  }
+  s.settled = a.entered.has_value();
   if (a.steady_count > 0) {
     s.steady_state_position_error = a.steady_position / a.steady_count;
-    s.steady_state_angle_error_deg = a.steady_angle / a.steady_count;
+    s.steady_state_angle_error_deg = a.steady_angle / a.steady_count * kDegreesPerRadian;
   }
   return s;
+}
+
+void RunSummaryBuilder::judge_convergence(RunSummary& s, double end) const {
+  const VerdictSettings& bands = scenario_->verdict;
+  s.window_start = end - bands.window;
+  s.window_end = end;
+  const PhaseSummary& last = s.phases.back();
+  s.convergence_judged = last.judged;
+  if (!last.judged) {  // the window would span targets that differ: no verdict against either
+    s.convergence_reason = fmt::format("{}: the run's last phase (\"{}\", from {:g} s) is shorter than the window",
+                                       last.not_judged, last.label, last.start);
+    return;
+  }
+  BarDeviation worst;
+  for (const WindowSample& w : window_) {
+    if (w.phase == current_) worst = worst_of(worst, w.deviation);
+  }
+  s.window_worst = worst;
+  s.converged = inside(worst, bands);
+  s.convergence_reason = s.converged ? fmt::format("inside every band through the last {:g} s window", bands.window)
+                                     : outside_reason(worst, bands);
 }
 
 RunSummary RunSummaryBuilder::finish() const {
   RunSummary s;
   s.scenario = scenario_->name;
+  s.bands = scenario_->verdict;
   s.max_residual = max_residual_;
   s.incidents = incidents_;
   s.rejected = rejected_;
@@ -176,33 +210,26 @@ RunSummary RunSummaryBuilder::finish() const {
   s.timeline_applied = std::all_of(s.timeline.begin(), s.timeline.end(),
                                    [&](const TimelineEntry& e) { return e.step > last_->step || e.applied_by_all; });
   const StepRecord& last = *last_;
-  const PoseSetpoint& target = setpoint_at(last.t);
+  const BarDeviation final = deviation_of(last.x, setpoint_at(last.t));
   s.steps = last.step;
   s.t_final = last.t;
-  s.final_position_error = (last.x.p() - target.p_W).norm();
-  s.final_yaw_error_deg = angle_difference(yaw_of(last.x.n()), target.yaw) * kDegreesPerRadian;
-  s.final_pitch_error_deg = angle_difference(pitch_of(last.x.n()), target.pitch) * kDegreesPerRadian;
-  s.final_speed = last.x.v().norm();
-  s.converged = s.final_position_error < kPositionTolerance && std::abs(s.final_yaw_error_deg) < kAngleToleranceDeg &&
-                std::abs(s.final_pitch_error_deg) < kAngleToleranceDeg;
+  s.final_position_error = final.position;
+  s.final_yaw_error_deg = final.yaw * kDegreesPerRadian;
+  s.final_pitch_error_deg = final.pitch * kDegreesPerRadian;
+  s.final_speed = final.speed;
 
   const double end = last.t + scenario_->simulation.control_period;
-  s.all_phases_settled = true;
+  int judged = 0, settled = 0;
   for (size_t k = 0; k < cuts_.size() && cuts_[k].time <= last.t; ++k) {
-    PhaseSummary phase;
-    if (k == current_) {  // the phase the run ended in: its window closes now
-      Accumulator a = accumulators_[k];
-      const double phase_end = k + 1 < cuts_.size() ? std::min(cuts_[k + 1].time, end) : end;
-      close_window(a, window_, phase_end);
-      phase = summary_of(k, a);
-      phase.end = phase_end;
-    } else {
-      phase = summary_of(k, accumulators_[k]);
-      phase.end = k + 1 < cuts_.size() ? std::min(cuts_[k + 1].time, end) : end;
-    }
-    s.all_phases_settled = s.all_phases_settled && phase.settled;
-    s.phases.push_back(phase);
+    Accumulator a = accumulators_[k];
+    if (k == current_) close_window(a, k, phase_end(k, end));  // the phase the run ended in: its window closes now
+    s.phases.push_back(summary_of(k, a, end));
+    judged += s.phases.back().judged ? 1 : 0;
+    settled += s.phases.back().settled ? 1 : 0;
   }
+  s.phases_not_judged = static_cast<int>(s.phases.size()) - judged;
+  s.all_phases_settled = judged > 0 && settled == judged;
+  judge_convergence(s, end);
 
   const std::array<double, kVehicles> xi_star = equilibrium_integrators(scenario_->model, scenario_->control.vehicles);
   for (size_t j = 0; j < kVehicles; ++j) {
@@ -255,6 +282,10 @@ nlohmann::json to_json(const RunSummary& s) {
                         {"yaw_deg", p.target.yaw * kDegreesPerRadian},
                         {"pitch_deg", p.target.pitch * kDegreesPerRadian},
                         {"normal_force_n", p.target.normal_force}}},
+                      {"judged", p.judged},
+                      {"verdict", !p.judged   ? p.not_judged
+                                  : p.settled ? "settled"
+                                              : "never"},
                       {"settled", p.settled},
                       {"settling_time_s", optional_json(p.settling_time)},
                       {"max_position_error_m", p.max_position_error},
@@ -262,8 +293,8 @@ nlohmann::json to_json(const RunSummary& s) {
                       {"overshoot_m", optional_json(p.overshoot)},
                       {"overshoot_percent", optional_json(p.overshoot_percent)},
                       {"overshoot_deg", optional_json(p.overshoot_deg)},
-                      {"steady_state_position_error_m", p.steady_state_position_error},
-                      {"steady_state_angle_error_deg", p.steady_state_angle_error_deg},
+                      {"steady_state_position_error_m", optional_json(p.steady_state_position_error)},
+                      {"steady_state_angle_error_deg", optional_json(p.steady_state_angle_error_deg)},
                       {"min_tension_N", p.min_tension},
                       {"peak_input_N", p.peak_input},
                       {"saturation_time_s", p.saturation_time}});
@@ -305,44 +336,55 @@ nlohmann::json to_json(const RunSummary& s) {
             {"pitch_error_deg", s.final_pitch_error_deg},
             {"speed_m_s", s.final_speed}}},
           {"converged", s.converged},
+          {"convergence", convergence_json(s)},
           {"all_phases_settled", s.all_phases_settled},
-          {"tolerances",
-           {{"position_m", kPositionTolerance},
-            {"angle_deg", kAngleToleranceDeg},
-            {"steady_state_window_s", kSteadyStateWindow}}},
+          {"phases_not_judged", s.phases_not_judged},
+          {"tolerances", tolerances_json(s.bands)},
           {"max_constraint_residual", s.max_residual},
           {"vehicles", vehicles},
           {"phases", phases}};
 }
 
 std::string outcome_text(const nlohmann::json& summary) {
-  return fmt::format("  final position error {:.4g} m, yaw error {:.4g} deg; converged: {}\n{}",
-                     summary["final"]["position_error_m"].get<double>(),
-                     summary["final"]["yaw_error_deg"].get<double>(), summary["converged"].get<bool>() ? "yes" : "no",
-                     phases_table(summary));
+  const nlohmann::json& convergence = summary.at("convergence");
+  const int not_judged = summary.at("phases_not_judged").get<int>();
+  const std::string unjudged = not_judged == 0 ? "" : fmt::format(" ({} not judged)", not_judged);
+  return fmt::format(
+      "  final position error {:.4g} m, yaw error {:.4g} deg, speed {:.4g} m/s\n"
+      "  converged: {}: {}\n  every judged phase settled: {}{}\n{}",
+      summary["final"]["position_error_m"].get<double>(), summary["final"]["yaw_error_deg"].get<double>(),
+      summary["final"]["speed_m_s"].get<double>(), summary["converged"].get<bool>() ? "yes" : "no",
+      convergence.at("reason").get<std::string>(), summary["all_phases_settled"].get<bool>() ? "yes" : "no", unjudged,
+      phases_table(summary));
 }
 
 std::string phases_table(const nlohmann::json& summary) {
   const auto number = [](const nlohmann::json& v, const char* format) {
     return v.is_null() ? std::string("-") : fmt::format(fmt::runtime(format), v.get<double>());
   };
-  std::string out = fmt::format("  {:<3} {:<11} {:<26} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8}\n", "", "phase",
+  std::string out = fmt::format("  {:<3} {:<11} {:<26} {:>7} {:>10} {:>9} {:>9} {:>9} {:>8} {:>8}\n", "", "phase",
                                 "label", "start", "settling", "overshoot", "overshoot", "ss error", "min T", "peak u");
-  out += fmt::format("  {:<3} {:<11} {:<26} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8}\n", "", "", "", "[s]", "[s]",
+  out += fmt::format("  {:<3} {:<11} {:<26} {:>7} {:>10} {:>9} {:>9} {:>9} {:>8} {:>8}\n", "", "", "", "[s]", "[s]",
                      "[m]", "[deg]", "[m]", "[N]", "[N]");
+  std::string notes;
   int k = 0;
   for (const nlohmann::json& p : summary.at("phases")) {
-    const std::string settling = p.at("settled").get<bool>() ? number(p.at("settling_time_s"), "{:.2f}") : "never";
+    ++k;
+    const bool judged = p.at("judged").get<bool>();
+    const std::string settling = !judged                       ? "not judged"
+                                 : p.at("settled").get<bool>() ? number(p.at("settling_time_s"), "{:.2f}")
+                                                               : "never";
+    if (!judged) notes += fmt::format("  phase {}: {}\n", k, p.at("verdict").get<std::string>());
     const auto& tension = p.at("min_tension_N");
     const auto& input = p.at("peak_input_N");
-    out += fmt::format("  {:<3} {:<11} {:<26} {:>7.2f} {:>9} {:>9} {:>9} {:>9.4f} {:>8.2f} {:>8.2f}\n", ++k,
+    out += fmt::format("  {:<3} {:<11} {:<26} {:>7.2f} {:>10} {:>9} {:>9} {:>9} {:>8.2f} {:>8.2f}\n", k,
                        p.at("kind").get<std::string>(), p.at("label").get<std::string>().substr(0, 26),
                        p.at("start_s").get<double>(), settling, number(p.at("overshoot_m"), "{:.3f}"),
-                       number(p.at("overshoot_deg"), "{:.2f}"), p.at("steady_state_position_error_m").get<double>(),
+                       number(p.at("overshoot_deg"), "{:.2f}"), number(p.at("steady_state_position_error_m"), "{:.4f}"),
                        std::min(tension[0].get<double>(), tension[1].get<double>()),
                        std::max(input[0].get<double>(), input[1].get<double>()));
   }
-  return out;
+  return out + notes;
 }
 
 }  // namespace barsim

@@ -1,12 +1,14 @@
 // summary.json of the run directory, built from the step records and the
 // scenario's timeline (setpoints, disturbance pulses) alone, so the
 // in-process and the distributed runs summarise the same way. The run is cut
-// into phases at every event; each phase gets its settling time, overshoot,
-// steady-state error, recovery time (after a pulse), minimum tensions, peak
-// inputs and time in saturation. The statistics are kept as the rows come
+// into phases at every event; each phase gets its verdict (settled, never,
+// or not judged), settling time, overshoot, steady-state error, recovery
+// time (after a pulse), minimum tensions, peak inputs and time in
+// saturation; the run gets its convergence verdict from its last window
+// (verdict.hpp, docs/analysis.md). The statistics are kept as the rows come
 // (streaming): memory does not grow with the run's length, only with its
-// number of events and with the rows of the steady-state window (at most
-// kSteadyStateWindow / control_period).
+// number of events and with the rows of the window (at most
+// [verdict] window / control_period, kMaxWindowSteps).
 #pragma once
 
 #include <array>
@@ -21,21 +23,10 @@
 
 #include "core/model/parameters.hpp"
 #include "core/run/step_record.hpp"
+#include "core/run/verdict.hpp"
 #include "core/scenario/scenario.hpp"
 
 namespace barsim {
-
-/// Tolerances for "the bar reached its setpoint" (2 cm, 2 deg).
-inline constexpr double kPositionTolerance = 0.02;
-inline constexpr double kAngleToleranceDeg = 2.0;
-/// The steady-state error is the mean error over the last this-many seconds of a phase.
-inline constexpr double kSteadyStateWindow = 1.0;
-
-/// Bar yaw and pitch [rad] of a direction n = (cos th cos psi, cos th sin psi, sin th).
-double yaw_of(const Vector3& n);
-double pitch_of(const Vector3& n);
-/// a - b wrapped to (-pi, pi].
-double angle_difference(double a, double b);
 
 /// Something that happened to the run rather than in the timeline: a
 /// physical fault, a vehicle lost or rejoined, an agent refused.
@@ -66,17 +57,21 @@ struct TimelineEntry {
 struct PhaseSummary {
   std::string kind;  ///< "start", "setpoint" or "disturbance"
   std::string label;
-  double start = 0.0, end = 0.0;        ///< [s]
-  PoseSetpoint target;                  ///< in force during the phase
-  bool settled = false;                 ///< within tolerance from some time to the end of the phase
-  std::optional<double> settling_time;  ///< [s] after the phase start (a pulse: the recovery time)
-  double max_position_error = 0.0;      ///< [m]
-  double max_angle_error_deg = 0.0;     ///< largest of the yaw and pitch errors
-  std::optional<double> overshoot;      ///< [m] past the target along the move (setpoint moves only)
+  double start = 0.0, end = 0.0;  ///< [s]
+  PoseSetpoint target;            ///< in force during the phase
+  /// At least a window long: a shorter phase is not judged (not_judged says so) and not settled.
+  bool judged = false;
+  std::string not_judged;  ///< "not judged: 0.4 s left, the window is 3 s", or "" when judged
+  bool settled = false;    ///< judged, and inside every band from some time to the end of the phase
+  /// [s] after the phase start (a pulse: the recovery time): from then on inside every band
+  std::optional<double> settling_time;
+  double max_position_error = 0.0;   ///< [m]
+  double max_angle_error_deg = 0.0;  ///< largest of the yaw and pitch errors
+  std::optional<double> overshoot;   ///< [m] past the target along the move (setpoint moves only)
   std::optional<double> overshoot_percent;
-  std::optional<double> overshoot_deg;       ///< past the target yaw (yaw steps only)
-  double steady_state_position_error = 0.0;  ///< mean over the last kSteadyStateWindow [m]
-  double steady_state_angle_error_deg = 0.0;
+  std::optional<double> overshoot_deg;                ///< past the target yaw (yaw steps only)
+  std::optional<double> steady_state_position_error;  ///< mean over the phase's last window [m]; judged phases only
+  std::optional<double> steady_state_angle_error_deg;
   std::array<double, kVehicles> min_tension{};
   std::array<double, kVehicles> peak_input{};
   std::array<double, kVehicles> saturation_time{};  ///< [s] with any channel saturated
@@ -110,10 +105,18 @@ struct RunSummary {
   double final_pitch_error_deg = 0.0;
   double final_speed = 0.0;  ///< |v| [m/s]
   double max_residual = 0.0;
-  /// The bar within kPositionTolerance and kAngleToleranceDeg of the final
-  /// setpoint at the end: judged on the bar alone, whatever law flew the vehicles.
+  /// Every sample of the run's last window inside every band of the final
+  /// setpoint: judged on the bar alone, whatever law flew the vehicles.
   bool converged = false;
+  /// The final phase is at least a window long (else converged is false, and reason says why).
+  bool convergence_judged = false;
+  std::string convergence_reason;               ///< why converged is what it is, with the number
+  double window_start = 0.0, window_end = 0.0;  ///< [s] the run's last window, t_final + h at its end
+  std::optional<BarDeviation> window_worst;     ///< the largest deviation in it (judged runs only)
+  /// Every judged phase settled (false when none was judged).
   bool all_phases_settled = false;
+  int phases_not_judged = 0;
+  VerdictSettings bands;
   std::array<VehicleRunSummary, kVehicles> vehicle;
   std::vector<PhaseSummary> phases;
   std::vector<RunIncident> incidents;
@@ -147,7 +150,7 @@ class RunSummaryBuilder {
   /// A phase's statistics so far.
   struct Accumulator {
     bool reached = false;           ///< a sample fell into it
-    std::optional<double> entered;  ///< since when the bar has stayed within tolerance
+    std::optional<double> entered;  ///< since when the bar has stayed inside every band
     double max_position_error = 0.0;
     double max_angle_error_deg = 0.0;
     std::optional<double> overshoot;
@@ -156,20 +159,25 @@ class RunSummaryBuilder {
                                               std::numeric_limits<double>::infinity()};
     std::array<double, kVehicles> peak_input{};
     std::array<double, kVehicles> saturation_time{};
-    double steady_position = 0.0, steady_angle = 0.0;  ///< sums over the window before the phase's end
+    double steady_position = 0.0, steady_angle = 0.0;  ///< sums over the window before the phase's end [m], [rad]
     int steady_count = 0;
   };
-  /// One sample of the current phase's last kSteadyStateWindow seconds.
+  /// One sample of the run's last window.
   struct WindowSample {
-    double t, position_error, angle_error_deg;
+    double t;
+    size_t phase;
+    BarDeviation deviation;  ///< from that phase's target
   };
 
   const PoseSetpoint& setpoint_at(double t) const;
-  void accumulate(Accumulator& a, const Cut& cut, double t, double e_pos, double e_yaw_deg, double e_angle_deg,
-                  const StepRecord& r) const;
-  /// The steady-state sums of a phase ending at `end`, from the window.
-  static void close_window(Accumulator& a, const std::deque<WindowSample>& window, double end);
-  PhaseSummary summary_of(size_t phase, const Accumulator& a) const;
+  void accumulate(Accumulator& a, const Cut& cut, double t, const BarDeviation& d, const StepRecord& r) const;
+  /// The steady-state sums of phase k, ending at `end`, from the window.
+  void close_window(Accumulator& a, size_t k, double end) const;
+  /// The end of phase k in a run whose samples end at `end`.
+  double phase_end(size_t k, double end) const;
+  PhaseSummary summary_of(size_t phase, const Accumulator& a, double end) const;
+  /// converged, its reason and the window's worst deviation.
+  void judge_convergence(RunSummary& s, double end) const;
   /// The scenario's events with who applied them.
   std::vector<TimelineEntry> timeline(std::int64_t last_step) const;
 
@@ -177,7 +185,7 @@ class RunSummaryBuilder {
   std::vector<Cut> cuts_;                  ///< sorted by time
   std::vector<Accumulator> accumulators_;  ///< one per cut
   size_t current_ = 0;                     ///< the phase of the newest sample
-  std::deque<WindowSample> window_;        ///< of the current phase
+  std::deque<WindowSample> window_;        ///< the last [verdict] window seconds of samples
   std::vector<RunIncident> incidents_;
   std::vector<AppliedEvent> applied_;
   std::vector<RejectedSample> rejected_;
@@ -192,7 +200,7 @@ nlohmann::json to_json(const RunSummary& summary);
 /// A printed table of the phases of a summary.json document, for the end of a run.
 std::string phases_table(const nlohmann::json& summary);
 /// What `barsim sim` and `barsim run` print after a completed run: the final
-/// errors, whether it converged, and the phases table.
+/// errors, whether it converged and why, whether the judged phases settled, and the phases table.
 std::string outcome_text(const nlohmann::json& summary);
 
 }  // namespace barsim

@@ -17,8 +17,8 @@
 namespace barsim {
 namespace {
 
-/// [simulation] control_period at least this [s]: the summary keeps the
-/// last second of a phase, so memory is bounded by 1 s / control_period.
+/// [simulation] control_period at least this [s] (with [verdict] window,
+/// it bounds the summary's memory: verdict_settings.hpp).
 constexpr double kMinControlPeriod = 1e-5;
 constexpr double kMaxSteps = 2e9;
 
@@ -388,6 +388,7 @@ Scenario parse_scenario_table(const toml::table& root, const std::string& source
   ControlSettings control = read_control(top, model);
   SimulationSettings simulation = read_simulation(top);
   const double lambda = read_analysis(top);
+  const VerdictSettings verdict = read_verdict(top, simulation.control_period);
   std::vector<SetpointEvent> setpoints;
   std::vector<DisturbanceEvent> disturbances;
   if (std::optional<TomlTable> timeline = top.table("timeline")) {
@@ -400,8 +401,8 @@ Scenario parse_scenario_table(const toml::table& root, const std::string& source
   InitialCondition initial = read_initial(top, model, setpoints.front());
   top.reject_unknown_keys();
   if (name.empty()) name = std::filesystem::path(source).stem().string();
-  return Scenario{source,    name,         description,          model, control, simulation, lambda, initial,
-                  setpoints, disturbances, scenario_digest(root)};
+  return Scenario{source,    name,         description,           model,  control, simulation, lambda, initial,
+                  setpoints, disturbances, scenario_digest(root), verdict};
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {

@@ -13,6 +13,7 @@
 #include "core/control/gain_design.hpp"
 #include "core/model/parameters.hpp"
 #include "core/scenario/toml_reader.hpp"
+#include "core/scenario/verdict_settings.hpp"
 #include "core/sim/plant.hpp"
 #include "core/sim/timeline.hpp"
 
@@ -62,7 +63,8 @@ struct Scenario {
   InitialCondition initial;
   std::vector<SetpointEvent> setpoints;  ///< sorted by time; the first at t = 0
   std::vector<DisturbanceEvent> disturbances;
-  std::string digest;  ///< of the file's values (scenario_digest.hpp): two processes of a run compare theirs
+  std::string digest;       ///< of the file's values (scenario_digest.hpp): two processes of a run compare theirs
+  VerdictSettings verdict;  ///< the bands and window of summary.json's verdicts
 };
 
 /// [analysis] lambda within these [1/s].

@@ -26,6 +26,7 @@ barsim_add_integration_test(test_animate)
 barsim_add_integration_test(test_fastdds)
 barsim_add_integration_test(test_equilibria)
 barsim_add_integration_test(test_map)
+barsim_add_integration_test(test_verdicts)
 
 # Test tools (not installed, not part of barsim): a stray publisher for the
 # fault tests and a late agent; the sanitizer subset does not run them.

@@ -776,7 +776,7 @@ TEST(ParseScenarioErrors, MisspeltRequiredKeyIsReported) {
 TEST(ParseScenarioErrors, UnknownKeyWithoutSuggestionListsValidKeys) {
   const std::string text = "title = \"x\"\n" + minimal();
   EXPECT_THAT(error_of(text), HasSubstr("test.toml:1: unknown key title in [top level]; valid keys here: analysis, "
-                                        "control, initial, scenario, simulation, timeline, world"));
+                                        "control, initial, scenario, simulation, timeline, verdict, world"));
   const std::string world_key = replace(minimal(), "[world]\n", "[world]\ngravity_vector = [0, 0, -1]\n");
   EXPECT_THAT(error_of(world_key),
               HasSubstr(at(world_key, "gravity_vector") + "unknown key world.gravity_vector in "
@@ -839,6 +839,50 @@ TEST(ParseScenarioErrors, SimulationRanges) {
     const std::string lambda = minimal() + "[analysis]\nlambda = " + value + "\n";
     EXPECT_THAT(error_of(lambda), HasSubstr(at(lambda, "lambda") + "analysis.lambda = "));
     EXPECT_THAT(error_of(lambda), HasSubstr(" is invalid: expected a number in [0.001, 1000]"));
+  }
+}
+
+// ---------------------------------------------------------------- verdict
+
+TEST(ParseScenario, VerdictBandsAndWindow) {
+  const VerdictSettings defaults = parse(minimal()).verdict;  // docs/analysis.md, "Settled and converged"
+  EXPECT_EQ(defaults.position_band, 0.02);
+  EXPECT_EQ(defaults.angle_band, 2.0 * kDeg);
+  EXPECT_EQ(defaults.speed_band, 0.05);
+  EXPECT_EQ(defaults.angular_rate_band, 5.0 * kDeg);
+  EXPECT_EQ(defaults.window, 3.0);
+  const VerdictSettings v = parse(minimal() +
+                                  "[verdict]\nposition_band = 0.05\nangle_band_deg = 3\nspeed_band = 0.1\n"
+                                  "angular_rate_band_deg = 8\nwindow = 5\n")
+                                .verdict;
+  EXPECT_EQ(v.position_band, 0.05);
+  EXPECT_NEAR(v.angle_band, 3.0 * kDeg, 1e-16);
+  EXPECT_EQ(v.speed_band, 0.1);
+  EXPECT_NEAR(v.angular_rate_band, 8.0 * kDeg, 1e-16);
+  EXPECT_EQ(v.window, 5.0);
+  EXPECT_EQ(parse(minimal() + "[verdict]\nwindow = 1.5\n").verdict.speed_band, 0.05)
+      << "an absent key keeps its default";
+}
+
+TEST(ParseScenarioErrors, VerdictValues) {
+  struct Case {
+    std::string line, message;
+  };
+  const Case cases[] = {
+      {"position_band = 0", "verdict.position_band = 0 is invalid: expected a finite number > 0"},
+      {"angle_band_deg = -2", "verdict.angle_band_deg = -2 is invalid: expected a finite number > 0"},
+      {"speed_band = \"slow\"", "verdict.speed_band = \"slow\" is invalid: expected a finite number > 0"},
+      {"angular_rate_band_deg = inf", "verdict.angular_rate_band_deg = inf is invalid: expected a finite number > 0"},
+      {"window = 0", "verdict.window = 0 is invalid: expected a finite number > 0"},
+      // The summary keeps every sample of the window: at most 1e6 control periods.
+      {"window = 20000",
+       "verdict.window = 20000 is invalid: expected at most 1e+06 control periods (10000 s at "
+       "control_period = 0.01 s): the summary keeps every sample of the window"},
+      {"speed_bnad = 0.1", "unknown key verdict.speed_bnad in [verdict]; did you mean 'speed_band'?"},
+  };
+  for (const Case& c : cases) {
+    const std::string text = minimal() + "[verdict]\n" + c.line + "\n";
+    EXPECT_THAT(error_of(text), HasSubstr(at(text, c.line) + c.message)) << c.line;
   }
 }
 
