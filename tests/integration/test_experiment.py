@@ -21,15 +21,21 @@ class ExperimentChecks:
         phases = summary["phases"]
         self.assertEqual([p["label"] for p in phases], LABELS)
         self.assertEqual([p["start_s"] for p in phases], [0.0, 55.0, 60.0, 80.0, 100.0, 110.0])
+        self.assertEqual(summary["phases_not_judged"], 0)               # the shortest phase is 5 s, the window 3 s
+        window = summary["tolerances"]["window_s"]
         for p in phases:
-            self.assertTrue(p["settled"], p)
+            self.assertTrue(p["judged"] and p["settled"], p)
+            self.assertEqual(p["verdict"], "settled", p)
             duration = p["end_s"] - p["start_s"]
             self.assertLess(p["settling_time_s"], duration, p)          # reached before the next event
-            self.assertLess(p["steady_state_position_error_m"], 0.02, p)
-            self.assertLess(p["steady_state_angle_error_deg"], 2.0, p)
+            if p["settling_time_s"] <= duration - window:                # at rest through its last window:
+                self.assertLess(p["steady_state_position_error_m"], 0.02, p)  # the steady state is inside
+                self.assertLess(p["steady_state_angle_error_deg"], 2.0, p)
             self.assertGreater(min(p["min_tension_N"]), 5.0, p)         # the cables stay taut
         translate, rotate, move = phases[1], phases[2], phases[3]
-        self.assertLess(translate["settling_time_s"], 5.0)             # before the rotation starts
+        self.assertLess(translate["settling_time_s"], 5.0)             # before the rotation starts, but ...
+        self.assertGreater(translate["settling_time_s"], 5.0 - window)  # ... its last window holds the move's end:
+        self.assertGreater(translate["steady_state_position_error_m"], 0.02)  # no steady state of 3 s in 5 s
         self.assertAlmostEqual(translate["max_position_error_m"], 0.5, delta=0.01)
         self.assertLess(translate["overshoot_percent"], 10.0)
         self.assertAlmostEqual(rotate["max_angle_error_deg"], 90.0, delta=1.0)

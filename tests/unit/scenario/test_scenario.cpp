@@ -823,7 +823,6 @@ TEST(ParseScenarioErrors, SimulationRanges) {
   const Case cases[] = {
       {"control_period = 0", "simulation.control_period = 0 is invalid: expected a number in [1e-05, 1]"},
       {"control_period = 1.5", "simulation.control_period = 1.5 is invalid: expected a number in [1e-05, 1]"},
-      // The summary keeps the last second of a phase: at most 1e5 rows.
       {"control_period = 1e-9", "simulation.control_period = 1e-09 is invalid: expected a number in [1e-05, 1]"},
       {"substeps = 0", "simulation.substeps = 0 is invalid: expected an integer in [1, 1000]"},
       {"substeps = 1001", "simulation.substeps = 1001 is invalid: expected an integer in [1, 1000]"},
