@@ -184,8 +184,9 @@ void RunSummaryBuilder::judge_convergence(RunSummary& s, double end) const {
   const PhaseSummary& last = s.phases.back();
   s.convergence_judged = last.judged;
   if (!last.judged) {  // the window would span targets that differ: no verdict against either
-    s.convergence_reason = fmt::format("{}: the run's last phase (\"{}\", from {:g} s) is shorter than the window",
-                                       last.not_judged, last.label, last.start);
+    const std::string name = last.label.empty() ? "" : fmt::format("\"{}\", ", last.label);
+    s.convergence_reason = fmt::format("{}: the run's last phase ({}from {:g} s) is shorter than the window",
+                                       last.not_judged, name, last.start);
     return;
   }
   BarDeviation worst;
