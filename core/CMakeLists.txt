@@ -34,10 +34,12 @@ add_library(barsim_core
   scenario/scenario_variation.cpp
   scenario/setpoint_pose.cpp
   scenario/toml_reader.cpp
+  scenario/verdict_settings.cpp
   run/closed_loop.cpp
   run/run_recorder.cpp
   run/run_summary.cpp
   run/trajectory_csv.cpp
+  run/verdict.cpp
   study/condition_advice.cpp
   study/stability_map.cpp
   study/timeline_stability.cpp
