@@ -15,7 +15,7 @@ int run_agent(int argc, char** argv, const std::string& program, const LawFactor
   int vehicle = 0;
   dds::CommandLine command_line(fmt::format("{}: flies one vehicle of a barsim run", program));
   command_line.node_options(options)
-      .option("--vehicle", vehicle, "Vehicle id (1 or 2)", dds::Check::range(1, 2))
+      .option("--vehicle", vehicle, "The vehicle to fly, 1 or 2", dds::Check::range(1, 2))
       .required();
   if (const auto status = command_line.parse(argc, argv)) return *status;
   return dds::run_main(program, [&] { AgentNode(options, signals, vehicle, make_law).run(); });

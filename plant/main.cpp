@@ -13,14 +13,14 @@ int main(int argc, char** argv) {
   command_line.node_options(options)
       .option("--rejoin-timeout", plant.rejoin_timeout,
               "How long to wait for an agent to rejoin a lost vehicle (lockstep), or for a recorder that is away to "
-              "come back [s]",
+              "come back",
               Check::positive())
+      .unit(barsim::dds::Unit::seconds())
       .option("--recording-buffer", plant.recording_buffer,
-              "States kept for a recorder until it confirms them (about 0.5 kB each)", Check::range(256, 1 << 24))
-      .choice(
-          "--on-vehicle-loss", [&](int policy) { plant.on_vehicle_loss = static_cast<LossPolicy>(policy); },
-          {{"hold", static_cast<int>(LossPolicy::kHold)}, {"abort", static_cast<int>(LossPolicy::kAbort)}},
-          "Realtime: hold a lost vehicle's last command (default) or abort");
+              "How many states to keep for a recorder until it confirms them, 256 to 16777216 (about 0.5 kB each)",
+              Check::range(256, 1 << 24))
+      .choice("--on-vehicle-loss", plant.on_vehicle_loss, {{"hold", LossPolicy::kHold}, {"abort", LossPolicy::kAbort}},
+              "Realtime: hold a lost vehicle's last command and accept a rejoining agent, or abort the run");
   if (const auto status = command_line.parse(argc, argv)) return *status;
   return barsim::dds::run_main("barsim-plant", [&] { barsim::plant::PlantNode(options, plant, signals).run(); });
 }

@@ -1,6 +1,9 @@
 // The command line of every barsim program: a thin layer over CLI11, so that
 // CLI11 (a large header-only library) is compiled in one translation unit
-// instead of in every program's main.
+// instead of in every program's main. Its help pages read like a man page
+// (runtime/help_page.hpp): every option with its argument in words and a
+// sentence with its unit and its default, the default taken from the bound
+// variable's value before parsing; every program has --version.
 #pragma once
 
 #include <cstddef>
@@ -10,17 +13,21 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "runtime/help_page.hpp"
 #include "runtime/middleware.hpp"
 
 namespace CLI {
 class App;
-}
+class Option;
+}  // namespace CLI
 
 namespace barsim::dds {
 
 struct NodeOptions;
+class HelpFormatter;
 
 /// What a value must be (checked while parsing; a bad value exits 2 with CLI11's message).
 struct Check {
@@ -43,6 +50,21 @@ struct Check {
   static Check custom(std::function<std::string(const std::string&)> f) { return {Kind::kCustom, 0, 0, std::move(f)}; }
 };
 
+/// What an option's number is measured in: the symbol its default is printed
+/// with, and the word for its argument.
+struct Unit {
+  std::string symbol;
+  std::string argument;
+  static Unit seconds() { return {"s", "SECONDS"}; }
+  static Unit degrees() { return {"deg", "DEGREES"}; }
+  static Unit newtons() { return {"N", "NEWTONS"}; }
+  static Unit days() { return {"days", "DAYS"}; }
+};
+
+/// An option's help is a sentence; the page adds its argument (FILE, N,
+/// VALUE, or the unit's word), its default (the bound variable's value, with
+/// the unit) or "required". A valued option that has neither a default nor
+/// required() is a programming error: parse() throws std::logic_error.
 class CommandLine {
  public:
   explicit CommandLine(const std::string& description);
@@ -61,14 +83,42 @@ class CommandLine {
   /// Repeatable: every occurrence is appended.
   CommandLine& option(const std::string& name, std::vector<std::string>& value, const std::string& help,
                       Check check = {});
-  /// One of the given names (case-insensitive); set receives its number.
-  CommandLine& choice(const std::string& name, std::function<void(int)> set, const std::map<std::string, int>& names,
-                      const std::string& help);
+  /// One of the given names (case-insensitive); the argument is the names,
+  /// the default value's name the default.
+  template <class Enum>
+  CommandLine& choice(const std::string& name, Enum& value, const std::vector<std::pair<std::string, Enum>>& names,
+                      const std::string& help) {
+    std::vector<std::pair<std::string, int>> numbers;
+    for (const auto& [word, v] : names) numbers.emplace_back(word, static_cast<int>(v));
+    choice(
+        name, [&value](int v) { value = static_cast<Enum>(v); }, numbers, help);
+    for (const auto& [word, v] : names)
+      if (v == value) defaults_to(word);
+    return *this;
+  }
   CommandLine& flag(const std::string& name, bool& value, const std::string& help);
   /// --dds: one of kMiddlewares by name.
-  CommandLine& middleware(std::function<void(Middleware)> set, const std::string& help);
+  CommandLine& middleware(Middleware& value, const std::string& help);
+  /// --dds where none given means something else (say so with defaults_to).
+  CommandLine& middleware(std::optional<Middleware>& value, const std::string& help);
   /// The last option or positional added must be given.
   CommandLine& required();
+  /// The last option's number is in this unit.
+  CommandLine& unit(const Unit& unit);
+  /// The last option's value in words (DIR, ROLE=IMPL, KEY=LO:HI:N), instead of its type's.
+  CommandLine& argument(const std::string& words);
+  /// The last option's default in words, where its value before parsing
+  /// cannot say it: an empty value that means "$BARSIM_DDS, else cyclone",
+  /// a 0 that means "one per core".
+  CommandLine& defaults_to(const std::string& words);
+  /// A command line for the examples at the end of the help page, and what it does.
+  CommandLine& example(const std::string& command, const std::string& what);
+  /// The SCENARIO positional, required.
+  CommandLine& scenario(std::filesystem::path& file, Check check = {});
+  /// --out DIR, required: the run directory to write.
+  CommandLine& run_directory(std::filesystem::path& out);
+  /// --duration: the scenario's [simulation] duration overridden.
+  CommandLine& duration(std::optional<double>& seconds);
   /// --domain, --run-id, --dds-config, --clock, --startup-timeout,
   /// --step-timeout, --duration, --liveliness-lease and the SCENARIO positional.
   CommandLine& node_options(NodeOptions& options);
@@ -82,11 +132,18 @@ class CommandLine {
   std::optional<int> parse(int argc, char** argv);
 
  private:
-  CommandLine(CLI::App* app);
+  CommandLine(CLI::App* app, HelpFormatter* help);
+  CommandLine& choice(const std::string& name, std::function<void(int)> set,
+                      const std::vector<std::pair<std::string, int>>& names, const std::string& help);
+  /// Adds the option and records its help: the type's argument word, the value's text before parsing.
+  template <class T>
+  CommandLine& add(const std::string& name, T& value, const std::string& help, const Check& check);
   struct Owned;
   std::unique_ptr<Owned> owned_;  ///< the root's app; null for a subcommand
   CLI::App* app_;
-  void* last_ = nullptr;  ///< the CLI::Option added last
+  HelpFormatter* help_;          ///< the root's; every page's options
+  CLI::Option* last_ = nullptr;  ///< the option added last
+  std::vector<Example> examples_;
   std::vector<std::unique_ptr<CommandLine>> subcommands_;
 };
 

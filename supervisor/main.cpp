@@ -11,8 +11,9 @@ int main(int argc, char** argv) {
   barsim::dds::CommandLine command_line(
       "barsim-supervisor: issues setpoints and disturbances, grants time, ends the run");
   command_line.node_options(options)
-      .option("--horizon", supervisor.horizon, "Sim time granted ahead of the plant [s]",
+      .option("--horizon", supervisor.horizon, "How far ahead of the plant to grant simulated time",
               barsim::dds::Check::positive())
+      .unit(barsim::dds::Unit::seconds())
       .flag("--no-recorder", no_recorder, "Run without a recorder (nothing is written)");
   if (const auto status = command_line.parse(argc, argv)) return *status;
   supervisor.recorder = !no_recorder;

@@ -1,9 +1,13 @@
 """barsim analyze and barsim sim as a user runs them."""
 import csv
 import json
+import re
+import shlex
+import shutil
+import subprocess
 import unittest
 
-from barsim_testlib import SCENARIOS, TempDirTestCase, binary, read_json, run
+from barsim_testlib import SCENARIOS, SOURCE_DIR, TempDirTestCase, binary, read_json, run
 
 MINIMAL = """
 [world]
@@ -124,6 +128,135 @@ class SimTest(TempDirTestCase):
         self.assertEqual(result.returncode, 0, result)
         self.assertEqual(result.stdout, "")
         self.assertEqual(read_json(out / "summary.json")["steps"], 200)
+
+
+NODE_PROGRAMS = ["barsim-plant", "barsim-uav-agent", "barsim-supervisor", "barsim-recorder"]
+# CLI11's notation, which the pages must not show: type tags and its markers.
+PARSER_NOTATION = re.compile(r"\b(TEXT|FLOAT|INT|UINT|BOOLEAN|REQUIRED|POSITIVE|NONNEGATIVE)\b|:FILE|:DIR|\[Exactly")
+HEADINGS = ("Arguments:", "Options:", "Commands:", "Examples:")
+
+
+def help_sections(page):
+    """{heading: [(head, description)]} of a help page: each entry's head line
+    (indented by 2) and its sentence (the lines indented by 8 below it, joined)."""
+    sections, entries = {}, None
+    for line in page.splitlines():
+        if line in HEADINGS:
+            entries = sections.setdefault(line[:-1], [])
+        elif entries is not None and line.startswith("        "):
+            head, text = entries[-1]
+            entries[-1] = (head, (text + " " + line.strip()).strip())
+        elif entries is not None and line.startswith("  "):
+            head, _, text = line[2:].partition("  ")  # a command's sentence may be beside it
+            entries.append((head.strip(), text.strip()))
+        elif line:
+            entries = None
+    return sections
+
+
+def option_head(head):
+    """An option's names and its argument ("" for a flag) from its head: "-h, --help", "--out DIR"."""
+    match = re.fullmatch(r"(-[^\s,]+(?:, -[^\s,]+)*)(?: (\S+))?", head)
+    assert match, head
+    return match.group(1).split(", "), match.group(2) or ""
+
+
+def help_pages():
+    """{command line: its --help page} for barsim, each of its commands (and theirs), and each node program."""
+    pages = {}
+
+    def visit(args):
+        result = run([binary(args[0]), *args[1:], "--help"])
+        assert result.returncode == 0, result
+        pages[" ".join(args)] = result.stdout
+        for command, _ in help_sections(result.stdout).get("Commands", []):
+            visit([*args, command])
+
+    for program in ["barsim", *NODE_PROGRAMS]:
+        visit([program])
+    return pages
+
+
+class HelpTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.pages = help_pages()
+
+    def test_every_option_has_a_sentence_with_its_default_or_required_and_no_parser_notation(self):
+        self.assertIn("barsim security init", self.pages)
+        self.assertGreaterEqual(len(self.pages), 15)
+        for command, page in self.pages.items():
+            self.assertIsNone(PARSER_NOTATION.search(page), f"{command} --help:\n{page}")
+            self.assertIn(f"Usage: {command} ", page, "the program by its name, not by its path")
+            sections = help_sections(page)
+            for head, text in sections.get("Arguments", []) + sections["Options"]:
+                with self.subTest(command=command, option=head):
+                    self.assertTrue(text.endswith("."), text)
+                    self.assertRegex(text, r"^[A-Z$]", "a sentence")
+                    self.assertLessEqual(text.count("default"), 1, "the page adds the default; the text has none")
+                    if head.startswith("-") and option_head(head)[1]:  # an option with a value
+                        self.assertRegex(text, r"\((required|default: [^)]+|repeatable; default: [^)]+)\)\.$")
+                    if not head.startswith("-"):
+                        self.assertTrue(text.endswith("(required)."), text)
+
+    def test_units_are_the_options_arguments_and_follow_their_defaults(self):
+        options = dict(help_sections(self.pages["barsim-plant"])["Options"])
+        self.assertEqual(options["--startup-timeout SECONDS"],
+                         "How long to wait, in wall-clock time, for the others to appear (default: 30 s).")
+        self.assertEqual(options["--clock lockstep|realtime"],
+                         "Lockstep (every step waits for every answer) or realtime (docs/runtime.md) "
+                         "(default: lockstep).")
+        self.assertIn("--on-vehicle-loss hold|abort", options)
+        analyze = dict(help_sections(self.pages["barsim analyze"])["Options"])
+        self.assertIn("--pitch-deg DEGREES", analyze)
+        self.assertIn("--normal-force NEWTONS", analyze)
+        self.assertEqual(analyze["--setpoint N"],
+                         "Linearise at the equilibrium of this setpoint of the timeline, counted from 1 (default: 1).")
+
+    def test_barsim_help_ends_with_examples_of_its_commands_that_work(self):
+        page = self.pages["barsim"]
+        examples = help_sections(page)["Examples"]
+        self.assertTrue(page.rstrip().endswith(examples[-1][1]), "the examples are the page's end")
+        commands = {name for name, _ in help_sections(page)["Commands"]}
+        used = []
+        for line, what in examples:
+            with self.subTest(example=line):
+                self.assertTrue(what.endswith("."), what)
+                args = shlex.split(line)
+                self.assertEqual(args[0], "barsim")
+                self.assertIn(args[1], commands)
+                used.append(args[1])
+                options = {name for head, _ in help_sections(self.pages[f"barsim {args[1]}"])["Options"]
+                           for name in option_head(head)[0]}
+                for arg in args[2:]:
+                    if arg.startswith("--"):
+                        self.assertIn(arg, options)
+        self.assertEqual(used[:5], ["analyze", "sim", "run", "plot", "map"])
+        analyze = shlex.split(examples[0][0])
+        result = run([binary("barsim"), *analyze[1:2], str(SOURCE_DIR / analyze[2])])
+        self.assertEqual(result.returncode, 0, result)
+        self.assertIn("Hurwitz: yes", result.stdout)
+
+
+class VersionTest(unittest.TestCase):
+    def test_every_program_prints_the_projects_version_and_the_git_description_of_its_sources(self):
+        version = re.search(r"project\(barsim VERSION (\S+)", (SOURCE_DIR / "CMakeLists.txt").read_text()).group(1)
+        git = shutil.which("git") and (SOURCE_DIR / ".git").exists()
+        for program in ["barsim", *NODE_PROGRAMS]:
+            with self.subTest(program=program):
+                result = run([binary(program), "--version"])
+                self.assertEqual(result.returncode, 0, result)
+                match = re.fullmatch(rf"{program} (\S+) \((?:git ([^\s()]+)|git: unknown)\)\n", result.stdout)
+                self.assertIsNotNone(match, result.stdout)
+                self.assertEqual(match.group(1), version)
+                if not git:
+                    continue
+                self.assertIsNotNone(match.group(2), "a git checkout has a description")
+                # --always --tags: TAG, TAG-N-gHASH or HASH, then -dirty if the tree was.
+                commit = re.fullmatch(r"(?:.*-g)?([0-9a-f]{7,40}|[^-]+?)(?:-dirty)?", match.group(2)).group(1)
+                known = subprocess.run(["git", "-C", str(SOURCE_DIR), "rev-parse", "--verify", "--quiet",
+                                        f"{commit}^{{commit}}"], capture_output=True)
+                self.assertEqual(known.returncode, 0, f"{match.group(2)} names no commit of {SOURCE_DIR}")
 
 
 if __name__ == "__main__":

@@ -298,30 +298,32 @@ int main(int argc, char** argv) {
   barsim::dds::ShutdownSignals signals;
   barsim::dds::NodeOptions options;
   std::int64_t at_step = 10;
-  int target = static_cast<int>(Target::kCommands);
+  Target target = Target::kCommands;
   int vehicle = 2;
   double race_seconds = 30.0;
   barsim::dds::CommandLine command_line("barsim-inject: publishes samples barsim must refuse (a test tool)");
   command_line.node_options(options)
       .option("--at-step", at_step, "Inject once the plant published this step", barsim::dds::Check::non_negative())
-      .choice(
-          "--what", [&](int t) { target = t; },
-          {{"commands", static_cast<int>(Target::kCommands)},
-           {"setpoints", static_cast<int>(Target::kSetpoints)},
-           {"disturbances", static_cast<int>(Target::kDisturbances)},
-           {"mute-agent", static_cast<int>(Target::kMuteAgent)},
-           {"race", static_cast<int>(Target::kRace)},
-           {"dying-agent", static_cast<int>(Target::kDyingAgent)}},
-          "What to inject: commands (default), setpoints, disturbances, a mute agent, race the agents, or an "
-          "agent that dies after its last answer")
+      .choice("--what", target,
+              {{"commands", Target::kCommands},
+               {"setpoints", Target::kSetpoints},
+               {"disturbances", Target::kDisturbances},
+               {"mute-agent", Target::kMuteAgent},
+               {"race", Target::kRace},
+               {"dying-agent", Target::kDyingAgent}},
+              "What to inject: commands, setpoints, disturbances, a mute agent, race the agents, or an agent that "
+              "dies after its last answer")
       .option("--vehicle", vehicle, "The mute or dying agent's vehicle", barsim::dds::Check::range(1, 2))
-      .option("--for", race_seconds, "race: for this long [s]", barsim::dds::Check::positive())
-      .option("--security-role", options.security_role, "With --security: use this role's identity");
+      .option("--for", race_seconds, "With --what race: how long to race the agents", barsim::dds::Check::positive())
+      .unit(barsim::dds::Unit::seconds())
+      .option("--security-role", options.security_role, "With --security: use this role's identity")
+      .argument("ROLE")
+      .defaults_to("the process's own");
   if (const auto status = command_line.parse(argc, argv)) return *status;
   return barsim::dds::run_main("barsim-inject", [&] {
-    if (static_cast<Target>(target) == Target::kMuteAgent) return mute_agent(options, vehicle, signals);
-    if (static_cast<Target>(target) == Target::kDyingAgent) return dying_agent(options, vehicle, signals);
-    if (static_cast<Target>(target) == Target::kRace) return race(options, race_seconds, signals);
-    inject(options, static_cast<Target>(target), at_step, signals);
+    if (target == Target::kMuteAgent) return mute_agent(options, vehicle, signals);
+    if (target == Target::kDyingAgent) return dying_agent(options, vehicle, signals);
+    if (target == Target::kRace) return race(options, race_seconds, signals);
+    inject(options, target, at_step, signals);
   });
 }

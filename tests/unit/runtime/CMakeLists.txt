@@ -24,6 +24,8 @@ barsim_add_runtime_test(test_security)
 barsim_add_runtime_test(test_realtime)
 barsim_add_runtime_test(test_freeze_watch)
 barsim_add_runtime_test(test_run_lobby)
+barsim_add_runtime_test(test_help_page)
+barsim_add_runtime_test(test_command_line)
 
 add_subdirectory(cyclone)
 add_subdirectory(fastdds)
