@@ -127,7 +127,7 @@ class CommandLine {
   CommandLine& subcommand(const std::string& name, const std::string& help);
   bool chosen() const;
 
-  /// Parses; returns the status to exit with (0 after --help, 2 on a bad
+  /// Parses; returns the status to exit with (0 after --help or --version, 2 on a bad
   /// command line, with the message printed), or nothing to go on.
   std::optional<int> parse(int argc, char** argv);
 
