@@ -200,8 +200,8 @@ class HelpTest(unittest.TestCase):
                     self.assertLessEqual(text.count("default"), 1, "the page adds the default; the text has none")
                     if head.startswith("-") and option_head(head)[1]:  # an option with a value
                         self.assertRegex(text, r"\((required|default: [^)]+|repeatable; default: [^)]+)\)\.$")
-                    if not head.startswith("-"):
-                        self.assertTrue(text.endswith("(required)."), text)
+                    if not head.startswith("-"):  # required, or a default that says when it may go
+                        self.assertRegex(text, r"\((required|default: [^)]+)\)\.$")
 
     def test_units_are_the_options_arguments_and_follow_their_defaults(self):
         options = dict(help_sections(self.pages["barsim-plant"])["Options"])
@@ -215,7 +215,8 @@ class HelpTest(unittest.TestCase):
         self.assertIn("--pitch-deg DEGREES", analyze)
         self.assertIn("--normal-force NEWTONS", analyze)
         self.assertEqual(analyze["--setpoint N"],
-                         "Linearise at the equilibrium of this setpoint of the timeline, counted from 1 (default: 1).")
+                         "Only this setpoint of the timeline, counted from 1: its row, its verdict and its details "
+                         "(default: every setpoint, the details of the first).")
 
     def test_barsim_help_ends_with_examples_of_its_commands_that_work(self):
         page = self.pages["barsim"]
@@ -239,7 +240,7 @@ class HelpTest(unittest.TestCase):
         analyze = shlex.split(examples[0][0])
         result = run([binary("barsim"), *analyze[1:2], str(SOURCE_DIR / analyze[2])])
         self.assertEqual(result.returncode, 0, result)
-        self.assertIn("Hurwitz: yes", result.stdout)
+        self.assertIn("Verdict: stable at all 4 setpoints", result.stdout)
 
 
 class VersionTest(unittest.TestCase):

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   barsim::dds::CommandLine& new_cmd = app.subcommand(
       "new", "Write a scenario file to start from: a commented template that passes analyze, or a shipped scenario");
   new_cmd.option("file", new_options.file, "The scenario file to write (TOML); refused if it exists, unless --force")
-      .defaults_to("none: only --list goes without it")
+      .defaults_to("none, with --list only")
       .option("--from", new_options.from,
               "Copy this shipped scenario instead of the template (the names --list prints, e.g. experiment)")
       .argument("NAME")
