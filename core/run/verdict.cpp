@@ -21,14 +21,14 @@ struct BandCheck {
 
 std::array<BandCheck, 5> checks(const BarDeviation& d, const VerdictSettings& b) {
   return {{
-      {"position", d.position, b.position_band, "m", "the bar is still {:.3g} {} from its setpoint"},
+      {"position", d.position, b.position_band, "m", "the bar is still up to {:.3g} {} from its setpoint"},
       {"yaw", std::abs(d.yaw) * kDegreesPerRadian, b.angle_band * kDegreesPerRadian, "deg",
-       "the bar's yaw is still {:.3g} {} off its setpoint"},
+       "the bar's yaw is still up to {:.3g} {} off its setpoint"},
       {"pitch", std::abs(d.pitch) * kDegreesPerRadian, b.angle_band * kDegreesPerRadian, "deg",
-       "the bar's pitch is still {:.3g} {} off its setpoint"},
-      {"speed", d.speed, b.speed_band, "m/s", "the bar still moves at {:.3g} {}"},
+       "the bar's pitch is still up to {:.3g} {} off its setpoint"},
+      {"speed", d.speed, b.speed_band, "m/s", "the bar still moves, at up to {:.3g} {}"},
       {"angular rate", d.angular_rate * kDegreesPerRadian, b.angular_rate_band * kDegreesPerRadian, "deg/s",
-       "the bar still turns at {:.3g} {}"},
+       "the bar still turns, at up to {:.3g} {}"},
   }};
 }
 

@@ -37,7 +37,7 @@ BarDeviation worst_of(const BarDeviation& a, const BarDeviation& b);
 /// Every quantity strictly inside its band.
 bool inside(const BarDeviation& d, const VerdictSettings& bands);
 /// Why d is not inside: the band it leaves by the largest factor, with the
-/// number, e.g. "the bar still moves at 0.19 m/s in the last 3 s window
+/// number, e.g. "the bar still moves, at up to 0.19 m/s in the last 3 s window
 /// (band 0.05 m/s)"; d is the worst of the run's last window.
 std::string outside_reason(const BarDeviation& d, const VerdictSettings& bands);
 /// The names of the bands d leaves ("position", "yaw", "pitch", "speed", "angular rate").

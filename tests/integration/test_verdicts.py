@@ -31,7 +31,7 @@ class StillMovingTest(TempDirTestCase):
         self.assertIn("speed", convergence["outside"])
         # The band left by the largest factor is the speed's: the reason names it with its number.
         self.assertGreater(worst["speed_m_s"] / 0.05, worst["position_error_m"] / 0.02)
-        expected = (f"the bar still moves at {worst['speed_m_s']:.3g} m/s in the last 3 s window "
+        expected = (f"the bar still moves, at up to {worst['speed_m_s']:.3g} m/s in the last 3 s window "
                     f"(band 0.05 m/s)")
         self.assertEqual(convergence["reason"], expected)
         self.assertIn(f"  converged: no: {expected}\n", result.stdout)

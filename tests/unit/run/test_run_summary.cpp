@@ -239,7 +239,7 @@ TEST(RunSummary, ABarInsideThePositionBandButStillMovingHasNotConverged) {
   EXPECT_LT(sum.final_position_error, s.verdict.position_band);  // the last sample alone would say converged
   EXPECT_FALSE(sum.converged);
   EXPECT_TRUE(sum.convergence_judged);
-  EXPECT_EQ(sum.convergence_reason, "the bar still moves at 0.19 m/s in the last 3 s window (band 0.05 m/s)");
+  EXPECT_EQ(sum.convergence_reason, "the bar still moves, at up to 0.19 m/s in the last 3 s window (band 0.05 m/s)");
   ASSERT_TRUE(sum.window_worst.has_value());
   EXPECT_NEAR(sum.window_worst->speed, 0.19, 1e-15);
   EXPECT_NEAR(sum.window_start, 7.01, 1e-12);
@@ -256,7 +256,7 @@ TEST(RunSummary, ABarInsideThePositionBandButStillMovingHasNotConverged) {
   EXPECT_NEAR(j["convergence"]["worst"]["speed_m_s"].get<double>(), 0.19, 1e-15);
   EXPECT_NEAR(j["convergence"]["worst"]["position_error_m"].get<double>(), 0.019, 1e-12);
   EXPECT_EQ(j["phases"][2]["verdict"], "never");
-  EXPECT_NE(outcome_text(j).find("converged: no: the bar still moves at 0.19 m/s in the last 3 s window"),
+  EXPECT_NE(outcome_text(j).find("converged: no: the bar still moves, at up to 0.19 m/s in the last 3 s window"),
             std::string::npos)
       << outcome_text(j);
 
@@ -268,7 +268,8 @@ TEST(RunSummary, ABarInsideThePositionBandButStillMovingHasNotConverged) {
     if (t >= 9.945) x.w() = Vector3(0.0, 0.0, 0.2);
   });
   EXPECT_FALSE(turning.converged);
-  EXPECT_EQ(turning.convergence_reason, "the bar still turns at 11.5 deg/s in the last 3 s window (band 5 deg/s)");
+  EXPECT_EQ(turning.convergence_reason,
+            "the bar still turns, at up to 11.5 deg/s in the last 3 s window (band 5 deg/s)");
 }
 
 TEST(RunSummary, TheSettlingTimeWaitsForPositionAngleSpeedAndAngularRate) {
@@ -357,7 +358,8 @@ TEST(RunSummary, TheVerdictTableSetsTheBandsAndSummaryJsonRecordsThem) {
       parse_scenario(scenario_with(hover_then_end(4.0), ""), "s.toml"),
       [](double t) { return Vector3(t < 3.995 ? 0.0 : 0.5, 0.0, 1.0); }, [](double) { return 3.0; });
   EXPECT_FALSE(tight.converged);
-  EXPECT_EQ(tight.convergence_reason, "the bar is still 0.5 m from its setpoint in the last 3 s window (band 0.02 m)");
+  EXPECT_EQ(tight.convergence_reason,
+            "the bar is still up to 0.5 m from its setpoint in the last 3 s window (band 0.02 m)");
   EXPECT_EQ(bands_left(*tight.window_worst, tight.bands), (std::vector<std::string>{"position", "yaw"}));
 }
 
