@@ -5,6 +5,7 @@ import importlib.machinery
 import importlib.util
 import json
 import re
+import shutil
 import subprocess
 import unittest
 
@@ -81,6 +82,17 @@ class FiguresTest(TempDirTestCase):
                       str(LOOPBACK_CONFIG), "--quiet", "--no-plots"], timeout=120)
         self.assertEqual(result.returncode, 0, result)
         self.assertReadable(check("plot", str(out)), RUN_FIGURES | {"timing.png"})
+        # Ages and lateness all within one decade (a quiet machine's 1 s run): a log axis labels its minor
+        # ticks then, one over the other, unless the figure keeps to whole decades.
+        narrow = self.tmp / "narrow"
+        shutil.copytree(out, narrow)
+        summary = json.loads((narrow / "summary.json").read_text())
+        one_decade = {"upper_ms": [10.5, 11.0, 11.5, 12.0], "count": [3, 40, 900, 57]}
+        summary["step_lateness"]["histogram"] = one_decade
+        for vehicle in summary["commands"].values():
+            vehicle["age_histogram"] = one_decade
+        (narrow / "summary.json").write_text(json.dumps(summary))
+        self.assertReadable(check("plot", str(narrow)), RUN_FIGURES | {"timing.png"})
 
     def test_the_maps_are_readable(self):
         quick = str(INTEGRATION_SCENARIOS / "quick.toml")

@@ -169,6 +169,21 @@ def plot_histogram(ax, histogram, color, label):
         ax.step(upper, count, where="pre", color=color, label=label)
 
 
+def whole_decades(ax):
+    """Log axes from just below the decade below the data to just above the decade above, labelled at the
+    decades only: data within one decade would otherwise get a label at every minor tick, one over the
+    other."""
+    from matplotlib.ticker import NullFormatter
+    (x0, y0), (x1, y1) = ax.dataLim.get_points()
+    for axis, lo, hi, set_lim in ((ax.xaxis, x0, x1, ax.set_xlim), (ax.yaxis, y0, y1, ax.set_ylim)):
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo > 0):
+            continue
+        low, high = 10.0 ** math.floor(math.log10(lo)), 10.0 ** math.ceil(math.log10(hi))
+        # A little past the decades: a decade's label at the corner would meet the other axis's.
+        set_lim(low / 1.5, 1.5 * (high if high > low else 10.0 * low))
+        axis.set_minor_formatter(NullFormatter())
+
+
 def plot_timing(summary, title):
     """The realtime run's timing: step lateness and command ages (timing.png), each legend in a strip
     under its histogram."""
@@ -191,6 +206,7 @@ def plot_timing(summary, title):
     for ax, key in zip((late, age), keys):
         ax.set_xscale("log")
         ax.set_yscale("log")
+        whole_decades(ax)
         ax.grid(True, alpha=0.3)
         key.axis("off")
         key.legend(*ax.get_legend_handles_labels(), loc="upper center", fontsize=8, frameon=False)
