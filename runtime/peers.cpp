@@ -87,6 +87,12 @@ bool PeerTable::anyone_present() const {
   return std::any_of(peers_.begin(), peers_.end(), [&](const auto& entry) { return !left(entry.second); });
 }
 
+bool PeerTable::anyone_present_but(Role role, int id) const {
+  return std::any_of(peers_.begin(), peers_.end(), [&](const auto& entry) {
+    return entry.first != std::pair{role, id} && !left(entry.second);
+  });
+}
+
 std::optional<std::string> PeerTable::failure() const {
   for (const auto& [key, p] : peers_) {
     const std::string who = role_name(key.first, key.second);

@@ -59,6 +59,8 @@ class PeerTable {
   bool gone(Role role, int id) const;
   /// Whether any process followed has not left (in gone()'s sense).
   bool anyone_present() const;
+  /// Whether a process other than (role, id) is present.
+  bool anyone_present_but(Role role, int id) const;
   const PeerStatus* find(Role role, int id) const;
   /// Whether (role, id) reported one of the phases.
   bool in_phase(Role role, int id, std::initializer_list<Phase> phases) const;

@@ -49,9 +49,20 @@ std::string not_completed(const PeerTable& peers, Role judge, double waited) {
 
 void confirm_the_run_completed(Node& node) {
   const Role judge = node.run_info() && node.run_info()->recorder ? Role::kRecorder : Role::kPlant;
-  if (node.role() == judge) return;  // its own status is the run's outcome
   const PeerTable& peers = node.peers();
   const double bound = 2.0 * node.liveliness_lease() + 1.0;
+  if (node.role() == judge) {
+    // Its own status is the run's outcome. It stays, as long as the others
+    // may wait for that word, until they have left: one that lost it (a
+    // freeze) and has not matched it again would otherwise see it leave
+    // before its last word reached it (seen on Fast DDS: an agent exited 1
+    // from a completed run).
+    try {
+      node.wait_until([&] { return !peers.anyone_present_but(node.role(), node.id()); }, bound,
+                      [&] { return std::string("the others to leave"); });
+    } catch (const WatchdogExpired&) {}
+    return;
+  }
   // A judge whose lease lapsed may be back in a moment (it was frozen, and
   // its last word comes when it is rediscovered): only its word ends the wait.
   try {

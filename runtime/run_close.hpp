@@ -37,7 +37,8 @@ inline void leave_after_the_supervisor(Node& node, const PeerTable& peers, doubl
 /// summary, ended DONE; one without, when the plant did. Waits up to two
 /// leases and a second for that word (it follows the plant's last word by
 /// a moment, or comes when a judge that was frozen is rediscovered); the
-/// judge itself returns at once.
+/// judge itself stays as long, until the others have left, so that none
+/// misses its word.
 void confirm_the_run_completed(Node& node);
 
 /// drive() for a node: the node publishes the statuses, each departure

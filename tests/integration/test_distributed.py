@@ -139,6 +139,9 @@ class ExitOrderCases:
         self.assertEqual(early, [], f"left before the supervisor's end\n{logs}")
         self.assertNotIn("warning: leaving before", logs)
         self.assertLess(max(times.values()) - times["supervisor"], 2.0, f"exit times {times}\n{logs}")
+        if statuses["recorder"] == 0:  # the judge said DONE: it stays until the others have its word and left
+            others = max(exited for name, exited in times.items() if name != "recorder")
+            self.assertGreater(times["recorder"], others - 0.1, f"exit times {times}\n{logs}")
         self.assertLess(max(times.values()) - begin, 30.0)
         return statuses, read_json(out / "summary.json")
 

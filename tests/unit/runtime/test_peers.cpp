@@ -42,6 +42,20 @@ TEST(Peers, SomeoneIsPresentUntilEveryProcessFollowedHasGone) {
   EXPECT_FALSE(t.anyone_present());
 }
 
+TEST(Peers, SomeoneElseIsPresentUntilEveryOtherProcessHasGone) {
+  // The judge of a run stays until the others have left; its own status is in its table too.
+  PeerTable t;
+  const StatusMessage agent = status(Role::kAgent, 1, Phase::kDone, "1@a");
+  const StatusMessage recorder = status(Role::kRecorder, 0, Phase::kDone, "2@a");
+  t.update(agent, sample());
+  t.update(recorder, sample());
+  EXPECT_TRUE(t.anyone_present_but(Role::kRecorder, 0));
+  EXPECT_TRUE(t.anyone_present_but(Role::kAgent, 2)) << "another agent's id is someone else";
+  t.update(agent, gone());
+  EXPECT_FALSE(t.anyone_present_but(Role::kRecorder, 0)) << "only the recorder itself is left";
+  EXPECT_TRUE(t.anyone_present());
+}
+
 TEST(Peers, ASecondLiveProcessForOneRoleIsIgnoredAndItsExitChangesNothing) {
   PeerTable t;
   t.update(status(Role::kAgent, 2, Phase::kRunning, "100@host"), sample());
