@@ -25,8 +25,9 @@
     SCHED_FIFO and idle pollers, with the share of its misses that fall in one
     5 ms phase of a 100 ms cycle (this VM's host stops a busy virtual CPU at
     10 Hz). What misses there, no middleware can deliver.
-Targets (issue 18): realtime idle < 0.1 % misses and p99 age < 1.05 ms; loaded
-< 1 % misses; lockstep >= 0.9 of ddsperf; one step < 0.5 s.
+The project's targets (docs/performance.md): realtime idle < 0.1 % misses and
+p99 age < 1.05 ms; loaded < 1 % misses; lockstep >= 0.9 of ddsperf; one step
+< 0.5 s.
 
 Usage: bench/realtime_benchmark.py [--bin build/release/bin] [--seconds 20] [--rounds 3]
 """

@@ -51,7 +51,11 @@ BarDeviation worst_of(const BarDeviation& a, const BarDeviation& b) {
           std::max(a.angular_rate, b.angular_rate)};
 }
 
-bool inside(const BarDeviation& d, const VerdictSettings& bands) { return bands_left(d, bands).empty(); }
+bool inside(const BarDeviation& d, const VerdictSettings& bands) {
+  // Once per recorded step: no names, no allocation.
+  const std::array<BandCheck, 5> all = checks(d, bands);
+  return std::all_of(all.begin(), all.end(), [](const BandCheck& c) { return c.value < c.band; });
+}
 
 std::vector<std::string> bands_left(const BarDeviation& d, const VerdictSettings& bands) {
   std::vector<std::string> out;

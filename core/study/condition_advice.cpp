@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 #include <string_view>
+#include <utility>
 
 namespace barsim {
 namespace {
@@ -48,12 +49,12 @@ std::vector<Move> moves_of(const Model& model, const BaseGains& base, const Cond
   return out;
 }
 
-/// The vehicle whose gain `key` is not positive (a failing sign condition of Remark 24), if one is.
-std::optional<int> vehicle_with_non_positive(const StabilityReport& r, std::string_view key) {
+/// The vehicle whose gain `key` is not positive (a failing sign condition of Remark 24) and that gain, if one is.
+std::optional<std::pair<int, double>> non_positive_gain(const StabilityReport& r, std::string_view key) {
   for (const GainKey<VehicleGains>& k : kVehicleGainKeys) {
     if (k.key != key) continue;
     for (int j = 0; j < kVehicles; ++j) {
-      if (!(r.gains[j].*k.member > 0.0)) return j;
+      if (!(r.gains[j].*k.member > 0.0)) return std::pair{j, r.gains[j].*k.member};
     }
   }
   return std::nullopt;
@@ -62,10 +63,8 @@ std::optional<int> vehicle_with_non_positive(const StabilityReport& r, std::stri
 /// "kd_x of vehicle 2 is -0.4" or "k_r is 2, companion (88) needs it above 3.5".
 std::string what_fails(const StabilityReport& r, const Condition& c) {
   if (c.kind == "sign") {
-    if (const std::optional<int> j = vehicle_with_non_positive(r, c.key)) {
-      for (const GainKey<VehicleGains>& k : kVehicleGainKeys) {
-        if (k.key == c.key) return fmt::format("{} of vehicle {} is {:.4g}", c.key, *j + 1, r.gains[*j].*k.member);
-      }
+    if (const auto gain = non_positive_gain(r, c.key)) {
+      return fmt::format("{} of vehicle {} is {:.4g}", c.key, gain->first + 1, gain->second);
     }
   }
   return fmt::format("{} is {:.4g}, {} needs it {} {:.4g}", c.key, c.lhs, c.equation, c.greater ? "above" : "below",
