@@ -35,8 +35,8 @@
 #include <string>
 #include <system_error>
 
-#include "runtime/latency_histogram.hpp"
-#include "runtime/realtime.hpp"
+#include "runtime/process/realtime.hpp"
+#include "runtime/protocol/latency_histogram.hpp"
 
 namespace {
 

@@ -3,7 +3,7 @@
 # own libraries are linked into it and hidden, so a program built against it
 # needs nothing but the header and the library (find_package(barsim CONFIG)).
 # The kit's insides (also what its unit tests link).
-add_library(barsim_kit STATIC agent_node.cpp kit_types.cpp)
+add_library(barsim_kit STATIC agent_logic.cpp agent_node.cpp kit_types.cpp)
 target_include_directories(barsim_kit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(barsim_kit PUBLIC barsim_runtime PRIVATE barsim_warnings)
 set_target_properties(barsim_kit PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden

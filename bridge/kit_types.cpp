@@ -9,7 +9,7 @@
 #include "core/control/gains.hpp"
 #include "core/control/saturation.hpp"
 #include "core/model/equilibrium.hpp"
-#include "runtime/main_support.hpp"
+#include "runtime/process/main_support.hpp"
 
 namespace barsim::bridge {
 

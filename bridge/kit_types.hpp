@@ -11,7 +11,7 @@
 #include "core/control/control_law.hpp"
 #include "core/control/vehicle_controller.hpp"
 #include "core/scenario/scenario.hpp"
-#include "runtime/messages.hpp"
+#include "runtime/protocol/messages.hpp"
 
 namespace barsim::bridge {
 

@@ -4,8 +4,8 @@
 
 #include "barsim/bridge.hpp"
 #include "bridge/agent_node.hpp"
-#include "runtime/command_line.hpp"
-#include "runtime/main_support.hpp"
+#include "runtime/process/command_line.hpp"
+#include "runtime/process/main_support.hpp"
 
 namespace barsim::bridge {
 

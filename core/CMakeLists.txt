@@ -8,6 +8,7 @@ add_library(barsim_core
   model/parameters.cpp
   model/state.cpp
   control/control_law.cpp
+  control/controller_design.cpp
   control/gain_design.cpp
   control/integral_equilibrium.cpp
   control/motion_constants.cpp
@@ -29,13 +30,18 @@ add_library(barsim_core
   sim/projection.cpp
   sim/timeline.cpp
   scenario/bar_reader.cpp
+  scenario/control_reader.cpp
   scenario/scenario.cpp
+  scenario/scenario_reader.cpp
+  scenario/scenario_spec.cpp
   scenario/scenario_digest.cpp
   scenario/scenario_variation.cpp
   scenario/setpoint_pose.cpp
+  scenario/timeline_reader.cpp
   scenario/toml_reader.cpp
   scenario/verdict_settings.cpp
   run/closed_loop.cpp
+  run/run_outcome.cpp
   run/run_recorder.cpp
   run/run_summary.cpp
   run/trajectory_csv.cpp

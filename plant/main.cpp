@@ -1,7 +1,7 @@
 // barsim-plant SCENARIO [node options] [--rejoin-timeout S] [--on-vehicle-loss hold|abort] [--recording-buffer N]
 #include "plant/plant_node.hpp"
-#include "runtime/command_line.hpp"
-#include "runtime/main_support.hpp"
+#include "runtime/process/command_line.hpp"
+#include "runtime/process/main_support.hpp"
 
 int main(int argc, char** argv) {
   using barsim::dds::Check;

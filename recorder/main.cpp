@@ -1,7 +1,7 @@
 // barsim-recorder SCENARIO --out DIR [node options]
 #include "recorder/recorder_node.hpp"
-#include "runtime/command_line.hpp"
-#include "runtime/main_support.hpp"
+#include "runtime/process/command_line.hpp"
+#include "runtime/process/main_support.hpp"
 
 int main(int argc, char** argv) {
   barsim::dds::ShutdownSignals signals;

@@ -1,10 +1,13 @@
-# The distributed runtime: the topics, the nodes' protocol pieces and what
-# every node shares, on the middleware interface (middleware.hpp); its
-# implementations are in cyclone/ and fastdds/.
-add_subdirectory(cyclone)
-add_subdirectory(fastdds)
+# The distributed runtime in three layers (scripts/check-layers.py keeps
+# them): protocol/ (the run's rules and vocabulary, no middleware),
+# transport/ (the middleware interface, transport/middleware.hpp, and its
+# implementations in transport/cyclone/ and transport/fastdds/) and process/
+# (what every node process shares: its participant and event loop, options,
+# signals, logs).
+add_subdirectory(transport/cyclone)
+add_subdirectory(transport/fastdds)
 
-# --version (runtime/version.hpp): the project's version, and the git
+# --version (runtime/process/version.hpp): the project's version, and the git
 # description of the source tree, taken when CMake configures the build (the
 # presets' `cmake --preset X && cmake --build --preset X` configures each
 # time). "" when the sources are no git checkout of their own: a tarball, or
@@ -22,38 +25,39 @@ if(GIT_FOUND)
 endif()
 # Its own translation unit, outside the unity batches: a new description
 # recompiles this file only.
-configure_file(version_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version_info.cpp @ONLY)
+configure_file(process/version_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version_info.cpp @ONLY)
 set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/version_info.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 add_library(barsim_runtime
-  command_admission.cpp
-  command_line.cpp
-  command_statistics.cpp
-  event_ledger.cpp
-  event_reports.cpp
-  freeze_watch.cpp
-  help_page.cpp
-  latency_histogram.cpp
-  lifecycle.cpp
-  lockstep_gate.cpp
-  main_support.cpp
-  messages.cpp
-  middleware.cpp
-  security.cpp
-  node.cpp
-  peers.cpp
-  realtime.cpp
-  run_close.cpp
-  run_identity.cpp
-  run_lobby.cpp
-  signals.cpp
-  topics.cpp
-  trajectory_batcher.cpp
-  vehicle_description.cpp
-  vehicle_roster.cpp
-  version.cpp
+  protocol/command_admission.cpp
+  protocol/command_statistics.cpp
+  protocol/event_ledger.cpp
+  protocol/latency_histogram.cpp
+  protocol/lifecycle.cpp
+  protocol/lockstep_gate.cpp
+  protocol/messages.cpp
+  protocol/peers.cpp
+  protocol/run_identity.cpp
+  protocol/run_lobby.cpp
+  protocol/topics.cpp
+  protocol/vehicle_description.cpp
+  protocol/vehicle_roster.cpp
+  protocol/watchdog.cpp
+  transport/middleware.cpp
+  transport/security.cpp
+  process/command_line.cpp
+  process/event_reports.cpp
+  process/freeze_watch.cpp
+  process/help_page.cpp
+  process/main_support.cpp
+  process/node.cpp
+  process/node_options.cpp
+  process/realtime.cpp
+  process/run_close.cpp
+  process/signals.cpp
+  process/trajectory_batcher.cpp
+  process/version.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version_info.cpp
-  watchdog.cpp
 )
 target_include_directories(barsim_runtime PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(barsim_runtime PUBLIC barsim_core Threads::Threads

@@ -9,9 +9,9 @@ set -euo pipefail
 
 # Both middlewares are built into every program: Cyclone DDS and Fast DDS
 # (whose types fastddsgen generates from idl/barsim.idl in the build;
-# tinyxml2 reads its configuration's initial peers, runtime/fastdds/peer_names.cpp);
+# tinyxml2 reads its configuration's initial peers, runtime/transport/fastdds/peer_names.cpp);
 # OpenSSL checks DDS Security's files and `barsim security init` makes them
-# with the openssl command (runtime/security.cpp, docs/security.md).
+# with the openssl command (runtime/transport/security.cpp, docs/security.md).
 compile_packages=(cmake ninja-build g++ pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev
                   libtomlplusplus-dev libcli11-dev cyclonedds-dev cyclonedds-tools
                   libfastrtps-dev libfastcdr-dev fastddsgen libtinyxml2-dev libssl-dev openssl)

@@ -1,6 +1,6 @@
 // barsim-supervisor SCENARIO [node options] [--horizon S] [--no-recorder]
-#include "runtime/command_line.hpp"
-#include "runtime/main_support.hpp"
+#include "runtime/process/command_line.hpp"
+#include "runtime/process/main_support.hpp"
 #include "supervisor/supervisor_node.hpp"
 
 int main(int argc, char** argv) {

@@ -13,7 +13,7 @@ target_precompile_headers(barsim_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h
 
 # One GoogleTest executable per core file: tests/unit/<dir>/<name>.cpp.
 function(barsim_add_unit_test name)
-  add_executable(${name} ${name}.cpp)
+  add_executable(${name} ${name}.cpp ${ARGN})  # ARGN: more files of the same test
   target_link_libraries(${name} PRIVATE barsim_core barsim_test_support GTest::gmock_main barsim_warnings)
   target_precompile_headers(${name} REUSE_FROM barsim_test_pch)
   # Tests that check the docs against the code read them from the source tree.
@@ -34,5 +34,9 @@ add_subdirectory(unit/run)
 add_subdirectory(unit/study)
 
 add_subdirectory(unit/runtime)
+add_subdirectory(unit/recorder)
 add_subdirectory(unit/bridge)
+add_subdirectory(unit/agent)
+add_subdirectory(unit/plant)
+add_subdirectory(unit/supervisor)
 add_subdirectory(integration)

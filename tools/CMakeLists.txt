@@ -1,5 +1,6 @@
 add_executable(barsim
   barsim/main.cpp
+  barsim/command_runner.cpp
   barsim/plot_command.cpp
   barsim/analyze_command.cpp
   barsim/analysis_json.cpp
@@ -8,7 +9,9 @@ add_executable(barsim
   barsim/map_command.cpp
   barsim/new_command.cpp
   barsim/progress_line.cpp
+  barsim/run_children.cpp
   barsim/run_command.cpp
+  barsim/run_monitor.cpp
   barsim/security_command.cpp
   barsim/scene_commands.cpp
   barsim/sim_command.cpp

@@ -1,3 +1,7 @@
+// The closed-loop field Z^cl(z) = Z(z, u^cl(z)) of paper (Pereira, Roque,
+// Dimarogonas, ICRA 2018) eq. 14 and companion eq. 52: the laws of companion
+// eq. 48 fed into the open-loop field of paper eqs. 5-7.
+
 #include "core/analysis/closed_loop_field.hpp"
 
 namespace barsim {

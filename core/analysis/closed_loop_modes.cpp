@@ -1,3 +1,7 @@
+// The modes of the projected Jacobian of paper (Pereira, Roque, Dimarogonas,
+// ICRA 2018) eqs. 19-21: each eigenvalue's damping ratio and period, and the
+// part of the state of paper eq. 1 its eigenvector moves most.
+
 #include "core/analysis/closed_loop_modes.hpp"
 
 #include <Eigen/Eigenvalues>

@@ -1,3 +1,8 @@
+// The companion's Sections VI-E and VI-F for the symmetric system of companion
+// eq. 73: the rows of companion eqs. 102 and 105, the blocks of companion eqs.
+// 103 and 106 (errata E11), the normal force of companion eq. 104, compared
+// with the projected Jacobian.
+
 #include "core/analysis/companion_sections.hpp"
 
 #include <fmt/format.h>

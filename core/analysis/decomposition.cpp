@@ -1,3 +1,8 @@
+// The similarity P of paper (Pereira, Roque, Dimarogonas, ICRA 2018) eq. 22 and
+// companion eq. 74, its Krylov pieces as rows nu' A^k (errata E9), and the
+// blocks of P A P^-1: the diagonal ones and the couplings F_x, F_y, F_z of
+// paper eqs. 24, 28, 29.
+
 #include "core/analysis/decomposition.hpp"
 
 #include <Eigen/LU>

@@ -1,3 +1,8 @@
+// Pairing two sets of eigenvalues by an optimal assignment (Hungarian
+// algorithm): no equation; it checks eig(A) = {-lambda} united with the blocks'
+// eigenvalues, the statement of paper (Pereira, Roque, Dimarogonas, ICRA 2018)
+// eq. 23.
+
 #include "core/analysis/eigenvalue_matching.hpp"
 
 #include <Eigen/Eigenvalues>

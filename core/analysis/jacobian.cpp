@@ -1,3 +1,7 @@
+// The Jacobian DZ^cl(z*) by complex step (and central differences), and the
+// projected Jacobian A of paper (Pereira, Roque, Dimarogonas, ICRA 2018) eqs.
+// 19-21 and companion eq. 66, with lambda free (errata E10).
+
 #include "core/analysis/jacobian.hpp"
 
 #include <Eigen/LU>

@@ -1,3 +1,7 @@
+// The states of paper eq. 1 (paper (Pereira, Roque, Dimarogonas, ICRA 2018))
+// that the closed loop depends on, and the Jacobian restricted to them (block
+// triangular after the projection of companion eq. 66).
+
 #include "core/analysis/loop_states.hpp"
 
 namespace barsim {

@@ -1,3 +1,7 @@
+// The blocks the companion predicts for base gains at theta* = 0, F* = 0: A_x,
+// A_delta of companion eq. 87, A_y, A_psi of companion eq. 93, A_z, A_theta of
+// companion eq. 99 (errata E6-E8).
+
 #include "core/analysis/predicted_blocks.hpp"
 
 #include <algorithm>

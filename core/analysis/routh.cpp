@@ -1,3 +1,9 @@
+// Matrices in controllable form (companion eq. 54), the Routh-Hurwitz test
+// (companion eqs. 55, 57) and the blocks built from them: Gamma_3, Gamma_5 of
+// companion eqs. 56a-b (paper (Pereira, Roque, Dimarogonas, ICRA 2018) eq. 17
+// with errata E7), Gamma~_4 and Gamma_4 of companion eqs. 58a-b, and the scaled
+// C_2 of companion eqs. 103f, 106b-c (errata E11).
+
 #include "core/analysis/routh.hpp"
 
 #include <stdexcept>

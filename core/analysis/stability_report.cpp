@@ -1,3 +1,9 @@
+// What `barsim analyze` reports: the conditions of companion Theorem 29
+// (companion eqs. 88, 94, 100), the input bound of companion eqs. 49-50, the
+// saturated integral's slope (companion eq. 53), and the predicted blocks
+// (companion eqs. 87, 93, 99) against P A P^-1 (paper (Pereira, Roque,
+// Dimarogonas, ICRA 2018) eqs. 22-23).
+
 #include "core/analysis/stability_report.hpp"
 
 #include <fmt/format.h>

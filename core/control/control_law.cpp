@@ -1,3 +1,8 @@
+// One vehicle's law: paper (Pereira, Roque, Dimarogonas, ICRA 2018) eq. 12,
+// companion eqs. 36-37 and 43, bounded as in companion eq. 48, with the
+// integral sign of errata E3 and the yaw term of errata E5; its target
+// p_j,gamma (companion eq. 23c) and feedforward (companion eq. 22).
+
 #include "core/control/control_law.hpp"
 
 #include <cmath>

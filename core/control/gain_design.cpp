@@ -1,3 +1,8 @@
+// Per-vehicle gains from base gains (companion eqs. 85a, 92a, 98, with the
+// f_p,x of errata E6), the inverse relation, the stability conditions
+// (companion eqs. 88, 94, 100, 55, 57) and the sign conditions of companion
+// Remark 24.
+
 #include "core/control/gain_design.hpp"
 
 #include <algorithm>

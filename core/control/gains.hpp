@@ -2,7 +2,7 @@
 // each vehicle's law (paper eq. 12, companion eq. 48) uses. Each set is
 // listed once, as X(name, unit, positive); the structs, the key tables (the
 // scenario's keys, the analysis output) and the wire description
-// (runtime/convert.cpp) are all made from these lists.
+// (runtime/transport/message_fields.hpp) are all made from these lists.
 #pragma once
 
 #include <array>

@@ -1,3 +1,8 @@
+// The vertical integrators at the closed-loop equilibrium (companion eq. 51
+// with the sign of errata E3; errata E4 unsaturated), the slope of the integral
+// saturation there (companion eq. 53, Remark 14) and its compensation in the
+// designed gains.
+
 #include "core/control/integral_equilibrium.hpp"
 
 #include <fmt/format.h>
@@ -13,13 +18,16 @@ namespace barsim {
 
 namespace {
 
-/// sat(ki_z xi_j*) at the equilibrium: e3'(u_hat_j - u_j*)/m_j [m/s^2].
 double missing_acceleration(const Model& model, const ControllerParameters& c, int j) {
-  const double u_hat = hover_input(model, j, c.bar_mass_estimate, c.vehicle_mass_estimate)(2);
-  return (u_hat - equilibrium_input(model, j)(2)) / model.m_vehicle(j);
+  return missing_acceleration(model, j, c.bar_mass_estimate, c.vehicle_mass_estimate);
 }
 
 }  // namespace
+
+double missing_acceleration(const Model& model, int j, double bar_mass_estimate, double vehicle_mass_estimate) {
+  const double u_hat = hover_input(model, j, bar_mass_estimate, vehicle_mass_estimate)(2);
+  return (u_hat - equilibrium_input(model, j)(2)) / model.m_vehicle(j);
+}
 
 std::array<double, 2> equilibrium_integrators(const Model& model, const std::array<ControllerParameters, 2>& c) {
   std::array<double, 2> xi{};

@@ -13,6 +13,11 @@
 
 namespace barsim {
 
+/// e3'(u_hat_j - u_j*)/m_j [m/s^2]: what vehicle j's feedforward, with
+/// these mass estimates, misses of the input that holds it at equilibrium;
+/// sat(ki_z xi_j*) supplies it there (companion eq. 51).
+double missing_acceleration(const Model& model, int j, double bar_mass_estimate, double vehicle_mass_estimate);
+
 /// The integrator values at the closed-loop equilibrium (companion eq. 51,
 /// with the integral sign of errata E3): sat(ki_z xi_j*) = e3'(u_hat_j - u_j*)/m_j.
 /// Unsaturated and with the vehicle's mass known this is errata E4:

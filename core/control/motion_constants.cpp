@@ -1,3 +1,9 @@
+// The constants of the decoupled motions at theta* = 0, F* = 0 (companion
+// Section VI-D): longitudinal Delta_x, f_p,x, q_x (companion eqs. 85b, 87,
+// errata E6), lateral Delta_y, f_p,y, q_y, f_p,psi, q_psi (companion eqs. 92b,
+// 93), vertical Delta_z, gamma_z, gamma_theta (companion eqs. 97, 99, errata
+// E8).
+
 #include "core/control/motion_constants.hpp"
 
 namespace barsim {

@@ -1,3 +1,7 @@
+// The saturation of companion eq. 47, its inverse and slope, and the bound on
+// |u_j - u_hat_j| of companion eqs. 49-50 (per axis by the triangle inequality:
+// docs/model.md).
+
 #include "core/control/saturation.hpp"
 
 #include <cmath>

@@ -1,3 +1,8 @@
+// One vehicle's onboard step: the law of companion eq. 48, the thrust u_bar_j =
+// (u_j' r_j) r_j (companion eq. 30b, errata E1), the integrator of paper
+// (Pereira, Roque, Dimarogonas, ICRA 2018) eq. 7 by forward Euler and the
+// attitude loop of paper eq. 6 exactly.
+
 #include "core/control/vehicle_controller.hpp"
 
 #include "core/model/attitude_loop.hpp"

@@ -1,3 +1,6 @@
+// The exact step of the attitude inner loop of paper (Pereira, Roque,
+// Dimarogonas, ICRA 2018) eq. 6 with u held.
+
 #include "core/model/attitude_loop.hpp"
 
 #include <cmath>

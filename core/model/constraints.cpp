@@ -1,3 +1,6 @@
+// The 8 constraints f(z) of paper (Pereira, Roque, Dimarogonas, ICRA 2018) eq.
+// 3, their Jacobian f'(z) and the residual of the mechanical ones.
+
 #include "core/model/constraints.hpp"
 
 #include <algorithm>

@@ -1,3 +1,7 @@
+// Equilibria for any pitch and normal force: paper (Pereira, Roque,
+// Dimarogonas, ICRA 2018) eqs. 9-10, companion eqs. 22-23 (24-25 for F = 0),
+// and the check that each cable pulls (companion Remark 6).
+
 #include "core/model/equilibrium.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,6 @@
+// The physical parameters of the bar and the two vehicles, validated once: no
+// equation (the symbols of the paper's Section III).
+
 #include "core/model/parameters.hpp"
 
 #include <fmt/format.h>

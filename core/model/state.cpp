@@ -1,3 +1,6 @@
+// The names of the 32 states of paper (Pereira, Roque, Dimarogonas, ICRA 2018)
+// eq. 1, in its order.
+
 #include "core/model/state.hpp"
 
 namespace barsim {

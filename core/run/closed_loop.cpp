@@ -1,3 +1,7 @@
+// `barsim sim`'s loop: the plant and both vehicles' controllers stepped in
+// lockstep with the scenario's timeline: no equation (it drives core/sim and
+// core/control, which cite theirs).
+
 #include "core/run/closed_loop.hpp"
 
 namespace barsim {

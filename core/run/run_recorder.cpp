@@ -1,3 +1,6 @@
+// Writes a run directory (trajectory.csv, events.csv, summary.json,
+// scenario.toml) from step records: no equation.
+
 #include "core/run/run_recorder.hpp"
 
 #include <fmt/format.h>
@@ -60,7 +63,7 @@ void RunRecorder::add_rejected(const RejectedSample& r) {
   rejected_.push_back(r);
 }
 
-nlohmann::json RunRecorder::finish(const std::string& status, const nlohmann::json& extra) {
+nlohmann::json RunRecorder::finish(RunOutcome outcome, const nlohmann::json& extra) {
   // Rows that could not reach trajectory.csv fail the run; the rest of the
   // directory is still written, saying so.
   std::optional<std::runtime_error> lost_rows;
@@ -69,14 +72,20 @@ nlohmann::json RunRecorder::finish(const std::string& status, const nlohmann::js
   } catch (const std::runtime_error& e) {
     lost_rows = e;
   }
+  for (const RunIncident& i : outcome.incidents) add_incident(i);
   write_events_csv(directory_ / "events.csv", *scenario_, EventLog{incidents_, applied_, rejected_});
+  const bool completed = outcome.status == RunStatus::kCompleted;
+  if (lost_rows && outcome.status != RunStatus::kFailed) {
+    outcome = RunOutcome::failed(std::nullopt, lost_rows->what());
+  }
   RunSummary s = summary_.finish();
-  s.status = lost_rows && !status.starts_with("failed: ") ? fmt::format("failed: {}", lost_rows->what()) : status;
+  outcome.incidents = std::move(s.outcome.incidents);  // every incident, the outcome's among them
+  s.outcome = std::move(outcome);
   nlohmann::json document = to_json(s);
   document["rows"] = csv_.rows();
   document.update(extra);
   write_json_file(directory_ / "summary.json", document);
-  if (lost_rows && status == "completed") throw *lost_rows;  // not a success
+  if (lost_rows && completed) throw *lost_rows;  // not a success
   return document;
 }
 

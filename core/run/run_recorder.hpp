@@ -35,11 +35,11 @@ class RunRecorder {
   const std::filesystem::path& directory() const { return directory_; }
 
   /// Flushes the CSV, writes events.csv and summary.json (the summary with
-  /// the given status, merged with extra keys). Returns the summary written.
-  /// Rows the CSV could not write make the status "failed: cannot write
-  /// ..." unless it already says failed; a "completed" run then throws that
-  /// error once the directory is written.
-  nlohmann::json finish(const std::string& status, const nlohmann::json& extra);
+  /// the given outcome, its incidents after those added, merged with extra
+  /// keys). Returns the summary written. Rows the CSV could not write fail
+  /// the outcome ("cannot write ...") unless it failed already; a completed
+  /// run then throws that error once the directory is written.
+  nlohmann::json finish(RunOutcome outcome, const nlohmann::json& extra);
 
  private:
   const Scenario* scenario_;

@@ -1,3 +1,6 @@
+// summary.json's phases, verdicts and statistics, streamed from the step
+// records: no equation (it reports xi_j* from core/control).
+
 #include "core/run/run_summary.hpp"
 
 #include <fmt/format.h>
@@ -10,10 +13,6 @@
 
 namespace barsim {
 
-nlohmann::json incident_json(const RunIncident& i) {
-  return {{"step", i.step},      {"t", i.t}, {"kind", i.kind}, {"vehicle", i.vehicle}, {"latency_s", i.latency},
-          {"message", i.message}};
-}
 namespace {
 
 template <typename T>
@@ -204,7 +203,7 @@ RunSummary RunSummaryBuilder::finish() const {
   s.scenario = scenario_->name;
   s.bands = scenario_->verdict;
   s.max_residual = max_residual_;
-  s.incidents = incidents_;
+  s.outcome.incidents = incidents_;
   s.rejected = rejected_;
   if (!last_) return s;
   s.timeline = timeline(last_->step);
@@ -300,8 +299,6 @@ nlohmann::json to_json(const RunSummary& s) {
                       {"peak_input_N", p.peak_input},
                       {"saturation_time_s", p.saturation_time}});
   }
-  nlohmann::json incidents = nlohmann::json::array();
-  for (const RunIncident& i : s.incidents) incidents.push_back(incident_json(i));
   nlohmann::json timeline = nlohmann::json::array();
   for (const TimelineEntry& e : s.timeline) {
     nlohmann::json applied = nlohmann::json::array();
@@ -323,27 +320,27 @@ nlohmann::json to_json(const RunSummary& s) {
                         {"origin", r.origin},
                         {"reason", r.reason}});
   }
-  return {{"scenario", s.scenario},
-          {"status", s.status},
-          {"incidents", incidents},
-          {"timeline", timeline},
-          {"timeline_applied", s.timeline_applied},
-          {"rejected", rejected},
-          {"steps", s.steps},
-          {"t_final", s.t_final},
-          {"final",
-           {{"position_error_m", s.final_position_error},
-            {"yaw_error_deg", s.final_yaw_error_deg},
-            {"pitch_error_deg", s.final_pitch_error_deg},
-            {"speed_m_s", s.final_speed}}},
-          {"converged", s.converged},
-          {"convergence", convergence_json(s)},
-          {"all_phases_settled", s.all_phases_settled},
-          {"phases_not_judged", s.phases_not_judged},
-          {"tolerances", tolerances_json(s.bands)},
-          {"max_constraint_residual", s.max_residual},
-          {"vehicles", vehicles},
-          {"phases", phases}};
+  nlohmann::json document = {{"scenario", s.scenario},
+                             {"timeline", timeline},
+                             {"timeline_applied", s.timeline_applied},
+                             {"rejected", rejected},
+                             {"steps", s.steps},
+                             {"t_final", s.t_final},
+                             {"final",
+                              {{"position_error_m", s.final_position_error},
+                               {"yaw_error_deg", s.final_yaw_error_deg},
+                               {"pitch_error_deg", s.final_pitch_error_deg},
+                               {"speed_m_s", s.final_speed}}},
+                             {"converged", s.converged},
+                             {"convergence", convergence_json(s)},
+                             {"all_phases_settled", s.all_phases_settled},
+                             {"phases_not_judged", s.phases_not_judged},
+                             {"tolerances", tolerances_json(s.bands)},
+                             {"max_constraint_residual", s.max_residual},
+                             {"vehicles", vehicles},
+                             {"phases", phases}};
+  document.update(to_json(s.outcome));
+  return document;
 }
 
 std::string outcome_text(const nlohmann::json& summary) {

@@ -22,24 +22,12 @@
 #include <nlohmann/json.hpp>
 
 #include "core/model/parameters.hpp"
+#include "core/run/run_outcome.hpp"
 #include "core/run/step_record.hpp"
 #include "core/run/verdict.hpp"
 #include "core/scenario/scenario.hpp"
 
 namespace barsim {
-
-/// Something that happened to the run rather than in the timeline: a
-/// physical fault, a vehicle lost or rejoined, an agent refused.
-struct RunIncident {
-  std::int64_t step = 0;
-  double t = 0.0;        ///< sim time [s]
-  std::string kind;      ///< "fault", "lost", "rejoined", "refused", "rows lost"; "died" (barsim run)
-  int vehicle = 0;       ///< 1 or 2, 0 when not about a vehicle
-  double latency = 0.0;  ///< detection latency [s] (lost), else 0
-  std::string message;
-};
-/// An incident as summary.json lists it.
-nlohmann::json incident_json(const RunIncident& incident);
 
 /// One event of the scenario's timeline and who applied it, when.
 struct TimelineEntry {
@@ -97,8 +85,9 @@ struct VehicleRunSummary {
 
 struct RunSummary {
   std::string scenario;
-  std::string status = "completed";  ///< "completed", or why the run stopped
-  std::int64_t steps = 0;            ///< last recorded step index
+  /// Completed, with the incidents added: whoever ends the run sets the rest.
+  RunOutcome outcome;
+  std::int64_t steps = 0;  ///< last recorded step index
   double t_final = 0.0;
   double final_position_error = 0.0;  ///< |p - p*| [m]
   double final_yaw_error_deg = 0.0;
@@ -119,7 +108,6 @@ struct RunSummary {
   VerdictSettings bands;
   std::array<VehicleRunSummary, kVehicles> vehicle;
   std::vector<PhaseSummary> phases;
-  std::vector<RunIncident> incidents;
   std::vector<TimelineEntry> timeline;
   /// Every event due by the last step was applied by every process that should.
   bool timeline_applied = false;

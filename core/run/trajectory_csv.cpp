@@ -1,3 +1,6 @@
+// Writes trajectory.csv, one row per recorded step in the shortest form that
+// reads back the same double: no equation.
+
 #include "core/run/trajectory_csv.hpp"
 
 #include <fmt/compile.h>

@@ -1,3 +1,7 @@
+// The verdict words of summary.json (docs/analysis.md, "Settled and
+// converged"): how far the bar is from a target against the [verdict] bands: no
+// equation.
+
 #include "core/run/verdict.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,6 @@
+// Reads [world.bar] and the cables' attachments from a scenario file: no
+// equation.
+
 #include "core/scenario/bar_reader.hpp"
 
 #include <fmt/format.h>

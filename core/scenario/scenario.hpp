@@ -1,17 +1,22 @@
-// A scenario file (TOML, see docs/scenario.md), parsed and validated once:
-// the model, both vehicles' controllers, the sampling, the initial state and
-// the timeline. Every process reads the same file and takes the part it needs.
+// A compiled scenario: what a scenario file says (scenario_spec.hpp, read by
+// scenario_reader.hpp) with both vehicles' controllers designed, as one
+// value that nothing changes after compile_scenario(). Every process reads
+// the same file and takes the part it needs; a caller that changes a value
+// (--duration) changes the spec and compiles it.
 #pragma once
 
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "core/control/control_law.hpp"
+#include "core/control/controller_design.hpp"
 #include "core/control/gain_design.hpp"
 #include "core/model/parameters.hpp"
+#include "core/scenario/scenario_spec.hpp"
 #include "core/scenario/toml_reader.hpp"
 #include "core/scenario/verdict_settings.hpp"
 #include "core/sim/plant.hpp"
@@ -19,67 +24,40 @@
 
 namespace barsim {
 
-enum class GainMode { kDesigned, kExplicit };
-
 struct ControlSettings {
   GainMode mode = GainMode::kDesigned;
   BaseGains base;                                        ///< the [control] gains (designed mode)
   std::array<ControllerParameters, kVehicles> vehicles;  ///< what each vehicle's law uses
 };
 
-struct SimulationSettings {
-  double control_period = 0.01;  ///< h [s]
-  int substeps = 1;              ///< RK4 sub-steps per control period
-  double duration = 20.0;        ///< [s]
-  int record_every = 1;          ///< write every n-th step to trajectory.csv
-  std::int64_t steps() const;    ///< number of control periods in the run
-  PlantSettings plant() const;
-};
-
-/// The initial state as the file describes it (before projection).
-struct InitialCondition {
-  Vector3 bar_position = Vector3::Zero();
-  double bar_yaw = 0.0;    ///< [rad]
-  double bar_pitch = 0.0;  ///< [rad]
-  Vector3 bar_velocity = Vector3::Zero();
-  Vector3 bar_angular_velocity = Vector3::Zero();
-  std::array<Vector3, kVehicles> cable_direction{kE3, kE3};  ///< n_i, unit; default: the first setpoint's (eq. 23c)
-  std::array<std::optional<Vector3>, kVehicles> vehicle_velocity;  ///< default: that of the attachment point
-  std::array<Vector3, kVehicles> thrust_direction{kE3, kE3};       ///< r_i, unit; default: u_i,gamma / |u_i,gamma|
-  std::array<double, kVehicles> integral{0.0, 0.0};                ///< xi_i [m s]
-  /// Start each integrator at its equilibrium xi_i* (a steady hover after
-  /// take-off) instead of `integral`.
-  bool integrators_at_equilibrium = false;
-};
-
+/// Every member is const: a Scenario is copied, never changed.
 struct Scenario {
-  std::string source;  ///< file name, for messages
-  std::string name;
-  std::string description;
-  Model model;
-  ControlSettings control;
-  SimulationSettings simulation;
-  double analysis_lambda = 10.0;
-  InitialCondition initial;
-  std::vector<SetpointEvent> setpoints;  ///< sorted by time; the first at t = 0
-  std::vector<DisturbanceEvent> disturbances;
-  std::string digest;       ///< of the file's values (scenario_digest.hpp): two processes of a run compare theirs
-  VerdictSettings verdict;  ///< the bands and window of summary.json's verdicts
+  const std::string source;  ///< file name, for messages
+  const std::string name;
+  const std::string description;
+  const Model model;
+  const ControlSettings control;
+  const SimulationSettings simulation;
+  const double analysis_lambda;
+  const InitialCondition initial;
+  const std::vector<SetpointEvent> setpoints;  ///< sorted by time; the first at t = 0
+  const std::vector<DisturbanceEvent> disturbances;
+  const std::string digest;       ///< of the file's values (scenario_digest.hpp): two processes of a run compare theirs
+  const VerdictSettings verdict;  ///< the bands and window of summary.json's verdicts
 };
 
-/// [analysis] lambda within these [1/s].
-inline constexpr double kMinLambda = 1e-3;
-inline constexpr double kMaxLambda = 1e3;
+/// The spec with its controllers designed (core/control/controller_design.hpp).
+Scenario compile_scenario(const ScenarioSpec& spec);
 
-/// Why the run would have more control steps than barsim allows (2e9), if it would.
-std::optional<std::string> steps_problem(const SimulationSettings& simulation);
-
-/// Throws ScenarioError naming the file, line, key, value and what was expected.
+/// compile_scenario(read_scenario(path)); throws ScenarioError naming the
+/// file, line, key, value and what was expected.
 Scenario load_scenario(const std::filesystem::path& path);
 
-/// Sets [simulation] duration (--duration), with the checks of the file's
-/// key; throws ScenarioError naming --duration.
-void override_duration(Scenario& scenario, double duration);
+/// The same with [simulation] duration set to `duration` when given
+/// (--duration: override_duration()).
+Scenario load_scenario(const std::filesystem::path& path, std::optional<double> duration);
+
+/// compile_scenario(read_scenario_text(text, source)).
 Scenario parse_scenario(std::string_view text, const std::string& source);
 
 /// The initial closed-loop state: the mechanical part on the manifold

@@ -1,3 +1,5 @@
+// A scenario's identity, an FNV-1a digest of its parsed TOML: no equation.
+
 #include "core/scenario/scenario_digest.hpp"
 
 #include <fmt/format.h>

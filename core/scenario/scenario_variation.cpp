@@ -1,3 +1,6 @@
+// Scenarios that differ from one file by a few numbers named by key (the points
+// of a stability map): no equation.
+
 #include "core/scenario/scenario_variation.hpp"
 
 #include <fmt/format.h>
@@ -5,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/scenario/scenario_table.hpp"
+#include "core/scenario/scenario_reader.hpp"
 
 namespace barsim {
 namespace {
@@ -71,7 +74,7 @@ toml::table& table_of(toml::table& root, const std::vector<Segment>& path, const
 }  // namespace
 
 ScenarioVariation::ScenarioVariation(const std::filesystem::path& path) : source_(path.string()) {
-  (void)load_scenario(path);  // the file's own errors, with their lines
+  (void)read_scenario(path);  // the file's own errors, with their lines
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
@@ -98,7 +101,7 @@ Scenario ScenarioVariation::with(const std::vector<KeyValue>& values) const {
     const std::vector<Segment> path = segments_of(key);
     table_of(root, path, key, true).insert_or_assign(path.back().name, value);
   }
-  return parse_scenario_table(root, source_);
+  return compile_scenario(read_scenario_table(root, source_));
 }
 
 }  // namespace barsim

@@ -1,3 +1,6 @@
+// Reads a [[timeline.setpoint]]'s pose, absolute or relative to the one before
+// it: no equation.
+
 #include "core/scenario/setpoint_pose.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,6 @@
+// Reads a TOML table key by key with validation and messages naming file, line,
+// key and value: no equation.
+
 #include "core/scenario/toml_reader.hpp"
 
 #include <fmt/format.h>

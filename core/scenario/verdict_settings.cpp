@@ -1,3 +1,5 @@
+// Reads the [verdict] table of a scenario file: no equation.
+
 #include "core/scenario/verdict_settings.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,6 @@
+// The limits on a run's events, shared by the parser and the processes: no
+// equation.
+
 #include "core/sim/event_limits.hpp"
 
 #include <fmt/format.h>

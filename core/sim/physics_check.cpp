@@ -1,3 +1,7 @@
+// When the model stops describing the world: a slack cable (a tension at or
+// below zero) or a state that is not finite or has run away: no equation (the
+// tensions it reads are those of companion eq. 13, from core/model).
+
 #include "core/sim/physics_check.hpp"
 
 #include <fmt/format.h>

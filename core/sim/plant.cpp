@@ -1,3 +1,8 @@
+// The plant's step: RK4 over the mechanical part (Z_k, Z_d) of paper (Pereira,
+// Roque, Dimarogonas, ICRA 2018) eq. 5 with the tensions of companion eq. 13
+// (errata E2), then the projection onto the constraints of paper eq. 3; before
+// the first step the vehicles hold u* of paper eq. 10.
+
 #include "core/sim/plant.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,7 @@
+// Projects a mechanical state back onto the constraints of paper (Pereira,
+// Roque, Dimarogonas, ICRA 2018) eq. 3: positions by mass-weighted Gauss-
+// Newton, velocities by the mass-weighted linear projection.
+
 #include "core/sim/projection.hpp"
 
 #include <Eigen/LU>

@@ -1,3 +1,6 @@
+// The scenario's events (setpoints, force pulses) mapped onto sample steps,
+// each pulse weighted by its overlap with a step: no equation.
+
 #include "core/sim/timeline.hpp"
 
 #include <algorithm>

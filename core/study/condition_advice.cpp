@@ -1,3 +1,7 @@
+// What to change when a condition of the theory fails: the keys, the bound and
+// the direction of each move, read off the condition's margin: no equation of
+// its own (the conditions are core/control's and core/analysis').
+
 #include "core/study/condition_advice.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,6 @@
+// A stability map: the analysis of core/analysis on a grid of two of a
+// scenario's numbers: no equation of its own.
+
 #include "core/study/stability_map.hpp"
 
 #include <fmt/format.h>

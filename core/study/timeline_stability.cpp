@@ -1,3 +1,7 @@
+// The stability verdict of a scenario: the closed loop linearised at the
+// equilibrium of every setpoint of its timeline (companion eq. 23, Remark 6)
+// and one verdict line: no equation of its own.
+
 #include "core/study/timeline_stability.hpp"
 
 #include <fmt/format.h>

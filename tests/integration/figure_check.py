@@ -13,7 +13,9 @@ python3-matplotlib), called by test_figures as
   figure_check.py BIN_DIR map MAP_DIR         map.png of barsim-map-plot
   figure_check.py BIN_DIR animate RUN_DIR T.. the frames of barsim-animate at times T [s]
   figure_check.py BIN_DIR selftest            figures made to fail each check
-and prints {figure: [problem, ...]} as JSON.
+and prints {figure: [problem, ...]} as JSON; or
+  figure_check.py BIN_DIR texts RUN_DIR NAME  every text figure NAME of barsim-plot draws, with its extent
+and prints [[text, x0, y0, x1, y1], ...] [px] as JSON.
 """
 import importlib.machinery
 import importlib.util
@@ -134,6 +136,13 @@ def legend_problems(fig, renderer):
     return problems
 
 
+def text_extents(fig):
+    """Every text the figure draws, [text, x0, y0, x1, y1] in pixels, drawn as savefig draws a PNG."""
+    if not isinstance(fig.canvas, FigureCanvasAgg):
+        FigureCanvasAgg(fig)
+    return [[text.get_text(), *box.extents] for text, box in drawn_texts(fig)]
+
+
 def problems(fig):
     """Every reason the figure is hard to read, as sentences ([] when none), drawn as savefig draws a PNG."""
     if not isinstance(fig.canvas, FigureCanvasAgg):
@@ -199,6 +208,10 @@ def main(argv):
     bin_dir, kind, *args = argv[1:]
     if kind == "animate":
         print(json.dumps(animate_figures(bin_dir, *args)))
+        return 0
+    if kind == "texts":
+        run, name = args
+        print(json.dumps(text_extents(plot_figures(bin_dir, run)[name])))
         return 0
     build = {"plot": lambda: plot_figures(bin_dir, *args), "map": lambda: map_figures(bin_dir, *args),
              "selftest": selftest_figures}[kind]

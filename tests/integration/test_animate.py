@@ -225,7 +225,7 @@ class AnimateTest(TempDirTestCase):
     def test_a_run_that_stopped_early_is_animated_as_far_as_it_goes_saying_so(self):
         out = self.simulate(PUSHED)
         summary = read_json(out / "summary.json")
-        summary["status"] = "failed: plant stopped at step 300 (killed)"
+        summary["status"], summary["reason"] = "failed", "plant stopped at step 300 (killed)"
         (out / "summary.json").write_text(json.dumps(summary))
         lines = (out / "trajectory.csv").read_text().splitlines(keepends=True)
         (out / "trajectory.csv").write_text("".join(lines[:302]))  # rows of t = 0 to 3.00 s

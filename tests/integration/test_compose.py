@@ -184,7 +184,8 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         self.assertEqual(up.returncode, 1, up)
         self.assertIn("cable 1 went slack in the step to t = 1.010 s", up.stdout, up)
         summary = read_json(out / "summary.json")
-        self.assertTrue(summary["status"].startswith("stopped: cable 1 went slack"), summary["status"])
+        self.assertEqual(summary["status"], "stopped")
+        self.assertTrue(summary["reason"].startswith("cable 1 went slack"), summary["reason"])
         self.assertEqual(summary["steps"], 100)
 
 

@@ -154,7 +154,8 @@ class ExitOrderCases:
         scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]")
         statuses, summary = self._run_by_hand(scenario, self.domain(115))  # its error is printed as its participant goes
         self.assertEqual(statuses["supervisor"], 1)
-        self.assertTrue(summary["status"].startswith("stopped: cable 1 went slack"), summary["status"])
+        self.assertEqual(summary["status"], "stopped")
+        self.assertTrue(summary["reason"].startswith("cable 1 went slack"), summary["reason"])
 
 
 class BridgeTest(TempDirTestCase):

@@ -3,9 +3,10 @@ loopback configs: every process on Fast DDS, and runs that mix the two
 middlewares (started by hand and through barsim run --dds-for), give the
 trajectory of barsim sim byte for byte; a realtime run reports its command
 ages; and no datagram leaves the loopback interface. (The fault tests of
-test_faults, test_integrity and test_run_end run on both middlewares.) Each
-test has its own DDS domain id (190-199), bounds every wait and kills what it
-started."""
+test_wire_input, test_lost_process, test_faults, test_integrity,
+test_stalled_process, test_memory and test_run_end run on both
+middlewares.) Each test has its own DDS domain id (190-199), bounds every
+wait and kills what it started."""
 import filecmp
 import os
 import unittest
@@ -13,7 +14,7 @@ from pathlib import Path
 
 from barsim_testlib import (FASTDDS_LOOPBACK_CONFIG, INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, Processes,
                             binary, read_json, run, start_nodes, wait_until_recorded)
-from test_faults import FaultTestCase
+from fault_testlib import FaultTestCase
 
 QUICK = INTEGRATION_SCENARIOS / "quick.toml"
 EXPERIMENT = SCENARIOS / "experiment.toml"

@@ -32,6 +32,15 @@ yaw_deg = 20.0
 label = "a setpoint with a long label just before the end"
 """
 
+# Eight labelled setpoints a second apart: on the overview's half-width panels their labels need rows.
+PACKED_LABELS = [f"setpoint {k}: x to {k / 10:.1f} m" for k in range(1, 9)]
+PACKED = (INTEGRATION_SCENARIOS / "quick.toml").read_text() + "".join(f"""
+[[timeline.setpoint]]
+time = {k - 0.5}
+position = [{k / 10:.1f}, 0.0, 0.5]
+label = "{label}"
+""" for k, label in enumerate(PACKED_LABELS, 1))
+
 
 def check(*args):
     """figure_check.py's problems, {figure: [problem, ...]}."""
@@ -74,6 +83,16 @@ class FiguresTest(TempDirTestCase):
                                (self.write_scenario("crowded.toml", CROWDED), "crowded")]:
             with self.subTest(name):
                 self.assertReadable(check("plot", str(self.simulate(scenario, name))), RUN_FIGURES)
+
+    def test_the_overviews_event_labels_are_all_drawn_and_none_overlaps(self):
+        out = self.simulate(self.write_scenario("packed.toml", PACKED), "packed")
+        self.assertReadable(check("plot", str(out)), RUN_FIGURES)  # no two texts' extents overlap
+        labels = [t for t in check("texts", str(out), "overview.png") if t[0] in PACKED_LABELS]
+        # Each label on both panels that carry the events (bar position, bar attitude): none dropped to
+        # make room, and in rows, since a second is too little for one on a half-width panel.
+        self.assertEqual(sorted(t[0] for t in labels), sorted(PACKED_LABELS * 2))
+        rows = {round(y0) for _, _, y0, _, _ in labels}
+        self.assertGreaterEqual(len(rows), 3, f"the labels sit in {len(rows)} rows: the case does not crowd them")
 
     def test_the_timing_figure_of_a_realtime_run_is_readable(self):
         out = self.tmp / "realtime"

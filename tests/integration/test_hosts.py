@@ -156,14 +156,16 @@ class HostsTest(TempDirTestCase):
         out, said = self.run_across_hosts(9, "40575a000009", "--duration", str(LONG), plant_extra=("--rejoin-timeout", "5"),
                                           during=self.cut_off("agent1", 2.0, rows_at_cut), succeed=None)
         self.assertRegex(said["plant"], r"vehicle 1 lost at step \d+: agent \S+'s liveliness lapsed")
-        status = read_json(out / "summary.json")["status"]
-        if status == "completed":
+        summary = read_json(out / "summary.json")
+        if summary["status"] == "completed":
             self.assertRegex(said["plant"], r"vehicle 1 rejoined at step \d+: agent \S+ took it over")
             self.assert_like_sim(out, LONG)
             return
         self.assertRegex(said["agent1"], r"the plant \(\S+\) is gone: its liveliness lapsed")
-        self.assertRegex(status, r"^failed: plant: (vehicle 1 was lost at step \d+ and no agent rejoined within 5 s|"
-                                 r"stopping because (supervisor failed: supervisor: stopping because )?agent 1 failed)")
+        self.assertEqual((summary["status"], summary["failed_process"]), ("failed", "plant"))
+        self.assertRegex(summary["reason"], r"^plant: (vehicle 1 was lost at step \d+ and no agent rejoined within 5 s|"
+                                            r"stopping because (supervisor failed: supervisor: stopping because )?"
+                                            r"agent 1 failed)")
 
     def test_the_recorders_host_off_the_network_for_2_s_loses_no_row(self):
         rows_at_cut = []

@@ -13,7 +13,7 @@ import unittest
 
 from barsim_testlib import (INTEGRATION_SCENARIOS, NODES, Processes, exit_times, node_args, on_each_middleware,
                             read_json, start_nodes, wait_for_text, wait_until_recorded)
-from test_faults import FaultTestCase
+from fault_testlib import FaultTestCase
 
 FAULTS = INTEGRATION_SCENARIOS / "faults.toml"
 LEASE = 1.0                     # the default --liveliness-lease [s]
@@ -62,9 +62,8 @@ class RunEndCases:
             self.assertNotEqual(procs.wait(replacement, 30), 0, procs.output(replacement))
             plant = procs.output(started["plant"])
         self.assertRegex(plant, rf"vehicle 2's agent {dying.pid}@\S+ was lost after the last step")
-        summary = self.assert_complete(out, summary_status(out))
-        self.assertRegex(summary["status"], rf"^failed: plant: vehicle 2's agent {dying.pid}@\S+ was lost after the "
-                                            r"last step")
+        summary = self.assert_complete(out, "failed", process="plant")
+        self.assertRegex(summary["reason"], rf"^plant: vehicle 2's agent {dying.pid}@\S+ was lost after the last step")
         self.assertEqual(summary["steps"], LAST_STEP)
         lost = [i for i in summary["incidents"] if i["kind"] == "lost"]
         self.assertEqual([(i["vehicle"], i["step"]) for i in lost], [(2, LAST_STEP)], summary["incidents"])
@@ -100,7 +99,8 @@ class RunEndCases:
             agent1 = procs.output(started["agent1"])
         self.assertIn("the run did not complete", agent1)
         summary = read_json(out / "summary.json")
-        self.assertRegex(summary["status"], r"^failed: plant: vehicle 2 was lost at step 2000 and no agent rejoined")
+        self.assertEqual((summary["status"], summary["failed_process"]), ("failed", "plant"))
+        self.assertRegex(summary["reason"], r"^plant: vehicle 2 was lost at step 2000 and no agent rejoined")
         self.assertEqual([(i["kind"], i["vehicle"]) for i in summary["incidents"]], [("lost", 2)])
 
     def _recorder_stopped_after_the_last_step(self, procs, out, **kw):
@@ -155,8 +155,9 @@ class RunEndCases:
             os.kill(started["supervisor"].pid, signal.SIGCONT)
             resumed = time.monotonic()
             self.assert_exit_within(procs, started, resumed, LEASE + END_BOUND + SLACK, 1)
-        self.assertRegex(read_json(out / "summary.json")["status"],
-                         rf"^failed: plant: the supervisor \({started['supervisor'].pid}@\S+\) is gone")
+        summary = read_json(out / "summary.json")
+        self.assertEqual((summary["status"], summary["failed_process"]), ("failed", "plant"))
+        self.assertRegex(summary["reason"], rf"^plant: the supervisor \({started['supervisor'].pid}@\S+\) is gone")
 
     def test_a_supervisor_stopped_across_the_end_exits_within_the_bound_of_resuming(self):
         """Its grant covers the whole run, which ends while it is stopped: the
@@ -186,10 +187,6 @@ class RunEndCases:
             self.assertRegex(said, r"is gone: its liveliness lapsed after this process had not run for \d+\.\d s")
         self.assert_complete(out, "completed")
         self.assert_same_as_sim(FAULTS, out)
-
-
-def summary_status(out):
-    return read_json(out / "summary.json")["status"]
 
 
 RunEndOnCyclone, RunEndOnFastdds = on_each_middleware(RunEndCases, FaultTestCase, cyclone=0, fastdds=30)

@@ -9,6 +9,7 @@
 #include "core/control/integral_equilibrium.hpp"
 #include "core/model/units.hpp"
 #include "core/scenario/scenario.hpp"
+#include "core/scenario/scenario_reader.hpp"
 #include "core/study/timeline_stability.hpp"
 #include "tools/barsim/analysis_json.hpp"
 #include "tools/barsim/commands.hpp"
@@ -201,7 +202,7 @@ void print_comparison(const StabilityReport& r, const Swapped& swapped) {
 /// The scenario with the options' overrides of setpoint --setpoint (default
 /// 1); UsageError when there is no such setpoint or its equilibrium cannot be
 /// held by cables.
-Scenario with_overrides(Scenario s, const AnalyzeOptions& o) {
+Scenario with_overrides(ScenarioSpec s, const AnalyzeOptions& o) {
   const int k = o.setpoint.value_or(1);
   if (k > static_cast<int>(s.setpoints.size())) {
     throw dds::UsageError(
@@ -213,7 +214,7 @@ Scenario with_overrides(Scenario s, const AnalyzeOptions& o) {
   if (const auto problem = equilibrium_problem(s.model, sp)) {
     throw dds::UsageError(fmt::format("setpoint {}: {}", k, *problem));
   }
-  return s;
+  return compile_scenario(s);
 }
 
 /// --setpoint, --pitch-deg and --normal-force narrow the verdict to one setpoint.
@@ -332,7 +333,7 @@ nlohmann::json equilibrium_json(const Model& model, int number_of_setpoint, cons
 }  // namespace
 
 int analyze(const AnalyzeOptions& options) {
-  const Scenario s = with_overrides(load_scenario(options.scenario), options);
+  const Scenario s = with_overrides(read_scenario(options.scenario), options);
   const TimelineStability timeline = analyze_timeline(s, narrowed_to(options));
   const StabilityReport& r = timeline.report;
   const int k = options.setpoint.value_or(1);

@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "runtime/main_support.hpp"
-#include "runtime/node.hpp"
+#include "runtime/process/main_support.hpp"
+#include "runtime/process/node.hpp"
 
 namespace barsim::cli {
 

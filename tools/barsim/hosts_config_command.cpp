@@ -1,14 +1,14 @@
 // barsim dds-config: the middleware configuration of one host of a run
 // spread over several machines (docs/deployment.md), its addresses checked;
-// the text is each middleware's (runtime/cyclone/host_config.cpp,
-// runtime/fastdds/host_config.cpp).
+// the text is each middleware's (runtime/transport/cyclone/host_config.cpp,
+// runtime/transport/fastdds/host_config.cpp).
 #include <arpa/inet.h>
 #include <fmt/format.h>
 
 #include <fstream>
 
-#include "runtime/main_support.hpp"
-#include "runtime/middleware.hpp"
+#include "runtime/process/main_support.hpp"
+#include "runtime/transport/middleware.hpp"
 #include "tools/barsim/commands.hpp"
 
 namespace barsim::cli {

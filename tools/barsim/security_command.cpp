@@ -1,7 +1,7 @@
 // barsim security init: the identities, governance and permissions of DDS
 // Security for a run (docs/security.md), made with the openssl command: an
 // identity CA and a permissions CA, then for every role of
-// runtime/security.hpp a key, a certificate the identity CA signs, and a
+// runtime/transport/security.hpp a key, a certificate the identity CA signs, and a
 // permissions document the permissions CA signs (S/MIME), with one
 // governance document for the domain.
 #include <fcntl.h>
@@ -17,8 +17,8 @@
 #include <optional>
 #include <sstream>
 
-#include "runtime/main_support.hpp"
-#include "runtime/security.hpp"
+#include "runtime/process/main_support.hpp"
+#include "runtime/transport/security.hpp"
 #include "tools/barsim/commands.hpp"
 
 extern char** environ;

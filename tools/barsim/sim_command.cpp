@@ -5,15 +5,14 @@
 #include "core/analysis/stability_report.hpp"
 #include "core/run/closed_loop.hpp"
 #include "core/run/run_recorder.hpp"
-#include "runtime/signals.hpp"
+#include "runtime/process/signals.hpp"
 #include "tools/barsim/commands.hpp"
 #include "tools/barsim/stability_gate.hpp"
 
 namespace barsim::cli {
 
 int sim(const SimOptions& options) {
-  Scenario s = load_scenario(options.scenario);
-  if (options.duration) override_duration(s, *options.duration);
+  const Scenario s = load_scenario(options.scenario, options.duration);
   const std::optional<StabilityVerdict> gate = stability_gate(s, options.allow_unstable, "sim");
   if (!gate) return kExitRefusedUnstable;
 
@@ -41,8 +40,10 @@ int sim(const SimOptions& options) {
                           {"steps_per_second", wall > 0.0 ? steps / wall : 0.0},
                           {"control_period_s", s.simulation.control_period}};
   gate->add_to_summary(extra);
-  const nlohmann::json summary =
-      recorder.finish(fault ? "stopped: " + fault->message : (interrupted ? "interrupted" : "completed"), extra);
+  const RunOutcome outcome = fault         ? RunOutcome::stopped(fault->message)
+                             : interrupted ? RunOutcome::interrupted()
+                                           : RunOutcome::completed();
+  const nlohmann::json summary = recorder.finish(outcome, extra);
   if (fault) {
     fmt::print(stderr, "barsim sim: stopped: {}; the run directory holds the steps up to then\n", fault->message);
     return kExitFailure;

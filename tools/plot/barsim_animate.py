@@ -16,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-from barsim_rundir import RunDirError, load_scenario, load_summary, load_trajectory, run_directory
+from barsim_rundir import RunDirError, load_scenario, load_summary, load_trajectory, outcome_text, run_directory
 
 try:
     import numpy as np
@@ -88,7 +88,8 @@ def stopped_early(summary, trajectory, geometry):
     if status == "completed":
         return ""
     last = float(trajectory.t[-1])
-    why = f"status: {status}" if status else "no summary.json: still being written, or its recorder was killed"
+    why = (f"status: {outcome_text(summary)}" if status
+           else "no summary.json: still being written, or its recorder was killed")
     return f"the run did not complete ({why}); its rows end at t = {last:g} s of {geometry.duration:g} s"
 
 

@@ -102,6 +102,13 @@ def load_summary(path):
         raise RunDirError(f"{path}: malformed JSON ({e})")
 
 
+def outcome_text(summary):
+    """How the run ended, as barsim run prints it: summary.json's status word, then its reason when
+    there is one ("failed: the plant (4290@host) is gone: ...")."""
+    reason = summary.get("reason")
+    return f"{summary['status']}: {reason}" if reason else summary["status"]
+
+
 def load_scenario(path):
     """scenario.toml as a dictionary."""
     if not path.is_file():

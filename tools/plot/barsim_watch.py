@@ -17,7 +17,8 @@ import sys
 import time
 from pathlib import Path
 
-from barsim_rundir import REQUIRED, RunDirError, TrajectoryLines, load_scenario, load_summary, run_directory
+from barsim_rundir import (REQUIRED, RunDirError, TrajectoryLines, load_scenario, load_summary, outcome_text,
+                            run_directory)
 
 try:
     import numpy as np
@@ -230,7 +231,7 @@ def finish(args, window, follower, summary, seconds):
               file=sys.stderr)
         status = 1
     else:
-        print(f"barsim-watch: the run ended ({summary.get('status')}): {rows} rows to t = {t:g} s; "
+        print(f"barsim-watch: the run ended ({outcome_text(summary)}): {rows} rows to t = {t:g} s; "
               f"{window.frames} frames drawn, {rate:.1f} per second")
         status = 0 if summary.get("status") == "completed" else 1
     if args.hold:

@@ -29,10 +29,10 @@
 #include <variant>
 #include <vector>
 
-#include "runtime/command_line.hpp"
-#include "runtime/main_support.hpp"
-#include "runtime/node.hpp"
-#include "runtime/vehicle_description.hpp"
+#include "runtime/process/command_line.hpp"
+#include "runtime/process/main_support.hpp"
+#include "runtime/process/node.hpp"
+#include "runtime/protocol/vehicle_description.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "core/model/equilibrium.hpp"
-#include "runtime/main_support.hpp"
+#include "runtime/process/main_support.hpp"
 #include "tests/unit/support/test_models.hpp"
 
 namespace barsim::bridge {

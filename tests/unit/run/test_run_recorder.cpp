@@ -1,7 +1,9 @@
 #include "core/run/run_recorder.hpp"
+#include "tests/unit/support/small_scenario.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -11,29 +13,7 @@
 namespace barsim {
 namespace {
 
-constexpr const char* kScenario = R"(
-[world.bar]
-mass = 1.0
-inertia = 0.5
-[[world.vehicle]]
-id = 1
-mass = 2.0
-cable_length = 1.0
-attachment = 0.8
-[[world.vehicle]]
-id = 2
-mass = 2.5
-cable_length = 1.2
-attachment = -0.8
-[control]
-kp_x = 1.0
-kd_x = 1.5
-kp_y = 1.0
-kd_y = 1.5
-kp_z = 2.0
-kd_z = 2.5
-ki_z = 0.5
-k_r = 4.0
+const std::string kScenario = test::small_world_and_gains() + R"(
 [simulation]
 duration = 1.0
 record_every = 7
@@ -85,7 +65,7 @@ TEST(RunRecorder, WritesTheRunDirectory) {
   std::filesystem::remove_all(dir);
   RunRecorder recorder(s, dir / "nested");
   ClosedLoopSimulation(s).run([&](const StepRecord& r) { recorder.add(r); });
-  const nlohmann::json summary = recorder.finish("completed", {{"mode", "test"}});
+  const nlohmann::json summary = recorder.finish(RunOutcome::completed(), {{"mode", "test"}});
   // Steps 0, 7, ..., 98 and the last step 100.
   EXPECT_EQ(recorder.rows(), 16);
   EXPECT_EQ(count_lines(dir / "nested" / "trajectory.csv"), 17);
@@ -104,22 +84,26 @@ TEST(RunRecorder, WritesTheRunDirectory) {
 TEST(RunRecorder, RowsThatCannotBeWrittenFailTheRunAndTheSummarySaysSo) {
   const Scenario s = parse_scenario(kScenario, "r.toml");
   const auto dir = std::filesystem::temp_directory_path() / "barsim_test_run_recorder_full";
-  for (const std::string status : {"completed", "failed: the plant is gone"}) {
+  const RunOutcome plant_gone = RunOutcome::failed("plant", "the plant is gone");
+  for (const RunOutcome& given : {RunOutcome::completed(), plant_gone}) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     std::filesystem::create_symlink("/dev/full", dir / "trajectory.csv");
     RunRecorder recorder(s, dir);
     ClosedLoopSimulation(s).run([&](const StepRecord& r) { recorder.add(r); });
-    if (status == "completed") {
-      EXPECT_THROW(recorder.finish(status, nlohmann::json::object()), std::runtime_error);
+    if (given.status == RunStatus::kCompleted) {
+      EXPECT_THROW(recorder.finish(given, nlohmann::json::object()), std::runtime_error);
     } else {
-      recorder.finish(status, nlohmann::json::object());
+      recorder.finish(given, nlohmann::json::object());
     }
     std::ifstream in(dir / "summary.json");
-    const nlohmann::json read = nlohmann::json::parse(in);
-    EXPECT_EQ(read["status"], status == "completed" ? "failed: cannot write " + (dir / "trajectory.csv").string() +
-                                                          ": No space left on device"
-                                                    : status);
+    const RunOutcome read = outcome_from_json(nlohmann::json::parse(in));
+    EXPECT_EQ(read.status, RunStatus::kFailed);
+    // The run's own failure stays; a completed one fails on the rows it lost, by no process.
+    EXPECT_EQ(read.failed_process, given.failed_process);
+    EXPECT_EQ(read.reason, given.status == RunStatus::kCompleted
+                               ? "cannot write " + (dir / "trajectory.csv").string() + ": No space left on device"
+                               : given.reason);
   }
   std::filesystem::remove_all(dir);
 }
@@ -135,7 +119,7 @@ TEST(RunRecorder, EventsSayWhoAppliedAndRefusedWhatAndTheScenarioIsKept) {
   ClosedLoopSimulation(s).run([&](const StepRecord& r) { recorder.add(r); }, {},
                               [&](const AppliedEvent& e) { recorder.add_applied(e); });
   recorder.add_rejected(RejectedSample{"setpoint", 3, 12, "agent 2", "77@h", "setpoint number 3 is not in this run"});
-  const nlohmann::json summary = recorder.finish("completed", nlohmann::json::object());
+  const nlohmann::json summary = recorder.finish(RunOutcome::completed(), nlohmann::json::object());
   EXPECT_EQ(load_scenario(dir / "run" / "scenario.toml").model.m_vehicle(1), 2.5) << "the run's own scenario";
   const auto table = csv_rows(dir / "run" / "events.csv");
   ASSERT_EQ(table.size(), 1u + 2 + 3 + 1);  // header, 2 events, 3 applied, 1 rejected
@@ -150,6 +134,29 @@ TEST(RunRecorder, EventsSayWhoAppliedAndRefusedWhatAndTheScenarioIsKept) {
   EXPECT_EQ(summary["timeline"][1]["applied"][0]["by"], "plant");
   EXPECT_EQ(summary["timeline"][1]["step"], 50) << "the pulse acts from inside step 50";
   EXPECT_EQ(summary["rejected"][0]["reason"], "setpoint number 3 is not in this run");
+  std::filesystem::remove_all(dir);
+}
+
+// The outcome's own incidents follow those added, in summary.json and in events.csv.
+TEST(RunRecorder, TheOutcomesIncidentsFollowTheAddedOnes) {
+  const Scenario s = parse_scenario(kScenario, "r.toml");
+  const auto dir = std::filesystem::temp_directory_path() / "barsim_test_run_recorder_outcome";
+  std::filesystem::remove_all(dir);
+  RunRecorder recorder(s, dir);
+  ClosedLoopSimulation(s).run([&](const StepRecord& r) { recorder.add(r); });
+  recorder.add_incident(RunIncident{20, 0.2, "lost", 2, 0.3, "vehicle 2's agent was lost"});
+  const RunIncident fault{60, 0.6, "fault", 0, 0.0, "cable 1 went slack"};
+  RunOutcome stopped = RunOutcome::stopped("cable 1 went slack");
+  stopped.incidents.push_back(fault);
+  const nlohmann::json summary = recorder.finish(stopped, nlohmann::json::object());
+  const RunOutcome read = outcome_from_json(summary);
+  EXPECT_EQ(read.status, RunStatus::kStopped);
+  ASSERT_EQ(read.incidents.size(), 2u);
+  EXPECT_EQ(read.incidents[0].kind, "lost");
+  EXPECT_EQ(read.incidents[1].message, "cable 1 went slack");
+  std::vector<std::string> kinds;
+  for (const auto& row : csv_rows(dir / "events.csv")) kinds.push_back(row[1]);
+  EXPECT_EQ(std::count(kinds.begin(), kinds.end(), "fault"), 1);
   std::filesystem::remove_all(dir);
 }
 

@@ -196,6 +196,8 @@ TEST(RunSummary, VehiclesIntegratorsAndJson) {
   EXPECT_GT(sum.vehicle[1].min_tension, 0.0);
   const nlohmann::json j = to_json(sum);
   EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(outcome_from_json(j).status, RunStatus::kCompleted);
+  EXPECT_TRUE(j["failed_process"].is_null());
   EXPECT_EQ(j["phases"].size(), 3u);
   EXPECT_EQ(j["phases"][1]["label"], "move");
   EXPECT_TRUE(j["phases"][0].contains("settling_time_s"));

@@ -26,6 +26,10 @@ barsim_add_runtime_test(test_freeze_watch)
 barsim_add_runtime_test(test_run_lobby)
 barsim_add_runtime_test(test_help_page)
 barsim_add_runtime_test(test_command_line)
+barsim_add_runtime_test(test_node_options)
+# Both middlewares' converters in one test.
+barsim_add_runtime_test(test_field_tables)
+target_link_libraries(test_field_tables PRIVATE barsim_cyclone barsim_fastdds)
 
 add_subdirectory(cyclone)
 add_subdirectory(fastdds)

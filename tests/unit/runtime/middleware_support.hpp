@@ -8,8 +8,8 @@
 #include <string>
 #include <thread>
 
-#include "runtime/middleware.hpp"
-#include "runtime/watchdog.hpp"
+#include "runtime/protocol/watchdog.hpp"
+#include "runtime/transport/middleware.hpp"
 
 namespace barsim::dds::test {
 

@@ -1,7 +1,7 @@
 // The plant's admission of commands: each rule rejects with a reason that
 // names the vehicle and the value, and a command that passes every rule is
 // admitted, in lockstep and in realtime.
-#include "runtime/command_admission.hpp"
+#include "runtime/protocol/command_admission.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,15 +1,15 @@
 // The command line's help page and --version: the defaults come from the
 // bound variables, the parser's notation stays out, an option without a
 // default is refused.
-#include "runtime/command_line.hpp"
+#include "runtime/process/command_line.hpp"
 
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 #include <vector>
 
-#include "runtime/messages.hpp"
-#include "runtime/version.hpp"
+#include "runtime/process/version.hpp"
+#include "runtime/protocol/messages.hpp"
 
 namespace barsim::dds {
 namespace {

@@ -1,6 +1,6 @@
 // Events from the wire: numbered once, within the limits every process
 // applies, equal to this process's scenario; a refused event the run needs.
-#include "runtime/event_ledger.hpp"
+#include "runtime/protocol/event_ledger.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "runtime/freeze_watch.hpp"
+#include "runtime/process/freeze_watch.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The help pages' text: an option's sentence with its default, unit or
 // "required"; wrapping; the examples section.
-#include "runtime/help_page.hpp"
+#include "runtime/process/help_page.hpp"
 
 #include <gtest/gtest.h>
 

@@ -14,8 +14,8 @@
 #include <thread>
 #include <vector>
 
-#include "runtime/middleware.hpp"
-#include "runtime/watchdog.hpp"
+#include "runtime/protocol/watchdog.hpp"
+#include "runtime/transport/middleware.hpp"
 #include "tests/unit/runtime/middleware_support.hpp"
 #include "tests/unit/support/random_bits.hpp"
 

@@ -1,6 +1,6 @@
 // Command ages in bounded memory: exact count, mean and maximum, quantiles
 // within a bucket (0.8 %) of the exact ones; and the summary's statistics.
-#include "runtime/latency_histogram.hpp"
+#include "runtime/protocol/latency_histogram.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "runtime/command_statistics.hpp"
+#include "runtime/protocol/command_statistics.hpp"
 
 namespace barsim::dds {
 namespace {

@@ -1,7 +1,7 @@
 // The lifecycle every node shares, with fakes of the node: the statuses and
 // departures drive() gives each way a run ends, and the follow loop's
 // watchdog, shutdown check and pumping.
-#include "runtime/lifecycle.hpp"
+#include "runtime/protocol/lifecycle.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The lockstep gate: state k+1 comes only when both vehicles answered state
 // k, the grant covers k+1 with its disturbances in, and the recorder is
 // close enough; when it does not, the reason names the first thing missing.
-#include "runtime/lockstep_gate.hpp"
+#include "runtime/protocol/lockstep_gate.hpp"
 
 #include <gtest/gtest.h>
 

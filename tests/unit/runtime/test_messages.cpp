@@ -1,13 +1,13 @@
 // barsim's message types: a trajectory row from two samples, a vehicle's
 // description, and the names the recorder writes.
-#include "runtime/messages.hpp"
+#include "runtime/protocol/messages.hpp"
 
 #include <gtest/gtest.h>
 
 #include <limits>
 
 #include "core/model/equilibrium.hpp"
-#include "runtime/vehicle_description.hpp"
+#include "runtime/protocol/vehicle_description.hpp"
 #include "tests/unit/support/test_models.hpp"
 
 namespace barsim::dds {

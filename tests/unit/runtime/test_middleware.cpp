@@ -4,7 +4,7 @@
 // not see each other, readers wake the node's wait or run on the delivery
 // thread, a writer's instances go not-alive when it leaves, acknowledgements
 // are awaited.
-#include "runtime/middleware.hpp"
+#include "runtime/transport/middleware.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "runtime/watchdog.hpp"
+#include "runtime/protocol/watchdog.hpp"
 #include "tests/unit/runtime/middleware_support.hpp"
 
 namespace barsim::dds {

@@ -1,4 +1,4 @@
-#include "runtime/peers.hpp"
+#include "runtime/protocol/peers.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // runtime/realtime: the pacer's absolute deadlines, and the step's scheduling
 // given to a thread: SCHED_FIFO for hard real time (or refused with one message
 // when the privilege is missing), SCHED_BATCH for a lockstep step.
-#include "runtime/realtime.hpp"
+#include "runtime/process/realtime.hpp"
 
 #include <gtest/gtest.h>
 #include <pthread.h>

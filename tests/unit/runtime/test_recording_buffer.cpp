@@ -1,7 +1,7 @@
 // The plant keeps the recording's batches until the recorder confirms them,
 // sends them again when it comes back or when its confirmations stop, and
 // says which rows it could not keep.
-#include "runtime/recording_buffer.hpp"
+#include "runtime/protocol/recording_buffer.hpp"
 
 #include <gtest/gtest.h>
 

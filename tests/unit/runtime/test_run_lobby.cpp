@@ -2,7 +2,7 @@
 // (runtime/run_lobby): a second supervisor of a run id, a second plant or
 // recorder, an agent for a vehicle flown by a live one, a process whose
 // scenario is not the run's.
-#include "runtime/run_lobby.hpp"
+#include "runtime/protocol/run_lobby.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // The seam to the middleware holds: outside the middlewares' folders
-// (runtime/cyclone/, runtime/fastdds/), the IDL and their own tests, no
+// (runtime/transport/cyclone/, runtime/transport/fastdds/), the IDL and their own tests, no
 // source file includes a middleware's headers, calls its API or names a
 // generated type.
 #include <gtest/gtest.h>
@@ -17,8 +17,9 @@ namespace fs = std::filesystem;
 
 bool in_the_middleware(const fs::path& relative) {
   const std::string p = relative.generic_string();
-  return p.starts_with("runtime/cyclone/") || p.starts_with("runtime/fastdds/") || p.starts_with("idl/") ||
-         p.starts_with("tests/unit/runtime/cyclone/") || p.starts_with("tests/unit/runtime/fastdds/");
+  return p.starts_with("runtime/transport/cyclone/") || p.starts_with("runtime/transport/fastdds/") ||
+         p.starts_with("idl/") || p.starts_with("tests/unit/runtime/cyclone/") ||
+         p.starts_with("tests/unit/runtime/fastdds/");
 }
 
 TEST(Seam, NoSourceOutsideTheMiddlewaresNamesOne) {

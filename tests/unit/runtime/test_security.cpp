@@ -1,7 +1,7 @@
 // runtime/security: the roles' topics against the topic list, and where a
 // role's files are. (The documents themselves and the checks of expired,
 // foreign and tampered files run for real in tests/integration/test_security.py.)
-#include "runtime/security.hpp"
+#include "runtime/transport/security.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "runtime/main_support.hpp"
-#include "runtime/topics.hpp"
+#include "runtime/process/main_support.hpp"
+#include "runtime/protocol/topics.hpp"
 
 namespace barsim::dds {
 namespace {

@@ -1,5 +1,5 @@
 // The topic list: names, partitions, and that the docs describe each topic.
-#include "runtime/topics.hpp"
+#include "runtime/protocol/topics.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>

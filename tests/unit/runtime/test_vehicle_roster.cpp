@@ -1,6 +1,6 @@
 // Who flies each vehicle: first come first served, a waiting candidate that
 // takes over a lost vehicle, refusals, and an agent that comes back.
-#include "runtime/vehicle_roster.hpp"
+#include "runtime/protocol/vehicle_roster.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Wall-clock bounds on waits: expiry, what is left, restart, huge bounds.
-#include "runtime/watchdog.hpp"
+#include "runtime/protocol/watchdog.hpp"
 
 #include <gtest/gtest.h>
 

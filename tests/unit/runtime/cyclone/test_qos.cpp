@@ -1,5 +1,5 @@
 // QoS of each delivery kind, read back from Cyclone's QoS objects, and the messages of check().
-#include "runtime/cyclone/qos.hpp"
+#include "runtime/transport/cyclone/qos.hpp"
 
 #include <gtest/gtest.h>
 

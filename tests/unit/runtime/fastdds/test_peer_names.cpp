@@ -1,13 +1,13 @@
 // Initial peers named in a Fast DDS configuration: resolved, or left out
 // when the name does not resolve (yet), as Cyclone treats its <Peers>.
-#include "runtime/fastdds/peer_names.hpp"
+#include "runtime/transport/fastdds/peer_names.hpp"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "runtime/fastdds/entities.hpp"
-#include "runtime/middleware.hpp"
+#include "runtime/transport/fastdds/entities.hpp"
+#include "runtime/transport/middleware.hpp"
 #include "tests/unit/runtime/middleware_support.hpp"
 
 namespace barsim::dds::fastdds {

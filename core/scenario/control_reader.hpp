@@ -1,0 +1,17 @@
+// The [control] table of a scenario file (docs/scenario.md, [control]): the
+// gains, designed or per vehicle, the mass estimates and the saturation.
+#pragma once
+
+#include "core/control/controller_design.hpp"
+#include "core/model/parameters.hpp"
+#include "core/scenario/toml_reader.hpp"
+
+namespace barsim {
+
+/// Reads [control] and refuses, naming the key, gains that do not belong to
+/// the mode, an integral saturation too small to carry what the feedforward
+/// misses (companion eq. 51) and limits whose input bound (companion eqs.
+/// 49-50) lets a thrust vanish.
+ControllerDesign read_control(TomlTable& top, const Model& model);
+
+}  // namespace barsim

@@ -1,0 +1,2 @@
+barsim_add_unit_test(test_agent_logic)
+target_link_libraries(test_agent_logic PRIVATE barsim_kit)

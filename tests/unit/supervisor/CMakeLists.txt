@@ -1,0 +1,2 @@
+barsim_add_unit_test(test_supervisor_logic)
+target_link_libraries(test_supervisor_logic PRIVATE barsim_supervisor_logic)
