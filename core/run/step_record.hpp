@@ -10,6 +10,7 @@
 #include "core/control/vehicle_controller.hpp"
 #include "core/model/parameters.hpp"
 #include "core/model/state.hpp"
+#include "core/sim/cable_events.hpp"
 
 namespace barsim {
 
@@ -20,6 +21,9 @@ struct StepRecord {
   std::array<VehicleCommand, kVehicles> command;
   std::array<double, kVehicles> tension{};  ///< at t_k under the thrust of the previous step [N]
   double residual = 0.0;                    ///< constraint_residual(x)
+  /// The cables' modes at t_k and what happened to them in the step that
+  /// ended at t_k (none at k = 0).
+  CableStep cables;
 };
 
 /// A process applied an event (a setpoint, a disturbance pulse) at a step.

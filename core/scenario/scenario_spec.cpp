@@ -21,6 +21,7 @@ PlantSettings SimulationSettings::plant() const {
   PlantSettings p;
   p.step = control_period;
   p.substeps = substeps;
+  p.cables = cables;
   return p;
 }
 

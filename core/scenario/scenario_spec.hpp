@@ -23,6 +23,7 @@ struct SimulationSettings {
   int substeps = 1;              ///< RK4 sub-steps per control period
   double duration = 20.0;        ///< [s]
   int record_every = 1;          ///< write every n-th step to trajectory.csv
+  CableSettings cables;          ///< [cables]: hybrid (slack and snap) or rigid, restitution
   std::int64_t steps() const;    ///< number of control periods in the run
   PlantSettings plant() const;
 };

@@ -9,6 +9,7 @@
 
 #include "core/model/dynamics.hpp"
 #include "core/model/parameters.hpp"
+#include "core/sim/cable_events.hpp"
 #include "core/sim/projection.hpp"
 
 namespace barsim {
@@ -17,12 +18,14 @@ struct PlantSettings {
   double step = 0.01;  ///< h [s], the sample period of the closed loop
   int substeps = 1;    ///< RK4 sub-steps per step (each followed by a projection)
   ProjectionSettings projection;
+  CableSettings cables;
 };
 
 /// What one step saw, for fault detection and statistics.
 struct StepDiagnostics {
   std::array<double, kVehicles> min_tension{};  ///< smallest tension over the RK4 stages [N]
   int projection_iterations = 0;                ///< largest number of position iterations used
+  CableStep cables;                             ///< the cables' modes at the step's end, their impulses and events
 };
 
 class Plant {
