@@ -46,6 +46,9 @@ class Plant {
   /// step; before the first step the vehicles are taken to hold u* (eq. 24).
   std::array<double, kVehicles> tensions() const;
   double residual() const;
+  /// The cables' modes now and what happened to them in the last step
+  /// (before the first step: the initial modes, no events).
+  const CableStep& cables() const { return diagnostics_.cables; }
 
  private:
   void rk4(double dt, const Loads& loads);
