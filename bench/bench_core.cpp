@@ -1,5 +1,5 @@
-// Speed of the core on the experiment scenario: one plant step, one
-// controller step, one closed-loop step (plant + both controllers + the
+// Speed of the core on the experiment scenario: one plant step (taut, with
+// one or both cables slack, and with a snap), one controller step, one closed-loop step (plant + both controllers + the
 // timeline), one full stability analysis, the rows of trajectory.csv, and
 // the points of a stability map (barsim map).
 // Target: at least 500,000 closed-loop steps per second on one core in
@@ -31,6 +31,54 @@ void BM_PlantStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_PlantStep);
+
+/// The experiment's bar hanging level at its start, each vehicle at `extent`
+/// of its cable length above its attachment point (< 1: slack).
+MechanicalState hanging(const Model& model, double extent1, double extent2) {
+  MechanicalState x = initial_state(experiment()).x;
+  const double extent[kVehicles] = {extent1, extent2};
+  for (int i = 0; i < kVehicles; ++i) {
+    x.p_vehicle(i) = x.p() + model.d(i) * x.n() + extent[i] * model.l(i) * Vector3::UnitZ();
+  }
+  return x;
+}
+
+void BM_PlantStepSlack(benchmark::State& state) {
+  // range(0): how many cables are slack (1: vehicle 1's; 2: both, the bar ballistic).
+  const Scenario& s = experiment();
+  const MechanicalState start = hanging(s.model, 0.5, state.range(0) == 2 ? 0.5 : 1.0);
+  Loads loads;
+  for (int i = 0; i < kVehicles; ++i) loads.vehicle_force[i] = equilibrium_input(s.model, i);
+  loads.vehicle_force[0] = s.model.m_vehicle(0) * s.model.g() * Vector3::UnitZ();
+  const Plant initial(s.model, s.simulation.plant(), start);
+  Plant plant = initial;
+  std::int64_t k = 0;
+  for (auto _ : state) {
+    if (++k % 50 == 0) plant = initial;  // well before any snap
+    benchmark::DoNotOptimize(plant.step(loads));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PlantStepSlack)->Arg(1)->Arg(2);
+
+void BM_PlantStepSnap(benchmark::State& state) {
+  // A step in which vehicle 1's slack cable snaps taut (located, impulse,
+  // modes), from the same state each time.
+  const Scenario& s = experiment();
+  MechanicalState start = hanging(s.model, 0.999, 1.0);
+  start.v_vehicle(0) = Vector3(0.0, 0.0, 0.2);  // reaches its length 1.45 mm away: within the 10 ms step
+  Loads loads;
+  for (int i = 0; i < kVehicles; ++i) loads.vehicle_force[i] = equilibrium_input(s.model, i);
+  const Plant initial(s.model, s.simulation.plant(), start);
+  std::int64_t snaps = 0;
+  for (auto _ : state) {
+    Plant plant = initial;
+    snaps += plant.step(loads).cables.event_count;
+  }
+  if (snaps < static_cast<std::int64_t>(state.iterations())) state.SkipWithError("the step had no snap");
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PlantStepSnap);
 
 void BM_ControllerStep(benchmark::State& state) {
   const Scenario& s = experiment();

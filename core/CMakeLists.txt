@@ -26,7 +26,10 @@ add_library(barsim_core
   analysis/stability_report.cpp
   sim/event_limits.cpp
   sim/physics_check.cpp
+  sim/cable_impact.cpp
+  sim/cable_lcp.cpp
   sim/plant.cpp
+  sim/plant_cables.cpp
   sim/projection.cpp
   sim/timeline.cpp
   scenario/bar_reader.cpp

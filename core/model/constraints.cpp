@@ -39,10 +39,14 @@ ConstraintJacobian constraint_jacobian(const Model& model, const SystemState& z)
   return D;
 }
 
-double constraint_residual(const Model& model, const MechanicalState& x) {
+double constraint_residual(const Model& model, const MechanicalState& x, const CableModes& taut) {
   double worst = std::max(std::abs(x.n().norm() - 1.0), std::abs(x.n().dot(x.w())));
   for (int i = 0; i < kVehicles; ++i) {
     const Vector3 e = cable_vector(model, x, i);
+    if (!taut[i]) {
+      worst = std::max(worst, e.norm() - model.l(i));
+      continue;
+    }
     worst = std::max(worst, std::abs(e.norm() - model.l(i)));
     worst = std::max(worst, std::abs(e.dot(cable_relative_velocity(model, x, i))) / model.l(i));
   }

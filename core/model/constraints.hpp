@@ -45,8 +45,10 @@ ConstraintVector<S> constraints(const Model& model, const SystemStateT<S>& z) {
 /// f'(z) in R^{8x32}, analytic.
 ConstraintJacobian constraint_jacobian(const Model& model, const SystemState& z);
 
-/// Largest violation of the 6 mechanical constraints in physical units:
-/// |n| - 1, n'w [rad/s], |e_i| - l_i [m], e_i' rho_i / l_i [m/s].
-double constraint_residual(const Model& model, const MechanicalState& x);
+/// Largest violation of the mechanical constraints that hold in the cables'
+/// mode, in physical units: |n| - 1, n'w [rad/s] and, for each taut cable,
+/// |e_i| - l_i [m], e_i' rho_i / l_i [m/s]; for a slack cable, how far its
+/// vehicle is beyond its length, max(0, |e_i| - l_i) [m].
+double constraint_residual(const Model& model, const MechanicalState& x, const CableModes& taut = kBothTaut);
 
 }  // namespace barsim

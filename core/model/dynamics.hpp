@@ -1,7 +1,7 @@
-// Newton-Euler dynamics of the bar and the two point-mass vehicles on rigid
+// Newton-Euler dynamics of the bar and the two point-mass vehicles on their
 // cables (paper eq. 5 Z_k, Z_d; companion eqs. 4, 10) and the cable tensions
-// that keep the state on the constraint manifold (companion eq. 13,
-// generalised to external disturbance loads).
+// that keep the taut cables at their lengths (companion eq. 13, generalised
+// to external disturbance loads and to a slack cable, which pulls with 0).
 #pragma once
 
 #include <array>
@@ -24,13 +24,20 @@ struct LoadsT {
 };
 using Loads = LoadsT<double>;
 
-/// Cable tensions T_1, T_2 [N] (companion eq. 13): the unique values for
-/// which the second time derivative of both cable-length constraints
-/// vanishes. With zero disturbances this is eq. 13 with u_i replaced by the
-/// thrust u_bar_i (errata E2); disturbances enter the right-hand side the same
+/// The linear system M(z_p) T = b of companion eq. 13 whose solution T holds
+/// both cable lengths: (M T - b)_i / m is the second time derivative of
+/// cable i's length when the cables pull with T (>= 0: not lengthening). M is
+/// symmetric positive definite. With zero disturbances b is eq. 13c with u_i
+/// replaced by the thrust u_bar_i (errata E2); disturbances enter b the same
 /// way the thrust and the bar's own motion do.
 template <typename S>
-std::array<S, kVehicles> cable_tensions(const Model& model, const MechanicalStateT<S>& x, const LoadsT<S>& loads) {
+struct CableSystemT {
+  S M[kVehicles][kVehicles];
+  std::array<S, kVehicles> b;
+};
+
+template <typename S>
+CableSystemT<S> cable_system(const Model& model, const MechanicalStateT<S>& x, const LoadsT<S>& loads) {
   const S m(model.m());
   const S J(model.J());
   const Vec3<S> n = x.n();
@@ -39,34 +46,54 @@ std::array<S, kVehicles> cable_tensions(const Model& model, const MechanicalStat
   const Vec3<S> torque_arm = cross<S>(loads.bar_torque, n);
   std::array<Vec3<S>, kVehicles> n_cable;  // n_i = (p_i - (p + d_i n)) / l_i, eq. 9a
   std::array<Vec3<S>, kVehicles> a;        // S(n) n_i
-  std::array<S, kVehicles> rhs;            // T(z) of eq. 13c, plus disturbances
+  CableSystemT<S> system;
   for (int i = 0; i < kVehicles; ++i) {
     n_cable[i] = -cable_vector(model, x, i) / S(model.l(i));
     a[i] = cross<S>(n, n_cable[i]);
     const Vec3<S> rho = cable_relative_velocity(model, x, i);
     const S d(model.d(i));
-    rhs[i] = m / S(model.m_vehicle(i)) * dot(n_cable[i], loads.vehicle_force[i]) + m * dot(rho, rho) / S(model.l(i)) -
-             m * d * dot(n_cable[i], w_w_n) - dot(n_cable[i], loads.bar_force) -
-             m * d / J * dot(n_cable[i], torque_arm);
+    system.b[i] = m / S(model.m_vehicle(i)) * dot(n_cable[i], loads.vehicle_force[i]) +
+                  m * dot(rho, rho) / S(model.l(i)) - m * d * dot(n_cable[i], w_w_n) -
+                  dot(n_cable[i], loads.bar_force) - m * d / J * dot(n_cable[i], torque_arm);
   }
   // M(z_p) of eq. 13b.
-  S M[kVehicles][kVehicles];
   for (int i = 0; i < kVehicles; ++i) {
     for (int j = 0; j < kVehicles; ++j) {
-      M[i][j] = dot(n_cable[i], n_cable[j]) + m * S(model.d(i) * model.d(j)) / J * dot(a[i], a[j]);
+      system.M[i][j] = dot(n_cable[i], n_cable[j]) + m * S(model.d(i) * model.d(j)) / J * dot(a[i], a[j]);
     }
-    M[i][i] += m / S(model.m_vehicle(i)) * dot(n_cable[i], n_cable[i]);
+    system.M[i][i] += m / S(model.m_vehicle(i)) * dot(n_cable[i], n_cable[i]);
   }
-  const S det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
-  return {(M[1][1] * rhs[0] - M[0][1] * rhs[1]) / det, (M[0][0] * rhs[1] - M[1][0] * rhs[0]) / det};
+  return system;
+}
+
+/// Cable tensions T_1, T_2 [N] (companion eq. 13) with the given cables taut:
+/// the unique values for which the second time derivative of each taut
+/// cable's length vanishes; a slack cable pulls with 0. Both taut: eq. 13
+/// solved by Cramer's rule; one taut: its row alone, M_ii T_i = b_i.
+template <typename S>
+std::array<S, kVehicles> cable_tensions(const Model& model, const MechanicalStateT<S>& x, const LoadsT<S>& loads,
+                                        const CableModes& taut = kBothTaut) {
+  if (!taut[0] && !taut[1]) return {S(0), S(0)};
+  const CableSystemT<S> c = cable_system(model, x, loads);
+  if (taut[0] && taut[1]) {
+    const S det = c.M[0][0] * c.M[1][1] - c.M[0][1] * c.M[1][0];
+    return {(c.M[1][1] * c.b[0] - c.M[0][1] * c.b[1]) / det, (c.M[0][0] * c.b[1] - c.M[1][0] * c.b[0]) / det};
+  }
+  const int i = taut[0] ? 0 : 1;
+  std::array<S, kVehicles> T{S(0), S(0)};
+  T[i] = c.b[i] / c.M[i][i];
+  return T;
 }
 
 /// Time derivative of the mechanical state (kinematics Z_k and dynamics Z_d
-/// of paper eq. 5) under the given loads. Writes the tensions if asked.
+/// of paper eq. 5) under the given loads, with only the taut cables'
+/// constraints: a slack cable's vehicle flies on its own forces, and a bar
+/// with both cables slack flies ballistically. Writes the tensions if asked.
 template <typename S>
 MechanicalStateT<S> mechanical_derivative(const Model& model, const MechanicalStateT<S>& x, const LoadsT<S>& loads,
-                                          std::array<S, kVehicles>* tensions_out = nullptr) {
-  const std::array<S, kVehicles> T = cable_tensions(model, x, loads);
+                                          std::array<S, kVehicles>* tensions_out = nullptr,
+                                          const CableModes& taut = kBothTaut) {
+  const std::array<S, kVehicles> T = cable_tensions(model, x, loads, taut);
   if (tensions_out != nullptr) *tensions_out = T;
   const S m(model.m());
   const S J(model.J());
@@ -79,11 +106,15 @@ MechanicalStateT<S> mechanical_derivative(const Model& model, const MechanicalSt
   Vec3<S> force_bar = loads.bar_force;
   Vec3<S> torque_bar = loads.bar_torque - n * dot(n, loads.bar_torque) / dot(n, n);
   for (int i = 0; i < kVehicles; ++i) {
+    dx.p_vehicle(i) = x.v_vehicle(i);
+    if (!taut[i]) {
+      dx.v_vehicle(i) = loads.vehicle_force[i] / S(model.m_vehicle(i)) + g_W;
+      continue;
+    }
     const Vec3<S> n_i = -cable_vector(model, x, i) / S(model.l(i));
     const Vec3<S> tension_i = T[i] * n_i;  // T_i of eq. 9b
     force_bar += tension_i;
     torque_bar += S(model.d(i)) * cross<S>(n, tension_i);
-    dx.p_vehicle(i) = x.v_vehicle(i);
     dx.v_vehicle(i) = (loads.vehicle_force[i] - tension_i) / S(model.m_vehicle(i)) + g_W;
   }
   dx.v() = force_bar / m + g_W;

@@ -12,6 +12,10 @@ namespace barsim {
 /// kVehicles; where it names one, it says 1 or 2 (an id) or 0 or 1 (an index).
 inline constexpr int kVehicles = 2;
 
+/// Which cables are taut (true) or slack (false), by vehicle index.
+using CableModes = std::array<bool, kVehicles>;
+inline constexpr CableModes kBothTaut{true, true};
+
 /// One vehicle and its cable. Vehicle j of the paper has id j (1 or 2).
 struct VehicleParameters {
   int id = 0;

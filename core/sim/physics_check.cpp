@@ -1,6 +1,7 @@
-// When the model stops describing the world: a slack cable (a tension at or
-// below zero) or a state that is not finite or has run away: no equation (the
-// tensions it reads are those of companion eq. 13, from core/model).
+// When the model stops describing the world: with rigid cables a slack cable
+// (a tension at or below zero), with hybrid ones cables that chatter, and a
+// state that is not finite or has run away: no equation (the tensions it
+// reads are those of companion eq. 13, from core/model).
 
 #include "core/sim/physics_check.hpp"
 
@@ -17,12 +18,18 @@ std::optional<PhysicsFault> check_physics(const MechanicalState& x, const StepDi
       return PhysicsFault{t, fmt::format("T{}", i + 1), tension,
                           fmt::format("cable {}'s tension became non-finite in the step to t = {:.3f} s", i + 1, t)};
     }
-    if (tension <= 0.0) {
+    if (step.slack_is_fault && tension <= 0.0) {
       return PhysicsFault{t, fmt::format("T{}", i + 1), tension,
                           fmt::format("cable {} went slack in the step to t = {:.3f} s (tension {:.4g} N): the "
                                       "rigid-cable model no longer holds",
                                       i + 1, t, tension)};
     }
+  }
+  if (step.cables_chatter) {
+    return PhysicsFault{t, "cable events", static_cast<double>(step.cables.event_count),
+                        fmt::format("the cables chatter: more than {} slack and snap events in the step to t = {:.3f} "
+                                    "s (lower [cables] restitution, or raise min_rebound_speed)",
+                                    kMaxCableEvents, t)};
   }
   if (!x.x.allFinite()) {
     return PhysicsFault{t, "state", std::numeric_limits<double>::quiet_NaN(),

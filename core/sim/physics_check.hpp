@@ -1,6 +1,7 @@
-// When the model stops describing the world: a cable whose tension reaches
-// zero (slack: the rigid-link model of the paper no longer holds) or a
-// state that is no longer finite or has run away. The in-process loop and
+// When the model stops describing the world: with rigid cables, a cable
+// whose tension reaches zero (slack: the rigid-link model of the paper no
+// longer holds); with hybrid cables, more switching events in a step than it
+// can hold; a state that is no longer finite or has run away. The in-process loop and
 // the plant node stop the run on the first such fault.
 #pragma once
 

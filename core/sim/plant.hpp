@@ -1,7 +1,10 @@
 // The physical world as a stepper: bar, two point-mass vehicles, cables,
 // gravity and applied loads. It knows nothing of controllers: per step it
 // receives the vehicles' forces (held over the step), integrates with RK4 and
-// projects back onto the constraint manifold.
+// projects back onto the constraint manifold of the cables' mode. With
+// hybrid cables it locates each switching event inside the step (a taut
+// cable's tension crossing zero, a slack cable reaching its length),
+// restarts the integration there, and still ends the step on the grid.
 #pragma once
 
 #include <array>
@@ -26,12 +29,15 @@ struct StepDiagnostics {
   std::array<double, kVehicles> min_tension{};  ///< smallest tension over the RK4 stages [N]
   int projection_iterations = 0;                ///< largest number of position iterations used
   CableStep cables;                             ///< the cables' modes at the step's end, their impulses and events
+  bool slack_is_fault = false;                  ///< rigid cables: a tension at or below zero ends the run
+  bool cables_chatter = false;  ///< more switching events in the step than it can hold (kMaxCableEvents)
 };
 
 class Plant {
  public:
-  /// The model must outlive the plant. The initial state is projected onto
-  /// the manifold.
+  /// The model must outlive the plant. A cable is slack at the start when
+  /// hybrid and its vehicle is inside its sphere (|e_i| < l_i); the initial
+  /// state is projected onto the manifold of that mode.
   Plant(const Model& model, const PlantSettings& settings, const MechanicalState& initial);
 
   /// Advance from t_k to t_{k+1} with the loads held.
@@ -43,7 +49,8 @@ class Plant {
   double time() const { return static_cast<double>(k_) * settings_.step; }
   const PlantSettings& settings() const { return settings_; }
   /// Tensions at the current state under the loads held over the previous
-  /// step; before the first step the vehicles are taken to hold u* (eq. 24).
+  /// step (0 for a slack cable); before the first step the vehicles are
+  /// taken to hold u* (eq. 24).
   std::array<double, kVehicles> tensions() const;
   double residual() const;
   /// The cables' modes now and what happened to them in the last step
@@ -51,11 +58,31 @@ class Plant {
   const CableStep& cables() const { return diagnostics_.cables; }
 
  private:
-  void rk4(double dt, const Loads& loads);
+  /// RK4 from x over dt in the current mode; stage_tension (if given) gets
+  /// the smallest tension over its stages, first_tension the stage-1 ones.
+  MechanicalState advanced(const MechanicalState& x, double dt, const Loads& loads,
+                           std::array<double, kVehicles>* stage_tension,
+                           std::array<double, kVehicles>* first_tension = nullptr) const;
+  void project(const CableModes& lengths_held);
+  void note_tensions(const std::array<double, kVehicles>& stage_tension);
+  // Hybrid cables (plant_cables.cpp).
+  void hybrid_substep(double t0, double dt, const Loads& loads);
+  bool switch_at_start(double t, const Loads& loads, const std::array<double, kVehicles>& tension);
+  struct Crossing {
+    double tau;
+    int cable;
+  };
+  Crossing first_crossing(const MechanicalState& trial, double rest, const Loads& loads) const;
+  void go_slack(double t, int cable, const Loads& loads);
+  void snap(double t, int cable, const Loads& loads);
+  void settle_modes(double t, const CableModes& candidates, const Loads& loads);
+  void record(const CableEvent& event);
+  double length_excess(const MechanicalState& x, int i) const;
 
   const Model* model_;
   PlantSettings settings_;
   MechanicalState x_;
+  CableModes taut_ = kBothTaut;
   std::int64_t k_ = 0;
   Loads previous_loads_;
   StepDiagnostics diagnostics_;

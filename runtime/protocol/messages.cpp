@@ -43,7 +43,7 @@ const char* clock_name(ClockMode clock) { return clock == ClockMode::kLockstep ?
 
 StepRecord step_record(const PlantSample& state, const PlantSample& next) {
   return StepRecord{state.step,    state.t,       state.x, {next.held[0].command, next.held[1].command},
-                    state.tension, state.residual};
+                    state.tension, state.residual, {}};
 }
 
 const char* incident_name(IncidentKind kind) {

@@ -22,9 +22,11 @@ MechanicalState hovering() {
   return x;
 }
 
+/// A step of a plant with rigid cables, with these smallest tensions.
 StepDiagnostics taut(double t1 = 20.0, double t2 = 25.0) {
   StepDiagnostics d;
   d.min_tension = {t1, t2};
+  d.slack_is_fault = true;
   return d;
 }
 
@@ -46,6 +48,19 @@ TEST(PhysicsCheck, ASlackCableNamesTheCableTheTimeAndTheTension) {
     EXPECT_THAT(fault->message, HasSubstr("rigid-cable model no longer holds"));
   }
   EXPECT_EQ(check_physics(hovering(), taut(-1.0, 5.0), 1.0)->quantity, "T1");
+}
+
+TEST(PhysicsCheck, HybridCablesMayGoSlackButNotChatter) {
+  StepDiagnostics hybrid = taut(0.0, 12.0);
+  hybrid.slack_is_fault = false;
+  EXPECT_FALSE(check_physics(hovering(), hybrid, 1.0));
+  hybrid.cables_chatter = true;
+  hybrid.cables.event_count = kMaxCableEvents;
+  const auto fault = check_physics(hovering(), hybrid, 1.25);
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->quantity, "cable events");
+  EXPECT_THAT(fault->message, HasSubstr("the cables chatter: more than 8 slack and snap events in the step to t = "
+                                        "1.250 s"));
 }
 
 TEST(PhysicsCheck, ANonFiniteTensionOrStateStops) {

@@ -28,7 +28,9 @@ Loads weightless(const Model& m) {
 TEST(Plant, FreeFlightConservesEnergyAndMomentumOverAMillionSteps) {
   std::mt19937 rng(161);
   const Model model = test::experiment_model();
-  Plant plant(model, PlantSettings{}, test::random_manifold_mechanical(model, rng));
+  PlantSettings rigid;  // the constrained system's invariants: no cable may go slack
+  rigid.cables.model = CableModel::kRigid;
+  Plant plant(model, rigid, test::random_manifold_mechanical(model, rng));
   const Loads loads = weightless(model);
   const double E0 = kinetic_energy(model, plant.state());
   const Vector3 P0 = momentum(model, plant.state());
