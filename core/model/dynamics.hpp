@@ -106,15 +106,12 @@ MechanicalStateT<S> mechanical_derivative(const Model& model, const MechanicalSt
   Vec3<S> force_bar = loads.bar_force;
   Vec3<S> torque_bar = loads.bar_torque - n * dot(n, loads.bar_torque) / dot(n, n);
   for (int i = 0; i < kVehicles; ++i) {
-    dx.p_vehicle(i) = x.v_vehicle(i);
-    if (!taut[i]) {
-      dx.v_vehicle(i) = loads.vehicle_force[i] / S(model.m_vehicle(i)) + g_W;
-      continue;
-    }
+    // A slack cable's T_i is 0: its vehicle flies on its own forces.
     const Vec3<S> n_i = -cable_vector(model, x, i) / S(model.l(i));
     const Vec3<S> tension_i = T[i] * n_i;  // T_i of eq. 9b
     force_bar += tension_i;
     torque_bar += S(model.d(i)) * cross<S>(n, tension_i);
+    dx.p_vehicle(i) = x.v_vehicle(i);
     dx.v_vehicle(i) = (loads.vehicle_force[i] - tension_i) / S(model.m_vehicle(i)) + g_W;
   }
   dx.v() = force_bar / m + g_W;

@@ -43,15 +43,19 @@ Plant::Plant(const Model& model, const PlantSettings& settings, const Mechanical
 }
 
 const StepDiagnostics& Plant::step(const Loads& loads) {
-  diagnostics_ = StepDiagnostics{};
+  // Field by field: the events' slots past event_count are never read.
   diagnostics_.min_tension.fill(std::numeric_limits<double>::infinity());
+  diagnostics_.projection_iterations = 0;
+  diagnostics_.cables.impulse = {};
+  diagnostics_.cables.event_count = 0;
   diagnostics_.slack_is_fault = settings_.cables.model == CableModel::kRigid;
+  diagnostics_.cables_chatter = false;
   const double dt = settings_.step / settings_.substeps;
   for (int s = 0; s < settings_.substeps; ++s) {
     if (diagnostics_.slack_is_fault) {
-      std::array<double, kVehicles> stage_tension{};
-      x_ = advanced(x_, dt, loads, &stage_tension);
-      note_tensions(stage_tension);
+      StageTensions stages;
+      x_ = advanced(x_, dt, loads, &stages);
+      note_tensions(stages);
       project(taut_);
     } else {
       hybrid_substep(time() + s * dt, dt, loads);
@@ -63,18 +67,19 @@ const StepDiagnostics& Plant::step(const Loads& loads) {
   return diagnostics_;
 }
 
-MechanicalState Plant::advanced(const MechanicalState& x, double dt, const Loads& loads,
-                                std::array<double, kVehicles>* stage_tension,
-                                std::array<double, kVehicles>* first_tension) const {
+MechanicalState Plant::advanced(const MechanicalState& x, double dt, const Loads& loads, StageTensions* stages) const {
   std::array<double, kVehicles> T{};
-  int stage = 0;
+  bool first = true;
   const auto derivative = [&](const MechanicalState& y) {
     MechanicalState dy = mechanical_derivative(*model_, y, loads, &T, taut_);
-    if (stage == 0 && first_tension != nullptr) *first_tension = T;
-    if (stage_tension != nullptr) {
-      for (int i = 0; i < kVehicles; ++i) (*stage_tension)[i] = stage == 0 ? T[i] : std::min((*stage_tension)[i], T[i]);
+    if (stages != nullptr) {
+      if (first) stages->first = stages->min = stages->max = T;
+      for (int i = 0; i < kVehicles; ++i) {
+        stages->min[i] = std::min(stages->min[i], T[i]);
+        stages->max[i] = std::max(stages->max[i], T[i]);
+      }
     }
-    ++stage;
+    first = false;
     return dy;
   };
   const MechanicalState k1 = derivative(x);
@@ -90,10 +95,9 @@ void Plant::project(const CableModes& lengths_held) {
   project_velocities(*model_, x_, taut_);
 }
 
-void Plant::note_tensions(const std::array<double, kVehicles>& stage_tension) {
-  for (int i = 0; i < kVehicles; ++i) {
-    diagnostics_.min_tension[i] = std::min(diagnostics_.min_tension[i], stage_tension[i]);
-  }
+void Plant::note_tensions(const StageTensions& stages) {
+  for (int i = 0; i < kVehicles; ++i)
+    diagnostics_.min_tension[i] = std::min(diagnostics_.min_tension[i], stages.min[i]);
 }
 
 std::array<double, kVehicles> Plant::tensions() const { return cable_tensions(*model_, x_, previous_loads_, taut_); }

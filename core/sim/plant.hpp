@@ -57,14 +57,18 @@ class Plant {
   /// (before the first step: the initial modes, no events).
   const CableStep& cables() const { return diagnostics_.cables; }
 
+  /// The tensions an RK4 step saw at its four stages.
+  struct StageTensions {
+    std::array<double, kVehicles> first{};  ///< at its start
+    std::array<double, kVehicles> min{};
+    std::array<double, kVehicles> max{};
+  };
+
  private:
-  /// RK4 from x over dt in the current mode; stage_tension (if given) gets
-  /// the smallest tension over its stages, first_tension the stage-1 ones.
-  MechanicalState advanced(const MechanicalState& x, double dt, const Loads& loads,
-                           std::array<double, kVehicles>* stage_tension,
-                           std::array<double, kVehicles>* first_tension = nullptr) const;
+  /// RK4 from x over dt in the current mode; writes its stages' tensions if asked.
+  MechanicalState advanced(const MechanicalState& x, double dt, const Loads& loads, StageTensions* stages) const;
   void project(const CableModes& lengths_held);
-  void note_tensions(const std::array<double, kVehicles>& stage_tension);
+  void note_tensions(const StageTensions& stages);
   // Hybrid cables (plant_cables.cpp).
   void hybrid_substep(double t0, double dt, const Loads& loads);
   bool switch_at_start(double t, const Loads& loads, const std::array<double, kVehicles>& tension);
@@ -72,7 +76,8 @@ class Plant {
     double tau;
     int cable;
   };
-  Crossing first_crossing(const MechanicalState& trial, double rest, const Loads& loads) const;
+  Crossing first_crossing(const MechanicalState& trial, double rest, const Loads& loads,
+                          const StageTensions& stages) const;
   void go_slack(double t, int cable, const Loads& loads);
   void snap(double t, int cable, const Loads& loads);
   void settle_modes(double t, const CableModes& candidates, const Loads& loads);

@@ -35,6 +35,14 @@ constexpr double kHeldSpeed = 1e-9;
 /// chattering and finishes the substep without them.
 constexpr int kMaxSwitches = 4 * kMaxCableEvents;
 
+/// A taut cable whose tension over the RK4 stages stays above twice its
+/// spread over them cannot be negative at the step's end (the last stage is
+/// the end state to O(dt^2)): the screen that spares the taut steps one
+/// tension solve each.
+bool clear_of_zero(const Plant::StageTensions& stages, int i) {
+  return stages.min[i] > 2.0 * (stages.max[i] - stages.min[i]);
+}
+
 }  // namespace
 
 void Plant::hybrid_substep(double t0, double dt, const Loads& loads) {
@@ -42,22 +50,21 @@ void Plant::hybrid_substep(double t0, double dt, const Loads& loads) {
   bool decided = false;  // the modes were chosen at the current instant
   for (int round = 0; round < kMaxSwitches; ++round) {
     const double rest = dt - done;
-    std::array<double, kVehicles> stage_tension{};
-    std::array<double, kVehicles> first_tension{};
-    const MechanicalState trial = advanced(x_, rest, loads, &stage_tension, &first_tension);
-    if (!decided && switch_at_start(t0 + done, loads, first_tension)) {
+    StageTensions stages;
+    const MechanicalState trial = advanced(x_, rest, loads, &stages);
+    if (!decided && switch_at_start(t0 + done, loads, stages.first)) {
       decided = true;
       continue;
     }
-    const Crossing crossing = first_crossing(trial, rest, loads);
+    const Crossing crossing = first_crossing(trial, rest, loads, stages);
     if (crossing.cable < 0) {
       x_ = trial;
-      note_tensions(stage_tension);
+      note_tensions(stages);
       project(taut_);
       return;
     }
-    x_ = advanced(x_, crossing.tau, loads, &stage_tension);
-    note_tensions(stage_tension);
+    x_ = advanced(x_, crossing.tau, loads, &stages);
+    note_tensions(stages);
     done += crossing.tau;
     if (taut_[crossing.cable]) {
       go_slack(t0 + done, crossing.cable, loads);
@@ -84,7 +91,8 @@ double Plant::length_excess(const MechanicalState& x, int i) const {
   return cable_vector(*model_, x, i).norm() - model_->l(i) * (1.0 + kLengthMargin);
 }
 
-Plant::Crossing Plant::first_crossing(const MechanicalState& trial, double rest, const Loads& loads) const {
+Plant::Crossing Plant::first_crossing(const MechanicalState& trial, double rest, const Loads& loads,
+                                      const StageTensions& stages) const {
   // Event functions, < 0 before the event: -T_i for a taut cable, the
   // chord's excess over its length for a slack one.
   const auto event = [&](const MechanicalState& y, int i) {
@@ -92,6 +100,7 @@ Plant::Crossing Plant::first_crossing(const MechanicalState& trial, double rest,
   };
   Crossing first{std::numeric_limits<double>::infinity(), -1};
   for (int i = 0; i < kVehicles; ++i) {
+    if (taut_[i] && clear_of_zero(stages, i)) continue;
     const double at_end = event(trial, i);
     if (!(at_end >= 0.0)) continue;
     const double at_start = event(x_, i);
