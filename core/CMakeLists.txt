@@ -40,6 +40,7 @@ add_library(barsim_core
   scenario/timeline_reader.cpp
   scenario/toml_reader.cpp
   scenario/verdict_settings.cpp
+  run/cable_summary.cpp
   run/closed_loop.cpp
   run/run_outcome.cpp
   run/run_recorder.cpp

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
               Check::positive())
       .unit(barsim::dds::Unit::seconds())
       .option("--recording-buffer", plant.recording_buffer,
-              "How many states to keep for a recorder until it confirms them, 256 to 16777216 (about 0.5 kB each)",
+              "How many states to keep for a recorder until it confirms them, 256 to 16777216 (about 0.9 kB each)",
               Check::range(256, 1 << 24))
       .choice("--on-vehicle-loss", plant.on_vehicle_loss, {{"hold", LossPolicy::kHold}, {"abort", LossPolicy::kAbort}},
               "Realtime: hold a lost vehicle's last command and accept a rejoining agent, or abort the run");

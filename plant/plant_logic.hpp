@@ -45,7 +45,7 @@ struct PlantOptions {
   /// A command whose thrust exceeds this times the vehicle's and the bar's
   /// weight is implausible and rejected.
   double max_thrust_factor = 10.0;
-  /// States kept for a recorder that has not confirmed them yet (about 0.5 kB
+  /// States kept for a recorder that has not confirmed them yet (about 0.9 kB
   /// each). Lockstep never runs more than half of them ahead of the recorder.
   std::size_t recording_buffer = 16384;
 };

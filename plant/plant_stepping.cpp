@@ -199,6 +199,7 @@ dds::PlantSample PlantLogic::sample(std::int64_t k, const std::array<dds::HeldCo
   s.held = held;
   s.rejected_commands = rejected_commands_;
   s.flags = flags;
+  s.cables = plant_.cables();
   return s;
 }
 

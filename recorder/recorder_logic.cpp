@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <stdexcept>
 
+#include "runtime/protocol/cable_check.hpp"
 #include "runtime/protocol/vehicle_description.hpp"
 #include "runtime/protocol/watchdog.hpp"
 
@@ -20,6 +22,11 @@ RecorderLogic::RecorderLogic(const Scenario& scenario, RunFacts facts, RecorderT
 void RecorderLogic::on_states(const dds::StateBatch& batch) {
   if (!first_state_at_) first_state_at_ = std::chrono::steady_clock::now();
   for (const dds::PlantSample& state : batch.states) {
+    // Its cables go into the recording as they came: a state whose cable
+    // fields no plant could send fails the recording (the wire is not trusted).
+    if (const auto problem = dds::cable_problem(state.cables)) {
+      throw std::runtime_error(fmt::format("refused the plant's state {}: {}", state.step, *problem));
+    }
     if ((state.flags & dds::kStateEpilogue) != 0) {
       epilogue_ = state;
     } else if (state.step >= next_ && !pending_states_.contains(state.step)) {

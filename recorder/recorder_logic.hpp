@@ -53,6 +53,8 @@ class RecorderLogic {
   RecorderLogic(const Scenario& scenario, RunFacts facts, RecorderTransport& transport);
 
   // What the transport's readers deliver.
+  /// Throws std::runtime_error naming the state if a state's cable fields
+  /// are out of range or non-finite (dds::cable_problem).
   void on_states(const dds::StateBatch& batch);
   void on_incident(const dds::Incident& m);
   void on_report(const dds::EventReport& m);

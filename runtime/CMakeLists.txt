@@ -29,6 +29,7 @@ configure_file(process/version_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version_i
 set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/version_info.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 add_library(barsim_runtime
+  protocol/cable_check.cpp
   protocol/command_admission.cpp
   protocol/command_statistics.cpp
   protocol/event_ledger.cpp

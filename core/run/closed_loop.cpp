@@ -33,7 +33,9 @@ std::optional<PhysicsFault> ClosedLoopSimulation::run(const std::function<void(c
       applied("setpoint", event->sequence, k, "agent 1");
       applied("setpoint", event->sequence, k, "agent 2");
     }
-    StepRecord record{k, plant_.time(), plant_.state(), {}, plant_.tensions(), plant_.residual()};
+    // The cables' modes now and what happened to them in the step that ended
+    // now: at k = 0 the initial modes, no events.
+    StepRecord record{k, plant_.time(), plant_.state(), {}, plant_.tensions(), plant_.residual(), plant_.cables()};
     for (int j = 0; j < kVehicles; ++j) record.command[j] = controllers_[j].update(record.x, h);
     on_step(record);
     if (k == last || (stop && stop())) return std::nullopt;

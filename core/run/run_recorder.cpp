@@ -44,7 +44,20 @@ RunRecorder::RunRecorder(const Scenario& scenario, const std::filesystem::path& 
 }
 
 void RunRecorder::add(const StepRecord& record) {
-  if (is_recorded_step(record.step, last_step_, scenario_->simulation.record_every)) csv_.write(record);
+  const std::array<double, kVehicles>& impulse = record.cables.impulse;
+  if (!is_recorded_step(record.step, last_step_, scenario_->simulation.record_every)) {
+    // A step without a row: its impulses go into the next row's.
+    for (size_t j = 0; j < kVehicles; ++j)
+      carried_impulse_[j] = carrying_ ? carried_impulse_[j] + impulse[j] : impulse[j];
+    carrying_ = true;
+  } else if (carrying_) {
+    std::array<double, kVehicles> since_last_row{};
+    for (size_t j = 0; j < kVehicles; ++j) since_last_row[j] = carried_impulse_[j] + impulse[j];
+    csv_.write(record, since_last_row);
+    carrying_ = false;
+  } else {
+    csv_.write(record);  // its own impulses, bit for bit
+  }
   summary_.add(record);
 }
 
@@ -73,7 +86,7 @@ nlohmann::json RunRecorder::finish(RunOutcome outcome, const nlohmann::json& ext
     lost_rows = e;
   }
   for (const RunIncident& i : outcome.incidents) add_incident(i);
-  write_events_csv(directory_ / "events.csv", *scenario_, EventLog{incidents_, applied_, rejected_});
+  write_events_csv(directory_ / "events.csv", *scenario_, EventLog{incidents_, applied_, rejected_, summary_.cables()});
   const bool completed = outcome.status == RunStatus::kCompleted;
   if (lost_rows && outcome.status != RunStatus::kFailed) {
     outcome = RunOutcome::failed(std::nullopt, lost_rows->what());
@@ -123,6 +136,19 @@ void write_events_csv(const std::filesystem::path& path, const Scenario& scenari
         at_step(r.step),
         fmt::format("{},rejected,{},{},,,,,,,,,{},{},", at_step(r.step), r.sequence,
                     quoted(fmt::format("{} refused by {} ({}): {}", r.kind, r.by, r.origin, r.reason)), r.step, r.by));
+  }
+  for (const CableLogEntry& c : log.cables.log()) {
+    const CableEvent& e = c.event;
+    rows.emplace_back(
+        e.t, fmt::format("{},{},,{},,,,,,,{},,{},plant,", e.t, e.kind == CableEventKind::kSlack ? "slack" : "snap",
+                         quoted(cable_event_text(e)), vehicle_target(e.cable + 1), c.step));
+  }
+  if (const std::int64_t more = log.cables.log_truncated(); more > 0) {
+    const double t = log.cables.first_unlisted();
+    rows.emplace_back(t, fmt::format("{},cable_events,,{},,,,,,,,,,plant,", t,
+                                     quoted(fmt::format("{} more slack and snap events from here on are not listed "
+                                                        "(summary.json's cables counts every one)",
+                                                        more))));
   }
   std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::ofstream out(path);

@@ -19,7 +19,8 @@ class RunRecorder {
   /// the run's: it cuts the summary's phases and fills events.csv.
   RunRecorder(const Scenario& scenario, const std::filesystem::path& directory);
 
-  /// Every step goes into the summary; every record_every-th into the CSV.
+  /// Every step goes into the summary (its cable events too); every
+  /// record_every-th into the CSV, with the impulses of the steps between.
   void add(const StepRecord& record);
   /// Incidents go into the summary and, by sim time, into events.csv.
   void add_incident(const RunIncident& incident);
@@ -47,6 +48,9 @@ class RunRecorder {
   TrajectoryCsvWriter csv_;
   RunSummaryBuilder summary_;
   std::int64_t last_step_;
+  /// The impulses of the steps since the last row [N s], while carrying_.
+  std::array<double, kVehicles> carried_impulse_{};
+  bool carrying_ = false;
   std::vector<RunIncident> incidents_;
   std::vector<AppliedEvent> applied_;
   std::vector<RejectedSample> rejected_;
@@ -57,6 +61,7 @@ struct EventLog {
   const std::vector<RunIncident>& incidents;
   const std::vector<AppliedEvent>& applied;
   const std::vector<RejectedSample>& rejected;
+  const CableSummaryBuilder& cables;  ///< every step's slack and snap events
 };
 
 /// events.csv: one row per event, sorted by time. Columns: time, kind,
@@ -66,7 +71,11 @@ struct EventLog {
 /// disturbance's its force [N] (by: supervisor, step: where it takes effect);
 /// an incident's kind is its own, its label its message, its target the
 /// vehicle (by: plant); an `applied` row says who applied which event at
-/// which step, a `rejected` row who refused what, and why (label).
+/// which step, a `rejected` row who refused what, and why (label); a
+/// `slack` or `snap` row a cable event at its own time (label: what happened,
+/// target: the cable's vehicle, step: the row whose step it happened in, by:
+/// plant), the first kCableListLimit of them, and then one `cable_events` row
+/// saying how many more there were.
 void write_events_csv(const std::filesystem::path& path, const Scenario& scenario, const EventLog& log);
 /// An incident as a row of events.csv, reported by `by` ("plant").
 std::string incident_row(const RunIncident& incident, const std::string& by);

@@ -115,6 +115,7 @@ void RunSummaryBuilder::add(const StepRecord& r) {
     if (r.command[j].saturated != 0) ++v.saturated_steps;
   }
   max_residual_ = std::max(max_residual_, r.residual);
+  cables_.add(r);
   last_ = r;
 }
 
@@ -205,6 +206,7 @@ RunSummary RunSummaryBuilder::finish() const {
   s.max_residual = max_residual_;
   s.outcome.incidents = incidents_;
   s.rejected = rejected_;
+  s.cables = cables_.finish();
   if (!last_) return s;
   s.timeline = timeline(last_->step);
   s.timeline_applied = std::all_of(s.timeline.begin(), s.timeline.end(),
@@ -338,7 +340,8 @@ nlohmann::json to_json(const RunSummary& s) {
                              {"tolerances", tolerances_json(s.bands)},
                              {"max_constraint_residual", s.max_residual},
                              {"vehicles", vehicles},
-                             {"phases", phases}};
+                             {"phases", phases},
+                             {"cables", cables_json(s.cables)}};
   document.update(to_json(s.outcome));
   return document;
 }

@@ -5,7 +5,8 @@
 // or not judged), settling time, overshoot, steady-state error, recovery
 // time (after a pulse), minimum tensions, peak inputs and time in
 // saturation; the run gets its convergence verdict from its last window
-// (verdict.hpp, docs/analysis.md). The statistics are kept as the rows come
+// (verdict.hpp, docs/analysis.md), and its cables' slack intervals and snaps
+// (cable_summary.hpp). The statistics are kept as the rows come
 // (streaming): memory does not grow with the run's length, only with its
 // number of events and with the rows of the window (at most
 // [verdict] window / control_period, kMaxWindowSteps).
@@ -22,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/model/parameters.hpp"
+#include "core/run/cable_summary.hpp"
 #include "core/run/run_outcome.hpp"
 #include "core/run/step_record.hpp"
 #include "core/run/verdict.hpp"
@@ -112,6 +114,8 @@ struct RunSummary {
   /// Every event due by the last step was applied by every process that should.
   bool timeline_applied = false;
   std::vector<RejectedSample> rejected;
+  /// The cables' slack intervals, snaps and totals, from every step's events.
+  CableSummary cables;
 };
 
 class RunSummaryBuilder {
@@ -126,6 +130,8 @@ class RunSummaryBuilder {
   /// Takes the next step (in time order; steps may be missing).
   void add(const StepRecord& record);
   RunSummary finish() const;
+  /// Every step's cable events so far (events.csv lists them).
+  const CableSummaryBuilder& cables() const { return cables_; }
 
  private:
   /// Where the run is cut into phases: at t = 0, at every later setpoint and at every pulse.
@@ -179,6 +185,7 @@ class RunSummaryBuilder {
   std::vector<RejectedSample> rejected_;
   std::optional<StepRecord> last_;
   double max_residual_ = 0.0;
+  CableSummaryBuilder cables_;
   std::array<VehicleRunSummary, kVehicles> vehicles_;
   std::array<VehicleLaw, kVehicles> laws_{VehicleLaw::kBarsim, VehicleLaw::kBarsim};
 };

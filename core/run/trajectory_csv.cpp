@@ -49,11 +49,16 @@ std::string TrajectoryCsvWriter::header() {
   for (int j = 1; j <= kVehicles; ++j) {
     fmt::format_to(std::back_inserter(out), ",u{0}_x,u{0}_y,u{0}_z,thrust{0}_x,thrust{0}_y,thrust{0}_z", j);
   }
-  fmt::format_to(std::back_inserter(out), ",residual,sat1,sat2,step\n");
+  fmt::format_to(std::back_inserter(out), ",residual,sat1,sat2,step,taut1,taut2,impulse1,impulse2\n");
   return fmt::to_string(out);
 }
 
 void TrajectoryCsvWriter::append_row(fmt::memory_buffer& out, const StepRecord& r) {
+  append_row(out, r, r.cables.impulse);
+}
+
+void TrajectoryCsvWriter::append_row(fmt::memory_buffer& out, const StepRecord& r,
+                                     const std::array<double, kVehicles>& impulse) {
   fmt::format_to(std::back_inserter(out), FMT_COMPILE("{}"), r.t);
   for (Eigen::Index k = 0; k < r.x.x.size(); ++k) append_number(out, r.x.x(k));
   for (const VehicleCommand& c : r.command) append_vector(out, c.r);
@@ -63,8 +68,11 @@ void TrajectoryCsvWriter::append_row(fmt::memory_buffer& out, const StepRecord& 
     append_vector(out, c.thrust);
   }
   append_number(out, r.residual);
-  fmt::format_to(std::back_inserter(out), FMT_COMPILE(",{},{},{}\n"), r.command[0].saturated, r.command[1].saturated,
-                 r.step);
+  fmt::format_to(std::back_inserter(out), FMT_COMPILE(",{},{},{},{:d},{:d}"), r.command[0].saturated,
+                 r.command[1].saturated, r.step, static_cast<int>(r.cables.taut[0]),
+                 static_cast<int>(r.cables.taut[1]));
+  for (const double value : impulse) append_number(out, value);
+  out.push_back('\n');
 }
 
 std::string TrajectoryCsvWriter::row(const StepRecord& record) {
@@ -73,9 +81,11 @@ std::string TrajectoryCsvWriter::row(const StepRecord& record) {
   return fmt::to_string(out);
 }
 
-void TrajectoryCsvWriter::write(const StepRecord& record) {
+void TrajectoryCsvWriter::write(const StepRecord& record) { write(record, record.cables.impulse); }
+
+void TrajectoryCsvWriter::write(const StepRecord& record, const std::array<double, kVehicles>& impulse) {
   line_.clear();
-  append_row(line_, record);
+  append_row(line_, record, impulse);
   if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size()) {
     throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
   }

@@ -1,12 +1,14 @@
 // trajectory.csv of the run directory: a header row, then one row per
 // recorded step with t, the 32 states of paper eq. 1, the tensions, each
-// vehicle's u and thrust, the constraint residual, saturation flags and the
-// step index. Numbers are printed in the shortest form that reads back to
-// the same double, so equal runs give equal bytes.
+// vehicle's u and thrust, the constraint residual, saturation flags, the
+// step index, then each cable's mode (taut 1, slack 0) and the impulse it
+// delivered since the row before (a decimated row sums the steps between). Numbers are printed in the shortest form
+// that reads back to the same double, so equal runs give equal bytes.
 #pragma once
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -24,7 +26,11 @@ class TrajectoryCsvWriter {
   TrajectoryCsvWriter(const TrajectoryCsvWriter&) = delete;
   TrajectoryCsvWriter& operator=(const TrajectoryCsvWriter&) = delete;
 
+  /// A row with the record's own impulses (the step that ended at its time).
   void write(const StepRecord& record);
+  /// A row whose impulse columns are `impulse` [N s]: those of the steps
+  /// since the last row written, when rows are decimated (record_every).
+  void write(const StepRecord& record, const std::array<double, kVehicles>& impulse);
   /// Pushes buffered rows to the file. Rows are buffered up to 1 MiB (about
   /// 1,100 rows) and also reach the file when the buffer fills or the writer
   /// closes; a process killed outright loses at most that much. Throws
@@ -36,6 +42,8 @@ class TrajectoryCsvWriter {
   static std::string row(const StepRecord& record);
   /// Appends record's row (with its newline) to out.
   static void append_row(fmt::memory_buffer& out, const StepRecord& record);
+  static void append_row(fmt::memory_buffer& out, const StepRecord& record,
+                         const std::array<double, kVehicles>& impulse);
 
  private:
   std::unique_ptr<char[]> file_buffer_;  ///< stdio's buffer for file_ (glibc ignores setvbuf's size without one)

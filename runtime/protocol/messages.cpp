@@ -42,8 +42,8 @@ const char* phase_name(Phase phase) {
 const char* clock_name(ClockMode clock) { return clock == ClockMode::kLockstep ? "lockstep" : "realtime"; }
 
 StepRecord step_record(const PlantSample& state, const PlantSample& next) {
-  return StepRecord{state.step,    state.t,       state.x, {next.held[0].command, next.held[1].command},
-                    state.tension, state.residual};
+  return StepRecord{state.step,    state.t,        state.x,     {next.held[0].command, next.held[1].command},
+                    state.tension, state.residual, state.cables};
 }
 
 const char* incident_name(IncidentKind kind) {

@@ -94,10 +94,14 @@ struct PlantSample {
   std::array<HeldCommand, kVehicles> held;  ///< over step k-1; for the epilogue, the answers to step k
   std::uint32_t rejected_commands = 0;
   std::uint32_t flags = 0;
+  /// The cables' modes at t_k and what happened to them in the step that
+  /// ended at t_k (none at k = 0): Plant::cables(), bit for bit.
+  CableStep cables;
 };
 
-/// The row of trajectory.csv for state k: the state with the commands held
-/// over step k, which the next sample (state k+1, or the epilogue) carries.
+/// The row of trajectory.csv for state k: the state (its cables included)
+/// with the commands held over step k, which the next sample (state k+1, or
+/// the epilogue) carries.
 StepRecord step_record(const PlantSample& state, const PlantSample& next);
 
 /// States as the plant batches them for the recorder (barsim/trajectory).

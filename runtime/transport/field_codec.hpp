@@ -42,13 +42,18 @@ void get(Number, const W& w, Dest&& dest) {
   dest = w;
 }
 
-template <typename V, typename Scratch>
-void put(Enum, std::int32_t& w, const V& value, Scratch&) {
-  w = static_cast<std::int32_t>(value);
+/// An enumerator travels as its underlying integer, so that nothing narrows
+/// on the way back: what a reader checks is what was on the wire.
+template <typename W, typename V, typename Scratch>
+void put(Enum, W& w, const V& value, Scratch&) {
+  static_assert(std::is_same_v<W, std::underlying_type_t<V>>, "an enumerator travels as its underlying type");
+  w = static_cast<W>(value);
 }
-template <typename Dest>
-void get(Enum, const std::int32_t& w, Dest&& dest) {
-  dest = static_cast<std::remove_cvref_t<Dest>>(w);
+template <typename W, typename Dest>
+void get(Enum, const W& w, Dest&& dest) {
+  using V = std::remove_cvref_t<Dest>;
+  static_assert(std::is_same_v<W, std::underlying_type_t<V>>, "an enumerator travels as its underlying type");
+  dest = static_cast<V>(w);
 }
 
 /// RUN_CLOCK_REALTIME is realtime; any other value lockstep.

@@ -12,7 +12,8 @@
 //   F(list, value)                the fields an X-macro list(X(name, ...)) names, flat on the
 //                                 wire, as the members of value of the same names (numbers)
 // where kind is one of runtime/transport/field_codec.hpp's element kinds: Number (copied
-// as it is), Enum (an enumerator as an int32), Clock (ClockMode as RUN_CLOCK_*),
+// as it is), Enum (an enumerator as its underlying integer: an int32, or the
+// octet of CableEvent.kind), Clock (ClockMode as RUN_CLOCK_*),
 // Text, Nested (a struct with a table of its own).
 #pragma once
 
@@ -29,7 +30,8 @@
 #define BARSIM_NESTED_TYPES(X)          \
   X(Vector3,        Vec3)               \
   X(VehicleCommand, AgentCommand)       \
-  X(HeldCommand,    HeldCommand)
+  X(HeldCommand,    HeldCommand)       \
+  X(CableEvent,     CableEvent)
 // clang-format on
 
 // clang-format off
@@ -52,6 +54,14 @@
   X(Number, age,     v.age)                   \
   X(Nested, command, v.command)
 
+#define BARSIM_FIELDS_CableEvent(X, A, S, F)   \
+  X(Number, t,           v.t)                  \
+  X(Number, cable,       v.cable)              \
+  X(Enum,   kind,        v.kind)               \
+  X(Number, impulse,     v.impulse)            \
+  X(Number, energy_lost, v.energy_lost)        \
+  X(Number, taut_after,  v.taut_after)
+
 // The mechanical state (core/model/state.hpp) part by part, as the IDL
 // names the parts: one walk of the state for any type that copies it.
 #define BARSIM_MECHANICAL_STATE_FIELDS(X, A, state)    \
@@ -62,16 +72,20 @@
   A(Nested, p_vehicle, kVehicles, state.p_vehicle(i))  \
   A(Nested, v_vehicle, kVehicles, state.v_vehicle(i))
 
-#define BARSIM_FIELDS_SystemState(X, A, S, F)               \
-  X(Number, step,              v.step)                      \
-  X(Number, t,                 v.t)                         \
-  BARSIM_MECHANICAL_STATE_FIELDS(X, A, v.x)                 \
-  A(Number, tension,           kVehicles, v.tension[i])     \
-  X(Number, residual,          v.residual)                  \
-  X(Number, lateness,          v.lateness)                  \
-  A(Nested, held,              kVehicles, v.held[i])        \
-  X(Number, rejected_commands, v.rejected_commands)         \
-  X(Number, flags,             v.flags)
+#define BARSIM_FIELDS_SystemState(X, A, S, F)                       \
+  X(Number, step,              v.step)                              \
+  X(Number, t,                 v.t)                                 \
+  BARSIM_MECHANICAL_STATE_FIELDS(X, A, v.x)                         \
+  A(Number, tension,           kVehicles, v.tension[i])             \
+  X(Number, residual,          v.residual)                          \
+  X(Number, lateness,          v.lateness)                          \
+  A(Nested, held,              kVehicles, v.held[i])                \
+  X(Number, rejected_commands, v.rejected_commands)                 \
+  X(Number, flags,             v.flags)                             \
+  A(Number, taut,              kVehicles, v.cables.taut[i])         \
+  A(Number, impulse,           kVehicles, v.cables.impulse[i])      \
+  A(Nested, cable_events,      kMaxCableEvents, v.cables.events[i]) \
+  X(Number, cable_event_count, v.cables.event_count)
 
 #define BARSIM_FIELDS_StateBatch(X, A, S, F) \
   S(states, StateBatch::kCapacity, v.states)
@@ -204,6 +218,9 @@
   X(TARGET_VEHICLE1,    barsim::DisturbanceTarget::kVehicle1)              \
   X(TARGET_VEHICLE2,    barsim::DisturbanceTarget::kVehicle2)              \
   X(TRAJECTORY_BATCH,   barsim::dds::StateBatch::kCapacity)                \
+  X(CABLE_EVENTS,       barsim::kMaxCableEvents)                           \
+  X(CABLE_SLACK,        barsim::CableEventKind::kSlack)                    \
+  X(CABLE_SNAP,         barsim::CableEventKind::kSnap)                     \
   X(INCIDENT_FAULT,     barsim::dds::IncidentKind::kFault)                 \
   X(INCIDENT_LOST,      barsim::dds::IncidentKind::kLost)                  \
   X(INCIDENT_REJOINED,  barsim::dds::IncidentKind::kRejoined)              \

@@ -8,6 +8,8 @@
 
 #include <fstream>
 #include <functional>
+#include <limits>
+#include <stdexcept>
 
 #include "core/run/closed_loop.hpp"
 #include "runtime/protocol/watchdog.hpp"
@@ -68,6 +70,7 @@ class RecorderLogicTest : public testing::Test {
     s.x = r.x;
     s.tension = r.tension;
     s.residual = r.residual;
+    s.cables = r.cables;
     if (k > 0) {
       for (size_t j = 0; j < kVehicles; ++j)
         s.held[j] = {k - 1, 0.001, records_[static_cast<size_t>(k - 1)].command[j]};
@@ -102,13 +105,17 @@ class RecorderLogicTest : public testing::Test {
     logic_.on_incident(m);
   }
   nlohmann::json summary() const { return nlohmann::json::parse(std::ifstream(dir_ / "run" / "summary.json")); }
-  /// The step column (the last) of trajectory.csv.
+  /// The step column (the 51st) of trajectory.csv.
   std::vector<std::int64_t> recorded_steps() const {
     std::ifstream in(dir_ / "run" / "trajectory.csv");
     std::vector<std::int64_t> steps;
     std::string line;
     std::getline(in, line);  // header
-    while (std::getline(in, line)) steps.push_back(std::stoll(line.substr(line.rfind(',') + 1)));
+    while (std::getline(in, line)) {
+      std::size_t at = 0;
+      for (int comma = 0; comma < 50; ++comma) at = line.find(',', at) + 1;
+      steps.push_back(std::stoll(line.substr(at, line.find(',', at) - at)));
+    }
     return steps;
   }
   /// trajectory.csv as barsim sim writes it from the same records.
@@ -152,6 +159,65 @@ TEST_F(RecorderLogicTest, ACompleteRunIsCompletedAndItsRowsAreThoseOfSim) {
   EXPECT_EQ(s["steps"], 5);
   EXPECT_TRUE(s["missing_rows"].empty());
   EXPECT_EQ(file_text(dir_ / "run" / "trajectory.csv"), sim_trajectory());
+}
+
+TEST_F(RecorderLogicTest, TheCablesOfEachStateReachTheRunDirectoryAsInSim) {
+  records_[2].cables.taut = {true, false};
+  records_[2].cables.events[0] = CableEvent{0.0123, 1, CableEventKind::kSlack, 0.0, 0.0, false};
+  records_[2].cables.event_count = 1;
+  records_[3].cables.taut = {true, false};
+  records_[4].cables.impulse = {0.0, 0.83};
+  records_[4].cables.events[0] = CableEvent{0.0375, 1, CableEventKind::kSnap, 0.83, 1.2, true};
+  records_[4].cables.event_count = 1;
+  deliver({0, 1, 2, 3, 4, 5, kEpilogue});
+  transport_.plant_in(dds::Phase::kDone);
+  EXPECT_EQ(logic_.complete().status, RunStatus::kCompleted);
+  EXPECT_EQ(file_text(dir_ / "run" / "trajectory.csv"), sim_trajectory());
+  EXPECT_EQ(file_text(dir_ / "run" / "events.csv"), file_text(dir_ / "sim" / "events.csv"));
+  const nlohmann::json cables = summary()["cables"];
+  ASSERT_EQ(cables["slack_intervals"].size(), 1u);
+  EXPECT_EQ(cables["slack_intervals"][0],
+            nlohmann::json({{"cable", 2}, {"start_s", 0.0123}, {"end_s", 0.0375}, {"duration_s", 0.0375 - 0.0123}}));
+  EXPECT_EQ(cables["snap_count"], 1);
+}
+
+TEST_F(RecorderLogicTest, AStateWithCableFieldsNoPlantSendsIsRefusedNamingIt) {
+  const auto refused = [&](const std::function<void(CableStep&)>& spoil, const std::string& why) {
+    dds::StateBatch b = batch({0, 1, 2});
+    spoil(b.states[2].cables);
+    try {
+      logic_.on_states(b);
+      ADD_FAILURE() << "accepted: " << why;
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()), "refused the plant's state 2: " + why);
+    }
+  };
+  refused([](CableStep& c) { c.event_count = kMaxCableEvents + 1; }, "cable event count 9 (expected 0 to 8)");
+  refused([](CableStep& c) { c.event_count = -1; }, "cable event count -1 (expected 0 to 8)");
+  refused(
+      [](CableStep& c) {
+        c.event_count = 2;
+        c.events[1].cable = 2;
+      },
+      "cable event 2 is of cable index 2 (expected 0 to 1)");
+  refused(
+      [](CableStep& c) {
+        c.event_count = 1;
+        c.events[0].kind = static_cast<CableEventKind>(3);
+      },
+      "cable event 1 is of kind 3 (expected 1, slack, or 2, snap)");
+  refused(
+      [](CableStep& c) {
+        c.event_count = 1;
+        c.events[0].energy_lost = std::numeric_limits<double>::quiet_NaN();
+      },
+      "cable event 1 has non-finite values (expected finite numbers)");
+  refused([](CableStep& c) { c.impulse[0] = std::numeric_limits<double>::infinity(); },
+          "non-finite cable impulses (expected finite numbers)");
+  // What follows the events it counts is not read.
+  dds::StateBatch b = batch({0, 1, 2, 3});
+  b.states[2].cables.events[5].cable = 7;
+  EXPECT_NO_THROW(logic_.on_states(b));
 }
 
 TEST_F(RecorderLogicTest, RowsOutOfOrderAreWrittenInStepOrder) {

@@ -1,5 +1,6 @@
 barsim_add_unit_test(test_closed_loop)
 barsim_add_unit_test(test_trajectory_csv)
 barsim_add_unit_test(test_run_summary)
+barsim_add_unit_test(test_cable_summary)
 barsim_add_unit_test(test_run_recorder)
 barsim_add_unit_test(test_run_outcome)

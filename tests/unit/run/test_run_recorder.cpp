@@ -1,6 +1,7 @@
 #include "core/run/run_recorder.hpp"
 #include "tests/unit/support/small_scenario.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -134,6 +135,87 @@ TEST(RunRecorder, EventsSayWhoAppliedAndRefusedWhatAndTheScenarioIsKept) {
   EXPECT_EQ(summary["timeline"][1]["applied"][0]["by"], "plant");
   EXPECT_EQ(summary["timeline"][1]["step"], 50) << "the pulse acts from inside step 50";
   EXPECT_EQ(summary["rejected"][0]["reason"], "setpoint number 3 is not in this run");
+  std::filesystem::remove_all(dir);
+}
+
+/// The closed loop's records with cable 2 slack in steps 24 to 29 and 32,
+/// snapping taut in steps 30 and 33.
+void add_records_with_slack(const Scenario& s, RunRecorder& recorder) {
+  ClosedLoopSimulation(s).run([&](const StepRecord& record) {
+    StepRecord r = record;
+    CableStep& c = r.cables;
+    const auto event = [&](const CableEvent& e) { c.events[static_cast<std::size_t>(c.event_count++)] = e; };
+    if (r.step == 24) event({0.2345, 1, CableEventKind::kSlack, 0.0, 0.0, false});
+    if (r.step == 30) event({0.3, 1, CableEventKind::kSnap, 0.83, 1.2, true});
+    if (r.step == 32) event({0.3111, 1, CableEventKind::kSlack, 0.0, 0.0, false});
+    if (r.step == 33) event({0.3222, 1, CableEventKind::kSnap, 0.125, 0.0625, true});
+    c.impulse[1] = r.step == 30 ? 0.83 : r.step == 33 ? 0.125 : 0.0;
+    c.taut[1] = !((r.step >= 24 && r.step < 30) || r.step == 32);
+    recorder.add(r);
+  });
+}
+
+TEST(RunRecorder, ADecimatedRowSumsTheImpulsesSinceTheRowBeforeAndNoCableEventIsLost) {
+  const Scenario s = parse_scenario(kScenario, "r.toml");
+  ASSERT_EQ(s.simulation.record_every, 7);
+  const auto dir = std::filesystem::temp_directory_path() / "barsim_test_run_recorder_cables";
+  std::filesystem::remove_all(dir);
+  RunRecorder recorder(s, dir);
+  add_records_with_slack(s, recorder);
+  const nlohmann::json summary = recorder.finish(RunOutcome::completed(), nlohmann::json::object());
+  const auto rows = csv_rows(dir / "trajectory.csv");
+  ASSERT_EQ(rows[0].size(), 55u);
+  EXPECT_EQ(rows[0][51], "taut1");
+  EXPECT_EQ(rows[0][54], "impulse2");
+  const auto row_of = [&](const std::string& step) {
+    for (const auto& row : rows) {
+      if (row[50] == step) return std::vector<std::string>(row.begin() + 51, row.end());
+    }
+    return std::vector<std::string>{};
+  };
+  EXPECT_EQ(row_of("28"), (std::vector<std::string>{"1", "0", "0", "0"})) << "slack at its time";
+  // Steps 29 to 35 delivered 0.83 (step 30) and 0.125 (step 33) N s.
+  EXPECT_EQ(row_of("35"), (std::vector<std::string>{"1", "1", "0", fmt::format("{}", 0.0 + 0.83 + 0.125)}));
+  EXPECT_EQ(row_of("42"), (std::vector<std::string>{"1", "1", "0", "0"}));
+
+  // Every event, though its step has no row.
+  std::vector<std::vector<std::string>> cable_rows;
+  for (const auto& row : csv_rows(dir / "events.csv")) {
+    if (row[1] == "slack" || row[1] == "snap") cable_rows.push_back(row);
+  }
+  ASSERT_EQ(cable_rows.size(), 4u);
+  for (const auto& row : cable_rows) EXPECT_EQ(row.size(), 15u);
+  EXPECT_EQ(cable_rows[0][0], "0.2345");
+  EXPECT_EQ(cable_rows[0][3], "cable 2 went slack");
+  EXPECT_EQ(cable_rows[0][10], "vehicle2");
+  EXPECT_EQ(cable_rows[0][12], "24");
+  EXPECT_EQ(cable_rows[0][13], "plant");
+  EXPECT_EQ(cable_rows[1][1], "snap");
+  EXPECT_EQ(cable_rows[1][3], "cable 2 snapped taut: impulse 0.83 N s, 1.2 J lost");
+  EXPECT_EQ(cable_rows[3][0], "0.3222");
+  const nlohmann::json& cables = summary["cables"];
+  ASSERT_EQ(cables["slack_intervals"].size(), 2u);
+  EXPECT_EQ(cables["slack_intervals"][1]["start_s"], 0.3111);
+  EXPECT_EQ(cables["snap_count"], 2);
+  EXPECT_EQ(cables["energy_lost_J"], 1.2 + 0.0625);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RunRecorder, RowsWithoutCableEventsAreTheRowsOfBefore) {
+  // Every default CableStep: both taut, no impulse, no event row, an empty `cables`.
+  const Scenario s = parse_scenario(kScenario, "r.toml");
+  const auto dir = std::filesystem::temp_directory_path() / "barsim_test_run_recorder_taut";
+  std::filesystem::remove_all(dir);
+  RunRecorder recorder(s, dir);
+  ClosedLoopSimulation(s).run([&](const StepRecord& r) { recorder.add(r); });
+  const nlohmann::json summary = recorder.finish(RunOutcome::completed(), nlohmann::json::object());
+  const auto rows = csv_rows(dir / "trajectory.csv");
+  for (auto row = rows.begin() + 1; row != rows.end(); ++row) {
+    EXPECT_EQ(std::vector<std::string>(row->begin() + 51, row->end()), (std::vector<std::string>{"1", "1", "0", "0"}));
+  }
+  EXPECT_EQ(summary["cables"], nlohmann::json::parse(R"({"slack_intervals": [], "slack_intervals_truncated": 0,
+      "snaps": [], "snaps_truncated": 0, "slack_time_s": [0.0, 0.0], "slack_count": [0, 0], "snap_count": 0,
+      "energy_lost_J": 0.0})"));
   std::filesystem::remove_all(dir);
 }
 

@@ -35,6 +35,8 @@ StepRecord random_record(std::mt19937& rng) {
   }
   r.tension = {n(rng), n(rng)};
   r.residual = 1.5e-16;
+  r.cables.taut = {true, false};
+  r.cables.impulse = {0.0, n(rng)};
   return r;
 }
 
@@ -43,14 +45,17 @@ TEST(TrajectoryCsv, HeaderNamesEveryColumnOnce) {
   ASSERT_EQ(header.back(), '\n');
   header.pop_back();
   const auto names = split(header);
-  EXPECT_EQ(names.size(), 1u + 32u + 2u + 12u + 4u);
+  EXPECT_EQ(names.size(), 1u + 32u + 2u + 12u + 4u + 4u);
   EXPECT_EQ(names.front(), "t");
   EXPECT_EQ(names[1], "p_x");
   EXPECT_EQ(names[32], "xi2");
   EXPECT_EQ(names[33], "T1");
   EXPECT_EQ(names[35], "u1_x");
   EXPECT_EQ(names[38], "thrust1_x");
-  EXPECT_EQ(names.back(), "step");
+  EXPECT_EQ(names[50], "step");
+  // The cables' columns come last, so that every column before keeps its place.
+  EXPECT_EQ(std::vector<std::string>(names.begin() + 51, names.end()),
+            (std::vector<std::string>{"taut1", "taut2", "impulse1", "impulse2"}));
   std::set<std::string> unique(names.begin(), names.end());
   EXPECT_EQ(unique.size(), names.size());
 }
@@ -61,7 +66,7 @@ TEST(TrajectoryCsv, RowsReadBackToTheSameBits) {
   std::string line = TrajectoryCsvWriter::row(r);
   line.pop_back();
   const auto cells = split(line);
-  ASSERT_EQ(cells.size(), 51u);
+  ASSERT_EQ(cells.size(), 55u);
   EXPECT_EQ(std::strtod(cells[0].c_str(), nullptr), r.t);
   for (int k = 0; k < 24; ++k) EXPECT_EQ(std::strtod(cells[1 + k].c_str(), nullptr), r.x.x(k)) << k;
   EXPECT_EQ(std::strtod(cells[25].c_str(), nullptr), r.command[0].r(0));
@@ -70,6 +75,10 @@ TEST(TrajectoryCsv, RowsReadBackToTheSameBits) {
   EXPECT_EQ(std::strtod(cells[44].c_str(), nullptr), r.command[1].thrust(0));
   EXPECT_EQ(cells[48], "5");
   EXPECT_EQ(cells[50], "1234");
+  EXPECT_EQ(cells[51], "1");
+  EXPECT_EQ(cells[52], "0");
+  EXPECT_EQ(cells[53], "0");
+  EXPECT_EQ(std::strtod(cells[54].c_str(), nullptr), r.cables.impulse[1]);
 }
 
 TEST(TrajectoryCsv, RowsHaveFmtsShortestRoundTripText) {
@@ -97,13 +106,16 @@ TEST(TrajectoryCsv, RowsHaveFmtsShortestRoundTripText) {
   r.command[0].xi = edges[0];
   r.command[1].u = Vector3(edges[1], edges[2], edges[3]);
   r.residual = edges[7];
+  r.cables.taut = {false, true};
+  r.cables.impulse = {edges[3], edges[12]};
   std::string expected = fmt::format("{}", r.t);
   for (Eigen::Index k = 0; k < 24; ++k) expected += fmt::format(",{}", r.x.x(k));
   const auto vec = [](const Vector3& v) { return fmt::format(",{},{},{}", v(0), v(1), v(2)); };
   expected += vec(r.command[0].r) + vec(r.command[1].r);
   expected += fmt::format(",{},{},{},{}", r.command[0].xi, r.command[1].xi, r.tension[0], r.tension[1]);
   for (const VehicleCommand& c : r.command) expected += vec(c.u) + vec(c.thrust);
-  expected += fmt::format(",{},{},{},{}\n", r.residual, r.command[0].saturated, r.command[1].saturated, r.step);
+  expected += fmt::format(",{},{},{},{}", r.residual, r.command[0].saturated, r.command[1].saturated, r.step);
+  expected += fmt::format(",0,1,{},{}\n", r.cables.impulse[0], r.cables.impulse[1]);
   EXPECT_EQ(TrajectoryCsvWriter::row(r), expected);
 }
 
@@ -156,6 +168,18 @@ TEST(TrajectoryCsv, AFlushThatCannotWriteThrowsNamingTheFile) {
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), testing::HasSubstr("cannot write /dev/full: No space left on device"));
   }
+}
+
+TEST(TrajectoryCsv, ARowCanCarryTheImpulsesOfTheStepsSinceTheLastRow) {
+  std::mt19937 rng(175);
+  const StepRecord r = random_record(rng);
+  fmt::memory_buffer out;
+  TrajectoryCsvWriter::append_row(out, r, {0.25, 1.5});
+  // The same row but for its impulse columns.
+  const std::string own = TrajectoryCsvWriter::row(r);
+  const std::string own_impulses = fmt::format(",{},{}\n", r.cables.impulse[0], r.cables.impulse[1]);
+  ASSERT_TRUE(own.ends_with(",1,0" + own_impulses)) << own;
+  EXPECT_EQ(fmt::to_string(out), own.substr(0, own.size() - own_impulses.size()) + ",0.25,1.5\n");
 }
 
 TEST(TrajectoryCsv, RecordsEveryNthAndTheLastStep) {

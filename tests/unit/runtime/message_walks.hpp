@@ -47,6 +47,19 @@ struct MessageWalk<dds::HeldCommand> {
 };
 
 template <>
+struct MessageWalk<CableEvent> {
+  template <typename S, typename F>
+  static void each(S& v, F& f) {
+    f(v.t);
+    f(v.cable);
+    f(v.kind);
+    f(v.impulse);
+    f(v.energy_lost);
+    f(v.taut_after);
+  }
+};
+
+template <>
 struct MessageWalk<dds::PlantSample> {
   template <typename S, typename F>
   static void each(S& v, F& f) {
@@ -59,6 +72,10 @@ struct MessageWalk<dds::PlantSample> {
     for (auto& held : v.held) MessageWalk<dds::HeldCommand>::each(held, f);
     f(v.rejected_commands);
     f(v.flags);
+    for (auto& taut : v.cables.taut) f(taut);
+    for (auto& impulse : v.cables.impulse) f(impulse);
+    for (auto& event : v.cables.events) MessageWalk<CableEvent>::each(event, f);
+    f(v.cables.event_count);
   }
 };
 

@@ -49,7 +49,25 @@ PlantSample random_state(std::mt19937_64& rng, std::int64_t step) {
   }
   s.rejected_commands = 3;
   s.flags = kStateFinal;
+  s.cables.taut = {false, true};
+  s.cables.impulse = {random_double(rng), random_double(rng)};
+  for (CableEvent& e : s.cables.events) {
+    e = CableEvent{random_double(rng), 1, CableEventKind::kSnap, random_double(rng), random_double(rng), true};
+  }
+  s.cables.event_count = kMaxCableEvents;
   return s;
+}
+
+bool same_bits(const CableStep& a, const CableStep& b) {
+  bool same = a.taut == b.taut && a.event_count == b.event_count &&
+              std::memcmp(a.impulse.data(), b.impulse.data(), sizeof a.impulse) == 0;
+  for (std::size_t k = 0; k < a.events.size(); ++k) {
+    const CableEvent &x = a.events[k], &y = b.events[k];
+    same = same && std::memcmp(&x.t, &y.t, sizeof x.t) == 0 && x.cable == y.cable && x.kind == y.kind &&
+           std::memcmp(&x.impulse, &y.impulse, sizeof x.impulse) == 0 &&
+           std::memcmp(&x.energy_lost, &y.energy_lost, sizeof x.energy_lost) == 0 && x.taut_after == y.taut_after;
+  }
+  return same;
 }
 
 bool same_bits(const PlantSample& a, const PlantSample& b) {
@@ -58,7 +76,7 @@ bool same_bits(const PlantSample& a, const PlantSample& b) {
          a.tension == b.tension && a.residual == b.residual && a.lateness == b.lateness &&
          a.held[1].command.u == b.held[1].command.u && a.held[0].command.saturated == b.held[0].command.saturated &&
          a.held[1].command.xi_next == b.held[1].command.xi_next && a.flags == b.flags &&
-         a.rejected_commands == b.rejected_commands;
+         a.rejected_commands == b.rejected_commands && same_bits(a.cables, b.cables);
 }
 
 /// From the first middleware to the second.

@@ -20,8 +20,15 @@ TEST(Messages, RecordPairsAStateWithTheCommandsHeldOverIt) {
   state.tension = {10.0, 11.0};
   next.held[0].command.u = Vector3(1, 2, 3);
   next.held[1].command.xi = -4.5;
+  state.cables.taut = {false, true};
+  state.cables.impulse = {0.0, 0.5};
+  state.cables.event_count = 1;
+  next.cables.event_count = 2;  // the step after: not this row's
   const StepRecord r = step_record(state, next);
   EXPECT_EQ(r.step, 7);
+  EXPECT_EQ(r.cables.taut, state.cables.taut) << "the cables at t_k and in the step that ended there";
+  EXPECT_EQ(r.cables.impulse[1], 0.5);
+  EXPECT_EQ(r.cables.event_count, 1);
   EXPECT_EQ(r.t, 0.07);
   EXPECT_EQ(r.command[0].u, Vector3(1, 2, 3));
   EXPECT_EQ(r.command[1].xi, -4.5);

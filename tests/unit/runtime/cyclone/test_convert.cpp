@@ -39,6 +39,27 @@ TEST(Convert, EachPartOfTheStateGoesToTheFieldOfItsName) {
   EXPECT_EQ(m.held[1].command.xi_next, s.held[1].command.xi_next);
 }
 
+TEST(Convert, TheCablesGoToTheFieldsOfTheirNames) {
+  PlantSample s;
+  s.cables.taut = {false, true};
+  s.cables.impulse = {0.25, 0.5};
+  s.cables.events[1] = CableEvent{1.25, 1, CableEventKind::kSnap, 0.5, 0.125, true};
+  s.cables.event_count = 2;
+  Scratch scratch;
+  const barsim_msg_SystemState m = to_msg(s, scratch);
+  EXPECT_FALSE(m.taut[0]);
+  EXPECT_TRUE(m.taut[1]);
+  EXPECT_EQ(m.impulse[1], 0.5);
+  EXPECT_EQ(m.cable_event_count, 2);
+  const barsim_msg_CableEvent& e = m.cable_events[1];
+  EXPECT_EQ(e.t, 1.25);
+  EXPECT_EQ(e.cable, 1);
+  EXPECT_EQ(e.kind, barsim_msg_CABLE_SNAP);
+  EXPECT_EQ(e.impulse, 0.5);
+  EXPECT_EQ(e.energy_lost, 0.125);
+  EXPECT_TRUE(e.taut_after);
+}
+
 TEST(Convert, EventsAndEnumeratorsTravelAsTheIdlNamesThem) {
   Scratch scratch;
   const SetpointEvent sp{3, 55.0, PoseSetpoint{Vector3(0.9, -0.5, 0.4), 1.5707963267948966, 0.1, -2.5}, "rotate"};
