@@ -35,8 +35,8 @@ enum class CableEventKind : std::uint8_t {
 };
 
 struct CableEvent {
-  double t = 0.0;     ///< when [s]
-  int cable = 0;      ///< index 0 or 1 (cable of vehicle id 1 or 2)
+  double t = 0.0;  ///< when [s]
+  int cable = 0;   ///< index 0 or 1 (cable of vehicle id 1 or 2)
   CableEventKind kind = CableEventKind::kSlack;
   double impulse = 0.0;      ///< [N s] along the cable (a snap; 0 for a slack event)
   double energy_lost = 0.0;  ///< kinetic energy the snap removed [J] (>= 0)
