@@ -30,6 +30,7 @@ add_library(barsim_core
   sim/projection.cpp
   sim/timeline.cpp
   scenario/bar_reader.cpp
+  scenario/cable_reader.cpp
   scenario/control_reader.cpp
   scenario/scenario.cpp
   scenario/scenario_reader.cpp

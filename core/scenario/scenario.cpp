@@ -9,6 +9,24 @@
 #include "core/sim/projection.hpp"
 
 namespace barsim {
+namespace {
+
+/// Projects x onto the constraints of its taut cables only: a slack cable
+/// constrains nothing, and projecting onto it would pull its vehicle out to
+/// the cable's length.
+void project_onto_taut_cables(const Model& model, MechanicalState& x, const std::array<bool, kVehicles>& taut) {
+  // CALL SITE of the taut-mask projection (core/sim/projection.hpp): a slack
+  // start becomes project_positions(model, x, ProjectionSettings{}, taut) and
+  // project_velocities(model, x, taut). Until then a slack start is left as
+  // placed: n is a unit vector, w orthogonal to n and a taut cable at its
+  // length by construction; only a given velocity of a taut vehicle is kept
+  // as it is.
+  if (!(taut[0] && taut[1])) return;
+  project_positions(model, x, ProjectionSettings{});
+  project_velocities(model, x);
+}
+
+}  // namespace
 
 Scenario compile_scenario(const ScenarioSpec& s) {
   const ControlSettings control{s.control.mode, s.control.base, controllers_of(s.model, s.control)};
@@ -38,14 +56,15 @@ InitialState initial_state(const Scenario& s) {
   x.v() = c.bar_velocity;
   x.w() = c.bar_angular_velocity - x.n() * x.n().dot(c.bar_angular_velocity);
   for (int i = 0; i < kVehicles; ++i) {
-    x.p_vehicle(i) = x.p() + model.d(i) * x.n() + model.l(i) * c.cable_direction[i];
+    // p_i = p + d_i n + extent_i l_i n_i: inside its sphere when extent_i < 1
+    x.p_vehicle(i) = x.p() + model.d(i) * x.n() + c.cable_extent[i] * model.l(i) * c.cable_direction[i];
+    out.taut[i] = !(c.cable_extent[i] < 1.0);
     x.v_vehicle(i) = c.vehicle_velocity[i].value_or(x.v() + model.d(i) * cross<double>(x.w(), x.n()));
     out.r[i] = c.thrust_direction[i];
     out.xi[i] = c.integral[i];
   }
   if (c.integrators_at_equilibrium) out.xi = equilibrium_integrators(model, s.control.vehicles);
-  project_positions(model, x, ProjectionSettings{});
-  project_velocities(model, x);
+  project_onto_taut_cables(model, x, out.taut);
   return out;
 }
 

@@ -60,10 +60,12 @@ Scenario load_scenario(const std::filesystem::path& path, std::optional<double> 
 /// compile_scenario(read_scenario_text(text, source)).
 Scenario parse_scenario(std::string_view text, const std::string& source);
 
-/// The initial closed-loop state: the mechanical part on the manifold
-/// (projected) and each vehicle's onboard state.
+/// The initial closed-loop state: the mechanical part on the manifold of
+/// its taut cables (projected), the cables' initial modes and each vehicle's
+/// onboard state.
 struct InitialState {
   MechanicalState x;
+  std::array<bool, kVehicles> taut{true, true};  ///< false: [initial] cable_extent < 1, slack at the start
   std::array<Vector3, kVehicles> r;
   std::array<double, kVehicles> xi;
 };

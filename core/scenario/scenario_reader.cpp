@@ -11,6 +11,7 @@
 #include "core/model/equilibrium.hpp"
 #include "core/model/units.hpp"
 #include "core/scenario/bar_reader.hpp"
+#include "core/scenario/cable_reader.hpp"
 #include "core/scenario/control_reader.hpp"
 #include "core/scenario/scenario_digest.hpp"
 #include "core/scenario/timeline_reader.hpp"
@@ -85,7 +86,8 @@ Vector3 unit_vector(TomlTable& t, std::string_view key, const Vector3& fallback)
   return v.normalized();
 }
 
-InitialCondition read_initial(TomlTable& top, const Model& model, const SetpointEvent& first) {
+InitialCondition read_initial(TomlTable& top, const Model& model, const SetpointEvent& first,
+                              const CablesTable& cables) {
   // By default the run starts at the first setpoint's equilibrium (companion
   // eq. 23): its pose, its cables' directions and its thrust directions.
   InitialCondition c;
@@ -105,6 +107,7 @@ InitialCondition read_initial(TomlTable& top, const Model& model, const Setpoint
   c.bar_velocity = t->vector3("bar_velocity", c.bar_velocity);
   c.bar_angular_velocity = t->vector3("bar_angular_velocity", c.bar_angular_velocity);
   c.integrators_at_equilibrium = t->text("integrators", "zero", {"zero", "equilibrium"}) == "equilibrium";
+  c.cable_extent = read_cable_extent(*t, cables);
   for_each_vehicle_entry(*t, "vehicle", false, [&](int i, TomlTable& entry) {
     c.cable_direction[i] = unit_vector(entry, "cable_direction", c.cable_direction[i]);
     if (!(c.cable_direction[i](2) > 0.0)) {
@@ -145,6 +148,8 @@ ScenarioSpec read_scenario_table(const toml::table& root, const std::string& sou
   Model model = read_world(top);
   ControllerDesign control = read_control(top, model);
   SimulationSettings simulation = read_simulation(top);
+  const CablesTable cables = read_cables(top);
+  simulation.cables = cables.settings;
   const double lambda = read_analysis(top);
   const VerdictSettings verdict = read_verdict(top, simulation.control_period);
   std::vector<SetpointEvent> setpoints;
@@ -156,7 +161,7 @@ ScenarioSpec read_scenario_table(const toml::table& root, const std::string& sou
   } else {
     setpoints.push_back(SetpointEvent{1, 0.0, PoseSetpoint{}, ""});
   }
-  InitialCondition initial = read_initial(top, model, setpoints.front());
+  InitialCondition initial = read_initial(top, model, setpoints.front(), cables);
   top.reject_unknown_keys();
   if (name.empty()) name = std::filesystem::path(source).stem().string();
   return ScenarioSpec{source,    name,         description,           model,  control, simulation, lambda, initial,

@@ -36,6 +36,8 @@ struct InitialCondition {
   Vector3 bar_velocity = Vector3::Zero();
   Vector3 bar_angular_velocity = Vector3::Zero();
   std::array<Vector3, kVehicles> cable_direction{kE3, kE3};  ///< n_i, unit; default: the first setpoint's (eq. 23c)
+  /// |p_i - (p + d_i n)| / l_i, in (0, 1]: below 1 the cable is slack at the start.
+  std::array<double, kVehicles> cable_extent{1.0, 1.0};
   std::array<std::optional<Vector3>, kVehicles> vehicle_velocity;  ///< default: that of the attachment point
   std::array<Vector3, kVehicles> thrust_direction{kE3, kE3};       ///< r_i, unit; default: u_i,gamma / |u_i,gamma|
   std::array<double, kVehicles> integral{0.0, 0.0};                ///< xi_i [m s]

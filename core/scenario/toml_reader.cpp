@@ -183,6 +183,25 @@ Vector3 TomlTable::vector3(std::string_view key, std::optional<Vector3> fallback
   return out;
 }
 
+std::vector<double> TomlTable::number_array(std::string_view key, std::size_t count,
+                                            std::optional<std::vector<double>> fallback, const NumberRange& range) {
+  const toml::node* node = lookup(key);
+  const std::string expected = fmt::format("an array of {} numbers, each {}", count, range.describe());
+  if (node == nullptr) {
+    if (fallback) return *fallback;
+    throw ScenarioError(missing(key, expected));
+  }
+  const auto* a = node->as_array();
+  if (a == nullptr || a->size() != count) fail_value(key, expected);
+  std::vector<double> out;
+  for (const toml::node& item : *a) {
+    const std::optional<double> v = as_number(item);
+    if (!v || !range.contains(*v)) fail_value(key, expected);
+    out.push_back(*v);
+  }
+  return out;
+}
+
 std::optional<TomlTable> TomlTable::table(std::string_view key) {
   const toml::node* node = lookup(key);
   if (node == nullptr) return std::nullopt;

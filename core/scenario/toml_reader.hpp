@@ -48,6 +48,9 @@ class TomlTable {
   std::string text(std::string_view key, std::optional<std::string> fallback,
                    const std::vector<std::string>& allowed = {});
   Vector3 vector3(std::string_view key, std::optional<Vector3> fallback);
+  /// An array of exactly count numbers, each in range.
+  std::vector<double> number_array(std::string_view key, std::size_t count, std::optional<std::vector<double>> fallback,
+                                   const NumberRange& range);
   /// A vector that has no default: absent means "not given".
   std::optional<Vector3> optional_vector3(std::string_view key);
   std::optional<TomlTable> table(std::string_view key);

@@ -75,18 +75,20 @@ class TempDirTestCase(unittest.TestCase):
         path.write_text(text)
         return path
 
-    def write_pulse_scenario(self, name, target, force):
+    def write_pulse_scenario(self, name, target, force, cables=None):
         """tests/integration/scenarios/faults.toml with a 0.2 s pulse of force
-        (a TOML array) on target from t = 1 s. Upwards on the bar with
-        [0.0, 0.0, 60.0]: cable 1 goes slack in the step to t = 1.010 s and
-        the run stops after 100 steps."""
+        (a TOML array) on target from t = 1 s, and [cables] model = cables
+        when given. Upwards on the bar with [0.0, 0.0, 60.0] and
+        cables="rigid": cable 1 goes slack in the step to t = 1.010 s and the
+        run stops after 100 steps."""
+        model = f'\n[cables]\nmodel = "{cables}"\n' if cables else ""
         return self.write_scenario(name, (INTEGRATION_SCENARIOS / "faults.toml").read_text() + f"""
 [[timeline.disturbance]]
 time = 1.0
 duration = 0.2
 target = "{target}"
 force = {force}
-""")
+""" + model)
 
 
 class ProcessTestCase(TempDirTestCase):

@@ -179,7 +179,7 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
         self.assertEqual(read_json(bound / "summary.json")["clock"], "realtime")
 
     def test_a_run_that_stops_exits_with_the_supervisors_status_and_a_complete_run_directory(self):
-        scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]")
+        scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]", cables="rigid")
         up, out = self.compose_run("barsimstop", scenario, 204)
         self.assertEqual(up.returncode, 1, up)
         self.assertIn("cable 1 went slack in the step to t = 1.010 s", up.stdout, up)

@@ -151,7 +151,7 @@ class ExitOrderCases:
         self.assertEqual(summary["status"], "completed")
 
     def test_a_run_stopped_by_a_slack_cable(self):
-        scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]")
+        scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]", cables="rigid")
         statuses, summary = self._run_by_hand(scenario, self.domain(115))  # its error is printed as its participant goes
         self.assertEqual(statuses["supervisor"], 1)
         self.assertEqual(summary["status"], "stopped")

@@ -54,7 +54,7 @@ class ShutdownCases:
 
 class PhysicsCases:
     def test_a_slack_cable_stops_sim_and_run_alike_with_an_event(self):
-        scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]")
+        scenario = self.write_pulse_scenario("slack.toml", "bar", "[0.0, 0.0, 60.0]", cables="rigid")
         sim, out = self.tmp / "sim", self.tmp / "run"
         result = run([binary("barsim"), "sim", str(scenario), "--out", str(sim), "--quiet", "--no-plots"])
         self.assertEqual(result.returncode, 1, result)

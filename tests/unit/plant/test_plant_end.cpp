@@ -13,8 +13,8 @@ namespace {
 
 using ::testing::ElementsAre;
 
-/// A pulse on the bar over step 1, force_z [N] upwards.
-Scenario with_bar_pulse(int steps, double force_z) {
+/// A pulse on the bar over step 1, force_z [N] upwards, then the TOML extra.
+Scenario with_bar_pulse(int steps, double force_z, const std::string& extra = "") {
   return plant_scenario(steps, fmt::format(R"(
 [[timeline.disturbance]]
 time = 0.01
@@ -22,7 +22,8 @@ duration = 0.01
 target = "bar"
 force = [0.0, 0.0, {}]
 )",
-                                           force_z));
+                                           force_z) +
+                                   extra);
 }
 
 /// The supervisor's grant, counting the pulse, and the pulse itself.
@@ -158,7 +159,7 @@ TEST(PlantEnd, ARefusedDisturbanceThatTheRunNeedsStopsItAfterTheGrace) {
 }
 
 TEST(PlantEnd, APhysicalFaultPublishesTheStateFlaggedAndStopsTheRun) {
-  PlantHarness h(with_bar_pulse(10, 1e5));
+  PlantHarness h(with_bar_pulse(10, 1e5, "[cables]\nmodel = \"rigid\"\n"));  // the run stops at slack
   h.start();
   grant_and_send_the_pulse(h);
   h.answer(0);

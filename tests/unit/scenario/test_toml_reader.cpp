@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "tests/unit/support/scenario_errors.hpp"
 
@@ -226,6 +227,26 @@ TEST(TomlTable, Vector3) {
   }
   EXPECT_THAT(scenario_error_of([&] { t.vector3("short", std::nullopt); }), HasSubstr("t.toml:2: short = "));
   EXPECT_EQ(scenario_error_of([&] { t.vector3("absent", std::nullopt); }),
+            "t.toml:1: missing required key absent (" + expected + ")");
+}
+
+TEST(TomlTable, NumberArray) {
+  Doc doc(
+      "a = [0.5, 1]\nshort = [0.5]\nlong = [0.5, 1, 1]\nstr = [0.5, \"a\"]\nout = [0.5, 0]\n"
+      "nan = [nan, 1]\nscalar = 0.5\n");
+  TomlTable t = doc.top();
+  const NumberRange unit{0.0, 1.0, false, true};
+  EXPECT_EQ(t.number_array("a", 2, std::nullopt, unit), (std::vector<double>{0.5, 1.0}));
+  EXPECT_EQ(t.number_array("absent", 2, std::vector<double>{1.0, 1.0}, unit), (std::vector<double>{1.0, 1.0}));
+  const std::string expected = "expected an array of 2 numbers, each a number in (0, 1]";
+  for (const char* key : {"short", "long", "str", "out", "nan", "scalar"}) {
+    const std::string message = scenario_error_of([&] { t.number_array(key, 2, std::nullopt, unit); });
+    EXPECT_THAT(message, HasSubstr(std::string(key) + " = ")) << key;
+    EXPECT_THAT(message, HasSubstr(expected)) << key;
+  }
+  EXPECT_EQ(scenario_error_of([&] { t.number_array("out", 2, std::nullopt, unit); }),
+            "t.toml:5: out = [0.5, 0] is invalid: " + expected);
+  EXPECT_EQ(scenario_error_of([&] { t.number_array("absent", 2, std::nullopt, unit); }),
             "t.toml:1: missing required key absent (" + expected + ")");
 }
 
