@@ -9,24 +9,6 @@
 #include "core/sim/projection.hpp"
 
 namespace barsim {
-namespace {
-
-/// Projects x onto the constraints of its taut cables only: a slack cable
-/// constrains nothing, and projecting onto it would pull its vehicle out to
-/// the cable's length.
-void project_onto_taut_cables(const Model& model, MechanicalState& x, const std::array<bool, kVehicles>& taut) {
-  // CALL SITE of the taut-mask projection (core/sim/projection.hpp): a slack
-  // start becomes project_positions(model, x, ProjectionSettings{}, taut) and
-  // project_velocities(model, x, taut). Until then a slack start is left as
-  // placed: n is a unit vector, w orthogonal to n and a taut cable at its
-  // length by construction; only a given velocity of a taut vehicle is kept
-  // as it is.
-  if (!(taut[0] && taut[1])) return;
-  project_positions(model, x, ProjectionSettings{});
-  project_velocities(model, x);
-}
-
-}  // namespace
 
 Scenario compile_scenario(const ScenarioSpec& s) {
   const ControlSettings control{s.control.mode, s.control.base, controllers_of(s.model, s.control)};
@@ -64,7 +46,8 @@ InitialState initial_state(const Scenario& s) {
     out.xi[i] = c.integral[i];
   }
   if (c.integrators_at_equilibrium) out.xi = equilibrium_integrators(model, s.control.vehicles);
-  project_onto_taut_cables(model, x, out.taut);
+  project_positions(model, x, ProjectionSettings{}, out.taut);
+  project_velocities(model, x, out.taut);
   return out;
 }
 
