@@ -8,6 +8,7 @@ import threading
 import time
 import tomllib
 import unittest
+from pathlib import Path
 
 from barsim_testlib import (BIN_DIR, INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, Processes, TempDirTestCase, Xvfb,
                             binary, read_json, run)
@@ -23,6 +24,7 @@ force = [0.0, 15.0, 0.0]
 label = "push on vehicle 1"
 """
 COLORS = {"bar": (0x20, 0x20, 0x20), 1: (0x1f, 0x5f, 0xbf), 2: (0xe8, 0x59, 0x0c)}
+CABLE_PROBE = Path(__file__).resolve().parent / "cable_probe.py"
 WATCH_DOMAIN = 112
 
 
@@ -72,6 +74,56 @@ def trajectory_row(run_dir, t):
 
 def vector(row, prefix):
     return [row[f"{prefix}_{axis}"] for axis in "xyz"]
+
+
+CABLE_COLUMNS = ["taut1", "taut2", "impulse1", "impulse2"]
+
+
+def write_cable_columns(run_dir, slack=None, impulses=None, moved=None):
+    """Rewrites run_dir's trajectory.csv with the cable columns at its end, as the plant writes them:
+    taut{i} 0 over each [start, end) of slack[i] (end None: to the end), else 1; impulse{i} the value of
+    impulses[i][t] at the row of time t, else 0; moved {t: {column: value}} overrides values at the row of
+    time t. Columns of that name already in the file are replaced. Returns the rows' times."""
+    slack, impulses, moved = slack or {}, impulses or {}, moved or {}
+    with open(run_dir / "trajectory.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    header = [c for c in rows[0] if c not in CABLE_COLUMNS] + CABLE_COLUMNS
+    times = [float(row["t"]) for row in rows]
+    for row, t in zip(rows, times):
+        for i in (1, 2):
+            inside = any(start <= t + 1e-9 and (end is None or t + 1e-9 < end) for start, end in slack.get(i, []))
+            row[f"taut{i}"] = "0" if inside else "1"
+            row[f"impulse{i}"] = next((repr(j) for at, j in impulses.get(i, {}).items() if abs(at - t) < 1e-9), "0")
+        for at, values in moved.items():
+            if abs(at - t) < 1e-9:
+                row.update({column: repr(value) for column, value in values.items()})
+    with open(run_dir / "trajectory.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=header, extrasaction="ignore", lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+    return times
+
+
+def make_old(run_dir):
+    """run_dir as a run written before the cable columns and summary.json's cables existed."""
+    with open(run_dir / "trajectory.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    with open(run_dir / "trajectory.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=[c for c in rows[0] if c not in CABLE_COLUMNS], extrasaction="ignore",
+                                lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+    if (run_dir / "summary.json").exists():
+        summary = read_json(run_dir / "summary.json")
+        summary.pop("cables", None)
+        (run_dir / "summary.json").write_text(json.dumps(summary))
+
+
+def cable_probe(*args):
+    """cable_probe.py's answer (under the scripts' interpreter)."""
+    result = run([script_python(), str(CABLE_PROBE), str(BIN_DIR), *map(str, args)], timeout=300)
+    assert result.returncode == 0, result
+    return json.loads(result.stdout)
 
 
 def frame_pixels(video, width, height, index=0):
@@ -154,6 +206,40 @@ class AnimateTest(TempDirTestCase):
                 self.assertIn("t =    2.10 s", drawn["overlay"])
                 self.assertIn(f"T1 = {row['T1']:6.2f} N", drawn["overlay"])
                 self.assertIn("push on vehicle 1", drawn["overlay"])
+
+    def test_a_slack_cable_hangs_its_length_below_its_chord_and_a_taut_one_is_straight(self):
+        out = self.simulate()
+        scenario = tomllib.loads((out / "scenario.toml").read_text())
+        vehicle1 = next(v for v in scenario["world"]["vehicle"] if v["id"] == 1)
+        row = trajectory_row(out, 2.1)
+        end1 = [p + vehicle1["attachment"] * n for p, n in zip(vector(row, "p"), vector(row, "n"))]
+        # Vehicle 1 0.5 m along x and 0.9 m above its attachment: a chord of 1.03 m, the cable 1.45 m long,
+        # hanging in the plane y = const, which the side view (x to the right, z up) shows undistorted.
+        closer = [end1[0] + 0.5, end1[1], end1[2] + 0.9]
+        at_closer = dict(zip(["p1_x", "p1_y", "p1_z"], closer))
+        write_cable_columns(out, slack={1: [(2.1, 2.11), (2.3, 2.31)]}, moved={2.1: at_closer, 2.2: at_closer})
+        drawn = probe(out, "--view", "side", "--from", 2.1, "--to", 2.5)
+        (u, v), (u2, _) = drawn["cable1"], drawn["cable2"]
+        self.assertGreater(len(u), 2, "the slack cable is drawn as a straight line")
+        self.assertEqual(len(u2), 2, "the taut cable 2 is not a straight line")
+        self.assertEqual([round(u[0], 9), round(v[0], 9)], [round(end1[0], 9), round(end1[2], 9)])
+        self.assertEqual([round(u[-1], 9), round(v[-1], 9)], [round(closer[0], 9), round(closer[2], 9)])
+        drawn_length = sum(math.dist(p, q) for p, q in zip(zip(u, v), zip(u[1:], v[1:])))
+        self.assertLess(drawn_length, vehicle1["cable_length"])  # a polyline through points of the curve
+        self.assertAlmostEqual(drawn_length, vehicle1["cable_length"], delta=0.01)
+        for x, z in zip(u[1:-1], v[1:-1]):
+            self.assertTrue(u[0] < x < u[-1], f"a point at x = {x} is not between the ends")
+            chord = v[0] + (x - u[0]) / (u[-1] - u[0]) * (v[-1] - v[0])
+            self.assertLess(z, chord - 1e-6, f"the point at x = {x} is not below the chord")
+        self.assertRegex(drawn["overlay"], r"T1 = +-?[0-9.]+ N \(slack\)   T2 = +-?[0-9.]+ N\n")
+        for t, slack, why in [(2.2, False, "taut by its flag, though closer than its length"),
+                              (2.3, True, "slack by its flag, but as far as its length")]:
+            with self.subTest(why):
+                drawn = probe(out, "--view", "side", "--from", t, "--to", 2.5)
+                self.assertEqual(len(drawn["cable1"][0]), 2, f"a cable {why} is not a straight line")
+                self.assertEqual("N (slack)" in drawn["overlay"], slack, drawn["overlay"])
+        self.animate(out, "--from", 2.0, "--to", 2.3, "--fps", 10, "--quiet")
+        self.assertEqual(int(ffprobe(out / "animation.mp4")[0]["nb_read_frames"]), 4)
 
     def test_the_rendered_frame_has_the_vehicles_and_the_bar_at_their_pixels(self):
         out = self.simulate()
@@ -339,6 +425,19 @@ class WatchTest(TempDirTestCase):
             self.assertEqual(procs.wait(watch, 30), 2, procs.output(watch))
             self.assertIn("trajectory.csv: shorter than the", procs.output(watch))
             self.assertIn("written anew (another run in this directory?)", procs.output(watch))
+
+    def test_watch_reads_the_cable_columns_and_a_trajectory_without_them_as_taut(self):
+        out, lines = self.run_to_write("cables")
+        (out / "trajectory.csv").write_text("".join(lines))
+        times = write_cable_columns(out, slack={2: [(1.0, 1.5)]})
+        followed = cable_probe("follow", out / "trajectory.csv")
+        self.assertEqual(followed["rows"], len(times))
+        self.assertEqual(followed["taut2"], [0.0 if 1.0 <= t + 1e-9 < 1.5 else 1.0 for t in times])
+        self.assertEqual(followed["taut1"], [1.0] * len(times))
+        self.assertIn(0.0, followed["taut2"])
+        make_old(out)
+        followed = cable_probe("follow", out / "trajectory.csv")
+        self.assertEqual((followed["taut1"], followed["taut2"]), ([1.0] * len(times), [1.0] * len(times)))
 
     def test_watch_without_a_display_or_a_run_fails_clearly(self):
         env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}

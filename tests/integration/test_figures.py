@@ -4,6 +4,7 @@ scripts build from real run and map directories)."""
 import importlib.machinery
 import importlib.util
 import json
+import math
 import re
 import shutil
 import subprocess
@@ -11,7 +12,7 @@ import unittest
 
 from barsim_testlib import (BIN_DIR, INTEGRATION_SCENARIOS, LOOPBACK_CONFIG, SCENARIOS, SOURCE_DIR, TempDirTestCase,
                             binary, run)
-from test_animate import PUSHED, script_python
+from test_animate import PUSHED, cable_probe, make_old, script_python, write_cable_columns
 
 CHECK = __file__.replace("test_figures.py", "figure_check.py")
 RUN_FIGURES = {"bar_position.png", "bar_attitude.png", "vehicle_positions.png", "inputs.png", "integrators.png",
@@ -112,6 +113,94 @@ class FiguresTest(TempDirTestCase):
             vehicle["age_histogram"] = one_decade
         (narrow / "summary.json").write_text(json.dumps(summary))
         self.assertReadable(check("plot", str(narrow)), RUN_FIGURES | {"timing.png"})
+
+    def tension_axes(self, out):
+        """Per figure (tensions.png, overview.png): the slack bands by cable (x extents [s]), the legend
+        entries of the bands, the snap ticks (label, points [s, N]) and the legend, as barsim-plot drew them."""
+        found = {}
+        for name, ax in cable_probe("tensions", str(out)).items():
+            colour = {i: next(line["colour"] for line in ax["lines"] if line["label"].startswith(f"$T_{i}$"))
+                      for i in (1, 2)}
+            bands = {i: [s["x"] for s in ax["spans"] if s["colour"] == colour[i]] for i in (1, 2)}
+            named = sorted((s["label"], s["colour"] == colour[int(s["label"][6])]) for s in ax["spans"]
+                           if s["label"].startswith("cable "))
+            snaps = {line["label"]: (line["points"], line["marker"], line["colour"] == colour[int(line["label"][6])])
+                     for line in ax["lines"] if "snap" in line["label"]}
+            found[name] = bands, named, snaps, ax["legend"]
+        return found
+
+    def test_the_tension_plot_shades_the_slack_intervals_and_marks_the_snaps(self):
+        out = self.simulate(INTEGRATION_SCENARIOS / "quick.toml", "slack")
+        make_old(out)
+        times = write_cable_columns(out, slack={1: [(2.0, 3.0)], 2: [(6.5, None)]}, impulses={1: {3.0: 0.25}})
+        first = lambda at: next(t for t in times if t >= at - 1e-9)  # noqa: E731 (the row of a time)
+        with self.subTest("from the trajectory's columns"):
+            for name, (bands, named, snaps, legend) in self.tension_axes(out).items():
+                self.assertEqual(bands, {1: [[first(2.0), first(3.0)]], 2: [[first(6.5), times[-1]]]}, name)
+                self.assertEqual(named, [("cable 1 slack", True), ("cable 2 slack", True)], name)
+                self.assertEqual(snaps, {"cable 1 snap: 0.25 N s": ([[first(3.0), 0.0]], "|", True)}, name)
+                self.assertEqual([e for e in legend if e.startswith("cable")],
+                                 ["cable 1 slack", "cable 2 slack", "cable 1 snap: 0.25 N s"], name)
+        # summary.json's intervals and snaps, exact in time, come before the rows' (left as they were).
+        summary = json.loads((out / "summary.json").read_text())
+        summary["cables"] = {
+            "slack_intervals": [{"cable": 1, "start": 1.234, "end": 2.5, "duration": 1.266},
+                                {"cable": 2, "start": 7.25, "end": None, "duration": 0.75},
+                                {"cable": 1, "start": 4.0, "end": 4.5, "duration": 0.5}],
+            "snaps": [{"t": 4.5, "cable": 1, "impulse": 0.12, "energy_lost": 0.01, "taut_after": True},
+                      {"t": 2.5, "cable": 1, "impulse": 0.3125, "energy_lost": 0.05, "taut_after": True}]}
+        (out / "summary.json").write_text(json.dumps(summary))
+        with self.subTest("from summary.json"):
+            for name, (bands, named, snaps, legend) in self.tension_axes(out).items():
+                self.assertEqual(bands, {1: [[1.234, 2.5], [4.0, 4.5]], 2: [[7.25, times[-1]]]}, name)
+                self.assertEqual(named, [("cable 1 slack", True), ("cable 2 slack", True)], name)  # once each
+                self.assertEqual(snaps, {"cable 1 snaps: 0.312, 0.12 N s": ([[2.5, 0.0], [4.5, 0.0]], "|", True)},
+                                 name)
+        self.assertReadable(check("plot", str(out)), RUN_FIGURES)
+        summary["cables"]["snaps"] = [{"t": 1.0 + k, "cable": 2, "impulse": 0.1 * k} for k in range(1, 6)]
+        (out / "summary.json").write_text(json.dumps(summary))
+        with self.subTest("many snaps"):
+            for name, (_, _, snaps, _) in self.tension_axes(out).items():
+                self.assertEqual(list(snaps), ["cable 2: 5 snaps, up to 0.5 N s"], name)
+        summary["cables"]["slack_intervals"] = [{"cable": 3, "start": 1.0, "end": 2.0}]
+        (out / "summary.json").write_text(json.dumps(summary))
+        result = run([binary("barsim"), "plot", str(out)])
+        self.assertEqual(result.returncode, 2, result)
+        self.assertIn("summary.json: cables.slack_intervals: expected entries with cable (1 or 2)", result.stderr)
+
+    def test_an_old_run_directory_plots_its_cables_as_taut(self):
+        out = self.simulate(INTEGRATION_SCENARIOS / "quick.toml", "old")
+        make_old(out)  # no cable columns, no cables in summary.json
+        for name, (bands, named, snaps, legend) in self.tension_axes(out).items():
+            self.assertEqual((bands, named, snaps), ({1: [], 2: []}, [], {}), name)
+            self.assertEqual(legend, ["$T_1$ (cable of vehicle 1)", "$T_2$ (cable of vehicle 2)"], name)
+        result = run([binary("barsim"), "plot", str(out), "--quiet"])
+        self.assertEqual(result.returncode, 0, result)
+        self.assertTrue((out / "tensions.png").is_file())
+
+    def test_a_slack_cable_is_a_curve_of_its_length_between_its_ends_below_its_chord(self):
+        cases = {"sideways and up": ([0.3, -0.2, 0.5], [0.9, 0.1, 1.4], 1.45),  # chord 1.12 m
+                 "nearly taut": ([0.0, 0.0, 0.5], [0.2, 0.0, 1.68], 1.2),  # chord 1.197 m
+                 "below its attachment": ([1.0, 1.0, 2.0], [1.3, 1.4, 1.6], 1.0),
+                 "nearly vertical": ([0.0, 0.0, 0.0], [0.01, 0.0, 0.7], 1.0)}
+        for name, (a, b, length) in cases.items():
+            with self.subTest(name):
+                curve = cable_probe("sag", *a, *b, length, 20001)
+                self.assertLess(math.dist(a, b), length)
+                self.assertEqual(len(curve), 20001)
+                self.assertAlmostEqual(sum(math.dist(p, q) for p, q in zip(curve, curve[1:])), length, delta=1e-6)
+                self.assertEqual((curve[0], curve[-1]), (a, b))
+                horizontal = math.hypot(b[0] - a[0], b[1] - a[1])
+                for point in curve[1:-1]:
+                    along = ((point[0] - a[0]) * (b[0] - a[0]) + (point[1] - a[1]) * (b[1] - a[1])) / horizontal
+                    across = ((point[0] - a[0]) * (b[1] - a[1]) - (point[1] - a[1]) * (b[0] - a[0])) / horizontal
+                    self.assertAlmostEqual(across, 0.0, places=9)  # in the vertical plane through a and b
+                    self.assertTrue(0 < along < horizontal)
+                    chord = a[2] + along / horizontal * (b[2] - a[2])
+                    self.assertLess(point[2], chord, f"{point} is not below the chord")
+        with self.subTest("straight above its attachment: down from both ends"):
+            curve = cable_probe("sag", 0.0, 0.0, 1.0, 0.0, 0.0, 1.6, 1.0, 24)
+            self.assertEqual(curve, [[0.0, 0.0, 1.0], [0.0, 0.0, 0.8], [0.0, 0.0, 1.6]])
 
     def test_the_maps_are_readable(self):
         quick = str(INTEGRATION_SCENARIOS / "quick.toml")

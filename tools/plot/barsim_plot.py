@@ -8,7 +8,8 @@ writes, each 1200 x 650 px:
   vehicle_positions.png each vehicle's position
   inputs.png            each vehicle's commanded input u and thrust magnitude
   integrators.png       the integral terms with their equilibrium values xi*
-  tensions.png          the cable tensions
+  tensions.png          the cable tensions, each cable's slack intervals shaded in
+                        its colour, its snaps as ticks on the zero line
 and overview.png (1600 x 1500 px), all of them on one page in the manner of
 the paper's Fig. 4. Setpoint changes are dashed grey lines, impulses red bands,
 their labels in rows above the axes (not over the curves); every axis has its
@@ -23,12 +24,16 @@ import math
 import sys
 from pathlib import Path
 
+from barsim_cables import slack_intervals, snaps
 from barsim_rundir import RunDirError, load_events, load_summary, load_trajectory, run_directory
 
 FIGSIZE, DPI = (12, 6.5), 100
 OVERVIEW_FIGSIZE = (16, 15)
 LABEL_PT, LABEL_GAP_PT, LABEL_ROW_PT = 8, 2, 11  # the event labels above the axes: size, gap, row height
 VEHICLES = {1: "vehicle 1", 2: "vehicle 2"}
+CABLE_COLORS = {1: "C0", 2: "C1"}
+SLACK_ALPHA = 0.15
+SNAPS_LISTED = 3  # a cable's snap impulses listed in its legend entry, at most; else their number and largest
 
 
 def setpoint_series(events, t, key):
@@ -155,11 +160,42 @@ def plot_integrators(ax, d, summary):
     ax.set(title="Integral terms", xlabel="time [s]", ylabel=r"$\xi$ [m s]")
 
 
-def plot_tensions(ax, d):
-    ax.plot(d["t"], d["T1"], color="C0", label="$T_1$ (cable of vehicle 1)")
-    ax.plot(d["t"], d["T2"], color="C1", label="$T_2$ (cable of vehicle 2)")
+def plot_tensions(ax, d, summary):
+    for i in (1, 2):
+        ax.plot(d["t"], d[f"T{i}"], color=CABLE_COLORS[i], label=f"$T_{i}$ (cable of vehicle {i})")
     ax.axhline(0.0, color="k", linewidth=0.6)
+    mark_slack(ax, slack_intervals(summary, d), d["t"][-1])
+    mark_snaps(ax, snaps(summary, d))
     ax.set(title="Cable tensions", xlabel="time [s]", ylabel="tension [N]")
+
+
+def mark_slack(ax, intervals, last_t):
+    """Each slack interval as a band in its cable's colour (one that lasts to the end, to last_t [s]),
+    named "cable i slack" once in the legend."""
+    named = set()
+    for s in intervals:
+        label = {} if s.cable in named else {"label": f"cable {s.cable} slack"}
+        ax.axvspan(s.start, last_t if s.end is None else s.end, color=CABLE_COLORS[s.cable], alpha=SLACK_ALPHA,
+                   linewidth=0, **label)
+        named.add(s.cable)
+
+
+def mark_snaps(ax, found):
+    """Each cable's snaps as vertical ticks on the zero line at their times, one legend entry per cable
+    with their impulses."""
+    for i in (1, 2):
+        mine = [s for s in found if s.cable == i]
+        if mine:
+            ax.plot([s.t for s in mine], [0.0] * len(mine), linestyle="none", marker="|", markersize=14,
+                    markeredgewidth=2, color=CABLE_COLORS[i], label=snap_label(i, [s.impulse for s in mine]))
+
+
+def snap_label(cable, impulses):
+    """'cable 1 snap: 0.42 N s', 'cable 1 snaps: 0.42, 0.13 N s', or 'cable 1: 7 snaps, up to 0.42 N s'."""
+    if len(impulses) > SNAPS_LISTED:
+        return f"cable {cable}: {len(impulses)} snaps, up to {max(impulses):.3g} N s"
+    plural = "s" if len(impulses) > 1 else ""
+    return f"cable {cable} snap{plural}: {', '.join(f'{j:.3g}' for j in impulses)} N s"
 
 
 def plot_histogram(ax, histogram, color, label):
@@ -242,7 +278,7 @@ def run_figures(run):
         ("vehicle_positions.png", None),
         ("inputs.png", None),
         ("integrators.png", lambda ax: plot_integrators(ax, d, summary)),
-        ("tensions.png", lambda ax: plot_tensions(ax, d)),
+        ("tensions.png", lambda ax: plot_tensions(ax, d, summary)),
     ]
     pairs = {"vehicle_positions.png": lambda ax, j: plot_vehicle(ax, d, j),
              "inputs.png": lambda ax, j: plot_inputs(ax, d, j)}
@@ -268,7 +304,8 @@ def run_figures(run):
               (axes[0][1], lambda ax: plot_bar_attitude(ax, d, events)),
               (axes[1][0], lambda ax: plot_vehicle(ax, d, 1)), (axes[1][1], lambda ax: plot_vehicle(ax, d, 2)),
               (axes[2][0], lambda ax: plot_inputs(ax, d, 1)), (axes[2][1], lambda ax: plot_inputs(ax, d, 2)),
-              (axes[3][0], lambda ax: plot_integrators(ax, d, summary)), (axes[3][1], lambda ax: plot_tensions(ax, d))]
+              (axes[3][0], lambda ax: plot_integrators(ax, d, summary)),
+              (axes[3][1], lambda ax: plot_tensions(ax, d, summary))]
     labelled = {}
     for ax, draw in layout:
         draw(ax)

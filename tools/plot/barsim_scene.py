@@ -4,7 +4,8 @@ Shared by barsim-animate (a video of a run directory) and barsim-watch (a live w
 What is drawn, for a trajectory row (docs/runtime.md lists the columns):
   - the bar between its attachment points a_i = p + d_i n (paper, Fig. 2: the cables hold the bar at
     d_i along its direction n from its centre of mass p), and the centre p;
-  - the cables, from a_i to vehicle i at p_i;
+  - the cables, from a_i to vehicle i at p_i: a straight line while taut, a catenary of the cable's length l_i
+    while slack (barsim_sag.py; the row's taut_i column, taut in a run directory without it);
   - the vehicles, as a cross of arms in the plane normal to their thrust, and their thrust vectors
     (the thrust columns of the row, scaled by one fixed factor, labelled in N);
   - the setpoint in force as a ghost of the bar: p* + d_i n*, n* = (cos th cos psi, cos th sin psi, sin th)
@@ -19,7 +20,8 @@ from collections import namedtuple
 import numpy as np
 from matplotlib.patches import FancyArrowPatch
 
-from barsim_rundir import REQUIRED, RunDirError
+from barsim_rundir import COLUMNS, RunDirError
+from barsim_sag import cable_curve
 
 # Camera directions: azimuth and elevation [deg] of the eye, as matplotlib's 3D axes name them.
 VIEWS = {"iso": (-60.0, 28.0), "top": (-90.0, 90.0), "side": (-90.0, 0.0)}
@@ -106,24 +108,25 @@ class Geometry:
 
 
 class Trajectory:
-    """The rows of trajectory.csv as arrays: t (N), p, n, p1, p2, thrust1, thrust2 (N x 3), T1, T2 (N),
-    views of one table of N rows by REQUIRED's columns (so a growing table costs no copy)."""
+    """The rows of trajectory.csv as arrays: t (N), p, n, p1, p2, thrust1, thrust2 (N x 3), T1, T2, taut1,
+    taut2 (N), views of one table of N rows by COLUMNS' columns (so a growing table costs no copy)."""
 
     def __init__(self, table):
         def columns(name, count=1):
-            j = REQUIRED.index(name)
-            return table[:, j] if count == 1 else table[:, j:j + count]  # x, y, z are adjacent in REQUIRED
+            j = COLUMNS.index(name)
+            return table[:, j] if count == 1 else table[:, j:j + count]  # x, y, z are adjacent in COLUMNS
 
         self.t = columns("t")
         self.p, self.n = columns("p_x", 3), columns("n_x", 3)
         self.vehicle = {1: columns("p1_x", 3), 2: columns("p2_x", 3)}
         self.thrust = {1: columns("thrust1_x", 3), 2: columns("thrust2_x", 3)}
         self.tension = {1: columns("T1"), 2: columns("T2")}
+        self.taut = {1: columns("taut1"), 2: columns("taut2")}  # 1 taut, 0 slack
 
     @classmethod
     def of_columns(cls, columns):
         """From load_trajectory's columns."""
-        return cls(np.column_stack([np.asarray(columns[c], dtype=float) for c in REQUIRED]))
+        return cls(np.column_stack([np.asarray(columns[c], dtype=float) for c in COLUMNS]))
 
     def __len__(self):
         return len(self.t)
@@ -281,7 +284,8 @@ class Scene:
         for i in (1, 2):
             vehicle, thrust = tr.vehicle[i][k], tr.thrust[i][k]
             self.ends[i].set_data(*cam.project([ends[i]]).T)
-            self.cables[i].set_data(*cam.project([ends[i], vehicle]).T)
+            taut = bool(tr.taut[i][k] >= 0.5)
+            self.cables[i].set_data(*cam.project(cable_curve(ends[i], vehicle, g.cable_length[i], taut)).T)
             self.arms[i].set_data(*cam.project(vehicle_arms(vehicle, thrust)).T)
             tip = vehicle + self.scale * thrust
             self._aim(self.thrusts[i], cam.project(vehicle), cam.project(tip))
@@ -296,8 +300,9 @@ class Scene:
         acting = "".join(f"\n{d.label or 'disturbance'}: {np.linalg.norm(d.force):g} N for {d.duration:g} s"
                          for d in g.acting(t))
         label = f": {target.label}" if target.label else ""
-        self.overlay.set_text(f"t = {t:7.2f} s   phase {number}{label}\n"
-                              f"T1 = {tr.tension[1][k]:6.2f} N   T2 = {tr.tension[2][k]:6.2f} N{acting}{self.note}")
+        tensions = "   ".join(f"T{i} = {tr.tension[i][k]:6.2f} N{'' if tr.taut[i][k] >= 0.5 else ' (slack)'}"
+                               for i in (1, 2))
+        self.overlay.set_text(f"t = {t:7.2f} s   phase {number}{label}\n{tensions}{acting}{self.note}")
 
     def _show_pushes(self, t, p, n, k):
         for arrow, text, pulse in zip(self.pushes, self.push_labels, self.geometry.disturbances):
@@ -322,11 +327,13 @@ class Scene:
 
 def bounds(geometry, trajectory, rows, margin=0.3):
     """The world box [low, high] holding, over the given rows, the bar, the vehicles, their thrust arrows,
-    the ghosts of the setpoints in force and the floor under them."""
+    the slack cables, the ghosts of the setpoints in force and the floor under them."""
     scale = thrust_scale(trajectory)
     points = [trajectory.p[rows], *(trajectory.attachment(geometry, i, rows) for i in (1, 2))]
     for i in (1, 2):
         points += [trajectory.vehicle[i][rows], trajectory.vehicle[i][rows] + scale * trajectory.thrust[i][rows]]
+        points.append(slack_lowest(trajectory.attachment(geometry, i, rows), trajectory.vehicle[i][rows],
+                                   geometry.cable_length[i], trajectory.taut[i][rows] < 0.5))
     t = trajectory.t[rows]
     ends = [s.time for s in geometry.setpoints[1:]] + [math.inf]
     for s, end in zip(geometry.setpoints, ends):
@@ -336,3 +343,12 @@ def bounds(geometry, trajectory, rows, margin=0.3):
     low, high = stacked.min(axis=0) - margin, stacked.max(axis=0) + margin
     low[2] = min(low[2], 0.0)
     return low, high
+
+
+def slack_lowest(a_W, b_W, length, slack):
+    """(M x 3): for each of the rows where slack, a point at a's x, y no higher than a slack cable from a to b
+    hangs: (l - |v|) / 2 below the lower end, v the height of b over a (between them the cable is l long)."""
+    a_W, b_W = a_W[slack], b_W[slack]
+    v = b_W[:, 2] - a_W[:, 2]
+    depth = np.maximum(length - np.abs(v), 0.0) / 2
+    return np.column_stack([a_W[:, :2], np.minimum(a_W[:, 2], b_W[:, 2]) - depth])

@@ -17,7 +17,7 @@ import sys
 import time
 from pathlib import Path
 
-from barsim_rundir import (REQUIRED, RunDirError, TrajectoryLines, load_scenario, load_summary, outcome_text,
+from barsim_rundir import (COLUMNS, RunDirError, TrajectoryLines, load_scenario, load_summary, outcome_text,
                             run_directory)
 
 try:
@@ -70,7 +70,7 @@ class Follower:
     whole lines only (the recorder's last line may be half-written)."""
 
     def __init__(self, path):
-        self.path, self.lines, self.table = path, TrajectoryLines(path), GrowingTable(len(REQUIRED))
+        self.path, self.lines, self.table = path, TrajectoryLines(path), GrowingTable(len(COLUMNS))
         self.offset, self.partial, self.last_growth = 0, b"", time.monotonic()
 
     def __len__(self):
