@@ -160,12 +160,13 @@ def plot_integrators(ax, d, summary):
     ax.set(title="Integral terms", xlabel="time [s]", ylabel=r"$\xi$ [m s]")
 
 
-def plot_tensions(ax, d, summary):
+def plot_tensions(ax, d, cables):
+    """The tensions; cables: the run's (slack intervals, snaps) (barsim_cables)."""
     for i in (1, 2):
         ax.plot(d["t"], d[f"T{i}"], color=CABLE_COLORS[i], label=f"$T_{i}$ (cable of vehicle {i})")
     ax.axhline(0.0, color="k", linewidth=0.6)
-    mark_slack(ax, slack_intervals(summary, d), d["t"][-1])
-    mark_snaps(ax, snaps(summary, d))
+    mark_slack(ax, cables[0], d["t"][-1])
+    mark_snaps(ax, cables[1])
     ax.set(title="Cable tensions", xlabel="time [s]", ylabel="tension [N]")
 
 
@@ -272,13 +273,14 @@ def run_figures(run):
     d = load_trajectory(run_directory(run) / "trajectory.csv")
     events = load_events(run / "events.csv")
     summary = load_summary(run / "summary.json")
+    cables = slack_intervals(summary, d, run / "summary.json"), snaps(summary, d, run / "summary.json")
     panels = [
         ("bar_position.png", lambda ax: plot_bar_position(ax, d, events)),
         ("bar_attitude.png", lambda ax: plot_bar_attitude(ax, d, events)),
         ("vehicle_positions.png", None),
         ("inputs.png", None),
         ("integrators.png", lambda ax: plot_integrators(ax, d, summary)),
-        ("tensions.png", lambda ax: plot_tensions(ax, d, summary)),
+        ("tensions.png", lambda ax: plot_tensions(ax, d, cables)),
     ]
     pairs = {"vehicle_positions.png": lambda ax, j: plot_vehicle(ax, d, j),
              "inputs.png": lambda ax, j: plot_inputs(ax, d, j)}
@@ -305,7 +307,7 @@ def run_figures(run):
               (axes[1][0], lambda ax: plot_vehicle(ax, d, 1)), (axes[1][1], lambda ax: plot_vehicle(ax, d, 2)),
               (axes[2][0], lambda ax: plot_inputs(ax, d, 1)), (axes[2][1], lambda ax: plot_inputs(ax, d, 2)),
               (axes[3][0], lambda ax: plot_integrators(ax, d, summary)),
-              (axes[3][1], lambda ax: plot_tensions(ax, d, summary))]
+              (axes[3][1], lambda ax: plot_tensions(ax, d, cables))]
     labelled = {}
     for ax, draw in layout:
         draw(ax)
