@@ -144,11 +144,11 @@ class FiguresTest(TempDirTestCase):
         # summary.json's intervals and snaps, exact in time, come before the rows' (left as they were).
         summary = json.loads((out / "summary.json").read_text())
         summary["cables"] = {
-            "slack_intervals": [{"cable": 1, "start": 1.234, "end": 2.5, "duration": 1.266},
-                                {"cable": 2, "start": 7.25, "end": None, "duration": 0.75},
-                                {"cable": 1, "start": 4.0, "end": 4.5, "duration": 0.5}],
-            "snaps": [{"t": 4.5, "cable": 1, "impulse": 0.12, "energy_lost": 0.01, "taut_after": True},
-                      {"t": 2.5, "cable": 1, "impulse": 0.3125, "energy_lost": 0.05, "taut_after": True}]}
+            "slack_intervals": [{"cable": 1, "start_s": 1.234, "end_s": 2.5, "duration_s": 1.266},
+                                {"cable": 2, "start_s": 7.25, "end_s": None, "duration_s": 0.75},
+                                {"cable": 1, "start_s": 4.0, "end_s": 4.5, "duration_s": 0.5}],
+            "snaps": [{"t_s": 4.5, "cable": 1, "impulse_N_s": 0.12, "energy_lost_J": 0.01, "taut_after": True},
+                      {"t_s": 2.5, "cable": 1, "impulse_N_s": 0.3125, "energy_lost_J": 0.05, "taut_after": True}]}
         (out / "summary.json").write_text(json.dumps(summary))
         with self.subTest("from summary.json"):
             for name, (bands, named, snaps, legend) in self.tension_axes(out).items():
@@ -157,12 +157,12 @@ class FiguresTest(TempDirTestCase):
                 self.assertEqual(snaps, {"cable 1 snaps: 0.312, 0.12 N s": ([[2.5, 0.0], [4.5, 0.0]], "|", True)},
                                  name)
         self.assertReadable(check("plot", str(out)), RUN_FIGURES)
-        summary["cables"]["snaps"] = [{"t": 1.0 + k, "cable": 2, "impulse": 0.1 * k} for k in range(1, 6)]
+        summary["cables"]["snaps"] = [{"t_s": 1.0 + k, "cable": 2, "impulse_N_s": 0.1 * k} for k in range(1, 6)]
         (out / "summary.json").write_text(json.dumps(summary))
         with self.subTest("many snaps"):
             for name, (_, _, snaps, _) in self.tension_axes(out).items():
                 self.assertEqual(list(snaps), ["cable 2: 5 snaps, up to 0.5 N s"], name)
-        summary["cables"]["slack_intervals"] = [{"cable": 3, "start": 1.0, "end": 2.0}]
+        summary["cables"]["slack_intervals"] = [{"cable": 3, "start_s": 1.0, "end_s": 2.0}]
         (out / "summary.json").write_text(json.dumps(summary))
         result = run([binary("barsim"), "plot", str(out)])
         self.assertEqual(result.returncode, 2, result)

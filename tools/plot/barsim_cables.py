@@ -1,7 +1,7 @@
 """When a run's cables were slack, and when they snapped taut, as barsim-plot marks them.
 
-From summary.json's "cables" object when it has one ("slack_intervals": [{cable, start, end (null: slack to
-the end)}], "snaps": [{t, cable, impulse}]); else from trajectory.csv's columns taut1, taut2 (a slack
+From summary.json's "cables" object when it has one ("slack_intervals": [{cable, start_s, end_s (null: slack
+to the end)}], "snaps": [{t_s, cable, impulse_N_s}]); else from trajectory.csv's columns taut1, taut2 (a slack
 interval runs from the first row with the cable slack to the next row with it taut, to the rows'
 resolution) and impulse1, impulse2 (a snap at each row with an impulse). A run directory written before
 either existed reads as taut cables without a snap (barsim_rundir.CABLE_DEFAULTS).
@@ -23,11 +23,11 @@ def slack_intervals(summary, columns, path="summary.json"):
     if "slack_intervals" not in record:
         return sorted((i for cable in CABLES for i in _column_intervals(columns, cable)), key=lambda s: s.start)
     try:
-        intervals = [SlackInterval(_cable(e["cable"]), float(e["start"]),
-                                   None if e["end"] is None else float(e["end"])) for e in record["slack_intervals"]]
+        intervals = [SlackInterval(_cable(e["cable"]), float(e["start_s"]),
+                                   None if e["end_s"] is None else float(e["end_s"])) for e in record["slack_intervals"]]
     except (KeyError, TypeError, ValueError) as e:
-        raise RunDirError(f"{path}: cables.slack_intervals: expected entries with cable (1 or 2), start [s] and "
-                          f"end [s] (null: slack to the end) ({e!r} is missing or wrong)")
+        raise RunDirError(f"{path}: cables.slack_intervals: expected entries with cable (1 or 2), start_s and "
+                          f"end_s [s] (null: slack to the end) ({e!r} is missing or wrong)")
     return sorted(intervals, key=lambda s: s.start)
 
 
@@ -39,9 +39,9 @@ def snaps(summary, columns, path="summary.json"):
         return sorted(Snap(t[k], cable, j) for cable in CABLES
                       for k, j in enumerate(columns[f"impulse{cable}"]) if j != 0.0)
     try:
-        found = [Snap(float(e["t"]), _cable(e["cable"]), float(e["impulse"])) for e in record["snaps"]]
+        found = [Snap(float(e["t_s"]), _cable(e["cable"]), float(e["impulse_N_s"])) for e in record["snaps"]]
     except (KeyError, TypeError, ValueError) as e:
-        raise RunDirError(f"{path}: cables.snaps: expected entries with t [s], cable (1 or 2) and impulse [N s] "
+        raise RunDirError(f"{path}: cables.snaps: expected entries with t_s [s], cable (1 or 2) and impulse_N_s "
                           f"({e!r} is missing or wrong)")
     return sorted(found)
 
