@@ -198,8 +198,9 @@ dds::PlantSample PlantLogic::sample(std::int64_t k, const std::array<dds::HeldCo
   s.lateness = lateness_;
   s.held = held;
   s.rejected_commands = rejected_commands_;
-  s.flags = flags;
   s.cables = plant_.cables();
+  const bool slack = !(s.cables.taut[0] && s.cables.taut[1]);
+  s.flags = flags | (slack ? dds::kStateSlack : 0u);
   return s;
 }
 

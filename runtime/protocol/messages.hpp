@@ -79,7 +79,7 @@ struct HeldCommand {
 
 /// PlantSample::flags (the wire's STATE_*).
 inline constexpr std::uint32_t kStateFinal = 1;     ///< the last step of the run: nothing is integrated after it
-inline constexpr std::uint32_t kStateSlack = 2;     ///< a cable tension reached zero during the step that led here
+inline constexpr std::uint32_t kStateSlack = 2;     ///< a cable is slack at this state (hybrid cables)
 inline constexpr std::uint32_t kStateEpilogue = 4;  ///< after the final state: `held` carries the answers to it
 inline constexpr std::uint32_t kStateFault = 8;     ///< the step that led here broke the model; the run stops
 

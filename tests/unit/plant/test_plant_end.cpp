@@ -184,5 +184,23 @@ TEST(PlantEnd, APhysicalFaultPublishesTheStateFlaggedAndStopsTheRun) {
   EXPECT_EQ(h.logic.stage(), PlantStage::kClosedEarly);
 }
 
+TEST(PlantEnd, HybridCablesGoSlackWithoutAFaultAndTheStateSaysWhich) {
+  PlantHarness h(with_bar_pulse(10, 60.0));  // hybrid cables, the default
+  h.start();
+  grant_and_send_the_pulse(h);
+  h.answer_up_to(3);
+  EXPECT_EQ(h.logic.stage(), PlantStage::kStepping);
+  EXPECT_FALSE(h.logic.fault().has_value());
+  EXPECT_TRUE(h.transport.incidents.empty());
+  const dds::PlantSample& before = h.transport.states[1];
+  const dds::PlantSample& after = h.transport.states[2];  // the pulse acted in step 1
+  EXPECT_EQ(before.flags & dds::kStateSlack, 0u);
+  EXPECT_EQ(after.flags & dds::kStateSlack, dds::kStateSlack);
+  EXPECT_EQ(after.cables.taut, (CableModes{false, false}));
+  ASSERT_EQ(after.cables.event_count, 2);
+  EXPECT_EQ(after.cables.events[0].kind, CableEventKind::kSlack);
+  EXPECT_EQ(after.cables.events[0].t, 0.01);  // at the pulse's first instant
+}
+
 }  // namespace
 }  // namespace barsim::plant::test
