@@ -58,7 +58,7 @@ int project_positions_rows(const Model& model, MechanicalState& x, const Project
     G.template block<1, 3>(0, 3) = 2.0 * x.n().transpose();
     double worst = std::abs(g(0));
     for (int k = 0; k < R - 1; ++k) {
-      const int i = rows.cable[k];
+      const int i = R == kVehicles + 1 ? k : rows.cable[k];  // both taut: cable k is row 1 + k
       const Vector3 e = cable_vector(model, x, i);
       g(1 + k) = e.squaredNorm() - model.l(i) * model.l(i);
       G.template block<1, 3>(1 + k, 0) = 2.0 * e.transpose();
@@ -79,7 +79,7 @@ void project_velocities_rows(const Model& model, MechanicalState& x, const TautR
   Jacobian<R> H = Jacobian<R>::Zero();
   H.template block<1, 3>(0, 3) = n.transpose();
   for (int k = 0; k < R - 1; ++k) {
-    const int i = rows.cable[k];
+    const int i = R == kVehicles + 1 ? k : rows.cable[k];
     const Vector3 e = cable_vector(model, x, i);
     H.template block<1, 3>(1 + k, 0) = e.transpose();
     H.template block<1, 3>(1 + k, 3) = model.d(i) * cross<double>(n, e).transpose();
