@@ -66,6 +66,24 @@ class SlackRecoveryTest(TempDirTestCase):
             self.assertEqual(impulses[snap_rows[cable]], own["impulse_N_s"])
         self.assertEqual([r["kind"] for r in cable_events(out / "events.csv")], ["slack", "slack", "snap", "snap"])
 
+    def test_a_cable_slack_at_the_start_snaps_taut_when_its_vehicle_and_the_bar_part_to_its_length(self):
+        scenario = self.tmp / "slack-start.toml"
+        scenario.write_text(SLACK_RECOVERY.read_text().replace(
+            'integrators = "equilibrium"', 'integrators = "equilibrium"\ncable_extent = [0.9, 1.0]'))
+        out = self.tmp / "slack-start"
+        result = self.sim(out, "--duration", "2", scenario=scenario)
+        self.assertEqual(result.returncode, 0, result)
+        table = rows(out / "trajectory.csv")
+        self.assertEqual((table[0]["taut1"], table[0]["taut2"]), ("0", "1"))
+        cables = read_json(out / "summary.json")["cables"]
+        first = cables["slack_intervals"][0]
+        self.assertEqual((first["cable"], first["start_s"]), (1, 0.0))
+        snap = cables["snaps"][0]
+        self.assertEqual((snap["cable"], snap["t_s"]), (1, first["end_s"]))
+        # 0.145 m to close: the vehicle climbs on the thrust meant for its share of the bar, the bar falls
+        self.assertGreater(snap["t_s"], 0.1)
+        self.assertLess(snap["t_s"], 0.2)
+
     def test_with_rigid_cables_the_throw_stops_the_run(self):
         scenario = self.tmp / "rigid.toml"
         scenario.write_text(SLACK_RECOVERY.read_text().replace('model = "hybrid"', 'model = "rigid"'))
