@@ -346,17 +346,34 @@ nlohmann::json to_json(const RunSummary& s) {
   return document;
 }
 
+namespace {
+
+/// "  cables: slack 0.3 s (cable 1), 0.328 s (cable 2); 2 snaps, 1.56 J lost\n", or "" when they never went slack.
+std::string cables_line(const nlohmann::json& summary) {
+  if (!summary.contains("cables")) return "";
+  const nlohmann::json& c = summary["cables"];
+  const auto& slack = c.at("slack_time_s");
+  if (c.at("snap_count").get<std::int64_t>() == 0 && slack[0].get<double>() == 0.0 && slack[1].get<double>() == 0.0) {
+    return "";
+  }
+  return fmt::format("  cables: slack {:.3g} s (cable 1), {:.3g} s (cable 2); {} snaps, {:.3g} J lost\n",
+                     slack[0].get<double>(), slack[1].get<double>(), c.at("snap_count").get<std::int64_t>(),
+                     c.at("energy_lost_J").get<double>());
+}
+
+}  // namespace
+
 std::string outcome_text(const nlohmann::json& summary) {
   const nlohmann::json& convergence = summary.at("convergence");
   const int not_judged = summary.at("phases_not_judged").get<int>();
   const std::string unjudged = not_judged == 0 ? "" : fmt::format(" ({} not judged)", not_judged);
   return fmt::format(
       "  final position error {:.4g} m, yaw error {:.4g} deg, speed {:.4g} m/s\n"
-      "  converged: {}: {}\n  every judged phase settled: {}{}\n{}",
+      "  converged: {}: {}\n  every judged phase settled: {}{}\n{}{}",
       summary["final"]["position_error_m"].get<double>(), summary["final"]["yaw_error_deg"].get<double>(),
       summary["final"]["speed_m_s"].get<double>(), summary["converged"].get<bool>() ? "yes" : "no",
       convergence.at("reason").get<std::string>(), summary["all_phases_settled"].get<bool>() ? "yes" : "no", unjudged,
-      phases_table(summary));
+      cables_line(summary), phases_table(summary));
 }
 
 std::string phases_table(const nlohmann::json& summary) {

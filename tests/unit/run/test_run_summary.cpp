@@ -207,6 +207,26 @@ TEST(RunSummary, VehiclesIntegratorsAndJson) {
   EXPECT_EQ(j["vehicles"]["1"]["xi_error"], sum.vehicle[0].xi_final - *sum.vehicle[0].xi_equilibrium);
 }
 
+TEST(RunSummary, TheOutcomeTextNamesTheCablesOnlyWhenTheyWentSlack) {
+  const Scenario s = parse_scenario(kScenario, "s.toml");
+  const RunSummary taut = synthetic_states(s, [](double, MechanicalState&) {});
+  EXPECT_EQ(outcome_text(to_json(taut)).find("cables:"), std::string::npos) << outcome_text(to_json(taut));
+  RunSummaryBuilder b(s);
+  for (std::int64_t k = 0; k <= s.simulation.steps(); ++k) {
+    StepRecord r;
+    r.step = k;
+    r.t = static_cast<double>(k) * 0.01;
+    r.x.n() = kE1;
+    if (k == 101) r.cables.events[r.cables.event_count++] = {1.005, 1, CableEventKind::kSlack, 0.0, 0.0, false};
+    if (k == 131) r.cables.events[r.cables.event_count++] = {1.305, 1, CableEventKind::kSnap, 0.8, 0.25, true};
+    r.cables.taut[1] = k < 101 || k >= 131;
+    b.add(r);
+  }
+  const std::string text = outcome_text(to_json(b.finish()));
+  EXPECT_NE(text.find("  cables: slack 0 s (cable 1), 0.3 s (cable 2); 1 snaps, 0.25 J lost\n"), std::string::npos)
+      << text;
+}
+
 TEST(RunSummary, AVehicleOnItsOwnLawHasNoIntegratorToJudgeAndTheBarDecides) {
   const Scenario s = parse_scenario(kScenario, "s.toml");
   RunSummaryBuilder barsim(s), bridged(s);
