@@ -23,8 +23,9 @@ struct CableSettings {
   /// Coefficient of restitution e of a snap, 0 (inelastic) to 1 (elastic).
   double restitution = 0.0;
   /// A snap whose separating speed is below this rebounds inelastically
-  /// (e = 0): the minimum that keeps a cable from chattering [m/s].
-  double min_rebound_speed = 1e-3;
+  /// (e = 0): the minimum that keeps a bouncing cable from chattering in
+  /// ever shorter bounces [m/s].
+  double min_rebound_speed = 0.05;
   /// Width of the time bracket at which an event's root finding stops [s].
   double event_tolerance = 1e-13;
 };

@@ -31,6 +31,10 @@ constexpr double kJoinMargin = 1e-9;
 /// max(1, its speed before)) holds its length; a faster shortening is a
 /// rebound and leaves it slack.
 constexpr double kHeldSpeed = 1e-9;
+/// A snap slower than this [m/s] holds the cables it leaves at their length
+/// shortening slower than this (their velocity constraints are projected
+/// back: a correction below this speed).
+constexpr double kSlowSnap = 1e-3;
 /// Switches located in one substep before the plant calls the cables
 /// chattering and finishes the substep without them.
 constexpr int kMaxSwitches = 4 * kMaxCableEvents;
@@ -135,15 +139,14 @@ void Plant::snap(double t, int cable, const Loads& loads) {
   for (int j = 0; j < kVehicles; ++j) before[j] = separation_speed(*model_, x_, j);
   const SnapSettings snap_settings{settings_.cables.restitution, settings_.cables.min_rebound_speed};
   const SnapOutcome outcome = resolve_snap(*model_, x_, at_length, snap_settings);
-  // A slow snap (below min_rebound_speed) holds every cable at its length
-  // that shortens slower than that after it: the documented minimum that
-  // keeps two cables from trading ever smaller snaps (each one's impulse
-  // slackening the other). The tensions then decide which stay taut.
-  const double v_min = settings_.cables.min_rebound_speed;
-  const bool slow = before[cable] < v_min;
+  // A slow snap holds every cable at its length that shortens slower than
+  // kSlowSnap after it: the documented minimum that keeps two cables from
+  // trading ever smaller snaps (each one's impulse slackening the other).
+  // The tensions then decide which stay taut.
+  const bool slow = before[cable] < kSlowSnap;
   CableModes holds{false, false};
   for (int j = 0; j < kVehicles; ++j) {
-    const double held = slow ? v_min : kHeldSpeed * std::max(1.0, std::abs(before[j]));
+    const double held = slow ? kSlowSnap : kHeldSpeed * std::max(1.0, std::abs(before[j]));
     holds[j] = at_length[j] && outcome.separation_after[j] >= -held;
     diagnostics_.cables.impulse[j] += outcome.impulse[j];
   }

@@ -20,7 +20,7 @@ TEST(ParseScenario, CablesDefaultToHybrid) {
   const CableSettings& c = s.simulation.cables;
   EXPECT_EQ(c.model, CableModel::kHybrid);
   EXPECT_EQ(c.restitution, 0.0);
-  EXPECT_EQ(c.min_rebound_speed, 1e-3);
+  EXPECT_EQ(c.min_rebound_speed, 0.05);
   EXPECT_EQ(c.event_tolerance, 1e-13);
   EXPECT_EQ(s.initial.cable_extent, (std::array<double, kVehicles>{1.0, 1.0}));
   EXPECT_EQ(initial_state(s).taut, (std::array<bool, kVehicles>{true, true}));
