@@ -163,6 +163,23 @@ TEST(HybridCables, ASnapLosesEnergyInelasticallyAndNoneElastically) {
   }
 }
 
+TEST(HybridCables, AHardThrowWithRestitutionBouncesAFewTimesAndNeverChatters) {
+  // 300 N for 0.05 s with e = 0.5: the rebounds shrink geometrically until
+  // min_rebound_speed ends them (fly() fails on a chattering step).
+  const Model model = test::experiment_model();
+  PlantSettings settings;
+  settings.cables.restitution = 0.5;
+  Plant plant(model, settings, hanging(model));
+  int most_in_a_step = 0;
+  const Flight flight = fly(plant, model, 300.0, 5, 300, [&](const Plant&, const Loads&, const StepDiagnostics& d) {
+    most_in_a_step = std::max(most_in_a_step, d.cables.event_count);
+  });
+  int rebounds = 0;
+  for (const CableEvent& e : flight.events) rebounds += e.kind == CableEventKind::kSnap && !e.taut_after ? 1 : 0;
+  EXPECT_GE(rebounds, 2);
+  EXPECT_LT(most_in_a_step, kMaxCableEvents);
+}
+
 TEST(HybridCables, ASpinningSystemInFreeFlightNeverChattersNorGainsEnergy) {
   // Gravity cancelled, random spin: the cables carry only the centripetal
   // load and go slack and snap again and again, at times both in turn.
