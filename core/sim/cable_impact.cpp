@@ -31,9 +31,10 @@ double kinetic_energy(const Model& model, const MechanicalState& x) {
 
 SnapOutcome resolve_snap(const Model& model, MechanicalState& x, const std::array<bool, kVehicles>& at_length,
                          const SnapSettings& settings) {
+  SnapOutcome outcome;
   CableLcp problem;
   problem.takes_part = at_length;
-  std::array<double, kVehicles> before{};
+  std::array<double, kVehicles>& before = outcome.separation_before;
   for (int i = 0; i < kVehicles; ++i) before[i] = separation_speed(model, x, i);
   // K's column j: how much a unit impulse on cable j slows each cable's separation.
   for (int j = 0; j < kVehicles; ++j) {
@@ -45,7 +46,6 @@ SnapOutcome resolve_snap(const Model& model, MechanicalState& x, const std::arra
     const double e = before[i] >= settings.min_rebound_speed ? settings.restitution : 0.0;
     problem.q[i] = (1.0 + e) * before[i];
   }
-  SnapOutcome outcome;
   const double energy_before = kinetic_energy(model, x);
   outcome.impulse = solve_cable_lcp(problem);
   for (int i = 0; i < kVehicles; ++i) {

@@ -29,9 +29,10 @@ struct SnapSettings {
 };
 
 struct SnapOutcome {
-  std::array<double, kVehicles> impulse{};           ///< [N s], >= 0
-  std::array<double, kVehicles> separation_after{};  ///< s_i after the impulses [m/s]
-  double energy_lost = 0.0;                          ///< kinetic energy before minus after [J]
+  std::array<double, kVehicles> impulse{};            ///< [N s], >= 0
+  std::array<double, kVehicles> separation_before{};  ///< s_i before the impulses [m/s]
+  std::array<double, kVehicles> separation_after{};   ///< s_i after the impulses [m/s]
+  double energy_lost = 0.0;                           ///< kinetic energy before minus after [J]
 };
 
 /// The impulses of the cables at their length (`at_length`) that solve

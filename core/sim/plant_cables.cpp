@@ -135,14 +135,13 @@ void Plant::snap(double t, int cable, const Loads& loads) {
   }
   project_positions(*model_, x_, settings_.projection, at_length);
   const double energy_before = kinetic_energy(*model_, x_);
-  std::array<double, kVehicles> before{};
-  for (int j = 0; j < kVehicles; ++j) before[j] = separation_speed(*model_, x_, j);
   const SnapSettings snap_settings{settings_.cables.restitution, settings_.cables.min_rebound_speed};
   const SnapOutcome outcome = resolve_snap(*model_, x_, at_length, snap_settings);
   // A slow snap holds every cable at its length that shortens slower than
   // kSlowSnap after it: the documented minimum that keeps two cables from
   // trading ever smaller snaps (each one's impulse slackening the other).
   // The tensions then decide which stay taut.
+  const std::array<double, kVehicles>& before = outcome.separation_before;
   const bool slow = before[cable] < kSlowSnap;
   CableModes holds{false, false};
   for (int j = 0; j < kVehicles; ++j) {
