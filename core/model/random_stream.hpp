@@ -7,8 +7,8 @@
 // (barsim sim and every node of a distributed run draw the same numbers).
 #pragma once
 
-#include <Random123/boxmuller.hpp>
 #include <Random123/philox.h>
+#include <Random123/boxmuller.hpp>
 #include <array>
 #include <cstdint>
 
