@@ -22,6 +22,7 @@ PlantSettings SimulationSettings::plant() const {
   p.step = control_period;
   p.substeps = substeps;
   p.cables = cables;
+  p.seed = seed;
   return p;
 }
 

@@ -24,6 +24,7 @@ struct SimulationSettings {
   double duration = 20.0;        ///< [s]
   int record_every = 1;          ///< write every n-th step to trajectory.csv
   CableSettings cables;          ///< [cables]: hybrid (slack and snap) or rigid, restitution
+  std::uint64_t seed = 0;        ///< [scenario] seed (or --seed): every random stream's key (random_stream.hpp)
   std::int64_t steps() const;    ///< number of control periods in the run
   PlantSettings plant() const;
 };

@@ -22,6 +22,7 @@ struct PlantSettings {
   int substeps = 1;    ///< RK4 sub-steps per step (each followed by a projection)
   ProjectionSettings projection;
   CableSettings cables;
+  std::uint64_t seed = 0;  ///< the key of the plant's random streams (random_stream.hpp)
 };
 
 /// What one step saw, for fault detection and statistics.
