@@ -82,7 +82,7 @@ BENCHMARK(BM_PlantStepSnap);
 
 void BM_ControllerStep(benchmark::State& state) {
   const Scenario& s = experiment();
-  VehicleController controller(s.model, 0, s.control.vehicles[0]);
+  VehicleController controller(s.believed, 0, s.control.vehicles[0]);
   controller.set_setpoint(s.setpoints.front().setpoint);
   const MechanicalState x = initial_state(s).x;
   for (auto _ : state) benchmark::DoNotOptimize(controller.update(x, 0.01));
@@ -95,8 +95,8 @@ void BM_ClosedLoopStep(benchmark::State& state) {
   const Scenario& s = experiment();
   const double h = s.simulation.control_period;
   Plant plant(s.model, s.simulation.plant(), initial_state(s).x);
-  std::array<VehicleController, kVehicles> controllers{VehicleController(s.model, 0, s.control.vehicles[0]),
-                                                       VehicleController(s.model, 1, s.control.vehicles[1])};
+  std::array<VehicleController, kVehicles> controllers{VehicleController(s.believed, 0, s.control.vehicles[0]),
+                                                       VehicleController(s.believed, 1, s.control.vehicles[1])};
   DisturbanceSchedule disturbances;
   for (const DisturbanceEvent& e : s.disturbances) disturbances.add(e);
   for (VehicleController& c : controllers) c.set_setpoint(s.setpoints.front().setpoint);

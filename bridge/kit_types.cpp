@@ -42,7 +42,7 @@ Setpoint setpoint_of(const SetpointEvent& event) {
 }
 
 Vehicle vehicle_of(const Scenario& scenario, int index, const std::string& scenario_path) {
-  const Model& model = scenario.model;
+  const Model& model = scenario.believed;  // what the vehicle's own controller knows ([control.believed])
   Vehicle v;
   v.id = index + 1;
   v.scenario = scenario_path;

@@ -24,6 +24,7 @@ add_library(barsim_core
   analysis/predicted_blocks.cpp
   analysis/routh.cpp
   analysis/stability_report.cpp
+  analysis/true_equilibrium.cpp
   sim/event_limits.cpp
   sim/physics_check.cpp
   sim/cable_impact.cpp
@@ -33,6 +34,7 @@ add_library(barsim_core
   sim/projection.cpp
   sim/timeline.cpp
   scenario/bar_reader.cpp
+  scenario/believed_reader.cpp
   scenario/cable_reader.cpp
   scenario/control_reader.cpp
   scenario/scenario.cpp

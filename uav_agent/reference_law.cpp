@@ -29,7 +29,7 @@ MechanicalState mechanical_state_of(const bridge::State& s) {
 ReferenceLaw::ReferenceLaw(const bridge::Vehicle& vehicle)
     : scenario_(load_scenario(vehicle.scenario)),
       index_(Model::index_of_id(vehicle.id)),
-      controller_(scenario_.model, index_, scenario_.control.vehicles[static_cast<size_t>(index_)]) {
+      controller_(scenario_.believed, index_, scenario_.control.vehicles[static_cast<size_t>(index_)]) {
   const InitialState start = initial_state(scenario_);
   controller_.reset(start.r[static_cast<size_t>(index_)], start.xi[static_cast<size_t>(index_)]);
 }

@@ -6,10 +6,11 @@
 
 namespace barsim {
 
-ClosedLoopLaw::ClosedLoopLaw(const Model& model, const std::array<ControllerParameters, kVehicles>& c,
+ClosedLoopLaw::ClosedLoopLaw(const Model& belief, const std::array<ControllerParameters, kVehicles>& c,
                              const PoseSetpoint& setpoint)
-    : controllers(c),
-      targets{make_vehicle_target(model, 0, setpoint, c[0]), make_vehicle_target(model, 1, setpoint, c[1])} {}
+    : believed(&belief),
+      controllers(c),
+      targets{make_vehicle_target(belief, 0, setpoint, c[0]), make_vehicle_target(belief, 1, setpoint, c[1])} {}
 
 std::array<VehicleLoopParameters, kVehicles> ClosedLoopLaw::loop_parameters() const {
   return {VehicleLoopParameters{controllers[0].gains.k_r, targets[0].p_target(2)},

@@ -11,21 +11,28 @@
 
 namespace barsim {
 
-/// Both vehicles' laws for one setpoint.
+/// Both vehicles' laws for one setpoint, and the model they were designed
+/// for: the controllers' belief, which may differ from the plant's world
+/// ([control.believed]).
 struct ClosedLoopLaw {
+  const Model* believed;
   std::array<ControllerParameters, kVehicles> controllers;
   std::array<VehicleTarget, kVehicles> targets;
 
-  ClosedLoopLaw(const Model& model, const std::array<ControllerParameters, kVehicles>& c, const PoseSetpoint& setpoint);
+  /// The believed model must outlive the law.
+  ClosedLoopLaw(const Model& belief, const std::array<ControllerParameters, kVehicles>& c,
+                const PoseSetpoint& setpoint);
   std::array<VehicleLoopParameters, kVehicles> loop_parameters() const;
 };
 
+/// The plant's model (the world) with the laws' inputs, which use the
+/// model the laws believe in.
 template <typename S>
 SystemStateT<S> closed_loop_field(const Model& model, const ClosedLoopLaw& law, const SystemStateT<S>& z) {
   const MechanicalStateT<S> x = z.mechanical();
   std::array<Vec3<S>, kVehicles> u;
   for (int j = 0; j < kVehicles; ++j) {
-    u[j] = control_input<S>(model, j, law.controllers[j], law.targets[j], x, z.xi(j));
+    u[j] = control_input<S>(*law.believed, j, law.controllers[j], law.targets[j], x, z.xi(j));
   }
   return open_loop_field<S>(model, law.loop_parameters(), z, u);
 }

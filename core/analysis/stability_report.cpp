@@ -9,10 +9,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "core/analysis/loop_states.hpp"
 #include "core/analysis/routh.hpp"
+#include "core/analysis/true_equilibrium.hpp"
 #include "core/control/integral_equilibrium.hpp"
 
 namespace barsim {
@@ -36,6 +39,19 @@ void add_input_bound_conditions(const Model& model, const std::array<ControllerP
     out.push_back(Condition{fmt::format("u_bar_{} < |u_hat_{}| (input bounded away from 0)", j + 1, j + 1),
                             "companion (49)-(50)", "bound", bound, feedforward, bound < feedforward, false, ""});
   }
+}
+
+/// The cables' tensions at a state of the true loop: the thrusts of its laws
+/// in companion eq. 13.
+std::array<double, kVehicles> true_tensions(const Model& world, const ClosedLoopLaw& law, const SystemState& z) {
+  Loads loads;
+  const auto vehicles = law.loop_parameters();
+  for (int i = 0; i < kVehicles; ++i) {
+    const Vector3 u =
+        control_input<double>(*law.believed, i, law.controllers[i], law.targets[i], z.mechanical(), z.xi(i));
+    loads.vehicle_force[i] = std::isinf(vehicles[i].k_r) ? u : thrust_from_input<double>(u, z.r(i));
+  }
+  return cable_tensions(world, z.mechanical(), loads);
 }
 
 /// Eigenvalues of the projected Jacobian over the states in the loop (all 32
@@ -110,14 +126,27 @@ StabilityReport analyze_stability(const Model& model, const std::array<Controlle
 EquilibriumStability analyze_equilibrium(const Model& model,
                                          const std::array<ControllerParameters, kVehicles>& controllers,
                                          const PoseSetpoint& setpoint, double lambda, bool full_report) {
+  return analyze_equilibrium(model, model, controllers, setpoint, lambda, full_report);
+}
+
+EquilibriumStability analyze_equilibrium(const Model& model, const Model& believed,
+                                         const std::array<ControllerParameters, kVehicles>& controllers,
+                                         const PoseSetpoint& setpoint, double lambda, bool full_report) {
   if (const auto problem = equilibrium_problem(model, setpoint)) throw std::invalid_argument(*problem);
   EquilibriumStability r;
   r.setpoint = setpoint;
-  for (int i = 0; i < kVehicles; ++i) r.tension[i] = equilibrium_cable(model, i, setpoint).tension;
-  const ClosedLoopLaw law(model, controllers, setpoint);
+  const ClosedLoopLaw law(believed, controllers, setpoint);
   // The integrators' equilibrium does not depend on pitch or normal force:
   // the feedforward's normal-force part is exact (companion footnote 10).
-  const SystemState z = equilibrium_state(model, setpoint, equilibrium_integrators(model, controllers));
+  SystemState z = equilibrium_state(model, setpoint, equilibrium_integrators(model, controllers));
+  if (!(model.parameters() == believed.parameters())) {
+    z = true_equilibrium(model, law, z);
+    r.bar_offset = (z.p() - setpoint.p_W).norm();
+    r.yaw_offset = std::remainder(std::atan2(z.n()(1), z.n()(0)) - setpoint.yaw, 2.0 * std::numbers::pi);
+    r.tension = true_tensions(model, law, z);
+  } else {
+    for (int i = 0; i < kVehicles; ++i) r.tension[i] = equilibrium_cable(model, i, setpoint).tension;
+  }
   r.equilibrium_residual = closed_loop_field<double>(model, law, z).x.cwiseAbs().maxCoeff();
   const Matrix32 DZ = closed_loop_jacobian(model, law, z);
   if (full_report) {

@@ -58,6 +58,11 @@ struct EquilibriumStability {
   std::array<double, kVehicles> tension{};  ///< T_i at the equilibrium [N]
   /// max |Z^cl(z_gamma)|: 0 to round-off at a true equilibrium of the closed loop.
   double equilibrium_residual = 0.0;
+  /// Where the true loop holds the bar off the setpoint when the laws'
+  /// belief is not the world (true_equilibrium.hpp); zero otherwise. Both
+  /// are the same for every setpoint of the same pitch and normal force.
+  double bar_offset = 0.0;               ///< |p - p*| [m]
+  double yaw_offset = 0.0;               ///< yaw(n) - psi* [rad], in (-pi, pi]
   double finite_difference_check = 0.0;  ///< max |DZ_cs - DZ_fd| / max(1, |DZ_cs|)
   EigenvalueList jacobian_eigenvalues;   ///< of the projected Jacobian over the loop's states
   bool hurwitz = false;
@@ -74,6 +79,13 @@ struct EquilibriumStability {
 /// eigenvalues are computed: finite_difference_check stays 0, modes and
 /// companion empty (a stability map's points skip them).
 EquilibriumStability analyze_equilibrium(const Model& model,
+                                         const std::array<ControllerParameters, kVehicles>& controllers,
+                                         const PoseSetpoint& setpoint, double lambda, bool full_report = true);
+
+/// The true closed loop: the plant's world with laws designed for, and
+/// running on, the believed model; linearised at its own equilibrium
+/// (true_equilibrium.hpp) when the belief is not the world.
+EquilibriumStability analyze_equilibrium(const Model& world, const Model& believed,
                                          const std::array<ControllerParameters, kVehicles>& controllers,
                                          const PoseSetpoint& setpoint, double lambda, bool full_report = true);
 

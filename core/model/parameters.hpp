@@ -22,17 +22,20 @@ struct VehicleParameters {
   double mass = 0.0;          ///< m_j [kg]
   double cable_length = 0.0;  ///< l_j [m]
   double attachment = 0.0;    ///< d_j [m], > 0 when the attachment point lies along +n
+  bool operator==(const VehicleParameters&) const = default;
 };
 
 struct BarParameters {
   double mass = 0.0;     ///< m [kg]
   double inertia = 0.0;  ///< J [kg m^2], about the centre of mass, orthogonal to the bar
+  bool operator==(const BarParameters&) const = default;
 };
 
 struct ModelParameters {
   double g = 9.81;  ///< gravity [m/s^2], acting along -e3
   BarParameters bar;
   std::array<VehicleParameters, kVehicles> vehicle;
+  bool operator==(const ModelParameters&) const = default;
 };
 
 /// Validated, immutable model. Vehicle index 0 is vehicle id 1, index 1 is id 2.

@@ -12,8 +12,8 @@ ClosedLoopSimulation::ClosedLoopSimulation(const Scenario& scenario)
 ClosedLoopSimulation::ClosedLoopSimulation(const Scenario& scenario, const InitialState& start)
     : scenario_(&scenario),
       plant_(scenario.model, scenario.simulation.plant(), start.x),
-      controllers_{VehicleController(scenario.model, 0, scenario.control.vehicles[0]),
-                   VehicleController(scenario.model, 1, scenario.control.vehicles[1])} {
+      controllers_{VehicleController(scenario.believed, 0, scenario.control.vehicles[0]),
+                   VehicleController(scenario.believed, 1, scenario.control.vehicles[1])} {
   for (int j = 0; j < kVehicles; ++j) controllers_[j].reset(start.r[j], start.xi[j]);
   for (const SetpointEvent& e : scenario.setpoints) setpoints_.add(e);
   for (const DisturbanceEvent& e : scenario.disturbances) disturbances_.add(e);

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/control/integral_equilibrium.hpp"
+#include "core/scenario/believed_reader.hpp"
 #include "core/scenario/vehicle_entries.hpp"
 
 namespace barsim {
@@ -79,9 +80,10 @@ void check_input_bound(TomlTable& control, const Model& model, const ControllerD
 
 }  // namespace
 
-ControllerDesign read_control(TomlTable& top, const Model& model) {
+ControlReading read_control(TomlTable& top, const Model& world) {
   std::optional<TomlTable> control = top.table("control");
   if (!control) top.fail("control", "missing required table [control] (gains)");
+  const Model model = read_believed(*control, world);
   ControllerDesign d;
   const std::string mode = control->text("gains", "designed", {"designed", "explicit"});
   d.mode = mode == "explicit" ? GainMode::kExplicit : GainMode::kDesigned;
@@ -110,7 +112,7 @@ ControllerDesign read_control(TomlTable& top, const Model& model) {
   check_integral_saturation(*control, model, d);
   check_input_bound(*control, model, d);
   control->reject_unknown_keys();
-  return d;
+  return ControlReading{model, d};
 }
 
 }  // namespace barsim

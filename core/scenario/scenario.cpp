@@ -11,9 +11,9 @@
 namespace barsim {
 
 Scenario compile_scenario(const ScenarioSpec& s) {
-  const ControlSettings control{s.control.mode, s.control.base, controllers_of(s.model, s.control)};
-  return Scenario{s.source,          s.name,    s.description, s.model,        control,  s.simulation,
-                  s.analysis_lambda, s.initial, s.setpoints,   s.disturbances, s.digest, s.verdict};
+  const ControlSettings control{s.control.mode, s.control.base, controllers_of(s.believed, s.control)};
+  return Scenario{s.source,          s.name,    s.description, s.model,        s.believed, control,  s.simulation,
+                  s.analysis_lambda, s.initial, s.setpoints,   s.disturbances, s.digest,   s.verdict};
 }
 
 Scenario load_scenario(const std::filesystem::path& path) { return compile_scenario(read_scenario(path)); }

@@ -35,7 +35,8 @@ struct Scenario {
   const std::string source;  ///< file name, for messages
   const std::string name;
   const std::string description;
-  const Model model;
+  const Model model;     ///< the world: what the plant integrates
+  const Model believed;  ///< what the controllers are designed for and use ([control.believed])
   const ControlSettings control;
   const SimulationSettings simulation;
   const double analysis_lambda;

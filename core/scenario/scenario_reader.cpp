@@ -146,7 +146,7 @@ ScenarioSpec read_scenario_table(const toml::table& root, const std::string& sou
     meta->reject_unknown_keys();
   }
   Model model = read_world(top);
-  ControllerDesign control = read_control(top, model);
+  ControlReading control = read_control(top, model);
   SimulationSettings simulation = read_simulation(top);
   const CablesTable cables = read_cables(top);
   simulation.cables = cables.settings;
@@ -164,8 +164,8 @@ ScenarioSpec read_scenario_table(const toml::table& root, const std::string& sou
   InitialCondition initial = read_initial(top, model, setpoints.front(), cables);
   top.reject_unknown_keys();
   if (name.empty()) name = std::filesystem::path(source).stem().string();
-  return ScenarioSpec{source,    name,         description,           model,  control, simulation, lambda, initial,
-                      setpoints, disturbances, scenario_digest(root), verdict};
+  return ScenarioSpec{source, name,    description, model,        control.believed,      control.design, simulation,
+                      lambda, initial, setpoints,   disturbances, scenario_digest(root), verdict};
 }
 
 ScenarioSpec read_scenario_text(std::string_view text, const std::string& source) {

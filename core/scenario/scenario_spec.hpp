@@ -51,7 +51,8 @@ struct ScenarioSpec {
   std::string source;  ///< file name, for messages
   std::string name;
   std::string description;
-  Model model;
+  Model model;     ///< the world: what the plant integrates
+  Model believed;  ///< what the controllers are designed for and use ([control.believed]; the world by default)
   ControllerDesign control;
   SimulationSettings simulation;
   double analysis_lambda = 10.0;

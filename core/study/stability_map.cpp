@@ -130,7 +130,8 @@ MapPoint StabilityMap::evaluate(double x, double y) const {
       p.status = "no equilibrium: " + *problem;
       return p;
     }
-    const EquilibriumStability e = analyze_equilibrium(s.model, s.control.vehicles, sp, s.analysis_lambda, false);
+    const EquilibriumStability e =
+        analyze_equilibrium(s.model, s.believed, s.control.vehicles, sp, s.analysis_lambda, false);
     p.hurwitz = e.hurwitz;
     p.max_real_part = e.max_real_part;
     for (const Condition& c : stability_conditions(s.model, s.control.vehicles)) {

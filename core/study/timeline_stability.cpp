@@ -121,6 +121,7 @@ std::vector<std::string> TimelineStability::warnings() const {
 TimelineStability analyze_timeline(const Scenario& s, std::optional<std::uint32_t> only) {
   TimelineStability out;
   out.timeline_setpoints = s.setpoints.size();
+  out.believed_differs = !(s.believed.parameters() == s.model.parameters());
   // The linearisation depends on a setpoint's pitch and normal force only (companion Remark 13).
   std::map<std::pair<double, double>, EquilibriumStability> analysed;
   for (const SetpointEvent& e : s.setpoints) {
@@ -128,13 +129,16 @@ TimelineStability analyze_timeline(const Scenario& s, std::optional<std::uint32_
     const std::pair key{e.setpoint.pitch, e.setpoint.normal_force};
     auto at = analysed.find(key);
     if (at == analysed.end()) {
-      at = analysed.emplace(key, analyze_equilibrium(s.model, s.control.vehicles, e.setpoint, s.analysis_lambda)).first;
+      at =
+          analysed
+              .emplace(key, analyze_equilibrium(s.model, s.believed, s.control.vehicles, e.setpoint, s.analysis_lambda))
+              .first;
     }
     EquilibriumStability equilibrium = at->second;
     equilibrium.setpoint = e.setpoint;
     out.setpoints.push_back({e.sequence, e.time, e.label, std::move(equilibrium)});
   }
-  out.report = analyze_stability(s.model, s.control.vehicles, s.analysis_lambda);
+  out.report = analyze_stability(s.believed, s.control.vehicles, s.analysis_lambda);
   out.conditions = check_conditions(s, out.report);
   out.conditions.push_back(tension_margin(out.setpoints));
   return out;

@@ -37,6 +37,10 @@ struct TimelineStability {
   /// At the paper's equilibrium (theta* = 0, F* = 0): the gains, the conditions, Theorem 29's blocks.
   StabilityReport report;
   std::vector<ConditionCheck> conditions;  ///< companion (88), (94), (100), signs, (49)-(50), tensions
+  /// The controllers believe in another model than the world's
+  /// ([control.believed]): the report is the design's, each setpoint's
+  /// linearisation the true loop's at its own equilibrium.
+  bool believed_differs = false;
   bool stable() const;
   std::vector<std::uint32_t> unstable_setpoints() const;
   double max_real_part() const;

@@ -67,31 +67,35 @@ nlohmann::json mode_json(const ClosedLoopMode& m) {
           {"motion", m.motion}};
 }
 
-nlohmann::json setpoint_json(const SetpointStability& s) {
+nlohmann::json setpoint_json(const SetpointStability& s, bool believed_differs) {
   const EquilibriumStability& e = s.equilibrium;
   nlohmann::json poorly_damped = nlohmann::json::array();
   for (const ClosedLoopMode& m : e.modes) {
     if (m.poorly_damped()) poorly_damped.push_back(mode_json(m));
   }
-  return {{"setpoint", s.sequence},
-          {"time_s", s.time},
-          {"label", s.label},
-          {"pitch_deg", e.setpoint.pitch * kDegreesPerRadian},
-          {"normal_force_n", e.setpoint.normal_force},
-          {"tensions_n", {e.tension[0], e.tension[1]}},
-          {"slowest_mode", mode_json(s.slowest())},
-          {"lowest_damping_ratio", s.lowest_damping_ratio()},
-          {"hurwitz", e.hurwitz},
-          {"max_real_part", e.max_real_part},
-          {"poorly_damped_modes", poorly_damped},
-          {"verdict", s.verdict()}};
+  nlohmann::json j = {{"setpoint", s.sequence},
+                      {"time_s", s.time},
+                      {"label", s.label},
+                      {"pitch_deg", e.setpoint.pitch * kDegreesPerRadian},
+                      {"normal_force_n", e.setpoint.normal_force},
+                      {"tensions_n", {e.tension[0], e.tension[1]}},
+                      {"slowest_mode", mode_json(s.slowest())},
+                      {"lowest_damping_ratio", s.lowest_damping_ratio()},
+                      {"hurwitz", e.hurwitz},
+                      {"max_real_part", e.max_real_part},
+                      {"poorly_damped_modes", poorly_damped},
+                      {"verdict", s.verdict()}};
+  if (believed_differs) {
+    j["true_loop_offset"] = {{"position_m", e.bar_offset}, {"yaw_deg", e.yaw_offset * kDegreesPerRadian}};
+  }
+  return j;
 }
 
 }  // namespace
 
 nlohmann::json timeline_json(const TimelineStability& t) {
   nlohmann::json setpoints = nlohmann::json::array();
-  for (const SetpointStability& s : t.setpoints) setpoints.push_back(setpoint_json(s));
+  for (const SetpointStability& s : t.setpoints) setpoints.push_back(setpoint_json(s, t.believed_differs));
   return {{"stable", t.stable()},
           {"verdict", t.verdict()},
           {"unstable_setpoints", t.unstable_setpoints()},

@@ -223,6 +223,16 @@ std::optional<std::uint32_t> narrowed_to(const AnalyzeOptions& o) {
   return static_cast<std::uint32_t>(o.setpoint.value_or(1));
 }
 
+/// Where the true loop holds the bar when the controllers' belief is wrong.
+void print_true_loop(const TimelineStability& timeline) {
+  fmt::print(
+      "  The controllers believe in [control.believed], the plant flies [world]; the true loop holds the bar:\n");
+  for (const SetpointStability& s : timeline.setpoints) {
+    fmt::print("    setpoint {}: {} m and {} deg off the setpoint\n", s.sequence, number(s.equilibrium.bar_offset),
+               number(s.equilibrium.yaw_offset * kDegreesPerRadian));
+  }
+}
+
 void print_timeline(const TimelineStability& timeline) {
   fmt::print("At each setpoint of the timeline (each linearised at its own equilibrium, companion eq. 23):\n");
   TextTable t({"setpoint", "time [s]", "label", "pitch [deg]", "F* [N]", "min T* [N]", "slowest eigenvalue [1/s]",
@@ -235,6 +245,7 @@ void print_timeline(const TimelineStability& timeline) {
   }
   fmt::print("{}", t.render());
   for (const std::string& w : timeline.warnings()) fmt::print("  warning: {}\n", w);
+  if (timeline.believed_differs) print_true_loop(timeline);
   fmt::print("\n");
 }
 

@@ -58,7 +58,9 @@ struct Setpoint {
   std::string label;
 };
 
-/// The vehicle this process flies, as the run's scenario describes it.
+/// The vehicle this process flies, as its controller knows it and its load:
+/// the scenario's [control.believed] values (the world's when the file
+/// gives none).
 struct Vehicle {
   int id = 0;                   ///< 1 or 2
   std::string scenario;         ///< the scenario file the run was started with
