@@ -23,6 +23,9 @@ add_library(barsim_core
   analysis/loop_states.cpp
   analysis/predicted_blocks.cpp
   analysis/routh.cpp
+  analysis/delay_margin.cpp
+  analysis/sampled_loop.cpp
+  analysis/sampled_predictions.cpp
   analysis/stability_report.cpp
   sim/event_limits.cpp
   sim/physics_check.cpp
