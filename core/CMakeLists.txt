@@ -55,6 +55,7 @@ add_library(barsim_core
   run/trajectory_csv.cpp
   run/verdict.cpp
   study/condition_advice.cpp
+  study/sampled_study.cpp
   study/stability_map.cpp
   study/timeline_stability.cpp
 )

@@ -10,6 +10,7 @@
 #include "core/model/units.hpp"
 #include "core/scenario/scenario.hpp"
 #include "core/scenario/scenario_reader.hpp"
+#include "core/study/sampled_study.hpp"
 #include "core/study/timeline_stability.hpp"
 #include "tools/barsim/analysis_json.hpp"
 #include "tools/barsim/commands.hpp"
@@ -330,6 +331,74 @@ nlohmann::json equilibrium_json(const Model& model, int number_of_setpoint, cons
           {"predicted", companion_json(r, e)}};
 }
 
+/// The sampled loop's predictions at the setpoints the verdict covers. The
+/// scenario has no latency, noise or mean wind yet: all zero.
+SampledStudy sampled_predictions(const Scenario& s, const TimelineStability& timeline) {
+  std::vector<PoseSetpoint> setpoints;
+  std::vector<std::uint32_t> sequences;
+  for (const SetpointStability& e : timeline.setpoints) {
+    setpoints.push_back(e.equilibrium.setpoint);
+    sequences.push_back(e.sequence);
+  }
+  return sampled_study(s, setpoints, sequences, ImperfectWorld{});
+}
+
+nlohmann::json delay_margin_json(const SampledStudy& p) {
+  const auto& steps = p.delay_margin_steps;
+  return {{"steps", steps ? nlohmann::json(*steps) : nlohmann::json(nullptr)},
+          {"seconds", steps ? nlohmann::json(*steps * p.period) : nlohmann::json(nullptr)},
+          {"searched_up_to_steps", kDelayMarginCap}};
+}
+
+nlohmann::json wind_offset_json(const SampledStudy& p) {
+  if (!p.worst_wind) return nullptr;
+  return {{"position_m", p.worst_wind->position_m}, {"yaw_deg", p.worst_wind->yaw_rad * kDegreesPerRadian}};
+}
+
+nlohmann::json noise_response_json(const SampledStudy& p) {
+  if (!p.worst_noise) return nullptr;
+  return {{"position_std_m", p.worst_noise->position_std_m},
+          {"yaw_std_deg", p.worst_noise->yaw_std_rad * kDegreesPerRadian},
+          {"latency_steps", p.latency_steps}};
+}
+
+nlohmann::json sampled_loop_json(const SampledStudy& p) {
+  nlohmann::json setpoints = nlohmann::json::array();
+  for (const SetpointPredictions& e : p.setpoints) {
+    setpoints.push_back(
+        {{"setpoint", e.sequence},
+         {"spectral_radius", e.delay.spectral_radius_without_latency},
+         {"delay_margin_steps", e.delay.steps ? nlohmann::json(*e.delay.steps) : nlohmann::json(nullptr)}});
+  }
+  return {{"period_s", p.period}, {"latency_steps", p.latency_steps}, {"setpoints", setpoints}};
+}
+
+void print_sampled(const SampledStudy& p) {
+  fmt::print(
+      "Sampled closed loop (the laws at period {} s, thrust held, the plant continuous; worst over the "
+      "setpoints):\n",
+      number(p.period));
+  if (p.delay_margin_steps) {
+    fmt::print("  delay margin: {} control periods ({} s) of measurement latency make it unstable\n",
+               *p.delay_margin_steps, number(*p.delay_margin_steps * p.period));
+  } else {
+    fmt::print("  delay margin: none within {} control periods of latency\n", kDelayMarginCap);
+  }
+  if (p.worst_wind) {
+    fmt::print("  steady offset under the mean wind's loads: {} m, yaw {} deg\n", number(p.worst_wind->position_m),
+               number(p.worst_wind->yaw_rad * kDegreesPerRadian));
+  } else {
+    fmt::print("  steady offset under the mean wind's loads: none (the sampled loop is unstable)\n");
+  }
+  if (p.worst_noise) {
+    fmt::print("  spread under measurement noise (latency {} steps): position std {} m, yaw std {} deg\n\n",
+               p.latency_steps, number(p.worst_noise->position_std_m),
+               number(p.worst_noise->yaw_std_rad * kDegreesPerRadian));
+  } else {
+    fmt::print("  spread under measurement noise: unbounded (the sampled loop is unstable)\n\n");
+  }
+}
+
 }  // namespace
 
 int analyze(const AnalyzeOptions& options) {
@@ -342,6 +411,7 @@ int analyze(const AnalyzeOptions& options) {
   });
   const EquilibriumStability& at = row->equilibrium;
   const Swapped swapped = analyze_swapped(s);
+  const SampledStudy sampled = sampled_predictions(s, timeline);
   if (options.json) {
     nlohmann::json j = analysis_json(r);
     j["scenario"] = s.name;
@@ -349,6 +419,10 @@ int analyze(const AnalyzeOptions& options) {
     j["swapped"] = swapped.report ? pairing_json(*swapped.report) : nlohmann::json({{"not_analysed", swapped.why_not}});
     j["equilibrium"] = equilibrium_json(s.model, k, r, at);
     j["timeline"] = timeline_json(timeline);
+    j["sampled_loop"] = sampled_loop_json(sampled);
+    j["delay_margin"] = delay_margin_json(sampled);
+    j["wind_offset"] = wind_offset_json(sampled);
+    j["noise_response"] = noise_response_json(sampled);
     fmt::print("{}\n", j.dump(2));
     return kExitOk;
   }
@@ -364,6 +438,7 @@ int analyze(const AnalyzeOptions& options) {
   fmt::print("\n");
   print_equilibrium(s.model, k, r, at);
   print_timeline(timeline);
+  print_sampled(sampled);
   fmt::print("Verdict: {}\n", verdict_line(timeline));
   return kExitOk;
 }
