@@ -1,6 +1,7 @@
 // The delay margin of the sampled closed loop: the smallest latency L (in
 // control periods) at which the loop with a delay line of L measured
-// signals has an eigenvalue on or outside the unit circle.
+// signals has an eigenvalue on or outside the unit circle. No equation of
+// the paper: a search over the sampled loop of sampled_loop.cpp.
 
 #include "core/analysis/delay_margin.hpp"
 

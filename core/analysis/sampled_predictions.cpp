@@ -1,5 +1,7 @@
 // The steady offset under constant loads and the stationary covariance under
-// white measurement noise of the linearised sampled closed loop.
+// white measurement noise of the linearised sampled closed loop. No equation
+// of the paper: linear algebra on the loop of sampled_loop.cpp (a linear
+// solve, the discrete Lyapunov equation).
 
 #include "core/analysis/sampled_predictions.hpp"
 

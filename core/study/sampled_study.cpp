@@ -1,5 +1,5 @@
 // The sampled loop's predictions at each setpoint of a scenario and the
-// worst over them.
+// worst over them (no equation of its own: it calls core/analysis).
 
 #include "core/study/sampled_study.hpp"
 

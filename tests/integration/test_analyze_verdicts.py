@@ -43,6 +43,22 @@ class AnalyzeVerdictTest(TempDirTestCase):
         self.assertEqual(summary["analysis"]["verdict"], "stable at all 4 setpoints")
         self.assertFalse(summary["unstable_allowed"])
 
+    def test_analyze_predicts_the_sampled_loops_delay_margin_offset_and_spread(self):
+        stable = read_json_output(analyze(SOURCE_DIR / "scenarios" / "experiment.toml", "--json"))
+        margin = stable["delay_margin"]
+        self.assertGreaterEqual(margin["steps"], 1)
+        self.assertAlmostEqual(margin["seconds"], margin["steps"] * stable["sampled_loop"]["period_s"])
+        self.assertEqual(margin["steps"], min(s["delay_margin_steps"] for s in stable["sampled_loop"]["setpoints"]))
+        # No mean wind, no measurement noise in the file: nothing to offset or spread.
+        self.assertEqual(stable["wind_offset"], {"position_m": 0.0, "yaw_deg": 0.0})
+        self.assertEqual(stable["noise_response"]["position_std_m"], 0.0)
+        text = analyze(SOURCE_DIR / "scenarios" / "experiment.toml").stdout
+        self.assertIn(f"  delay margin: {margin['steps']} control periods", text)
+        unstable = read_json_output(analyze(DATA / "unstable-later.toml", "--json"))
+        self.assertEqual(unstable["delay_margin"]["steps"], 0)
+        self.assertIsNone(unstable["wind_offset"])
+        self.assertIsNone(unstable["noise_response"])
+
     def test_analyze_sim_and_run_agree_on_a_setpoint_unstable_later_in_the_timeline(self):
         path = DATA / "unstable-later.toml"
         result = analyze(path)

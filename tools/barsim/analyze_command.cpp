@@ -378,7 +378,9 @@ void print_sampled(const SampledStudy& p) {
       "Sampled closed loop (the laws at period {} s, thrust held, the plant continuous; worst over the "
       "setpoints):\n",
       number(p.period));
-  if (p.delay_margin_steps) {
+  if (p.delay_margin_steps == 0) {
+    fmt::print("  delay margin: 0 (unstable without latency: spectral radius >= 1)\n");
+  } else if (p.delay_margin_steps) {
     fmt::print("  delay margin: {} control periods ({} s) of measurement latency make it unstable\n",
                *p.delay_margin_steps, number(*p.delay_margin_steps * p.period));
   } else {
