@@ -63,8 +63,7 @@ TEST(SampledLoop, OneStepAgreesWithThePlantAndControllersToFirstOrder) {
 
 /// The largest relative mismatch between log(mu)/h of the sampled loop and
 /// the continuous loop's eigenvalues.
-double mismatch_with_continuous(double h) {
-  const Scenario& s = experiment();
+double mismatch_with_continuous(const Scenario& s, double h) {
   const PoseSetpoint& setpoint = s.setpoints[0].setpoint;
   const SampledLoop loop = sampled_loop(s.model, s.control.vehicles, setpoint, h, s.analysis_lambda);
   const Eigen::EigenSolver<Eigen::MatrixXd> solver(discrete_loop(loop, 0).A, false);
@@ -76,10 +75,20 @@ double mismatch_with_continuous(double h) {
 
 TEST(SampledLoop, ApproachesTheContinuousLoopAsThePeriodShrinks) {
   // mu = exp(h lambda) + O(h^2): log(mu)/h - lambda = O(h).
-  const double coarse = mismatch_with_continuous(1e-2);
-  const double fine = mismatch_with_continuous(1e-4);
+  const double coarse = mismatch_with_continuous(experiment(), 1e-2);
+  const double fine = mismatch_with_continuous(experiment(), 1e-4);
   EXPECT_LT(fine, 2e-3);
   EXPECT_LT(fine, 0.05 * coarse);
+}
+
+TEST(SampledLoop, FullyActuatedVehiclesWithoutIntegratorsLeaveTheirOnboardStatesOut) {
+  // The companion's system: no r_j, no xi_j in the loop (24 states), and the
+  // same convergence to the continuous loop.
+  const Scenario s = load_scenario(BARSIM_SOURCE_DIR "/scenarios/symmetric-ideal.toml");
+  const SampledLoop loop = sampled_loop(s.model, s.control.vehicles, s.setpoints[0].setpoint, 0.01, s.analysis_lambda);
+  EXPECT_EQ(discrete_loop(loop, 0).A.rows(), 24);
+  EXPECT_EQ(discrete_loop(loop, 2).A.rows(), 24 + 2 * kMeasuredSignals);
+  EXPECT_LT(mismatch_with_continuous(s, 1e-4), 2e-3);
 }
 
 TEST(SampledLoop, LatencyAddsTheDelayLine) {
