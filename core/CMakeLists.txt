@@ -23,6 +23,9 @@ add_library(barsim_core
   analysis/loop_states.cpp
   analysis/predicted_blocks.cpp
   analysis/routh.cpp
+  analysis/delay_margin.cpp
+  analysis/sampled_loop.cpp
+  analysis/sampled_predictions.cpp
   analysis/stability_report.cpp
   analysis/true_equilibrium.cpp
   sim/event_limits.cpp
@@ -54,6 +57,7 @@ add_library(barsim_core
   run/trajectory_csv.cpp
   run/verdict.cpp
   study/condition_advice.cpp
+  study/sampled_study.cpp
   study/stability_map.cpp
   study/timeline_stability.cpp
 )
