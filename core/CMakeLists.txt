@@ -24,6 +24,8 @@ add_library(barsim_core
   analysis/predicted_blocks.cpp
   analysis/routh.cpp
   analysis/stability_report.cpp
+  sim/actuators.cpp
+  sim/drag.cpp
   sim/event_limits.cpp
   sim/physics_check.cpp
   sim/cable_impact.cpp
@@ -32,6 +34,8 @@ add_library(barsim_core
   sim/plant_cables.cpp
   sim/projection.cpp
   sim/timeline.cpp
+  sim/wind.cpp
+  scenario/air_reader.cpp
   scenario/bar_reader.cpp
   scenario/cable_reader.cpp
   scenario/control_reader.cpp

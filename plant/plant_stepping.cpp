@@ -1,8 +1,9 @@
 // PlantLogic: the steps. Lockstep advances as the data comes in and pauses
 // for what is away; realtime steps at the deadlines the node waits for.
 // Each step integrates the bar, the vehicles and the cables over [t_k,
-// t_k+1] with the commands held (zero-order hold) and the disturbances
-// averaged over the step (core/sim/plant.hpp), and checks the physics.
+// t_k+1] with the commands held (zero-order hold) through the vehicles'
+// actuators and the disturbances averaged over the step (core/sim/plant.hpp),
+// and checks the physics.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -242,8 +243,7 @@ void PlantLogic::integrate(std::int64_t k) {
     transport_.report_applied(dds::ReportKind::kDisturbance, sequence, k);
   }
   const Loads disturbance = disturbances_.over_step(k, h_, plant_.state().n());
-  const StepDiagnostics& step =
-      plant_.step(with_thrust(disturbance, {applied_[0].command.thrust, applied_[1].command.thrust}));
+  const StepDiagnostics& step = plant_.step(disturbance, {applied_[0].command.thrust, applied_[1].command.thrust});
   fault_ = check_physics(plant_.state(), step, plant_.time());
   if (!fault_) return;
   // The state after the step is not valid physics: publish it flagged so that

@@ -41,8 +41,7 @@ std::optional<PhysicsFault> ClosedLoopSimulation::run(const std::function<void(c
     if (k == last || (stop && stop())) return std::nullopt;
     for (const std::uint32_t sequence : disturbances_.starting(k, h)) applied("disturbance", sequence, k, "plant");
     const Loads disturbance = disturbances_.over_step(k, h, record.x.n());
-    const StepDiagnostics& d =
-        plant_.step(with_thrust(disturbance, {record.command[0].thrust, record.command[1].thrust}));
+    const StepDiagnostics& d = plant_.step(disturbance, {record.command[0].thrust, record.command[1].thrust});
     if (auto fault = check_physics(plant_.state(), d, plant_.time())) return fault;
   }
 }

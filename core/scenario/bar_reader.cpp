@@ -1,5 +1,5 @@
-// Reads [world.bar] and the cables' attachments from a scenario file: no
-// equation.
+// Reads [world.bar] (with its drag) and the cables' attachments from a
+// scenario file: no equation.
 
 #include "core/scenario/bar_reader.hpp"
 
@@ -23,6 +23,12 @@ BarShape read_bar(TomlTable& bar) {
     bar.fail_value("inertia", fmt::format("at most mass * length^2 / 4 = {:.6g} kg m^2, the inertia of a {} m bar "
                                           "with all its mass at the tips",
                                           most, L));
+  }
+  b.drag_per_length = bar.number("drag_per_length", 0.0, NumberRange::non_negative());
+  if (b.drag_per_length > 0.0 && !b.length) {
+    bar.fail("drag_per_length",
+             "needs [world.bar] length: the bar's drag is integrated along its length, centred "
+             "on its centre of mass");
   }
   bar.reject_unknown_keys();
   return b;

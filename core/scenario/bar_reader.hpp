@@ -13,11 +13,13 @@ namespace barsim {
 struct BarShape {
   BarParameters parameters;      ///< m, J
   std::optional<double> length;  ///< L [m]; empty when the file gives none
+  double drag_per_length = 0.0;  ///< c_b [N s/m per m]; needs a length
 };
 
 /// mass, length and inertia; without inertia, a length gives that of a
 /// uniform rod, J = m L^2 / 12. Refuses an inertia above m L^2 / 4 (all the
-/// mass at the tips) and unknown keys.
+/// mass at the tips), a drag_per_length without a length (the drag is
+/// integrated along the bar) and unknown keys.
 BarShape read_bar(TomlTable& bar);
 
 /// Vehicle i's attachment d_i [m] (i = 0, 1) from its [[world.vehicle]]

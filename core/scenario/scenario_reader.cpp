@@ -10,6 +10,7 @@
 
 #include "core/model/equilibrium.hpp"
 #include "core/model/units.hpp"
+#include "core/scenario/air_reader.hpp"
 #include "core/scenario/bar_reader.hpp"
 #include "core/scenario/cable_reader.hpp"
 #include "core/scenario/control_reader.hpp"
@@ -24,17 +25,41 @@ namespace {
 /// it bounds the summary's memory: verdict_settings.hpp).
 constexpr double kMinControlPeriod = 1e-5;
 
-VehicleParameters read_vehicle(TomlTable& t, const BarShape& bar) {
+/// What [world] says of the rotors and the drag, besides the model.
+struct Airframes {
+  std::array<ActuatorSettings, kVehicles> actuators;
+  DragSettings drag;
+  std::array<std::optional<TomlTable>, kVehicles> entry;  ///< each vehicle's [[world.vehicle]], for messages
+};
+
+/// A thrust bound must leave each setpoint's equilibrium thrust |u_i,gamma|
+/// (companion eq. 22) within reach, or the vehicle cannot hold it.
+void check_thrust_bounds(const Model& model, const Airframes& airframes, const std::vector<SetpointEvent>& setpoints) {
+  for (int i = 0; i < kVehicles; ++i) {
+    const double bound = airframes.actuators[i].max_thrust;
+    for (const SetpointEvent& e : setpoints) {
+      const double needed = equilibrium_input(model, i, e.setpoint).norm();
+      if (needed < bound) continue;
+      airframes.entry[i]->fail_value(
+          "max_thrust", fmt::format("more than the {:.6g} N vehicle {} needs to hold setpoint {}'s equilibrium "
+                                    "(companion eq. 22)",
+                                    needed, i + 1, e.sequence));
+    }
+  }
+}
+
+VehicleParameters read_vehicle(TomlTable& t, const BarShape& bar, VehicleAirframe& airframe) {
   VehicleParameters v;
   v.id = static_cast<int>(t.integer("id", std::nullopt, 1, 2));
   v.mass = t.number("mass", std::nullopt, NumberRange::positive());
   v.cable_length = t.number("cable_length", std::nullopt, NumberRange::positive());
   v.attachment = read_attachment(t, bar, v.id - 1);
+  airframe = read_vehicle_airframe(t);
   t.reject_unknown_keys();
   return v;
 }
 
-Model read_world(TomlTable& top) {
+Model read_world(TomlTable& top, Airframes& airframes) {
   std::optional<TomlTable> world = top.table("world");
   if (!world) top.fail("world", "missing required table [world] (bar and vehicles)");
   ModelParameters p;
@@ -43,9 +68,15 @@ Model read_world(TomlTable& top) {
   if (!bar) world->fail("bar", "missing required table [world.bar] (mass, inertia)");
   const BarShape shape = read_bar(*bar);
   p.bar = shape.parameters;
+  airframes.drag.bar_per_length = shape.drag_per_length;
+  airframes.drag.bar_length = shape.length.value_or(0.0);
   std::array<int, kVehicles> attachment_line{0, 0};
   for_each_vehicle_entry(*world, "vehicle", true, [&](int i, TomlTable& entry) {
-    p.vehicle[i] = read_vehicle(entry, shape);
+    VehicleAirframe airframe;
+    p.vehicle[i] = read_vehicle(entry, shape, airframe);
+    airframes.actuators[i] = airframe.actuator;
+    airframes.drag.vehicle[i] = airframe.drag;
+    airframes.entry[i] = entry;
     attachment_line[i] = entry.line_of("attachment");
   });
   if (!(p.vehicle[0].attachment * p.vehicle[1].attachment < 0.0)) {
@@ -145,11 +176,15 @@ ScenarioSpec read_scenario_table(const toml::table& root, const std::string& sou
     description = meta->text("description", "", {});
     meta->reject_unknown_keys();
   }
-  Model model = read_world(top);
+  Airframes airframes;
+  Model model = read_world(top, airframes);
   ControllerDesign control = read_control(top, model);
   SimulationSettings simulation = read_simulation(top);
+  simulation.actuators = airframes.actuators;
+  simulation.drag = airframes.drag;
   const CablesTable cables = read_cables(top);
   simulation.cables = cables.settings;
+  simulation.wind = read_wind(top, simulation.control_period);
   const double lambda = read_analysis(top);
   const VerdictSettings verdict = read_verdict(top, simulation.control_period);
   std::vector<SetpointEvent> setpoints;
@@ -161,6 +196,7 @@ ScenarioSpec read_scenario_table(const toml::table& root, const std::string& sou
   } else {
     setpoints.push_back(SetpointEvent{1, 0.0, PoseSetpoint{}, ""});
   }
+  check_thrust_bounds(model, airframes, setpoints);
   InitialCondition initial = read_initial(top, model, setpoints.front(), cables);
   top.reject_unknown_keys();
   if (name.empty()) name = std::filesystem::path(source).stem().string();

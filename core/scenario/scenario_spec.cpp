@@ -23,6 +23,9 @@ PlantSettings SimulationSettings::plant() const {
   p.substeps = substeps;
   p.cables = cables;
   p.seed = seed;
+  p.actuators = actuators;
+  p.drag = drag;
+  p.wind = wind;
   return p;
 }
 

@@ -26,6 +26,12 @@ struct SimulationSettings {
   CableSettings cables;          ///< [cables]: hybrid (slack and snap) or rigid, restitution
   std::uint64_t seed = 0;        ///< [scenario] seed (or --seed): every random stream's key (random_stream.hpp)
   std::int64_t steps() const;    ///< number of control periods in the run
+
+  // The rotors and the air (docs/scenario.md, [[world.vehicle]], [world.bar], [wind]).
+  std::array<ActuatorSettings, kVehicles> actuators;  ///< max_thrust, motor_time_constant
+  DragSettings drag;                                  ///< the vehicles' drag, the bar's drag_per_length
+  WindSettings wind;                                  ///< [wind]
+
   PlantSettings plant() const;
 };
 

@@ -2,7 +2,9 @@
 // Roque, Dimarogonas, ICRA 2018) eq. 5 with the tensions of companion eq. 13
 // (errata E2) for the taut cables, then the projection onto the constraints of
 // paper eq. 3 that hold in the cables' mode; before the first step the
-// vehicles hold u* of paper eq. 10. Hybrid cables switch in plant_cables.cpp.
+// vehicles hold u* of paper eq. 10. Hybrid cables switch in plant_cables.cpp;
+// the actuators, the drag and the wind (no equation of the papers) are in
+// actuators.cpp, drag.cpp and wind.cpp.
 
 #include "core/sim/plant.hpp"
 
@@ -13,6 +15,7 @@
 
 #include "core/model/constraints.hpp"
 #include "core/model/equilibrium.hpp"
+#include "core/sim/timeline.hpp"
 
 namespace barsim {
 namespace {
@@ -21,16 +24,26 @@ namespace {
 /// inside its sphere.
 constexpr double kSlackAtStart = 1e-9;
 
-}  // namespace
-
-Plant::Plant(const Model& model, const PlantSettings& settings, const MechanicalState& initial)
-    : model_(&model), settings_(settings), x_(initial) {
-  if (!(settings_.step > 0.0) || settings_.substeps < 1) {
+const PlantSettings& checked(const PlantSettings& settings) {
+  if (!(settings.step > 0.0) || settings.substeps < 1) {
     throw std::invalid_argument(
         fmt::format("plant step = {} s with {} substeps is invalid: expected step > 0 "
                     "and substeps >= 1",
-                    settings_.step, settings_.substeps));
+                    settings.step, settings.substeps));
   }
+  return settings;
+}
+
+}  // namespace
+
+Plant::Plant(const Model& model, const PlantSettings& settings, const MechanicalState& initial)
+    : model_(&model),
+      settings_(checked(settings)),
+      x_(initial),
+      actuators_(settings.actuators, settings.step),
+      drag_(settings.drag.configured()),
+      wind_(settings.wind, settings.step, settings.seed),
+      air_(wind_.air_velocity()) {
   for (int i = 0; i < kVehicles; ++i) previous_loads_.vehicle_force[i] = equilibrium_input(model, i);
   if (settings_.cables.model == CableModel::kHybrid) {
     for (int i = 0; i < kVehicles; ++i) {
@@ -42,7 +55,14 @@ Plant::Plant(const Model& model, const PlantSettings& settings, const Mechanical
   diagnostics_.cables.taut = taut_;
 }
 
+const StepDiagnostics& Plant::step(const Loads& disturbance, const std::array<Vector3, kVehicles>& thrust) {
+  applied_thrust_ = actuators_.configured() ? actuators_.apply(thrust) : thrust;
+  return step(with_thrust(disturbance, applied_thrust_));
+}
+
 const StepDiagnostics& Plant::step(const Loads& loads) {
+  // The wind of t_k, held over the step (it acts only through the drag).
+  if (drag_) air_ = wind_.air_velocity();
   // Field by field: the events' slots past event_count are never read.
   diagnostics_.min_tension.fill(std::numeric_limits<double>::infinity());
   diagnostics_.projection_iterations = 0;
@@ -64,6 +84,7 @@ const StepDiagnostics& Plant::step(const Loads& loads) {
   diagnostics_.cables.taut = taut_;
   previous_loads_ = loads;
   ++k_;
+  if (drag_) wind_.advance();
   return diagnostics_;
 }
 
@@ -71,7 +92,8 @@ MechanicalState Plant::advanced(const MechanicalState& x, double dt, const Loads
   std::array<double, kVehicles> T{};
   bool first = true;
   const auto derivative = [&](const MechanicalState& y) {
-    MechanicalState dy = mechanical_derivative(*model_, y, loads, &T, taut_);
+    MechanicalState dy = drag_ ? mechanical_derivative(*model_, y, with_drag(y, loads), &T, taut_)
+                               : mechanical_derivative(*model_, y, loads, &T, taut_);
     if (stages != nullptr) {
       if (first) stages->first = stages->min = stages->max = T;
       for (int i = 0; i < kVehicles; ++i) {
@@ -100,7 +122,17 @@ void Plant::note_tensions(const StageTensions& stages) {
     diagnostics_.min_tension[i] = std::min(diagnostics_.min_tension[i], stages.min[i]);
 }
 
-std::array<double, kVehicles> Plant::tensions() const { return cable_tensions(*model_, x_, previous_loads_, taut_); }
+Loads Plant::with_drag(const MechanicalState& y, const Loads& held) const {
+  Loads loads = held;
+  add_drag(settings_.drag, y, air_, loads);
+  return loads;
+}
+
+std::array<double, kVehicles> Plant::tensions_at(const MechanicalState& y, const Loads& held) const {
+  return drag_ ? cable_tensions(*model_, y, with_drag(y, held), taut_) : cable_tensions(*model_, y, held, taut_);
+}
+
+std::array<double, kVehicles> Plant::tensions() const { return tensions_at(x_, previous_loads_); }
 
 double Plant::residual() const { return constraint_residual(*model_, x_, taut_); }
 

@@ -5,6 +5,9 @@
 // hybrid cables it locates each switching event inside the step (a taut
 // cable's tension crossing zero, a slack cable reaching its length),
 // restarts the integration there, and still ends the step on the grid.
+// Given the commanded thrusts, it passes them through the vehicles'
+// actuators (a bound, a motor lag) first; the drag of the vehicles and the
+// bar in the wind acts at every RK4 stage (all off by default).
 #pragma once
 
 #include <array>
@@ -12,8 +15,11 @@
 
 #include "core/model/dynamics.hpp"
 #include "core/model/parameters.hpp"
+#include "core/sim/actuators.hpp"
 #include "core/sim/cable_events.hpp"
+#include "core/sim/drag.hpp"
 #include "core/sim/projection.hpp"
+#include "core/sim/wind.hpp"
 
 namespace barsim {
 
@@ -23,6 +29,10 @@ struct PlantSettings {
   ProjectionSettings projection;
   CableSettings cables;
   std::uint64_t seed = 0;  ///< the key of the plant's random streams (random_stream.hpp)
+
+  std::array<ActuatorSettings, kVehicles> actuators;  ///< each vehicle's thrust bound and motor lag
+  DragSettings drag;                                  ///< the vehicles' and the bar's drag
+  WindSettings wind;                                  ///< the air's velocity (acts through the drag)
 };
 
 /// What one step saw, for fault detection and statistics.
@@ -41,8 +51,18 @@ class Plant {
   /// state is projected onto the manifold of that mode.
   Plant(const Model& model, const PlantSettings& settings, const MechanicalState& initial);
 
-  /// Advance from t_k to t_{k+1} with the loads held.
+  /// Advance from t_k to t_{k+1} with the loads held (and the drag, when
+  /// configured, at every RK4 stage).
   const StepDiagnostics& step(const Loads& loads);
+  /// The same with the vehicles' commanded thrusts (held) through their
+  /// actuators, added to the disturbances: what barsim sim and the plant
+  /// node call.
+  const StepDiagnostics& step(const Loads& disturbance, const std::array<Vector3, kVehicles>& thrust);
+  /// The force each vehicle's rotors applied over the last step (its
+  /// average; the command itself without actuator limits) [N].
+  const std::array<Vector3, kVehicles>& applied_thrust() const { return applied_thrust_; }
+  /// The air's velocity over the last step (before the first: over the first) [m/s].
+  const Vector3& air_velocity() const { return air_; }
 
   const MechanicalState& state() const { return x_; }
   std::int64_t step_index() const { return k_; }
@@ -68,6 +88,9 @@ class Plant {
  private:
   /// RK4 from x over dt in the current mode; writes its stages' tensions if asked.
   MechanicalState advanced(const MechanicalState& x, double dt, const Loads& loads, StageTensions* stages) const;
+  /// The held loads plus the drag at y (call only with drag configured).
+  Loads with_drag(const MechanicalState& y, const Loads& held) const;
+  std::array<double, kVehicles> tensions_at(const MechanicalState& y, const Loads& held) const;
   void project(const CableModes& lengths_held);
   void note_tensions(const StageTensions& stages);
   // Hybrid cables (plant_cables.cpp).
@@ -92,6 +115,11 @@ class Plant {
   std::int64_t k_ = 0;
   Loads previous_loads_;
   StepDiagnostics diagnostics_;
+  Actuators actuators_;
+  std::array<Vector3, kVehicles> applied_thrust_{Vector3::Zero(), Vector3::Zero()};
+  bool drag_ = false;  ///< drag configured: evaluated at every stage
+  Wind wind_;
+  Vector3 air_ = Vector3::Zero();  ///< the air's velocity over the current step
 };
 
 }  // namespace barsim

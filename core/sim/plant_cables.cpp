@@ -100,7 +100,7 @@ Plant::Crossing Plant::first_crossing(const MechanicalState& trial, double rest,
   // Event functions, < 0 before the event: -T_i for a taut cable, the
   // chord's excess over its length for a slack one.
   const auto event = [&](const MechanicalState& y, int i) {
-    return taut_[i] ? -cable_tensions(*model_, y, loads, taut_)[i] : length_excess(y, i);
+    return taut_[i] ? -tensions_at(y, loads)[i] : length_excess(y, i);
   };
   Crossing first{std::numeric_limits<double>::infinity(), -1};
   for (int i = 0; i < kVehicles; ++i) {
@@ -174,7 +174,8 @@ void Plant::settle_modes(double t, const CableModes& candidates, const Loads& lo
     taut_ = candidates;
     return;
   }
-  const CableSystemT<double> system = cable_system(*model_, x_, loads);
+  const CableSystemT<double> system =
+      drag_ ? cable_system(*model_, x_, with_drag(x_, loads)) : cable_system(*model_, x_, loads);
   CableLcp problem;
   for (int i = 0; i < kVehicles; ++i) {
     for (int j = 0; j < kVehicles; ++j) problem.K[i][j] = system.M[i][j];
