@@ -4,6 +4,7 @@
 add_library(barsim_core
   model/attitude_loop.cpp
   model/constraints.cpp
+  model/drag.cpp
   model/equilibrium.cpp
   model/parameters.cpp
   model/state.cpp
@@ -25,7 +26,6 @@ add_library(barsim_core
   analysis/routh.cpp
   analysis/stability_report.cpp
   sim/actuators.cpp
-  sim/drag.cpp
   sim/event_limits.cpp
   sim/physics_check.cpp
   sim/cable_impact.cpp

@@ -3,9 +3,9 @@
 // (docs/scenario.md).
 #pragma once
 
+#include "core/model/drag.hpp"
 #include "core/scenario/toml_reader.hpp"
 #include "core/sim/actuators.hpp"
-#include "core/sim/drag.hpp"
 #include "core/sim/wind.hpp"
 
 namespace barsim {

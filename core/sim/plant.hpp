@@ -13,11 +13,11 @@
 #include <array>
 #include <cstdint>
 
+#include "core/model/drag.hpp"
 #include "core/model/dynamics.hpp"
 #include "core/model/parameters.hpp"
 #include "core/sim/actuators.hpp"
 #include "core/sim/cable_events.hpp"
-#include "core/sim/drag.hpp"
 #include "core/sim/projection.hpp"
 #include "core/sim/wind.hpp"
 

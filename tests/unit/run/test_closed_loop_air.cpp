@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "core/control/control_law.hpp"
+#include "core/model/drag.hpp"
 #include "core/run/closed_loop.hpp"
-#include "core/sim/drag.hpp"
 
 namespace barsim {
 namespace {
@@ -55,7 +55,8 @@ TEST(ClosedLoopAir, AConstantWindSettlesWhereTheProportionalTermsBalanceTheDrag)
   const StepRecord& end = records.back();
   const MechanicalState& x = end.x;
   EXPECT_LT(x.v().norm() + x.w().norm() + x.v_vehicle(0).norm() + x.v_vehicle(1).norm(), 1e-7) << "at rest";
-  const Loads drag = steady_wind_loads(s.simulation.plant(), x);
+  const PlantSettings plant = s.simulation.plant();
+  const Loads drag = steady_wind_loads(plant.drag, plant.wind.mean, x);
   // At rest the thrusts, the drag and the weight balance.
   const Model& m = s.model;
   Vector3 total = drag.bar_force - (m.m() + m.m_vehicle(0) + m.m_vehicle(1)) * m.g() * kE3;

@@ -6,7 +6,8 @@
 //   bar (crosswise, linear, integrated over its length L, centred on p):
 //     F_bar   = -c_b L P (v - w_air),  P = I - n n'
 //     tau_bar = -c_b (L^3 / 12) P w = -c_b (L^3 / 12) (w - (n'w) n)
-// The plant evaluates them at every RK4 stage (they depend on the state).
+// The plant evaluates them at every RK4 stage (they depend on the state);
+// they live in core/model so that the analysis can use them too.
 #pragma once
 
 #include <array>
@@ -16,8 +17,6 @@
 #include "core/model/state.hpp"
 
 namespace barsim {
-
-struct PlantSettings;
 
 enum class DragModel {
   kLinear,     ///< F = -c (v - w_air)
@@ -44,10 +43,11 @@ Vector3 vehicle_drag(const VehicleDrag& drag, const Vector3& v, const Vector3& a
 /// Adds the drag on both vehicles and on the bar at the state x to loads.
 void add_drag(const DragSettings& drag, const MechanicalState& x, const Vector3& air, Loads& loads);
 
-/// The loads of the mean wind (settings.wind.mean; gusts left out) on the
-/// system at rest in the pose of x_equilibrium: each vehicle's drag at
-/// v_j = 0 and the bar's crosswise drag at v = 0, w = 0 (so no torque).
-/// Only the drag: no thrust, no gravity.
-Loads steady_wind_loads(const PlantSettings& settings, const MechanicalState& x_equilibrium);
+/// The loads of the mean wind (gusts left out) on the system at rest in the
+/// pose of x_equilibrium: each vehicle's drag at v_j = 0 and the bar's
+/// crosswise drag at v = 0, w = 0 (so no torque). Only the drag: no thrust,
+/// no gravity. A plant's are steady_wind_loads(settings.drag,
+/// settings.wind.mean, x) (PlantSettings, core/sim/plant.hpp).
+Loads steady_wind_loads(const DragSettings& drag, const Vector3& mean_wind, const MechanicalState& x_equilibrium);
 
 }  // namespace barsim

@@ -2,9 +2,7 @@
 // bar, integrated along its length (docs/model.md, "Drag and wind"); no
 // equation of the papers, whose system moves in still air without drag.
 
-#include "core/sim/drag.hpp"
-
-#include "core/sim/plant.hpp"
+#include "core/model/drag.hpp"
 
 namespace barsim {
 
@@ -30,13 +28,13 @@ void add_drag(const DragSettings& drag, const MechanicalState& x, const Vector3&
   loads.bar_torque -= drag.bar_per_length * L * L * L / 12.0 * (w - n.dot(w) * n);
 }
 
-Loads steady_wind_loads(const PlantSettings& settings, const MechanicalState& x_equilibrium) {
+Loads steady_wind_loads(const DragSettings& drag, const Vector3& mean_wind, const MechanicalState& x_equilibrium) {
   MechanicalState at_rest = x_equilibrium;
   at_rest.v().setZero();
   at_rest.w().setZero();
   for (int j = 0; j < kVehicles; ++j) at_rest.v_vehicle(j).setZero();
   Loads loads;
-  add_drag(settings.drag, at_rest, settings.wind.mean, loads);
+  add_drag(drag, at_rest, mean_wind, loads);
   return loads;
 }
 
