@@ -61,7 +61,8 @@ class Plant {
   /// The force each vehicle's rotors applied over the last step (its
   /// average; the command itself without actuator limits) [N].
   const std::array<Vector3, kVehicles>& applied_thrust() const { return applied_thrust_; }
-  /// The air's velocity over the last step (before the first: over the first) [m/s].
+  /// The air's velocity over the last step (before the first: over the
+  /// first) [m/s]; without drag the wind acts on nothing and is not advanced.
   const Vector3& air_velocity() const { return air_; }
 
   const MechanicalState& state() const { return x_; }
