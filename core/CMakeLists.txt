@@ -4,6 +4,7 @@
 add_library(barsim_core
   model/attitude_loop.cpp
   model/constraints.cpp
+  model/drag.cpp
   model/equilibrium.cpp
   model/parameters.cpp
   model/state.cpp
@@ -28,6 +29,7 @@ add_library(barsim_core
   analysis/sampled_predictions.cpp
   analysis/stability_report.cpp
   analysis/true_equilibrium.cpp
+  sim/actuators.cpp
   sim/event_limits.cpp
   sim/physics_check.cpp
   sim/cable_impact.cpp
@@ -36,6 +38,8 @@ add_library(barsim_core
   sim/plant_cables.cpp
   sim/projection.cpp
   sim/timeline.cpp
+  sim/wind.cpp
+  scenario/air_reader.cpp
   scenario/bar_reader.cpp
   scenario/believed_reader.cpp
   scenario/cable_reader.cpp
