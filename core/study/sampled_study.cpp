@@ -8,6 +8,9 @@
 #include <map>
 #include <utility>
 
+#include "core/model/drag.hpp"
+#include "core/model/equilibrium.hpp"
+
 namespace barsim {
 namespace {
 
@@ -74,6 +77,17 @@ SampledStudy sampled_study(const Scenario& scenario, const std::vector<PoseSetpo
   }
   take_worst(study);
   return study;
+}
+
+ImperfectWorld imperfect_world(const Scenario& scenario) {
+  ImperfectWorld world;
+  if (scenario.simulation.wind.mean != Vector3::Zero()) {
+    world.steady_loads = [&scenario](const PoseSetpoint& setpoint) {
+      const MechanicalState x = equilibrium_state(scenario.model, setpoint, {0.0, 0.0}).mechanical();
+      return steady_wind_loads(scenario.simulation.drag, scenario.simulation.wind.mean, x);
+    };
+  }
+  return world;
 }
 
 }  // namespace barsim

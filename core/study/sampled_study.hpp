@@ -51,4 +51,9 @@ struct SampledStudy {
 SampledStudy sampled_study(const Scenario& scenario, const std::vector<PoseSetpoint>& setpoints,
                            const std::vector<std::uint32_t>& sequences, const ImperfectWorld& world);
 
+/// The imperfections the scenario configures: the drag of its mean wind
+/// ([wind] velocity, core/model/drag.hpp's steady_wind_loads at each
+/// setpoint's equilibrium pose). The scenario must outlive the result.
+ImperfectWorld imperfect_world(const Scenario& scenario);
+
 }  // namespace barsim

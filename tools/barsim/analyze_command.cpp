@@ -351,7 +351,7 @@ SampledStudy sampled_predictions(const Scenario& s, const TimelineStability& tim
     setpoints.push_back(e.equilibrium.setpoint);
     sequences.push_back(e.sequence);
   }
-  return sampled_study(s, setpoints, sequences, ImperfectWorld{});
+  return sampled_study(s, setpoints, sequences, imperfect_world(s));
 }
 
 nlohmann::json delay_margin_json(const SampledStudy& p) {

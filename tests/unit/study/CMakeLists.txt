@@ -1,3 +1,4 @@
 barsim_add_unit_test(test_stability_map)
 barsim_add_unit_test(test_timeline_stability)
 barsim_add_unit_test(test_sampled_study)
+barsim_add_unit_test(test_imperfect_world)
