@@ -22,6 +22,14 @@ const Scenario& experiment() {
   return s;
 }
 
+/// The experiment with motion-capture noise and latency, thrust limits,
+/// motor lag, drag and a gusty light wind.
+const Scenario& realistic_experiment() {
+  static const Scenario s =
+      load_scenario(std::filesystem::path(BARSIM_SOURCE_DIR) / "scenarios" / "experiment-realistic.toml");
+  return s;
+}
+
 void BM_PlantStep(benchmark::State& state) {
   const Scenario& s = experiment();
   Plant plant(s.model, s.simulation.plant(), initial_state(s).x);
@@ -112,8 +120,9 @@ void BM_ClosedLoopStep(benchmark::State& state) {
 BENCHMARK(BM_ClosedLoopStep);
 
 void BM_ClosedLoopRun(benchmark::State& state) {
-  // The whole 130 s experiment (13,000 steps) through ClosedLoopSimulation.
-  const Scenario& s = experiment();
+  // The whole 130 s experiment (13,000 steps) through ClosedLoopSimulation:
+  // ideal (0) or realistic (1).
+  const Scenario& s = state.range(0) == 0 ? experiment() : realistic_experiment();
   std::int64_t steps = 0;
   for (auto _ : state) {
     ClosedLoopSimulation loop(s);
@@ -122,7 +131,7 @@ void BM_ClosedLoopRun(benchmark::State& state) {
   }
   state.SetItemsProcessed(steps);
 }
-BENCHMARK(BM_ClosedLoopRun)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoopRun)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_StabilityAnalysis(benchmark::State& state) {
   const Scenario& s = experiment();
