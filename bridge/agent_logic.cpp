@@ -16,6 +16,7 @@ AgentLogic::AgentLogic(const Scenario& scenario, dds::ClockMode clock, std::uint
       law_(law),
       vehicle_(vehicle),
       transport_(transport),
+      sensor_(scenario.simulation.sensing[static_cast<size_t>(index_)], index_, scenario.simulation.seed, h_),
       setpoint_intake_("setpoint", scenario.setpoints, scenario.simulation.duration) {}
 
 void AgentLogic::on_state(const dds::PlantSample& m) {
@@ -107,7 +108,10 @@ void AgentLogic::advance() {
 
 void AgentLogic::answer(const dds::PlantSample& sample) {
   const std::int64_t k = sample.step;
-  State state = state_of(sample);
+  if (answered_ < 0) sensor_.restart();  // the first state answered since joining: no sample before it
+  // The law is given the vehicle's measurement of the state, as in barsim sim (core/run/closed_loop.cpp).
+  const MechanicalState& seen = sensor_.measure(sample.x, k);
+  State state = state_of(sample, seen);
   state.final = (sample.flags & dds::kStateFinal) != 0;
   const dds::HeldCommand& previous = sample.held[static_cast<size_t>(index_)];
   if (answered_ < 0 && previous.step >= 0) resume(state, previous);
@@ -115,7 +119,9 @@ void AgentLogic::answer(const dds::PlantSample& sample) {
     setpoint_ = setpoint_of(*event);
     transport_.report_applied(dds::ReportKind::kSetpoint, event->sequence, k);
   }
-  transport_.publish_command({vehicle_.id, k, incarnation_, command_of(law_.update(state, setpoint_, vehicle_))});
+  VehicleCommand command = command_of(law_.update(state, setpoint_, vehicle_));
+  command.measured = measurement_of(seen, index_);
+  transport_.publish_command({vehicle_.id, k, incarnation_, command});
   if (answered_ >= 0 && k > answered_ + 1) skipped_states_ += static_cast<std::uint64_t>(k - answered_ - 1);
   answered_ = k;
   if (state.final) stage_ = AgentStage::kFinished;

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "barsim/bridge.hpp"
+#include "core/control/sensor.hpp"
 #include "core/scenario/scenario.hpp"
 #include "runtime/protocol/event_ledger.hpp"
 #include "runtime/protocol/lifecycle.hpp"
@@ -121,6 +122,7 @@ class AgentLogic {
   Law& law_;
   const Vehicle& vehicle_;
   AgentTransport& transport_;
+  VehicleSensor sensor_;  ///< what the law is given of each state (the scenario's [sensing])
   AgentStage stage_ = AgentStage::kStarting;
   std::optional<dds::Assignment> assignment_;  ///< the plant's latest word on who flies this vehicle
   std::uint32_t epoch_ = 0;                    ///< of the assignment this agent answers under

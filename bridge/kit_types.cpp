@@ -20,17 +20,19 @@ Vector vector_of(const Vector3& v) { return {v(0), v(1), v(2)}; }
 
 Vector3 vector3_of(const Vector& v) { return {v[0], v[1], v[2]}; }
 
-State state_of(const dds::PlantSample& sample) {
+State state_of(const dds::PlantSample& sample) { return state_of(sample, sample.x); }
+
+State state_of(const dds::PlantSample& sample, const MechanicalState& x) {
   State s;
   s.step = sample.step;
   s.t = sample.t;
-  s.p = vector_of(sample.x.p());
-  s.n = vector_of(sample.x.n());
-  s.v = vector_of(sample.x.v());
-  s.w = vector_of(sample.x.w());
+  s.p = vector_of(x.p());
+  s.n = vector_of(x.n());
+  s.v = vector_of(x.v());
+  s.w = vector_of(x.w());
   for (int i = 0; i < kVehicles; ++i) {
-    s.p_vehicle[static_cast<size_t>(i)] = vector_of(sample.x.p_vehicle(i));
-    s.v_vehicle[static_cast<size_t>(i)] = vector_of(sample.x.v_vehicle(i));
+    s.p_vehicle[static_cast<size_t>(i)] = vector_of(x.p_vehicle(i));
+    s.v_vehicle[static_cast<size_t>(i)] = vector_of(x.v_vehicle(i));
   }
   s.tension = sample.tension;
   return s;

@@ -20,6 +20,8 @@ Vector3 vector3_of(const Vector& v);
 
 /// The plant's sample as the law sees it (resume_from left empty).
 State state_of(const dds::PlantSample& sample);
+/// The same with the mechanical state x (the vehicle's measurement of it) for the sample's.
+State state_of(const dds::PlantSample& sample, const MechanicalState& x);
 Setpoint setpoint_of(const SetpointEvent& event);
 /// Vehicle index (0-based) of the scenario read from scenario_path.
 Vehicle vehicle_of(const Scenario& scenario, int index, const std::string& scenario_path);

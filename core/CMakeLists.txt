@@ -13,6 +13,7 @@ add_library(barsim_core
   control/integral_equilibrium.cpp
   control/motion_constants.cpp
   control/saturation.cpp
+  control/sensor.cpp
   control/vehicle_controller.cpp
   analysis/closed_loop_field.cpp
   analysis/closed_loop_modes.cpp
@@ -40,6 +41,7 @@ add_library(barsim_core
   scenario/scenario_spec.cpp
   scenario/scenario_digest.cpp
   scenario/scenario_variation.cpp
+  scenario/sensing_reader.cpp
   scenario/setpoint_pose.cpp
   scenario/timeline_reader.cpp
   scenario/toml_reader.cpp

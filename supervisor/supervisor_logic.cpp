@@ -24,7 +24,7 @@ void SupervisorLogic::announce(std::int64_t announced_ns) {
   transport_.announce(dds::RunAnnouncement{
       identity_.run_id, identity_.incarnation, announced_ns, scenario_.digest, identity_.origin, scenario_.name,
       identity_.clock, h_, last_step_, static_cast<std::uint32_t>(scenario_.setpoints.size()),
-      static_cast<std::uint32_t>(scenario_.disturbances.size()), options_.recorder});
+      static_cast<std::uint32_t>(scenario_.disturbances.size()), options_.recorder, scenario_.simulation.seed});
   transport_.note(fmt::format("run {} on domain {}", identity_.run_id, identity_.domain));
   transport_.publish_status(dds::Phase::kStarting, 0, "waiting for the plant");
 }

@@ -5,6 +5,7 @@
 
 #include "core/control/vehicle_controller.hpp"
 
+#include "core/control/sensor.hpp"
 #include "core/model/attitude_loop.hpp"
 #include "core/model/dynamics.hpp"
 
@@ -37,6 +38,7 @@ VehicleCommand VehicleController::update(const MechanicalState& x, double dt) {
   }
   command.r = r_;
   command.xi = xi_;
+  command.measured = measurement_of(x, index_);
   xi_ += dt * (x.p_vehicle(index_)(2) - target_.p_target(2));
   if (!fully_actuated(parameters_.gains)) r_ = attitude_step(parameters_.gains.k_r, r_, command.u, dt);
   command.r_next = r_;

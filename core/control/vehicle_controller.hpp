@@ -5,6 +5,7 @@
 #pragma once
 
 #include "core/control/control_law.hpp"
+#include "core/control/sensing.hpp"
 #include "core/model/linalg.hpp"
 #include "core/model/state.hpp"
 
@@ -20,6 +21,7 @@ struct VehicleCommand {
   unsigned saturated = 0;            ///< SaturationChannel bits
   Vector3 r_next = kE3;              ///< thrust direction after the step
   double xi_next = 0.0;              ///< integrator after the step [m s]
+  Measurement measured;              ///< what the law was given of the state (its sensor's measurement)
 };
 
 class VehicleController {

@@ -12,6 +12,10 @@ ClosedLoopSimulation::ClosedLoopSimulation(const Scenario& scenario)
 ClosedLoopSimulation::ClosedLoopSimulation(const Scenario& scenario, const InitialState& start)
     : scenario_(&scenario),
       plant_(scenario.model, scenario.simulation.plant(), start.x),
+      sensors_{VehicleSensor(scenario.simulation.sensing[0], 0, scenario.simulation.seed,
+                             scenario.simulation.control_period),
+               VehicleSensor(scenario.simulation.sensing[1], 1, scenario.simulation.seed,
+                             scenario.simulation.control_period)},
       controllers_{VehicleController(scenario.model, 0, scenario.control.vehicles[0]),
                    VehicleController(scenario.model, 1, scenario.control.vehicles[1])} {
   for (int j = 0; j < kVehicles; ++j) controllers_[j].reset(start.r[j], start.xi[j]);
@@ -36,7 +40,7 @@ std::optional<PhysicsFault> ClosedLoopSimulation::run(const std::function<void(c
     // The cables' modes now and what happened to them in the step that ended
     // now: at k = 0 the initial modes, no events.
     StepRecord record{k, plant_.time(), plant_.state(), {}, plant_.tensions(), plant_.residual(), plant_.cables()};
-    for (int j = 0; j < kVehicles; ++j) record.command[j] = controllers_[j].update(record.x, h);
+    for (int j = 0; j < kVehicles; ++j) record.command[j] = controllers_[j].update(sensors_[j].measure(record.x, k), h);
     on_step(record);
     if (k == last || (stop && stop())) return std::nullopt;
     for (const std::uint32_t sequence : disturbances_.starting(k, h)) applied("disturbance", sequence, k, "plant");

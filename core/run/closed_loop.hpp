@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 
+#include "core/control/sensor.hpp"
 #include "core/model/parameters.hpp"
 #include "core/run/step_record.hpp"
 #include "core/scenario/scenario.hpp"
@@ -36,6 +37,7 @@ class ClosedLoopSimulation {
 
   const Scenario* scenario_;
   Plant plant_;
+  std::array<VehicleSensor, kVehicles> sensors_;  ///< what each controller sees of the plant's state
   std::array<VehicleController, kVehicles> controllers_;
   SetpointSchedule setpoints_;
   DisturbanceSchedule disturbances_;

@@ -33,7 +33,7 @@ std::string vehicle_target(int vehicle) { return vehicle == 0 ? "" : fmt::format
 RunRecorder::RunRecorder(const Scenario& scenario, const std::filesystem::path& directory)
     : scenario_(&scenario),
       directory_(created(directory)),
-      csv_(directory_ / "trajectory.csv"),
+      csv_(directory_ / "trajectory.csv", scenario.simulation.sensed()),
       summary_(scenario),
       last_step_(scenario.simulation.steps()) {
   std::error_code error;

@@ -27,21 +27,22 @@ void append_vector(fmt::memory_buffer& out, const Vector3& v) {
 
 }  // namespace
 
-TrajectoryCsvWriter::TrajectoryCsvWriter(const std::filesystem::path& path)
+TrajectoryCsvWriter::TrajectoryCsvWriter(const std::filesystem::path& path, bool measured)
     : file_buffer_(std::make_unique_for_overwrite<char[]>(kFileBuffer)),
       file_(std::fopen(path.c_str(), "w")),
-      path_(path) {
+      path_(path),
+      measured_(measured) {
   if (file_ == nullptr) {
     throw std::runtime_error(fmt::format("cannot create {}: {}", path.string(), std::strerror(errno)));
   }
   std::setvbuf(file_, file_buffer_.get(), _IOFBF, kFileBuffer);
-  const std::string h = header();
+  const std::string h = header(measured_);
   std::fwrite(h.data(), 1, h.size(), file_);
 }
 
 TrajectoryCsvWriter::~TrajectoryCsvWriter() { std::fclose(file_); }
 
-std::string TrajectoryCsvWriter::header() {
+std::string TrajectoryCsvWriter::header(bool measured) {
   fmt::memory_buffer out;
   fmt::format_to(std::back_inserter(out), "t");
   for (const std::string& name : state_names()) fmt::format_to(std::back_inserter(out), ",{}", name);
@@ -49,16 +50,24 @@ std::string TrajectoryCsvWriter::header() {
   for (int j = 1; j <= kVehicles; ++j) {
     fmt::format_to(std::back_inserter(out), ",u{0}_x,u{0}_y,u{0}_z,thrust{0}_x,thrust{0}_y,thrust{0}_z", j);
   }
-  fmt::format_to(std::back_inserter(out), ",residual,sat1,sat2,step,taut1,taut2,impulse1,impulse2\n");
+  fmt::format_to(std::back_inserter(out), ",residual,sat1,sat2,step,taut1,taut2,impulse1,impulse2");
+  for (int j = 1; measured && j <= kVehicles; ++j) {
+    fmt::format_to(
+        std::back_inserter(out),
+        ",meas{0}_px,meas{0}_py,meas{0}_pz,meas{0}_vx,meas{0}_vy,meas{0}_vz,meas{0}_nx,meas{0}_ny,meas{0}_nz,"
+        "meas{0}_wz",
+        j);
+  }
+  out.push_back('\n');
   return fmt::to_string(out);
 }
 
-void TrajectoryCsvWriter::append_row(fmt::memory_buffer& out, const StepRecord& r) {
-  append_row(out, r, r.cables.impulse);
+void TrajectoryCsvWriter::append_row(fmt::memory_buffer& out, const StepRecord& r, bool measured) {
+  append_row(out, r, r.cables.impulse, measured);
 }
 
 void TrajectoryCsvWriter::append_row(fmt::memory_buffer& out, const StepRecord& r,
-                                     const std::array<double, kVehicles>& impulse) {
+                                     const std::array<double, kVehicles>& impulse, bool measured) {
   fmt::format_to(std::back_inserter(out), FMT_COMPILE("{}"), r.t);
   for (Eigen::Index k = 0; k < r.x.x.size(); ++k) append_number(out, r.x.x(k));
   for (const VehicleCommand& c : r.command) append_vector(out, c.r);
@@ -72,12 +81,19 @@ void TrajectoryCsvWriter::append_row(fmt::memory_buffer& out, const StepRecord& 
                  r.command[1].saturated, r.step, static_cast<int>(r.cables.taut[0]),
                  static_cast<int>(r.cables.taut[1]));
   for (const double value : impulse) append_number(out, value);
+  for (size_t j = 0; measured && j < r.command.size(); ++j) {
+    const Measurement& m = r.command[j].measured;
+    append_vector(out, m.p_vehicle);
+    append_vector(out, m.v_vehicle);
+    append_vector(out, m.n);
+    append_number(out, m.yaw_rate);
+  }
   out.push_back('\n');
 }
 
-std::string TrajectoryCsvWriter::row(const StepRecord& record) {
+std::string TrajectoryCsvWriter::row(const StepRecord& record, bool measured) {
   fmt::memory_buffer out;
-  append_row(out, record);
+  append_row(out, record, measured);
   return fmt::to_string(out);
 }
 
@@ -85,7 +101,7 @@ void TrajectoryCsvWriter::write(const StepRecord& record) { write(record, record
 
 void TrajectoryCsvWriter::write(const StepRecord& record, const std::array<double, kVehicles>& impulse) {
   line_.clear();
-  append_row(line_, record, impulse);
+  append_row(line_, record, impulse, measured_);
   if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size()) {
     throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
   }

@@ -2,7 +2,9 @@
 // recorded step with t, the 32 states of paper eq. 1, the tensions, each
 // vehicle's u and thrust, the constraint residual, saturation flags, the
 // step index, then each cable's mode (taut 1, slack 0) and the impulse it
-// delivered since the row before (a decimated row sums the steps between). Numbers are printed in the shortest form
+// delivered since the row before (a decimated row sums the steps between);
+// with `measured`, each vehicle's measurement its command was computed from
+// (meas1_px .. meas1_wz, then meas2_*). Numbers are printed in the shortest form
 // that reads back to the same double, so equal runs give equal bytes.
 #pragma once
 
@@ -20,8 +22,10 @@ namespace barsim {
 
 class TrajectoryCsvWriter {
  public:
-  /// Creates (truncates) the file and writes the header. Throws std::runtime_error on I/O failure.
-  explicit TrajectoryCsvWriter(const std::filesystem::path& path);
+  /// Creates (truncates) the file and writes the header; `measured` adds
+  /// the measured columns (a scenario with sensing). Throws
+  /// std::runtime_error on I/O failure.
+  explicit TrajectoryCsvWriter(const std::filesystem::path& path, bool measured = false);
   ~TrajectoryCsvWriter();
   TrajectoryCsvWriter(const TrajectoryCsvWriter&) = delete;
   TrajectoryCsvWriter& operator=(const TrajectoryCsvWriter&) = delete;
@@ -38,18 +42,19 @@ class TrajectoryCsvWriter {
   void flush();
   std::int64_t rows() const { return rows_; }
 
-  static std::string header();
-  static std::string row(const StepRecord& record);
+  static std::string header(bool measured = false);
+  static std::string row(const StepRecord& record, bool measured = false);
   /// Appends record's row (with its newline) to out.
-  static void append_row(fmt::memory_buffer& out, const StepRecord& record);
+  static void append_row(fmt::memory_buffer& out, const StepRecord& record, bool measured = false);
   static void append_row(fmt::memory_buffer& out, const StepRecord& record,
-                         const std::array<double, kVehicles>& impulse);
+                         const std::array<double, kVehicles>& impulse, bool measured = false);
 
  private:
   std::unique_ptr<char[]> file_buffer_;  ///< stdio's buffer for file_ (glibc ignores setvbuf's size without one)
   std::FILE* file_;
   fmt::memory_buffer line_;  ///< the row being written, reused
   std::filesystem::path path_;
+  bool measured_;
   std::int64_t rows_ = 0;
 };
 

@@ -18,9 +18,11 @@ Scenario compile_scenario(const ScenarioSpec& s) {
 
 Scenario load_scenario(const std::filesystem::path& path) { return compile_scenario(read_scenario(path)); }
 
-Scenario load_scenario(const std::filesystem::path& path, std::optional<double> duration) {
+Scenario load_scenario(const std::filesystem::path& path, std::optional<double> duration,
+                       std::optional<std::uint64_t> seed) {
   ScenarioSpec spec = read_scenario(path);
   if (duration) override_duration(spec, *duration);
+  if (seed) override_seed(spec, *seed);
   return compile_scenario(spec);
 }
 

@@ -54,8 +54,10 @@ Scenario compile_scenario(const ScenarioSpec& spec);
 Scenario load_scenario(const std::filesystem::path& path);
 
 /// The same with [simulation] duration set to `duration` when given
-/// (--duration: override_duration()).
-Scenario load_scenario(const std::filesystem::path& path, std::optional<double> duration);
+/// (--duration: override_duration()), and the seed to `seed` (--seed:
+/// override_seed()).
+Scenario load_scenario(const std::filesystem::path& path, std::optional<double> duration,
+                       std::optional<std::uint64_t> seed = std::nullopt);
 
 /// compile_scenario(read_scenario_text(text, source)).
 Scenario parse_scenario(std::string_view text, const std::string& source);

@@ -14,6 +14,7 @@
 #include "core/scenario/cable_reader.hpp"
 #include "core/scenario/control_reader.hpp"
 #include "core/scenario/scenario_digest.hpp"
+#include "core/scenario/sensing_reader.hpp"
 #include "core/scenario/timeline_reader.hpp"
 #include "core/scenario/vehicle_entries.hpp"
 
@@ -30,6 +31,7 @@ VehicleParameters read_vehicle(TomlTable& t, const BarShape& bar) {
   v.mass = t.number("mass", std::nullopt, NumberRange::positive());
   v.cable_length = t.number("cable_length", std::nullopt, NumberRange::positive());
   v.attachment = read_attachment(t, bar, v.id - 1);
+  t.accept("sensing");  // read with [sensing] (sensing_reader.hpp), once the control period is known
   t.reject_unknown_keys();
   return v;
 }
@@ -140,9 +142,11 @@ ScenarioSpec read_scenario_table(const toml::table& root, const std::string& sou
   auto file = std::make_shared<const std::string>(source);
   TomlTable top(root, "", file);
   std::string name, description;
+  std::int64_t seed = 0;
   if (std::optional<TomlTable> meta = top.table("scenario")) {
     name = meta->text("name", "", {});
     description = meta->text("description", "", {});
+    seed = meta->integer("seed", 0, 0, static_cast<std::int64_t>(kMaxSeed));
     meta->reject_unknown_keys();
   }
   Model model = read_world(top);
@@ -150,6 +154,8 @@ ScenarioSpec read_scenario_table(const toml::table& root, const std::string& sou
   SimulationSettings simulation = read_simulation(top);
   const CablesTable cables = read_cables(top);
   simulation.cables = cables.settings;
+  simulation.seed = static_cast<std::uint64_t>(seed);
+  simulation.sensing = read_sensing(top, simulation.control_period);
   const double lambda = read_analysis(top);
   const VerdictSettings verdict = read_verdict(top, simulation.control_period);
   std::vector<SetpointEvent> setpoints;

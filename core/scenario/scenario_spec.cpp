@@ -26,6 +26,8 @@ PlantSettings SimulationSettings::plant() const {
   return p;
 }
 
+bool SimulationSettings::sensed() const { return !sensing[0].exact() || !sensing[1].exact(); }
+
 std::optional<std::string> steps_problem(const SimulationSettings& s) {
   const double steps = s.duration / s.control_period;  // before any cast to an integer
   if (steps <= kMaxSteps) return std::nullopt;
@@ -43,6 +45,11 @@ void override_duration(ScenarioSpec& spec, double duration) {
     throw ScenarioError(fmt::format("--duration {}: {}", duration, *problem));
   }
   spec.simulation = s;
+}
+
+void override_seed(ScenarioSpec& spec, std::uint64_t seed) {
+  if (seed > kMaxSeed) throw ScenarioError(fmt::format("--seed {}: expected an integer in [0, {}]", seed, kMaxSeed));
+  spec.simulation.seed = seed;
 }
 
 }  // namespace barsim

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/control/controller_design.hpp"
+#include "core/control/sensing.hpp"
 #include "core/model/parameters.hpp"
 #include "core/scenario/verdict_settings.hpp"
 #include "core/sim/plant.hpp"
@@ -25,7 +26,10 @@ struct SimulationSettings {
   int record_every = 1;          ///< write every n-th step to trajectory.csv
   CableSettings cables;          ///< [cables]: hybrid (slack and snap) or rigid, restitution
   std::uint64_t seed = 0;        ///< [scenario] seed (or --seed): every random stream's key (random_stream.hpp)
-  std::int64_t steps() const;    ///< number of control periods in the run
+  std::array<SensingSettings, kVehicles> sensing{};  ///< [sensing] with each vehicle's own: what its law sees
+  /// Some vehicle's sensor is not exact: trajectory.csv has the measured columns.
+  bool sensed() const;
+  std::int64_t steps() const;  ///< number of control periods in the run
   PlantSettings plant() const;
 };
 
@@ -72,5 +76,11 @@ std::optional<std::string> steps_problem(const SimulationSettings& simulation);
 /// Sets [simulation] duration (--duration), with the checks of the file's
 /// key; throws ScenarioError naming --duration.
 void override_duration(ScenarioSpec& spec, double duration);
+
+/// The largest seed ([scenario] seed, --seed): TOML's largest integer.
+inline constexpr std::uint64_t kMaxSeed = 9'223'372'036'854'775'807ULL;
+
+/// Sets the seed (--seed); throws ScenarioError naming --seed above kMaxSeed.
+void override_seed(ScenarioSpec& spec, std::uint64_t seed);
 
 }  // namespace barsim

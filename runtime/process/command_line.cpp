@@ -98,7 +98,9 @@ template <class T>
 std::string argument_word() {
   if constexpr (std::is_same_v<T, std::filesystem::path>) return "FILE";
   if constexpr (std::is_floating_point_v<T> || std::is_same_v<T, std::optional<double>>) return "NUMBER";
-  if constexpr (std::is_integral_v<T> || std::is_same_v<T, std::optional<int>>) return "N";
+  if constexpr (std::is_integral_v<T> || std::is_same_v<T, std::optional<int>> ||
+                std::is_same_v<T, std::optional<std::uint64_t>>)
+    return "N";
   return "VALUE";
 }
 
@@ -163,6 +165,7 @@ BARSIM_OPTION(double)
 BARSIM_OPTION(std::optional<double>)
 BARSIM_OPTION(int)
 BARSIM_OPTION(std::optional<int>)
+BARSIM_OPTION(std::optional<std::uint64_t>)
 BARSIM_OPTION(std::int64_t)
 BARSIM_OPTION(std::size_t)
 BARSIM_OPTION(std::string)
@@ -250,6 +253,12 @@ CommandLine& CommandLine::duration(std::optional<double>& seconds) {
       .defaults_to("[simulation] duration of the scenario");
 }
 
+CommandLine& CommandLine::seed(std::optional<std::uint64_t>& seed) {
+  return option("--seed", seed,
+                fmt::format("The key of every random stream (the sensors' noise), an integer from 0 to {}", kMaxSeed))
+      .defaults_to("[scenario] seed of the scenario, else 0");
+}
+
 CommandLine& CommandLine::node_options(NodeOptions& o) {
   scenario(o.scenario, Check::existing_file());
   option("--domain", o.domain, "The DDS domain id, 0 to 230", Check::range(0, 230)).argument("ID");
@@ -278,6 +287,7 @@ CommandLine& CommandLine::node_options(NodeOptions& o) {
          Check::positive())
       .unit(Unit::seconds());
   duration(o.duration);
+  seed(o.seed);
   option("--liveliness-lease", o.liveliness_lease,
          "The liveliness lease of this process's status, 0.05 to 60: the others notice its death within about this",
          Check::range(0.05, 60.0))

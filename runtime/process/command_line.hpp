@@ -76,6 +76,8 @@ class CommandLine {
   CommandLine& option(const std::string& name, std::optional<double>& value, const std::string& help, Check check = {});
   CommandLine& option(const std::string& name, int& value, const std::string& help, Check check = {});
   CommandLine& option(const std::string& name, std::optional<int>& value, const std::string& help, Check check = {});
+  CommandLine& option(const std::string& name, std::optional<std::uint64_t>& value, const std::string& help,
+                      Check check = {});
   CommandLine& option(const std::string& name, std::int64_t& value, const std::string& help, Check check = {});
   CommandLine& option(const std::string& name, std::size_t& value, const std::string& help, Check check = {});
   CommandLine& option(const std::string& name, std::string& value, const std::string& help, Check check = {});
@@ -119,6 +121,8 @@ class CommandLine {
   CommandLine& run_directory(std::filesystem::path& out);
   /// --duration: the scenario's [simulation] duration overridden.
   CommandLine& duration(std::optional<double>& seconds);
+  /// --seed N: overrides [scenario] seed.
+  CommandLine& seed(std::optional<std::uint64_t>& seed);
   /// --domain, --run-id, --dds-config, --clock, --startup-timeout,
   /// --step-timeout, --duration, --liveliness-lease and the SCENARIO positional.
   CommandLine& node_options(NodeOptions& options);

@@ -274,6 +274,9 @@ void check_run_info(const RunAnnouncement& run, const Scenario& scenario, ClockM
   if (run.last_step != scenario.simulation.steps()) {
     mismatch("last step", fmt::format("{}", run.last_step), fmt::format("{}", scenario.simulation.steps()));
   }
+  if (run.seed != scenario.simulation.seed) {
+    mismatch("seed", fmt::format("{}", run.seed), fmt::format("{}", scenario.simulation.seed));
+  }
 }
 
 }  // namespace barsim::dds

@@ -137,6 +137,10 @@ std::vector<std::string> node_arguments(const NodeConfig& config, const std::fil
     args.push_back("--duration");
     args.push_back(fmt::format("{}", *o.duration));
   }
+  if (o.seed) {
+    args.push_back("--seed");
+    args.push_back(fmt::format("{}", *o.seed));
+  }
   if (!config.run_id.empty()) {
     args.push_back("--run-id");
     args.push_back(config.run_id);
@@ -152,7 +156,9 @@ std::vector<std::string> node_arguments(const NodeConfig& config, const std::fil
   return args;
 }
 
-Scenario load_node_scenario(const NodeOptions& options) { return load_scenario(options.scenario, options.duration); }
+Scenario load_node_scenario(const NodeOptions& options) {
+  return load_scenario(options.scenario, options.duration, options.seed);
+}
 
 std::string process_origin() {
   char host[256] = {0};

@@ -36,10 +36,11 @@ struct NodeOptions {
   /// plays another role with it).
   std::string security_role;
   ClockMode clock = ClockMode::kLockstep;
-  double startup_timeout = 30.0;   ///< [s] wall clock, for other participants to appear
-  double step_timeout = 10.0;      ///< [s] wall clock, for one step's answer
-  std::optional<double> duration;  ///< overrides [simulation] duration [s]
-  double liveliness_lease = 1.0;   ///< [s] a dead process is noticed within about this
+  double startup_timeout = 30.0;      ///< [s] wall clock, for other participants to appear
+  double step_timeout = 10.0;         ///< [s] wall clock, for one step's answer
+  std::optional<double> duration;     ///< overrides [simulation] duration [s]
+  std::optional<std::uint64_t> seed;  ///< overrides [scenario] seed
+  double liveliness_lease = 1.0;      ///< [s] a dead process is noticed within about this
   /// --rt-priority (the plant, the agents): SCHED_FIFO at this priority for
   /// the threads that carry the step, memory locked (runtime/process/realtime.hpp);
   /// 0: the normal scheduler.

@@ -11,9 +11,13 @@ namespace {
 
 bool finite(const Vector3& v) { return v.allFinite(); }
 
+bool finite(const Measurement& m) {
+  return finite(m.p_vehicle) && finite(m.v_vehicle) && finite(m.n) && std::isfinite(m.yaw_rate);
+}
+
 bool finite(const VehicleCommand& c) {
   return finite(c.u) && finite(c.thrust) && finite(c.r) && std::isfinite(c.xi) && finite(c.r_next) &&
-         std::isfinite(c.xi_next);
+         std::isfinite(c.xi_next) && finite(c.measured);
 }
 
 }  // namespace

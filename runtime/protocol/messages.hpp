@@ -209,6 +209,7 @@ struct RunAnnouncement {
   std::uint32_t setpoints_total = 0;
   std::uint32_t disturbances_total = 0;
   bool recorder = false;
+  std::uint64_t seed = 0;  ///< the run's seed ([scenario] seed or --seed): every process must have it
 };
 
 }  // namespace barsim::dds

@@ -29,6 +29,7 @@
 // clang-format off
 #define BARSIM_NESTED_TYPES(X)          \
   X(Vector3,        Vec3)               \
+  X(Measurement,    Measurement)        \
   X(VehicleCommand, AgentCommand)       \
   X(HeldCommand,    HeldCommand)       \
   X(CableEvent,     CableEvent)
@@ -40,6 +41,12 @@
   X(Number, y, v(1))                   \
   X(Number, z, v(2))
 
+#define BARSIM_FIELDS_Measurement(X, A, S, F) \
+  X(Nested, p_vehicle, v.p_vehicle)           \
+  X(Nested, v_vehicle, v.v_vehicle)           \
+  X(Nested, n,         v.n)                   \
+  X(Number, yaw_rate,  v.yaw_rate)
+
 #define BARSIM_FIELDS_AgentCommand(X, A, S, F) \
   X(Nested, u,         v.u)                    \
   X(Nested, thrust,    v.thrust)               \
@@ -47,7 +54,8 @@
   X(Number, xi,        v.xi)                   \
   X(Number, saturated, v.saturated)            \
   X(Nested, r_next,    v.r_next)               \
-  X(Number, xi_next,   v.xi_next)
+  X(Number, xi_next,   v.xi_next)              \
+  X(Nested, measured,  v.measured)
 
 #define BARSIM_FIELDS_HeldCommand(X, A, S, F) \
   X(Number, step,    v.step)                  \
@@ -187,7 +195,8 @@
   X(Number, last_step,          v.last_step)           \
   X(Number, setpoints_total,    v.setpoints_total)     \
   X(Number, disturbances_total, v.disturbances_total)  \
-  X(Number, recorder,           v.recorder)
+  X(Number, recorder,           v.recorder)           \
+  X(Number, seed,               v.seed)
 // clang-format on
 
 /// Every constant of idl/barsim.idl, as X(constant, barsim's value): each

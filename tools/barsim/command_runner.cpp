@@ -108,7 +108,10 @@ void CommandRunner::add_new() {
 void CommandRunner::add_sim() {
   dds::CommandLine& sim_cmd =
       app_.subcommand("sim", "Run the closed loop in one process (no DDS) and write the run directory");
-  sim_cmd.scenario(sim_options_.scenario).run_directory(sim_options_.out).duration(sim_options_.duration);
+  sim_cmd.scenario(sim_options_.scenario)
+      .run_directory(sim_options_.out)
+      .duration(sim_options_.duration)
+      .seed(sim_options_.seed);
   run_flags(sim_cmd, sim_options_.allow_unstable, sim_options_.quiet, sim_options_.no_plots);
   add(sim_cmd, [this] { return sim(sim_options_); });
 }

@@ -39,7 +39,8 @@ int new_scenario(const NewOptions& options);
 struct SimOptions {
   std::filesystem::path scenario;
   std::filesystem::path out;
-  std::optional<double> duration;  ///< overrides [simulation] duration [s]
+  std::optional<double> duration;     ///< overrides [simulation] duration [s]
+  std::optional<std::uint64_t> seed;  ///< overrides [scenario] seed
   bool allow_unstable = false;
   bool quiet = false;
   bool no_plots = false;

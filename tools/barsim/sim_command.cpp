@@ -12,7 +12,7 @@
 namespace barsim::cli {
 
 int sim(const SimOptions& options) {
-  const Scenario s = load_scenario(options.scenario, options.duration);
+  const Scenario s = load_scenario(options.scenario, options.duration, options.seed);
   const std::optional<StabilityVerdict> gate = stability_gate(s, options.allow_unstable, "sim");
   if (!gate) return kExitRefusedUnstable;
 

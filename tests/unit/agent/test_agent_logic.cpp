@@ -10,6 +10,8 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <type_traits>
@@ -378,6 +380,55 @@ TEST_F(RealtimeAgentLogicTest, ARefusedSetpointIsNeededOnceItsStepIsAnswered) {
             "setpoint 2 was refused: it differs from this process's scenario: time 0.6 s instead of 0.5 s; the run "
             "cannot go on without it (state 50 waits for it)");
   EXPECT_EQ(law.calls.back().setpoint, 1u) << "it keeps the previous setpoint";
+}
+
+/// Keeps every state it is given.
+class StateLaw final : public Law {
+ public:
+  Command update(const State& state, const Setpoint&, const Vehicle&) override {
+    states.push_back(state);
+    Command c;
+    c.thrust = {0.0, 0.0, 10.0};
+    return c;
+  }
+  std::vector<State> states;
+};
+
+TEST(AgentLogicSensing, TheLawIsGivenTheVehiclesMeasurementAndTheCommandCarriesIt) {
+  std::ifstream in(BARSIM_SOURCE_DIR "/tests/unit/support/timeline.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const Scenario sensed = parse_scenario(
+      text.str() + "\n[sensing]\nlatency = 0.02\nposition_noise = 0.01\nestimator = \"finite_difference\"\n",
+      "timeline.toml");
+  const Vehicle vehicle = vehicle_of(sensed, 0, "timeline.toml");
+  StateLaw law;
+  FakeTransport transport;
+  AgentLogic logic(sensed, dds::ClockMode::kLockstep, kIncarnation, law, vehicle, transport);
+  logic.on_assignment(assignment(kIncarnation, 1));
+  logic.start_answering();
+  logic.on_setpoint(sensed.setpoints[0]);
+  logic.on_grant(grant(49, 1));
+  VehicleSensor reference(sensed.simulation.sensing[0], 0, sensed.simulation.seed, 0.01);
+  for (std::int64_t k = 0; k < 6; ++k) {
+    dds::PlantSample s = state(k);
+    s.x.n() = kE1;
+    s.x.p_vehicle(0) = Vector3(0.1 * static_cast<double>(k), 0.0, 1.0);
+    s.x.p_vehicle(1) = Vector3(-0.1 * static_cast<double>(k), 0.0, 1.0);
+    if (k > 0) s.held[0].step = k - 1;
+    logic.on_state(s);
+    logic.advance();
+    const MechanicalState& expected = reference.measure(s.x, k);
+    ASSERT_EQ(law.states.size(), static_cast<size_t>(k + 1));
+    EXPECT_EQ(law.states.back().p_vehicle[0], vector_of(expected.p_vehicle(0))) << k;
+    EXPECT_NE(law.states.back().p_vehicle[0], vector_of(s.x.p_vehicle(0))) << "not the truth: " << k;
+    EXPECT_EQ(law.states.back().v_vehicle[0], vector_of(expected.v_vehicle(0))) << k;
+    EXPECT_EQ(law.states.back().p_vehicle[1], vector_of(s.x.p_vehicle(1))) << "the other vehicle's is not sensed";
+    const Measurement& m = transport.commands.back().command.measured;
+    EXPECT_EQ(m.p_vehicle, expected.p_vehicle(0)) << k;
+    EXPECT_EQ(m.v_vehicle, expected.v_vehicle(0)) << k;
+    EXPECT_EQ(m.n, expected.n()) << k;
+  }
 }
 
 }  // namespace

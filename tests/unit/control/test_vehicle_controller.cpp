@@ -28,6 +28,11 @@ TEST(VehicleController, UpdateReturnsThrustAndAdvancesItsOnboardState) {
   EXPECT_LT((cmd.thrust - cmd.u.dot(r0) * r0).norm(), 1e-12);  // u_bar = (u' r) r, errata E1
   EXPECT_EQ(cmd.r, r0);
   EXPECT_EQ(cmd.xi, 0.25);
+  // The state the command was computed from, as the law was given it.
+  EXPECT_EQ(cmd.measured.p_vehicle, x.p_vehicle(1));
+  EXPECT_EQ(cmd.measured.v_vehicle, x.v_vehicle(1));
+  EXPECT_EQ(cmd.measured.n, x.n());
+  EXPECT_EQ(cmd.measured.yaw_rate, x.w()(2));
   // xi' = e3'(p_j - p_j*) (paper eq. 7), forward Euler over the step.
   EXPECT_DOUBLE_EQ(controller.xi(), 0.25 + dt * (x.p_vehicle(1)(2) - t.p_target(2)));
   EXPECT_LT((controller.r() - attitude_step(c[1].gains.k_r, r0, cmd.u, dt)).norm(), 1e-15);

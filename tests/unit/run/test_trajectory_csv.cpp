@@ -60,6 +60,35 @@ TEST(TrajectoryCsv, HeaderNamesEveryColumnOnce) {
   EXPECT_EQ(unique.size(), names.size());
 }
 
+TEST(TrajectoryCsv, MeasuredColumnsComeLastAndOnlyWhenAsked) {
+  std::mt19937 rng(173);
+  StepRecord r = random_record(rng);
+  for (size_t j = 0; j < r.command.size(); ++j) {
+    const double s = static_cast<double>(j + 1);
+    r.command[j].measured =
+        Measurement{Vector3(0.1, 0.2, 0.3) * s, Vector3(1.5, -2.5, 3.5) * s, Vector3(0.6, 0.8, 0.0), -0.125 * s};
+  }
+  const std::string plain = TrajectoryCsvWriter::header();
+  std::string header = TrajectoryCsvWriter::header(true);
+  ASSERT_EQ(header.substr(0, plain.size() - 1), plain.substr(0, plain.size() - 1)) << "every column keeps its place";
+  header.pop_back();
+  const auto names = split(header);
+  ASSERT_EQ(names.size(), 55u + 20u);
+  EXPECT_EQ(std::vector<std::string>(names.begin() + 55, names.begin() + 65),
+            (std::vector<std::string>{"meas1_px", "meas1_py", "meas1_pz", "meas1_vx", "meas1_vy", "meas1_vz",
+                                      "meas1_nx", "meas1_ny", "meas1_nz", "meas1_wz"}));
+  EXPECT_EQ(names.back(), "meas2_wz");
+
+  const std::string row = TrajectoryCsvWriter::row(r);
+  std::string measured = TrajectoryCsvWriter::row(r, true);
+  EXPECT_EQ(measured.substr(0, row.size() - 1), row.substr(0, row.size() - 1));
+  measured.pop_back();
+  const auto cells = split(measured);
+  ASSERT_EQ(cells.size(), 75u);
+  EXPECT_EQ(std::vector<std::string>(cells.begin() + 65, cells.end()),
+            (std::vector<std::string>{"0.2", "0.4", "0.6", "3", "-5", "7", "0.6", "0.8", "0", "-0.25"}));
+}
+
 TEST(TrajectoryCsv, RowsReadBackToTheSameBits) {
   std::mt19937 rng(171);
   const StepRecord r = random_record(rng);

@@ -33,6 +33,10 @@ struct MessageWalk<VehicleCommand> {
     f(v.saturated);
     each_coordinate(v.r_next, f);
     f(v.xi_next);
+    each_coordinate(v.measured.p_vehicle, f);
+    each_coordinate(v.measured.v_vehicle, f);
+    each_coordinate(v.measured.n, f);
+    f(v.measured.yaw_rate);
   }
 };
 
@@ -247,6 +251,7 @@ struct MessageWalk<dds::RunAnnouncement> {
     f(v.setpoints_total);
     f(v.disturbances_total);
     f(v.recorder);
+    f(v.seed);
   }
 };
 

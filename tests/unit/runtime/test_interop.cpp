@@ -144,7 +144,7 @@ TEST_P(AcrossMiddlewares, KeyedMessagesWithStringsArriveAndGoNotAliveWithTheirWr
   auto vehicle_writer = from->create_writer(kVehicleTopic, 0.0);
   status_writer->write(StatusMessage{Role::kAgent, 2, 77, Phase::kRunning, 12, "9@host", "phase: hover"});
   run_writer->write(RunAnnouncement{"a1b2c3", 41, 1766592000123456789, "0123456789abcdef", "1@host", "paper",
-                                    ClockMode::kRealtime, 0.01, 13000, 4, 2, true});
+                                    ClockMode::kRealtime, 0.01, 13000, 4, 2, true, 18446744073709551557ULL});
   VehicleDescription d;
   d.vehicle_id = 2;
   d.gains.kp_psi = 1.25;
@@ -169,6 +169,7 @@ TEST_P(AcrossMiddlewares, KeyedMessagesWithStringsArriveAndGoNotAliveWithTheirWr
   EXPECT_EQ(runs[0].scenario_digest, "0123456789abcdef");
   EXPECT_EQ(runs[0].clock, ClockMode::kRealtime);
   EXPECT_TRUE(runs[0].recorder);
+  EXPECT_EQ(runs[0].seed, 18446744073709551557ULL);  // every bit of a uint64 crosses
   ASSERT_EQ(vehicles.size(), 1u);
   EXPECT_EQ(vehicles[0].gains.kp_psi, 1.25);
   EXPECT_EQ(vehicles[0].saturation[7], 0.5);

@@ -220,8 +220,9 @@ TEST(ParseScenarioErrors, MisspeltRequiredKeyIsReported) {
 
 TEST(ParseScenarioErrors, UnknownKeyWithoutSuggestionListsValidKeys) {
   const std::string text = "title = \"x\"\n" + minimal();
-  EXPECT_THAT(error_of(text), HasSubstr("test.toml:1: unknown key title in [top level]; valid keys here: analysis, "
-                                        "cables, control, initial, scenario, simulation, timeline, verdict, world"));
+  EXPECT_THAT(error_of(text),
+              HasSubstr("test.toml:1: unknown key title in [top level]; valid keys here: analysis, "
+                        "cables, control, initial, scenario, sensing, simulation, timeline, verdict, world"));
   const std::string world_key = replace(minimal(), "[world]\n", "[world]\ngravity_vector = [0, 0, -1]\n");
   EXPECT_THAT(error_of(world_key),
               HasSubstr(at(world_key, "gravity_vector") + "unknown key world.gravity_vector in "
