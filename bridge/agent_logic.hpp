@@ -34,6 +34,8 @@ class AgentTransport {
  public:
   virtual ~AgentTransport() = default;
   virtual void publish_command(const dds::CommandSample& command) = 0;
+  /// barsim/measurement/N: what the law was given of a state (before its command).
+  virtual void publish_measurement(const dds::MeasurementSample& measurement) = 0;
   /// barsim/report: a setpoint applied at a step, or rejected while at a step and why.
   virtual void report_applied(dds::ReportKind kind, std::uint32_t sequence, std::int64_t step) = 0;
   virtual void report_rejected(dds::ReportKind kind, std::uint32_t sequence, std::int64_t step,

@@ -27,6 +27,7 @@ AgentNode::AgentNode(const dds::NodeOptions& options, dds::ShutdownSignals& sign
       described_(described_parameters(law_->parameters())),
       node_(options, signals, dds::Role::kAgent, vehicle, fmt::format("agent {}", vehicle)),
       commands_(node_.participant(), dds::command_topic(vehicle)),
+      measurements_(node_.participant(), dds::measurement_topic(vehicle)),
       descriptions_(node_.participant(), dds::kVehicleTopic),
       reports_(node_),
       logic_(scenario_, options.clock, node_.incarnation(), *law_, vehicle_description_, *this) {

@@ -37,6 +37,7 @@ class AgentNode : private dds::Lifecycle, private AgentTransport {
 
   // The transport (AgentLogic).
   void publish_command(const dds::CommandSample& command) override { commands_.write(command); }
+  void publish_measurement(const dds::MeasurementSample& measurement) override { measurements_.write(measurement); }
   void report_applied(dds::ReportKind kind, std::uint32_t sequence, std::int64_t step) override {
     reports_.applied(kind, sequence, step);
   }
@@ -68,6 +69,7 @@ class AgentNode : private dds::Lifecycle, private AgentTransport {
   dds::Node node_;
   const dds::Reader* states_ = nullptr;
   dds::Publication<dds::CommandSample> commands_;
+  dds::Publication<dds::MeasurementSample> measurements_;
   dds::Publication<dds::VehicleDescription> descriptions_;
   dds::EventReporter reports_;
   AgentLogic logic_;

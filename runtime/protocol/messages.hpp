@@ -118,6 +118,13 @@ struct CommandSample {
   VehicleCommand command;
 };
 
+/// What a vehicle's law was given of state `step` (barsim/measurement/N, N its vehicle).
+struct MeasurementSample {
+  int vehicle_id = 0;
+  std::int64_t step = 0;
+  Measurement measured;
+};
+
 /// Conservative time management (barsim/time_grant): states up to
 /// horizon_step may be published, and every event effective by then was
 /// issued (the counts say how many).

@@ -15,4 +15,10 @@ const TopicSpec<CommandSample>& command_topic(int vehicle_id) {
   throw std::out_of_range(fmt::format("no command topic for vehicle {}: expected 1 or {}", vehicle_id, kVehicles));
 }
 
+const TopicSpec<MeasurementSample>& measurement_topic(int vehicle_id) {
+  if (vehicle_id == 1) return kMeasurement1Topic;
+  if (vehicle_id == 2) return kMeasurement2Topic;
+  throw std::out_of_range(fmt::format("no measurement topic for vehicle {}: expected 1 or {}", vehicle_id, kVehicles));
+}
+
 }  // namespace barsim::dds

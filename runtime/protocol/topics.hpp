@@ -57,6 +57,7 @@ struct TopicSpec {
   X(PlantSample,        SystemState)            \
   X(StateBatch,         StateBatch)             \
   X(CommandSample,      VehicleCommand)         \
+  X(MeasurementSample,  VehicleMeasurement)     \
   X(SetpointEvent,      Setpoint)               \
   X(DisturbanceEvent,   Disturbance)            \
   X(TimeGrant,          TimeGrant)              \
@@ -82,6 +83,8 @@ struct TopicSpec {
   X(kTrajectoryTopic,  StateBatch,         "barsim/trajectory",  kRecording, kRun)          \
   X(kCommand1Topic,    CommandSample,      "barsim/command/1",   kStream,    kRun)          \
   X(kCommand2Topic,    CommandSample,      "barsim/command/2",   kStream,    kRun)          \
+  X(kMeasurement1Topic, MeasurementSample, "barsim/measurement/1", kStream,  kRun)          \
+  X(kMeasurement2Topic, MeasurementSample, "barsim/measurement/2", kStream,  kRun)          \
   X(kSetpointTopic,    SetpointEvent,      "barsim/setpoint",    kEvents,    kRun)          \
   X(kDisturbanceTopic, DisturbanceEvent,   "barsim/disturbance", kEvents,    kRun)          \
   X(kGrantTopic,       TimeGrant,          "barsim/time_grant",  kLatest,    kRun)          \
@@ -114,5 +117,9 @@ inline constexpr std::array kTopics{BARSIM_TOPICS(BARSIM_TOPIC_INFO)};
 /// The topic of vehicle vehicle_id's commands (1 or 2; anything else throws
 /// std::out_of_range).
 const TopicSpec<CommandSample>& command_topic(int vehicle_id);
+
+/// The topic of vehicle vehicle_id's measurements (1 or 2; anything else
+/// throws std::out_of_range).
+const TopicSpec<MeasurementSample>& measurement_topic(int vehicle_id);
 
 }  // namespace barsim::dds

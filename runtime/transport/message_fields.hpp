@@ -104,6 +104,11 @@
   X(Number, incarnation, v.incarnation)          \
   X(Nested, command,     v.command)
 
+#define BARSIM_FIELDS_VehicleMeasurement(X, A, S, F) \
+  X(Number, vehicle_id, v.vehicle_id)                \
+  X(Number, step,       v.step)                      \
+  X(Nested, measured,   v.measured)
+
 #define BARSIM_FIELDS_Setpoint(X, A, S, F)              \
   X(Number, sequence_number, v.sequence)                \
   X(Number, effective_time,  v.time)                    \

@@ -53,15 +53,18 @@ const std::vector<RoleTopics>& role_topics() {
           kReportTopic.name, status},
          {kCommand1Topic.name, kCommand2Topic.name, kGrantTopic.name, kDisturbanceTopic.name, kRecordedTopic.name, run,
           status}},
-        {"agent1", {kCommand1Topic.name}, {}},  // each agent its own vehicle's commands only
-        {"agent2", {kCommand2Topic.name}, {}},
+        // each agent its own vehicle's commands and measurements only
+        {"agent1", {kCommand1Topic.name, kMeasurement1Topic.name}, {}},
+        {"agent2", {kCommand2Topic.name, kMeasurement2Topic.name}, {}},
         {"supervisor",
          {kRunTopic.name, kSetpointTopic.name, kDisturbanceTopic.name, kGrantTopic.name, status},
          {kProgressTopic.name, run, status}},
         {"recorder",
          {kRecordedTopic.name, status},
          {kTrajectoryTopic.name, kIncidentTopic.name, kReportTopic.name, kVehicleTopic.name, run, status}},
-        {"monitor", {}, {kStatusTopic.name, kProgressTopic.name, run}},
+        {"monitor",
+         {},
+         {kStatusTopic.name, kProgressTopic.name, kMeasurement1Topic.name, kMeasurement2Topic.name, run}},
     };
     for (RoleTopics* agent : {&t[1], &t[2]}) {
       agent->publish.insert(agent->publish.end(), {kVehicleTopic.name, kReportTopic.name, status});

@@ -54,6 +54,7 @@ struct Published {
 class FakeTransport final : public AgentTransport {
  public:
   void publish_command(const dds::CommandSample& command) override { commands.push_back(command); }
+  void publish_measurement(const dds::MeasurementSample& m) override { measurements.push_back(m); }
   void report_applied(dds::ReportKind kind, std::uint32_t sequence, std::int64_t step) override {
     reports.push_back(fmt::format("{} {} applied at step {}", dds::report_name(kind), sequence, step));
   }
@@ -79,6 +80,7 @@ class FakeTransport final : public AgentTransport {
   }
 
   std::vector<dds::CommandSample> commands;
+  std::vector<dds::MeasurementSample> measurements;
   std::vector<std::string> reports;
   std::vector<Published> statuses;
   std::vector<std::string> notes;
@@ -428,6 +430,10 @@ TEST(AgentLogicSensing, TheLawIsGivenTheVehiclesMeasurementAndTheCommandCarriesI
     EXPECT_EQ(m.p_vehicle, expected.p_vehicle(0)) << k;
     EXPECT_EQ(m.v_vehicle, expected.v_vehicle(0)) << k;
     EXPECT_EQ(m.n, expected.n()) << k;
+    ASSERT_EQ(transport.measurements.size(), static_cast<size_t>(k + 1));
+    EXPECT_EQ(transport.measurements.back().vehicle_id, 1);
+    EXPECT_EQ(transport.measurements.back().step, k);
+    EXPECT_EQ(transport.measurements.back().measured.p_vehicle, m.p_vehicle) << "barsim/measurement/1 is the command's";
   }
 }
 

@@ -106,6 +106,19 @@ struct MessageWalk<dds::CommandSample> {
 };
 
 template <>
+struct MessageWalk<dds::MeasurementSample> {
+  template <typename S, typename F>
+  static void each(S& v, F& f) {
+    f(v.vehicle_id);
+    f(v.step);
+    each_coordinate(v.measured.p_vehicle, f);
+    each_coordinate(v.measured.v_vehicle, f);
+    each_coordinate(v.measured.n, f);
+    f(v.measured.yaw_rate);
+  }
+};
+
+template <>
 struct MessageWalk<SetpointEvent> {
   template <typename S, typename F>
   static void each(S& v, F& f) {

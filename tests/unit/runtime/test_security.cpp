@@ -47,6 +47,8 @@ TEST(Security, OnlyTheSupervisorStartsThingsAndTheMonitorOnlyReads) {
   for (const RoleTopics& r : role_topics()) {
     EXPECT_EQ(lists(r.publish, kCommand1Topic.name), r.role == "agent1") << r.role;  // vehicle N's: agent N only
     EXPECT_EQ(lists(r.publish, kCommand2Topic.name), r.role == "agent2") << r.role;
+    EXPECT_EQ(lists(r.publish, kMeasurement1Topic.name), r.role == "agent1") << r.role;
+    EXPECT_EQ(lists(r.publish, kMeasurement2Topic.name), r.role == "agent2") << r.role;
   }
   EXPECT_TRUE(of("monitor").publish.empty());
   EXPECT_EQ(of("recorder").publish, (std::vector<std::string_view>{kRecordedTopic.name, kStatusTopic.name}));
