@@ -14,6 +14,7 @@
 #include <string>
 
 #include "barsim/bridge.hpp"
+#include "core/control/sensor.hpp"
 #include "core/scenario/scenario.hpp"
 #include "runtime/protocol/event_ledger.hpp"
 #include "runtime/protocol/lifecycle.hpp"
@@ -33,6 +34,8 @@ class AgentTransport {
  public:
   virtual ~AgentTransport() = default;
   virtual void publish_command(const dds::CommandSample& command) = 0;
+  /// barsim/measurement/N: what the law was given of a state (before its command).
+  virtual void publish_measurement(const dds::MeasurementSample& measurement) = 0;
   /// barsim/report: a setpoint applied at a step, or rejected while at a step and why.
   virtual void report_applied(dds::ReportKind kind, std::uint32_t sequence, std::int64_t step) = 0;
   virtual void report_rejected(dds::ReportKind kind, std::uint32_t sequence, std::int64_t step,
@@ -121,6 +124,7 @@ class AgentLogic {
   Law& law_;
   const Vehicle& vehicle_;
   AgentTransport& transport_;
+  VehicleSensor sensor_;  ///< what the law is given of each state (the scenario's [sensing])
   AgentStage stage_ = AgentStage::kStarting;
   std::optional<dds::Assignment> assignment_;  ///< the plant's latest word on who flies this vehicle
   std::uint32_t epoch_ = 0;                    ///< of the assignment this agent answers under

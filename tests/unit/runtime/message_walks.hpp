@@ -33,6 +33,10 @@ struct MessageWalk<VehicleCommand> {
     f(v.saturated);
     each_coordinate(v.r_next, f);
     f(v.xi_next);
+    each_coordinate(v.measured.p_vehicle, f);
+    each_coordinate(v.measured.v_vehicle, f);
+    each_coordinate(v.measured.n, f);
+    f(v.measured.yaw_rate);
   }
 };
 
@@ -98,6 +102,19 @@ struct MessageWalk<dds::CommandSample> {
     f(v.step);
     f(v.incarnation);
     MessageWalk<VehicleCommand>::each(v.command, f);
+  }
+};
+
+template <>
+struct MessageWalk<dds::MeasurementSample> {
+  template <typename S, typename F>
+  static void each(S& v, F& f) {
+    f(v.vehicle_id);
+    f(v.step);
+    each_coordinate(v.measured.p_vehicle, f);
+    each_coordinate(v.measured.v_vehicle, f);
+    each_coordinate(v.measured.n, f);
+    f(v.measured.yaw_rate);
   }
 };
 
@@ -247,6 +264,7 @@ struct MessageWalk<dds::RunAnnouncement> {
     f(v.setpoints_total);
     f(v.disturbances_total);
     f(v.recorder);
+    f(v.seed);
   }
 };
 
