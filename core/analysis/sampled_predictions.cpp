@@ -37,11 +37,12 @@ Eigen::MatrixXd pose_rows(const DiscreteLoop& d) {
   return S;
 }
 
-Eigen::VectorXd noise_variances(const MeasurementNoise& noise) {
+Eigen::VectorXd noise_variances(const std::array<MeasurementNoise, kVehicles>& noise) {
   Eigen::VectorXd w(kNoiseInputs);
   for (int j = 0; j < kVehicles; ++j) {
-    const double p = noise.position_m * noise.position_m, v = noise.velocity_m_s * noise.velocity_m_s,
-                 a = noise.angle_rad * noise.angle_rad, r = noise.angular_rate_rad_s * noise.angular_rate_rad_s;
+    const MeasurementNoise& n = noise[static_cast<size_t>(j)];
+    const double p = n.position_m * n.position_m, v = n.velocity_m_s * n.velocity_m_s, a = n.angle_rad * n.angle_rad,
+                 r = n.angular_rate_rad_s * n.angular_rate_rad_s;
     w.segment(kNoisePerVehicle * j, kNoisePerVehicle) << p, p, p, v, v, v, a, a, a, r;
   }
   return w;
@@ -80,6 +81,11 @@ Eigen::MatrixXd discrete_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixX
 }
 
 std::optional<NoiseResponse> noise_response(const SampledLoop& loop, const MeasurementNoise& noise, int latency_steps) {
+  return noise_response(loop, {noise, noise}, latency_steps);
+}
+
+std::optional<NoiseResponse> noise_response(const SampledLoop& loop,
+                                            const std::array<MeasurementNoise, kVehicles>& noise, int latency_steps) {
   const DiscreteLoop d = discrete_loop(loop, latency_steps);
   if (spectral_radius(d.A) >= 1.0) return std::nullopt;
   const Eigen::MatrixXd Q = d.B_noise * noise_variances(noise).asDiagonal() * d.B_noise.transpose();

@@ -43,6 +43,9 @@ struct NoiseResponse {
 /// The stationary covariance P = A P A' + B W B' of the sampled loop with
 /// the latency (discrete Lyapunov equation), read at the bar's position and
 /// yaw; nothing when the loop is unstable.
+std::optional<NoiseResponse> noise_response(const SampledLoop& loop,
+                                            const std::array<MeasurementNoise, kVehicles>& noise, int latency_steps);
+/// The same with one noise for both vehicles' sensors.
 std::optional<NoiseResponse> noise_response(const SampledLoop& loop, const MeasurementNoise& noise, int latency_steps);
 
 /// The solution of P = A P A' + Q for a stable A (spectral radius < 1), by

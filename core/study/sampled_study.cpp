@@ -3,6 +3,8 @@
 
 #include "core/study/sampled_study.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -57,6 +59,7 @@ SampledStudy sampled_study(const Scenario& scenario, const std::vector<PoseSetpo
   SampledStudy study;
   study.period = scenario.simulation.control_period;
   study.latency_steps = world.latency_steps;
+  study.noise_not_modelled = world.noise_not_modelled;
   std::map<std::pair<double, double>, SharedPredictions> shared;
   for (size_t i = 0; i < setpoints.size(); ++i) {
     const PoseSetpoint& setpoint = setpoints[i];
@@ -64,7 +67,9 @@ SampledStudy sampled_study(const Scenario& scenario, const std::vector<PoseSetpo
                                           study.period, scenario.analysis_lambda);
     const auto key = std::make_pair(setpoint.pitch, setpoint.normal_force);
     if (!shared.contains(key)) {
-      shared[key] = SharedPredictions{delay_margin(loop), noise_response(loop, world.noise, world.latency_steps)};
+      const bool modelled = world.noise_not_modelled.empty();
+      shared[key] = SharedPredictions{delay_margin(loop),
+                                      modelled ? noise_response(loop, world.noise, world.latency_steps) : std::nullopt};
     }
     SetpointPredictions p;
     p.sequence = sequences[i];
@@ -86,6 +91,20 @@ ImperfectWorld imperfect_world(const Scenario& scenario) {
       const MechanicalState x = equilibrium_state(scenario.model, setpoint, {0.0, 0.0}).mechanical();
       return steady_wind_loads(scenario.simulation.drag, scenario.simulation.wind.mean, x);
     };
+  }
+  for (int j = 0; j < kVehicles; ++j) {
+    const SensingSettings& sensing = scenario.simulation.sensing[static_cast<size_t>(j)];
+    world.latency_steps = std::max(world.latency_steps, sensing.latency_steps);
+    world.noise[static_cast<size_t>(j)] = MeasurementNoise{sensing.position_noise, sensing.velocity_noise,
+                                                           sensing.angle_noise, sensing.angular_rate_noise};
+    const bool noisy = sensing.position_noise > 0.0 || sensing.angle_noise > 0.0 || sensing.velocity_noise > 0.0 ||
+                       sensing.angular_rate_noise > 0.0;
+    if (noisy && (sensing.estimator != RateEstimator::kNone || sensing.period_steps != 1)) {
+      world.noise_not_modelled = fmt::format(
+          "vehicle {}'s sensor {}: the prediction models sensors that sample every control period and measure "
+          "their velocities (estimator = \"none\")",
+          j + 1, sensing.period_steps != 1 ? "samples slower than the control rate" : "estimates its velocities");
+    }
   }
   return world;
 }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/analysis/delay_margin.hpp"
@@ -17,8 +18,11 @@ namespace barsim {
 
 /// The imperfections the predictions are about.
 struct ImperfectWorld {
-  int latency_steps = 0;  ///< measurement latency [control periods] of the noise response
-  MeasurementNoise noise;
+  int latency_steps = 0;                            ///< measurement latency [control periods] of the noise response
+  std::array<MeasurementNoise, kVehicles> noise{};  ///< each vehicle's sensor's
+  /// Why the noise response is not predicted although there is noise (a
+  /// sensor the sampled loop does not model); empty when it is.
+  std::string noise_not_modelled;
   /// The constant loads on the vehicles and the bar at rest at a setpoint
   /// (the mean wind's drag); none when empty.
   std::function<Loads(const PoseSetpoint&)> steady_loads;
@@ -42,6 +46,7 @@ struct SampledStudy {
   std::optional<int> delay_margin_steps;
   std::optional<WindOffset> worst_wind;  ///< the largest |delta p|; yaw_rad the largest |delta psi|
   std::optional<NoiseResponse> worst_noise;
+  std::string noise_not_modelled;  ///< ImperfectWorld's: why there is no noise response
 };
 
 /// The predictions at the given setpoints (numbered `sequences`, as the
@@ -53,7 +58,11 @@ SampledStudy sampled_study(const Scenario& scenario, const std::vector<PoseSetpo
 
 /// The imperfections the scenario configures: the drag of its mean wind
 /// ([wind] velocity, core/model/drag.hpp's steady_wind_loads at each
-/// setpoint's equilibrium pose). The scenario must outlive the result.
+/// setpoint's equilibrium pose), each sensor's noise and the larger of the
+/// two latencies ([sensing]). The noise response models sensors that sample
+/// at the control rate and measure their velocities (estimator "none");
+/// another sensor's noise is named in noise_not_modelled. The scenario must
+/// outlive the result.
 ImperfectWorld imperfect_world(const Scenario& scenario);
 
 }  // namespace barsim

@@ -367,6 +367,7 @@ nlohmann::json wind_offset_json(const SampledStudy& p) {
 }
 
 nlohmann::json noise_response_json(const SampledStudy& p) {
+  if (!p.noise_not_modelled.empty()) return {{"not_modelled", p.noise_not_modelled}};
   if (!p.worst_noise) return nullptr;
   return {{"position_std_m", p.worst_noise->position_std_m},
           {"yaw_std_deg", p.worst_noise->yaw_std_rad * kDegreesPerRadian},
@@ -407,6 +408,8 @@ void print_sampled(const SampledStudy& p) {
     fmt::print("  spread under measurement noise (latency {} steps): position std {} m, yaw std {} deg\n\n",
                p.latency_steps, number(p.worst_noise->position_std_m),
                number(p.worst_noise->yaw_std_rad * kDegreesPerRadian));
+  } else if (!p.noise_not_modelled.empty()) {
+    fmt::print("  spread under measurement noise: not predicted ({})\n\n", p.noise_not_modelled);
   } else {
     fmt::print("  spread under measurement noise: unbounded (the sampled loop is unstable)\n\n");
   }

@@ -30,7 +30,7 @@ TEST(SampledStudy, TheWorstIsTakenOverTheSetpoints) {
   const Scenario s = data("stable.toml");
   const Timeline t = timeline_of(s);
   ImperfectWorld world;
-  world.noise.position_m = 0.01;
+  world.noise[0].position_m = world.noise[1].position_m = 0.01;
   // A load along x: its offset depends on the bar's yaw at each setpoint.
   world.steady_loads = [](const PoseSetpoint& p) {
     Loads loads;
