@@ -16,7 +16,8 @@ AgentLogic::AgentLogic(const Scenario& scenario, dds::ClockMode clock, std::uint
       law_(law),
       vehicle_(vehicle),
       transport_(transport),
-      sensor_(scenario.simulation.sensing[static_cast<size_t>(index_)], index_, scenario.simulation.seed, h_),
+      sensor_(scenario.simulation.sensing[static_cast<size_t>(index_)], index_, scenario.simulation.seed, h_,
+              SensedParts::kWholeState),  // a kit law may read any part of the state
       setpoint_intake_("setpoint", scenario.setpoints, scenario.simulation.duration) {}
 
 void AgentLogic::on_state(const dds::PlantSample& m) {

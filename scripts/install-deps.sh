@@ -12,7 +12,7 @@ set -euo pipefail
 # tinyxml2 reads its configuration's initial peers, runtime/transport/fastdds/peer_names.cpp);
 # OpenSSL checks DDS Security's files and `barsim security init` makes them
 # with the openssl command (runtime/transport/security.cpp, docs/security.md).
-compile_packages=(cmake ninja-build g++ pkg-config libeigen3-dev librandom123-dev libfmt-dev nlohmann-json3-dev
+compile_packages=(cmake ninja-build g++ pkg-config libeigen3-dev librandom123-dev libboost-dev libfmt-dev nlohmann-json3-dev
                   libtomlplusplus-dev libcli11-dev cyclonedds-dev cyclonedds-tools
                   libfastrtps-dev libfastcdr-dev fastddsgen libtinyxml2-dev libssl-dev openssl)
 # barsim plot draws with matplotlib; barsim animate encodes with ffmpeg;

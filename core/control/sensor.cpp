@@ -16,8 +16,6 @@ namespace {
 
 /// The variance of the filter's initial rate [(m/s)^2, (rad/s)^2]: it starts at rest, knowing little.
 constexpr double kInitialRateVariance = 1.0;
-/// The stream's slots, one per quantity (the first three normals of each).
-enum Slot : std::uint32_t { kVehiclePosition, kVehicleVelocity, kBarPosition, kBarVelocity, kBarRotation, kBarRate };
 
 Vector3 yawed(const Vector3& n, double angle) {
   if (angle == 0.0) return n;
@@ -60,9 +58,11 @@ void ConstantVelocityFilter::update(double innovation, double r) {
   pxx -= gain_x * pxx;
 }
 
-VehicleSensor::VehicleSensor(const SensingSettings& settings, int index, std::uint64_t seed, double control_period)
+VehicleSensor::VehicleSensor(const SensingSettings& settings, int index, std::uint64_t seed, double control_period,
+                             SensedParts parts)
     : settings_(settings),
       index_(index),
+      parts_(parts),
       stream_(seed, sensor_source(index)),
       h_(control_period),
       ring_(settings.exact() ? 0 : static_cast<std::size_t>(settings.latency_steps) + 1) {}
@@ -86,24 +86,47 @@ std::size_t VehicleSensor::slot(std::int64_t k) const {
   return static_cast<std::size_t>(((k % size) + size) % size);
 }
 
+namespace {
+
+/// sigma e for the next three deviates e of `unit` over `bits`, drawn in
+/// order whether or not sigma is 0 (so that turning one quantity's noise on
+/// changes no other's).
+Vector3 next_noise(double sigma, CounterWords& bits, boost::random::normal_distribution<double>& unit) {
+  Vector3 e;
+  for (int a = 0; a < 3; ++a) e(a) = unit(bits);
+  return sigma == 0.0 ? Vector3::Zero() : Vector3(sigma * e);
+}
+
+}  // namespace
+
 VehicleSensor::Sample VehicleSensor::sample(const MechanicalState& x, std::int64_t k) const {
   const SensingSettings& s = settings_;
-  const auto noise = [&](double sigma, Slot which) -> Vector3 {
-    if (sigma == 0.0) return Vector3::Zero();
-    const std::array<double, 4> g = stream_.normals(k, which);
-    return sigma * Vector3(g[0], g[1], g[2]);
-  };
+  boost::random::normal_distribution<double> unit;
+  // The law's inputs from set 0, in order: the vehicle's position and
+  // velocity, the bar's rotation, its yaw rate e3' w.
+  CounterWords law = stream_.words(k, 0);
   Sample out;
   out.step = k;
-  out.p_vehicle = x.p_vehicle(index_) + s.position_bias + noise(s.position_noise, kVehiclePosition);
-  out.v_vehicle = x.v_vehicle(index_) + noise(s.velocity_noise, kVehicleVelocity);
-  out.p = x.p() + s.position_bias + noise(s.position_noise, kBarPosition);
-  out.v = x.v() + noise(s.velocity_noise, kBarVelocity);
+  out.p_vehicle = x.p_vehicle(index_) + s.position_bias + next_noise(s.position_noise, law, unit);
+  out.v_vehicle = x.v_vehicle(index_) + next_noise(s.velocity_noise, law, unit);
   // A small rotation by the vector eps: n + eps x n, renormalised; then the bias's yaw.
-  Vector3 n = x.n();
-  if (s.angle_noise != 0.0) n = (n + cross<double>(noise(s.angle_noise, kBarRotation), n)).normalized();
+  const Vector3 eps = next_noise(s.angle_noise, law, unit);
+  const Vector3 n = s.angle_noise == 0.0 ? x.n() : Vector3((x.n() + cross<double>(eps, x.n())).normalized());
   out.n = yawed(n, s.angle_bias);
-  out.w = x.w() + noise(s.angular_rate_noise, kBarRate);
+  const double yaw_rate_noise = unit(law);
+  out.p = x.p() + s.position_bias;
+  out.v = x.v();
+  out.w = x.w();
+  if (s.angular_rate_noise != 0.0) out.w(2) += s.angular_rate_noise * yaw_rate_noise;
+  if (parts_ == SensedParts::kWholeState) {
+    // The bar's position, velocity and the rest of its angular velocity from
+    // set 1 (nothing of set 0 changes).
+    CounterWords bar = stream_.words(k, 1);
+    out.p += next_noise(s.position_noise, bar, unit);
+    out.v += next_noise(s.velocity_noise, bar, unit);
+    const Vector3 w_noise = next_noise(s.angular_rate_noise, bar, unit);
+    out.w.head<2>() += w_noise.head<2>();
+  }
   return out;
 }
 

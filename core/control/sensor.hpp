@@ -32,10 +32,24 @@ struct ConstantVelocityFilter {
   void update(double innovation, double r);
 };
 
+/// Which parts of the state a sensor puts noise on.
+enum class SensedParts {
+  /// What the papers' law reads (companion eq. 48): this vehicle's position
+  /// and velocity, the bar's direction and its yaw rate e3' w. The bar's
+  /// position (with the bias), velocity and the rest of its angular
+  /// velocity pass through without noise. `barsim sim`'s controllers.
+  kLawInputs,
+  /// Those and, from a second set of draws, the bar's position, velocity
+  /// and whole angular velocity: a law of the bridge kit may read any of
+  /// them. The law inputs get the same numbers either way.
+  kWholeState,
+};
+
 class VehicleSensor {
  public:
   /// index is 0 for vehicle 1, 1 for vehicle 2; control_period is h [s].
-  VehicleSensor(const SensingSettings& settings, int index, std::uint64_t seed, double control_period);
+  VehicleSensor(const SensingSettings& settings, int index, std::uint64_t seed, double control_period,
+                SensedParts parts = SensedParts::kLawInputs);
 
   /// The state the law sees at step k given the plant's state `truth` at k:
   /// `truth` itself (the same object) when the settings are exact; else
@@ -71,6 +85,7 @@ class VehicleSensor {
 
   SensingSettings settings_;
   int index_;
+  SensedParts parts_;
   RandomStream stream_;
   double h_;
   std::vector<Sample> ring_;  ///< the held sample of steps k - latency .. k, by k mod its size

@@ -29,7 +29,7 @@ struct SimulationSettings {
   std::array<SensingSettings, kVehicles> sensing{};  ///< [sensing] with each vehicle's own: what its law sees
   /// Some vehicle's sensor is not exact: trajectory.csv has the measured columns.
   bool sensed() const;
-  std::int64_t steps() const;    ///< number of control periods in the run
+  std::int64_t steps() const;  ///< number of control periods in the run
 
   // The rotors and the air (docs/scenario.md, [[world.vehicle]], [world.bar], [wind]).
   std::array<ActuatorSettings, kVehicles> actuators;  ///< max_thrust, motor_time_constant

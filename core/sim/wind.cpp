@@ -121,11 +121,10 @@ Wind::Wind(const WindSettings& settings, double step, std::uint64_t seed) : sett
   frame_.col(2) = kE3;
   // The draws of step 0 start each filter in its stationary distribution.
   const RandomStream stream(seed_, RandomSource::kWind);
-  const std::array<double, 4> a = stream.normals(0, 0);
-  const std::array<double, 4> b = stream.normals(0, 1);
-  u_ = along_.stationary * Eigen::Matrix<double, 1, 1>(a[0]);
-  v_ = across_.stationary * Eigen::Vector2d(a[1], a[2]);
-  w_ = across_.stationary * Eigen::Vector2d(a[3], b[0]);
+  const std::array<double, 5> g = stream.normals<5>(0, 0);
+  u_ = along_.stationary * Eigen::Matrix<double, 1, 1>(g[0]);
+  v_ = across_.stationary * Eigen::Vector2d(g[1], g[2]);
+  w_ = across_.stationary * Eigen::Vector2d(g[3], g[4]);
   update_air();
 }
 
@@ -138,11 +137,10 @@ void Wind::advance() {
   if (!settings_.gusty()) return;
   // The draws of step k carry each filter from t_{k-1} to t_k.
   const RandomStream stream(seed_, RandomSource::kWind);
-  const std::array<double, 4> a = stream.normals(k_, 0);
-  const std::array<double, 4> b = stream.normals(k_, 1);
-  u_ = along_.transition * u_ + along_.noise * Eigen::Matrix<double, 1, 1>(a[0]);
-  v_ = across_.transition * v_ + across_.noise * Eigen::Vector2d(a[1], a[2]);
-  w_ = across_.transition * w_ + across_.noise * Eigen::Vector2d(a[3], b[0]);
+  const std::array<double, 5> g = stream.normals<5>(k_, 0);
+  u_ = along_.transition * u_ + along_.noise * Eigen::Matrix<double, 1, 1>(g[0]);
+  v_ = across_.transition * v_ + across_.noise * Eigen::Vector2d(g[1], g[2]);
+  w_ = across_.transition * w_ + across_.noise * Eigen::Vector2d(g[3], g[4]);
   update_air();
 }
 

@@ -109,7 +109,7 @@ TEST(VehicleSensor, NoiseHasTheGivenStdAndZeroMean) {
   s.velocity_noise = 0.2;
   s.angle_noise = 0.01;
   s.angular_rate_noise = 0.03;
-  VehicleSensor sensor(s, 1, 12345, kH);
+  VehicleSensor sensor(s, 1, 12345, kH, SensedParts::kWholeState);
   constexpr std::int64_t kSteps = 20000;
   std::array<std::vector<double>, 3> position, velocity, rate;
   std::vector<double> yaw_error;
@@ -127,11 +127,36 @@ TEST(VehicleSensor, NoiseHasTheGivenStdAndZeroMean) {
         std::remainder(std::atan2(m.n()(1), m.n()(0)) - std::atan2(x.n()(1), x.n()(0)), 2.0 * std::numbers::pi));
   }
   for (int a = 0; a < 3; ++a) {
-    expect_white(position[static_cast<size_t>(a)], 0.05, "position axis " + std::to_string(a));
-    expect_white(velocity[static_cast<size_t>(a)], 0.2, "velocity axis " + std::to_string(a));
-    expect_white(rate[static_cast<size_t>(a)], 0.03, "angular rate axis " + std::to_string(a));
+    expect_white(position[static_cast<size_t>(a)], 0.05, std::string("position axis ").append(std::to_string(a)));
+    expect_white(velocity[static_cast<size_t>(a)], 0.2, std::string("velocity axis ").append(std::to_string(a)));
+    expect_white(rate[static_cast<size_t>(a)], 0.03, std::string("angular rate axis ").append(std::to_string(a)));
   }
   expect_white(yaw_error, 0.01, "yaw");
+}
+
+TEST(VehicleSensor, TheLawsInputsAreTheSameWhetherOrNotTheWholeStateIsSensed) {
+  SensingSettings s;
+  s.latency_steps = 2;
+  s.position_noise = 0.05;
+  s.velocity_noise = 0.2;
+  s.angle_noise = 0.01;
+  s.angular_rate_noise = 0.03;
+  VehicleSensor law(s, 0, 77, kH), whole(s, 0, 77, kH, SensedParts::kWholeState);
+  const MechanicalState x = moving(10);
+  for (std::int64_t k = 0; k < 200; ++k) {
+    const MechanicalState a = law.measure(x, k);
+    const MechanicalState& b = whole.measure(x, k);
+    EXPECT_EQ(a.p_vehicle(0), b.p_vehicle(0));
+    EXPECT_EQ(a.v_vehicle(0), b.v_vehicle(0));
+    EXPECT_EQ(a.n(), b.n());
+    EXPECT_EQ(a.w()(2), b.w()(2));
+    // Only the law's inputs carry noise for barsim sim's controllers.
+    EXPECT_EQ(a.p(), x.p());
+    EXPECT_EQ(a.v(), x.v());
+    EXPECT_EQ(a.w().head<2>(), x.w().head<2>());
+    EXPECT_NE(b.p(), x.p());
+    EXPECT_NE(b.v(), x.v());
+  }
 }
 
 TEST(VehicleSensor, BiasesShiftThePositionsAndYawTheDirection) {
