@@ -11,15 +11,6 @@
 namespace barsim {
 namespace {
 
-DragSettings some_drag() {
-  DragSettings d;
-  d.vehicle[0] = {0.4, DragModel::kLinear};
-  d.vehicle[1] = {0.25, DragModel::kQuadratic};
-  d.bar_per_length = 0.3;
-  d.bar_length = 2.0;
-  return d;
-}
-
 TEST(Drag, VehicleDragOpposesTheVelocityRelativeToTheAir) {
   const Vector3 v(1.0, -2.0, 0.5), air(3.0, 1.0, 0.0);
   const Vector3 relative = v - air;  // (-2, -3, 0.5)
@@ -36,7 +27,7 @@ TEST(Drag, TheBarsDragIsTheCrosswiseDragIntegratedAlongItsLength) {
   // v + s w x n; its drag per length is -c_b P (that - w_air); its moment
   // about p is s n x (the drag).
   std::mt19937 rng(5);
-  const DragSettings drag = some_drag();
+  const DragSettings drag = test::some_drag();
   MechanicalState x;
   x.n() = test::random_unit(rng);
   x.v() = test::random_vector(rng);
@@ -67,7 +58,7 @@ TEST(Drag, SteadyWindLoadsAreTheDragOfTheMeanWindAtRest) {
   x.v() = Vector3(1.0, 1.0, 1.0);                                                     // the velocities are set to zero
   x.w() = Vector3(0.0, 1.0, 0.0);
   x.v_vehicle(0) = Vector3(5.0, 0.0, 0.0);
-  const Loads loads = steady_wind_loads(some_drag(), mean, x);
+  const Loads loads = steady_wind_loads(test::some_drag(), mean, x);
   EXPECT_LT((loads.vehicle_force[0] - Vector3(1.2, 1.6, 0.0)).norm(), 1e-14);               // c w
   EXPECT_LT((loads.vehicle_force[1] - 0.25 * 5.0 * Vector3(3.0, 4.0, 0.0)).norm(), 1e-14);  // c |w| w
   EXPECT_LT((loads.bar_force - 0.3 * 2.0 * Vector3(0.0, 4.0, 0.0)).norm(), 1e-14);          // c_b L P w

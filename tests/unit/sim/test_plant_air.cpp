@@ -19,15 +19,6 @@ Loads weightless(const Model& m) {
   return loads;
 }
 
-DragSettings some_drag() {
-  DragSettings d;
-  d.vehicle[0] = {0.4, DragModel::kLinear};
-  d.vehicle[1] = {0.25, DragModel::kQuadratic};
-  d.bar_per_length = 0.3;
-  d.bar_length = 2.0;
-  return d;
-}
-
 TEST(PlantAir, FreeMotionWithDragNeverGainsEnergy) {
   std::mt19937 rng(161);
   const Model model = test::experiment_model();
@@ -50,7 +41,7 @@ TEST(PlantAir, FreeMotionWithDragNeverGainsEnergy) {
   };
   const double E0 = kinetic_energy(model, start);
   EXPECT_NEAR(energy_after(DragSettings{}, 2000, false), E0, 1e-9 * E0) << "without drag it keeps its energy";
-  EXPECT_LT(energy_after(some_drag(), 2000, true), 0.5 * E0);
+  EXPECT_LT(energy_after(test::some_drag(), 2000, true), 0.5 * E0);
   DragSettings bar_only;
   bar_only.bar_per_length = 0.5;
   bar_only.bar_length = 2.0;

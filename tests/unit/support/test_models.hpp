@@ -7,6 +7,7 @@
 #include "core/control/gain_design.hpp"
 #include "core/control/integral_equilibrium.hpp"
 #include "core/model/constraints.hpp"
+#include "core/model/drag.hpp"
 #include "core/model/parameters.hpp"
 #include "core/sim/projection.hpp"
 
@@ -44,6 +45,16 @@ inline Model random_asymmetric_model(std::mt19937& rng) {
 }
 
 /// The base gains of the minimal scenario of docs/scenario.md (kp 1, kd 1.5, kp_z 2, kd_z 2.5, ki_z 0.5, k_r 4).
+/// Drag of every kind: vehicle 1 linear, vehicle 2 quadratic, a 2 m bar.
+inline DragSettings some_drag() {
+  DragSettings d;
+  d.vehicle[0] = {0.4, DragModel::kLinear};
+  d.vehicle[1] = {0.25, DragModel::kQuadratic};
+  d.bar_per_length = 0.3;
+  d.bar_length = 2.0;
+  return d;
+}
+
 inline BaseGains paper_base_gains() { return BaseGains{1.0, 1.5, 1.0, 1.5, 2.0, 2.5, 0.5, 4.0}; }
 
 inline std::array<ControllerParameters, kVehicles> designed_controllers(const Model& model, const BaseGains& base,
