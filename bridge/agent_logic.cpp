@@ -122,7 +122,8 @@ void AgentLogic::answer(const dds::PlantSample& sample) {
   }
   VehicleCommand command = command_of(law_.update(state, setpoint_, vehicle_));
   command.measured = measurement_of(seen, index_);
-  transport_.publish_measurement({vehicle_.id, k, command.measured});
+  // An exact sensor's measurement is the state itself: no write on the step's path for it.
+  if (!sensor_.settings().exact()) transport_.publish_measurement({vehicle_.id, k, command.measured});
   transport_.publish_command({vehicle_.id, k, incarnation_, command});
   if (answered_ >= 0 && k > answered_ + 1) skipped_states_ += static_cast<std::uint64_t>(k - answered_ - 1);
   answered_ = k;

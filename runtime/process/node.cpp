@@ -181,7 +181,8 @@ LossReview Node::review_loss(PeerClock::time_point lost_at) const {
   return {
       freeze->ended + wait,
       fmt::format(" after this process had not run for {:.1f} s, and it did not come back within {:.1f} s",
-                  std::chrono::duration<double>(freeze->length).count(), std::chrono::duration<double>(wait).count())};
+                  std::chrono::duration<double>(freeze->length).count(), std::chrono::duration<double>(wait).count()),
+      true};
 }
 
 Node::~Node() {

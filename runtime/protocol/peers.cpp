@@ -74,8 +74,9 @@ LossReview PeerTable::review(const PeerStatus& p) const { return rule_ ? rule_(p
 
 bool PeerTable::left(const PeerStatus& p) const {
   // A process that finished and then went has left; one whose lease lapsed
-  // may be alive (this process was frozen) until the rule lets its loss stand.
-  return p.gone && (terminal(p.phase) || stands(p));
+  // may be alive (this process was frozen) until the rule lets its loss
+  // stand, even one that had finished: it may be waiting for our word.
+  return p.gone && (stands(p) || (terminal(p.phase) && !review(p).after_own_freeze));
 }
 
 bool PeerTable::gone(Role role, int id) const {

@@ -39,6 +39,9 @@ struct PeerStatus {
 struct LossReview {
   PeerClock::time_point stands_from;
   std::string note;  ///< appended to "its liveliness lapsed"
+  /// This process's own freeze explains the lapse: the peer may be alive,
+  /// even one that had finished (it may be waiting for this process's word).
+  bool after_own_freeze = false;
 };
 using LossRule = std::function<LossReview(PeerClock::time_point lost_at)>;
 
@@ -85,7 +88,8 @@ class PeerTable {
   LossReview review(const PeerStatus& p) const;
   /// Whether p's loss stands by now (the rule's time has come).
   bool stands(const PeerStatus& p) const;
-  /// Whether p has left: gone after finishing, or gone and its loss stands.
+  /// Whether p has left: gone after finishing (a lapse this process's freeze
+  /// explains is not that), or gone and its loss stands.
   bool left(const PeerStatus& p) const;
 
   std::map<std::pair<Role, int>, PeerStatus> peers_;

@@ -220,5 +220,37 @@ TEST(Peers, APeerThatLapsedHasLeftOnlyOnceItsLossStands) {
   EXPECT_FALSE(t.anyone_present());
 }
 
+
+TEST(Peers, AFinishedPeerThatLapsedInThisProcessesFreezeHasLeftOnlyOnceItsLossStands) {
+  // Seen in CI: the recorder, frozen for its lease at the end of a run,
+  // resumed with every peer's lease lapsed in its own view. Agent 1 had said
+  // DONE, so its lapse read as "finished, then left": the recorder said DONE,
+  // saw nobody left to tell and exited before agent 1 had discovered it
+  // again, and agent 1 exited 1 from a completed run. A finished peer whose
+  // lapse this process's own freeze explains may be waiting for this
+  // process's word: it has left only once its loss stands.
+  PeerClock::time_point now{};
+  PeerClock::time_point held_until{};
+  bool after_a_freeze = true;
+  PeerTable t(
+      [&](PeerClock::time_point lost_at) {
+        if (!after_a_freeze) return LossReview{lost_at, ""};
+        return LossReview{std::max(lost_at, held_until), " after this process was frozen", true};
+      },
+      [&] { return now; });
+  const StatusMessage agent = status(Role::kAgent, 1, Phase::kDone, "2@a");
+  t.update(agent, sample());
+  held_until = now + std::chrono::seconds(2);
+  t.update(agent, gone());
+  EXPECT_FALSE(t.gone(Role::kAgent, 1)) << "it may be alive and waiting: this process was frozen";
+  EXPECT_TRUE(t.anyone_present());
+  now += std::chrono::seconds(1);
+  t.update(agent, sample());  // discovered again: it is there until it leaves
+  EXPECT_TRUE(t.anyone_present());
+  after_a_freeze = false;
+  t.update(agent, gone());
+  EXPECT_TRUE(t.gone(Role::kAgent, 1)) << "a lapse after this process's freeze was over: it finished, then left";
+}
+
 }  // namespace
 }  // namespace barsim::dds
