@@ -220,7 +220,6 @@ TEST(Peers, APeerThatLapsedHasLeftOnlyOnceItsLossStands) {
   EXPECT_FALSE(t.anyone_present());
 }
 
-
 TEST(Peers, AFinishedPeerThatLapsedInThisProcessesFreezeHasLeftOnlyOnceItsLossStands) {
   // Seen in CI: the recorder, frozen for its lease at the end of a run,
   // resumed with every peer's lease lapsed in its own view. Agent 1 had said
