@@ -38,7 +38,7 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(CycloneDDS 0.10 REQUIRED)
 find_package(Threads REQUIRED)
-find_package(OpenSSL 3 REQUIRED)  # DDS Security: the checks of runtime/transport/security.cpp
+find_package(OpenSSL 3 REQUIRED)  # DDS Security (runtime/transport/security.cpp), campaign digests (core/study/sha256.cpp)
 
 # Every program lands in build/<preset>/bin.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,6 +1,6 @@
 # The algorithms: no DDS, no generated IDL types. The folders depend one way:
 # model -> control -> analysis -> sim -> scenario -> run; study (stability
-# maps) on analysis and scenario.
+# maps, campaigns) on analysis, scenario and run.
 add_library(barsim_core
   model/attitude_loop.cpp
   model/constraints.cpp
@@ -61,12 +61,19 @@ add_library(barsim_core
   run/run_recorder.cpp
   run/run_summary.cpp
   run/trajectory_csv.cpp
+  run/trajectory_rows.cpp
   run/verdict.cpp
+  study/campaign_csv.cpp
+  study/campaign_draw.cpp
+  study/campaign_row.cpp
+  study/campaign_sample.cpp
+  study/campaign_spec.cpp
   study/condition_advice.cpp
   study/sampled_study.cpp
   study/stability_map.cpp
+  study/sha256.cpp
   study/timeline_stability.cpp
 )
 target_include_directories(barsim_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(barsim_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
-                                  PRIVATE barsim_warnings)
+                                  PRIVATE OpenSSL::Crypto barsim_warnings)

@@ -2,7 +2,7 @@
 """Fails if a file includes a layer it must not; scripts/test.sh runs it.
 
 core/ knows no middleware and its folders depend one way: model -> control ->
-analysis -> sim -> scenario -> run, and study on analysis and scenario both.
+analysis -> sim -> scenario -> run, and study on analysis, scenario and run.
 
 runtime/ is three layers: protocol (the run's rules and vocabulary: messages,
 topics, lifecycle, lockstep gate, roster; no middleware, no process) ->
@@ -23,8 +23,8 @@ CORE_ALLOWED = {
     "sim": {"model", "control", "sim"},
     "scenario": {"model", "control", "sim", "scenario"},
     "run": {"model", "control", "sim", "scenario", "run"},
-    # Studies over many scenarios (stability maps): the analysis of each.
-    "study": {"model", "control", "analysis", "sim", "scenario", "study"},
+    # Studies over many scenarios: the analysis of each (stability maps), their runs (campaigns).
+    "study": {"model", "control", "analysis", "sim", "scenario", "run", "study"},
 }
 CORE_FORBIDDEN = re.compile(r'#include\s*[<"](dds/|idl/|runtime/|fastdds/|fastrtps/)')
 CORE_INCLUDE = re.compile(r'#include\s*"core/([a-z_]+)/')

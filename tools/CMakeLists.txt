@@ -4,6 +4,11 @@ add_executable(barsim
   barsim/plot_command.cpp
   barsim/analyze_command.cpp
   barsim/analysis_json.cpp
+  barsim/campaign_command.cpp
+  barsim/campaign_directory.cpp
+  barsim/campaign_pool.cpp
+  barsim/campaign_sample_commands.cpp
+  barsim/campaign_summary_json.cpp
   barsim/child_process.cpp
   barsim/hosts_config_command.cpp
   barsim/map_command.cpp

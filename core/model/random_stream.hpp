@@ -25,6 +25,7 @@ enum class RandomSource : std::uint64_t {
   kSensorVehicle1 = 1,
   kSensorVehicle2 = 2,
   kWind = 3,
+  kCampaign = 4,  ///< a campaign's draws: step K is sample K, slot i its i-th [[vary]] (docs/campaigns.md)
 };
 
 /// The stream of vehicle j's sensor (j = 0 for vehicle 1).

@@ -34,30 +34,19 @@ RunRecorder::RunRecorder(const Scenario& scenario, const std::filesystem::path& 
     : scenario_(&scenario),
       directory_(created(directory)),
       csv_(directory_ / "trajectory.csv", scenario.simulation.sensed()),
-      summary_(scenario),
-      last_step_(scenario.simulation.steps()) {
+      rows_(scenario),
+      summary_(scenario) {
   std::error_code error;
-  if (std::filesystem::is_regular_file(scenario.source, error)) {
-    std::filesystem::copy_file(scenario.source, directory_ / "scenario.toml",
-                               std::filesystem::copy_options::overwrite_existing);
+  const std::filesystem::path copy = directory_ / "scenario.toml";
+  if (std::filesystem::is_regular_file(scenario.source, error) &&
+      !std::filesystem::equivalent(scenario.source, copy, error)) {
+    std::filesystem::copy_file(scenario.source, copy, std::filesystem::copy_options::overwrite_existing);
   }
 }
 
 void RunRecorder::add(const StepRecord& record) {
-  const std::array<double, kVehicles>& impulse = record.cables.impulse;
-  if (!is_recorded_step(record.step, last_step_, scenario_->simulation.record_every)) {
-    // A step without a row: its impulses go into the next row's.
-    for (size_t j = 0; j < kVehicles; ++j)
-      carried_impulse_[j] = carrying_ ? carried_impulse_[j] + impulse[j] : impulse[j];
-    carrying_ = true;
-  } else if (carrying_) {
-    std::array<double, kVehicles> since_last_row{};
-    for (size_t j = 0; j < kVehicles; ++j) since_last_row[j] = carried_impulse_[j] + impulse[j];
-    csv_.write(record, since_last_row);
-    carrying_ = false;
-  } else {
-    csv_.write(record);  // its own impulses, bit for bit
-  }
+  line_.clear();
+  if (rows_.append(record, line_)) csv_.write_row(std::string_view(line_.data(), line_.size()));
   summary_.add(record);
 }
 

@@ -9,13 +9,14 @@
 
 #include "core/run/run_summary.hpp"
 #include "core/run/trajectory_csv.hpp"
+#include "core/run/trajectory_rows.hpp"
 
 namespace barsim {
 
 class RunRecorder {
  public:
   /// Creates the directory if needed, truncates trajectory.csv and copies
-  /// the scenario's file there as scenario.toml. The scenario's timeline is
+  /// the scenario's file there as scenario.toml (unless it is that file). The scenario's timeline is
   /// the run's: it cuts the summary's phases and fills events.csv.
   RunRecorder(const Scenario& scenario, const std::filesystem::path& directory);
 
@@ -46,11 +47,9 @@ class RunRecorder {
   const Scenario* scenario_;
   std::filesystem::path directory_;
   TrajectoryCsvWriter csv_;
+  TrajectoryRows rows_;
+  fmt::memory_buffer line_;  ///< the row being written, reused
   RunSummaryBuilder summary_;
-  std::int64_t last_step_;
-  /// The impulses of the steps since the last row [N s], while carrying_.
-  std::array<double, kVehicles> carried_impulse_{};
-  bool carrying_ = false;
   std::vector<RunIncident> incidents_;
   std::vector<AppliedEvent> applied_;
   std::vector<RejectedSample> rejected_;

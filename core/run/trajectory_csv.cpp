@@ -102,7 +102,11 @@ void TrajectoryCsvWriter::write(const StepRecord& record) { write(record, record
 void TrajectoryCsvWriter::write(const StepRecord& record, const std::array<double, kVehicles>& impulse) {
   line_.clear();
   append_row(line_, record, impulse, measured_);
-  if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size()) {
+  write_row(std::string_view(line_.data(), line_.size()));
+}
+
+void TrajectoryCsvWriter::write_row(std::string_view line) {
+  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size()) {
     throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
   }
   ++rows_;

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "core/run/step_record.hpp"
 
@@ -35,6 +36,8 @@ class TrajectoryCsvWriter {
   /// A row whose impulse columns are `impulse` [N s]: those of the steps
   /// since the last row written, when rows are decimated (record_every).
   void write(const StepRecord& record, const std::array<double, kVehicles>& impulse);
+  /// A row made elsewhere (TrajectoryRows), with its newline.
+  void write_row(std::string_view line);
   /// Pushes buffered rows to the file. Rows are buffered up to 1 MiB (about
   /// 1,100 rows) and also reach the file when the buffer fills or the writer
   /// closes; a process killed outright loses at most that much. Throws

@@ -7,6 +7,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "core/scenario/scenario_reader.hpp"
 
@@ -23,6 +24,10 @@ std::vector<Segment> segments_of(const std::string& key) {
   std::stringstream in(key);
   std::string part;
   while (std::getline(in, part, '.')) {
+    if (!part.empty() && part.find_first_not_of("0123456789") == std::string::npos && !out.empty() && !out.back().id) {
+      out.back().id = std::stoll(part);  // name.N: the same entry as name[N]
+      continue;
+    }
     Segment s;
     const auto open = part.find('[');
     s.name = part.substr(0, open);
@@ -81,26 +86,51 @@ ScenarioVariation::ScenarioVariation(const std::filesystem::path& path) : source
   root_ = parse_scenario_toml(text.str(), source_);
 }
 
+ScenarioVariation::ScenarioVariation(std::string_view text, std::string source) : source_(std::move(source)) {
+  (void)read_scenario_text(text, source_);  // the file's own errors, with their lines
+  root_ = parse_scenario_toml(text, source_);
+}
+
 std::optional<double> ScenarioVariation::value(const std::string& key) const {
-  const std::vector<Segment> path = segments_of(key);
-  toml::table copy = root_;  // step_into takes a mutable table; nothing is created
-  toml::table* t = &copy;
-  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
-    if (!path[k].id && t->get(path[k].name) == nullptr) return std::nullopt;  // a table the file leaves out
-    t = step_into(*t, path[k], key, false);
-  }
-  const toml::node* node = t->get(path.back().name);
+  const toml::node* node = value_node(key);
   if (node == nullptr) return std::nullopt;
   if (const auto v = node->value<double>()) return v;
   throw ScenarioError(fmt::format("key {}: the scenario's value is not a number", key));
 }
 
+const toml::node* ScenarioVariation::value_node(const std::string& key) const {
+  const std::vector<Segment> path = segments_of(key);
+  // step_into takes a mutable table; with create false it changes nothing.
+  toml::table* t = const_cast<toml::table*>(&root_);
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    if (!path[k].id && t->get(path[k].name) == nullptr) return nullptr;  // a table the file leaves out
+    t = step_into(*t, path[k], key, false);
+  }
+  return t->get(path.back().name);
+}
+
 Scenario ScenarioVariation::with(const std::vector<KeyValue>& values) const {
+  std::vector<KeyNode> nodes;
+  std::vector<toml::value<double>> numbers;
+  numbers.reserve(values.size());
+  for (const auto& [key, value] : values) {
+    numbers.emplace_back(value);
+    nodes.emplace_back(key, &numbers.back());
+  }
+  return scenario_of(table_with(nodes));
+}
+
+toml::table ScenarioVariation::table_with(const std::vector<KeyNode>& values) const {
   toml::table root = root_;
   for (const auto& [key, value] : values) {
     const std::vector<Segment> path = segments_of(key);
-    table_of(root, path, key, true).insert_or_assign(path.back().name, value);
+    toml::table& parent = table_of(root, path, key, true);
+    value->visit([&](const auto& v) { parent.insert_or_assign(path.back().name, v); });
   }
+  return root;
+}
+
+Scenario ScenarioVariation::scenario_of(const toml::table& root) const {
   return compile_scenario(read_scenario_table(root, source_));
 }
 

@@ -310,6 +310,11 @@ CommandLine& CommandLine::subcommand(const std::string& name, const std::string&
   return *subcommands_.back();
 }
 
+CommandLine& CommandLine::subcommands_optional() {
+  app_->require_subcommand(0, 1);
+  return *this;
+}
+
 bool CommandLine::chosen() const { return app_->parsed(); }
 
 std::optional<int> CommandLine::parse(int argc, char** argv) {

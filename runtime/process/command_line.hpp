@@ -129,6 +129,9 @@ class CommandLine {
 
   /// A subcommand; exactly one must be given when any is defined.
   CommandLine& subcommand(const std::string& name, const std::string& help);
+  /// At most one of the subcommands, and none needed: the command runs by
+  /// itself too (after its subcommands are declared).
+  CommandLine& subcommands_optional();
   bool chosen() const;
 
   /// Parses; returns the status to exit with (0 after --help or --version, 2 on a bad

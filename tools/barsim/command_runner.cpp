@@ -43,13 +43,16 @@ CommandRunner::CommandRunner()
       .example(
           "barsim map scenarios/experiment.toml --x pitch_deg=-80:80:65 --y normal_force_ratio=-1.5:3:61 "
           "--out runs/map",
-          "A stability map over the setpoint's pitch and normal force.");
+          "A stability map over the setpoint's pitch and normal force.")
+      .example("barsim campaign campaign.toml --out runs/campaign --jobs 2",
+               "A Monte Carlo campaign over the keys campaign.toml varies (docs/campaigns.md).");
   add_analyze();
   add_new();
   add_sim();
   add_run();
   add_security();
   add_map();
+  add_campaign();
   add_dds_config();
   add_plot();
   add_animate();
@@ -190,6 +193,86 @@ void CommandRunner::add_map() {
       .flag("--quiet", map_options_.quiet, "No progress bar")
       .flag("--no-plots", map_options_.no_plots, "Write map.csv and map.json only");
   add(map_cmd, [this] { return map(map_options_); });
+}
+
+void CommandRunner::add_campaign() {
+  dds::CommandLine& campaign_cmd = app_.subcommand(
+      "campaign",
+      "A Monte Carlo campaign over any scenario keys, every sample replayable (campaign.csv, summary.json; "
+      "docs/campaigns.md)");
+  CampaignOptions& o = campaign_options_;
+  campaign_cmd.option("file", o.file, "The campaign file (TOML, docs/campaigns.md)")
+      .defaults_to("none, with a subcommand")
+      .option("--out", o.out, "The campaign directory to write, created if missing; required with FILE")
+      .argument("DIR")
+      .defaults_to("none")
+      .option("--jobs", o.jobs, "How many threads, 1 to 256", Check::range(0, 256))
+      .defaults_to("one per core")
+      .flag("--resume", o.resume, "Keep the finished parts in DIR and compute the rest (DIR must hold this campaign)")
+      .option("--dask", o.dask, "Compute on this Dask scheduler instead (through barsim-campaign-dask)")
+      .argument("tcp://HOST:PORT")
+      .defaults_to("none, on this machine")
+      .option("--chunk-size", o.chunk_size, "Samples per part (a task on Dask), 1 to 1000000",
+              Check::range(0, 1'000'000))
+      .defaults_to("at most 50, about four parts per thread; Dask: barsim-campaign-dask's")
+      .flag("--quiet", o.quiet, "No progress line")
+      .flag("--no-plots", o.no_plots, "Write campaign.csv and summary.json only");
+  add_campaign_directory_commands(campaign_cmd);
+  campaign_cmd.subcommands_optional();
+  add(campaign_cmd, [this] { return campaign(campaign_options_); });
+}
+
+void CommandRunner::add_campaign_directory_commands(dds::CommandLine& campaign_cmd) {
+  const auto sample_of = [](dds::CommandLine& command, CampaignSampleOptions& o) -> dds::CommandLine& {
+    return command.option("directory", o.directory, "The campaign directory (from barsim campaign FILE --out DIR)")
+        .required()
+        .option("sample", o.sample, "The sample K, counted from 0", Check::non_negative())
+        .required();
+  };
+  dds::CommandLine& scenario_cmd = campaign_cmd.subcommand("scenario", "Print sample K's scenario file");
+  sample_of(scenario_cmd, campaign_scenario_options_);
+  add(scenario_cmd, [this] { return campaign_scenario(campaign_scenario_options_); });
+
+  dds::CommandLine& replay_cmd =
+      campaign_cmd.subcommand("replay", "Fly sample K as barsim sim does, into the run directory RUN");
+  sample_of(replay_cmd, campaign_replay_options_)
+      .option("--out", campaign_replay_options_.out, "The run directory to write, created if missing")
+      .argument("RUN")
+      .required()
+      .flag("--quiet", campaign_replay_options_.quiet, "Print nothing but errors")
+      .flag("--no-plots", campaign_replay_options_.no_plots, "Do not draw the figures at the end");
+  add(replay_cmd, [this] { return campaign_replay(campaign_replay_options_); });
+
+  CampaignRunOptions& r = campaign_run_options_;
+  dds::CommandLine& run_cmd = campaign_cmd.subcommand(
+      "run", "Compute one part of the campaign into DIR/parts (the task of barsim-campaign-dask and Slurm)");
+  run_cmd.option("directory", r.directory, "The campaign directory")
+      .required()
+      .option("--samples", r.samples, "The samples A to B-1")
+      .argument("A:B")
+      .defaults_to("none, --chunk")
+      .option("--chunk", r.chunk, "The I-th of N equal ranges of the samples, I from 1 (Slurm's array index)")
+      .argument("I/N")
+      .defaults_to("none, --samples")
+      .flag("--stdout", r.to_stdout, "Write the part's text to standard output instead, and nothing into DIR")
+      .option("--jobs", r.jobs, "How many threads, 1 to 256", Check::range(1, 256));
+  add(run_cmd, [this] { return campaign_run(campaign_run_options_); });
+
+  dds::CommandLine& slurm_cmd =
+      campaign_cmd.subcommand("slurm", "Write DIR/slurm.sh, a Slurm job array of barsim campaign run tasks");
+  slurm_cmd.option("directory", campaign_slurm_options_.directory, "The campaign directory")
+      .required()
+      .option("--tasks", campaign_slurm_options_.tasks, "How many array tasks, 1 to 100000", Check::range(0, 100000))
+      .defaults_to("one per 100 samples");
+  add(slurm_cmd, [this] { return campaign_slurm(campaign_slurm_options_); });
+
+  dds::CommandLine& merge_cmd = campaign_cmd.subcommand(
+      "merge", "Check DIR/parts covers every sample once and write campaign.csv, summary.json and the figures");
+  merge_cmd.option("directory", campaign_merge_options_.directory, "The campaign directory")
+      .required()
+      .flag("--quiet", campaign_merge_options_.quiet, "Print nothing but errors")
+      .flag("--no-plots", campaign_merge_options_.no_plots, "Write campaign.csv and summary.json only");
+  add(merge_cmd, [this] { return campaign_merge(campaign_merge_options_); });
 }
 
 void CommandRunner::add_dds_config() {

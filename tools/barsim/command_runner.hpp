@@ -27,6 +27,9 @@ class CommandRunner {
   void add_run();
   void add_security();
   void add_map();
+  void add_campaign();
+  /// The campaign subcommands that read a campaign directory.
+  void add_campaign_directory_commands(dds::CommandLine& campaign_cmd);
   void add_dds_config();
   void add_plot();
   void add_animate();
@@ -46,6 +49,12 @@ class CommandRunner {
   RunOptions run_options_;
   SecurityInitOptions security_options_;
   MapOptions map_options_;
+  CampaignOptions campaign_options_;
+  CampaignSampleOptions campaign_scenario_options_;
+  CampaignSampleOptions campaign_replay_options_;
+  CampaignRunOptions campaign_run_options_;
+  CampaignSlurmOptions campaign_slurm_options_;
+  CampaignMergeOptions campaign_merge_options_;
   HostsConfigOptions hosts_config_options_;
   PlotOptions plot_options_;
   AnimateOptions animate_options_;

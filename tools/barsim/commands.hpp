@@ -2,6 +2,7 @@
 // thrown and reported by main.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -83,6 +84,56 @@ struct MapOptions {
 };
 /// A stability map over two of the scenario's numbers (map.csv, map.json, map.png).
 int map(const MapOptions& options);
+
+struct CampaignOptions {
+  std::filesystem::path file;  ///< the campaign file; empty when a campaign subcommand was chosen
+  std::filesystem::path out;
+  int jobs = 0;                 ///< threads; 0: one per core
+  bool resume = false;          ///< keep DIR's finished parts, compute the rest
+  std::string dask;             ///< the scheduler's address; empty: on this machine
+  std::int64_t chunk_size = 0;  ///< samples per part; 0: chosen from the samples and jobs
+  bool quiet = false;
+  bool no_plots = false;
+};
+/// barsim campaign FILE --out DIR: a Monte Carlo campaign (docs/campaigns.md).
+int campaign(const CampaignOptions& options);
+
+struct CampaignSampleOptions {
+  std::filesystem::path directory;  ///< a campaign directory
+  std::int64_t sample = 0;          ///< K, counted from 0
+  std::filesystem::path out;        ///< replay's run directory
+  bool quiet = false;
+  bool no_plots = false;
+};
+/// barsim campaign scenario DIR K: sample K's scenario file on standard output.
+int campaign_scenario(const CampaignSampleOptions& options);
+/// barsim campaign replay DIR K --out RUN: sample K flown as barsim sim flies it.
+int campaign_replay(const CampaignSampleOptions& options);
+
+struct CampaignRunOptions {
+  std::filesystem::path directory;
+  std::string samples;  ///< A:B
+  std::string chunk;    ///< I/N
+  bool to_stdout = false;
+  int jobs = 1;
+};
+/// barsim campaign run DIR (--samples A:B | --chunk I/N): one part of a campaign.
+int campaign_run(const CampaignRunOptions& options);
+
+struct CampaignSlurmOptions {
+  std::filesystem::path directory;
+  int tasks = 0;  ///< 0: one per 100 samples
+};
+/// barsim campaign slurm DIR: DIR/slurm.sh, a Slurm job array of campaign run tasks.
+int campaign_slurm(const CampaignSlurmOptions& options);
+
+struct CampaignMergeOptions {
+  std::filesystem::path directory;
+  bool quiet = false;
+  bool no_plots = false;
+};
+/// barsim campaign merge DIR: campaign.csv, summary.json and the figures from DIR/parts.
+int campaign_merge(const CampaignMergeOptions& options);
 
 struct SecurityInitOptions {
   std::filesystem::path directory;
