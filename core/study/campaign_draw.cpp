@@ -70,8 +70,8 @@ std::string toml_text(const toml::node& value) {
     for (const toml::node& element : *array) text += (text.size() > 1 ? ", " : "") + toml_text(element);
     return text + "]";
   }
-  std::ostringstream out;
-  value.visit([&](const auto& v) { out << toml::toml_formatter(v); });
+  std::ostringstream out;  // strings in double quotes, as basic strings
+  value.visit([&](const auto& v) { out << toml::toml_formatter(v, toml::format_flags::none); });
   return out.str();
 }
 

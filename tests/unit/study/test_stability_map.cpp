@@ -69,6 +69,21 @@ TEST(ScenarioVariation, SetsANumberByKeyWithTheChecksOfTheFile) {
               HasSubstr("no [[vehicle]] entry with id = 3"));
 }
 
+TEST(ScenarioVariation, SetsAnyTomlValueByEitherFormOfKey) {
+  const ScenarioVariation v(quick());
+  EXPECT_EQ(v.value("world.vehicle.2.mass"), 3.53) << "name.N is name[N]";
+  const toml::value<std::string> quadratic("quadratic");
+  const toml::value<double> heavy(4.25);
+  const Scenario s =
+      v.scenario_of(v.table_with({{"world.vehicle.1.drag_model", &quadratic}, {"world.vehicle.2.mass", &heavy}}));
+  EXPECT_EQ(s.simulation.drag.vehicle[0].model, DragModel::kQuadratic);
+  EXPECT_EQ(s.model.m_vehicle(1), 4.25);
+  EXPECT_THAT(scenario_error_of([&] {
+                (void)v.scenario_of(v.table_with({{"world.vehicle.1.drag_model", &heavy}}));
+              }),
+              HasSubstr("drag_model"));
+}
+
 TEST(StabilityMap, AnUnknownKeyIsRefusedBeforeAnyPoint) {
   const ScenarioVariation v(quick());
   EXPECT_THAT(scenario_error_of(
