@@ -134,6 +134,7 @@ std::vector<SampleRange> missing_chunks(const std::vector<SampleRange>& parts, s
 }
 
 void write_part(const std::filesystem::path& directory, const SampleRange& range, const std::string& text) {
+  std::filesystem::create_directories(parts_of(directory));
   write_file_atomically(part_path(directory, range), text);
 }
 
