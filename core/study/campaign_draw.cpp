@@ -1,6 +1,6 @@
-// A campaign's draws from the counter-based stream, and their text: the
-// uniform, normal and uniform-integer transforms are Boost's over the
-// stream's words (docs/campaigns.md, "Draws").
+// A campaign's draws from the counter-based stream, and their text: no
+// equation of the paper; the uniform, normal and uniform-integer transforms
+// are Boost's over the stream's words (docs/campaigns.md).
 
 #include "core/study/campaign_draw.hpp"
 

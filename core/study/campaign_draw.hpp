@@ -1,7 +1,7 @@
 // What a campaign's sample K draws: a pure function of (seed, K), the
 // counter-based stream RandomStream(seed, kCampaign) at step K, [[vary]] i
 // from slot i, the sample's own [scenario] seed from slot 0xFFFF
-// (docs/campaigns.md, "Draws"). No equation.
+// (docs/campaigns.md). No equation.
 #pragma once
 
 #include <cstdint>

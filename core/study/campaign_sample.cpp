@@ -1,5 +1,6 @@
-// A campaign's samples: their scenarios, their runs and their verdicts; the
-// thrust tilt is the angle between f_j and the world's vertical.
+// A campaign's samples: their scenarios, their runs and their verdicts. No
+// equation of the paper: the thrust tilt is the angle between f_j and the
+// world's vertical e3.
 
 #include "core/study/campaign_sample.hpp"
 
