@@ -60,6 +60,7 @@ add_library(barsim_core
   run/run_outcome.cpp
   run/run_recorder.cpp
   run/run_summary.cpp
+  run/shortest_number.cpp
   run/trajectory_csv.cpp
   run/trajectory_rows.cpp
   run/verdict.cpp

@@ -10,15 +10,18 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "core/run/shortest_number.hpp"
+
 namespace barsim {
 namespace {
 
 constexpr std::size_t kFileBuffer = std::size_t{1} << 20;  // [bytes] rows reach the file in large writes
 
-// The format compiled in: the same text as fmt's runtime "{}" (the shortest
-// form that reads back to the same double) without parsing it per number.
+// The same text as fmt's "{}" (the shortest form that reads back to the same
+// double), by the direct writer of shortest_number.hpp.
 void append_number(fmt::memory_buffer& out, double value) {
-  fmt::format_to(std::back_inserter(out), FMT_COMPILE(",{}"), value);
+  out.push_back(',');
+  append_shortest(out, value);
 }
 
 void append_vector(fmt::memory_buffer& out, const Vector3& v) {
@@ -68,7 +71,7 @@ void TrajectoryCsvWriter::append_row(fmt::memory_buffer& out, const StepRecord& 
 
 void TrajectoryCsvWriter::append_row(fmt::memory_buffer& out, const StepRecord& r,
                                      const std::array<double, kVehicles>& impulse, bool measured) {
-  fmt::format_to(std::back_inserter(out), FMT_COMPILE("{}"), r.t);
+  append_shortest(out, r.t);
   for (Eigen::Index k = 0; k < r.x.x.size(); ++k) append_number(out, r.x.x(k));
   for (const VehicleCommand& c : r.command) append_vector(out, c.r);
   for (const double value : {r.command[0].xi, r.command[1].xi, r.tension[0], r.tension[1]}) append_number(out, value);
