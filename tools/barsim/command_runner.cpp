@@ -45,7 +45,7 @@ CommandRunner::CommandRunner()
           "--out runs/map",
           "A stability map over the setpoint's pitch and normal force.")
       .example("barsim campaign campaign.toml --out runs/campaign --jobs 2",
-               "A Monte Carlo campaign over the keys campaign.toml varies (docs/campaigns.md).");
+               "A Monte Carlo campaign over the keys that campaign.toml varies.");
   add_analyze();
   add_new();
   add_sim();
