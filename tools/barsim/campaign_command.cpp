@@ -71,7 +71,12 @@ bool compute_locally(const std::filesystem::path& directory, const Campaign& cam
 
 /// barsim-campaign-dask DIR URL [--chunk-size S] [--resume]: its exit status.
 int compute_on_dask(const CampaignOptions& o) {
-  std::vector<std::string> argv{sibling_program("barsim-campaign-dask").string(), o.out.string(), o.dask};
+  const std::filesystem::path program = sibling_program("barsim-campaign-dask");
+  std::error_code error;
+  if (!std::filesystem::exists(program, error)) {
+    throw std::runtime_error(fmt::format("--dask needs {}, which is not installed next to barsim", program.string()));
+  }
+  std::vector<std::string> argv{program.string(), o.out.string(), o.dask};
   if (o.chunk_size > 0) {
     argv.push_back("--chunk-size");
     argv.push_back(std::to_string(o.chunk_size));
@@ -104,8 +109,9 @@ int merged(const std::filesystem::path& directory, const Campaign& campaign, boo
 }  // namespace
 
 int campaign(const CampaignOptions& o) {
-  if (o.file.empty()) throw dds::UsageError("barsim campaign: expected a campaign FILE or a subcommand (see --help)");
-  if (o.out.empty()) throw dds::UsageError("barsim campaign FILE: --out DIR is required");
+  if (o.file.empty())
+    throw dds::UsageError("campaign: expected a campaign FILE or a subcommand (barsim campaign --help)");
+  if (o.out.empty()) throw dds::UsageError("campaign FILE: --out DIR is required, the campaign directory to write");
   prepare_campaign_directory(o.file, o.out, o.resume);
   const Campaign c = open_campaign(o.out);
   const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

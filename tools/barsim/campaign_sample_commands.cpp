@@ -130,20 +130,21 @@ int campaign_slurm(const CampaignSlurmOptions& o) {
   const std::int64_t samples = c.spec().samples;
   const std::int64_t tasks =
       o.tasks > 0 ? std::min<std::int64_t>(o.tasks, samples) : std::max<std::int64_t>(1, (samples + 99) / 100);
-  const std::string barsim = shell_word(std::filesystem::read_symlink("/proc/self/exe").string());
-  const std::string dir = shell_word(std::filesystem::absolute(o.directory).lexically_normal().string());
+  const std::string program = std::filesystem::read_symlink("/proc/self/exe").string();
+  const std::string directory = std::filesystem::absolute(o.directory).lexically_normal().string();
+  const std::string barsim = shell_word(program), dir = shell_word(directory);
   std::filesystem::create_directories(o.directory / "slurm");
   const std::string script = fmt::format(
       "#!/bin/bash\n"
-      "# barsim campaign slurm: {0} tasks, task I computing the I-th of {0} equal ranges of the {1} samples into\n"
-      "# {2}/parts. Submit with: sbatch {2}/slurm.sh\n"
+      "# barsim campaign slurm: {0} array tasks, task I computing the I-th of {0} equal ranges of the {1} samples\n"
+      "# into {2}/parts. Submit it with: sbatch {2}/slurm.sh\n"
       "#SBATCH --job-name=barsim-campaign\n"
       "#SBATCH --array=1-{0}\n"
       "#SBATCH --ntasks=1\n"
-      "#SBATCH --output={3}/slurm/task-%a.out\n"
-      "exec {4} campaign run {2} --chunk \"$SLURM_ARRAY_TASK_ID/{0}\"\n"
-      "# When every task has finished: {4} campaign merge {2}\n",
-      tasks, samples, dir, std::filesystem::absolute(o.directory).lexically_normal().string(), barsim);
+      "#SBATCH --output={2}/slurm/task-%a.out\n"
+      "exec {3} campaign run {4} --chunk \"$SLURM_ARRAY_TASK_ID/{0}\"\n"
+      "# When every task has finished: {3} campaign merge {4}\n",
+      tasks, samples, directory, barsim, dir);
   write_file_atomically(o.directory / "slurm.sh", script);
   std::filesystem::permissions(o.directory / "slurm.sh", std::filesystem::perms::owner_exec,
                                std::filesystem::perm_options::add);
