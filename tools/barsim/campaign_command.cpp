@@ -48,7 +48,7 @@ bool compute_locally(const std::filesystem::path& directory, const Campaign& cam
     try {
       completed = compute_chunks(
           campaign, chunks, jobs,
-          [&](const SampleRange& c, const std::string& text) { write_part(directory, c, text); },
+          [&](std::size_t, const SampleRange& c, const std::string& text) { write_part(directory, c, text); },
           [&] { return signals.received() != 0; }, done);
     } catch (...) {
       error = std::current_exception();

@@ -27,7 +27,7 @@ bool compute_chunks(const Campaign& campaign, const std::vector<SampleRange>& ch
           ++done;
         }
         const std::lock_guard lock(mutex);
-        finished(chunks[c], text);
+        finished(c, chunks[c], text);
       }
     } catch (...) {
       const std::lock_guard lock(mutex);

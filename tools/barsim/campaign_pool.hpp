@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -15,8 +16,8 @@
 
 namespace barsim::cli {
 
-/// Called, one at a time, with each finished chunk and its text.
-using ChunkDone = std::function<void(const SampleRange& chunk, const std::string& text)>;
+/// Called, one at a time, with each finished chunk (and its index among the chunks) and its text.
+using ChunkDone = std::function<void(std::size_t index, const SampleRange& chunk, const std::string& text)>;
 
 /// Computes the chunks on `jobs` threads; `done` counts finished samples as
 /// they come. Returns false when stop() said so before every chunk was done.

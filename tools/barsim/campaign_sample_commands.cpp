@@ -106,10 +106,7 @@ int campaign_run(const CampaignRunOptions& o) {
   std::vector<std::string> texts(pieces.size());
   std::atomic<std::int64_t> done{0};
   const bool completed = compute_chunks(
-      c, pieces, jobs,
-      [&](const SampleRange& piece, const std::string& text) {
-        texts[static_cast<std::size_t>(&piece - pieces.data())] = text;
-      },
+      c, pieces, jobs, [&](std::size_t index, const SampleRange&, const std::string& text) { texts[index] = text; },
       [&] { return signals.received() != 0; }, done);
   if (!completed || signals.received() != 0) return kExitInterrupted;
   const std::string header = campaign_csv_header(c.spec().keys());
