@@ -62,6 +62,7 @@ add_library(barsim_core
   run/run_summary.cpp
   run/trajectory_csv.cpp
   run/verdict.cpp
+  study/campaign_summary.cpp
   study/condition_advice.cpp
   study/sampled_study.cpp
   study/stability_map.cpp

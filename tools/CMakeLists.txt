@@ -24,11 +24,11 @@ target_compile_definitions(barsim PRIVATE BARSIM_SCENARIO_DIR="${PROJECT_SOURCE_
 # barsim run starts these from its own directory.
 add_dependencies(barsim barsim-plant barsim-uav-agent barsim-supervisor barsim-recorder)
 
-# barsim plot, animate, watch and map run the scripts of tools/plot, installed
+# barsim plot, animate, watch, map and campaign run the scripts of tools/plot, installed
 # next to the programs (the modules they share beside them).
 set(barsim_scripts barsim-plot:barsim_plot.py barsim-map-plot:barsim_map.py barsim-animate:barsim_animate.py
-    barsim-watch:barsim_watch.py barsim_rundir.py:barsim_rundir.py barsim_scene.py:barsim_scene.py
-    barsim_sag.py:barsim_sag.py barsim_cables.py:barsim_cables.py)
+    barsim-watch:barsim_watch.py barsim-campaign-plot:barsim_campaign.py barsim_rundir.py:barsim_rundir.py
+    barsim_scene.py:barsim_scene.py barsim_sag.py:barsim_sag.py barsim_cables.py:barsim_cables.py)
 set(barsim_script_outputs)
 foreach(pair IN LISTS barsim_scripts)
   string(REPLACE ":" ";" pair "${pair}")

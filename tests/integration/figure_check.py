@@ -11,6 +11,7 @@ It needs matplotlib, so it runs under the interpreter of the installed scripts (
 python3-matplotlib), called by test_figures as
   figure_check.py BIN_DIR plot RUN_DIR        the figures of barsim-plot
   figure_check.py BIN_DIR map MAP_DIR         map.png of barsim-map-plot
+  figure_check.py BIN_DIR campaign DIR        the figures of barsim-campaign-plot
   figure_check.py BIN_DIR animate RUN_DIR T.. the frames of barsim-animate at times T [s]
   figure_check.py BIN_DIR selftest            figures made to fail each check
 and prints {figure: [problem, ...]} as JSON; or
@@ -170,6 +171,10 @@ def map_figures(bin_dir, directory):
     return {"map.png": barsim_map.map_figure(*barsim_map.load(Path(directory)))}
 
 
+def campaign_figures(bin_dir, directory):
+    return load_script(bin_dir, "barsim-campaign-plot", "barsim_campaign").campaign_figures(Path(directory))
+
+
 def animate_figures(bin_dir, run, *times):
     """One figure per instant: the scene of barsim-animate moved to the row at that time."""
     animate = load_script(bin_dir, "barsim-animate", "barsim_animate")
@@ -214,6 +219,7 @@ def main(argv):
         print(json.dumps(text_extents(plot_figures(bin_dir, run)[name])))
         return 0
     build = {"plot": lambda: plot_figures(bin_dir, *args), "map": lambda: map_figures(bin_dir, *args),
+             "campaign": lambda: campaign_figures(bin_dir, *args),
              "selftest": selftest_figures}[kind]
     print(json.dumps({name: problems(fig) for name, fig in build().items()}))
     return 0
