@@ -1,9 +1,10 @@
 """The benchmarks' own programs report what they measured (their figures are
 not checked here: benchmarks measure, tests do not time)."""
 import json
+import sys
 import unittest
 
-from barsim_testlib import binary, run
+from barsim_testlib import BIN_DIR, SOURCE_DIR, binary, run
 
 
 class RealtimeFloorTest(unittest.TestCase):
@@ -32,6 +33,20 @@ class RealtimeFloorTest(unittest.TestCase):
         result = run([binary("bench_realtime_floor"), "--period", "5"], timeout=30)
         self.assertNotEqual(result.returncode, 0)
         self.assertIn("--period", result.stderr + result.stdout)
+
+
+class CampaignBenchmarkTest(unittest.TestCase):
+    def test_it_reports_the_rate_per_core_and_the_estimate(self):
+        result = run([sys.executable, str(SOURCE_DIR / "bench" / "campaign_benchmark.py"), "--bin", str(BIN_DIR),
+                      "--samples", "6", "--rounds", "1", "--json"], timeout=300)
+        self.assertEqual(result.returncode, 0, result)
+        figures = json.loads(result.stdout)
+        self.assertEqual((figures["samples"], figures["rounds"]), (6, 1))
+        self.assertEqual(set(figures["samples_per_s_per_core"]), {"1", "2"})
+        self.assertAlmostEqual(figures["samples_per_s_per_core"]["2"], figures["samples_per_s"]["2"] / 2)
+        per_core = figures["samples_per_s_per_core"]["2"]
+        self.assertAlmostEqual(figures["estimate_10000_on_16_cores_s"], 10000 / (16 * per_core))
+        self.assertEqual(figures["per_core_target_met"], per_core >= 50)
 
 
 if __name__ == "__main__":

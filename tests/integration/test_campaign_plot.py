@@ -1,6 +1,6 @@
 """barsim-campaign-plot on a hand-written campaign directory: a figure per varied
-key (numeric, an array of numbers drawn at its length, text values) and the
-scatter of the two most influential numeric keys, each readable
+key (numeric, an array of numbers drawn at its length, text values; none for a
+key held at one value) and the scatter of the two most influential keys, each readable
 (figure_check.py); a directory whose files disagree is refused with exit 2.
 Starts no DDS program."""
 import csv
@@ -14,7 +14,8 @@ from barsim_testlib import BIN_DIR, TempDirTestCase, binary, png_size, run
 from test_animate import script_python
 
 CHECK = __file__.replace("test_campaign_plot.py", "figure_check.py")
-KEYS = ["world.bar.mass", "world.vehicle[2].cable_length", "wind.velocity", "sensing.estimator"]
+KEYS = ["world.bar.mass", "world.vehicle[2].cable_length", "wind.velocity", "sensing.estimator",
+        "control.bar_mass_estimate"]
 COLUMNS = ["sample", "seed", *KEYS, "outcome", "reason", "converged", "min_tension", "max_tilt_deg",
            "settling_time", "final_position_error", "success", "trajectory_sha256"]
 WINDS = ["[0.0, 0.0, 0.0]", "[1.0, 0.5, 0.0]", "[2.0, 1.0, 0.0]"]
@@ -25,7 +26,8 @@ def sample(k):
     """Sample k of 12: the mass decides (success at most 2 kg); sample 7 refused, sample 9 stopped."""
     mass, length = 0.5 + 0.25 * ((k * 5) % 12), 1.1 + 0.02 * ((k * 7) % 12)
     row = {"sample": k, "seed": 1000 + k, "world.bar.mass": mass, "world.vehicle[2].cable_length": length,
-           "wind.velocity": WINDS[k % 3], "sensing.estimator": ESTIMATORS[k % 2], "outcome": "completed",
+           "wind.velocity": WINDS[k % 3], "sensing.estimator": ESTIMATORS[k % 2], "control.bar_mass_estimate": 1.48,
+           "outcome": "completed",
            "reason": "", "converged": 1, "min_tension": round(8.0 - 2.0 * mass, 3), "max_tilt_deg": 5.0 + mass,
            "settling_time": 4.0, "final_position_error": 0.01, "success": int(mass <= 2.0),
            "trajectory_sha256": "ab" * 32}
@@ -62,7 +64,9 @@ def summary(rows):
                     "bins": bins(by_length, "world.vehicle[2].cable_length")},
                    {"key": "wind.velocity", "kind": "categorical", "values": values("wind.velocity", WINDS)},
                    {"key": "sensing.estimator", "kind": "categorical",
-                    "values": values("sensing.estimator", ESTIMATORS)}]
+                    "values": values("sensing.estimator", ESTIMATORS)},
+                   {"key": "control.bar_mass_estimate", "kind": "numeric",  # one value: one bin, no figure
+                    "bins": [group({"low": 1.48, "high": 1.48}, list(range(len(rows))), rows)]}]
     for s in sensitivity:
         rates = [g["success_rate"] for g in s.get("bins", s.get("values"))]
         s["spread"] = max(rates) - min(rates)

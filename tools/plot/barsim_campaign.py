@@ -2,18 +2,20 @@
 """barsim-campaign-plot DIR [--quiet]: the figures of a campaign directory, from
 the campaign.csv and summary.json that `barsim campaign` wrote (docs/campaigns.md).
 
-  campaign-success-KEY.png  for each varied key: the success rate of each of
-                            summary.json's bins of the key (a numeric key's
-                            quantile bins, drawn over their range of values) or
-                            of each of its values (a key whose values are not
-                            numbers; arrays of numbers drawn at their length,
-                            e.g. a wind velocity at its speed), with the
-                            Wilson 95 % interval; under it, every sample at its
-                            value, succeeded or failed (refused apart)
-  campaign-scatter.png      the two most influential numeric keys against each
+  campaign-success-KEY.png  for each varied key that takes more than one
+                            value: the success rate of each of summary.json's
+                            bins of the key (a numeric key's quantile bins,
+                            drawn over their range of values) or of each of its
+                            values (a key whose values are not numbers; arrays
+                            of numbers drawn at their length, e.g. a wind
+                            velocity at its speed), with the Wilson 95 %
+                            interval; under it, every sample at its value,
+                            succeeded or failed (refused apart)
+  campaign-scatter.png      the two most influential keys drawn on a numeric
+                            axis (numbers, arrays at their length) against each
                             other, one marker per sample, succeeded or failed;
-                            with one numeric key, that key against each
-                            sample's smallest cable tension; none without one
+                            with one such key, that key against each sample's
+                            smallest cable tension; none without one
 
 KEY in a file name is the key as written with `[N]` as `.N` and any character
 other than letters, digits, '.', '_' and '-' as '_'
@@ -160,28 +162,34 @@ def success_figure(rows, summary, sensitivity):
     if axis == "position":
         strip.set_xticks(range(len(groups)), [g["value"] for _, _, _, g in groups], rotation=20, fontsize=8)
         strip.set_xlim(-0.5, len(groups) - 0.5)
-    label = f"{'|' + key + '|' if axis == 'length' else key} [{unit_of(key)}]"
+    label = axis_label(key, axis)
     for a in (ax, strip):  # each its own x axis, readable on its own
         a.tick_params(labelbottom=True)
         a.set_xlabel(label)
     return fig
 
 
+def axis_label(key, axis):
+    return f"{'|' + key + '|' if axis == 'length' else key} [{unit_of(key)}]"
+
+
 def scatter_figure(rows, summary):
-    """campaign-scatter.png's figure, not saved; None without a numeric key."""
-    numeric = {s["key"] for s in summary["sensitivity"] if s["kind"] == "numeric"}
-    keys = [k for k in summary["most_influential"] if k in numeric][:2]
+    """campaign-scatter.png's figure, not saved; None without a key on a numeric axis."""
+    axes = {s["key"]: groups_of(s)[1] for s in summary["sensitivity"] if len(groups_of(s)[0]) > 1}
+    keys = [k for k in summary["most_influential"] if axes.get(k) in ("numeric", "length")][:2]
     if not keys:
         return None
     fig, ax = new_figure()
-    y_label = f"{keys[1]} [{unit_of(keys[1])}]" if len(keys) == 2 else "smallest cable tension over the run [N]"
+
+    def y_of(r):
+        return sample_x(r, keys[1], axes[keys[1]], {}) if len(keys) == 2 else float(r["min_tension"])
+
     for name in COLORS:
         chosen = [r for r in rows if verdict(r) == name and (len(keys) == 2 or r["min_tension"] != "")]
-        ys = [float(r[keys[1]] if len(keys) == 2 else r["min_tension"]) for r in chosen]
-        ax.plot([float(r[keys[0]]) for r in chosen], ys, linestyle="none", marker=MARKERS[name], color=COLORS[name],
-                alpha=0.7, label=f"{name} ({len(chosen)})")
-    ax.set_xlabel(f"{keys[0]} [{unit_of(keys[0])}]")
-    ax.set_ylabel(y_label)
+        ax.plot([sample_x(r, keys[0], axes[keys[0]], {}) for r in chosen], [y_of(r) for r in chosen],
+                linestyle="none", marker=MARKERS[name], color=COLORS[name], alpha=0.7, label=f"{name} ({len(chosen)})")
+    ax.set_xlabel(axis_label(keys[0], axes[keys[0]]))
+    ax.set_ylabel(axis_label(keys[1], axes[keys[1]]) if len(keys) == 2 else "smallest cable tension over the run [N]")
     ax.set_title(f"{summary['samples']} samples: {summary['succeeded']} succeeded")
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
     return fig
@@ -191,7 +199,7 @@ def campaign_figures(directory):
     """{file name: figure} of every figure of the campaign directory."""
     rows, summary, _ = load(directory)
     figures = {f"campaign-success-{file_key(s['key'])}.png": success_figure(rows, summary, s)
-               for s in summary["sensitivity"]}
+               for s in summary["sensitivity"] if len(groups_of(s)[0]) > 1}
     scatter = scatter_figure(rows, summary)
     if scatter is not None:
         figures["campaign-scatter.png"] = scatter
