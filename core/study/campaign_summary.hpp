@@ -41,7 +41,7 @@ struct QuantileBin {
 /// Up to `bins` bins of about equal counts over the sorted `values`; a
 /// boundary that would fall inside a run of equal values moves to the
 /// nearer end of that run (the later one at equal distance), and bins left
-/// empty are dropped. `values` must be sorted.
+/// empty are dropped. `sorted_values` must be in increasing order.
 std::vector<QuantileBin> quantile_bins(const std::vector<double>& sorted_values, int bins = kSensitivityBins);
 
 /// summary.json for the rows (in sample order) of a campaign whose [[vary]]
