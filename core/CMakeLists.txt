@@ -69,6 +69,7 @@ add_library(barsim_core
   study/campaign_row.cpp
   study/campaign_sample.cpp
   study/campaign_spec.cpp
+  study/campaign_summary.cpp
   study/condition_advice.cpp
   study/sampled_study.cpp
   study/stability_map.cpp

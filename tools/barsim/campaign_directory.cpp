@@ -11,8 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/study/campaign_csv.hpp"
+#include "core/study/campaign_summary.hpp"
 #include "runtime/process/main_support.hpp"
-#include "tools/barsim/campaign_summary_json.hpp"
 
 namespace barsim::cli {
 namespace {
@@ -178,7 +178,7 @@ std::vector<CampaignRow> merge_parts(const std::filesystem::path& directory, con
     rows.insert(rows.end(), std::make_move_iterator(part.begin()), std::make_move_iterator(part.end()));
   }
   write_file_atomically(directory / "campaign.csv", csv);
-  write_file_atomically(directory / "summary.json", campaign_summary_json(keys, rows).dump(2) + "\n");
+  write_file_atomically(directory / "summary.json", summarize_campaign(keys, rows).dump(2) + "\n");
   return rows;
 }
 
