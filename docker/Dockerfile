@@ -20,8 +20,12 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD
 
 FROM ${BASE_IMAGE} AS runtime
 LABEL io.barsim.stage="runtime"
+# BARSIM_DASK=1 adds Debian's Dask (dask-scheduler, dask-worker) for
+# barsim campaign --dask (docker/docker-compose.dask.yml builds it so).
+ARG BARSIM_DASK=
 COPY scripts/install-deps.sh /tmp/install-deps.sh
-RUN bash /tmp/install-deps.sh runtime && rm -rf /var/lib/apt/lists/* /tmp/install-deps.sh
+RUN bash /tmp/install-deps.sh runtime && if [ -n "$BARSIM_DASK" ]; then bash /tmp/install-deps.sh dask; fi \
+ && rm -rf /var/lib/apt/lists/* /tmp/install-deps.sh
 # The run directory is a volume in docker-compose.yml; made here so that a
 # new volume takes its owner from the image.
 RUN groupadd --system --gid 10001 barsim \

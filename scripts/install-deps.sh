@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian packages barsim needs, only those missing. Idempotent.
-# Usage: scripts/install-deps.sh [compile|build|test|runtime]
+# Usage: scripts/install-deps.sh [compile|build|test|runtime|dask]
 #   compile  the toolchain and libraries that build the programs (docker/Dockerfile's build stage)
 #   build    compile + Python, matplotlib, ffmpeg and Tk for the figures and the animation (scripts/main.sh)
-#   test     build + GoogleTest, Google Benchmark, clang-format, Xvfb and the container tools (scripts/test.sh)
+#   test     build + GoogleTest, Google Benchmark, clang-format, Xvfb, the container tools and Dask (scripts/test.sh)
 #   runtime  the shared libraries the programs load (docker/Dockerfile's runtime stage)
+#   dask     Dask, for barsim campaign --dask (docker/Dockerfile's runtime stage with BARSIM_DASK=1)
 set -euo pipefail
 
 # Both middlewares are built into every program: Cyclone DDS and Fast DDS
@@ -26,16 +27,22 @@ test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format xvfb ipro
 # service names on its networks (as Docker's DNS does), debootstrap makes the
 # base image.
 container_packages=(podman runc golang-github-containernetworking-plugin-dnsname docker-compose debootstrap)
+# barsim campaign --dask: Debian's Dask, its dask-scheduler and dask-worker
+# and the client of tools/campaign/barsim_campaign_dask.py (test_campaign_dask
+# starts a cluster on the loopback).
+dask_packages=(python3-distributed)
 runtime_packages=(libddsc0debian libfastrtps2.9 libfastcdr1 libtinyxml2-9 libfmt9 libtomlplusplus3 libssl3 openssl)
 
 case "${1:-build}" in
   compile) wanted=("${compile_packages[@]}") ;;
   build) wanted=("${compile_packages[@]}" "${figure_packages[@]}") ;;
-  test | all) wanted=("${compile_packages[@]}" "${figure_packages[@]}" "${test_packages[@]}" "${container_packages[@]}")
+  test | all) wanted=("${compile_packages[@]}" "${figure_packages[@]}" "${test_packages[@]}" "${container_packages[@]}"
+            "${dask_packages[@]}")
     # Any docker CLI will do (Docker's own, or Debian's docker.io).
     command -v docker > /dev/null || wanted+=(docker.io) ;;
   runtime) wanted=("${runtime_packages[@]}") ;;
-  *) echo "usage: $0 [compile|build|test|runtime]" >&2; exit 2 ;;
+  dask) wanted=("${dask_packages[@]}") ;;
+  *) echo "usage: $0 [compile|build|test|runtime|dask]" >&2; exit 2 ;;
 esac
 
 missing=()

@@ -29,15 +29,20 @@ add_dependencies(barsim barsim-plant barsim-uav-agent barsim-supervisor barsim-r
 set(barsim_scripts barsim-plot:barsim_plot.py barsim-map-plot:barsim_map.py barsim-animate:barsim_animate.py
     barsim-watch:barsim_watch.py barsim_rundir.py:barsim_rundir.py barsim_scene.py:barsim_scene.py
     barsim_sag.py:barsim_sag.py barsim_cables.py:barsim_cables.py)
+# barsim campaign --dask runs the Dask driver of tools/campaign, installed the same way.
+list(APPEND barsim_scripts barsim-campaign-dask:campaign/barsim_campaign_dask.py)
 set(barsim_script_outputs)
 foreach(pair IN LISTS barsim_scripts)
   string(REPLACE ":" ";" pair "${pair}")
   list(GET pair 0 installed)
   list(GET pair 1 source)
+  if(NOT source MATCHES "/")
+    set(source plot/${source})
+  endif()
   add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/bin/${installed}
-                     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/plot/${source}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${source}
                              ${PROJECT_BINARY_DIR}/bin/${installed}
-                     DEPENDS plot/${source})
+                     DEPENDS ${source})
   list(APPEND barsim_script_outputs ${PROJECT_BINARY_DIR}/bin/${installed})
 endforeach()
 add_custom_target(barsim_plot_script ALL DEPENDS ${barsim_script_outputs})

@@ -33,6 +33,7 @@ barsim_add_integration_test(test_verdicts)
 barsim_add_integration_test(test_slack_cables)
 barsim_add_integration_test(test_wind_actuators)
 barsim_add_integration_test(test_sensing)
+barsim_add_integration_test(test_campaign_dask)
 
 # Test tools (not installed, not part of barsim): a stray publisher for the
 # fault tests and a late agent; the sanitizer subset does not run them.
