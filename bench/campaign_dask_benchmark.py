@@ -6,7 +6,8 @@
     the rounds, as a cluster is;
 and prints the samples per second of each (wall clock of the whole command: preparing DIR, the
 Dask client's start, the chunks, the merge) and their ratio. Target: dask >= 0.8 x local.
-Each round checks that both wrote the same campaign.csv.
+Each round checks that both wrote the same campaign.csv. The machine's load average before and
+after is printed too: other work on the cores skews the two alike only roughly.
 
 The campaign: --samples samples of the scenario (scenarios/experiment.toml, 130 s), its bar's mass
 drawn uniformly from 1.2 to 1.8 kg and k_r normally within 5 %; no figures. The measurements are
@@ -106,7 +107,7 @@ def main():
     options = parser.parse_args()
     barsim = str(options.bin / "barsim")
     chunking = ["--chunk-size", str(options.chunk_size)] if options.chunk_size else []
-    started = []
+    started, load_before = [], os.getloadavg()[0]
     with tempfile.TemporaryDirectory(prefix="barsim-campaign-bench-") as name:
         tmp = Path(name)
         shutil.copy(options.scenario, tmp / "scenario.toml")
@@ -127,7 +128,8 @@ def main():
             for process in started:
                 os.killpg(process.pid, signal.SIGKILL)
                 process.wait()
-    print(f"{options.samples} samples of {options.scenario.name}, {options.rounds} rounds (samples/s):")
+    print(f"{options.samples} samples of {options.scenario.name}, {options.rounds} rounds (samples/s), "
+          f"load average {load_before:.1f} before, {os.getloadavg()[0]:.1f} after:")
     for label, values in rates.items():
         print(f"  {label:28s} {spread(values)}")
     local, dask = (statistics.median(v) for v in rates.values())

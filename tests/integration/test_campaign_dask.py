@@ -1,8 +1,12 @@
 """barsim campaign --dask on a real Dask cluster on the loopback (Debian's python3-distributed):
 a scheduler and two workers of one thread each. The campaign's campaign.csv is byte for byte that
 of --jobs 1, and stays so when one worker is killed (SIGKILL) while the campaign runs: the
-scheduler computes its chunks again on the other. Every process is started in a session of its
-own, every wait is bounded, and all are killed by PID on every path."""
+scheduler computes its chunks again on the other. barsim-campaign-dask itself, with a stand-in for
+barsim on the workers: a chunk that fails on every try stops it (exit 1) with the chunk and the
+stand-in's standard error, wrong rows are not written, SIGINT stops it (130) with its parts kept
+and --resume computes only the rest, an unreachable scheduler fails within the bound. Every
+process is started in a session of its own, every wait is bounded, and all are killed by PID on
+every path."""
 import os
 import re
 import shutil
@@ -15,7 +19,7 @@ from pathlib import Path
 from barsim_testlib import INTEGRATION_SCENARIOS, Processes, TempDirTestCase, binary, run, wait_for_text
 
 SAMPLES = 40
-CHUNK_SIZE = 4
+CHUNK_SIZE = 2
 # Long enough (about 0.1 s a sample) for a worker to be killed while chunks are left.
 DURATION_S = 100.0
 CAMPAIGN = f"""scenario = "dask_scenario.toml"
@@ -129,6 +133,105 @@ class CampaignDaskTest(TempDirTestCase):
             self.assertRegex(procs.output(cluster.scheduler), f"Remove worker .*{killed}",
                              "the scheduler saw the worker go")
         self.assertEqual((out / "campaign.csv").read_bytes(), self.reference)
+
+
+# barsim campaign run DIR --samples A:B --stdout, standing in for barsim: a header and rows "K,7K",
+# 0.2 s a chunk; what the chunk's DIR/campaign.toml (the text the task carried) says changes that.
+STAND_IN = """#!/usr/bin/python3
+import sys, time
+directory, samples = sys.argv[3], sys.argv[sys.argv.index("--samples") + 1]
+first, end = map(int, samples.split(":"))
+campaign = open(directory + "/campaign.toml").read()
+time.sleep(0.2)
+if "fail at 5" in campaign and first <= 5 < end:
+    sys.exit("stand-in: sample 5 cannot be computed")
+if "skip 6" in campaign:
+    end = min(end, 6)
+sys.stdout.write("sample,seed\\n" + "".join(f"{k},{7 * k}\\n" for k in range(first, end)))
+"""
+
+
+class DaskDriverTest(TempDirTestCase):
+    """barsim-campaign-dask on one cluster (started once) with the stand-in as --barsim."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls._tmp_class = tempfile.TemporaryDirectory(prefix="barsim-test-")
+        cls.addClassCleanup(cls._tmp_class.cleanup)
+        cls.procs = Processes(cls._tmp_class.name)
+        cls.addClassCleanup(cls.procs.kill_all)
+        cls.cluster = DaskCluster(cls.procs, Path(cls._tmp_class.name))
+
+    def setUp(self):
+        super().setUp()
+        self.stand_in = self.tmp / "stand-in"
+        self.stand_in.write_text(STAND_IN)
+        self.stand_in.chmod(0o755)
+
+    def campaign_dir(self, samples, note=""):
+        directory = self.tmp / "campaign"
+        directory.mkdir()
+        (directory / "campaign.toml").write_text(f'scenario = "scenario.toml"\nsamples = {samples}\n# {note}\n')
+        (directory / "scenario.toml").write_text("# the stand-in reads no scenario\n")
+        return directory
+
+    def driver(self, directory, *options):
+        return [binary("barsim-campaign-dask"), str(directory), self.cluster.address, "--barsim", str(self.stand_in),
+                *options]
+
+    def rows(self, directory):
+        """The rows of every part, in the parts' order."""
+        if not (directory / "parts").is_dir():
+            return []
+        return [line for name in sorted(os.listdir(directory / "parts")) if PART_NAME.fullmatch(name)
+                for line in (directory / "parts" / name).read_text().splitlines()[1:]]
+
+    def test_a_chunk_failing_on_every_try_stops_the_campaign_with_its_error(self):
+        directory = self.campaign_dir(12, "fail at 5")
+        result = run(self.driver(directory, "--chunk-size", "4", "--retries", "1"), timeout=60)
+        self.assertEqual(result.returncode, 1, result)
+        self.assertIn("samples 4:8 failed after 1 retries", result.stderr)
+        self.assertIn("stand-in: sample 5 cannot be computed", result.stderr)
+        self.assertFalse((directory / "parts" / "000000004-000000008.csv").exists())
+
+    def test_rows_that_are_not_the_chunks_are_not_written(self):
+        directory = self.campaign_dir(8, "skip 6")
+        result = run(self.driver(directory, "--chunk-size", "4"), timeout=60)
+        self.assertEqual(result.returncode, 1, result)
+        self.assertIn("printed 2 rows (4, 5)", result.stderr)
+        self.assertFalse((directory / "parts" / "000000004-000000008.csv").exists())
+
+    def test_an_interrupted_campaign_keeps_its_parts_and_resume_computes_the_rest(self):
+        directory = self.campaign_dir(24)
+        driver = self.procs.start(f"driver-{self.id()}", self.driver(directory, "--chunk-size", "2"))
+        deadline = time.monotonic() + 30
+        while len(self.rows(directory)) < 4 and time.monotonic() < deadline:
+            self.assertIsNone(driver.poll(), self.procs.output(driver))
+            time.sleep(0.01)
+        driver.send_signal(signal.SIGINT)
+        self.assertEqual(self.procs.wait(driver, 30), 130, self.procs.output(driver))
+        kept = {name: (directory / "parts" / name).read_bytes() for name in os.listdir(directory / "parts")
+                if PART_NAME.fullmatch(name)}
+        self.assertLess(len(kept), 12, "the interrupt came before the end")
+        self.assertIn(f"interrupted; {len(kept)} parts kept", self.procs.output(driver))
+
+        again = run(self.driver(directory, "--chunk-size", "2"), timeout=60)
+        self.assertEqual(again.returncode, 2, again)
+        self.assertIn("--resume keeps them", again.stderr)
+        resumed = run(self.driver(directory, "--chunk-size", "2", "--resume"), timeout=60)
+        self.assertEqual(resumed.returncode, 0, resumed)
+        self.assertEqual(self.rows(directory), [f"{k},{7 * k}" for k in range(24)])
+        for name, text in kept.items():
+            self.assertEqual((directory / "parts" / name).read_bytes(), text, f"{name} was kept as it was")
+
+    def test_an_unreachable_scheduler_fails_within_the_connect_timeout(self):
+        directory = self.campaign_dir(4)
+        begin = time.monotonic()
+        result = run([binary("barsim-campaign-dask"), str(directory), "tcp://127.0.0.1:9", "--connect-timeout", "2"],
+                     timeout=30)
+        self.assertEqual(result.returncode, 1, result)
+        self.assertIn("the Dask scheduler at tcp://127.0.0.1:9 cannot be reached within 2.0 s", result.stderr)
+        self.assertLess(time.monotonic() - begin, 15)
 
 
 def worker_address(procs, worker):

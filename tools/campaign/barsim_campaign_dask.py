@@ -93,16 +93,18 @@ def default_chunk_size(missing, threads):
     return max(1, min(1000, math.ceil(missing / (4 * max(1, threads)))))
 
 
-def checked_part(text, first, end):
-    """The text of a part when it is a header and the rows of samples first to end-1, in order."""
-    rows = list(csv.reader(io.StringIO(text.decode())))
-    numbers = [row[0] for row in rows[1:]]
-    if not rows or rows[0][:1] != ["sample"] or numbers != [str(k) for k in range(first, end)]:
-        shown = ", ".join(numbers[:5]) + (", ..." if len(numbers) > 5 else "")
-        raise RuntimeError(f"samples {first}:{end}: barsim campaign run printed {len(numbers)} rows ({shown}) "
-                           f"under {rows[0][:1] if rows else 'no header'}; expected a header starting 'sample' and "
-                           f"the rows of samples {first} to {end - 1}")
-    return text
+def part_error(text, first, end):
+    """Why text is not a part of samples [first, end) (a header, then their rows in order), or None."""
+    try:
+        rows = list(csv.reader(io.StringIO(text.decode())))
+    except (UnicodeDecodeError, csv.Error) as e:
+        return f"barsim campaign run printed no CSV text ({e})"
+    numbers = [row[0] if row else "" for row in rows[1:]]
+    if rows and rows[0][:1] == ["sample"] and numbers == [str(k) for k in range(first, end)]:
+        return None
+    shown = ", ".join(numbers[:5]) + (", ..." if len(numbers) > 5 else "")
+    return (f"barsim campaign run printed {len(numbers)} rows ({shown}) under {rows[0][:1] if rows else 'no header'}; "
+            f"expected a header starting 'sample' and the rows of samples {first} to {end - 1}")
 
 
 def write_part(parts_dir, first, end, text):
@@ -153,6 +155,23 @@ class Progress:
             print(text, file=sys.stderr, flush=True)
 
 
+def write_finished(finished, pending, parts_dir, retries):
+    """The part of every finished chunk written (all of them, before a failure stops the campaign);
+    returns the samples written and whether a chunk failed."""
+    written, failed = 0, False
+    for future in finished:
+        first, end = pending.pop(future)
+        error = (f"failed after {retries} retries: {future.exception()}" if future.status != "finished"
+                 else part_error(future.result(), first, end))
+        if error:
+            print(f"barsim-campaign-dask: samples {first}:{end} {error}", file=sys.stderr)
+            failed = True
+        else:
+            write_part(parts_dir, first, end, future.result())
+            written += end - first
+    return written, failed
+
+
 def compute(client, directory, todo, done, samples, options):
     """Submits the chunks and writes each part as it arrives; returns the exit status."""
     from distributed import wait
@@ -171,15 +190,11 @@ def compute(client, directory, todo, done, samples, options):
                       f"({len(client.scheduler_info()['workers'])} workers); --stall-timeout sets this bound",
                       file=sys.stderr)
                 return EXIT_FAILURE
-            for future in finished:
-                first, end = pending.pop(future)
-                if future.status != "finished":
-                    print(f"barsim-campaign-dask: samples {first}:{end} failed after {options.retries} retries: "
-                          f"{future.exception()}", file=sys.stderr)
-                    return EXIT_FAILURE
-                write_part(directory / "parts", first, end, checked_part(future.result(), first, end))
-                done += end - first
-                progress.show(done, final=not pending)
+            written, failed = write_finished(finished, pending, directory / "parts", options.retries)
+            done += written
+            progress.show(done, final=not pending or failed)
+            if failed:
+                return EXIT_FAILURE
         return 0
     finally:
         client.cancel(list(pending))
