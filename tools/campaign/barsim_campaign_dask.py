@@ -242,28 +242,34 @@ def main(argv):
     if not todo:
         Progress(samples).show(done, final=True)
         return 0
-    from distributed import Client
-    client = None
     try:
-        client = Client(options.scheduler, timeout=options.connect_timeout)
-        client.wait_for_workers(1, timeout=options.connect_timeout)
-        threads = sum(client.nthreads().values())
-        size = options.chunk_size or default_chunk_size(samples - done, threads)
-        return compute(client, options.directory, chunks(todo, size), done, samples, options)
-    except (OSError, TimeoutError) as e:
-        print(f"barsim-campaign-dask: the Dask scheduler at {options.scheduler} "
-              f"{'has no worker' if client else 'cannot be reached'} within {options.connect_timeout} s: {e}",
-              file=sys.stderr)
-        return EXIT_FAILURE
+        return on_cluster(options, todo, done, samples)
     except KeyboardInterrupt:
         kept = len(present_parts(options.directory / "parts"))
         print(f"\nbarsim-campaign-dask: interrupted; {kept} parts kept in {options.directory / 'parts'} "
               "(--resume goes on from them)", file=sys.stderr)
         return EXIT_INTERRUPTED
+
+
+def on_cluster(options, todo, done, samples):
+    """The chunks of todo computed on the scheduler's workers; the exit status."""
+    from distributed import Client
+    stage = "cannot be reached"
+    client = None
+    try:
+        client = Client(options.scheduler, timeout=options.connect_timeout)
+        stage = "has no worker"
+        client.wait_for_workers(1, timeout=options.connect_timeout)
+        stage = "was lost and did not come back"
+        size = options.chunk_size or default_chunk_size(samples - done, sum(client.nthreads().values()))
+        return compute(client, options.directory, chunks(todo, size), done, samples, options)
+    except (OSError, TimeoutError) as e:
+        print(f"barsim-campaign-dask: the Dask scheduler at {options.scheduler} {stage} within "
+              f"{options.connect_timeout} s: {e}", file=sys.stderr)
+        return EXIT_FAILURE
     finally:
         if client is not None:
             client.close(timeout=10)
-
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))
