@@ -126,12 +126,14 @@ class CampaignDaskTest(TempDirTestCase):
                                                f"{procs.every_output()}")
             self.assertGreaterEqual(parts_before, 2, f"no 2 parts within 60 s:\n{procs.every_output()}")
             self.assertLess(parts_before, SAMPLES // CHUNK_SIZE, "chunks are left for the worker to be killed")
-            os.killpg(cluster.workers[0].pid, signal.SIGKILL)  # the worker and the barsim it runs
+            self.assertTrue(wait_for_a_child(cluster.workers[0], 10),
+                            f"the worker to be killed computes a chunk:\n{procs.every_output()}")
+            os.killpg(cluster.workers[0].pid, signal.SIGKILL)  # the worker and the barsim computing its chunk
             self.assertEqual(procs.wait(campaign, 90), 0, procs.every_output())
             self.assertEqual(cluster.workers[0].wait(timeout=10), -signal.SIGKILL)
             killed = re.escape(worker_address(procs, cluster.workers[0]))
             self.assertRegex(procs.output(cluster.scheduler), f"Remove worker .*{killed}",
-                             "the scheduler saw the worker go")
+                             f"the scheduler saw the worker go:\n{procs.every_output()}")
         self.assertEqual((out / "campaign.csv").read_bytes(), self.reference)
 
 
@@ -212,14 +214,14 @@ class DaskDriverTest(TempDirTestCase):
         self.assertEqual(self.procs.wait(driver, 30), 130, self.procs.output(driver))
         kept = {name: (directory / "parts" / name).read_bytes() for name in os.listdir(directory / "parts")
                 if PART_NAME.fullmatch(name)}
-        self.assertLess(len(kept), 12, "the interrupt came before the end")
+        self.assertLess(len(kept), 12, f"the interrupt came before the end:\n{self.procs.output(driver)}")
         self.assertIn(f"interrupted; {len(kept)} parts kept", self.procs.output(driver))
 
         again = run(self.driver(directory, "--chunk-size", "2"), timeout=60)
         self.assertEqual(again.returncode, 2, again)
         self.assertIn("--resume keeps them", again.stderr)
         resumed = run(self.driver(directory, "--chunk-size", "2", "--resume"), timeout=60)
-        self.assertEqual(resumed.returncode, 0, resumed)
+        self.assertEqual(resumed.returncode, 0, f"{resumed}\n{self.procs.every_output()}")
         self.assertEqual(self.rows(directory), [f"{k},{7 * k}" for k in range(24)])
         for name, text in kept.items():
             self.assertEqual((directory / "parts" / name).read_bytes(), text, f"{name} was kept as it was")
@@ -232,6 +234,21 @@ class DaskDriverTest(TempDirTestCase):
         self.assertEqual(result.returncode, 1, result)
         self.assertIn("the Dask scheduler at tcp://127.0.0.1:9 cannot be reached within 2.0 s", result.stderr)
         self.assertLess(time.monotonic() - begin, 15)
+
+
+def wait_for_a_child(process, timeout):
+    """Whether process has a child (a worker's barsim campaign run) within timeout [s]: any of its
+    threads' (the worker's executor thread starts it)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        for children in Path(f"/proc/{process.pid}/task").glob("*/children"):
+            try:
+                if children.read_text().split():
+                    return True
+            except FileNotFoundError:  # a thread that ended
+                pass
+        time.sleep(0.005)
+    return False
 
 
 def worker_address(procs, worker):

@@ -89,8 +89,8 @@ def chunks(ranges, size):
 
 def default_chunk_size(missing, threads):
     """About four chunks per worker thread, so that a slow or lost worker delays little, and at most
-    1000 samples, so that an interrupted campaign loses little."""
-    return max(1, min(1000, math.ceil(missing / (4 * max(1, threads)))))
+    50 samples (as barsim campaign's own parts), so that workers joining later find chunks left."""
+    return max(1, min(50, math.ceil(missing / (4 * max(1, threads)))))
 
 
 def part_error(text, first, end):
@@ -161,8 +161,12 @@ def write_finished(finished, pending, parts_dir, retries):
     written, failed = 0, False
     for future in finished:
         first, end = pending.pop(future)
-        error = (f"failed after {retries} retries: {future.exception()}" if future.status != "finished"
-                 else part_error(future.result(), first, end))
+        if future.status == "cancelled":
+            error = "were cancelled (the client lost the scheduler)"
+        elif future.status != "finished":
+            error = f"failed after {retries} retries: {future.exception()}"
+        else:
+            error = part_error(future.result(), first, end)
         if error:
             print(f"barsim-campaign-dask: samples {first}:{end} {error}", file=sys.stderr)
             failed = True
@@ -174,22 +178,26 @@ def write_finished(finished, pending, parts_dir, retries):
 
 def compute(client, directory, todo, done, samples, options):
     """Submits the chunks and writes each part as it arrives; returns the exit status."""
-    from distributed import wait
+    from distributed import as_completed
     texts = ((directory / "campaign.toml").read_text(), (directory / "scenario.toml").read_text())
     barsim = client_barsim(options.barsim)
     pending = {client.submit(run_chunk, *texts, first, end, barsim, pure=True, retries=options.retries): (first, end)
                for first, end in todo}
     progress = Progress(samples)
     progress.show(done)
+    arriving, last_arrival = as_completed(pending), time.monotonic()
     try:
         while pending:
-            try:
-                finished = wait(list(pending), timeout=options.stall_timeout, return_when="FIRST_COMPLETED").done
-            except TimeoutError:
-                print(f"barsim-campaign-dask: no chunk finished within {options.stall_timeout} s "
-                      f"({len(client.scheduler_info()['workers'])} workers); --stall-timeout sets this bound",
-                      file=sys.stderr)
-                return EXIT_FAILURE
+            finished = arriving.next_batch(block=False)
+            if not finished:
+                if time.monotonic() - last_arrival > options.stall_timeout:
+                    print(f"barsim-campaign-dask: no chunk finished within {options.stall_timeout} s "
+                          f"({len(client.scheduler_info()['workers'])} workers); --stall-timeout sets this bound",
+                          file=sys.stderr)
+                    return EXIT_FAILURE
+                time.sleep(0.05)
+                continue
+            last_arrival = time.monotonic()
             written, failed = write_finished(finished, pending, directory / "parts", options.retries)
             done += written
             progress.show(done, final=not pending or failed)
