@@ -115,17 +115,18 @@ def write_part(parts_dir, first, end, text):
     os.replace(f.name, parts_dir / part_name(first, end))
 
 
-def run_chunk(campaign_text, scenario_text, first, end, barsim):
-    """The task, run on a worker (shipped there by cloudpickle): campaign run's standard output for
-    samples [first, end) as bytes, or an error carrying its standard error."""
+def run_chunk(campaign_toml, scenario_toml, first, end, barsim):
+    """The task, run on a worker (shipped there by cloudpickle), given the bytes of the two files:
+    campaign run's standard output for samples [first, end) as bytes, or an error carrying its
+    standard error."""
     if not (os.path.isfile(barsim) and os.access(barsim, os.X_OK)):
         barsim = os.environ.get("BARSIM") or shutil.which("barsim")
     if not barsim:
         raise RuntimeError(f"no barsim on worker {os.uname().nodename} (the client's path, "
                            "the worker's BARSIM and its PATH were tried)")
     with tempfile.TemporaryDirectory(prefix="barsim-campaign-") as tmp:
-        Path(tmp, "campaign.toml").write_text(campaign_text)
-        Path(tmp, "scenario.toml").write_text(scenario_text)
+        Path(tmp, "campaign.toml").write_bytes(campaign_toml)
+        Path(tmp, "scenario.toml").write_bytes(scenario_toml)
         result = subprocess.run([barsim, "campaign", "run", tmp, "--samples", f"{first}:{end}", "--stdout"],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     if result.returncode != 0:
@@ -179,7 +180,7 @@ def write_finished(finished, pending, parts_dir, retries):
 def compute(client, directory, todo, done, samples, options):
     """Submits the chunks and writes each part as it arrives; returns the exit status."""
     from distributed import as_completed
-    texts = ((directory / "campaign.toml").read_text(), (directory / "scenario.toml").read_text())
+    texts = ((directory / "campaign.toml").read_bytes(), (directory / "scenario.toml").read_bytes())  # verbatim
     barsim = client_barsim(options.barsim)
     pending = {client.submit(run_chunk, *texts, first, end, barsim, pure=True, retries=options.retries): (first, end)
                for first, end in todo}
