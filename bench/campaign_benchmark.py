@@ -13,9 +13,11 @@ from one job to two; the estimate of a 10,000-sample campaign on 16 cores
 met: >= 50 samples/s per core, 10,000 samples in under 2 minutes on 16
 cores. The runs' campaign.csv must be byte-identical, or it fails. The wall
 time includes preparing the directory and writing summary.json; the figures
-are left out (--no-plots).
+are left out (--no-plots). --no-digest times the campaign with `digest =
+false` (no trajectory_sha256: the trajectory's text is never made).
 
-Usage: bench/campaign_benchmark.py [--bin build/release/bin] [--samples 200] [--rounds 3] [--jobs 1 2] [--json]
+Usage: bench/campaign_benchmark.py [--bin build/release/bin] [--samples 200] [--rounds 3] [--jobs 1 2] [--no-digest]
+                                   [--json]
 """
 import argparse
 import json
@@ -35,6 +37,7 @@ TARGET_SAMPLES, TARGET_CORES, TARGET_SECONDS = 10_000, 16, 120.0
 CAMPAIGN = """scenario = "{scenario}"
 samples = {samples}
 seed = 1
+digest = {digest}
 
 [[vary]]
 key = "world.bar.mass"
@@ -65,13 +68,14 @@ def campaign_seconds(binary, campaign, out, jobs):
     return wall, cpu, (Path(out) / "campaign.csv").read_bytes()
 
 
-def measure(binary, samples, rounds, jobs_list, report):
+def measure(binary, samples, rounds, jobs_list, digest, report):
     """{jobs: [samples/s of each round]}, {jobs: [samples per CPU second of each round]}; fails if the runs'
     campaign.csv differ."""
     rates, cpu_rates = {jobs: [] for jobs in jobs_list}, {jobs: [] for jobs in jobs_list}
     with tempfile.TemporaryDirectory(prefix="barsim-campaign-bench-") as directory:
         campaign = Path(directory) / "bench.toml"
-        campaign.write_text(CAMPAIGN.format(scenario=EXPERIMENT.as_posix(), samples=samples))
+        campaign.write_text(CAMPAIGN.format(scenario=EXPERIMENT.as_posix(), samples=samples,
+                                                 digest="true" if digest else "false"))
         first = None
         for r in range(rounds):
             for jobs in jobs_list:
@@ -106,18 +110,20 @@ def main():
     parser.add_argument("--samples", type=int, default=200)
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--jobs", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--no-digest", action="store_true", help="a campaign with digest = false")
     parser.add_argument("--json", action="store_true", help="print the figures as one JSON object, nothing else")
     args = parser.parse_args()
     if args.samples < 1 or args.rounds < 1 or min(args.jobs) < 1:
         parser.error("--samples, --rounds and --jobs must be at least 1")
     report = (lambda line: None) if args.json else print
     rates, cpu_rates = measure(str(Path(args.bin) / "barsim"), args.samples, args.rounds, sorted(set(args.jobs)),
-                               report)
+                               not args.no_digest, report)
     f = figures(args.samples, rates, cpu_rates)
     if args.json:
         print(json.dumps(f))
         return 0
-    print(f"medians of {f['rounds']} rounds of {args.samples} samples of {EXPERIMENT.name}:")
+    print(f"medians of {f['rounds']} rounds of {args.samples} samples of {EXPERIMENT.name}"
+          f"{' without digests' if args.no_digest else ''}:")
     for jobs, r in rates.items():
         print(f"  --jobs {jobs}: {statistics.median(r):7.1f} samples/s (min {min(r):.1f}, max {max(r):.1f}), "
               f"{f['samples_per_s_per_core'][str(jobs)]:.1f} per core, "

@@ -49,11 +49,11 @@ SampleMetrics metrics_of(const RunSummary& s, double max_tilt_deg) {
 
 }  // namespace
 
-SampleRun run_sample(const Scenario& scenario) {
+SampleRun run_sample(const Scenario& scenario, bool digest_rows) {
   TrajectoryRows rows(scenario);
   RunSummaryBuilder summary(scenario);
   Sha256 digest;
-  digest.update(rows.header());
+  if (digest_rows) digest.update(rows.header());
   fmt::memory_buffer line;
   double max_tilt_deg = 0.0;
   ClosedLoopSimulation loop(scenario);
@@ -61,7 +61,7 @@ SampleRun run_sample(const Scenario& scenario) {
   try {
     const std::optional<PhysicsFault> fault = loop.run([&](const StepRecord& record) {
       line.clear();
-      if (rows.append(record, line)) digest.update(std::string_view(line.data(), line.size()));
+      if (digest_rows && rows.append(record, line)) digest.update(std::string_view(line.data(), line.size()));
       summary.add(record);
       for (const VehicleCommand& c : record.command) max_tilt_deg = std::max(max_tilt_deg, tilt_deg(c.thrust));
     });
@@ -74,7 +74,7 @@ SampleRun run_sample(const Scenario& scenario) {
     run.reason = e.what();
   }
   run.metrics = metrics_of(summary.finish(), max_tilt_deg);
-  run.trajectory_sha256 = digest.hex();
+  if (digest_rows) run.trajectory_sha256 = digest.hex();
   return run;
 }
 
@@ -163,7 +163,7 @@ CampaignRow Campaign::row(std::int64_t k) const {
     row.reason = e.what();
     return row;
   }
-  SampleRun run = run_sample(*scenario);
+  SampleRun run = run_sample(*scenario, spec_.digest);
   row.outcome = run.outcome;
   row.reason = std::move(run.reason);
   row.success = meets(spec_.criteria, run.outcome, run.metrics);

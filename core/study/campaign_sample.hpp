@@ -56,8 +56,9 @@ struct SampleRun {
   SampleMetrics metrics;
   std::string trajectory_sha256;
 };
-/// Flies the scenario in-process to its end or a physics fault.
-SampleRun run_sample(const Scenario& scenario);
+/// Flies the scenario in-process to its end or a physics fault; with
+/// `digest`, hashes the trajectory.csv barsim sim would write for it.
+SampleRun run_sample(const Scenario& scenario, bool digest = true);
 
 /// Whether a run meets every criterion (a stopped or refused one never does).
 bool meets(const CampaignCriteria& criteria, SampleOutcome outcome, const SampleMetrics& metrics);

@@ -53,6 +53,12 @@ class Keys {
     }
     return v;
   }
+  std::optional<bool> boolean(std::string_view key) {
+    const toml::node* node = get(key);
+    if (node == nullptr) return std::nullopt;
+    if (!node->is_boolean()) fail(key, fmt::format("{} must be true or false, got {}", key, text_of(*node)));
+    return node->value<bool>();
+  }
   std::optional<std::string> text(std::string_view key) {
     const toml::node* node = get(key);
     if (node == nullptr) return std::nullopt;
@@ -136,10 +142,7 @@ VarySpec vary_of(const toml::table& table, const std::string& file, int index) {
 CampaignCriteria criteria_of(const toml::table& table, const std::string& file) {
   Keys keys(table, file, "[criteria]: ");
   CampaignCriteria c;
-  if (const toml::node* node = keys.get("converged")) {
-    if (!node->is_boolean()) keys.fail("converged", "converged must be true or false");
-    c.converged = node->value<bool>().value_or(false);
-  }
+  c.converged = keys.boolean("converged").value_or(false);
   c.min_tension = keys.number("min_tension");
   c.max_tilt_deg = keys.number("max_tilt_deg");
   c.settled_within = keys.number("settled_within");
@@ -196,6 +199,7 @@ CampaignSpec parse_campaign(std::string_view text, const std::string& file, cons
   if (!samples) keys.fail(1, "no samples (expected samples = N, how many samples to run)");
   spec.samples = *samples;
   spec.seed = static_cast<std::uint64_t>(keys.integer("seed", 0, std::numeric_limits<std::int64_t>::max()).value_or(0));
+  spec.digest = keys.boolean("digest").value_or(true);
   if (const toml::node* vary = keys.get("vary")) {
     const toml::array* tables = vary->as_array();
     if (tables == nullptr || !tables->is_array_of_tables()) keys.fail("vary", "vary must be [[vary]] tables");
@@ -206,7 +210,7 @@ CampaignSpec parse_campaign(std::string_view text, const std::string& file, cons
     if (!criteria->is_table()) keys.fail("criteria", "criteria must be a [criteria] table");
     spec.criteria = criteria_of(*criteria->as_table(), file);
   }
-  keys.reject_unknown("scenario, samples, seed, [[vary]], [criteria]");
+  keys.reject_unknown("scenario, samples, seed, digest, [[vary]], [criteria]");
   return spec;
 }
 

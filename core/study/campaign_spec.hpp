@@ -62,6 +62,9 @@ struct CampaignSpec {
   int scenario_line = 0;           ///< of `scenario = ...`
   std::int64_t samples = 0;
   std::uint64_t seed = 0;
+  /// Each sample's trajectory_sha256 (default): false leaves the column
+  /// empty and skips the trajectory's text, most of a sample's time.
+  bool digest = true;
   std::vector<VarySpec> vary;
   CampaignCriteria criteria;
 

@@ -67,6 +67,18 @@ class CampaignTest(TempDirTestCase):
         self.assertEqual(result.returncode, 0, result)
         return (self.tmp / out / "campaign.csv").read_bytes()
 
+    def test_a_campaign_without_digests_has_the_same_rows_and_an_empty_digest_column(self):
+        one = self.computed("one").decode().splitlines()
+        self.file.write_text(CAMPAIGN.replace("seed = 11\n", "seed = 11\ndigest = false\n"))
+        fast = self.computed("fast").decode().splitlines()
+        self.assertEqual(len(fast), len(one))
+        self.assertEqual(fast[0], one[0])
+        for with_digest, without in zip(one[1:], fast[1:]):
+            self.assertEqual(without, with_digest.rsplit(",", 1)[0] + ",")
+        replay = self.campaign("replay", self.tmp / "fast", 3, "--out", self.tmp / "replay", "--no-plots")
+        self.assertEqual(replay.returncode, 0, replay)
+        self.assertIn("the campaign has digest = false", replay.stderr)
+
     def test_every_way_of_computing_gives_the_same_campaign_csv(self):
         one = self.computed("one", "--jobs", "1", "--quiet")
         self.assertEqual(self.computed("two", "--jobs", "2"), one)
@@ -102,12 +114,12 @@ class CampaignTest(TempDirTestCase):
         self.assertEqual(sha256(self.tmp / "sim" / "trajectory.csv"), completed[3]["trajectory_sha256"])
 
         # Slurm's array tasks (run --chunk I/3), then merge: the same bytes again.
+        # The directory prepared by slurm --from, which computes nothing.
         slurm_dir = self.tmp / "slurm"
-        slurm_dir.mkdir()
-        for name in ("campaign.toml", "scenario.toml"):
-            shutil.copy(self.tmp / "one" / name, slurm_dir / name)
-        result = self.campaign("slurm", slurm_dir, "--tasks", "3")
+        result = self.campaign("slurm", slurm_dir, "--from", self.file, "--tasks", "3")
         self.assertEqual(result.returncode, 0, result)
+        self.assertEqual((slurm_dir / "campaign.toml").read_bytes(), (self.tmp / "one" / "campaign.toml").read_bytes())
+        self.assertEqual(list((slurm_dir / "parts").iterdir()), [])
         script = (slurm_dir / "slurm.sh").read_text()
         self.assertIn("#SBATCH --array=1-3", script)
         self.assertIn("campaign merge", script.splitlines()[-1])

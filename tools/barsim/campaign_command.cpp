@@ -82,7 +82,11 @@ int compute_on_dask(const CampaignOptions& o) {
     argv.push_back(std::to_string(o.chunk_size));
   }
   if (o.resume) argv.push_back("--resume");
-  return run_program(argv);
+  // A terminal's Ctrl-C reaches the driver itself (one process group), and
+  // a signal sent to this process alone is passed on: either way this
+  // process waits for the driver to keep its parts, and ends as it did.
+  dds::ShutdownSignals signals;
+  return run_program(argv, &signals);
 }
 
 /// The figures, by barsim-campaign-plot when it is installed.

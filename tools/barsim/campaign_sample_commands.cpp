@@ -85,7 +85,13 @@ int campaign_replay(const CampaignSampleOptions& o) {
   SimOptions sim_options{scenario, o.out, std::nullopt, std::nullopt, true, o.quiet, o.no_plots};
   const int status = sim(sim_options);  // a campaign's samples are flown whatever their analysis says
   const std::optional<std::string> recorded = recorded_digest(o.directory, c, o.sample);
-  if (!recorded || recorded->empty()) return status;
+  if (!recorded || recorded->empty()) {
+    if (!o.quiet) {
+      fmt::print(stderr, "barsim campaign replay: sample {} has no recorded digest to check ({})\n", o.sample,
+                 c.spec().digest ? "its part is not in DIR/parts yet" : "the campaign has digest = false");
+    }
+    return status;
+  }
   Sha256 digest;
   digest.update(file_text(o.out / "trajectory.csv"));
   if (digest.hex() != *recorded) {
@@ -123,6 +129,7 @@ int campaign_run(const CampaignRunOptions& o) {
 }
 
 int campaign_slurm(const CampaignSlurmOptions& o) {
+  if (!o.from.empty()) prepare_campaign_directory(o.from, o.directory, false);
   const Campaign c = open_campaign(o.directory);
   const std::int64_t samples = c.spec().samples;
   const std::int64_t tasks =

@@ -128,14 +128,16 @@ std::filesystem::path sibling_program(const std::string& name) {
   return std::filesystem::read_symlink("/proc/self/exe").parent_path() / name;
 }
 
-int run_program(const std::vector<std::string>& argv) {
+int run_program(const std::vector<std::string>& argv, dds::ShutdownSignals* forward) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   pid_t pid = -1;
   check_posix(posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ), fmt::format("start {}", argv[0]));
+  if (forward != nullptr) forward->attach(&pid, [pid] { ::kill(pid, SIGINT); });
   int raw = 0;
   while (waitpid(pid, &raw, 0) < 0 && errno == EINTR) {}
+  if (forward != nullptr) forward->detach(&pid);
   return exit_status(raw);
 }
 

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "runtime/process/signals.hpp"
+
 namespace barsim::cli {
 
 class ChildProcess {
@@ -65,8 +67,9 @@ class ChildProcess {
 std::filesystem::path sibling_program(const std::string& name);
 
 /// Runs a program with this process's stdout and stderr and returns its
-/// exit status (128 + signal when killed by one).
-int run_program(const std::vector<std::string>& argv);
+/// exit status (128 + signal when killed by one). With `forward`, the first
+/// signal it receives is sent on to the program as SIGINT.
+int run_program(const std::vector<std::string>& argv, dds::ShutdownSignals* forward = nullptr);
 
 /// Sends SIGTERM to every running child, waits up to grace seconds, then
 /// SIGKILLs what is left and reaps everything.

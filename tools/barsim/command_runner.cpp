@@ -263,7 +263,10 @@ void CommandRunner::add_campaign_directory_commands(dds::CommandLine& campaign_c
   slurm_cmd.option("directory", campaign_slurm_options_.directory, "The campaign directory")
       .required()
       .option("--tasks", campaign_slurm_options_.tasks, "How many array tasks, 1 to 100000", Check::range(0, 100000))
-      .defaults_to("one per 100 samples");
+      .defaults_to("one per 100 samples")
+      .option("--from", campaign_slurm_options_.from,
+              "Prepare DIR from this campaign file first (campaign.toml, scenario.toml, parts/), computing nothing")
+      .defaults_to("DIR is prepared already");
   add(slurm_cmd, [this] { return campaign_slurm(campaign_slurm_options_); });
 
   dds::CommandLine& merge_cmd = campaign_cmd.subcommand(

@@ -122,7 +122,8 @@ int campaign_run(const CampaignRunOptions& options);
 
 struct CampaignSlurmOptions {
   std::filesystem::path directory;
-  int tasks = 0;  ///< 0: one per 100 samples
+  std::filesystem::path from;  ///< a campaign file to prepare the directory from first; empty: DIR is prepared
+  int tasks = 0;               ///< 0: one per 100 samples
 };
 /// barsim campaign slurm DIR: DIR/slurm.sh, a Slurm job array of campaign run tasks.
 int campaign_slurm(const CampaignSlurmOptions& options);

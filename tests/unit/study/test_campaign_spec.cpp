@@ -69,6 +69,13 @@ TEST(CampaignSpec, RefusesAnUnknownKeyNamingItsLine) {
               HasSubstr("c.toml:6: [criteria]: unknown key max_tilt"));
 }
 
+TEST(CampaignSpec, DigestsEverySampleUnlessToldNot) {
+  EXPECT_TRUE(spec_of("").digest);
+  EXPECT_FALSE(spec_of("digest = false\n").digest);
+  EXPECT_THAT(scenario_error_of([] { spec_of("digest = \"no\"\n"); }),
+              HasSubstr("c.toml:4: digest must be true or false, got 'no'"));
+}
+
 TEST(CampaignSpec, RefusesANegativeStd) {
   EXPECT_THAT(scenario_error_of([] {
                 spec_of("\n[[vary]]\nkey = \"world.bar.mass\"\ndistribution = \"normal\"\nmean = 1.5\nstd = -1\n");
