@@ -10,20 +10,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/study/campaign_csv.hpp"  // csv_field
 #include "core/study/stability_map.hpp"
 #include "tools/barsim/child_process.hpp"
 #include "tools/barsim/commands.hpp"
 
 namespace barsim::cli {
 namespace {
-
-/// A CSV field, quoted when it holds a comma, a quote or a line break.
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 void write_csv(const std::filesystem::path& path, const StabilityMap& map, const std::vector<MapPoint>& points) {
   std::ofstream out(path);
