@@ -83,7 +83,7 @@ void PlantNode::start() {
              logic_.roster().owner(1)->origin, logic_.roster().owner(2)->origin, dds::clock_name(options_.clock),
              logic_.last_step(), node_.run_id());
   node_.publish_status(dds::Phase::kReady, 0, "ready");
-  node_.publish_status(dds::Phase::kRunning, 0, "running");
+  if (!logic_.lockstep()) node_.publish_status(dds::Phase::kRunning, 0, "running");
 }
 
 void PlantNode::wait_for_grant(std::int64_t k, double timeout) {
@@ -107,6 +107,9 @@ void PlantNode::wait_for_commands(std::int64_t k) {
 
 void PlantNode::follow_lockstep() {
   wait_for_grant(0, options_.startup_timeout);
+  // Running once granted: a supervisor that hears a lockstep plant running
+  // before its own first grant knows another supervisor holds the run.
+  node_.publish_status(dds::Phase::kRunning, 0, "running");
   logic_.start_stepping();
   struct Turn {
     PlantNode& p;

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "runtime/protocol/lifecycle.hpp"
+#include "runtime/protocol/run_lobby.hpp"
 
 namespace barsim::supervisor {
 
@@ -41,14 +42,28 @@ void SupervisorLogic::check_the_peers() const {
 
 void SupervisorLogic::check_the_place() const {
   // Two supervisors given one run id at the same moment both find it free
-  // (run_lobby.hpp): the one that announced later leaves before issuing
-  // anything, as a newcomer would have.
+  // (run_lobby.hpp), and discovery has no order: a newcomer may hear the
+  // run's plant before the supervisor that holds the run. The one that
+  // announced later leaves as soon as it hears the other's announcement:
+  // before its first grant, mid-run or at the end. Before its first grant,
+  // a lockstep plant already stepping tells it as much: it runs only once
+  // granted (plant_node.cpp).
   const std::optional<dds::RunAnnouncement> holder = transport_.holder_of_the_run();
-  if (!holder || holder->incarnation == identity_.incarnation) return;
+  if (holder && holder->incarnation != identity_.incarnation) {
+    throw dds::PlaceTaken(
+        fmt::format("supervisor: run {} on domain {} is taken: its supervisor is {} (scenario \"{}\"), "
+                    "which announced it first; this process takes no part (give it another --run-id)",
+                    identity_.run_id, identity_.domain, holder->supervisor, holder->scenario));
+  }
+  if (granted_ >= 0 || identity_.clock != dds::ClockMode::kLockstep) return;
+  const dds::PeerStatus* plant = transport_.peers().find(dds::Role::kPlant, 0);
+  if (plant == nullptr || !(plant->phase == dds::Phase::kRunning || plant->phase == dds::Phase::kPaused)) return;
   throw dds::PlaceTaken(
-      fmt::format("supervisor: run {} on domain {} is taken: its supervisor is {} (scenario \"{}\"), "
-                  "which announced it first; this process takes no part (give it another --run-id)",
-                  identity_.run_id, identity_.domain, holder->supervisor, holder->scenario));
+      dds::taken_message("supervisor", identity_.run_id, identity_.domain,
+                         {dds::Claim::Outcome::kTaken,
+                          fmt::format("its plant is {} ({} at step {}), granted by a supervisor not heard yet",
+                                      plant->origin, dds::phase_name(plant->phase), plant->step),
+                          "a run has one supervisor: give this process another --run-id, or none for a new run"}));
 }
 
 std::vector<std::string> SupervisorLogic::missing() const {
@@ -83,6 +98,7 @@ void SupervisorLogic::grant(std::int64_t horizon) {
 }
 
 void SupervisorLogic::advance() {
+  check_the_place();
   const std::int64_t step = plant_step_;
   // Keep the grant at least half a horizon ahead of the plant.
   if (granted_ < last_step_ && step + horizon_steps_ / 2 >= granted_) {
@@ -122,6 +138,7 @@ std::string SupervisorLogic::stall_reason(double bound) const {
 }
 
 bool SupervisorLogic::recorder_done() const {
+  check_the_place();  // never end as if this run were its own
   if (!options_.recorder) return true;
   check_the_peers();
   // A recorder whose lease lapsed may be stopped and come back: the plant

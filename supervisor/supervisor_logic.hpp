@@ -64,7 +64,8 @@ class SupervisorLogic {
   void announce(std::int64_t announced_ns);
   /// Throws when a peer ended the run (PeerTable::throw_if_ended) or the plant is gone.
   void check_the_peers() const;
-  /// Throws dds::PlaceTaken if another supervisor announced this run id first.
+  /// Throws dds::PlaceTaken if another supervisor announced this run id
+  /// first, or (before the first grant) the run's plant is already stepping.
   void check_the_place() const;
   /// Who the run still waits for before it starts: "plant", "recorder".
   std::vector<std::string> missing() const;
@@ -73,7 +74,8 @@ class SupervisorLogic {
 
   // Following the plant.
   /// Keeps the grant at least half a horizon ahead of the plant, and says
-  /// when the plant enters another phase of the timeline.
+  /// when the plant enters another phase of the timeline. Throws
+  /// dds::PlaceTaken first if the run turns out to be another's (check_the_place).
   void advance();
   bool finished() const;
   /// The plant is paused (waiting for an agent or the recorder).

@@ -57,6 +57,7 @@ Node::Node(const NodeOptions& options, ShutdownSignals& signals, Role role, int 
           ParticipantConfig{options.domain, read_middleware_config(config_.middleware_config_file, config_.middleware),
                             options.liveliness_lease, config_.middleware, node_security(config_, role, id)})),
       peers_([this](PeerClock::time_point lost_at) { return review_loss(lost_at); }),
+      place_(role, id, incarnation_),
       digest_(role == Role::kLauncher ? "" : load_node_scenario(options).digest),
       signals_(&signals) {
   signals.attach(this, [this] {
@@ -98,6 +99,7 @@ void Node::on_status_sample(const StatusMessage& status, const SampleInfo& info)
     statuses_heard_.erase(instance);
   }
   peers_.update(status, info);
+  place_.update(status, info);
   if (status_hook_) status_hook_(status, info);
 }
 
@@ -125,10 +127,7 @@ void Node::claim_the_place(const NodeOptions& options, const Reader& runs, const
       [&] {
         return fmt::format("the processes of run {} were not all heard within {} s", run_id_, options.startup_timeout);
       });
-  const auto taken = [&](const std::string& why, const std::string& advice) {
-    return PlaceTaken(fmt::format("{}: run {} on domain {} is taken: {}; this process takes no part ({})", name_,
-                                  run_id_, domain_, why, advice));
-  };
+  const auto taken = [&](const Claim& c) { return PlaceTaken(taken_message(name_, run_id_, domain_, c)); };
   // An agent that flies the vehicle may have died an instant ago: its lease
   // lapses and the loss stands within this (a service manager's restart).
   const double bound = 2.0 * lease_ + 1.0;
@@ -137,14 +136,16 @@ void Node::claim_the_place(const NodeOptions& options, const Reader& runs, const
       [&] {
         const Claim c = claim(Newcomer{role_, id_, incarnation_, digest_}, lobby_.holder(run_id_), peers_);
         if (c.outcome == Claim::Outcome::kFree) return true;
-        if (c.outcome == Claim::Outcome::kTaken) throw taken(c.why, c.advice);
+        if (c.outcome == Claim::Outcome::kTaken) throw taken(c);
         if (c.outcome == Claim::Outcome::kMismatch) throw PlaceTaken(fmt::format("{}: {}: {}", name_, c.why, c.advice));
         if (c.outcome == Claim::Outcome::kEnded) {
           throw PlaceTaken(fmt::format("{}: run {} on domain {} has ended: {}; this process takes no part ({})", name_,
                                        run_id_, domain_, c.why, c.advice));
         }
         if (!waited) waited.emplace(bound);
-        if (waited->expired()) throw taken(fmt::format("{} (still live after {} s)", c.why, bound), c.advice);
+        if (waited->expired()) {
+          throw taken(Claim{c.outcome, fmt::format("{} (still live after {} s)", c.why, bound), c.advice});
+        }
         return false;
       },
       options.startup_timeout, [&] { return fmt::format("could not take its place in run {}", run_id_); });
@@ -246,11 +247,15 @@ void Node::pump(double timeout) {
     listened = listened || std::find(listened_.begin(), listened_.end(), reader) != listened_.end();
   }
   for (Reader* reader : batched_) reader->take();
+  // Before anything this process would do on what it just took.
+  if (const std::optional<Claim> lost = place_.lost_to())
+    throw PlaceTaken(taken_message(name_, run_id_, domain_, *lost));
   if (listened && reaction_) reaction_();
   for (const auto& hook : after_pump_) hook();
 }
 
 void Node::publish_status(Phase phase, std::int64_t step, const std::string& message) {
+  place_.published(phase);
   status_->write(StatusMessage{role_, id_, incarnation_, phase, step, origin_, message});
 }
 

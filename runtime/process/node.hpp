@@ -216,6 +216,7 @@ class Node {
   RunLobby lobby_;                                                 ///< the runs announced on the domain
   std::optional<RunAnnouncement> run_;                             ///< this process's run, as its holder announced it
   std::set<std::tuple<Role, int, std::uint32_t>> statuses_heard_;  ///< the live status instances
+  PlaceWatch place_;                                               ///< another process of this one's place, found late
   std::string digest_;                                             ///< of this process's scenario (none for kLauncher)
   std::vector<std::unique_ptr<Reader>> readers_;                   ///< deleted after the listeners are stopped
   std::vector<Reader*> batched_;

@@ -81,6 +81,37 @@ struct Claim {
 
 /// Whether the newcomer may take its place in the run that `holder`
 /// announced (if one did), given what it heard on the run's status topic.
+/// A supervisor also refuses a run whose plant or recorder is past its
+/// start: discovery has no order, so they may be heard before the
+/// supervisor whose announcement they heard.
 Claim claim(const Newcomer& newcomer, const std::optional<RunAnnouncement>& holder, const PeerTable& peers);
+
+/// After its claim, a plant, recorder or supervisor watches for another live
+/// process of its place in its run: discovery has no order, so the claim
+/// may have found the place free before hearing the process that holds it.
+/// Once this process has said something in the run and while it has not
+/// started (starting or ready), one that is under way (running or paused)
+/// holds the place and this one leaves. An
+/// agent's rivals are the plant's business (vehicle_roster.hpp).
+class PlaceWatch {
+ public:
+  PlaceWatch(Role role, int id, std::uint32_t incarnation) : role_(role), id_(id), incarnation_(incarnation) {}
+  /// A status sample heard in the run.
+  void update(const StatusMessage& status, const SampleInfo& info);
+  /// The phase this process last published.
+  void published(Phase phase) { own_ = phase; }
+  /// The refusal this process now owes, if another holds its place.
+  std::optional<Claim> lost_to() const;
+
+ private:
+  Role role_;
+  int id_;
+  std::uint32_t incarnation_;
+  std::optional<Phase> own_;  ///< none until this process says something in the run (its claim decides until then)
+  std::map<std::uint32_t, StatusMessage> rivals_;  ///< by incarnation: live, of this role and id
+};
+
+/// "plant: run x on domain 7 is taken: <why>; this process takes no part (<advice>)".
+std::string taken_message(const std::string& who, const std::string& run_id, int domain, const Claim& c);
 
 }  // namespace barsim::dds

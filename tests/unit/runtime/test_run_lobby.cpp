@@ -7,6 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <thread>
 
@@ -100,6 +102,69 @@ TEST(Claim, ASecondSupervisorOfARunIdIsTakenNamingTheHolder) {
             Outcome::kFree)
       << "its own announcement";
   EXPECT_EQ(claim(Newcomer{Role::kSupervisor, 0, 5, ""}, std::nullopt, peers).outcome, Outcome::kFree);
+}
+
+TEST(Claim, ASupervisorRefusesARunWhosePlantOrRecorderIsPastItsStartBeforeItHearsTheRunsSupervisor) {
+  // Discovery has no order: a newcomer once heard the run's plant running
+  // before the announcement and the status of the supervisor it follows.
+  // A plant or recorder is ready only once it heard a supervisor announce
+  // the run, and this one has not announced it yet.
+  for (const Role role : {Role::kPlant, Role::kRecorder}) {
+    PeerTable peers;
+    peers.update(status(role, 0, 3, Phase::kStarting, "3@h"), sample());
+    EXPECT_EQ(claim(Newcomer{Role::kSupervisor, 0, 5, ""}, std::nullopt, peers).outcome, Outcome::kFree)
+        << "it waits for a supervisor: this one, perhaps";
+    for (const Phase phase : {Phase::kReady, Phase::kRunning, Phase::kPaused}) {
+      peers.update(status(role, 0, 3, phase, "3@h"), sample());
+      const Claim c = claim(Newcomer{Role::kSupervisor, 0, 5, ""}, std::nullopt, peers);
+      EXPECT_EQ(c.outcome, Outcome::kTaken) << phase_name(phase);
+      EXPECT_EQ(c.why, fmt::format("its {} is 3@h ({} at step 812), which heard another supervisor's announcement",
+                                   role_name(role, 0), phase_name(phase)));
+      EXPECT_EQ(c.advice, "a run has one supervisor: give this process another --run-id, or none for a new run");
+    }
+  }
+  PeerTable done;
+  done.update(status(Role::kPlant, 0, 3, Phase::kDone, "3@h"), sample());
+  EXPECT_EQ(claim(Newcomer{Role::kSupervisor, 0, 5, ""}, std::nullopt, done).outcome, Outcome::kEnded);
+  PeerTable died;
+  died.update(status(Role::kPlant, 0, 3, Phase::kRunning, "3@h"), sample());
+  died.update(status(Role::kPlant, 0, 3, Phase::kRunning, "3@h"), gone());
+  EXPECT_EQ(claim(Newcomer{Role::kSupervisor, 0, 5, ""}, std::nullopt, died).outcome, Outcome::kFree)
+      << "a run whose plant died is over: its id may be used again";
+}
+
+TEST(PlaceWatch, AProcessThatHasNotStartedLeavesWhenAnotherOfItsPlaceIsUnderWay) {
+  // Its claim found the place free before discovery found the process
+  // holding it; this one has not stepped yet, the other has.
+  PlaceWatch watch(Role::kPlant, 0, 5);
+  watch.update(status(Role::kPlant, 0, 3, Phase::kRunning, "3@h"), sample());
+  EXPECT_FALSE(watch.lost_to()) << "its claim decides until it says something in the run";
+  watch.update(status(Role::kPlant, 0, 3, Phase::kRunning, "3@h"), gone());
+  watch.published(Phase::kReady);
+  EXPECT_FALSE(watch.lost_to());
+  watch.update(status(Role::kRecorder, 0, 3, Phase::kRunning, "4@h"), sample());
+  watch.update(status(Role::kPlant, 0, 5, Phase::kRunning, "own@h"), sample());
+  EXPECT_FALSE(watch.lost_to()) << "another role, or this process itself";
+  watch.update(status(Role::kPlant, 0, 3, Phase::kReady, "3@h"), sample());
+  EXPECT_FALSE(watch.lost_to()) << "neither has started: the claim's order stands";
+  watch.update(status(Role::kPlant, 0, 3, Phase::kRunning, "3@h"), sample());
+  ASSERT_TRUE(watch.lost_to());
+  EXPECT_EQ(watch.lost_to()->outcome, Outcome::kTaken);
+  EXPECT_EQ(watch.lost_to()->why, "its plant is 3@h (running at step 812)");
+  EXPECT_EQ(watch.lost_to()->advice, "a run has one plant: give this process another --run-id");
+  watch.update(status(Role::kPlant, 0, 3, Phase::kRunning, "3@h"), gone());
+  EXPECT_FALSE(watch.lost_to()) << "it left";
+}
+
+TEST(PlaceWatch, AProcessUnderWayStaysAndAgentsAreTheRostersBusiness) {
+  PlaceWatch running(Role::kRecorder, 0, 5);
+  running.published(Phase::kRunning);
+  running.update(status(Role::kRecorder, 0, 3, Phase::kRunning, "3@h"), sample());
+  EXPECT_FALSE(running.lost_to()) << "the newcomer is the other one";
+  PlaceWatch agent(Role::kAgent, 2, 5);
+  agent.published(Phase::kReady);
+  agent.update(status(Role::kAgent, 2, 3, Phase::kRunning, "3@h"), sample());
+  EXPECT_FALSE(agent.lost_to()) << "a vehicle's candidates wait for the plant to assign it";
 }
 
 TEST(Claim, ARunOfAnotherScenarioIsRefusedByEveryOtherRole) {

@@ -3,6 +3,7 @@
 // grants again, the phases it says, and how it waits for the others and ends.
 #include "supervisor/supervisor_logic.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
@@ -42,8 +43,9 @@ class FakeTransport final : public SupervisorTransport {
   std::optional<dds::RunAnnouncement> holder_of_the_run() const override { return holder; }
 
   /// A status sample from (role, id) of process `origin`.
-  void hear(dds::Role role, dds::Phase phase, const std::string& message = "", const std::string& origin = "3@h") {
-    table.update({role, 0, 3, phase, 0, origin, message}, {true, true, 0});
+  void hear(dds::Role role, dds::Phase phase, const std::string& message = "", const std::string& origin = "3@h",
+            std::int64_t step = 0) {
+    table.update({role, 0, 3, phase, step, origin, message}, {true, true, 0});
   }
   /// The status instance of (role, 0), heard before, went not-alive: it left or died.
   void lose(dds::Role role) { table.update({role, 0, 3, dds::Phase::kRunning, 0, "", ""}, {false, false, 0}); }
@@ -247,6 +249,57 @@ TEST_F(SupervisorLogicTest, LeavesARunThatAnotherSupervisorAnnouncedFirst) {
             "supervisor: run r1 on domain 5 is taken: its supervisor is 12@other (scenario \"experiment\"), "
             "which announced it first; this process takes no part (give it another --run-id)")
       << "the later supervisor leaves";
+}
+
+TEST_F(SupervisorLogicTest, LeavesALockstepRunWhosePlantRunsBeforeItsFirstGrant) {
+  // The newcomer heard the plant before the supervisor that grants it
+  // steps (discovery has no order): a lockstep plant runs only once
+  // granted, so it leaves before issuing anything.
+  SupervisorLogic logic = make();
+  logic.announce(1000);
+  transport.hear(dds::Role::kPlant, dds::Phase::kReady, "", "3@h");
+  transport.hear(dds::Role::kRecorder, dds::Phase::kReady, "", "4@h");
+  EXPECT_NO_THROW(logic.check_the_place()) << "ready: waiting for this supervisor's grant";
+  transport.hear(dds::Role::kPlant, dds::Phase::kRunning, "", "3@h", 812);
+  EXPECT_TRUE(logic.missing().empty());
+  EXPECT_EQ(test::thrown<dds::PlaceTaken>([&] { logic.check_the_place(); }),
+            "supervisor: run r1 on domain 5 is taken: its plant is 3@h (running at step 812), granted by a supervisor "
+            "not heard yet; this process takes no part (a run has one supervisor: give this process another "
+            "--run-id, or none for a new run)");
+  EXPECT_TRUE(transport.grants.empty());
+
+  FakeTransport realtime;
+  realtime.hear(dds::Role::kPlant, dds::Phase::kRunning, "", "3@h", 812);
+  SupervisorIdentity clock = kIdentity;
+  clock.clock = dds::ClockMode::kRealtime;
+  EXPECT_NO_THROW(SupervisorLogic(timeline(), {}, clock, realtime).check_the_place())
+      << "a realtime plant runs on the clock, from its announcement on";
+}
+
+TEST_F(SupervisorLogicTest, ASupervisorThatLearnsMidRunThatAnotherAnnouncedFirstLeavesAtOnce) {
+  // Its own grants set the plant running: that is no reason to leave. An
+  // announcement heard late that holds the run id is.
+  SupervisorLogic logic = make();
+  logic.announce(1000);
+  transport.hear(dds::Role::kPlant, dds::Phase::kReady);
+  transport.hear(dds::Role::kRecorder, dds::Phase::kReady, "", "4@h");
+  logic.check_the_place();
+  logic.start();
+  transport.hear(dds::Role::kPlant, dds::Phase::kRunning, "", "3@h", 60);
+  logic.on_progress(60);
+  EXPECT_NO_THROW(logic.advance());
+  dds::RunAnnouncement other;
+  other.incarnation = 78;
+  other.supervisor = "12@other";
+  other.scenario = "experiment";
+  transport.holder = other;
+  const size_t written = transport.written.size();
+  logic.on_progress(70);
+  EXPECT_THAT(test::thrown<dds::PlaceTaken>([&] { logic.advance(); }),
+              ::testing::HasSubstr("supervisor: run r1 on domain 5 is taken: its supervisor is 12@other"));
+  EXPECT_EQ(transport.written.size(), written) << "nothing more issued";
+  transport.hear(dds::Role::kRecorder, dds::Phase::kDone, "", "4@h");
+  EXPECT_THROW(logic.recorder_done(), dds::PlaceTaken) << "nor does it end as if the run were its own";
 }
 
 TEST_F(SupervisorLogicTest, EndsOnceTheRecorderHasWrittenTheRun) {
