@@ -20,8 +20,9 @@ compile_packages=(cmake ninja-build g++ pkg-config libeigen3-dev librandom123-de
 # barsim watch opens a Tk window (its test runs it under Xvfb).
 figure_packages=(python3 python3-matplotlib ffmpeg python3-tk)
 # ip and iptables: the tests' own network namespace (scripts/private-network.sh)
-# and test_hosts' hosts with their packet loss.
-test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format xvfb iproute2 iptables)
+# and test_hosts' hosts with their packet loss; ccache: scripts/test.sh's
+# compiler cache, shared by every clone.
+test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format xvfb iproute2 iptables ccache)
 # The container test (tests/integration/test_compose.py): podman serves the
 # Docker API that the docker CLI and docker-compose talk to, dnsname resolves
 # service names on its networks (as Docker's DNS does), debootstrap makes the

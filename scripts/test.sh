@@ -8,6 +8,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 bash scripts/install-deps.sh test
+# A compiler cache shared by every clone on the machine (ccache, in
+# ~/.cache/ccache unless CCACHE_DIR says otherwise): paths are taken relative
+# to the clone, so a fresh clone compiles only what changed since the last
+# run. Set CMAKE_CXX_COMPILER_LAUNCHER to something else (or empty) to opt out.
+export CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER-ccache}"
+export CMAKE_C_COMPILER_LAUNCHER="${CMAKE_C_COMPILER_LAUNCHER-ccache}"
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}" CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
 bash scripts/check-format.sh
 python3 scripts/check-layers.py
 cmake --preset ci > /dev/null
