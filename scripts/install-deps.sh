@@ -12,10 +12,13 @@ set -euo pipefail
 # (whose types fastddsgen generates from idl/barsim.idl in the build;
 # tinyxml2 reads its configuration's initial peers, runtime/transport/fastdds/peer_names.cpp);
 # OpenSSL checks DDS Security's files and `barsim security init` makes them
-# with the openssl command (runtime/transport/security.cpp, docs/security.md).
+# with the openssl command (runtime/transport/security.cpp, docs/security.md);
+# barsim export --mcap compresses its chunks with zstd and checks them with
+# zlib's crc32 (tools/mcap/mcap_writer.cpp, docs/tools.md).
 compile_packages=(cmake ninja-build g++ pkg-config libeigen3-dev librandom123-dev libboost-dev libfmt-dev nlohmann-json3-dev
                   libtomlplusplus-dev libcli11-dev cyclonedds-dev cyclonedds-tools
-                  libfastrtps-dev libfastcdr-dev fastddsgen libtinyxml2-dev libssl-dev openssl)
+                  libfastrtps-dev libfastcdr-dev fastddsgen libtinyxml2-dev libssl-dev openssl
+                  libzstd-dev zlib1g-dev)
 # barsim plot draws with matplotlib; barsim animate encodes with ffmpeg;
 # barsim watch opens a Tk window (its test runs it under Xvfb).
 figure_packages=(python3 python3-matplotlib ffmpeg python3-tk)
@@ -31,7 +34,8 @@ container_packages=(podman runc golang-github-containernetworking-plugin-dnsname
 # and the client of tools/campaign/barsim_campaign_dask.py (test_campaign_dask
 # starts a cluster on the loopback).
 dask_packages=(python3-distributed)
-runtime_packages=(libddsc0debian libfastrtps2.9 libfastcdr1 libtinyxml2-9 libfmt9 libtomlplusplus3 libssl3 openssl)
+runtime_packages=(libddsc0debian libfastrtps2.9 libfastcdr1 libtinyxml2-9 libfmt9 libtomlplusplus3 libssl3 openssl
+                  libzstd1 zlib1g)
 
 case "${1:-build}" in
   compile) wanted=("${compile_packages[@]}") ;;
@@ -39,7 +43,12 @@ case "${1:-build}" in
   test | all) wanted=("${compile_packages[@]}" "${figure_packages[@]}" "${test_packages[@]}" "${container_packages[@]}"
             "${dask_packages[@]}")
     # Any docker CLI will do (Docker's own, or Debian's docker.io).
-    command -v docker > /dev/null || wanted+=(docker.io) ;;
+    command -v docker > /dev/null || wanted+=(docker.io)
+    # test_mcap reads the MCAP files with npm's readers (tests/mcap_reader):
+    # any node with its npm will do (Debian's, or NodeSource's, which bundles
+    # npm; Debian's npm package conflicts with that one).
+    command -v node > /dev/null || wanted+=(nodejs)
+    command -v npm > /dev/null || wanted+=(npm) ;;
   runtime) wanted=("${runtime_packages[@]}") ;;
   dask) wanted=("${dask_packages[@]}") ;;
   *) echo "usage: $0 [compile|build|test|runtime|dask]" >&2; exit 2 ;;

@@ -32,6 +32,7 @@ add_subdirectory(unit/sim)
 add_subdirectory(unit/scenario)
 add_subdirectory(unit/run)
 add_subdirectory(unit/study)
+add_subdirectory(unit/mcap)
 
 add_subdirectory(unit/runtime)
 add_subdirectory(unit/recorder)

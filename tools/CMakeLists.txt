@@ -1,3 +1,5 @@
+add_subdirectory(mcap)
+
 add_executable(barsim
   barsim/main.cpp
   barsim/command_runner.cpp
@@ -8,6 +10,7 @@ add_executable(barsim
   barsim/campaign_directory.cpp
   barsim/campaign_pool.cpp
   barsim/campaign_sample_commands.cpp
+  barsim/export_command.cpp
   barsim/child_process.cpp
   barsim/hosts_config_command.cpp
   barsim/map_command.cpp
@@ -22,7 +25,7 @@ add_executable(barsim
   barsim/stability_gate.cpp
   barsim/text_table.cpp
 )
-target_link_libraries(barsim PRIVATE barsim_runtime barsim_warnings)
+target_link_libraries(barsim PRIVATE barsim_runtime barsim_mcap barsim_warnings)
 # barsim new copies these when run from the build tree (installed: share/barsim/scenarios).
 target_compile_definitions(barsim PRIVATE BARSIM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 # barsim run starts these from its own directory.

@@ -60,6 +60,14 @@ barsim_add_integration_test(test_bridge_kit)
 barsim_add_integration_test(test_security)
 barsim_add_integration_test(test_hosts)
 barsim_add_integration_test(test_isolation)
+# test_mcap reads the MCAP files with npm's readers (tests/mcap_reader),
+# installed into the build tree first, on the machine's network (npm ci
+# fetches them from the registry; once, again when package-lock.json changes).
+add_test(NAME mcap_reader_install
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mcap_reader/install.sh ${PROJECT_BINARY_DIR}/mcap_reader)
+set_tests_properties(mcap_reader_install PROPERTIES LABELS integration TIMEOUT 600 FIXTURES_SETUP mcap_reader)
+barsim_add_integration_test(test_mcap)
+set_tests_properties(test_mcap PROPERTIES FIXTURES_REQUIRED mcap_reader)
 if(BARSIM_BUILD_BENCHMARKS)
   barsim_add_integration_test(test_benchmark_tools)
 endif()

@@ -16,10 +16,14 @@ dds::CommandLine& quiet_flag(dds::CommandLine& command, bool& quiet) {
 }
 
 /// The flags of the subcommands that fly a scenario (sim, run).
-dds::CommandLine& run_flags(dds::CommandLine& command, bool& allow_unstable, bool& quiet, bool& no_plots) {
+dds::CommandLine& run_flags(dds::CommandLine& command, bool& allow_unstable, bool& quiet, bool& no_plots, bool& mcap) {
   command.flag("--allow-unstable", allow_unstable,
                "Run even if the linearised closed loop is not Hurwitz (marked in summary.json)");
-  return quiet_flag(command, quiet).flag("--no-plots", no_plots, "Do not draw the figures at the end");
+  return quiet_flag(command, quiet)
+      .flag("--no-plots", no_plots, "Do not draw the figures at the end")
+      .flag("--mcap", mcap,
+            "Also write OUT/run.mcap at the end, for Foxglove, PlotJuggler and rosbag2 (docs/tools.md), even if the "
+            "run failed");
 }
 
 /// --view of the subcommands that draw the scene (animate, watch).
@@ -40,6 +44,7 @@ CommandRunner::CommandRunner()
       .example("barsim run scenarios/experiment.toml --out runs/y",
                "Fly it as separate processes over DDS: plant, agents, supervisor and recorder.")
       .example("barsim plot runs/y", "Draw the figures of a run directory again.")
+      .example("barsim export runs/y --mcap", "runs/y/run.mcap, to open in Foxglove, PlotJuggler or ros2 bag.")
       .example(
           "barsim map scenarios/experiment.toml --x pitch_deg=-80:80:65 --y normal_force_ratio=-1.5:3:61 "
           "--out runs/map",
@@ -55,6 +60,7 @@ CommandRunner::CommandRunner()
   add_campaign();
   add_dds_config();
   add_plot();
+  add_export();
   add_animate();
   add_watch();
 }
@@ -115,7 +121,7 @@ void CommandRunner::add_sim() {
       .run_directory(sim_options_.out)
       .duration(sim_options_.duration)
       .seed(sim_options_.seed);
-  run_flags(sim_cmd, sim_options_.allow_unstable, sim_options_.quiet, sim_options_.no_plots);
+  run_flags(sim_cmd, sim_options_.allow_unstable, sim_options_.quiet, sim_options_.no_plots, sim_options_.mcap);
   add(sim_cmd, [this] { return sim(sim_options_); });
 }
 
@@ -123,7 +129,7 @@ void CommandRunner::add_run() {
   dds::CommandLine& run_cmd = app_.subcommand(
       "run", "Run plant, agents, supervisor and recorder as separate processes over DDS and write the run directory");
   run_cmd.node_options(run_options_.node).run_directory(run_options_.out);
-  run_flags(run_cmd, run_options_.allow_unstable, run_options_.quiet, run_options_.no_plots)
+  run_flags(run_cmd, run_options_.allow_unstable, run_options_.quiet, run_options_.no_plots, run_options_.mcap)
       .option("--external-agent", run_options_.external_agent,
               "Do not start the agent of this vehicle, 1 or 2: a bridge (docs/bridge.md) takes its place",
               Check::range(1, 2))
@@ -300,6 +306,19 @@ void CommandRunner::add_plot() {
   plot_cmd.option("directory", plot_options_.directory, "The run directory (from barsim sim or run)").required();
   quiet_flag(plot_cmd, plot_options_.quiet);
   add(plot_cmd, [this] { return plot(plot_options_); });
+}
+
+void CommandRunner::add_export() {
+  dds::CommandLine& export_cmd = app_.subcommand(
+      "export", "Write a run directory as an MCAP file for Foxglove, PlotJuggler and rosbag2 (docs/tools.md)");
+  export_cmd.option("directory", export_options_.directory, "The run directory (from barsim sim or run)")
+      .required()
+      .flag("--mcap", export_options_.mcap, "Write MCAP (ROS 2 messages in CDR, zstd chunks): the only format")
+      .option("--out", export_options_.out, "The file to write")
+      .argument("FILE")
+      .defaults_to("DIR/run.mcap");
+  quiet_flag(export_cmd, export_options_.quiet);
+  add(export_cmd, [this] { return export_run(export_options_); });
 }
 
 void CommandRunner::add_animate() {

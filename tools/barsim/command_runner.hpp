@@ -32,6 +32,7 @@ class CommandRunner {
   void add_campaign_directory_commands(dds::CommandLine& campaign_cmd);
   void add_dds_config();
   void add_plot();
+  void add_export();
   void add_animate();
   void add_watch();
   /// The subcommand and what it does when chosen.
@@ -57,6 +58,7 @@ class CommandRunner {
   CampaignMergeOptions campaign_merge_options_;
   HostsConfigOptions hosts_config_options_;
   PlotOptions plot_options_;
+  ExportOptions export_options_;
   AnimateOptions animate_options_;
   WatchOptions watch_options_;
 };

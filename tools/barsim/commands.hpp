@@ -45,6 +45,7 @@ struct SimOptions {
   bool allow_unstable = false;
   bool quiet = false;
   bool no_plots = false;
+  bool mcap = false;  ///< also OUT/run.mcap at the end (docs/tools.md)
 };
 int sim(const SimOptions& options);
 
@@ -66,6 +67,7 @@ struct RunOptions {
   bool rt = false;
   /// --poll-idle: every CPU kept busy at SCHED_IDLE while the run lasts (dds::IdlePoller).
   bool poll_idle = false;
+  bool mcap = false;  ///< also OUT/run.mcap at the end (docs/tools.md)
 };
 inline constexpr int kRtPriority = 80;
 int run(const RunOptions& options);
@@ -164,6 +166,20 @@ struct PlotOptions {
 int plot(const PlotOptions& options);
 /// After a successful run: the figures, or kExitFailure saying that plotting failed.
 int plot_after_run(const std::filesystem::path& directory, const std::string& command, bool quiet);
+
+struct ExportOptions {
+  std::filesystem::path directory;
+  bool mcap = false;          ///< the format; the only one, and required
+  std::filesystem::path out;  ///< empty: DIR/run.mcap
+  bool quiet = false;
+};
+/// barsim export DIR --mcap: the run as an MCAP file for Foxglove, PlotJuggler and rosbag2 (docs/tools.md).
+int export_run(const ExportOptions& options);
+/// After barsim sim or run, with --mcap: DIR/run.mcap of whatever the run
+/// directory holds (a failed or interrupted run too, to look into it).
+/// The run's exit status, or kExitFailure when a run that succeeded could
+/// not be exported.
+int export_after_run(const std::filesystem::path& directory, const std::string& command, bool quiet, int status);
 
 struct AnimateOptions {
   std::filesystem::path directory;

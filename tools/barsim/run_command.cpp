@@ -245,6 +245,11 @@ class RunLaunch {
       fmt::print(stderr, "barsim run: every process finished but {} has no summary.json\n", o_.out.string());
       status = kExitFailure;
     }
+    // A run that failed is exported too, when it left a run directory: its file shows how it ended.
+    if (o_.mcap && std::filesystem::exists(o_.out / "trajectory.csv") &&
+        std::filesystem::exists(o_.out / "scenario.toml")) {
+      status = export_after_run(o_.out, "run", o_.quiet, status);
+    }
     if (status == kExitOk && !o_.no_plots) status = plot_after_run(o_.out, "run", o_.quiet);
     return status;
   }

@@ -44,20 +44,22 @@ int sim(const SimOptions& options) {
                              : interrupted ? RunOutcome::interrupted()
                                            : RunOutcome::completed();
   const nlohmann::json summary = recorder.finish(outcome, extra);
+  int status = kExitOk;
   if (fault) {
     fmt::print(stderr, "barsim sim: stopped: {}; the run directory holds the steps up to then\n", fault->message);
-    return kExitFailure;
-  }
-  if (interrupted) {
+    status = kExitFailure;
+  } else if (interrupted) {
     fmt::print(stderr, "barsim sim: interrupted at step {}; the run directory holds the steps up to then\n", last_step);
-    return kExitInterrupted;
-  }
-  if (!options.quiet) {
+    status = kExitInterrupted;
+  } else if (!options.quiet) {
     fmt::print("barsim sim: {} steps of {} s ({} s simulated) in {:.3f} s wall; wrote {}\n", s.simulation.steps(),
                s.simulation.control_period, summary["t_final"].get<double>(), wall, options.out.string());
     fmt::print("{}", outcome_text(summary));
   }
-  return options.no_plots ? kExitOk : plot_after_run(options.out, "sim", options.quiet);
+  // A run that stopped early is exported too: its file shows how it ended.
+  if (options.mcap) status = export_after_run(options.out, "sim", options.quiet, status);
+  if (status != kExitOk || options.no_plots) return status;
+  return plot_after_run(options.out, "sim", options.quiet);
 }
 
 }  // namespace barsim::cli
