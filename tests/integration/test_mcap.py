@@ -21,9 +21,11 @@ READER_SOURCE = SOURCE_DIR / "tests" / "mcap_reader"
 READER_DIR = BIN_DIR.parent / "mcap_reader"  # npm ci's node_modules, in the build tree
 TOPICS = {"/barsim/trajectory": "barsim_msgs/msg/TrajectoryRow", "/bar/pose": "geometry_msgs/msg/PoseStamped",
           "/vehicle1/pose": "geometry_msgs/msg/PoseStamped", "/vehicle2/pose": "geometry_msgs/msg/PoseStamped",
+          "/bar/setpoint": "geometry_msgs/msg/PoseStamped", "/bar/error": "geometry_msgs/msg/Vector3Stamped",
           "/tf": "tf2_msgs/msg/TFMessage", "/scene": "visualization_msgs/msg/MarkerArray",
           "/barsim/events": "rcl_interfaces/msg/Log", "/rosout": "rcl_interfaces/msg/Log"}
-PER_ROW = ("/barsim/trajectory", "/bar/pose", "/vehicle1/pose", "/vehicle2/pose", "/tf", "/scene")
+PER_ROW = ("/barsim/trajectory", "/bar/pose", "/vehicle1/pose", "/vehicle2/pose", "/bar/setpoint", "/bar/error", "/tf",
+           "/scene")
 OPCODES = {"Schema": 3, "Channel": 4, "ChunkIndex": 8, "Statistics": 11, "MetadataIndex": 13}
 
 
@@ -135,6 +137,11 @@ class ExportTest(TempDirTestCase):
             r = [float(first[f"r{i}_{a}"]) for a in "xyz"]
             for got, want in zip(rotate(pose["orientation"], (0.0, 0.0, 1.0)), r):
                 self.assertAlmostEqual(got, want, places=12)  # the vehicle's z axis is its thrust direction
+        setpoint = channels["/bar/setpoint"]["first"]["pose"]
+        self.assertEqual(xyz(setpoint["position"]), [0.0, 0.0, 0.5])  # quick.toml's one setpoint, yaw 0
+        self.assertEqual(setpoint["orientation"], {"x": 0, "y": 0, "z": 0, "w": 1})
+        error = channels["/bar/error"]["first"]["vector"]
+        self.assertEqual(xyz(error), [float(first["p_x"]), float(first["p_y"]), float(first["p_z"]) - 0.5])
         tf = channels["/tf"]["first"]["transforms"]
         self.assertEqual([(t["header"]["frame_id"], t["child_frame_id"]) for t in tf],
                          [("world", "bar"), ("world", "vehicle1"), ("world", "vehicle2")])

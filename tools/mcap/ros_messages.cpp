@@ -97,6 +97,12 @@ std::string pose_stamped_schema() {
                                                                       {"geometry_msgs/Quaternion", kQuaternionText}});
 }
 
+std::string vector3_stamped_schema() {
+  return schema("std_msgs/Header header\ngeometry_msgs/Vector3 vector\n", {{"std_msgs/Header", kHeaderText},
+                                                                           {"builtin_interfaces/Time", kTimeText},
+                                                                           {"geometry_msgs/Vector3", kVector3Text}});
+}
+
 std::string tf_message_schema() {
   return schema("geometry_msgs/TransformStamped[] transforms\n",
                 {{"geometry_msgs/TransformStamped",
@@ -168,6 +174,12 @@ void encode_pose_stamped(CdrWriter& out, Timestamp stamp, std::string_view frame
   out.begin();
   header(out, stamp, frame_id);
   pose(out, p);
+}
+
+void encode_vector3_stamped(CdrWriter& out, Timestamp stamp, std::string_view frame_id, const Eigen::Vector3d& v) {
+  out.begin();
+  header(out, stamp, frame_id);
+  vector3(out, v);
 }
 
 void encode_tf_message(CdrWriter& out, Timestamp stamp, std::string_view parent_frame_id,

@@ -52,6 +52,7 @@ enum class LogLevel : std::uint8_t { kDebug = 10, kInfo = 20, kWarn = 30, kError
 
 /// The schemas, by full name (e.g. "geometry_msgs/msg/PoseStamped").
 std::string pose_stamped_schema();
+std::string vector3_stamped_schema();
 std::string tf_message_schema();
 std::string marker_array_schema();
 std::string log_schema();
@@ -64,6 +65,7 @@ std::string trajectory_field_name(std::string_view column);
 
 /// Each message as CDR into out (begun anew), stamped `stamp` [ns since the run's start].
 void encode_pose_stamped(CdrWriter& out, Timestamp stamp, std::string_view frame_id, const Pose& pose);
+void encode_vector3_stamped(CdrWriter& out, Timestamp stamp, std::string_view frame_id, const Eigen::Vector3d& v);
 void encode_tf_message(CdrWriter& out, Timestamp stamp, std::string_view parent_frame_id,
                        std::span<const Transform> transforms);
 void encode_marker_array(CdrWriter& out, Timestamp stamp, std::string_view frame_id, std::span<const Marker> markers);

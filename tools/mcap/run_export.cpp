@@ -58,22 +58,30 @@ LogLevel event_level(std::string_view kind) {
 
 /// The channels of the file, by topic.
 struct Channels {
-  std::uint16_t trajectory, bar, vehicle1, vehicle2, tf, scene, events, rosout;
+  std::uint16_t trajectory, bar, vehicle1, vehicle2, setpoint, error, tf, scene, events, rosout;
 };
 
 Channels add_channels(McapWriter& w, const TrajectoryTable& table) {
   const auto ros = [&w](std::string_view type, const std::string& text) { return w.add_schema(type, "ros2msg", text); };
   const std::uint16_t row = ros("barsim_msgs/msg/TrajectoryRow", trajectory_row_schema(table.columns()));
   const std::uint16_t pose = ros("geometry_msgs/msg/PoseStamped", pose_stamped_schema());
+  const std::uint16_t vector = ros("geometry_msgs/msg/Vector3Stamped", vector3_stamped_schema());
   const std::uint16_t tf = ros("tf2_msgs/msg/TFMessage", tf_message_schema());
   const std::uint16_t markers = ros("visualization_msgs/msg/MarkerArray", marker_array_schema());
   const std::uint16_t log = ros("rcl_interfaces/msg/Log", log_schema());
   const auto channel = [&w](std::uint16_t schema, std::string_view topic) {
     return w.add_channel(schema, topic, "cdr");
   };
-  return Channels{channel(row, "/barsim/trajectory"), channel(pose, "/bar/pose"), channel(pose, "/vehicle1/pose"),
-                  channel(pose, "/vehicle2/pose"),    channel(tf, "/tf"),         channel(markers, "/scene"),
-                  channel(log, "/barsim/events"),     channel(log, "/rosout")};
+  return Channels{channel(row, "/barsim/trajectory"),
+                  channel(pose, "/bar/pose"),
+                  channel(pose, "/vehicle1/pose"),
+                  channel(pose, "/vehicle2/pose"),
+                  channel(pose, "/bar/setpoint"),
+                  channel(vector, "/bar/error"),
+                  channel(tf, "/tf"),
+                  channel(markers, "/scene"),
+                  channel(log, "/barsim/events"),
+                  channel(log, "/rosout")};
 }
 
 struct Event {
@@ -140,6 +148,10 @@ void write_rows(McapWriter& w, const Channels& c, const Scenario& scenario, cons
       encode_pose_stamped(cdr, stamp, "world", frames[f].pose);
       publish(std::array{c.bar, c.vehicle1, c.vehicle2}[f], stamp);
     }
+    encode_pose_stamped(cdr, stamp, "world", scene.setpoint(row));
+    publish(c.setpoint, stamp);
+    encode_vector3_stamped(cdr, stamp, "world", scene.position_error(row));
+    publish(c.error, stamp);
     encode_tf_message(cdr, stamp, "world", frames);
     publish(c.tf, stamp);
     encode_marker_array(cdr, stamp, "world", scene.markers(row));

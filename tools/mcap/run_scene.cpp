@@ -59,6 +59,16 @@ const SetpointEvent& RunScene::setpoint_at(double t) const {
   return after == s.begin() ? s.front() : *(after - 1);
 }
 
+Pose RunScene::setpoint(std::span<const double> row) const {
+  const PoseSetpoint& target = setpoint_at(row[t_]).setpoint;
+  return {target.p_W,
+          Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), bar_direction(target.yaw, target.pitch))};
+}
+
+Eigen::Vector3d RunScene::position_error(std::span<const double> row) const {
+  return vector(row, p_) - setpoint_at(row[t_]).setpoint.p_W;
+}
+
 std::span<const Marker> RunScene::markers(std::span<const double> row) {
   const Model& model = scenario_.model;
   const Eigen::Vector3d p = vector(row, p_), n = vector(row, n_);

@@ -28,6 +28,10 @@ class RunScene {
   /// Vehicle i's (0 or 1) pose: at p_i, its z axis along its thrust
   /// direction r_i (the rotation taking e3 to r_i by the smallest angle).
   Pose vehicle(std::span<const double> row, int i) const;
+  /// The setpoint in force at the row's time: at p*, its x axis along n*.
+  Pose setpoint(std::span<const double> row) const;
+  /// The bar's position error p - p* [m], world frame.
+  Eigen::Vector3d position_error(std::span<const double> row) const;
   /// The row's markers, in the world frame; valid until the next call.
   std::span<const Marker> markers(std::span<const double> row);
 
