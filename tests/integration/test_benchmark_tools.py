@@ -49,5 +49,15 @@ class CampaignBenchmarkTest(unittest.TestCase):
         self.assertEqual(figures["per_core_target_met"], per_core >= 50)
 
 
+class McapBenchmarkTest(unittest.TestCase):
+    def test_it_reports_the_export_time_and_the_sizes(self):
+        result = run([sys.executable, str(SOURCE_DIR / "bench" / "mcap_benchmark.py"), "--bin", str(BIN_DIR),
+                      "--rounds", "2"], timeout=300)
+        self.assertEqual(result.returncode, 0, result)
+        self.assertRegex(result.stdout, r"wrote .*run\.mcap \(13001 rows, \d+ messages")
+        self.assertRegex(result.stdout, r"export: best \d+\.\d{3} s, median \d+\.\d{3} s over 2 rounds")
+        self.assertRegex(result.stdout, r"size: run\.mcap \d+\.\d\d MB, trajectory\.csv 11\.\d\d MB, ratio \d+\.\d{3}")
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -44,13 +44,13 @@ CommandRunner::CommandRunner()
       .example("barsim run scenarios/experiment.toml --out runs/y",
                "Fly it as separate processes over DDS: plant, agents, supervisor and recorder.")
       .example("barsim plot runs/y", "Draw the figures of a run directory again.")
-      .example("barsim export runs/y --mcap", "runs/y/run.mcap, to open in Foxglove, PlotJuggler or ros2 bag.")
       .example(
           "barsim map scenarios/experiment.toml --x pitch_deg=-80:80:65 --y normal_force_ratio=-1.5:3:61 "
           "--out runs/map",
           "A stability map over the setpoint's pitch and normal force.")
       .example("barsim campaign campaign.toml --out runs/campaign --jobs 2",
-               "A Monte Carlo campaign over the keys that campaign.toml varies.");
+               "A Monte Carlo campaign over the keys that campaign.toml varies.")
+      .example("barsim export runs/y --mcap", "runs/y/run.mcap, to open in Foxglove, PlotJuggler or ros2 bag.");
   add_analyze();
   add_new();
   add_sim();
