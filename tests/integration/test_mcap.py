@@ -10,6 +10,7 @@ import csv
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import unittest
@@ -87,7 +88,11 @@ class ExportTest(TempDirTestCase):
 
     def test_the_file_is_indexed_compressed_and_every_message_decodes(self):
         out = self.sim()
-        self.assertRegex(self.export(out).stdout, r"wrote .*run\.mcap \(801 rows, \d+ messages in \d+ chunks")
+        said = re.search(r"wrote .*run\.mcap \(801 rows, \d+ messages in \d+ (zstd|uncompressed) chunks",
+                         self.export(out).stdout)
+        self.assertIsNotNone(said)
+        # zstd whenever the build has it (CMake says so when it has not: "libzstd not found").
+        compression = "" if said.group(1) == "uncompressed" else said.group(1)
         found = read_mcap(self, out / "run.mcap")
         self.assertEqual(found["header"]["profile"], "ros2")
         self.assertTrue(found["stream"]["done"], found["stream"])
@@ -99,9 +104,12 @@ class ExportTest(TempDirTestCase):
         self.assertTrue(set(OPCODES.values()) <= set(found["summary_offsets"]), found["summary_offsets"])
         self.assertNotEqual(found["data_section_crc"], 0)
         self.assertEqual(found["data_section_crc"], found["data_section_crc_recomputed"])
-        self.assertEqual({c["compression"] for c in found["chunks"]}, {"zstd"})
+        self.assertEqual({c["compression"] for c in found["chunks"]}, {compression})
         for chunk in found["chunks"]:
-            self.assertLess(int(chunk["compressed"]), int(chunk["uncompressed"]), chunk)
+            if compression:
+                self.assertLess(int(chunk["compressed"]), int(chunk["uncompressed"]), chunk)
+            else:
+                self.assertEqual(chunk["compressed"], chunk["uncompressed"], chunk)
         self.assertEqual({name: s["encoding"] for name, s in found["schemas"].items()},
                          dict.fromkeys(TOPICS.values(), "ros2msg"))
         self.assertEqual({t: (c["schema"], c["message_encoding"]) for t, c in found["channels"].items()},
@@ -224,6 +232,22 @@ class ExportTest(TempDirTestCase):
         self.assertEqual((self.tmp / "other.mcap").read_bytes(), (out / "run.mcap").read_bytes())
         found = read_mcap(self, self.tmp / "other.mcap")
         self.assertEqual(found["channels"]["/bar/pose"]["count"], 101)
+
+    def test_a_run_that_stopped_keeps_its_exit_status_and_is_exported(self):
+        # With rigid cables the throw of slack-recovery stops barsim sim on a fault (test_slack_cables).
+        scenario = self.write_scenario("rigid.toml", (SCENARIOS / "slack-recovery.toml").read_text().replace(
+            'model = "hybrid"', 'model = "rigid"'))
+        out = self.tmp / "rigid"
+        result = run([binary("barsim"), "sim", str(scenario), "--out", str(out), "--quiet", "--no-plots", "--mcap",
+                      "--duration", "6"])
+        self.assertEqual(result.returncode, 1, result)
+        self.assertIn("barsim sim: stopped:", result.stderr)
+        found = read_mcap(self, out / "run.mcap")
+        self.assertEqual(found["channels"]["/bar/pose"]["count"], len(csv_rows(out / "trajectory.csv")))
+        faults = [e for e in found["channels"]["/barsim/events"]["decoded"] if e["message"]["level"] == 40]
+        self.assertEqual(len(faults), 1, found["channels"]["/barsim/events"]["decoded"])
+        self.assertIn("went slack in the step to t = 3.010 s", faults[0]["message"]["msg"])
+        self.assertIn('"status": "stopped"', found["metadata"]["summary"]["summary.json"])
 
     def test_bad_input_fails_clearly(self):
         result = run([binary("barsim"), "export", str(self.tmp / "nowhere"), "--mcap"])

@@ -20,8 +20,9 @@ void write_mcap(const ExportOptions& o, const std::string& command) {
   for (const std::string& w : report.warnings) fmt::print(stderr, "barsim {}: warning: {}\n", command, w);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!o.quiet) {
-    fmt::print("barsim {}: wrote {} ({} rows, {} messages in {} chunks, {:.1f} MB) in {:.3f} s\n", command,
+    fmt::print("barsim {}: wrote {} ({} rows, {} messages in {} {} chunks, {:.1f} MB) in {:.3f} s\n", command,
                report.file.string(), report.rows, report.messages, report.chunks,
+               report.compression.empty() ? "uncompressed" : report.compression,
                static_cast<double>(std::filesystem::file_size(report.file)) / 1e6, wall);
   }
 }

@@ -6,7 +6,9 @@
 
 #include <fmt/format.h>
 #include <zlib.h>
+#if BARSIM_MCAP_ZSTD
 #include <zstd.h>
+#endif
 
 #include <algorithm>
 #include <cerrno>
@@ -76,6 +78,10 @@ std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size, std::uint32_t
 }
 
 }  // namespace
+
+Compression best_compression() { return BARSIM_MCAP_ZSTD ? Compression::kZstd : Compression::kNone; }
+
+std::string_view compression_name(Compression compression) { return compression == Compression::kZstd ? "zstd" : ""; }
 
 McapWriter::McapWriter(const std::filesystem::path& path, Options options)
     : path_(path),
@@ -166,19 +172,8 @@ void McapWriter::add_metadata(std::string name, Metadata metadata) {
 void McapWriter::flush_chunk() {
   if (chunk_message_index_.empty()) return;
   const std::uint32_t uncompressed_crc = crc32_of(chunk_.data(), chunk_.size());
-  std::string_view compression;
-  const Bytes* records = &chunk_;
-  if (options_.compression == Compression::kZstd) {
-    compressed_.resize(ZSTD_compressBound(chunk_.size()));
-    const std::size_t size =
-        ZSTD_compress(compressed_.data(), compressed_.size(), chunk_.data(), chunk_.size(), options_.zstd_level);
-    if (ZSTD_isError(size) != 0) {
-      throw std::runtime_error(fmt::format("{}: zstd failed on a chunk: {}", path_.string(), ZSTD_getErrorName(size)));
-    }
-    compressed_.resize(size);
-    compression = "zstd";
-    records = &compressed_;
-  }
+  const std::string_view compression = compression_name(options_.compression);
+  const Bytes* records = &compressed_records();
   Bytes head;
   put<std::uint64_t>(head, chunk_start_);
   put<std::uint64_t>(head, chunk_end_);
@@ -222,6 +217,22 @@ void McapWriter::flush_chunk() {
   chunk_indexes_.push_back(std::move(chunk_index));
   chunk_.clear();
   chunk_message_index_.clear();
+}
+
+const std::vector<std::uint8_t>& McapWriter::compressed_records() {
+#if BARSIM_MCAP_ZSTD
+  if (options_.compression == Compression::kZstd) {
+    compressed_.resize(ZSTD_compressBound(chunk_.size()));
+    const std::size_t size =
+        ZSTD_compress(compressed_.data(), compressed_.size(), chunk_.data(), chunk_.size(), options_.zstd_level);
+    if (ZSTD_isError(size) != 0) {
+      throw std::runtime_error(fmt::format("{}: zstd failed on a chunk: {}", path_.string(), ZSTD_getErrorName(size)));
+    }
+    compressed_.resize(size);
+    return compressed_;
+  }
+#endif
+  return chunk_;
 }
 
 void McapWriter::close() {

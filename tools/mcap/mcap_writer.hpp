@@ -1,6 +1,6 @@
 // A writer of MCAP files (https://mcap.dev/spec, major version 0): the
 // leading magic, the Header, Schema and Channel records, the messages in
-// chunks (zstd-compressed, or not) each followed by its Message Index
+// chunks (zstd-compressed when the build has zstd, else not) each followed by its Message Index
 // records, Metadata records, Data End, a summary section (Schema, Channel,
 // Statistics, Chunk Index and Metadata Index records, grouped by opcode),
 // its Summary Offset records, the Footer and the trailing magic. Every CRC
@@ -21,6 +21,10 @@
 namespace barsim::mcap {
 
 enum class Compression { kNone, kZstd };
+/// kZstd when the build has zstd (Debian: libzstd-dev), else kNone.
+Compression best_compression();
+/// The Chunk record's name of it: "zstd", or "" (uncompressed).
+std::string_view compression_name(Compression compression);
 
 /// Nanoseconds since an epoch the file's user understands (here: the run's start).
 using Timestamp = std::uint64_t;
@@ -31,13 +35,14 @@ class McapWriter {
   struct Options {
     std::string profile;  ///< e.g. "ros2" (the well-known profile of ROS 2 files)
     std::string library;  ///< the writer's name and version, for people debugging a file
-    Compression compression = Compression::kZstd;
+    Compression compression = best_compression();
     std::size_t chunk_size = std::size_t{1} << 20;  ///< [bytes] of uncompressed records before a chunk is written
     int zstd_level = 6;
   };
 
   /// Creates (truncates) the file and writes the magic and the Header;
-  /// throws std::runtime_error naming the file when it cannot.
+  /// throws std::runtime_error naming the file when it cannot, and
+  /// std::invalid_argument for zstd in a build without it.
   McapWriter(const std::filesystem::path& path, Options options);
   ~McapWriter();
   McapWriter(const McapWriter&) = delete;
@@ -66,6 +71,8 @@ class McapWriter {
     std::vector<std::pair<Timestamp, std::uint64_t>> entries;  ///< log time, offset in the chunk's records
   };
   void flush_chunk();
+  /// The chunk's records as the file holds them: compressed_, or chunk_ itself.
+  const std::vector<std::uint8_t>& compressed_records();
   void write_data(const std::uint8_t* data, std::size_t size);
   void write_record(std::uint8_t opcode, const std::vector<std::uint8_t>& content);
   void write_summary();

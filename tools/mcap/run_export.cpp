@@ -184,16 +184,15 @@ void write_logs(McapWriter& w, std::uint16_t channel, const fs::path& logs) {
 
 }  // namespace
 
-ExportReport export_run(const fs::path& directory, const fs::path& out, const std::string& library,
-                        Compression compression) {
+ExportReport export_run(const fs::path& directory, const fs::path& out, const std::string& library) {
   if (!fs::is_directory(directory)) {
     throw std::runtime_error(
         fmt::format("{}: expected a run directory (from barsim sim or run), found none", directory.string()));
   }
-  ExportReport report{out, 0, 0, 0, {}};
+  ExportReport report{out, 0, 0, 0, std::string(compression_name(best_compression())), {}};
   const TrajectoryTable table = TrajectoryTable::read(directory / "trajectory.csv", report.warnings);
   const Scenario scenario = load_scenario(directory / "scenario.toml");
-  McapWriter w(out, McapWriter::Options{"ros2", library, compression});
+  McapWriter w(out, McapWriter::Options{"ros2", library, best_compression()});
   const Channels channels = add_channels(w, table);
   write_logs(w, channels.rosout, directory / "logs");
   write_rows(w, channels, scenario, table, read_events(directory / "events.csv"));

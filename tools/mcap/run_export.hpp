@@ -19,14 +19,16 @@ struct ExportReport {
   std::size_t rows = 0;
   std::uint64_t messages = 0;
   std::uint64_t chunks = 0;
+  std::string compression;            ///< of the chunks: "zstd", or "" (uncompressed)
   std::vector<std::string> warnings;  ///< e.g. a last row cut short, left out
 };
 
 /// Writes `out` from the run directory (trajectory.csv and scenario.toml
 /// required; events.csv, summary.json and logs/ when there); `library`
-/// names the writer in the file's header. Throws std::runtime_error (or a
+/// names the writer in the file's header. Its chunks are compressed with
+/// best_compression(). Throws std::runtime_error (or a
 /// ScenarioError) naming the file and what was wrong.
 ExportReport export_run(const std::filesystem::path& directory, const std::filesystem::path& out,
-                        const std::string& library, Compression compression = Compression::kZstd);
+                        const std::string& library);
 
 }  // namespace barsim::mcap

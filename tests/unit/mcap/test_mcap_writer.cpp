@@ -63,7 +63,8 @@ TEST_P(McapWriterTest, TheFooterLeadsToTheSummaryAndEveryCrcHolds) {
   std::filesystem::remove(path);
 }
 
-INSTANTIATE_TEST_SUITE_P(Compressions, McapWriterTest, ::testing::Values(Compression::kNone, Compression::kZstd));
+// zstd when the build has it (else kNone twice).
+INSTANTIATE_TEST_SUITE_P(Compressions, McapWriterTest, ::testing::Values(Compression::kNone, best_compression()));
 
 }  // namespace
 }  // namespace barsim::mcap
