@@ -165,6 +165,15 @@ class ExportTest(TempDirTestCase):
             self.assertEqual({k: v for k, v in decoded.items() if k != "stamp"},
                              {name.lower(): float(value) for name, value in row.items()})
 
+    def test_a_scenario_with_sensing_has_its_measured_columns_as_fields(self):
+        out = self.sim(SCENARIOS / "experiment-realistic.toml", "--duration", "2")
+        self.export(out)
+        row = csv_rows(out / "trajectory.csv")[-1]
+        self.assertIn("meas2_wz", row)
+        decoded = read_mcap(self, out / "run.mcap")["channels"]["/barsim/trajectory"]["last"]
+        self.assertEqual({k: v for k, v in decoded.items() if k != "stamp"},
+                         {name.lower(): float(value) for name, value in row.items()})
+
     def test_the_scene_draws_the_bar_vehicles_cables_and_setpoint(self):
         out = self.sim()
         self.export(out)
