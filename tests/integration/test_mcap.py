@@ -272,11 +272,20 @@ class ExportTest(TempDirTestCase):
         self.assertIn("trajectory.csv:102: the last row is cut short; left out", result.stderr)
         self.assertIn("(100 rows", result.stdout)
         lines = text.splitlines()
+        (out / "run.mcap").unlink()
         (out / "trajectory.csv").write_text("\n".join(lines[:5] + ["0.05,abc" + lines[5][lines[5].index(",", 5):]]
                                                       + lines[6:]) + "\n")
         result = run([binary("barsim"), "export", str(out), "--mcap"])
         self.assertEqual(result.returncode, 2, result)
         self.assertIn("trajectory.csv:6: expected 55 numbers separated by commas", result.stderr)
+        (out / "trajectory.csv").write_text(text)
+        events = (out / "events.csv").read_text().splitlines()
+        (out / "events.csv").write_text("\n".join(events[:2] + ["x" + events[2][events[2].index(","):]]) + "\n")
+        result = run([binary("barsim"), "export", str(out), "--mcap"])
+        self.assertEqual(result.returncode, 2, result)
+        self.assertIn("events.csv:3: expected a time in seconds, found 'x'", result.stderr)
+        self.assertEqual(sorted(p.name for p in out.iterdir()), ["events.csv", "scenario.toml", "summary.json",
+                                                                 "trajectory.csv"])  # no file, whole or partial
 
 
 class RunMcapTest(ProcessTestCase):

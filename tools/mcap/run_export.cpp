@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -113,7 +114,13 @@ std::vector<Event> read_events(const fs::path& path) {
     }
     const std::string text = f[sequence].empty() ? fmt::format("{}: {}", f[kind], f[label])
                                                  : fmt::format("{} {}: {}", f[kind], f[sequence], f[label]);
-    events.push_back(Event{nanoseconds(std::stod(f[time])), event_level(f[kind]), f[by], text});
+    double t_s = 0.0;
+    const auto [end, error] = std::from_chars(f[time].data(), f[time].data() + f[time].size(), t_s);
+    if (error != std::errc() || end != f[time].data() + f[time].size()) {
+      throw std::runtime_error(
+          fmt::format("{}:{}: expected a time in seconds, found '{}'", path.string(), number, f[time]));
+    }
+    events.push_back(Event{nanoseconds(t_s), event_level(f[kind]), f[by], text});
   }
   std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.stamp < b.stamp; });
   return events;
@@ -190,20 +197,32 @@ ExportReport export_run(const fs::path& directory, const fs::path& out, const st
         fmt::format("{}: expected a run directory (from barsim sim or run), found none", directory.string()));
   }
   ExportReport report{out, 0, 0, 0, std::string(compression_name(best_compression())), {}};
+  // Everything is read before anything is written: a run directory that
+  // cannot be read leaves no file.
   const TrajectoryTable table = TrajectoryTable::read(directory / "trajectory.csv", report.warnings);
   const Scenario scenario = load_scenario(directory / "scenario.toml");
-  McapWriter w(out, McapWriter::Options{"ros2", library, best_compression()});
-  const Channels channels = add_channels(w, table);
-  write_logs(w, channels.rosout, directory / "logs");
-  write_rows(w, channels, scenario, table, read_events(directory / "events.csv"));
-  w.add_metadata("scenario", {{"scenario.toml", file_text(directory / "scenario.toml")}});
-  if (fs::exists(directory / "summary.json")) {
-    w.add_metadata("summary", {{"summary.json", file_text(directory / "summary.json")}});
+  const std::vector<Event> events = read_events(directory / "events.csv");
+  Metadata summary;
+  if (fs::exists(directory / "summary.json")) summary["summary.json"] = file_text(directory / "summary.json");
+  // Written beside `out` and renamed when whole: a reader never sees half a file.
+  const fs::path partial = out.string() + ".partial";
+  try {
+    McapWriter w(partial, McapWriter::Options{"ros2", library, best_compression()});
+    const Channels channels = add_channels(w, table);
+    write_logs(w, channels.rosout, directory / "logs");
+    write_rows(w, channels, scenario, table, events);
+    w.add_metadata("scenario", {{"scenario.toml", file_text(directory / "scenario.toml")}});
+    if (!summary.empty()) w.add_metadata("summary", std::move(summary));
+    w.close();
+    report.messages = w.message_count();
+    report.chunks = w.chunk_count();
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(partial, ignored);
+    throw;
   }
-  w.close();
+  fs::rename(partial, out);
   report.rows = table.rows();
-  report.messages = w.message_count();
-  report.chunks = w.chunk_count();
   return report;
 }
 
