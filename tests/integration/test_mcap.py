@@ -43,10 +43,12 @@ def reader_or_skip(test):
     return READER_DIR
 
 
-def read_mcap(test, path, scene_times=()):
-    """What check_mcap.js found in the file (it fails on any record or message it cannot read)."""
+def read_mcap(test, path, scene_times=(), seek=None):
+    """What check_mcap.js found in the file (it fails on any record or message it cannot read); seek: the
+    (start, end) [ns] of /bar/pose messages to read through the index."""
     env = dict(os.environ, NODE_PATH=str(reader_or_skip(test) / "node_modules"))
-    result = run(["node", str(READER_SOURCE / "check_mcap.js"), str(path), ",".join(map(str, scene_times))],
+    window = f"{seek[0]}:{seek[1]}" if seek else ""
+    result = run(["node", str(READER_SOURCE / "check_mcap.js"), str(path), ",".join(map(str, scene_times)), window],
                  timeout=300, env=env)
     test.assertEqual(result.returncode, 0, result)
     return json.loads(result.stdout)
@@ -154,6 +156,18 @@ class ExportTest(TempDirTestCase):
         self.assertEqual([(t["header"]["frame_id"], t["child_frame_id"]) for t in tf],
                          [("world", "bar"), ("world", "vehicle1"), ("world", "vehicle2")])
         self.assertEqual(xyz(tf[0]["transform"]["translation"]), [float(first[f"p_{a}"]) for a in "xyz"])
+
+    def test_a_reader_seeks_through_the_index(self):
+        out = self.sim(SCENARIOS / "experiment.toml", "--duration", "60")
+        self.export(out)
+        start, end = nanoseconds(30.0), nanoseconds(31.0)
+        found = read_mcap(self, out / "run.mcap", seek=(start, end))
+        wanted = [str(nanoseconds(r["t"])) for r in csv_rows(out / "trajectory.csv")
+                  if start <= nanoseconds(r["t"]) <= end]
+        self.assertEqual(len(wanted), 101)
+        self.assertEqual(found["seek"]["log_times"], wanted)
+        # One second of sixty: the chunks around it, not the file.
+        self.assertLess(found["seek"]["bytes_read"], found["seek"]["file_size"] / 10, found["seek"])
 
     def test_every_trajectory_column_is_a_field_of_the_row_message(self):
         out = self.sim()

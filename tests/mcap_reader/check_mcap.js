@@ -5,7 +5,8 @@
 // @foxglove/rosmsg parses each schema and @foxglove/rosmsg2-serialization
 // decodes every message with it; fzstd decompresses the zstd chunks; node's
 // own zlib.crc32 checks the data section's CRC.
-// Usage: node check_mcap.js FILE.mcap [T1,T2,...]: also the /scene messages logged at those times [ns].
+// Usage: node check_mcap.js FILE.mcap [T1,T2,...] [START:END]: also the /scene messages logged at those
+// times [ns], and the /bar/pose messages of [START, END] [ns] read through the index, with the bytes read.
 "use strict";
 const fs = require("fs");
 const zlib = require("zlib");
@@ -31,9 +32,13 @@ function streamRecords(bytes) {
 
 async function main() {
   const bytes = new Uint8Array(fs.readFileSync(process.argv[2]));
+  let bytesRead = 0;
   const readable = {
     size: async () => BigInt(bytes.length),
-    read: async (offset, length) => bytes.subarray(Number(offset), Number(offset + length)),
+    read: async (offset, length) => {
+      bytesRead += Number(length);
+      return bytes.subarray(Number(offset), Number(offset + length));
+    },
   };
   const reader = await McapIndexedReader.Initialize({ readable, decompressHandlers });
   const out = {
@@ -81,6 +86,15 @@ async function main() {
     }
   }
   out.messages_in_time_order = ordered;
+  if (process.argv[4]) {  // a seek: only the chunks of [start, end] are read
+    const [start, end] = process.argv[4].split(":").map(BigInt);
+    bytesRead = 0;
+    const times = [];
+    for await (const m of reader.readMessages({ topics: ["/bar/pose"], startTime: start, endTime: end })) {
+      times.push(m.logTime.toString());
+    }
+    out.seek = { log_times: times, bytes_read: bytesRead, file_size: bytes.length };
+  }
   for await (const record of reader.readMetadata()) out.metadata[record.name] = Object.fromEntries(record.metadata);
   process.stdout.write(JSON.stringify(out));
 }
