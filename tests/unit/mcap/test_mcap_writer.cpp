@@ -29,12 +29,11 @@ std::uint32_t crc(const std::vector<std::uint8_t>& bytes, std::size_t from, std:
   return static_cast<std::uint32_t>(crc32(0, bytes.data() + from, static_cast<uInt>(to - from)));
 }
 
-class McapWriterTest : public ::testing::TestWithParam<Compression> {};
-
-TEST_P(McapWriterTest, TheFooterLeadsToTheSummaryAndEveryCrcHolds) {
+/// A small file of 20 messages in chunks of 64 bytes: its footer, summary and CRCs.
+void check_the_frame(Compression compression) {
   const auto path = std::filesystem::temp_directory_path() / "barsim_test_mcap_writer.mcap";
   {
-    McapWriter w(path, McapWriter::Options{"ros2", "test", GetParam(), 64});
+    McapWriter w(path, McapWriter::Options{"ros2", "test", compression, 64});
     const std::uint16_t schema = w.add_schema("pkg/msg/T", "ros2msg", "float64 x\n");
     const std::uint16_t channel = w.add_channel(schema, "/x", "cdr");
     const std::uint8_t data[] = {0, 1, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8};
@@ -63,8 +62,12 @@ TEST_P(McapWriterTest, TheFooterLeadsToTheSummaryAndEveryCrcHolds) {
   std::filesystem::remove(path);
 }
 
-// zstd when the build has it (else kNone twice).
-INSTANTIATE_TEST_SUITE_P(Compressions, McapWriterTest, ::testing::Values(Compression::kNone, best_compression()));
+TEST(McapWriter, AnUncompressedFileHasItsFrameAndCrcs) { check_the_frame(Compression::kNone); }
+
+TEST(McapWriter, AZstdFileHasItsFrameAndCrcs) {
+  if (best_compression() != Compression::kZstd) GTEST_SKIP() << "this build has no zstd (libzstd-dev)";
+  check_the_frame(Compression::kZstd);
+}
 
 }  // namespace
 }  // namespace barsim::mcap
