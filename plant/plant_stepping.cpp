@@ -214,7 +214,7 @@ void PlantLogic::publish_state(std::int64_t k) {
 void PlantLogic::publish_progress(std::int64_t k) {
   if (k == progress_reported_) return;
   progress_reported_ = k;
-  transport_.publish_progress(dds::Progress{k, static_cast<double>(k) * h_});
+  transport_.publish_progress(dds::Progress{k, static_cast<double>(k) * h_, recorder_.incarnation()});
 }
 
 void PlantLogic::publish(const dds::PlantSample& sample) {

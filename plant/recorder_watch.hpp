@@ -38,6 +38,8 @@ class RecorderWatch {
   /// A recorder takes part (the run info says so).
   void set_recording(bool recording) { recording_ = recording; }
   bool recording() const { return recording_; }
+  /// The incarnation of the recorder that takes part; 0 before one is heard.
+  std::uint32_t incarnation() const { return incarnation_.value_or(0); }
   /// Its confirmation; false if it came from another recorder than the run's.
   bool on_recorded(const dds::Recorded& m);
   /// Notices the recorder going away and coming back (then hands the kept

@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "runtime/protocol/cable_check.hpp"
+#include "runtime/protocol/lifecycle.hpp"
+#include "runtime/protocol/run_lobby.hpp"
 #include "runtime/protocol/vehicle_description.hpp"
 #include "runtime/protocol/watchdog.hpp"
 
@@ -53,6 +55,15 @@ void RecorderLogic::on_vehicle(const dds::VehicleDescription& m) {
   if (m.vehicle_id < 1 || m.vehicle_id > kVehicles) return;
   const auto index = static_cast<size_t>(m.vehicle_id - 1);
   laws_[index] = dds::law_of(m, scenario_->control.vehicles[index]);
+}
+
+void RecorderLogic::check_the_place() const {
+  if (plant_records_to_ == 0 || plant_records_to_ == facts_.incarnation) return;
+  throw dds::PlaceTaken(
+      dds::taken_message(kRecorder, facts_.run_id, facts_.domain,
+                         {dds::Claim::Outcome::kTaken,
+                          fmt::format("its plant records to another recorder (incarnation {})", plant_records_to_),
+                          "a run has one recorder: give this process another --run-id"}));
 }
 
 void RecorderLogic::start(const std::filesystem::path& out) {

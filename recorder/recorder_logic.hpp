@@ -45,6 +45,8 @@ class RecorderTransport {
 struct RunFacts {
   std::string run_id;
   dds::ClockMode clock = dds::ClockMode::kLockstep;
+  int domain = 0;
+  std::uint32_t incarnation = 0;  ///< this recorder's
 };
 
 class RecorderLogic {
@@ -59,6 +61,13 @@ class RecorderLogic {
   void on_incident(const dds::Incident& m);
   void on_report(const dds::EventReport& m);
   void on_vehicle(const dds::VehicleDescription& m);
+  /// barsim/progress: which recorder the plant records to.
+  void on_progress(const dds::Progress& m) { plant_records_to_ = m.recorder; }
+  /// Throws dds::PlaceTaken if the plant records to another recorder:
+  /// discovery has no order, so this one's claim may have found the place
+  /// free before it heard the recorder holding it (run_lobby.hpp). Before
+  /// anything is written as the run's outcome.
+  void check_the_place() const;
 
   /// Opens the run directory: the run's pace is measured from now on.
   void start(const std::filesystem::path& out);
@@ -124,6 +133,7 @@ class RecorderLogic {
   std::uint32_t rejected_commands_ = 0;
   std::vector<dds::StepRange> lost_states_;  ///< reported by the plant
   std::vector<dds::StepRange> missing_;      ///< rows that will never be written
+  std::uint32_t plant_records_to_ = 0;       ///< the recorder the plant's progress names; 0: none yet
   std::int64_t next_ = 0;                    ///< rows 0 .. next_-1 are written or missing
   std::int64_t confirmed_ = -1;              ///< the rows last confirmed to the plant
   std::int64_t flushed_ = 0;                 ///< the rows last pushed to the file

@@ -17,7 +17,7 @@ RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals
       out_(std::move(out)),
       node_(options, signals, dds::Role::kRecorder, 0, "recorder"),
       recorded_(node_.participant(), dds::kRecordedTopic),
-      logic_(scenario_, RunFacts{node_.run_id(), options.clock}, *this) {
+      logic_(scenario_, RunFacts{node_.run_id(), options.clock, options.domain, node_.incarnation()}, *this) {
   // The recorder is not on the critical path: it handles its topics in
   // batches (every kBatchPeriod) instead of waking for every sample.
   using Wake = dds::Node::Wake;
@@ -26,6 +26,8 @@ RecorderNode::RecorderNode(const dds::NodeOptions& options, dds::ShutdownSignals
   node_.subscribe(dds::kIncidentTopic, [this](const auto& m, const auto&) { logic_.on_incident(m); },
                   {.wake = Wake::kBatch});
   node_.subscribe(dds::kReportTopic, [this](const auto& m, const auto&) { logic_.on_report(m); },
+                  {.wake = Wake::kBatch});
+  node_.subscribe(dds::kProgressTopic, [this](const auto& m, const auto&) { logic_.on_progress(m); },
                   {.wake = Wake::kBatch});
   node_.subscribe(dds::kVehicleTopic, [this](const auto& m, const auto&) { logic_.on_vehicle(m); },
                   {.wake = Wake::kBatch});
@@ -49,6 +51,7 @@ void RecorderNode::on_follow() {
     RecorderNode& r;
     bool done() const { return r.logic_.plant_done(); }
     void before_pump() {
+      r.logic_.check_the_place();
       const std::optional<RunOutcome> ended = r.logic_.ended_early();
       if (!ended) return;
       r.logic_.finish(*ended);
@@ -67,6 +70,7 @@ void RecorderNode::on_follow() {
 }
 
 std::string RecorderNode::on_done() {
+  logic_.check_the_place();
   const RunOutcome outcome = logic_.complete();
   if (outcome.status != RunStatus::kCompleted) throw std::runtime_error("recorder: " + outcome.reason);
   fmt::print(stderr, "recorder: wrote {} rows to {}\n", logic_.rows(), out_.string());

@@ -138,7 +138,8 @@ struct TimeGrant {
 /// How far the plant is (barsim/progress).
 struct Progress {
   std::int64_t step = 0;
-  double t = 0.0;  ///< [s]
+  double t = 0.0;              ///< [s]
+  std::uint32_t recorder = 0;  ///< the incarnation of the recorder the plant records to; 0 before it has one
 };
 
 /// Which agent flies a vehicle (barsim/assignment; one instance per vehicle).

@@ -134,8 +134,9 @@
   X(Number, disturbances_issued, v.disturbances_issued)
 
 #define BARSIM_FIELDS_Progress(X, A, S, F) \
-  X(Number, step, v.step)                  \
-  X(Number, t,    v.t)
+  X(Number, step,     v.step)              \
+  X(Number, t,        v.t)                 \
+  X(Number, recorder, v.recorder)
 
 #define BARSIM_FIELDS_Status(X, A, S, F)   \
   X(Enum,   role,        v.role)           \

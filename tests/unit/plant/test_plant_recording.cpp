@@ -33,6 +33,24 @@ struct Recording : ::testing::Test {
   std::vector<PlantLogic::Buffer::SharedBatch> sent;
 };
 
+TEST(PlantProgress, NamesTheRecorderThePlantRecordsToOnceItHasOne) {
+  // A second recorder that discovery let find the place free learns from
+  // this that the run is not its own (recorder_logic.hpp).
+  PlantHarness h(plant_scenario(20));
+  h.start(true, 3);
+  h.answer_up_to(3);
+  ASSERT_EQ(h.transport.progress.back().step, 3) << "held up by the grant: it says where it is";
+  EXPECT_EQ(h.transport.progress.back().recorder, 0u) << "no recorder heard yet";
+  h.recorder(dds::Phase::kReady);
+  h.logic.lockstep_turn();
+  h.recorder(dds::Phase::kReady, true, 41);  // a second recorder: the first holds the place
+  h.logic.lockstep_turn();
+  h.grant(8);
+  h.answer_up_to(8);
+  ASSERT_EQ(h.transport.progress.back().step, 8);
+  EXPECT_EQ(h.transport.progress.back().recorder, 40u);
+}
+
 TEST_F(Recording, KeepsTheRowsOfALostRecorderAndSendsThemAgainWhenItIsBack) {
   EXPECT_THAT(steps_of(sent), ElementsAre(0, 1, 2, 3));
   EXPECT_EQ(h.logic.step(), 6);

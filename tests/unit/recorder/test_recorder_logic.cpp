@@ -12,7 +12,9 @@
 #include <stdexcept>
 
 #include "core/run/closed_loop.hpp"
+#include "runtime/protocol/lifecycle.hpp"
 #include "runtime/protocol/watchdog.hpp"
+#include "tests/unit/support/thrown.hpp"
 
 namespace barsim::recorder {
 namespace {
@@ -133,7 +135,7 @@ class RecorderLogicTest : public testing::Test {
   const Scenario scenario_ = parse_scenario(kScenario, "r.toml");
   std::vector<StepRecord> records_;
   FakeTransport transport_;
-  RecorderLogic logic_{scenario_, RunFacts{"run-7", dds::ClockMode::kLockstep}, transport_};
+  RecorderLogic logic_{scenario_, RunFacts{"run-7", dds::ClockMode::kLockstep, 3, 99}, transport_};
 };
 
 TEST_F(RecorderLogicTest, ACompleteRunIsCompletedAndItsRowsAreThoseOfSim) {
@@ -159,6 +161,21 @@ TEST_F(RecorderLogicTest, ACompleteRunIsCompletedAndItsRowsAreThoseOfSim) {
   EXPECT_EQ(s["steps"], 5);
   EXPECT_TRUE(s["missing_rows"].empty());
   EXPECT_EQ(file_text(dir_ / "run" / "trajectory.csv"), sim_trajectory());
+}
+
+TEST_F(RecorderLogicTest, ARecorderThePlantDoesNotRecordToLeavesBeforeItWritesASummary) {
+  // Discovery let it find the place free before it heard the recorder
+  // holding it; the plant's progress names the one it records to.
+  deliver({0, 1, 2});
+  logic_.on_progress(dds::Progress{250, 2.5, 0});
+  EXPECT_NO_THROW(logic_.check_the_place()) << "the plant has no recorder yet";
+  logic_.on_progress(dds::Progress{250, 2.5, 99});
+  EXPECT_NO_THROW(logic_.check_the_place()) << "this one";
+  logic_.on_progress(dds::Progress{500, 5.0, 42});
+  EXPECT_EQ(test::thrown<dds::PlaceTaken>([&] { logic_.check_the_place(); }),
+            "recorder: run run-7 on domain 3 is taken: its plant records to another recorder (incarnation 42); this "
+            "process takes no part (a run has one recorder: give this process another --run-id)");
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "run" / "summary.json"));
 }
 
 TEST_F(RecorderLogicTest, TheCablesOfEachStateReachTheRunDirectoryAsInSim) {
@@ -369,7 +386,7 @@ TEST_F(RecorderLogicTest, HowTheRecorderItselfEndedIsTheOutcomeAndOnlyTheFirstIs
        RunOutcome::failed("recorder", "cannot write trajectory.csv")},
   };
   for (const auto& [end, expected] : ends) {
-    RecorderLogic logic(scenario_, RunFacts{"run-7", dds::ClockMode::kRealtime}, transport_);
+    RecorderLogic logic(scenario_, RunFacts{"run-7", dds::ClockMode::kRealtime, 3, 99}, transport_);
     logic.start(dir_ / "run");
     end(logic);
     EXPECT_EQ(outcome_from_json(summary()).reason, expected.reason);
