@@ -6,21 +6,35 @@
     the DDS exchange of one lockstep step (the plant's state to both agents,
     both answers back) with nothing else, the ceiling for barsim;
   - barsim run lockstep steps per second on the experiment scenario (the
-    plant's own measure, recorder and supervisor included), with every
-    process on Cyclone, every process on Fast DDS (config/fastdds-loopback.xml),
-    mixed: the plant and agent 1 on Fast DDS, the others on Cyclone, and
-    secure: every process on Cyclone with DDS Security (barsim run --secure,
-    docs/security.md);
+    plant's own measure, recorder and supervisor included), in the
+    configurations --setups names (all by default):
+      cyclone      every process on Cyclone (--dds-config loopback);
+      fastdds      every process on Fast DDS over UDP (config/fastdds-loopback.xml);
+      fastdds-shm  every process on Fast DDS over shared memory, data sharing
+                   on the plant's state (--dds-config shm, config/fastdds-shm.xml);
+      mixed        the plant and agent 1 on Fast DDS, the others on Cyclone (loopback);
+      mixed-shm    the same under --dds-config shm: the plant and agent 1 share
+                   memory, the others are on the loopback's UDP;
+      secure       every process on Cyclone with DDS Security (barsim run --secure,
+                   docs/security.md);
+      iceoryx      every process on Cyclone with its shared memory (iceoryx):
+                   --iceoryx starts a RouDi daemon (iox-roudi, Debian package
+                   iceoryx) for the whole benchmark and runs the processes on
+                   the loopback configuration with SharedMemory enabled;
+  - with --iceoryx, ddsperf's two pongs on Cyclone's shared memory as well;
 and prints them and their ratios. Targets: Cyclone steps/s >= 0.5 x the
-ddsperf (default mode) round-trip rate; Fast DDS steps/s >= 0.8 x Cyclone's.
+ddsperf (default mode) round-trip rate; Fast DDS steps/s >= 0.8 x Cyclone's
+(on UDP and on shared memory).
 
 The measurements are interleaved over --rounds rounds, so that the load on
 the machine (a shared VM varies by +-15 % within minutes) affects all alike,
 and the medians are compared; the spread of each is printed too.
 
 Usage: bench/dds_benchmark.py [--bin build/release/bin] [--seconds 6] [--steps 20000] [--rounds 5]
+                              [--setups cyclone,fastdds,...] [--iceoryx]
 """
 import argparse
+import contextlib
 import os
 import re
 import signal
@@ -34,19 +48,27 @@ from pathlib import Path
 
 SOURCE = Path(__file__).resolve().parents[1]
 CONFIG = SOURCE / "config" / "cyclonedds-loopback.xml"
-CONFIGS = {"cyclone": CONFIG, "fastdds": SOURCE / "config" / "fastdds-loopback.xml"}
-# The middlewares of barsim run: --dds, then --dds-for ROLE=IMPL.
-SETUPS = {"cyclone": ("cyclone", []), "fastdds": ("fastdds", []),
-          "mixed": ("cyclone", ["--dds-for", "plant=fastdds", "--dds-for", "agent1=fastdds"]),
-          "secure": ("cyclone", ["--secure"])}
+# Cyclone's loopback configuration with its shared memory (iceoryx) on: the setup iceoryx.
+ICEORYX_CONFIG = CONFIG.read_text().replace("</General>", """</General>
+    <SharedMemory>
+      <Enable>true</Enable>
+      <LogLevel>warn</LogLevel>
+    </SharedMemory>""")
+MIXED = ["--dds-for", "plant=fastdds", "--dds-for", "agent1=fastdds"]
+# The middlewares and configuration of barsim run: --dds, --dds-config (a name of config/, or
+# "iceoryx" for ICEORYX_CONFIG), then the other arguments (--dds-for ROLE=IMPL, --secure).
+SETUPS = {"cyclone": ("cyclone", "loopback", []), "fastdds": ("fastdds", "loopback", []),
+          "fastdds-shm": ("fastdds", "shm", []), "mixed": ("cyclone", "loopback", MIXED),
+          "mixed-shm": ("cyclone", "shm", MIXED), "secure": ("cyclone", "loopback", ["--secure"]),
+          "iceoryx": ("cyclone", "iceoryx", [])}
 STATE_BYTES = 520  # sizeof(barsim_msg_SystemState)
 
 
-def ddsperf_rounds(seconds, domain, mode, pongs=1, size=None, prefix=()):
+def ddsperf_rounds(seconds, domain, mode, pongs=1, size=None, prefix=(), config=CONFIG):
     """Rounds per second of ddsperf ping against `pongs` ddsperf pongs: the
     ping sends the next sample once every pong has answered the last one.
     prefix: a command each ddsperf runs under (e.g. chrt -b 0)."""
-    env = dict(os.environ, CYCLONEDDS_URI=CONFIG.as_uri())
+    env = dict(os.environ, CYCLONEDDS_URI=config.as_uri())
     started = [subprocess.Popen([*prefix, "ddsperf", "-D", str(seconds + 4), "-i", str(domain), "pong", mode],
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env,
                                 start_new_session=True) for _ in range(pongs)]
@@ -70,15 +92,16 @@ def ddsperf_rounds(seconds, domain, mode, pongs=1, size=None, prefix=()):
     return sum(steady) / len(steady)
 
 
-def barsim_steps(binaries, steps, domain, setup="cyclone"):
+def barsim_steps(binaries, steps, domain, setup, iceoryx_config=None):
     """Lockstep steps per second of barsim run (the plant's own measure, from
-    its first state to its last), with the middlewares of SETUPS[setup]."""
-    dds, mixed = SETUPS[setup]
+    its first state to its last), with the middlewares and configuration of SETUPS[setup]."""
+    dds, config, extra = SETUPS[setup]
     with tempfile.TemporaryDirectory(prefix="barsim-bench-") as out:
         duration = steps * 0.01
         result = subprocess.run([str(binaries / "barsim"), "run", str(SOURCE / "scenarios" / "experiment.toml"),
                                  "--out", out, "--domain", str(domain), "--dds", dds, "--dds-config",
-                                 str(CONFIGS[dds]), *mixed, "--duration", str(duration), "--quiet", "--no-plots"],
+                                 str(iceoryx_config) if config == "iceoryx" else config, *extra, "--duration",
+                                 str(duration), "--quiet", "--no-plots"],
                                 capture_output=True, text=True, timeout=600, start_new_session=True)
         if result.returncode != 0:
             raise SystemExit(f"barsim run failed:\n{result.stdout}\n{result.stderr}")
@@ -87,6 +110,33 @@ def barsim_steps(binaries, steps, domain, setup="cyclone"):
         if not match:
             raise SystemExit(f"no rate in the plant's log:\n{plant}")
         return float(match.group(2))
+
+
+class Roudi:
+    """iceoryx's RouDi daemon (iox-roudi) for Cyclone's shared memory, and
+    ICEORYX_CONFIG in a file; stopped by its PID (SIGTERM: it removes its
+    shared memory) when the benchmark ends."""
+
+    def __enter__(self):
+        self.dir = tempfile.TemporaryDirectory(prefix="barsim-bench-iceoryx-")
+        self.config = Path(self.dir.name) / "cyclonedds-iceoryx.xml"
+        self.config.write_text(ICEORYX_CONFIG)
+        self.process = subprocess.Popen(["iox-roudi"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                        start_new_session=True)
+        time.sleep(1.0)
+        if self.process.poll() is not None:
+            raise SystemExit(f"iox-roudi exited ({self.process.returncode}): is another RouDi running?")
+        return self
+
+    def __exit__(self, *exc):
+        self.process.terminate()
+        try:
+            self.process.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+        self.dir.cleanup()
+        return False
 
 
 def spread(values):
@@ -100,34 +150,62 @@ def main():
     parser.add_argument("--steps", type=int, default=20000, help="barsim lockstep steps per round")
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--domain", type=int, default=150)
+    parser.add_argument("--setups", default=",".join(s for s in SETUPS if s != "iceoryx"),
+                        help=f"the barsim run configurations, comma-separated, of {', '.join(SETUPS)}")
+    parser.add_argument("--iceoryx", action="store_true",
+                        help="also Cyclone on its shared memory (iox-roudi): the setup iceoryx and ddsperf's two pongs")
     args = parser.parse_args()
+    setups = [s for s in args.setups.split(",") if s]
+    if unknown := sorted(set(setups) - set(SETUPS)):
+        parser.error(f"--setups: unknown {', '.join(unknown)}; expected some of {', '.join(SETUPS)}")
+    if args.iceoryx and "iceoryx" not in setups:
+        setups.append("iceoryx")
+    if "iceoryx" in setups and not args.iceoryx:
+        parser.error("--setups iceoryx needs --iceoryx (a RouDi daemon)")
+    if "cyclone" not in setups:
+        parser.error("--setups must include cyclone: the ratios are to it")
+    with Roudi() if args.iceoryx else contextlib.nullcontext() as roudi:
+        measure(args, setups, roudi)
 
-    listener, waitset, two_pongs = [], [], []
-    steps = {setup: [] for setup in SETUPS}
+
+def measure(args, setups, roudi):
+    listener, waitset, two_pongs, two_pongs_iox = [], [], [], []
+    steps = {setup: [] for setup in setups}
     for r in range(args.rounds):
-        domain = args.domain + (len(SETUPS) + 3) * r  # ddsperf, the setups, two pongs, waitset
+        domain = args.domain + (len(setups) + 4) * r  # ddsperf, the setups, two pongs, waitset, two pongs on iceoryx
         listener.append(ddsperf_rounds(args.seconds, domain, "listener"))
-        for k, setup in enumerate(SETUPS):
-            steps[setup].append(barsim_steps(Path(args.bin), args.steps, domain + 1 + k, setup))
-        two_pongs.append(ddsperf_rounds(args.seconds, domain + 1 + len(SETUPS), "listener", pongs=2, size=STATE_BYTES))
-        waitset.append(ddsperf_rounds(args.seconds, domain + 2 + len(SETUPS), "waitset"))
+        for k, setup in enumerate(setups):
+            steps[setup].append(barsim_steps(Path(args.bin), args.steps, domain + 1 + k, setup,
+                                             roudi.config if roudi else None))
+        two_pongs.append(ddsperf_rounds(args.seconds, domain + 1 + len(setups), "listener", pongs=2, size=STATE_BYTES))
+        waitset.append(ddsperf_rounds(args.seconds, domain + 2 + len(setups), "waitset"))
+        if roudi:
+            two_pongs_iox.append(ddsperf_rounds(args.seconds, domain + 3 + len(setups), "listener", pongs=2,
+                                                size=STATE_BYTES, config=roudi.config))
         print(f"round {r + 1}: ddsperf listener {listener[-1]:.0f} rt/s, waitset {waitset[-1]:.0f} rt/s, "
-              f"two pongs {two_pongs[-1]:.0f} rounds/s; barsim " +
-              ", ".join(f"{setup} {steps[setup][-1]:.0f}" for setup in SETUPS) + " steps/s", flush=True)
+              f"two pongs {two_pongs[-1]:.0f} rounds/s" +
+              (f" ({two_pongs_iox[-1]:.0f} on iceoryx)" if roudi else "") + "; barsim " +
+              ", ".join(f"{setup} {steps[setup][-1]:.0f}" for setup in setups) + " steps/s", flush=True)
     rt, rate = statistics.median(listener), statistics.median(steps["cyclone"])
     print(f"medians of {args.rounds} rounds:")
     print(f"  ddsperf ping-pong (listener, default):        {spread(listener)} round trips/s")
     print(f"  ddsperf ping-pong (waitset):                  {spread(waitset)} round trips/s")
     print(f"  ddsperf one ping, two pongs, {STATE_BYTES} B (listener): {spread(two_pongs)} rounds/s")
-    for setup in SETUPS:
-        print(f"  barsim run lockstep, {setup:7} ({args.steps} steps): {spread(steps[setup])} steps/s")
+    if roudi:
+        print(f"  ... the same on iceoryx:                     {spread(two_pongs_iox)} rounds/s")
+    for setup in setups:
+        print(f"  barsim run lockstep, {setup:11} ({args.steps} steps): {spread(steps[setup])} steps/s")
     print(f"ratio steps / round trips: {rate / rt:.2f} (listener), {rate / statistics.median(waitset):.2f} (waitset); "
           f"target >= 0.50 (listener): {'met' if rate >= 0.5 * rt else 'NOT met'}")
-    print(f"barsim / the same exchange in ddsperf (two pongs): {rate / statistics.median(two_pongs):.2f}")
-    fast, mixed = statistics.median(steps["fastdds"]), statistics.median(steps["mixed"])
-    print(f"Fast DDS / Cyclone: {fast / rate:.2f}, target >= 0.80: {'met' if fast >= 0.8 * rate else 'NOT met'}; "
-          f"mixed (plant and agent 1 on Fast DDS) / Cyclone: {mixed / rate:.2f}")
-    print(f"secure (DDS Security) / Cyclone: {statistics.median(steps['secure']) / rate:.2f}")
+    limit = statistics.median(two_pongs)
+    print(f"barsim / the same exchange in ddsperf (two pongs): {rate / limit:.2f}")
+    for setup in setups:
+        if setup == "cyclone":
+            continue
+        ratio = statistics.median(steps[setup]) / rate
+        target = (f", target >= 0.80: {'met' if ratio >= 0.8 else 'NOT met'}" if setup.startswith("fastdds") else "")
+        print(f"{setup} / Cyclone: {ratio:.2f}{target}; / the two-pong UDP limit: "
+              f"{statistics.median(steps[setup]) / limit:.2f}")
 
 
 if __name__ == "__main__":

@@ -32,7 +32,7 @@ RUN groupadd --system --gid 10001 barsim \
  && useradd --system --uid 10001 --gid barsim --home-dir /var/lib/barsim --create-home --shell /usr/sbin/nologin barsim \
  && install -d -o barsim -g barsim /var/lib/barsim/run
 COPY --from=build /opt/barsim /opt/barsim
-# The programs find their DDS configurations (loopback, compose) in /opt/barsim/share/barsim/config.
+# The programs find their DDS configurations (loopback, shm, compose) in /opt/barsim/share/barsim/config.
 ENV PATH=/opt/barsim/bin:${PATH}
 LABEL org.opencontainers.image.title="barsim" \
       org.opencontainers.image.description="Distributed simulator of a bar carried by two UAVs (plant, agents, supervisor, recorder over Cyclone DDS or Fast DDS)"

@@ -268,7 +268,7 @@ CommandLine& CommandLine::node_options(NodeOptions& o) {
   middleware(o.middleware, "The middleware").defaults_to("$BARSIM_DDS, else cyclone");
   option("--dds-config", o.middleware_config,
          "The middleware's configuration for the middleware --dds chose: a file, or the NAME of the project's "
-         "config/cyclonedds-NAME.xml and config/fastdds-NAME.xml (loopback or compose)",
+         "config/cyclonedds-NAME.xml and config/fastdds-NAME.xml (loopback, shm or compose)",
          Check::custom(middleware_config_problem))
       .argument("FILE|NAME")
       .defaults_to("$BARSIM_DDS_CONFIG, else loopback");

@@ -53,7 +53,7 @@ std::string middleware_config_problem(const std::string& value) {
   if (names_a_config(value)) return "";
   std::error_code error;
   if (std::filesystem::is_regular_file(value, error)) return "";
-  return fmt::format("{} is neither a file nor a configuration's name (loopback, compose)", value);
+  return fmt::format("{} is neither a file nor a configuration's name (loopback, shm, compose)", value);
 }
 
 std::filesystem::path named_config(const std::string& name, Middleware middleware) {
@@ -72,7 +72,7 @@ std::filesystem::path named_config(const std::string& name, Middleware middlewar
   if (std::filesystem::exists(dir / file, error)) return dir / file;
   throw UsageError(
       fmt::format("there is no configuration named \"{}\" for {} ({} does not exist); give a file or "
-                  "one of the names of config/ (loopback, compose)",
+                  "one of the names of config/ (loopback, shm, compose)",
                   name, middleware == Middleware::kFastdds ? "Fast DDS" : "Cyclone DDS", (dir / file).string()));
 }
 

@@ -26,7 +26,7 @@ struct NodeOptions {
   std::string run_id;
   std::optional<Middleware> middleware;  ///< --dds; empty: $BARSIM_DDS, else Cyclone DDS
   /// --dds-config: a file, or the name of a configuration of the project's
-  /// (loopback, compose); empty: $BARSIM_DDS_CONFIG, else loopback.
+  /// (loopback, shm, compose); empty: $BARSIM_DDS_CONFIG, else loopback.
   std::string middleware_config;
   /// --security: a directory `barsim security init` made; the process uses
   /// its role's identity and permissions (DDS Security, docs/security.md).

@@ -30,6 +30,7 @@ add_library(barsim_fastdds
   participant.cpp
   peer_names.cpp
   qos.cpp
+  shm_segments.cpp
 )
 target_include_directories(barsim_fastdds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(barsim_fastdds PUBLIC barsim_core barsim_fastdds_types PRIVATE barsim_warnings tinyxml2::tinyxml2)

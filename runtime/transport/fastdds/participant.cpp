@@ -6,6 +6,10 @@
 
 #include "runtime/transport/fastdds/participant.hpp"
 
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include <sstream>
+
 #include "runtime/transport/fastdds/endpoints.hpp"
 
 namespace barsim::dds::fastdds {
@@ -51,6 +55,18 @@ fdds::SubscriberQos subscriber_qos(const std::string& partition) {
   return qos;
 }
 
+/// The data sharing of a QoS profile (Publisher::get_datawriter_qos_from_profile, ...): asked
+/// unless the configuration has no such profile or it turns data sharing off.
+template <typename Qos, typename Entity>
+TopicSharing profile_sharing(Entity* entity, ReturnCode (Entity::*from_profile)(const std::string&, Qos&) const) {
+  Qos qos;
+  TopicSharing sharing;
+  if ((entity->*from_profile)(kProfile, qos) != ReturnCode::RETCODE_OK) return sharing;
+  sharing.asked = qos.data_sharing().kind() != fdds::OFF;
+  sharing.policy = qos.data_sharing();
+  return sharing;
+}
+
 fdds::DomainParticipantQos participant_qos(const ParticipantConfig& config) {
   load_profiles(config.config_text);
   fdds::DomainParticipantQos qos;
@@ -68,15 +84,35 @@ fdds::DomainParticipantQos participant_qos(const ParticipantConfig& config) {
   return qos;
 }
 
+/// Whether a participant has Fast DDS's shared-memory transport (its own, or among the built-in ones).
+bool shares_memory(const fdds::DomainParticipantQos& qos) {
+  if (qos.transport().use_builtin_transports) return true;
+  return std::any_of(qos.transport().user_transports.begin(), qos.transport().user_transports.end(), [](const auto& t) {
+    return dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(t.get()) != nullptr;
+  });
+}
+
+std::string printed(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+  std::ostringstream out;
+  out << prefix;
+  return out.str();
+}
+
 }  // namespace
 
 FastddsParticipant::FastddsParticipant(const ParticipantConfig& config) {
   fdds::DomainParticipantFactory* factory = fdds::DomainParticipantFactory::get_instance();
-  participant_ = made(factory->create_participant(config.domain, participant_qos(config)),
+  const fdds::DomainParticipantQos qos = participant_qos(config);
+  shares_memory_ = shares_memory(qos);
+  if (shares_memory_) (void)remove_dead_segments();  // what a killed process left (shm_segments.hpp)
+  participant_ = made(factory->create_participant(config.domain, qos),
                       fmt::format("create participant in domain {}", config.domain));
   try {
+    if (shares_memory_) sharing_lock_.emplace(printed(participant_->guid().guidPrefix));
     lobby_publisher_ = made(participant_->create_publisher(publisher_qos(kLobbyPartition)), "create publisher");
     lobby_subscriber_ = made(participant_->create_subscriber(subscriber_qos(kLobbyPartition)), "create subscriber");
+    writer_sharing_ = profile_sharing(lobby_publisher_, &fdds::Publisher::get_datawriter_qos_from_profile);
+    reader_sharing_ = profile_sharing(lobby_subscriber_, &fdds::Subscriber::get_datareader_qos_from_profile);
   } catch (...) {
     participant_->delete_contained_entities();
     factory->delete_participant(participant_);
@@ -88,6 +124,8 @@ FastddsParticipant::~FastddsParticipant() {
   stop_listeners();
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  sharing_lock_.reset();
+  if (shares_memory_) (void)remove_dead_segments();
 }
 
 void FastddsParticipant::join_run(const std::string& partition) {
@@ -121,15 +159,22 @@ fdds::Topic* FastddsParticipant::topic(const TopicSpec<T>& spec) {
 }
 
 template <typename T>
+TopicSharing FastddsParticipant::sharing(const TopicSharing& asked) const {
+  TopicSharing sharing = asked;
+  sharing.keyed = typename Wire<T>::PubSubType().m_isGetKeyDefined;
+  return sharing;
+}
+
+template <typename T>
 std::unique_ptr<Writer<T>> FastddsParticipant::make_writer(const TopicSpec<T>& spec, double liveliness_lease) {
   return std::make_unique<FastddsWriter<T>>(publisher(spec.scope), topic(spec),
-                                            writer_qos(spec.delivery, liveliness_lease));
+                                            writer_qos(spec.delivery, liveliness_lease, sharing<T>(writer_sharing_)));
 }
 
 template <typename T>
 std::unique_ptr<Reader> FastddsParticipant::make_reader(const TopicSpec<T>& spec, ReaderOptions options,
                                                         SampleHandler<T> handler) {
-  const fdds::DataReaderQos qos = reader_qos(spec.delivery, options.newest_only);
+  const fdds::DataReaderQos qos = reader_qos(spec.delivery, options.newest_only, sharing<T>(reader_sharing_));
   return std::make_unique<FastddsReader<T>>(*this, subscriber(spec.scope), topic(spec), qos, std::move(options),
                                             std::move(handler));
 }

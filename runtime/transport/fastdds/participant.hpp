@@ -22,12 +22,14 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
 #include "runtime/transport/fastdds/convert.hpp"
 #include "runtime/transport/fastdds/entities.hpp"
 #include "runtime/transport/fastdds/peer_names.hpp"
 #include "runtime/transport/fastdds/qos.hpp"
+#include "runtime/transport/fastdds/shm_segments.hpp"
 #include "runtime/transport/fastdds/wire.hpp"
 #include "runtime/transport/middlewares.hpp"
 
@@ -123,12 +125,19 @@ class FastddsParticipant final : public EndpointFactories<FastddsParticipant> {
   fdds::Topic* topic(const TopicSpec<T>& spec);
   fdds::Publisher* publisher(Scope scope) const;
   fdds::Subscriber* subscriber(Scope scope) const;
+  /// The data sharing the configuration asks of a writer (reader) of T's topic.
+  template <typename T>
+  TopicSharing sharing(const TopicSharing& asked) const;
 
+  bool shares_memory_ = false;  ///< the configuration has the shared-memory transport
   fdds::DomainParticipant* participant_ = nullptr;
+  std::optional<SharingLock> sharing_lock_;  ///< while shares_memory_
   fdds::Publisher* lobby_publisher_ = nullptr;
   fdds::Subscriber* lobby_subscriber_ = nullptr;
   fdds::Publisher* run_publisher_ = nullptr;
   fdds::Subscriber* run_subscriber_ = nullptr;
+  TopicSharing writer_sharing_;  ///< as the data_writer profile "barsim" asks (none: off)
+  TopicSharing reader_sharing_;  ///< as the data_reader profile "barsim" asks
   std::map<std::string, fdds::Topic*> topics_;
   std::mutex mutex_;
   std::condition_variable woken_up_;

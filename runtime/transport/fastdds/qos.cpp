@@ -35,8 +35,14 @@ Kinds kinds_of(Delivery delivery, bool writer, bool newest_only) {
   return {fdds::VOLATILE_DURABILITY_QOS, fdds::KEEP_ALL_HISTORY_QOS, 1};
 }
 
+/// Whether a topic can share its writer's history with readers on this host:
+/// Fast DDS 2.9 shares only an unkeyed topic's (DataWriterImpl::check_datasharing_compatible),
+/// from a pool of the writer's max_samples, which must be bounded (keep-last); only streams are
+/// written every step, so only they are worth the pool (barsim/state; docs/topics.md).
+bool can_share(Delivery delivery, bool keyed) { return delivery == Delivery::kStream && !keyed; }
+
 template <typename Qos>
-void apply(Qos& qos, const Kinds& k) {
+void apply(Qos& qos, const Kinds& k, const fdds::DataSharingQosPolicy& sharing, bool shared) {
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos.reliability().max_blocking_time = duration_from_seconds(10.0);
   qos.durability().kind = k.durability;
@@ -54,14 +60,23 @@ void apply(Qos& qos, const Kinds& k) {
     qos.resource_limits().max_samples_per_instance = k.depth;
     qos.resource_limits().max_samples = kMaxInstances * k.depth;
   }
-  qos.data_sharing().off();
+  if (shared && k.history == fdds::KEEP_LAST_HISTORY_QOS) {
+    // The one instance of an unkeyed topic: the writer's pool holds its depth (and one extra sample).
+    qos.resource_limits().max_instances = 1;
+    qos.resource_limits().max_samples = k.depth;
+  }
+  if (shared) {
+    qos.data_sharing() = sharing;
+  } else {
+    qos.data_sharing().off();
+  }
 }
 
 }  // namespace
 
-fdds::DataWriterQos writer_qos(Delivery delivery, double liveliness_lease) {
+fdds::DataWriterQos writer_qos(Delivery delivery, double liveliness_lease, const TopicSharing& sharing) {
   fdds::DataWriterQos qos;
-  apply(qos, kinds_of(delivery, true, false));
+  apply(qos, kinds_of(delivery, true, false), sharing.policy, sharing.asked && can_share(delivery, sharing.keyed));
   qos.reliable_writer_qos().times.heartbeatPeriod = duration_from_seconds(kHeartbeatPeriod);
   if (liveliness_lease > 0.0) {
     qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
@@ -71,9 +86,10 @@ fdds::DataWriterQos writer_qos(Delivery delivery, double liveliness_lease) {
   return qos;
 }
 
-fdds::DataReaderQos reader_qos(Delivery delivery, bool newest_only) {
+fdds::DataReaderQos reader_qos(Delivery delivery, bool newest_only, const TopicSharing& sharing) {
   fdds::DataReaderQos qos;
-  apply(qos, kinds_of(delivery, false, newest_only));
+  apply(qos, kinds_of(delivery, false, newest_only), sharing.policy,
+        sharing.asked && can_share(delivery, sharing.keyed));
   return qos;
 }
 

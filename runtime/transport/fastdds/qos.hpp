@@ -1,8 +1,9 @@
 // Each delivery kind of topics.hpp as Fast DDS QoS: the same semantics as
 // Cyclone's (runtime/transport/cyclone/qos.cpp, docs/topics.md), plus what Fast DDS
-// needs said: no resource limit below keep-all, no data sharing (shared
-// memory), and a heartbeat period short enough that waiting for
-// acknowledgements takes milliseconds, not the default 3 s.
+// needs said: no resource limit below keep-all, data sharing (shared
+// memory) only where the configuration asks for it and the topic can have
+// it, and a heartbeat period short enough that waiting for acknowledgements
+// takes milliseconds, not the default 3 s.
 #pragma once
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -15,9 +16,19 @@ namespace barsim::dds::fastdds {
 /// A writer's heartbeat period [s]: how soon it asks its readers to acknowledge.
 inline constexpr double kHeartbeatPeriod = 0.05;
 
+/// The data sharing a configuration asks for (its data_writer or data_reader
+/// profile "barsim", config/fastdds-shm.xml), and whether a topic's type is keyed.
+struct TopicSharing {
+  bool asked = false;
+  eprosima::fastdds::dds::DataSharingQosPolicy policy;  ///< the profile's, when asked
+  bool keyed = true;
+};
+
 /// liveliness_lease > 0: automatic liveliness with that lease (docs/runtime.md).
-eprosima::fastdds::dds::DataWriterQos writer_qos(Delivery delivery, double liveliness_lease);
-/// `newest_only` turns a stream reader into keep-last 1.
-eprosima::fastdds::dds::DataReaderQos reader_qos(Delivery delivery, bool newest_only);
+/// Data sharing as `sharing` asks on an unkeyed stream, off everywhere else.
+eprosima::fastdds::dds::DataWriterQos writer_qos(Delivery delivery, double liveliness_lease,
+                                                 const TopicSharing& sharing);
+/// `newest_only` turns a stream reader into keep-last 1; data sharing as writer_qos.
+eprosima::fastdds::dds::DataReaderQos reader_qos(Delivery delivery, bool newest_only, const TopicSharing& sharing);
 
 }  // namespace barsim::dds::fastdds

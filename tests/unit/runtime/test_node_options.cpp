@@ -60,6 +60,15 @@ TEST_F(NodeConfigTest, AnOptionWinsOverItsVariable) {
   EXPECT_EQ(config.middleware_config_file.filename(), "cyclonedds-loopback.xml");
 }
 
+TEST_F(NodeConfigTest, TheNameShmIsEachMiddlewaresSharedMemoryConfiguration) {
+  NodeOptions options;
+  options.middleware_config = "shm";
+  options.middleware = Middleware::kFastdds;
+  EXPECT_EQ(resolve_node_config(options).middleware_config_file.filename(), "fastdds-shm.xml");
+  options.middleware = Middleware::kCyclone;
+  EXPECT_EQ(resolve_node_config(options).middleware_config_file.filename(), "cyclonedds-shm.xml");
+}
+
 TEST_F(NodeConfigTest, ResolvedOnceTheEnvironmentNoLongerMatters) {
   setenv("BARSIM_DDS", "fastdds", 1);
   const NodeConfig config = resolve_node_config(NodeOptions{});

@@ -1,0 +1,108 @@
+#include "runtime/transport/fastdds/shm_segments.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <system_error>
+#include <vector>
+
+namespace barsim::dds::fastdds {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::string_view kTransportPrefix = "fastrtps_";  ///< segments and ports, each with its <name>_el
+constexpr std::string_view kPortPrefix = "fastrtps_port";
+constexpr std::string_view kLockSuffix = "_el";
+constexpr std::string_view kSharingPrefix = "fast_datasharing_";  ///< fast_datasharing_<guid prefix>_<entity>
+constexpr std::string_view kSharingLockPrefix = "barsim_datasharing_";
+constexpr std::string_view kSharingLockSuffix = ".lock";
+
+bool older_than(const fs::path& path, double seconds) {
+  std::error_code error;
+  const fs::file_time_type written = fs::last_write_time(path, error);
+  return !error && fs::file_time_type::clock::now() - written > std::chrono::duration<double>(seconds);
+}
+
+/// Runs remove() while holding the lock `lock_file` if nobody else holds it
+/// (its owner is dead); true if it did.
+template <typename Remove>
+bool if_unlocked(const fs::path& lock_file, Remove remove) {
+  const int fd = ::open(lock_file.c_str(), O_RDWR | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool dead = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+  if (dead) remove();
+  ::close(fd);
+  return dead;
+}
+
+int remove_files(const std::vector<fs::path>& paths) {
+  int removed = 0;
+  for (const fs::path& p : paths) {
+    std::error_code error;
+    if (fs::remove(p, error)) ++removed;  // gone already: another process removed it
+  }
+  return removed;
+}
+
+}  // namespace
+
+int remove_dead_segments(const fs::path& dir, double min_age_seconds) {
+  std::error_code error;
+  std::vector<fs::path> names;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, error)) names.push_back(e.path().filename());
+  int removed = 0;
+  for (const fs::path& name : names) {
+    const std::string n = name.string();
+    if (n.starts_with(kTransportPrefix) && n.ends_with(kLockSuffix) && older_than(dir / name, min_age_seconds)) {
+      // A segment's or port's lock: the segment or port, its creation mutex (a named semaphore), the lock.
+      const std::string base = n.substr(0, n.size() - kLockSuffix.size());
+      (void)if_unlocked(dir / name, [&] {
+        removed += remove_files({dir / base, dir / fmt::format("sem.{}_mutex", base), dir / name});
+      });
+    } else if (n.starts_with(kPortPrefix) && !n.ends_with(kLockSuffix) &&
+               !fs::exists(dir / fmt::format("{}{}", n, kLockSuffix), error) &&
+               older_than(dir / name, min_age_seconds)) {
+      // A port nobody listens on (its listener took its lock away when it closed it), kept by the
+      // reference count of a process that was killed while it sent to it.
+      removed += remove_files({dir / name, dir / fmt::format("sem.{}_mutex", n)});
+    } else if (n.starts_with(kSharingLockPrefix) && n.ends_with(kSharingLockSuffix) &&
+               older_than(dir / name, min_age_seconds)) {
+      const std::string prefix =
+          n.substr(kSharingLockPrefix.size(), n.size() - kSharingLockPrefix.size() - kSharingLockSuffix.size());
+      const std::string segments = fmt::format("{}{}_", kSharingPrefix, prefix);
+      (void)if_unlocked(dir / name, [&] {
+        std::vector<fs::path> paths;
+        for (const fs::path& other : names) {
+          if (other.string().starts_with(segments)) paths.push_back(dir / other);
+        }
+        paths.push_back(dir / name);
+        removed += remove_files(paths);
+      });
+    }
+  }
+  return removed;
+}
+
+SharingLock::SharingLock(const std::string& guid_prefix, const fs::path& dir)
+    : path_(dir / fmt::format("{}{}{}", kSharingLockPrefix, guid_prefix, kSharingLockSuffix)) {
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0 || ::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const std::error_code error(errno, std::generic_category());
+    if (fd_ >= 0) ::close(fd_);
+    throw std::runtime_error(fmt::format("cannot lock {} ({}): it marks this process's data-sharing segments alive",
+                                         path_.string(), error.message()));
+  }
+}
+
+SharingLock::~SharingLock() {
+  std::error_code error;
+  fs::remove(path_, error);
+  ::close(fd_);
+}
+
+}  // namespace barsim::dds::fastdds
