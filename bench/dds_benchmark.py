@@ -17,11 +17,12 @@
                    memory, the others are on the loopback's UDP;
       secure       every process on Cyclone with DDS Security (barsim run --secure,
                    docs/security.md);
-      iceoryx      every process on Cyclone with its shared memory (iceoryx):
-                   --iceoryx starts a RouDi daemon (iox-roudi, Debian package
-                   iceoryx) for the whole benchmark and runs the processes on
-                   the loopback configuration with SharedMemory enabled;
-  - with --iceoryx, ddsperf's two pongs on Cyclone's shared memory as well;
+  - with --iceoryx, ddsperf's two pongs with a fixed-size sample (-T K256, 256 B,
+    which Cyclone can carry over its shared memory) on UDP and on iceoryx:
+    a RouDi daemon (iox-roudi, Debian package iceoryx) runs for the whole
+    benchmark and the second ddsperf uses the loopback configuration with
+    SharedMemory enabled. (barsim itself does not run on Debian's Cyclone
+    with iceoryx: docs/performance.md, "Shared memory".)
 and prints them and their ratios. Targets: Cyclone steps/s >= 0.5 x the
 ddsperf (default mode) round-trip rate; Fast DDS steps/s >= 0.8 x Cyclone's
 (on UDP and on shared memory).
@@ -31,7 +32,7 @@ the machine (a shared VM varies by +-15 % within minutes) affects all alike,
 and the medians are compared; the spread of each is printed too.
 
 Usage: bench/dds_benchmark.py [--bin build/release/bin] [--seconds 6] [--steps 20000] [--rounds 5]
-                              [--setups cyclone,fastdds,...] [--iceoryx]
+                              [--setups cyclone,fastdds-shm,...] [--iceoryx]
 """
 import argparse
 import contextlib
@@ -48,33 +49,34 @@ from pathlib import Path
 
 SOURCE = Path(__file__).resolve().parents[1]
 CONFIG = SOURCE / "config" / "cyclonedds-loopback.xml"
-# Cyclone's loopback configuration with its shared memory (iceoryx) on: the setup iceoryx.
+# Cyclone's loopback configuration with its shared memory (iceoryx) on, for ddsperf.
 ICEORYX_CONFIG = CONFIG.read_text().replace("</General>", """</General>
     <SharedMemory>
       <Enable>true</Enable>
       <LogLevel>warn</LogLevel>
     </SharedMemory>""")
 MIXED = ["--dds-for", "plant=fastdds", "--dds-for", "agent1=fastdds"]
-# The middlewares and configuration of barsim run: --dds, --dds-config (a name of config/, or
-# "iceoryx" for ICEORYX_CONFIG), then the other arguments (--dds-for ROLE=IMPL, --secure).
+# The middlewares and configuration of barsim run: --dds, --dds-config (a name of config/), then
+# the other arguments (--dds-for ROLE=IMPL, --secure).
 SETUPS = {"cyclone": ("cyclone", "loopback", []), "fastdds": ("fastdds", "loopback", []),
           "fastdds-shm": ("fastdds", "shm", []), "mixed": ("cyclone", "loopback", MIXED),
-          "mixed-shm": ("cyclone", "shm", MIXED), "secure": ("cyclone", "loopback", ["--secure"]),
-          "iceoryx": ("cyclone", "iceoryx", [])}
+          "mixed-shm": ("cyclone", "shm", MIXED), "secure": ("cyclone", "loopback", ["--secure"])}
 STATE_BYTES = 520  # sizeof(barsim_msg_SystemState)
 
 
-def ddsperf_rounds(seconds, domain, mode, pongs=1, size=None, prefix=(), config=CONFIG):
+def ddsperf_rounds(seconds, domain, mode, pongs=1, size=None, prefix=(), config=CONFIG, topic=None):
     """Rounds per second of ddsperf ping against `pongs` ddsperf pongs: the
     ping sends the next sample once every pong has answered the last one.
-    prefix: a command each ddsperf runs under (e.g. chrt -b 0)."""
+    prefix: a command each ddsperf runs under (e.g. chrt -b 0); topic:
+    ddsperf's -T (its default KS when None)."""
     env = dict(os.environ, CYCLONEDDS_URI=config.as_uri())
-    started = [subprocess.Popen([*prefix, "ddsperf", "-D", str(seconds + 4), "-i", str(domain), "pong", mode],
+    prefix = [*prefix, "ddsperf", *(["-T", topic] if topic else [])]
+    started = [subprocess.Popen([*prefix, "-D", str(seconds + 4), "-i", str(domain), "pong", mode],
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env,
                                 start_new_session=True) for _ in range(pongs)]
     try:
         time.sleep(0.5)
-        ping = [*prefix, "ddsperf", "-D", str(seconds), "-i", str(domain), "ping"] + (["size", str(size)] if size else []) + [mode]
+        ping = [*prefix, "-D", str(seconds), "-i", str(domain), "ping"] + (["size", str(size)] if size else []) + [mode]
         result = subprocess.run(ping, capture_output=True, text=True, env=env, timeout=seconds + 30)
     finally:
         for pong in started:
@@ -92,16 +94,15 @@ def ddsperf_rounds(seconds, domain, mode, pongs=1, size=None, prefix=(), config=
     return sum(steady) / len(steady)
 
 
-def barsim_steps(binaries, steps, domain, setup, iceoryx_config=None):
+def barsim_steps(binaries, steps, domain, setup):
     """Lockstep steps per second of barsim run (the plant's own measure, from
     its first state to its last), with the middlewares and configuration of SETUPS[setup]."""
     dds, config, extra = SETUPS[setup]
     with tempfile.TemporaryDirectory(prefix="barsim-bench-") as out:
         duration = steps * 0.01
         result = subprocess.run([str(binaries / "barsim"), "run", str(SOURCE / "scenarios" / "experiment.toml"),
-                                 "--out", out, "--domain", str(domain), "--dds", dds, "--dds-config",
-                                 str(iceoryx_config) if config == "iceoryx" else config, *extra, "--duration",
-                                 str(duration), "--quiet", "--no-plots"],
+                                 "--out", out, "--domain", str(domain), "--dds", dds, "--dds-config", config,
+                                 *extra, "--duration", str(duration), "--quiet", "--no-plots"],
                                 capture_output=True, text=True, timeout=600, start_new_session=True)
         if result.returncode != 0:
             raise SystemExit(f"barsim run failed:\n{result.stdout}\n{result.stderr}")
@@ -150,18 +151,14 @@ def main():
     parser.add_argument("--steps", type=int, default=20000, help="barsim lockstep steps per round")
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--domain", type=int, default=150)
-    parser.add_argument("--setups", default=",".join(s for s in SETUPS if s != "iceoryx"),
+    parser.add_argument("--setups", default=",".join(SETUPS),
                         help=f"the barsim run configurations, comma-separated, of {', '.join(SETUPS)}")
     parser.add_argument("--iceoryx", action="store_true",
-                        help="also Cyclone on its shared memory (iox-roudi): the setup iceoryx and ddsperf's two pongs")
+                        help="also ddsperf's two pongs of 256 B on UDP and on Cyclone's shared memory (iox-roudi)")
     args = parser.parse_args()
     setups = [s for s in args.setups.split(",") if s]
     if unknown := sorted(set(setups) - set(SETUPS)):
         parser.error(f"--setups: unknown {', '.join(unknown)}; expected some of {', '.join(SETUPS)}")
-    if args.iceoryx and "iceoryx" not in setups:
-        setups.append("iceoryx")
-    if "iceoryx" in setups and not args.iceoryx:
-        parser.error("--setups iceoryx needs --iceoryx (a RouDi daemon)")
     if "cyclone" not in setups:
         parser.error("--setups must include cyclone: the ratios are to it")
     with Roudi() if args.iceoryx else contextlib.nullcontext() as roudi:
@@ -169,22 +166,22 @@ def main():
 
 
 def measure(args, setups, roudi):
-    listener, waitset, two_pongs, two_pongs_iox = [], [], [], []
+    listener, waitset, two_pongs, k256_udp, k256_iox = [], [], [], [], []
     steps = {setup: [] for setup in setups}
     for r in range(args.rounds):
-        domain = args.domain + (len(setups) + 4) * r  # ddsperf, the setups, two pongs, waitset, two pongs on iceoryx
+        domain = args.domain + (len(setups) + 5) * r  # ddsperf, the setups, two pongs, waitset, two on K256
         listener.append(ddsperf_rounds(args.seconds, domain, "listener"))
         for k, setup in enumerate(setups):
-            steps[setup].append(barsim_steps(Path(args.bin), args.steps, domain + 1 + k, setup,
-                                             roudi.config if roudi else None))
+            steps[setup].append(barsim_steps(Path(args.bin), args.steps, domain + 1 + k, setup))
         two_pongs.append(ddsperf_rounds(args.seconds, domain + 1 + len(setups), "listener", pongs=2, size=STATE_BYTES))
         waitset.append(ddsperf_rounds(args.seconds, domain + 2 + len(setups), "waitset"))
         if roudi:
-            two_pongs_iox.append(ddsperf_rounds(args.seconds, domain + 3 + len(setups), "listener", pongs=2,
-                                                size=STATE_BYTES, config=roudi.config))
+            k256_udp.append(ddsperf_rounds(args.seconds, domain + 3 + len(setups), "listener", pongs=2, topic="K256"))
+            k256_iox.append(ddsperf_rounds(args.seconds, domain + 4 + len(setups), "listener", pongs=2, topic="K256",
+                                           config=roudi.config))
         print(f"round {r + 1}: ddsperf listener {listener[-1]:.0f} rt/s, waitset {waitset[-1]:.0f} rt/s, "
               f"two pongs {two_pongs[-1]:.0f} rounds/s" +
-              (f" ({two_pongs_iox[-1]:.0f} on iceoryx)" if roudi else "") + "; barsim " +
+              (f" (K256: {k256_udp[-1]:.0f} on UDP, {k256_iox[-1]:.0f} on iceoryx)" if roudi else "") + "; barsim " +
               ", ".join(f"{setup} {steps[setup][-1]:.0f}" for setup in setups) + " steps/s", flush=True)
     rt, rate = statistics.median(listener), statistics.median(steps["cyclone"])
     print(f"medians of {args.rounds} rounds:")
@@ -192,7 +189,8 @@ def measure(args, setups, roudi):
     print(f"  ddsperf ping-pong (waitset):                  {spread(waitset)} round trips/s")
     print(f"  ddsperf one ping, two pongs, {STATE_BYTES} B (listener): {spread(two_pongs)} rounds/s")
     if roudi:
-        print(f"  ... the same on iceoryx:                     {spread(two_pongs_iox)} rounds/s")
+        print(f"  ddsperf one ping, two pongs, K256, UDP:        {spread(k256_udp)} rounds/s")
+        print(f"  ddsperf one ping, two pongs, K256, iceoryx:    {spread(k256_iox)} rounds/s")
     for setup in setups:
         print(f"  barsim run lockstep, {setup:11} ({args.steps} steps): {spread(steps[setup])} steps/s")
     print(f"ratio steps / round trips: {rate / rt:.2f} (listener), {rate / statistics.median(waitset):.2f} (waitset); "

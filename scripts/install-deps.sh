@@ -20,8 +20,10 @@ compile_packages=(cmake ninja-build g++ pkg-config libeigen3-dev librandom123-de
 # barsim watch opens a Tk window (its test runs it under Xvfb).
 figure_packages=(python3 python3-matplotlib ffmpeg python3-tk)
 # ip and iptables: the tests' own network namespace (scripts/private-network.sh)
-# and test_hosts' hosts with their packet loss.
-test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format xvfb iproute2 iptables)
+# and test_hosts' hosts with their packet loss. iceoryx: its RouDi daemon
+# (iox-roudi), for bench/dds_benchmark.py --iceoryx (ddsperf on Cyclone's
+# shared memory; no test needs it).
+test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format xvfb iproute2 iptables iceoryx)
 # The container test (tests/integration/test_compose.py): podman serves the
 # Docker API that the docker CLI and docker-compose talk to, dnsname resolves
 # service names on its networks (as Docker's DNS does), debootstrap makes the
