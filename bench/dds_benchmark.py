@@ -115,8 +115,10 @@ def barsim_steps(binaries, steps, domain, setup):
 
 class Roudi:
     """iceoryx's RouDi daemon (iox-roudi) for Cyclone's shared memory, and
-    ICEORYX_CONFIG in a file; stopped by its PID (SIGTERM: it removes its
-    shared memory) when the benchmark ends."""
+    ICEORYX_CONFIG in a file; stopped by its PID with SIGINT when the
+    benchmark ends, and given 30 s to remove its shared memory
+    (/dev/shm/iceoryx_mgmt and one named after the user, 210 MB), which a
+    SIGKILL would leave behind."""
 
     def __enter__(self):
         self.dir = tempfile.TemporaryDirectory(prefix="barsim-bench-iceoryx-")
@@ -130,9 +132,9 @@ class Roudi:
         return self
 
     def __exit__(self, *exc):
-        self.process.terminate()
+        self.process.send_signal(signal.SIGINT)
         try:
-            self.process.wait(timeout=10)
+            self.process.wait(timeout=30)
         except subprocess.TimeoutExpired:
             self.process.kill()
             self.process.wait()

@@ -16,8 +16,9 @@
 #                      (cyclone); set it in one service's environment to mix
 #   BARSIM_DDS_CONFIG  the DDS configuration inside the containers: a name,
 #                      compose (config/cyclonedds-compose.xml or
-#                      config/fastdds-compose.xml, the service's middleware's)
-#                      or loopback, or a file's path in the image
+#                      config/fastdds-compose.xml, the service's middleware's),
+#                      loopback or shm (docker-compose.host.yml,
+#                      docker-compose.shm.yml), or a file's path in the image
 #   BARSIM_RUN_ID    the run's id (default: the supervisor makes one and the
 #                    others join the one run on the domain); give each project
 #                    its own when several share a domain (docs/runtime.md)

@@ -1,7 +1,8 @@
 """Runs on shared memory (--dds-config shm, config/fastdds-shm.xml): every
-process on Fast DDS over its shared-memory transport with data sharing, and
-a mixed run (the plant and agent 1 on Fast DDS sharing memory, the others on
-Cyclone's UDP) give the trajectory of barsim sim byte for byte; the
+process on Fast DDS over its shared-memory transport with data sharing, a
+mixed run (the plant and agent 1 on Fast DDS sharing memory, the others on
+Cyclone's UDP) and every process on Cyclone (config/cyclonedds-shm.xml, the
+loopback's UDP) give the trajectory of barsim sim byte for byte; the
 processes really map shared memory (transport segments and the state's
 data-sharing pool) and leave none of it behind when they exit; and after an
 agent is killed with SIGKILL mid-run, the next run on the same domain gives
@@ -106,6 +107,13 @@ class ShmTest(TempDirTestCase):
         self.assertEqual({name for name, p in summary["processes"].items() if p["dds"] == "fastdds"},
                          {"plant", "agent 1"})
         self.assertEqual(sum(1 for names in mapped.values() if names), 2, mapped)  # the Cyclone ones map none
+
+    def test_every_process_on_cyclone_under_shm_stays_on_udp_and_gives_the_trajectory_of_sim(self):
+        out = self.tmp / "cyclone"
+        mapped = self.run_watching_segments(barsim_run(QUICK, out, 64, dds="cyclone"), out, rows=20)
+        self.assert_run_is_sim(QUICK, out)
+        self.assertEqual({p["dds"] for p in read_json(out / "summary.json")["processes"].values()}, {"cyclone"})
+        self.assertEqual(set().union(*mapped.values()), set())  # config/cyclonedds-shm.xml: the loopback's UDP
 
     def test_after_an_agent_is_killed_the_next_run_is_undisturbed_and_the_dead_runs_segments_go(self):
         before = fastdds_segments()
