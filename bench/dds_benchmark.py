@@ -36,6 +36,7 @@ Usage: bench/dds_benchmark.py [--bin build/release/bin] [--seconds 6] [--steps 2
 """
 import argparse
 import contextlib
+import getpass
 import os
 import re
 import signal
@@ -116,9 +117,11 @@ def barsim_steps(binaries, steps, domain, setup):
 class Roudi:
     """iceoryx's RouDi daemon (iox-roudi) for Cyclone's shared memory, and
     ICEORYX_CONFIG in a file; stopped by its PID with SIGINT when the
-    benchmark ends, and given 30 s to remove its shared memory
-    (/dev/shm/iceoryx_mgmt and one named after the user, 210 MB), which a
-    SIGKILL would leave behind."""
+    benchmark ends. Its shared memory (/dev/shm/iceoryx_mgmt and one segment
+    named after the user, 210 MB) is removed after it exits: it does not
+    always remove it itself (seen when it ran in the benchmark's network
+    namespace), and no other RouDi can be using it (one would have made this
+    one exit at start); so are the files its dead clients left in /tmp."""
 
     def __enter__(self):
         self.dir = tempfile.TemporaryDirectory(prefix="barsim-bench-iceoryx-")
@@ -138,6 +141,12 @@ class Roudi:
         except subprocess.TimeoutExpired:
             self.process.kill()
             self.process.wait()
+        for segment in ("iceoryx_mgmt", getpass.getuser()):
+            (Path("/dev/shm") / segment).unlink(missing_ok=True)
+        # Each ddsperf on iceoryx leaves /tmp/iceoryx_rt_<pid>_<n> and its .lock (killed or not).
+        for left in Path("/tmp").glob("iceoryx_rt_*"):
+            if not Path(f"/proc/{left.name.split('_')[2]}").exists():
+                left.unlink(missing_ok=True)
         self.dir.cleanup()
         return False
 
