@@ -3,9 +3,10 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/file.h>
+#include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
@@ -22,10 +23,17 @@ constexpr std::string_view kSharingPrefix = "fast_datasharing_";  ///< fast_data
 constexpr std::string_view kSharingLockPrefix = "barsim_datasharing_";
 constexpr std::string_view kSharingLockSuffix = ".lock";
 
+/// Whether path was made more than `seconds` ago: its birth time (statx), which writes through a
+/// mapping do not move as they move its modification time; that where the file system has no birth time.
 bool older_than(const fs::path& path, double seconds) {
-  std::error_code error;
-  const fs::file_time_type written = fs::last_write_time(path, error);
-  return !error && fs::file_time_type::clock::now() - written > std::chrono::duration<double>(seconds);
+  struct statx st {};
+  if (::statx(AT_FDCWD, path.c_str(), 0, STATX_BTIME | STATX_MTIME, &st) != 0) return false;
+  const struct statx_timestamp made = (st.stx_mask & STATX_BTIME) != 0 ? st.stx_btime : st.stx_mtime;
+  timespec now{};
+  ::clock_gettime(CLOCK_REALTIME, &now);
+  const double age = static_cast<double>(now.tv_sec - made.tv_sec) +
+                     static_cast<double>(now.tv_nsec - static_cast<long>(made.tv_nsec)) * 1e-9;
+  return age > seconds;
 }
 
 /// Runs remove() while holding the lock `lock_file` if nobody else holds it

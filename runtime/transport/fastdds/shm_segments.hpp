@@ -24,9 +24,10 @@ inline const std::filesystem::path kShmDirectory = "/dev/shm";
 
 /// Removes from `dir` the Fast DDS segments, ports and data-sharing segments
 /// whose owner is dead: those whose lock nobody holds, ports without a lock,
-/// each older than `min_age_seconds` (a file younger than that may belong to
-/// a process that has not locked it yet). Returns how many files it removed.
-int remove_dead_segments(const std::filesystem::path& dir = kShmDirectory, double min_age_seconds = 5.0);
+/// each made more than `min_age_seconds` ago (a younger one may belong to a
+/// process that has not locked it yet: it locks within microseconds). Returns
+/// how many files it removed.
+int remove_dead_segments(const std::filesystem::path& dir = kShmDirectory, double min_age_seconds = 1.0);
 
 /// The lock that marks a process's data-sharing segments as alive:
 /// <dir>/barsim_datasharing_<guid prefix>.lock, locked (flock) from before the
