@@ -24,8 +24,10 @@ compile_packages=(cmake ninja-build g++ pkg-config libeigen3-dev librandom123-de
 figure_packages=(python3 python3-matplotlib ffmpeg python3-tk)
 # ip and iptables: the tests' own network namespace (scripts/private-network.sh)
 # and test_hosts' hosts with their packet loss; ccache: scripts/test.sh's
-# compiler cache, shared by every clone.
-test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format xvfb iproute2 iptables ccache)
+# compiler cache, shared by every clone; iceoryx: its RouDi daemon
+# (iox-roudi), for bench/dds_benchmark.py --iceoryx (ddsperf on Cyclone's
+# shared memory; no test needs it).
+test_packages=(libgtest-dev libgmock-dev libbenchmark-dev clang-format xvfb iproute2 iptables ccache iceoryx)
 # The container test (tests/integration/test_compose.py): podman serves the
 # Docker API that the docker CLI and docker-compose talk to, dnsname resolves
 # service names on its networks (as Docker's DNS does), debootstrap makes the
