@@ -18,8 +18,9 @@ import time
 import unittest
 from pathlib import Path
 
-from barsim_testlib import (INTEGRATION_SCENARIOS, SCENARIOS, Processes, TempDirTestCase, binary, read_json, run,
-                            wait_until_recorded)
+from barsim_testlib import (INTEGRATION_SCENARIOS, NODES, SCENARIOS, Processes, TempDirTestCase, binary, node_args,
+                            read_json, run, wait_until_recorded)
+from fault_testlib import FaultTestCase
 
 QUICK = INTEGRATION_SCENARIOS / "quick.toml"
 EXPERIMENT = SCENARIOS / "experiment.toml"
@@ -137,6 +138,37 @@ class ShmTest(TempDirTestCase):
         while dead_segments & fastdds_segments() and time.monotonic() < deadline:
             time.sleep(0.1)
         self.assertEqual(dead_segments & fastdds_segments(), set(), "segments of the dead run are left")
+
+
+
+class ReplacementOnShmTest(FaultTestCase):
+    dds = "fastdds"
+
+    def node_args(self, program, scenario, domain, *args, **kw):
+        """A node's arguments on Fast DDS under --dds-config shm."""
+        argv = node_args(program, scenario, domain, *args, dds="fastdds", **kw)
+        argv[argv.index("--dds-config") + 1] = "shm"
+        return argv
+
+    def test_an_agent_replaced_mid_run_takes_over_and_the_run_is_exact(self):
+        # The killed agent's ports are removed as dead (shm_segments.hpp)
+        # while the live plant still maps the one it sent to; the
+        # replacement, which may get the same participant index and so the
+        # same port, must hear the plant all the same.
+        scenario, out = self.long_scenario(), self.tmp / "out"
+        with Processes(self.tmp) as procs:
+            started = {name: procs.start(name, self.node_args(program, scenario, 65, *args,
+                                                              *([out] if name == "recorder" else [])))
+                       for name, (program, *args) in NODES.items()}
+            wait_until_recorded(procs, started["recorder"], out, 200)
+            os.kill(started.pop("agent2").pid, signal.SIGKILL)
+            time.sleep(1.5)  # its files older than the cleanup's 1 s, so that the replacement's start removes them
+            started["agent2b"] = procs.start("agent2b", self.node_args("barsim-uav-agent", scenario, 65,
+                                                                        "--vehicle", 2))
+            self.wait_all(procs, started)
+        summary = self.assert_complete(out)
+        self.assert_same_as_sim(scenario, out)
+        self.assertEqual([(i["kind"], i["vehicle"]) for i in summary["incidents"]], [("lost", 2), ("rejoined", 2)])
 
 
 if __name__ == "__main__":
