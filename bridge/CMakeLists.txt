@@ -9,13 +9,15 @@ target_link_libraries(barsim_kit PUBLIC barsim_runtime PRIVATE barsim_warnings)
 set_target_properties(barsim_kit PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden
                                             VISIBILITY_INLINES_HIDDEN ON)
 
-add_library(barsim_bridge SHARED run_agent.cpp)
+# The kit's library exports Fast DDS's WriterProxy::get_thread_id() too (runtime/transport/fastdds/thread_id.cpp):
+# an object of the library itself, which --exclude-libs below does not hide.
+add_library(barsim_bridge SHARED run_agent.cpp $<TARGET_OBJECTS:barsim_fastdds_thread_id>)
 add_library(barsim::bridge ALIAS barsim_bridge)
 target_include_directories(barsim_bridge PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(barsim_bridge PRIVATE barsim_kit barsim_warnings)
 target_compile_features(barsim_bridge PUBLIC cxx_std_20)
-# Only run_agent() is exported; everything linked in stays inside.
+# Only run_agent() (and the thread id above) is exported; everything linked in stays inside.
 target_link_options(barsim_bridge PRIVATE -Wl,--exclude-libs,ALL
                     $<$<NOT:$<BOOL:${BARSIM_SANITIZE}>>:-Wl,--no-undefined>)
 set_target_properties(barsim_bridge PROPERTIES

@@ -57,6 +57,7 @@ add_library(barsim_core
   scenario/verdict_settings.cpp
   run/cable_summary.cpp
   run/closed_loop.cpp
+  run/file_text.cpp
   run/run_outcome.cpp
   run/run_recorder.cpp
   run/run_summary.cpp

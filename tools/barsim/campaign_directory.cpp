@@ -5,11 +5,11 @@
 
 #include <fstream>
 #include <regex>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "core/run/file_text.hpp"
 #include "core/study/campaign_csv.hpp"
 #include "core/study/campaign_summary.hpp"
 #include "runtime/process/main_support.hpp"
@@ -40,14 +40,6 @@ void check_same_campaign(const std::filesystem::path& file, const std::filesyste
 }
 
 }  // namespace
-
-std::string file_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(fmt::format("cannot read {}", path.string()));
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path temporary = path.string() + ".tmp";

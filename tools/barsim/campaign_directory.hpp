@@ -41,8 +41,6 @@ void write_part(const std::filesystem::path& directory, const SampleRange& range
 
 /// Writes a file atomically (a .tmp file renamed); throws std::runtime_error.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
-/// A file's whole text; throws std::runtime_error.
-std::string file_text(const std::filesystem::path& path);
 
 /// Checks the parts cover [0, samples) exactly once (else std::runtime_error
 /// naming what is missing or doubled), writes campaign.csv and summary.json,

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <regex>
 
+#include "core/run/file_text.hpp"
 #include "core/study/campaign_csv.hpp"
 #include "core/study/sha256.hpp"
 #include "runtime/process/signals.hpp"

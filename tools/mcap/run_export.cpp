@@ -9,10 +9,10 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <stdexcept>
 
+#include "core/run/file_text.hpp"
 #include "core/scenario/scenario.hpp"
 #include "tools/mcap/ros_messages.hpp"
 #include "tools/mcap/run_scene.hpp"
@@ -22,12 +22,6 @@ namespace barsim::mcap {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string file_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(fmt::format("cannot read {}", path.string()));
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 Timestamp nanoseconds(double t_s) { return t_s <= 0.0 ? 0 : static_cast<Timestamp>(std::llround(t_s * 1e9)); }
 

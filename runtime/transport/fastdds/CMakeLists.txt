@@ -23,7 +23,18 @@ target_include_directories(barsim_fastdds_types SYSTEM PUBLIC ${types_dir})
 target_link_libraries(barsim_fastdds_types PUBLIC fastrtps fastcdr)
 set_target_properties(barsim_fastdds_types PROPERTIES UNITY_BUILD OFF)
 
+# Fast DDS's WriterProxy::get_thread_id() without a system call (thread_id.cpp), an object of
+# its own: in this library, pulled into every program that links it and exported from it (the
+# linker options below), and in the bridge kit's library (bridge/CMakeLists.txt), among whose
+# dynamic symbols it must be to take the place of libfastrtps's own.
+add_library(barsim_fastdds_thread_id OBJECT thread_id.cpp)
+target_link_libraries(barsim_fastdds_thread_id PRIVATE fastrtps barsim_warnings)
+set_target_properties(barsim_fastdds_thread_id PROPERTIES POSITION_INDEPENDENT_CODE ON UNITY_BUILD OFF)
+set(BARSIM_FASTDDS_THREAD_ID _ZNK8eprosima8fastrtps4rtps11WriterProxy13get_thread_idEv
+    CACHE INTERNAL "the symbol thread_id.cpp defines")
+
 add_library(barsim_fastdds
+  $<TARGET_OBJECTS:barsim_fastdds_thread_id>
   convert.cpp
   entities.cpp
   host_config.cpp
@@ -34,3 +45,5 @@ add_library(barsim_fastdds
 )
 target_include_directories(barsim_fastdds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(barsim_fastdds PUBLIC barsim_core barsim_fastdds_types PRIVATE barsim_warnings tinyxml2::tinyxml2)
+target_link_options(barsim_fastdds INTERFACE LINKER:--undefined=${BARSIM_FASTDDS_THREAD_ID}
+                    LINKER:--export-dynamic-symbol=${BARSIM_FASTDDS_THREAD_ID})

@@ -78,6 +78,8 @@ fdds::DataWriterQos writer_qos(Delivery delivery, double liveliness_lease, const
   fdds::DataWriterQos qos;
   apply(qos, kinds_of(delivery, true, false), sharing.policy, sharing.asked && can_share(delivery, sharing.keyed));
   qos.reliable_writer_qos().times.heartbeatPeriod = duration_from_seconds(kHeartbeatPeriod);
+  qos.reliable_writer_qos().times.nackSupressionDuration = duration_from_seconds(kNackSuppression);
+  qos.reliable_writer_qos().disable_heartbeat_piggyback = delivery == Delivery::kStream;
   if (liveliness_lease > 0.0) {
     qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
     qos.liveliness().lease_duration = duration_from_seconds(liveliness_lease);
