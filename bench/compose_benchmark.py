@@ -3,7 +3,8 @@
 container of their own, as docker/docker-compose.yml with its host-network
 overrides starts them (docs/docker.md): every container on the host network
 (--network host, the loopback configurations' 127.0.0.1) and in the host's
-IPC namespace (--ipc host, one /dev/shm, as docker-compose.shm.yml sets), in
+IPC and PID namespaces (--ipc host, one /dev/shm, and --pid host, as
+docker-compose.shm.yml sets), in
 the configurations
   cyclone      every process on Cyclone over UDP (--dds-config loopback);
   fastdds      every process on Fast DDS over UDP (loopback);
@@ -68,7 +69,7 @@ def run_once(tool, args, setup, domain, out):
     bin_dir = Path(args.build).resolve() / "bin"
     try:
         for (role, program, extra), name in zip(ROLES, names):
-            subprocess.run([tool, "run", "-d", "--name", name, "--network", "host", "--ipc", "host",
+            subprocess.run([tool, "run", "-d", "--name", name, "--network", "host", "--ipc", "host", "--pid", "host",
                             *mounts(Path(args.build).resolve()),
                             "-v", f"{out}:/out", "--user", "0", "--entrypoint", str(bin_dir / program), args.image,
                             str(SCENARIO), "--domain", str(domain), "--dds", dds, "--dds-config", config,

@@ -1,3 +1,4 @@
+// Reads a file whole, in binary (core/run/file_text.hpp). No equation: file input.
 #include "core/run/file_text.hpp"
 
 #include <fmt/format.h>

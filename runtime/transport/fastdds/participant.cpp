@@ -104,9 +104,14 @@ FastddsParticipant::FastddsParticipant(const ParticipantConfig& config) {
   fdds::DomainParticipantFactory* factory = fdds::DomainParticipantFactory::get_instance();
   const fdds::DomainParticipantQos qos = participant_qos(config);
   shares_memory_ = shares_memory(qos);
-  if (shares_memory_) (void)remove_dead_segments();  // what a killed process left (shm_segments.hpp)
+  std::optional<DeadPortReservation> reserved;  // while Fast DDS picks its port (shm_segments.hpp)
+  if (shares_memory_) {
+    (void)remove_dead_segments();  // what a killed process left
+    reserved.emplace();
+  }
   participant_ = made(factory->create_participant(config.domain, qos),
                       fmt::format("create participant in domain {}", config.domain));
+  reserved.reset();
   try {
     if (shares_memory_) sharing_lock_.emplace(printed(participant_->guid().guidPrefix));
     lobby_publisher_ = made(participant_->create_publisher(publisher_qos(kLobbyPartition)), "create publisher");

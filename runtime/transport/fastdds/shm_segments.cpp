@@ -7,6 +7,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <fstream>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
@@ -48,6 +49,22 @@ bool if_unlocked(const fs::path& lock_file, Remove remove) {
   return dead;
 }
 
+/// Whether some line of the maps file names `file` (an unlinked one's ends in " (deleted)").
+bool maps_file(const fs::path& maps, const std::string& file) {
+  std::ifstream in(maps);
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t at = line.find(file);
+    if (at != std::string::npos && at > 0 && line[at - 1] == ' ' &&
+        (at + file.size() == line.size() || line.compare(at + file.size(), 10, " (deleted)") == 0)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+/// A dead listener's port, or a port nobody listens on, that no live process sends to any more.
+bool unused_port(const fs::path& port) { return !mapped_by_a_live_process(port); }
+
 int remove_files(const std::vector<fs::path>& paths) {
   int removed = 0;
   for (const fs::path& p : paths) {
@@ -70,11 +87,12 @@ int remove_dead_segments(const fs::path& dir, double min_age_seconds) {
       // A segment's or port's lock: the segment or port, its creation mutex (a named semaphore), the lock.
       const std::string base = n.substr(0, n.size() - kLockSuffix.size());
       (void)if_unlocked(dir / name, [&] {
+        if (base.starts_with(kPortPrefix) && !unused_port(dir / base)) return;  // its senders still push into it
         removed += remove_files({dir / base, dir / fmt::format("sem.{}_mutex", base), dir / name});
       });
     } else if (n.starts_with(kPortPrefix) && !n.ends_with(kLockSuffix) &&
                !fs::exists(dir / fmt::format("{}{}", n, kLockSuffix), error) &&
-               older_than(dir / name, min_age_seconds)) {
+               older_than(dir / name, min_age_seconds) && unused_port(dir / name)) {
       // A port nobody listens on (its listener took its lock away when it closed it), kept by the
       // reference count of a process that was killed while it sent to it.
       removed += remove_files({dir / name, dir / fmt::format("sem.{}_mutex", n)});
@@ -94,6 +112,36 @@ int remove_dead_segments(const fs::path& dir, double min_age_seconds) {
     }
   }
   return removed;
+}
+
+bool mapped_by_a_live_process(const fs::path& file) {
+  std::error_code error;
+  const std::string name = file.string();
+  for (const fs::directory_entry& e : fs::directory_iterator("/proc", error)) {
+    const std::string pid = e.path().filename().string();
+    if (pid.find_first_not_of("0123456789") == std::string::npos && maps_file(e.path() / "maps", name)) return true;
+  }
+  return false;
+}
+
+DeadPortReservation::DeadPortReservation(const fs::path& dir) {
+  std::error_code error;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, error)) {
+    const std::string n = e.path().filename().string();
+    if (!n.starts_with(kPortPrefix) || !n.ends_with(kLockSuffix)) continue;
+    const int fd = ::open(e.path().c_str(), O_RDWR | O_CLOEXEC);
+    if (fd < 0) continue;
+    const fs::path port = dir / n.substr(0, n.size() - kLockSuffix.size());
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0 && mapped_by_a_live_process(port)) {
+      locks_.push_back(fd);  // dead (nobody held it) and sent to: held
+    } else {
+      ::close(fd);  // alive (its listener holds it), or sent to by nobody: the cleanup's
+    }
+  }
+}
+
+DeadPortReservation::~DeadPortReservation() {
+  for (const int fd : locks_) ::close(fd);
 }
 
 SharingLock::SharingLock(const std::string& guid_prefix, const fs::path& dir)

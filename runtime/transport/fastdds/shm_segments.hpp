@@ -12,10 +12,23 @@
 // without its lock is one nobody listens on any more (its last listener
 // removed the lock when it closed the port, which a killed sender's reference
 // kept).
+//
+// A dead listener's port is removed only once no live process maps it. Fast
+// DDS 2.9 keeps its mapping of a port it sent to until it exits and pushes
+// into it for any listener of that number; it reopens the port only when its
+// watchdog saw the listener stop while waiting, not when the listener died
+// while it was handling a message. A replacement that took the number would
+// get a new port (Fast DDS resets a dead one on opening it; a removed one is
+// made anew) that those senders never write to: a killed agent's replacement
+// did not hear the recorder. So a participant is made under a
+// DeadPortReservation, which holds the locks of the dead ports still mapped,
+// and Fast DDS takes the next free number (later Fast DDS releases close the
+// same hole by marking a dead port not ok before they remove it; 2.9 does not).
 #pragma once
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace barsim::dds::fastdds {
 
@@ -28,6 +41,30 @@ inline const std::filesystem::path kShmDirectory = "/dev/shm";
 /// process that has not locked it yet: it locks within microseconds). Returns
 /// how many files it removed.
 int remove_dead_segments(const std::filesystem::path& dir = kShmDirectory, double min_age_seconds = 1.0);
+
+/// Whether a process this one can see maps `file` (/proc/<pid>/maps, which it
+/// may read for its own user's processes, or for all as root). In a container
+/// with a PID namespace of its own, the processes of the others are not seen
+/// (docs/docker.md, "Shared memory").
+bool mapped_by_a_live_process(const std::filesystem::path& file);
+
+/// Holds, for as long as it lives, the lock of every port in `dir` whose
+/// listener is dead and that a live process still maps: Fast DDS's opening
+/// of such a port as a listener then fails, and a participant made meanwhile
+/// takes the next port number.
+class DeadPortReservation {
+ public:
+  explicit DeadPortReservation(const std::filesystem::path& dir = kShmDirectory);
+  ~DeadPortReservation();
+  DeadPortReservation(const DeadPortReservation&) = delete;
+  DeadPortReservation& operator=(const DeadPortReservation&) = delete;
+
+  /// How many ports it holds.
+  std::size_t ports() const { return locks_.size(); }
+
+ private:
+  std::vector<int> locks_;  ///< the ports' <name>_el, locked
+};
 
 /// The lock that marks a process's data-sharing segments as alive:
 /// <dir>/barsim_datasharing_<guid prefix>.lock, locked (flock) from before the

@@ -33,7 +33,8 @@ namespace {
 /// before one is not taken for the child's.
 std::atomic<unsigned> forks{0};
 
-const int registered = pthread_atfork(nullptr, nullptr, [] { forks.fetch_add(1, std::memory_order_relaxed); });
+[[maybe_unused]] const int registered =
+    pthread_atfork(nullptr, nullptr, [] { forks.fetch_add(1, std::memory_order_relaxed); });
 
 }  // namespace
 
@@ -50,7 +51,6 @@ extern "C" __attribute__((visibility("default"))) int barsim_writer_proxy_thread
   thread_local Kept kept;
   const unsigned now = forks.load(std::memory_order_relaxed);
   if (kept.forks != now) kept = {now, static_cast<int>(gettid())};
-  (void)registered;
   return kept.id;
 }
 

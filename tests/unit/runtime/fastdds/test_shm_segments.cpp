@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/file.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -35,6 +36,14 @@ class ShmSegmentsTest : public ::testing::Test {
       return -1;
     }
     return fd;
+  }
+  /// Maps name as a process sending to it does (Fast DDS maps a port it sends to); nullptr when it cannot.
+  void* map(const std::string& name) const {
+    const int fd = ::open((dir_ / name).c_str(), O_RDWR);
+    if (fd < 0) return nullptr;
+    void* at = ::mmap(nullptr, 1, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+    ::close(fd);
+    return at == MAP_FAILED ? nullptr : at;
   }
   std::set<std::string> files() const {
     std::set<std::string> names;
@@ -76,6 +85,57 @@ TEST_F(ShmSegmentsTest, APortNobodyListensOnGoesWithItsMutex) {
   touch("sem.fastrtps_port7413_mutex");
   EXPECT_EQ(remove_dead_segments(dir_, 0.0), 2);
   EXPECT_TRUE(files().empty());
+}
+
+// Fast DDS 2.9 keeps its mapping of a port it sent to until it exits, and
+// pushes into it for a listener of that number; a new listener of a port
+// whose file was removed (or which Fast DDS found dead and reset) makes a new
+// one, which such a sender never sees: the port of a killed process is removed
+// only once no live process maps it.
+TEST_F(ShmSegmentsTest, ADeadPortALiveProcessStillSendsToStaysUntilItStops) {
+  for (const char* name : {"fastrtps_port7411", "fastrtps_port7411_el", "sem.fastrtps_port7411_mutex",
+                           "fastrtps_port7413", "sem.fastrtps_port7413_mutex"}) {
+    touch(name);
+  }
+  void* dead_listeners = map("fastrtps_port7411");
+  void* nobody_listens = map("fastrtps_port7413");
+  ASSERT_NE(dead_listeners, nullptr);
+  ASSERT_NE(nobody_listens, nullptr);
+  EXPECT_EQ(remove_dead_segments(dir_, 0.0), 0);
+  EXPECT_EQ(files().size(), 5u);
+  ::munmap(dead_listeners, 1);  // the sender exits
+  EXPECT_EQ(remove_dead_segments(dir_, 0.0), 3);
+  EXPECT_EQ(files(), (std::set<std::string>{"fastrtps_port7413", "sem.fastrtps_port7413_mutex"}));
+  ::munmap(nobody_listens, 1);
+  EXPECT_EQ(remove_dead_segments(dir_, 0.0), 2);
+  EXPECT_TRUE(files().empty());
+}
+
+// A participant made while such a port stays must not listen on its number:
+// Fast DDS would reset the port under its senders. The reservation holds the
+// port's lock, which makes Fast DDS take the next number.
+TEST_F(ShmSegmentsTest, AReservationHoldsTheDeadPortsLiveProcessesStillSendTo) {
+  for (const char* name : {"fastrtps_port7411", "fastrtps_port7411_el", "fastrtps_port7415", "fastrtps_port7415_el",
+                           "fastrtps_port7417", "fastrtps_port7417_el"}) {
+    touch(name);
+  }
+  void* sent_to = map("fastrtps_port7411");  // dead, and sent to
+  ASSERT_NE(sent_to, nullptr);
+  const int live = lock("fastrtps_port7417_el");  // its listener lives
+  ASSERT_GE(live, 0);
+  {
+    const DeadPortReservation reserved(dir_);
+    EXPECT_EQ(reserved.ports(), 1u);
+    EXPECT_EQ(lock("fastrtps_port7411_el"), -1);      // a participant made now cannot listen on it
+    const int unsent = lock("fastrtps_port7415_el");  // dead and sent to by nobody: free (and removable)
+    EXPECT_GE(unsent, 0);
+    ::close(unsent);
+  }
+  const int after = lock("fastrtps_port7411_el");
+  EXPECT_GE(after, 0);
+  ::close(after);
+  ::close(live);
+  ::munmap(sent_to, 1);
 }
 
 TEST_F(ShmSegmentsTest, ALockYoungerThanTheMinimumAgeIsLeftForLater) {
