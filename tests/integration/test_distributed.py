@@ -105,10 +105,13 @@ class StartUpCases:
         domain = self.domain(105)
         with Processes(self.tmp) as procs:
             begin = time.monotonic()
+            # The others wait longer than the plant, whose bound is under test: with the same 3 s, agent 1's
+            # wait for its first state, begun before a plant slowed by a loaded machine began its own, once
+            # ran out first ("agent 1: no state from the plant within 3 s") and ended the plant's.
             plant = procs.start("plant", self.node_args("barsim-plant", QUICK, domain, startup_timeout=3))
-            procs.start("agent1", self.node_args("barsim-uav-agent", QUICK, domain, "--vehicle", 1, startup_timeout=3))
+            procs.start("agent1", self.node_args("barsim-uav-agent", QUICK, domain, "--vehicle", 1, startup_timeout=10))
             procs.start("supervisor", self.node_args("barsim-supervisor", QUICK, domain, "--no-recorder",
-                                                     startup_timeout=3))
+                                                     startup_timeout=10))
             status = procs.wait(plant, 30)
             elapsed = time.monotonic() - begin
             self.assertNotEqual(status, 0)
