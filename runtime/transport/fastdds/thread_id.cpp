@@ -7,7 +7,7 @@
 // calling thread holds the reader's mutex, `get_mutex_owner() ==
 // get_thread_id()`, and get_thread_id() is `syscall(__NR_gettid)`. That is
 // three to six system calls for every sample a reliable reader receives,
-// more than a quarter of a lockstep plant's time on Fast DDS (measured with
+// about a quarter of a lockstep plant's time on Fast DDS (measured with
 // perf on the two-core VM: a system call costs about 1 us there). The
 // function is exported and called through the library's PLT, so the first
 // definition in the process's symbol scope is the one it calls: this one,
