@@ -110,6 +110,23 @@ class ComposeProject:
     def compose(self, *args, timeout):
         return self.engine.run([*self.base, *args], timeout, self.settings)
 
+    # docker-compose 1.29's log printer, attaching to a container that has
+    # already exited, dies of this (compose/cli/log_printer.py) and exits 1
+    # whatever the run did (seen once in CI, after "the run is over").
+    LOG_PRINTER_CRASH = "AttributeError: 'NoneType' object has no attribute 'log_stream'"
+
+    def up(self, *args, exit_code_from, timeout):
+        """`up --exit-code-from SERVICE`; when docker-compose's log printer
+        crashed, the status is the service's container's own exit code (what
+        --exit-code-from reports) and the output the project's logs."""
+        up = self.compose("up", "--exit-code-from", exit_code_from, *args, timeout=timeout)
+        if up.returncode == 0 or self.LOG_PRINTER_CRASH not in up.stderr:
+            return up
+        status = self.engine.check(["docker", "wait", self.container(exit_code_from)], timeout=timeout)
+        logs = self.compose("logs", "--no-color", timeout=120)
+        return subprocess.CompletedProcess(up.args, int(status.stdout.split()[0]), up.stdout + logs.stdout,
+                                           up.stderr + logs.stderr)
+
     def container(self, service):
         result = self.compose("ps", "--all", "-q", service, timeout=60)
         ids = result.stdout.split()

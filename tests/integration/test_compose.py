@@ -76,7 +76,7 @@ class ComposeTest(TempDirTestCase, ExperimentChecks):
                                  {"BARSIM_SCENARIO": str(scenario), "BARSIM_DOMAIN": str(domain),
                                   "BARSIM_IMAGE": IMAGE, **own_id, **(settings or {})}, host_network, overrides)
         try:
-            up = project.compose("up", "--no-build", "--exit-code-from", "supervisor", *up_options, timeout=600)
+            up = project.up("--no-build", *up_options, exit_code_from="supervisor", timeout=600)
             out = self.tmp / name
             project.copy_out("recorder", RUN_DIR, out)
         finally:
