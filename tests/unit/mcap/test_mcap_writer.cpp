@@ -4,11 +4,13 @@
 #include "tools/mcap/mcap_writer.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <string>
 
 namespace barsim::mcap {
 namespace {
@@ -31,7 +33,10 @@ std::uint32_t crc(const std::vector<std::uint8_t>& bytes, std::size_t from, std:
 
 /// A small file of 20 messages in chunks of 64 bytes: its footer, summary and CRCs.
 void check_the_frame(Compression compression) {
-  const auto path = std::filesystem::temp_directory_path() / "barsim_test_mcap_writer.mcap";
+  // A file of this process's own: ctest runs each test in a process of its own, side by side.
+  const auto path =
+      std::filesystem::temp_directory_path() / ("barsim_test_mcap_writer_" + std::to_string(::getpid()) + "_" +
+                                                std::to_string(static_cast<int>(compression)) + ".mcap");
   {
     McapWriter w(path, McapWriter::Options{"ros2", "test", compression, 64});
     const std::uint16_t schema = w.add_schema("pkg/msg/T", "ros2msg", "float64 x\n");
